@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(archimedes VERSION 0.1.0 LANGUAGES CXX C
+        DESCRIPTION "Exact assembly-sequence planner for mechanical CAD models")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(ARCHIMEDES_WERROR "Treat compiler warnings as errors" OFF)
+option(ARCHIMEDES_BUILD_TESTS "Build the test suite" ON)
+option(ARCHIMEDES_NATIVE "Compile with -march=native (not portable)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(ArchimedesTargetDefaults)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(OpenCASCADE REQUIRED COMPONENTS FoundationClasses ModelingData
+             ModelingAlgorithms Visualization ApplicationFramework DataExchange)
+find_package(assimp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_subdirectory(kernels)
+add_subdirectory(src)
+add_subdirectory(datasets)
+add_subdirectory(reports)
+add_subdirectory(pipelines)
+
+if(ARCHIMEDES_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,38 @@
+// Generators of small assemblies with known structure, written as real input files (.asm with
+// mesh or STEP part files, .anf, workcell), for the tests and the examples.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "archimedes/datasets/primitives.h"
+
+namespace archimedes::datasets {
+
+struct GeneratedAssembly {
+  std::filesystem::path entry;        // what to pass to `archimedes plan`
+  int parts = 0;
+  std::vector<std::string> part_names;  // the instance names the loader must give
+};
+
+// k unit cubes stacked along +z, as an .asm of mesh files.
+GeneratedAssembly GenerateBlockStack(const std::filesystem::path& dir, int k,
+                                     MeshFormat format = MeshFormat::kStlAscii);
+
+// A plate with k pins standing in holes through it, as an .asm; pins are press-fitted (modelled
+// with overlap) and declared in the sibling .anf when `declare_fits` is set.
+GeneratedAssembly GeneratePinsInPlate(const std::filesystem::path& dir, int k, bool declare_fits);
+
+// The seed's 13-part pattern wheel (report figures 2, 3 and 5), in inches: toothed wheels a2
+// and a3, pins alpin x3, unpin, hipin press-fitted through them (a subassembly file
+// wheels.asm with the .anf of figure 2), three spacers, a lock ring, a gear ring and a shaft,
+// each a STEP solid; the top-level .anf maps grippers; a workcell file as in seed 2.4.6.
+GeneratedAssembly GeneratePatternWheel(const std::filesystem::path& dir);
+
+// Names accepted by GenerateByName, with one line of description each.
+std::vector<std::pair<std::string, std::string>> GeneratorNames();
+GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,
+                                 int count);
+
+}  // namespace archimedes::datasets

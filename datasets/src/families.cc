@@ -1,0 +1,80 @@
+#include <fmt/format.h>
+
+#include <fstream>
+#include <stdexcept>
+
+#include "archimedes/datasets/generators.h"
+
+namespace archimedes::datasets {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Translation(const Vec3& t) {
+  return fmt::format("1 0 0 {:.17g}  0 1 0 {:.17g}  0 0 1 {:.17g}  0 0 0 1", t.x(), t.y(), t.z());
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
+}
+
+}  // namespace
+
+GeneratedAssembly GenerateBlockStack(const fs::path& dir, int k, MeshFormat format) {
+  if (k < 1) throw std::invalid_argument("a stack needs at least one block");
+  fs::create_directories(dir);
+  const std::string file = std::string("block") + MeshFormatExtension(format);
+  WriteMesh(BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / file, format);
+  std::string asm_text = fmt::format("# {} unit cubes stacked along +z\n", k);
+  GeneratedAssembly out{dir / "stack.asm", k, {}};
+  for (int i = 0; i < k; ++i) {
+    asm_text += fmt::format("{}  {}\n", file, Translation(Vec3(0, 0, i)));
+    out.part_names.push_back(fmt::format("block_{:02d}", i + 1));
+  }
+  WriteText(out.entry, asm_text);
+  return out;
+}
+
+GeneratedAssembly GeneratePinsInPlate(const fs::path& dir, int k, bool declare_fits) {
+  if (k < 1) throw std::invalid_argument("a plate needs at least one pin");
+  fs::create_directories(dir);
+  // The plate: (2k+1) x 3 cells of 0.5 x 0.5 x 0.5 with a square hole at cell (2i-1, 1) for pin
+  // i. Pins are 0.04 wider than their holes: a press fit modelled as 0.02 of interference.
+  const double cell = 0.5, overlap = 0.02;
+  const TriangleMesh plate = VoxelSurfaceMesh({2 * k + 1, 3, 1}, cell, Vec3::Zero(),
+                                              [](int i, int j, int) { return !(j == 1 && i % 2 == 1); });
+  WriteMesh(plate, dir / "plate.obj", MeshFormat::kObj);
+  const double half = cell / 2 + overlap;
+  WriteMesh(BoxMesh(Vec3(-half, -half, -0.25), Vec3(half, half, 1.0)), dir / "pin.obj",
+            MeshFormat::kObj);
+  GeneratedAssembly out{dir / "pins.asm", k + 1, {"plate_01"}};
+  std::string asm_text = fmt::format("# a plate with {} press-fitted pins\nplate.obj  {}\n", k,
+                                     Translation(Vec3::Zero()));
+  for (int i = 1; i <= k; ++i) {
+    asm_text += fmt::format("pin.obj  {}\n", Translation(Vec3((2 * i - 0.5) * cell, 1.5 * cell, 0)));
+    out.part_names.push_back(fmt::format("pin_{:02d}", i + 1));
+  }
+  WriteText(out.entry, asm_text);
+  if (declare_fits) WriteText(dir / "pins.anf", "units mm 1.0\npressfit pin plate 0 0 -1\n");
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> GeneratorNames() {
+  return {{"stack", "COUNT unit cubes stacked along +z (.asm of STL files)"},
+          {"pins", "a plate with COUNT press-fitted pins, fits declared in the .anf"},
+          {"pins-undeclared", "the same plate and pins without the .anf (interpenetration)"},
+          {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"}};
+}
+
+GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
+  if (name == "stack") return GenerateBlockStack(dir, count);
+  if (name == "pins") return GeneratePinsInPlate(dir, count, true);
+  if (name == "pins-undeclared") return GeneratePinsInPlate(dir, count, false);
+  if (name == "pattern-wheel") return GeneratePatternWheel(dir);
+  throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
+}
+
+}  // namespace archimedes::datasets

@@ -1,0 +1,33 @@
+// The few value types kernels and the model share: points, triangles, boxes.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+namespace archimedes {
+
+using Vec3 = Eigen::Vector3d;
+using Triangle = std::array<std::uint32_t, 3>;
+
+// Axis-aligned box; default-constructed empty.
+struct Bounds {
+  Vec3 min = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 max = Vec3::Constant(-std::numeric_limits<double>::infinity());
+
+  static Bounds Of(std::span<const Vec3> points);
+  bool empty() const { return (min.array() > max.array()).any(); }
+  void Extend(const Vec3& p);
+  void Extend(const Bounds& other);
+  Vec3 size() const { return empty() ? Vec3::Zero() : Vec3(max - min); }
+  double diagonal() const { return size().norm(); }
+  Bounds Inflated(double margin) const;
+  // Intersection; empty() when they do not overlap.
+  Bounds Intersection(const Bounds& other) const;
+  bool Overlaps(const Bounds& other, double margin = 0.0) const;
+  bool Contains(const Vec3& p, double margin = 0.0) const;
+};
+
+}  // namespace archimedes

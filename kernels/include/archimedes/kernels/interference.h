@@ -1,0 +1,32 @@
+// How deeply two closed meshes interpenetrate: surface samples of each part that lie inside
+// the other by more than a tolerance. Touching (within the tolerance) is not interference, so
+// separately tessellated curved faces in exact contact do not count.
+#pragma once
+
+#include <cstddef>
+
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/geometry_types.h"
+
+namespace archimedes::kernels {
+
+struct InterferenceRequest {
+  double tolerance = 0.0;        // depths at or below this are contact, not interference
+  int samples_per_box_edge = 32;  // sample spacing = overlap-box diagonal / this
+  int max_subdivisions = 32;     // per triangle edge, bounds samples per triangle
+};
+
+struct InterferenceResult {
+  bool interferes = false;
+  double max_depth = 0.0;       // deepest sample, distance to the other part's surface
+  double area_inside = 0.0;     // surface area (both parts) deeper than the tolerance, estimate
+  std::size_t samples = 0;      // samples tested
+  std::size_t samples_inside = 0;
+  Vec3 deepest_point = Vec3::Zero();
+};
+
+// a and b must be scenes of closed, outward-oriented meshes in one frame.
+InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleScene& b,
+                                       const InterferenceRequest& request);
+
+}  // namespace archimedes::kernels

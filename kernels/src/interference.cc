@@ -1,0 +1,67 @@
+#include "archimedes/kernels/interference.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace archimedes::kernels {
+
+namespace {
+
+// Samples `surface` where it lies within `box` and records those deep inside `solid`.
+void SampleInto(const TriangleScene& surface, const TriangleScene& solid, const Bounds& box,
+                double spacing, const InterferenceRequest& request, InterferenceResult& out) {
+  const auto vertices = surface.vertices();
+  for (const Triangle& t : surface.triangles()) {
+    const Vec3 &a = vertices[t[0]], &b = vertices[t[1]], &c = vertices[t[2]];
+    Bounds tb;
+    tb.Extend(a);
+    tb.Extend(b);
+    tb.Extend(c);
+    if (!tb.Overlaps(box)) continue;
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = std::clamp(static_cast<int>(std::ceil(longest / spacing)), 1,
+                             request.max_subdivisions);
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    const int count = (n + 1) * (n + 2) / 2;
+    const double area_per_sample = area / count;
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; j <= n - i; ++j) {
+        // Pull samples slightly into the triangle so edges shared by two triangles are not
+        // counted twice and points never sit exactly on the other part's edges.
+        const double u = (i + 1.0 / 3.0) / (n + 1.0), v = (j + 1.0 / 3.0) / (n + 1.0);
+        const Vec3 p = a + u * (b - a) + v * (c - a);
+        if (!box.Contains(p)) continue;
+        ++out.samples;
+        const ClosestPoint nearest = solid.Closest(p);
+        if (!nearest.found || nearest.distance <= request.tolerance) continue;
+        if (!solid.Contains(p)) continue;
+        ++out.samples_inside;
+        out.area_inside += area_per_sample;
+        if (nearest.distance > out.max_depth) {
+          out.max_depth = nearest.distance;
+          out.deepest_point = p;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleScene& b,
+                                       const InterferenceRequest& request) {
+  InterferenceResult out;
+  const Bounds box = Bounds::Of(a.vertices())
+                         .Intersection(Bounds::Of(b.vertices()))
+                         .Inflated(request.tolerance);
+  if (box.empty()) return out;
+  const double spacing =
+      std::max(box.diagonal() / std::max(1, request.samples_per_box_edge), 1e-12);
+  SampleInto(a, b, box, spacing, request, out);
+  SampleInto(b, a, box, spacing, request, out);
+  out.interferes = out.samples_inside > 0;
+  return out;
+}
+
+}  // namespace archimedes::kernels

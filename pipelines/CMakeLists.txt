@@ -1,0 +1,14 @@
+# Orchestration (plan; batch and family later) and the command line.
+add_library(archimedes_pipelines STATIC src/plan.cc)
+add_library(archimedes::pipelines ALIAS archimedes_pipelines)
+target_include_directories(archimedes_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(archimedes_pipelines
+  PUBLIC archimedes::io archimedes::checks archimedes::outputs archimedes::model
+  PRIVATE archimedes::kernels fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(archimedes_pipelines PRIVATE ARCHIMEDES_VERSION="${PROJECT_VERSION}")
+archimedes_target_defaults(archimedes_pipelines)
+
+add_executable(archimedes src/main.cc)
+target_link_libraries(archimedes PRIVATE archimedes::pipelines CLI11::CLI11 fmt::fmt)
+archimedes_target_defaults(archimedes)
+set_target_properties(archimedes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

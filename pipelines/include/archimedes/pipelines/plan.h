@@ -1,0 +1,41 @@
+// The `plan` pipeline for one assembly: load, validate, analyse, write DIR/result.h5.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "archimedes/checks/validate.h"
+#include "archimedes/core/diagnostics.h"
+#include "archimedes/io/assembly_loader.h"
+#include "archimedes/model/assembly.h"
+#include "archimedes/outputs/result_file.h"
+
+namespace archimedes::pipelines {
+
+struct PlanRequest {
+  io::LoadRequest load;
+  ValidationOptions validation;
+  std::filesystem::path out_dir;
+  int threads = 0;  // 0: all hardware threads
+  // Called at the start of each stage (for progress on a terminal); may be empty.
+  std::function<void(const std::string& stage)> on_stage;
+};
+
+struct PlanOutcome {
+  Assembly assembly;
+  ValidationReport validation;
+  Diagnostics diagnostics;
+  std::vector<StageTiming> timings;
+  std::string parameters_json;
+  std::filesystem::path result_path;
+};
+
+// Runs the pipeline. Bad input raises InputError before anything is written; the result file
+// appears only when complete.
+PlanOutcome RunPlan(const PlanRequest& request);
+
+const char* ToolVersion();
+
+}  // namespace archimedes::pipelines

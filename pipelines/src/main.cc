@@ -1,0 +1,133 @@
+// archimedes: the command line (DESIGN.md section 5). Exit codes: 0 done, 1 bad input,
+// 2 internal error.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "archimedes/core/error.h"
+#include "archimedes/pipelines/plan.h"
+
+namespace {
+
+constexpr int kExitBadInput = 1;
+constexpr int kExitInternal = 2;
+
+void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
+  const archimedes::Assembly& a = outcome.assembly;
+  long long triangles = 0;
+  for (const auto& p : a.parts) triangles += static_cast<long long>(p.mesh.triangles.size());
+  fmt::print("archimedes plan: {} ({}, units {})\n", a.input, archimedes::InputFormatName(a.format),
+             a.units.name);
+  fmt::print("  parts      {} ({} triangles)\n", a.parts.size(), triangles);
+  if (a.tessellation_tolerance > 0) {
+    fmt::print("  tessellation deflection {:.4g} {}\n", a.tessellation_tolerance, a.units.name);
+  }
+  fmt::print("  contact tolerance {:.4g} {}\n", outcome.validation.contact_tolerance, a.units.name);
+  fmt::print("  declarations {} fits, {} tool operations, {} subassemblies ({})\n",
+             a.declarations.fits.size(), a.declarations.tools.size(),
+             a.declarations.subassemblies.size(),
+             a.declarations.sources.empty() ? std::string("no .anf")
+                                            : fmt::format("{}", fmt::join(a.declarations.sources, ", ")));
+  std::map<std::string, int> by_code;
+  for (const auto& w : outcome.diagnostics.warnings()) ++by_code[w.code];
+  std::string codes;
+  for (const auto& [code, count] : by_code) codes += fmt::format(" {} x{}", code, count);
+  fmt::print("  warnings   {}{}\n", outcome.diagnostics.warnings().size(), codes);
+  fmt::print("  interpenetrating pairs without a declared fit: {}\n",
+             outcome.validation.interpenetrations.size());
+  double total = 0;
+  for (const auto& t : outcome.timings) total += t.seconds;
+  fmt::print("  time       {:.2f} s\n", total);
+  fmt::print("  wrote      {}\n", outcome.result_path.string());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Archimedes: assembly sequence planning from CAD models."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", archimedes::pipelines::ToolVersion());
+
+  archimedes::pipelines::PlanRequest plan;
+  std::string input, out_dir, anf, workcell;
+  bool no_interference = false;
+  CLI::App* plan_cmd = app.add_subcommand(
+      "plan", "Load and validate one assembly and write DIR/result.h5.");
+  plan_cmd->add_option("INPUT", input,
+                       "an .asm file, a STEP file (.stp/.step), a directory of meshes in "
+                       "assembled pose, or an ASAP directory with config.json")
+      ->required();
+  plan_cmd->add_option("--out", out_dir, "output directory (default: INPUT's stem + '-plan')");
+  plan_cmd->add_option("--threads", plan.threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  plan_cmd->add_option("--anf", anf, "declarations file (default: the input's sibling .anf)");
+  plan_cmd->add_option("--workcell", workcell,
+                       "workcell file (default: the input's sibling .workcell)");
+  plan_cmd->add_option("--tessellation-tolerance", plan.load.tessellation.linear_deflection_mm,
+                       "STEP chordal deflection in mm (default: relative, see below)")
+      ->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--tessellation-relative", plan.load.tessellation.relative_deflection,
+                       "STEP chordal deflection as a fraction of the model's diagonal")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--tessellation-angle", plan.load.tessellation.angular_deflection,
+                       "STEP angular deflection in radians")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--contact-tolerance", plan.validation.absolute_tolerance,
+                       "contact tolerance in the run's unit (default: relative, see below)")
+      ->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--contact-relative", plan.validation.relative_tolerance,
+                       "contact tolerance as a fraction of the model's diagonal (at least twice "
+                       "the tessellation deflection)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  plan_cmd->add_flag("--no-interference-check", no_interference,
+                     "skip the search for interpenetrating parts");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  const bool terminal = isatty(fileno(stderr));
+  try {
+    if (plan_cmd->parsed()) {
+      plan.load.input = input;
+      if (!anf.empty()) plan.load.anf = anf;
+      if (!workcell.empty()) plan.load.workcell = workcell;
+      plan.validation.check_interference = !no_interference;
+      std::filesystem::path in(input);
+      if (out_dir.empty()) {
+        const std::string stem = in.has_stem() ? in.stem().string() : in.filename().string();
+        out_dir = (in.filename().empty() ? in.parent_path().filename().string() : stem) + "-plan";
+      }
+      plan.out_dir = out_dir;
+      const auto start = std::chrono::steady_clock::now();
+      if (terminal) {
+        plan.on_stage = [start](const std::string& stage) {
+          const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          fmt::print(stderr, "archimedes: [{:6.2f} s] {}\n", t, stage);
+        };
+      }
+      const auto outcome = archimedes::pipelines::RunPlan(plan);
+      for (const auto& w : outcome.diagnostics.warnings()) {
+        fmt::print(stderr, "archimedes: warning: {}\n", w.message);
+      }
+      PrintSummary(outcome);
+    }
+  } catch (const archimedes::InputError& e) {
+    fmt::print(stderr, "archimedes: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "archimedes: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+  return 0;
+}

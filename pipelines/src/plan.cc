@@ -1,0 +1,103 @@
+#include "archimedes/pipelines/plan.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "archimedes/core/error.h"
+#include "archimedes/core/parallel.h"
+#include "archimedes/kernels/embree_scene.h"
+
+namespace archimedes::pipelines {
+
+namespace {
+
+class StageClock {
+ public:
+  explicit StageClock(const PlanRequest& request, std::vector<StageTiming>& timings)
+      : request_(request), timings_(timings) {}
+
+  template <typename Fn>
+  auto Run(const std::string& name, Fn&& fn) {
+    if (request_.on_stage) request_.on_stage(name);
+    const auto start = std::chrono::steady_clock::now();
+    struct Record {
+      StageClock* clock;
+      std::string name;
+      std::chrono::steady_clock::time_point start;
+      ~Record() {
+        clock->timings_.push_back(StageTiming{
+            name, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+      }
+    } record{this, name, start};
+    return fn();
+  }
+
+ private:
+  const PlanRequest& request_;
+  std::vector<StageTiming>& timings_;
+};
+
+std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcome) {
+  nlohmann::ordered_json p;
+  const io::TessellationOptions& t = request.load.tessellation;
+  p["units"] = {{"name", outcome.assembly.units.name},
+                {"unitless_scale", outcome.assembly.units.unitless_scale}};
+  p["tessellation"] = {{"linear_deflection_mm", t.linear_deflection_mm},
+                       {"relative_deflection", t.relative_deflection},
+                       {"angular_deflection", t.angular_deflection},
+                       {"deflection_used", outcome.assembly.tessellation_tolerance}};
+  p["contact_tolerance"] = outcome.validation.contact_tolerance;
+  p["relative_tolerance"] = request.validation.relative_tolerance;
+  p["absolute_tolerance"] = request.validation.absolute_tolerance;
+  p["interference_check"] = request.validation.check_interference;
+  p["declarations"] = outcome.assembly.declarations.sources;
+  p["workcell"] = outcome.assembly.workcell.file;
+  p["format"] = InputFormatName(outcome.assembly.format);
+  return p.dump();
+}
+
+}  // namespace
+
+const char* ToolVersion() { return ARCHIMEDES_VERSION; }
+
+PlanOutcome RunPlan(const PlanRequest& request) {
+  PlanOutcome outcome;
+  ParallelContext parallel(request.threads);
+  StageClock clock(request, outcome.timings);
+
+  io::LoadResult loaded =
+      clock.Run("load", [&] { return io::LoadAssembly(request.load, parallel); });
+  outcome.assembly = std::move(loaded.assembly);
+  outcome.diagnostics = std::move(loaded.diagnostics);
+
+  kernels::EmbreeDevice device;
+  outcome.validation = clock.Run("validate", [&] {
+    return ValidateAssembly(outcome.assembly, request.validation, device, parallel,
+                            outcome.diagnostics);
+  });
+  outcome.parameters_json = ParametersJson(request, outcome);
+
+  clock.Run("write", [&] {
+    std::error_code ec;
+    std::filesystem::create_directories(request.out_dir, ec);
+    if (ec || !std::filesystem::is_directory(request.out_dir)) {
+      throw InputError(request.out_dir.string(), 0,
+                       fmt::format("cannot create the output directory: {}", ec.message()));
+    }
+    outcome.result_path = request.out_dir / "result.h5";
+    ResultFileWriter writer(outcome.result_path);
+    writer.WriteHeader(ResultHeader{ToolVersion(), outcome.assembly.input,
+                                    outcome.assembly.units.name, outcome.parameters_json});
+    writer.WriteParts(outcome.assembly);
+    writer.WriteValidation(outcome.validation, outcome.diagnostics);
+    // The write stage's own time is not known until it ends; timings hold the stages before.
+    writer.WriteTimings(outcome.timings);
+    writer.Commit();
+    return 0;
+  });
+  return outcome;
+}
+
+}  // namespace archimedes::pipelines

@@ -1,0 +1,49 @@
+# The library: core (errors, diagnostics, parallel backend), model, io, checks, outputs.
+set(ARCHIMEDES_PUBLIC_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+add_library(archimedes_model STATIC
+  core/diagnostics.cc
+  core/error.cc
+  core/parallel.cc
+  model/assembly.cc
+  model/declarations.cc
+  model/mesh.cc
+  model/pose.cc
+  model/units.cc
+  model/workcell.cc
+)
+add_library(archimedes::model ALIAS archimedes_model)
+target_include_directories(archimedes_model PUBLIC ${ARCHIMEDES_PUBLIC_INCLUDE})
+target_link_libraries(archimedes_model PUBLIC archimedes::kernels Eigen3::Eigen
+                                       PRIVATE TBB::tbb fmt::fmt)
+archimedes_target_defaults(archimedes_model)
+
+add_library(archimedes_io STATIC
+  io/asm_file.cc
+  io/assembly_loader.cc
+  io/declaration_files.cc
+  io/mesh_file.cc
+  io/step_file.cc
+  io/text_lines.cc
+)
+add_library(archimedes::io ALIAS archimedes_io)
+target_include_directories(archimedes_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(archimedes_io
+  PUBLIC archimedes::model
+  PRIVATE archimedes::kernels fmt::fmt nlohmann_json::nlohmann_json assimp::assimp
+          TKXDESTEP TKXCAF TKSTEP TKXSBase TKLCAF TKCAF TKMesh TKTopAlgo TKBRep TKG3d
+          TKMath TKernel)
+target_include_directories(archimedes_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+archimedes_target_defaults(archimedes_io)
+
+add_library(archimedes_checks STATIC checks/validate.cc)
+add_library(archimedes::checks ALIAS archimedes_checks)
+target_link_libraries(archimedes_checks PUBLIC archimedes::model
+                                        PRIVATE archimedes::kernels fmt::fmt)
+archimedes_target_defaults(archimedes_checks)
+
+add_library(archimedes_outputs STATIC outputs/result_file.cc)
+add_library(archimedes::outputs ALIAS archimedes_outputs)
+target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::model
+                                         PRIVATE hdf5::hdf5_cpp hdf5::hdf5 fmt::fmt)
+archimedes_target_defaults(archimedes_outputs)

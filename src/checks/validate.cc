@@ -1,0 +1,179 @@
+#include "archimedes/checks/validate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+
+#include "archimedes/core/error.h"
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/interference.h"
+#include "archimedes/kernels/mesh_topology.h"
+
+namespace archimedes {
+
+namespace {
+
+void CheckNamesAndPoses(const Assembly& assembly) {
+  if (assembly.parts.empty()) throw InputError(assembly.input, 0, "the assembly has no parts");
+  std::map<std::string, const Part*> names;
+  for (const Part& part : assembly.parts) {
+    auto [it, inserted] = names.emplace(part.name, &part);
+    if (!inserted) {
+      throw InputError(part.source, 0,
+                       fmt::format("duplicate instance name '{}' (also from '{}'): instance "
+                                   "names must be unique",
+                                   part.name, it->second->source));
+    }
+    if (const auto why = WhyNotRigid(part.transform)) {
+      throw InputError(part.source, 0,
+                       fmt::format("the pose of part '{}' is not rigid: {}", part.name, *why));
+    }
+  }
+}
+
+void CheckAndCleanMesh(Part& part, double model_diagonal, PartMeshReport& report,
+                       Diagnostics& diagnostics) {
+  for (std::size_t i = 0; i < part.mesh.vertices.size(); ++i) {
+    if (!part.mesh.vertices[i].allFinite()) {
+      throw InputError(part.source, 0,
+                       fmt::format("part '{}': vertex {} has a NaN or infinite coordinate",
+                                   part.name, i));
+    }
+  }
+  if (part.mesh.triangles.empty()) {
+    throw InputError(part.source, 0, fmt::format("part '{}' has an empty mesh", part.name));
+  }
+  const double length_scale = std::max(part.bounds.diagonal(), 1e-12 * model_diagonal);
+  const double min_area = 1e-14 * length_scale * length_scale;
+  std::vector<bool> degenerate;
+  report.degenerate_triangles_dropped =
+      kernels::FindDegenerateTriangles(part.mesh.vertices, part.mesh.triangles, min_area, degenerate);
+  if (report.degenerate_triangles_dropped > 0) {
+    std::vector<Triangle> kept;
+    kept.reserve(part.mesh.triangles.size() - report.degenerate_triangles_dropped);
+    for (std::size_t i = 0; i < part.mesh.triangles.size(); ++i) {
+      if (!degenerate[i]) kept.push_back(part.mesh.triangles[i]);
+    }
+    diagnostics.Warn("degenerate-triangles",
+                     fmt::format("part '{}' ({}): dropped {} degenerate triangles of {}",
+                                 part.name, part.source, report.degenerate_triangles_dropped,
+                                 part.mesh.triangles.size()),
+                     static_cast<long long>(report.degenerate_triangles_dropped));
+    part.mesh.triangles = std::move(kept);
+    if (part.mesh.triangles.empty()) {
+      throw InputError(part.source, 0, fmt::format("part '{}' has only degenerate triangles: "
+                                                   "its mesh is empty",
+                                                   part.name));
+    }
+  }
+  const kernels::EdgeTopology topo =
+      kernels::AnalyzeEdges(part.mesh.vertices, part.mesh.triangles, 1e-9 * length_scale);
+  report.boundary_edges = topo.boundary_edges;
+  report.non_manifold_edges = topo.non_manifold_edges;
+  report.inconsistent_edges = topo.inconsistent_edges;
+  if (topo.boundary_edges > 0) {
+    diagnostics.Warn("open-mesh",
+                     fmt::format("part '{}' ({}): the mesh is open ({} boundary edges); inside "
+                                 "tests on it are unreliable",
+                                 part.name, part.source, topo.boundary_edges),
+                     static_cast<long long>(topo.boundary_edges));
+  }
+  if (topo.non_manifold_edges > 0) {
+    diagnostics.Warn("non-manifold-mesh",
+                     fmt::format("part '{}' ({}): {} non-manifold edges (shared by three or more "
+                                 "triangles)",
+                                 part.name, part.source, topo.non_manifold_edges),
+                     static_cast<long long>(topo.non_manifold_edges));
+  }
+  if (topo.inconsistent_edges > 0) {
+    diagnostics.Warn("inconsistent-orientation",
+                     fmt::format("part '{}' ({}): {} edges where neighbouring triangles are "
+                                 "oriented inconsistently",
+                                 part.name, part.source, topo.inconsistent_edges),
+                     static_cast<long long>(topo.inconsistent_edges));
+  }
+}
+
+struct CandidatePair {
+  int a, b;
+};
+
+}  // namespace
+
+double ContactTolerance(const Assembly& assembly, const ValidationOptions& options) {
+  if (options.absolute_tolerance > 0) return options.absolute_tolerance;
+  return std::max(options.relative_tolerance * assembly.bounds().diagonal(),
+                  2.0 * assembly.tessellation_tolerance);
+}
+
+ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
+                                  const kernels::EmbreeDevice& device, ParallelContext& parallel,
+                                  Diagnostics& diagnostics) {
+  CheckNamesAndPoses(assembly);
+  ValidationReport report;
+  const std::size_t n = assembly.parts.size();
+  report.meshes.resize(n);
+  const double diagonal = assembly.bounds().diagonal();
+  std::vector<Diagnostics> per_part(n);
+  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      CheckAndCleanMesh(assembly.parts[i], diagonal, report.meshes[i], per_part[i]);
+    }
+  });
+  for (const Diagnostics& d : per_part) diagnostics.Merge(d);
+  report.contact_tolerance = ContactTolerance(assembly, options);
+  if (!options.check_interference) return report;
+
+  const double tol = report.contact_tolerance;
+  std::vector<CandidatePair> pairs;
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const Bounds overlap = assembly.parts[a].bounds.Intersection(assembly.parts[b].bounds);
+      if (overlap.empty() || (overlap.size().array() <= tol).any()) continue;
+      if (assembly.declarations.HasFit(static_cast<int>(a), static_cast<int>(b))) continue;
+      pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
+    }
+  }
+  report.pairs_checked = pairs.size();
+  if (pairs.empty()) return report;
+  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes(n);
+  std::vector<bool> needed(n, false);
+  for (const CandidatePair& p : pairs) needed[p.a] = needed[p.b] = true;
+  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (!needed[i]) continue;
+      scenes[i] = std::make_unique<kernels::TriangleScene>(device, assembly.parts[i].mesh.vertices,
+                                                           assembly.parts[i].mesh.triangles);
+    }
+  });
+  kernels::InterferenceRequest request;
+  request.tolerance = tol;
+  std::vector<kernels::InterferenceResult> results(pairs.size());
+  parallel.ParallelFor(pairs.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      results[i] = kernels::MeasureInterference(*scenes[pairs[i].a], *scenes[pairs[i].b], request);
+    }
+  });
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (!results[i].interferes) continue;
+    const Part& a = assembly.parts[pairs[i].a];
+    const Part& b = assembly.parts[pairs[i].b];
+    report.interpenetrations.push_back(Interpenetration{pairs[i].a, pairs[i].b, results[i].max_depth,
+                                                        results[i].area_inside,
+                                                        results[i].deepest_point});
+    const Vec3& p = results[i].deepest_point;
+    diagnostics.Warn(
+        "interpenetration",
+        fmt::format("parts '{}' and '{}' interpenetrate by up to {:.4g} {} (over about {:.4g} "
+                    "{}^2 of surface; deepest near ({:.4g}, {:.4g}, {:.4g})) and no fit is "
+                    "declared: if this is a press fit, thread or snap fit, declare it in the "
+                    ".anf (e.g. 'pressfit {} {} dx dy dz')",
+                    a.name, b.name, results[i].max_depth, assembly.units.name, results[i].area_inside,
+                    assembly.units.name, p.x(), p.y(), p.z(), a.base_name, b.base_name));
+  }
+  return report;
+}
+
+}  // namespace archimedes

@@ -1,0 +1,58 @@
+// Validation of a loaded assembly: errors that stop the run (InputError) and warnings that
+// are counted and reported while it goes on. Never changes geometry silently: the only edit,
+// dropping degenerate triangles, is always reported.
+#pragma once
+
+#include <vector>
+
+#include "archimedes/core/diagnostics.h"
+#include "archimedes/core/parallel.h"
+#include "archimedes/model/assembly.h"
+
+namespace archimedes {
+
+namespace kernels {
+class EmbreeDevice;
+}
+
+struct ValidationOptions {
+  // Contact tolerance as a fraction of the assembly's bounding-box diagonal. The tolerance
+  // used is at least twice the tessellation deflection (both faces of a tessellated curved
+  // contact may deviate by it).
+  double relative_tolerance = 1e-4;
+  double absolute_tolerance = 0.0;  // > 0 replaces the relative rule
+  bool check_interference = true;
+};
+
+struct PartMeshReport {
+  std::size_t degenerate_triangles_dropped = 0;
+  std::size_t boundary_edges = 0;
+  std::size_t non_manifold_edges = 0;
+  std::size_t inconsistent_edges = 0;
+};
+
+struct Interpenetration {
+  int part_a = -1, part_b = -1;  // a < b
+  double max_depth = 0.0;        // run units
+  double area = 0.0;             // surface area inside the other part, run units squared
+  Vec3 deepest_point = Vec3::Zero();
+};
+
+struct ValidationReport {
+  double contact_tolerance = 0.0;  // run units
+  std::vector<PartMeshReport> meshes;  // one per part
+  std::vector<Interpenetration> interpenetrations;
+  std::size_t pairs_checked = 0;
+};
+
+// The tolerance ValidateAssembly uses for this assembly.
+double ContactTolerance(const Assembly& assembly, const ValidationOptions& options);
+
+// Errors (InputError): no parts, an empty mesh, NaN or infinite coordinates, a transform that
+// is not rigid, duplicate instance names. Warnings: degenerate triangles (dropped), open and
+// non-manifold meshes, and interpenetrating pairs without a declared fit.
+ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
+                                  const kernels::EmbreeDevice& device, ParallelContext& parallel,
+                                  Diagnostics& diagnostics);
+
+}  // namespace archimedes

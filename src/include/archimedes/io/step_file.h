@@ -1,0 +1,43 @@
+// STEP (AP203/AP214) through OpenCASCADE XDE: product structure, names, placements, the
+// file's length unit, and tessellation of every solid.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "archimedes/core/diagnostics.h"
+#include "archimedes/model/mesh.h"
+#include "archimedes/model/pose.h"
+
+namespace archimedes::io {
+
+struct TessellationOptions {
+  // Chordal deflection in millimetres; 0 means relative_deflection times the diagonal of the
+  // whole file's bounding box.
+  double linear_deflection_mm = 0.0;
+  double relative_deflection = 2e-4;
+  double angular_deflection = 0.5;  // radians
+};
+
+struct StepLeaf {
+  std::string product;     // product name (the part's base name)
+  std::string path;        // occurrence path, e.g. "as1/nut-bolt-assembly/nut_1"
+  Pose pose;               // product frame to file frame, translation in mm
+  TriangleMesh mesh;       // file frame, mm
+};
+
+struct StepContent {
+  std::vector<StepLeaf> leaves;  // in product-structure order
+  std::string file_unit;         // canonical name of the file's length unit ("mm", "inch", ...)
+  double deflection_mm = 0.0;    // the chordal deflection used
+};
+
+// Reads every leaf product occurrence. A file OpenCASCADE cannot read, or one with no solids,
+// raises InputError naming it.
+StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOptions& options,
+                         Diagnostics& diagnostics);
+
+bool IsStepFile(const std::filesystem::path& path);
+
+}  // namespace archimedes::io

@@ -1,0 +1,56 @@
+// The HDF5 result (DESIGN.md section 6). Written to a temporary name in the target directory
+// and renamed on Commit(), so an interrupted run never leaves a half-written result.h5.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "archimedes/checks/validate.h"
+#include "archimedes/core/diagnostics.h"
+#include "archimedes/model/assembly.h"
+
+namespace archimedes {
+
+struct StageTiming {
+  std::string name;
+  double seconds = 0.0;
+};
+
+struct ResultHeader {
+  std::string tool_version;
+  std::string input;
+  std::string units;
+  std::string parameters_json;
+};
+
+inline constexpr int kResultFormatVersion = 1;
+
+class ResultFileWriter {
+ public:
+  // Creates the temporary file next to `path`. Throws std::runtime_error on I/O failure.
+  explicit ResultFileWriter(std::filesystem::path path);
+  ~ResultFileWriter();  // removes the temporary file unless committed
+  ResultFileWriter(const ResultFileWriter&) = delete;
+  ResultFileWriter& operator=(const ResultFileWriter&) = delete;
+
+  void WriteHeader(const ResultHeader& header);
+  void WriteParts(const Assembly& assembly);
+  void WriteValidation(const ValidationReport& report, const Diagnostics& diagnostics);
+  void WriteTimings(const std::vector<StageTiming>& timings);
+
+  // Closes the file and renames it to its final name.
+  void Commit();
+
+  const std::filesystem::path& temporary_path() const { return temporary_; }
+
+ private:
+  struct File;
+  std::filesystem::path path_;
+  std::filesystem::path temporary_;
+  std::unique_ptr<File> file_;
+  bool committed_ = false;
+};
+
+}  // namespace archimedes

@@ -1,0 +1,413 @@
+#include "archimedes/io/assembly_loader.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "archimedes/core/error.h"
+#include "archimedes/io/asm_file.h"
+#include "archimedes/io/declaration_files.h"
+#include "archimedes/io/mesh_file.h"
+#include "io/text_lines.h"
+
+namespace archimedes::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kSupported =
+    "expected an .asm assembly file, a STEP file (.stp/.step), a directory of meshes, or an "
+    "ASAP directory with config.json";
+
+// A geometry file in its own frame and in run units, loaded once however often it is used.
+struct SourceGeometry {
+  TriangleMesh mesh;
+  Diagnostics diagnostics;
+};
+
+double MillimetresToRun(const Units& units, const std::string& file, const char* what) {
+  const auto mm = MillimetresPerUnit(units.name);
+  if (!mm) {
+    throw InputError(file, 0, fmt::format("{} is in millimetres but the run's unit '{}' is not "
+                                          "a length unit Archimedes knows (mm, cm, m, inch, ft, "
+                                          "um, ...)",
+                                          what, units.name));
+  }
+  return 1.0 / *mm;
+}
+
+void Scale(TriangleMesh& mesh, double factor) {
+  for (Vec3& v : mesh.vertices) v *= factor;
+}
+
+SourceGeometry LoadSourceGeometry(const fs::path& file, const Units& units,
+                                  const TessellationOptions& tessellation,
+                                  double& deflection_run) {
+  SourceGeometry geometry;
+  if (IsStepFile(file)) {
+    StepContent step = ReadStepFile(file, tessellation, geometry.diagnostics);
+    const double factor = MillimetresToRun(units, DisplayPath(file), "STEP geometry");
+    for (const StepLeaf& leaf : step.leaves) geometry.mesh.Append(leaf.mesh);
+    Scale(geometry.mesh, factor);
+    deflection_run = step.deflection_mm * factor;
+  } else if (IsMeshFile(file)) {
+    geometry.mesh = ReadMeshFile(file, geometry.diagnostics);
+    if (units.unitless_scale != 1.0) Scale(geometry.mesh, units.unitless_scale);
+  } else {
+    throw InputError(DisplayPath(file), 0,
+                     fmt::format("unsupported part file format '{}' (expected a mesh such as "
+                                 "STL, OBJ, PLY, glTF, or a STEP file)",
+                                 file.extension().string()));
+  }
+  return geometry;
+}
+
+// The sibling "stem.EXT" of a file, or for a directory DIR/<name>.EXT or its only *.EXT.
+std::optional<fs::path> FindCompanion(const fs::path& input, const std::string& ext) {
+  if (fs::is_directory(input)) {
+    const fs::path named = input / (input.filename().string() + ext);
+    if (fs::exists(named)) return named;
+    std::vector<fs::path> found;
+    for (const auto& entry : fs::directory_iterator(input)) {
+      if (entry.is_regular_file() && entry.path().extension() == ext) found.push_back(entry.path());
+    }
+    if (found.size() == 1) return found[0];
+    if (found.size() > 1) {
+      throw InputError(DisplayPath(input), 0,
+                       fmt::format("{} '{}' files and none named '{}': choose one with --{}",
+                                   found.size(), ext, named.filename().string(), ext.substr(1)));
+    }
+    return std::nullopt;
+  }
+  fs::path sibling = input;
+  sibling.replace_extension(ext);
+  if (fs::exists(sibling)) return sibling;
+  return std::nullopt;
+}
+
+// Units of the run from the top-level declarations: NAME and SCALE, else the default.
+Units RunUnits(const std::optional<Declarations>& top, const std::string& fallback) {
+  Units units;
+  units.name = fallback;
+  if (top && top->units) {
+    units.name = CanonicalUnitName(top->units->name);
+    units.unitless_scale = top->units->scale;
+  }
+  return units;
+}
+
+// Factor from a nested .anf's units to the run's; InputError if they cannot be related.
+double DeclarationScale(const Declarations& d, const Units& run) {
+  if (!d.units) return 1.0;
+  const std::string name = CanonicalUnitName(d.units->name);
+  if (d.units->scale != run.unitless_scale) {
+    throw InputError(d.units->where,
+                     fmt::format("units scale {} differs from the run's {}: geometry files "
+                                 "without units can have only one scale",
+                                 d.units->scale, run.unitless_scale));
+  }
+  if (name == run.name) return 1.0;
+  const auto from = MillimetresPerUnit(name), to = MillimetresPerUnit(run.name);
+  if (!from || !to) {
+    throw InputError(d.units->where, fmt::format("units '{}' cannot be converted to the run's "
+                                                 "unit '{}'",
+                                                 d.units->name, run.name));
+  }
+  return *from / *to;
+}
+
+std::vector<int> AllParts(std::size_t n) {
+  std::vector<int> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = static_cast<int>(i);
+  return all;
+}
+
+struct Loaded {
+  std::vector<Part> parts;
+  std::vector<ScopedDeclarations> declarations;
+  double deflection = 0.0;
+  std::string file_unit;  // for STEP input
+};
+
+// Loads every distinct geometry file once, in parallel, in sorted order for determinism.
+std::map<fs::path, SourceGeometry> LoadSources(const std::vector<fs::path>& files,
+                                               const Units& units,
+                                               const TessellationOptions& tessellation,
+                                               ParallelContext& parallel, double& deflection) {
+  std::vector<fs::path> unique(files);
+  std::sort(unique.begin(), unique.end());
+  unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+  std::vector<SourceGeometry> loaded(unique.size());
+  std::vector<double> deflections(unique.size(), 0.0);
+  parallel.ParallelFor(unique.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      loaded[i] = LoadSourceGeometry(unique[i], units, tessellation, deflections[i]);
+    }
+  });
+  std::map<fs::path, SourceGeometry> by_path;
+  for (std::size_t i = 0; i < unique.size(); ++i) {
+    deflection = std::max(deflection, deflections[i]);
+    by_path.emplace(unique[i], std::move(loaded[i]));
+  }
+  return by_path;
+}
+
+Part MakePart(std::string name, std::string base, const fs::path& source, const Pose& pose,
+              const TriangleMesh& local_mesh) {
+  Part part;
+  part.name = std::move(name);
+  part.base_name = std::move(base);
+  part.source = DisplayPath(source);
+  part.transform = pose;
+  part.mesh = local_mesh;
+  part.mesh.Transform(pose);
+  part.bounds = part.mesh.bounds();
+  return part;
+}
+
+Loaded LoadAsm(const fs::path& input, const std::optional<Declarations>& top_anf,
+               const Units& units, const TessellationOptions& tessellation,
+               ParallelContext& parallel, Diagnostics& diagnostics) {
+  const AsmTree tree = ReadAsmTree(input);
+  if (tree.instances.empty()) throw InputError(DisplayPath(input), 0, "the assembly file lists no parts");
+  std::vector<fs::path> sources;
+  for (const AsmInstance& instance : tree.instances) sources.push_back(instance.source);
+  Loaded loaded;
+  auto geometry = LoadSources(sources, units, tessellation, parallel, loaded.deflection);
+  for (auto& [path, source] : geometry) diagnostics.Merge(source.diagnostics);
+  for (std::size_t i = 0; i < tree.instances.size(); ++i) {
+    const AsmInstance& instance = tree.instances[i];
+    const std::string base = instance.source.stem().string();
+    loaded.parts.push_back(MakePart(InstanceName(base, static_cast<int>(i) + 1), base,
+                                    instance.source, instance.pose,
+                                    geometry.at(instance.source).mesh));
+  }
+  for (std::size_t f = 0; f < tree.files.size(); ++f) {
+    std::optional<Declarations> anf;
+    if (f == 0) {
+      anf = top_anf;
+    } else if (auto path = FindCompanion(tree.files[f], ".anf")) {
+      anf = ReadAnfFile(*path);
+    }
+    if (!anf) continue;
+    const double scale = f == 0 ? 1.0 : DeclarationScale(*anf, units);
+    loaded.declarations.push_back(ScopedDeclarations{std::move(*anf), tree.instances_of[f], scale});
+  }
+  return loaded;
+}
+
+Loaded LoadStepAssembly(const fs::path& input, const std::optional<Declarations>& top_anf,
+                        Units& units, const TessellationOptions& tessellation,
+                        Diagnostics& diagnostics) {
+  StepContent step = ReadStepFile(input, tessellation, diagnostics);
+  Loaded loaded;
+  loaded.file_unit = step.file_unit;
+  if (!(top_anf && top_anf->units)) units.name = step.file_unit;
+  const double factor = MillimetresToRun(units, DisplayPath(input), "STEP geometry");
+  loaded.deflection = step.deflection_mm * factor;
+  for (std::size_t i = 0; i < step.leaves.size(); ++i) {
+    StepLeaf& leaf = step.leaves[i];
+    if (const auto why = WhyNotRigid(leaf.pose)) {
+      throw InputError(DisplayPath(input), 0,
+                       fmt::format("the placement of '{}' is not rigid: {}", leaf.path, *why));
+    }
+    Part part;
+    part.name = InstanceName(leaf.product, static_cast<int>(i) + 1);
+    part.base_name = leaf.product;
+    part.source = DisplayPath(input);
+    part.transform = leaf.pose;
+    part.transform.topRightCorner<3, 1>() *= factor;
+    part.mesh = std::move(leaf.mesh);  // already in the file (world) frame
+    Scale(part.mesh, factor);
+    part.bounds = part.mesh.bounds();
+    loaded.parts.push_back(std::move(part));
+  }
+  if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
+  return loaded;
+}
+
+bool IsIgnoredInMeshDirectory(const fs::path& path) {
+  const std::string name = path.filename().string();
+  const std::string ext = path.extension().string();
+  return name.starts_with(".") || ext == ".anf" || ext == ".workcell" || ext == ".json" ||
+         ext == ".md" || ext == ".txt" || ext == ".mtl" || ext == ".puz" || ext == ".xml";
+}
+
+Loaded LoadMeshDirectory(const fs::path& input, const std::optional<Declarations>& top_anf,
+                         const Units& units, const TessellationOptions& tessellation,
+                         ParallelContext& parallel, Diagnostics& diagnostics) {
+  std::vector<fs::path> files;
+  std::map<std::string, fs::path> by_stem;
+  for (const auto& entry : fs::directory_iterator(input)) {
+    if (!entry.is_regular_file() || IsIgnoredInMeshDirectory(entry.path())) continue;
+    if (!IsMeshFile(entry.path()) && !IsStepFile(entry.path())) {
+      diagnostics.Warn("ignored-file", fmt::format("{}: not a mesh or STEP file; ignored",
+                                                   DisplayPath(entry.path())));
+      continue;
+    }
+    files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(DisplayPath(input), 0, fmt::format("no mesh files: {}", kSupported));
+  for (const fs::path& file : files) {
+    auto [it, inserted] = by_stem.emplace(file.stem().string(), file);
+    if (!inserted) {
+      throw InputError(DisplayPath(input), 0,
+                       fmt::format("duplicate instance name '{}': both '{}' and '{}' would be "
+                                   "named so",
+                                   file.stem().string(), it->second.filename().string(),
+                                   file.filename().string()));
+    }
+  }
+  Loaded loaded;
+  auto geometry = LoadSources(files, units, tessellation, parallel, loaded.deflection);
+  for (const fs::path& file : files) {
+    diagnostics.Merge(geometry.at(file).diagnostics);
+    const std::string stem = file.stem().string();
+    loaded.parts.push_back(MakePart(stem, stem, file, Pose::Identity(), geometry.at(file).mesh));
+  }
+  if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
+  return loaded;
+}
+
+int LineOfOffset(const std::string& text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(offset), '\n'));
+}
+
+Loaded LoadAsap(const fs::path& input, const std::optional<Declarations>& top_anf,
+                const Units& units, const TessellationOptions& tessellation,
+                ParallelContext& parallel, Diagnostics& diagnostics) {
+  const fs::path config_path = input / "config.json";
+  const std::string config_name = DisplayPath(config_path);
+  const std::string text = ReadTextFile(config_path);
+  nlohmann::ordered_json config;
+  try {
+    config = nlohmann::ordered_json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(config_name, LineOfOffset(text, e.byte), fmt::format("invalid JSON: {}", e.what()));
+  }
+  if (!config.is_object() || config.empty()) {
+    throw InputError(config_name, 0, "expected an object with one entry per part");
+  }
+  struct Entry {
+    std::string name;
+    fs::path file;
+    Pose pose;
+  };
+  std::vector<Entry> entries;
+  for (const auto& [name, value] : config.items()) {
+    const auto& state = value.is_object() && value.contains("final_state") ? value["final_state"]
+                                                                            : nlohmann::ordered_json();
+    if (!state.is_array() || state.size() != 6 ||
+        !std::all_of(state.begin(), state.end(), [](const auto& v) { return v.is_number(); })) {
+      throw InputError(config_name, 0,
+                       fmt::format("part '{}': final_state must be 6 numbers [x, y, z, rx, ry, rz]",
+                                   name));
+    }
+    double s[6];
+    for (int k = 0; k < 6; ++k) s[k] = state[k].template get<double>();
+    if (!std::all_of(s, s + 6, [](double v) { return std::isfinite(v); })) {
+      throw InputError(config_name, 0, fmt::format("part '{}': final_state is not finite", name));
+    }
+    const fs::path file = input / (name + ".obj");
+    Pose pose = MakePose(RotationFromExtrinsicXyz(s[3], s[4], s[5]), Vec3(s[0], s[1], s[2]));
+    pose.topRightCorner<3, 1>() *= units.unitless_scale;
+    entries.push_back(Entry{name, file, pose});
+  }
+  std::vector<fs::path> files;
+  for (const Entry& e : entries) {
+    if (!fs::exists(e.file)) {
+      throw InputError(config_name, 0, fmt::format("part '{}' has no mesh '{}'", e.name,
+                                                   DisplayPath(e.file)));
+    }
+    files.push_back(e.file);
+  }
+  Loaded loaded;
+  auto geometry = LoadSources(files, units, tessellation, parallel, loaded.deflection);
+  for (const Entry& e : entries) {
+    diagnostics.Merge(geometry.at(e.file).diagnostics);
+    loaded.parts.push_back(MakePart(e.name, e.name, e.file, e.pose, geometry.at(e.file).mesh));
+  }
+  if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
+  return loaded;
+}
+
+}  // namespace
+
+std::string InstanceName(const std::string& base_name, int number) {
+  return fmt::format("{}_{:02d}", base_name, number);
+}
+
+InputFormat DetectFormat(const fs::path& input) {
+  std::error_code ec;
+  if (!fs::exists(input, ec)) throw InputError(DisplayPath(input), 0, "no such file or directory");
+  if (fs::is_directory(input)) {
+    return fs::exists(input / "config.json") ? InputFormat::kAsap : InputFormat::kMeshDirectory;
+  }
+  if (IsAsmFile(input)) return InputFormat::kAssemblyFile;
+  if (IsStepFile(input)) return InputFormat::kStep;
+  if (IsMeshFile(input)) return InputFormat::kSingleMesh;
+  throw InputError(DisplayPath(input), 0,
+                   fmt::format("unsupported input format '{}': {}", input.extension().string(),
+                               kSupported));
+}
+
+LoadResult LoadAssembly(const LoadRequest& request, ParallelContext& parallel) {
+  LoadResult result;
+  Assembly& assembly = result.assembly;
+  assembly.input = request.input.string();
+  assembly.format = DetectFormat(request.input);
+  if (request.anf) RequireReadableFile(*request.anf);
+  if (request.workcell) RequireReadableFile(*request.workcell);
+
+  std::optional<Declarations> top_anf;
+  if (auto path = request.anf ? request.anf : FindCompanion(request.input, ".anf")) {
+    top_anf = ReadAnfFile(*path);
+  }
+  Units units = RunUnits(top_anf, "mm");
+  Loaded loaded;
+  switch (assembly.format) {
+    case InputFormat::kAssemblyFile:
+      loaded = LoadAsm(request.input, top_anf, units, request.tessellation, parallel,
+                       result.diagnostics);
+      break;
+    case InputFormat::kStep:
+      loaded = LoadStepAssembly(request.input, top_anf, units, request.tessellation,
+                                result.diagnostics);
+      break;
+    case InputFormat::kMeshDirectory:
+      loaded = LoadMeshDirectory(request.input, top_anf, units, request.tessellation, parallel,
+                                 result.diagnostics);
+      break;
+    case InputFormat::kAsap:
+      loaded = LoadAsap(request.input, top_anf, units, request.tessellation, parallel,
+                        result.diagnostics);
+      break;
+    case InputFormat::kSingleMesh: {
+      auto geometry = LoadSources({request.input}, units, request.tessellation, parallel,
+                                  loaded.deflection);
+      auto& source = geometry.begin()->second;
+      result.diagnostics.Merge(source.diagnostics);
+      const std::string stem = request.input.stem().string();
+      loaded.parts.push_back(MakePart(stem, stem, request.input, Pose::Identity(), source.mesh));
+      if (top_anf) loaded.declarations.push_back({*top_anf, {0}, 1.0});
+      break;
+    }
+  }
+  assembly.units = units;
+  assembly.parts = std::move(loaded.parts);
+  assembly.tessellation_tolerance = loaded.deflection;
+  assembly.declarations = ResolveDeclarations(loaded.declarations, assembly.parts);
+
+  if (auto path = request.workcell ? request.workcell : FindCompanion(request.input, ".workcell")) {
+    assembly.workcell = ReadWorkcellFile(*path, assembly.units);
+  }
+  return result;
+}
+
+}  // namespace archimedes::io

@@ -1,0 +1,137 @@
+#include "archimedes/io/mesh_file.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "archimedes/core/error.h"
+#include "archimedes/kernels/mesh_topology.h"
+#include "io/text_lines.h"
+
+namespace archimedes::io {
+
+namespace {
+
+std::string LowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+bool IsNonFiniteToken(std::string_view token) {
+  std::string lower(token);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (!lower.empty() && (lower[0] == '-' || lower[0] == '+')) lower.erase(0, 1);
+  return lower.starts_with("nan") || lower.starts_with("inf") || lower.starts_with("1.#");
+}
+
+// Assimp's text parsers read "nan" and "inf" without complaint (some as 0), so the text
+// formats are scanned first to name the line.
+void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
+  const std::string ext = LowerExtension(path);
+  if (ext != ".obj" && ext != ".stl" && ext != ".ply" && ext != ".off") return;
+  const std::string text = ReadTextFile(path);
+  if (ext == ".stl" && !text.starts_with("solid")) return;  // binary STL
+  if (ext == ".ply" && text.find("format ascii") == std::string::npos) return;
+  bool in_ply_body = ext != ".ply";
+  for (const TextLine& line : SplitLines(text)) {
+    if (!in_ply_body) {
+      in_ply_body = line.tokens[0] == "end_header";
+      continue;
+    }
+    const std::string_view key = line.tokens[0];
+    std::size_t first = 0;  // first numeric token
+    if (ext == ".obj") {
+      if (key != "v" && key != "vn" && key != "vt") continue;
+      first = 1;
+    } else if (ext == ".stl") {
+      if (key != "vertex" && key != "facet") continue;
+      first = key == "facet" ? 2 : 1;
+    }
+    for (std::size_t i = first; i < line.tokens.size(); ++i) {
+      if (IsNonFiniteToken(line.tokens[i])) {
+        throw InputError(DisplayPath(path), line.number,
+                         fmt::format("coordinate '{}' is not a finite number", line.tokens[i]));
+      }
+    }
+  }
+}
+
+void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+             std::vector<Vec3>& vertices, std::vector<Triangle>& triangles,
+             long long& non_triangles) {
+  const aiMatrix4x4 transform = parent * node->mTransformation;
+  for (unsigned m = 0; m < node->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
+    const auto base = static_cast<std::uint32_t>(vertices.size());
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D p = transform * mesh->mVertices[v];
+      vertices.emplace_back(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) {
+        ++non_triangles;
+        continue;
+      }
+      triangles.push_back(
+          {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+    }
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) {
+    Collect(scene, node->mChildren[c], transform, vertices, triangles, non_triangles);
+  }
+}
+
+}  // namespace
+
+bool IsMeshFile(const std::filesystem::path& path) {
+  const std::string ext = LowerExtension(path);
+  if (ext.empty() || ext == ".stp" || ext == ".step" || ext == ".asm" || ext == ".anf" ||
+      ext == ".json" || ext == ".txt" || ext == ".md") {
+    return false;
+  }
+  Assimp::Importer importer;
+  return importer.IsExtensionSupported(ext);
+}
+
+TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagnostics) {
+  RequireReadableFile(path);
+  const std::string name = DisplayPath(path);
+  ScanTextForNonFiniteCoordinates(path);
+  Assimp::Importer importer;
+  // Only triangulation: no step that changes geometry silently (no degenerate removal,
+  // no normal fixing); our own validation reports those.
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
+  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+    std::string why = importer.GetErrorString();
+    if (why.empty()) why = "the file could not be parsed";
+    throw InputError(name, 0, fmt::format("cannot read mesh: {}", why));
+  }
+  std::vector<Vec3> vertices;
+  std::vector<Triangle> triangles;
+  long long non_triangles = 0;
+  Collect(scene, scene->mRootNode, aiMatrix4x4(), vertices, triangles, non_triangles);
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if (!vertices[i].allFinite()) {
+      throw InputError(name, 0, fmt::format("vertex {} has a NaN or infinite coordinate", i));
+    }
+  }
+  if (triangles.empty()) throw InputError(name, 0, "the mesh has no triangles");
+  if (non_triangles > 0) {
+    diagnostics.Warn("non-triangle-primitives",
+                     fmt::format("{}: {} point or line primitives ignored", name, non_triangles),
+                     non_triangles);
+  }
+  kernels::WeldResult welded = kernels::WeldExactVertices(vertices, triangles);
+  return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+}
+
+}  // namespace archimedes::io

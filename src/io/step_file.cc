@@ -1,0 +1,247 @@
+#include "archimedes/io/step_file.h"
+
+#include <BRepBndLib.hxx>
+#include <BRepMesh_IncrementalMesh.hxx>
+#include <BRep_Tool.hxx>
+#include <Bnd_Box.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_PrinterOStream.hxx>
+#include <Poly_Triangulation.hxx>
+#include <STEPCAFControl_Reader.hxx>
+#include <STEPControl_Reader.hxx>
+#include <Standard_Failure.hxx>
+#include <TColStd_SequenceOfAsciiString.hxx>
+#include <TDF_Label.hxx>
+#include <TDF_LabelSequence.hxx>
+#include <TDF_Tool.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopLoc_Location.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
+#include <TopoDS_Shape.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <mutex>
+
+#include "archimedes/core/error.h"
+#include "archimedes/kernels/mesh_topology.h"
+#include "archimedes/model/units.h"
+#include "io/text_lines.h"
+
+namespace archimedes::io {
+
+namespace {
+
+// OpenCASCADE's STEP translator keeps its settings in process-wide statics.
+std::mutex& StepMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+void SilenceOpenCascade() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const Handle(Message_Messenger)& messenger = Message::DefaultMessenger();
+    messenger->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  });
+}
+
+Pose ToPose(const gp_Trsf& trsf) {
+  Pose pose = Pose::Identity();
+  for (int r = 1; r <= 3; ++r) {
+    for (int c = 1; c <= 4; ++c) pose(r - 1, c - 1) = trsf.Value(r, c);
+  }
+  return pose;
+}
+
+std::string LabelName(const TDF_Label& label) {
+  Handle(TDataStd_Name) name;
+  if (label.FindAttribute(TDataStd_Name::GetID(), name)) {
+    TCollection_AsciiString ascii(name->Get(), '?');
+    return ascii.ToCString();
+  }
+  return {};
+}
+
+std::string LabelKey(const TDF_Label& label) {
+  TCollection_AsciiString entry;
+  TDF_Tool::Entry(label, entry);
+  return entry.ToCString();
+}
+
+// Tessellated faces of a shape in its own frame; reversed faces are flipped so every triangle
+// winds counter-clockwise seen from outside.
+TriangleMesh Tessellate(const TopoDS_Shape& shape, long long& untessellated_faces) {
+  TriangleMesh mesh;
+  for (TopExp_Explorer it(shape, TopAbs_FACE); it.More(); it.Next()) {
+    const TopoDS_Face& face = TopoDS::Face(it.Current());
+    TopLoc_Location location;
+    const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, location);
+    if (tri.IsNull() || tri->NbTriangles() == 0) {
+      ++untessellated_faces;
+      continue;
+    }
+    const gp_Trsf trsf = location.Transformation();
+    const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+    for (int i = 1; i <= tri->NbNodes(); ++i) {
+      const gp_Pnt p = tri->Node(i).Transformed(trsf);
+      mesh.vertices.emplace_back(p.X(), p.Y(), p.Z());
+    }
+    const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    for (int i = 1; i <= tri->NbTriangles(); ++i) {
+      int n1, n2, n3;
+      tri->Triangle(i).Get(n1, n2, n3);
+      if (reversed) std::swap(n2, n3);
+      mesh.triangles.push_back({base + std::uint32_t(n1 - 1), base + std::uint32_t(n2 - 1),
+                                base + std::uint32_t(n3 - 1)});
+    }
+  }
+  kernels::WeldResult welded = kernels::WeldExactVertices(mesh.vertices, mesh.triangles);
+  return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+}
+
+struct Walker {
+  std::string file;
+  double deflection = 0;
+  double angular = 0.5;
+  std::map<std::string, TriangleMesh> prototype_meshes;  // by label entry
+  long long untessellated_faces = 0;
+  std::vector<StepLeaf> leaves;
+
+  const TriangleMesh& PrototypeMesh(const TDF_Label& label) {
+    const std::string key = LabelKey(label);
+    auto it = prototype_meshes.find(key);
+    if (it != prototype_meshes.end()) return it->second;
+    TopoDS_Shape shape = XCAFDoc_ShapeTool::GetShape(label);
+    shape.Location(TopLoc_Location());  // mesh in the product's own frame
+    BRepMesh_IncrementalMesh mesher(shape, deflection, Standard_False, angular, Standard_True);
+    return prototype_meshes.emplace(key, Tessellate(shape, untessellated_faces)).first->second;
+  }
+
+  void Visit(const TDF_Label& label, const TopLoc_Location& location, const std::string& path) {
+    if (XCAFDoc_ShapeTool::IsAssembly(label)) {
+      TDF_LabelSequence components;
+      XCAFDoc_ShapeTool::GetComponents(label, components);
+      for (int i = 1; i <= components.Length(); ++i) {
+        const TDF_Label& component = components.Value(i);
+        TDF_Label referred;
+        if (!XCAFDoc_ShapeTool::GetReferredShape(component, referred)) continue;
+        std::string name = LabelName(component);
+        if (name.empty()) name = LabelName(referred);
+        Visit(referred, location * XCAFDoc_ShapeTool::GetLocation(component),
+              path + "/" + name);
+      }
+      return;
+    }
+    const TopoDS_Shape shape = XCAFDoc_ShapeTool::GetShape(label);
+    if (shape.IsNull()) return;
+    // A product's own shape may carry a location relative to its definition.
+    const TopLoc_Location full = location * shape.Location();
+    StepLeaf leaf;
+    leaf.product = LabelName(label);
+    if (leaf.product.empty()) leaf.product = "part";
+    leaf.path = path;
+    leaf.pose = ToPose(full.Transformation());
+    leaf.mesh = PrototypeMesh(label);
+    leaf.mesh.Transform(leaf.pose);
+    leaves.push_back(std::move(leaf));
+  }
+};
+
+std::string FileLengthUnit(STEPCAFControl_Reader& reader) {
+  TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
+  reader.ChangeReader().FileUnits(lengths, angles, solid_angles);
+  if (lengths.IsEmpty()) return "mm";
+  std::string name = lengths.First().ToCString();
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (name == "millimetre" || name == "millimeter") return "mm";
+  return CanonicalUnitName(name);
+}
+
+}  // namespace
+
+bool IsStepFile(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".stp" || ext == ".step";
+}
+
+StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOptions& options,
+                         Diagnostics& diagnostics) {
+  RequireReadableFile(path);
+  const std::string name = DisplayPath(path);
+  SilenceOpenCascade();
+  std::lock_guard<std::mutex> lock(StepMutex());
+  StepContent content;
+  try {
+    STEPCAFControl_Reader reader;
+    reader.SetNameMode(true);
+    reader.SetColorMode(false);
+    reader.SetLayerMode(false);
+    Interface_Static::SetCVal("xstep.cascade.unit", "MM");
+    if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone) {
+      throw InputError(name, 0, "not a readable STEP file (OpenCASCADE could not parse it)");
+    }
+    content.file_unit = FileLengthUnit(reader);
+    Handle(TDocStd_Document) doc;
+    XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+    XCAFDoc_DocumentTool::SetLengthUnit(doc, 1.0, UnitsMethods_LengthUnit_Millimeter);
+    if (!reader.Transfer(doc)) {
+      throw InputError(name, 0, "the STEP file has no transferable product (no shapes)");
+    }
+    const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+    TDF_LabelSequence roots;
+    shapes->GetFreeShapes(roots);
+    Bnd_Box box;
+    for (int i = 1; i <= roots.Length(); ++i) {
+      BRepBndLib::Add(XCAFDoc_ShapeTool::GetShape(roots.Value(i)), box);
+    }
+    if (box.IsVoid()) throw InputError(name, 0, "the STEP file contains no geometry");
+    double xmin, ymin, zmin, xmax, ymax, zmax;
+    box.Get(xmin, ymin, zmin, xmax, ymax, zmax);
+    const double diagonal = Vec3(xmax - xmin, ymax - ymin, zmax - zmin).norm();
+    Walker walker;
+    walker.file = name;
+    walker.deflection = options.linear_deflection_mm > 0
+                            ? options.linear_deflection_mm
+                            : options.relative_deflection * diagonal;
+    walker.angular = options.angular_deflection;
+    content.deflection_mm = walker.deflection;
+    for (int i = 1; i <= roots.Length(); ++i) {
+      const TDF_Label& root = roots.Value(i);
+      walker.Visit(root, TopLoc_Location(), LabelName(root));
+    }
+    XCAFApp_Application::GetApplication()->Close(doc);
+    if (walker.untessellated_faces > 0) {
+      diagnostics.Warn("untessellated-faces",
+                       fmt::format("{}: {} faces could not be tessellated and are missing from "
+                                   "the meshes",
+                                   name, walker.untessellated_faces),
+                       walker.untessellated_faces);
+    }
+    content.leaves = std::move(walker.leaves);
+  } catch (const Standard_Failure& failure) {
+    throw InputError(name, 0, fmt::format("OpenCASCADE failed reading the STEP file: {}",
+                                          failure.GetMessageString()));
+  }
+  if (std::all_of(content.leaves.begin(), content.leaves.end(),
+                  [](const StepLeaf& l) { return l.mesh.empty(); })) {
+    throw InputError(name, 0, "the STEP file contains no solids");
+  }
+  return content;
+}
+
+}  // namespace archimedes::io

@@ -1,0 +1,188 @@
+#include "archimedes/outputs/result_file.h"
+
+#include <H5Cpp.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <stdexcept>
+
+namespace archimedes {
+
+namespace {
+
+H5::StrType VariableString() {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  return type;
+}
+
+void StringAttribute(H5::H5Object& object, const std::string& name, const std::string& value) {
+  const H5::StrType type = VariableString();
+  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+  attribute.write(type, value);
+}
+
+void IntAttribute(H5::H5Object& object, const std::string& name, long long value) {
+  H5::Attribute attribute =
+      object.createAttribute(name, H5::PredType::NATIVE_LLONG, H5::DataSpace(H5S_SCALAR));
+  attribute.write(H5::PredType::NATIVE_LLONG, &value);
+}
+
+void Strings(H5::Group& group, const std::string& name, const std::vector<std::string>& values) {
+  const H5::StrType type = VariableString();
+  const hsize_t dims[1] = {values.size()};
+  H5::DataSet set = group.createDataSet(name, type, H5::DataSpace(1, dims));
+  std::vector<const char*> pointers;
+  pointers.reserve(values.size());
+  for (const std::string& v : values) pointers.push_back(v.c_str());
+  if (!values.empty()) set.write(pointers.data(), type);
+}
+
+template <typename T>
+void Array(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
+           const std::vector<T>& values, const H5::PredType& type) {
+  H5::DataSet set = group.createDataSet(name, type, H5::DataSpace(static_cast<int>(dims.size()),
+                                                                  dims.data()));
+  if (!values.empty()) set.write(values.data(), type);
+}
+
+// H5::Exception is not a std::exception; convert at this module's border.
+template <typename Fn>
+void Guarded(const std::filesystem::path& file, const char* what, Fn&& fn) {
+  try {
+    fn();
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("writing {} to '{}' failed: {} ({})", what,
+                                         file.string(), e.getDetailMsg(), e.getFuncName()));
+  }
+}
+
+}  // namespace
+
+struct ResultFileWriter::File {
+  H5::H5File h5;
+};
+
+ResultFileWriter::ResultFileWriter(std::filesystem::path path) : path_(std::move(path)) {
+  H5::Exception::dontPrint();
+  temporary_ = path_.parent_path() /
+               fmt::format(".{}.{}.tmp", path_.filename().string(), static_cast<long>(getpid()));
+  try {
+    file_ = std::make_unique<File>(File{H5::H5File(temporary_.string(), H5F_ACC_TRUNC)});
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("cannot create '{}': {}", temporary_.string(),
+                                         e.getDetailMsg()));
+  }
+}
+
+ResultFileWriter::~ResultFileWriter() {
+  if (committed_) return;
+  file_.reset();
+  std::error_code ec;
+  std::filesystem::remove(temporary_, ec);
+}
+
+void ResultFileWriter::WriteHeader(const ResultHeader& header) {
+  Guarded(temporary_, "the header", [&] {
+    H5::Group root = file_->h5.openGroup("/");
+    StringAttribute(root, "format", "archimedes-result");
+    IntAttribute(root, "format_version", kResultFormatVersion);
+    StringAttribute(root, "tool_version", header.tool_version);
+    StringAttribute(root, "input", header.input);
+    StringAttribute(root, "units", header.units);
+    StringAttribute(root, "parameters", header.parameters_json);
+  });
+}
+
+void ResultFileWriter::WriteParts(const Assembly& assembly) {
+  Guarded(temporary_, "/parts", [&] {
+    H5::Group group = file_->h5.createGroup("/parts");
+    const std::size_t n = assembly.parts.size();
+    std::vector<std::string> names, bases, sources;
+    std::vector<double> transforms, bounds;
+    std::vector<long long> triangles, vertices;
+    for (const Part& part : assembly.parts) {
+      names.push_back(part.name);
+      bases.push_back(part.base_name);
+      sources.push_back(part.source);
+      for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) transforms.push_back(part.transform(r, c));
+      }
+      for (int k = 0; k < 3; ++k) bounds.push_back(part.bounds.min[k]);
+      for (int k = 0; k < 3; ++k) bounds.push_back(part.bounds.max[k]);
+      triangles.push_back(static_cast<long long>(part.mesh.triangles.size()));
+      vertices.push_back(static_cast<long long>(part.mesh.vertices.size()));
+    }
+    Strings(group, "name", names);
+    Strings(group, "base_name", bases);
+    Strings(group, "source", sources);
+    Array(group, "transform", {n, 4, 4}, transforms, H5::PredType::NATIVE_DOUBLE);
+    Array(group, "bounds", {n, 6}, bounds, H5::PredType::NATIVE_DOUBLE);
+    Array(group, "triangles", {n}, triangles, H5::PredType::NATIVE_LLONG);
+    Array(group, "vertices", {n}, vertices, H5::PredType::NATIVE_LLONG);
+  });
+}
+
+void ResultFileWriter::WriteValidation(const ValidationReport& report,
+                                       const Diagnostics& diagnostics) {
+  Guarded(temporary_, "/validation", [&] {
+    H5::Group group = file_->h5.createGroup("/validation");
+    std::vector<std::string> codes, messages;
+    std::vector<long long> counts;
+    for (const Warning& w : diagnostics.warnings()) {
+      codes.push_back(w.code);
+      messages.push_back(w.message);
+      counts.push_back(w.count);
+    }
+    Strings(group, "warning_code", codes);
+    Strings(group, "warning_message", messages);
+    Array(group, "warning_count", {counts.size()}, counts, H5::PredType::NATIVE_LLONG);
+
+    std::vector<int> pairs;
+    std::vector<double> depth, area;
+    for (const Interpenetration& i : report.interpenetrations) {
+      pairs.push_back(i.part_a);
+      pairs.push_back(i.part_b);
+      depth.push_back(i.max_depth);
+      area.push_back(i.area);
+    }
+    const hsize_t m = report.interpenetrations.size();
+    Array(group, "interpenetration_pairs", {m, 2}, pairs, H5::PredType::NATIVE_INT);
+    Array(group, "interpenetration_depth", {m}, depth, H5::PredType::NATIVE_DOUBLE);
+    Array(group, "interpenetration_area", {m}, area, H5::PredType::NATIVE_DOUBLE);
+
+    std::vector<long long> degenerate, boundary, non_manifold;
+    for (const PartMeshReport& r : report.meshes) {
+      degenerate.push_back(static_cast<long long>(r.degenerate_triangles_dropped));
+      boundary.push_back(static_cast<long long>(r.boundary_edges));
+      non_manifold.push_back(static_cast<long long>(r.non_manifold_edges));
+    }
+    const hsize_t n = report.meshes.size();
+    Array(group, "degenerate_triangles_dropped", {n}, degenerate, H5::PredType::NATIVE_LLONG);
+    Array(group, "boundary_edges", {n}, boundary, H5::PredType::NATIVE_LLONG);
+    Array(group, "non_manifold_edges", {n}, non_manifold, H5::PredType::NATIVE_LLONG);
+  });
+}
+
+void ResultFileWriter::WriteTimings(const std::vector<StageTiming>& timings) {
+  Guarded(temporary_, "/timings", [&] {
+    H5::Group group = file_->h5.createGroup("/timings");
+    std::vector<std::string> names;
+    std::vector<double> seconds;
+    for (const StageTiming& t : timings) {
+      names.push_back(t.name);
+      seconds.push_back(t.seconds);
+    }
+    Strings(group, "name", names);
+    Array(group, "seconds", {seconds.size()}, seconds, H5::PredType::NATIVE_DOUBLE);
+  });
+}
+
+void ResultFileWriter::Commit() {
+  file_->h5.close();
+  file_.reset();
+  std::filesystem::rename(temporary_, path_);
+  committed_ = true;
+}
+
+}  // namespace archimedes

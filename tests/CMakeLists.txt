@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(archimedes_test_support STATIC support/test_support.cc)
+target_include_directories(archimedes_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(archimedes_test_support PUBLIC GTest::gtest PRIVATE hdf5::hdf5_cpp hdf5::hdf5)
+target_compile_definitions(archimedes_test_support PRIVATE
+  ARCHIMEDES_CLI="$<TARGET_FILE:archimedes>"
+  ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+archimedes_target_defaults(archimedes_test_support)
+
+# One executable per area; every test is registered with CTest by gtest_discover_tests.
+function(archimedes_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE archimedes_test_support GTest::gtest_main)
+  archimedes_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+archimedes_test(kernels_test unit/kernels_test.cc)
+target_link_libraries(kernels_test PRIVATE archimedes::kernels archimedes::datasets)
+
+archimedes_test(model_test unit/model_test.cc unit/declarations_test.cc)
+target_link_libraries(model_test PRIVATE archimedes::io archimedes::model)
+target_include_directories(model_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+archimedes_test(readers_test integration/readers_test.cc)
+target_link_libraries(readers_test PRIVATE archimedes::io archimedes::checks archimedes::datasets
+                                          archimedes::kernels)
+
+archimedes_test(cli_test integration/cli_test.cc)
+target_link_libraries(cli_test PRIVATE archimedes::datasets)
+add_dependencies(cli_test archimedes)

@@ -1,0 +1,224 @@
+// The command line as a user runs it: exit codes, messages, and what is (not) written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "archimedes/datasets/generators.h"
+#include "test_support.h"
+
+namespace archimedes {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CommandResult;
+using testing::RunCli;
+using testing::ScratchDir;
+using testing::WriteFile;
+
+constexpr const char* kIdentity = "1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1";
+
+// Runs `plan INPUT --out DIR/out` and checks the contract for bad input: exit 1, the message,
+// and no result.h5 nor temporary file left behind.
+void ExpectBadInput(const fs::path& input, const ScratchDir& dir, const std::string& message) {
+  const CommandResult r = RunCli({"plan", input.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("archimedes: error: " + message), std::string::npos)
+      << "expected: " << message << "\nactual:   " << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "result.h5"));
+  if (fs::exists(dir / "out")) {
+    EXPECT_TRUE(fs::is_empty(dir / "out"));
+  }
+}
+
+fs::path WriteCube(const ScratchDir& dir, const std::string& name = "cube.stl") {
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / name,
+                      datasets::MeshFormat::kStlAscii);
+  return dir / name;
+}
+
+TEST(CliBadInput, MissingFile) {
+  ScratchDir dir;
+  ExpectBadInput(dir / "nothing.stp", dir, (dir / "nothing.stp").string() + ": no such file or directory");
+}
+
+TEST(CliBadInput, UnreadablePartFile) {
+  ScratchDir dir;
+  fs::create_directories(dir / "cube.stl");  // a directory where a mesh file is expected
+  WriteFile(dir / "a.asm", std::string("cube.stl ") + kIdentity + "\n");
+  ExpectBadInput(dir / "a.asm", dir, (dir / "cube.stl").string() + ": is a directory, expected a file");
+}
+
+TEST(CliBadInput, UnsupportedFormat) {
+  ScratchDir dir;
+  WriteFile(dir / "model.xyz", "1 2 3\n");
+  ExpectBadInput(dir / "model.xyz", dir,
+                 (dir / "model.xyz").string() + ": unsupported input format '.xyz'");
+  WriteFile(dir / "b.asm", std::string("part.xyz ") + kIdentity + "\n");
+  WriteFile(dir / "part.xyz", "1 2 3\n");
+  ExpectBadInput(dir / "b.asm", dir,
+                 (dir / "part.xyz").string() + ": unsupported part file format '.xyz'");
+}
+
+TEST(CliBadInput, EmptyMesh) {
+  ScratchDir dir;
+  WriteFile(dir / "empty.obj", "# no faces\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  WriteFile(dir / "a.asm", std::string("empty.obj ") + kIdentity + "\n");
+  ExpectBadInput(dir / "a.asm", dir, (dir / "empty.obj").string() + ": ");
+  const CommandResult r = RunCli({"plan", (dir / "a.asm").string(), "--out", (dir / "out").string()});
+  EXPECT_NE(r.output.find("no triangles"), std::string::npos) << r.output;
+}
+
+TEST(CliBadInput, NanCoordinateNamesTheLine) {
+  ScratchDir dir;
+  WriteFile(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 NaN 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\n");
+  WriteFile(dir / "a.asm", std::string("bad.obj ") + kIdentity + "\n");
+  ExpectBadInput(dir / "a.asm", dir,
+                 (dir / "bad.obj").string() + ":3: coordinate 'NaN' is not a finite number");
+}
+
+TEST(CliBadInput, InfiniteOrNonRigidPoseNamesTheLine) {
+  ScratchDir dir;
+  WriteCube(dir);
+  WriteFile(dir / "a.asm", std::string("# scaled\ncube.stl ") + kIdentity + "\ncube.stl 1 0 0 0  0 1.5 0 0  0 0 1 0  0 0 0 1\n");
+  ExpectBadInput(dir / "a.asm", dir, (dir / "a.asm").string() + ":3: the pose of 'cube.stl' is not rigid");
+  WriteFile(dir / "b.asm", "cube.stl 1 0 0 0  0 1 0 0  0 0 1 -inf  0 0 0 1\n");
+  ExpectBadInput(dir / "b.asm", dir, (dir / "b.asm").string() + ":1: pose entry m23 is -inf: not finite");
+  WriteFile(dir / "c.asm", "cube.stl -1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n");
+  ExpectBadInput(dir / "c.asm", dir, (dir / "c.asm").string() + ":1: the pose of 'cube.stl' is not rigid: its rotation part is a mirror");
+}
+
+TEST(CliBadInput, DuplicateInstanceNames) {
+  ScratchDir dir;
+  fs::create_directories(dir / "parts");
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "parts" / "gear.stl",
+                      datasets::MeshFormat::kStlAscii);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(2, 0, 0), Vec3(3, 1, 1)), dir / "parts" / "gear.ply",
+                      datasets::MeshFormat::kPly);
+  ExpectBadInput(dir / "parts", dir, (dir / "parts").string() + ": duplicate instance name 'gear'");
+}
+
+TEST(CliBadInput, AnfUnknownPartWrongArityZeroDirection) {
+  ScratchDir dir;
+  WriteCube(dir);
+  WriteFile(dir / "a.asm", std::string("cube.stl ") + kIdentity + "\ncube.stl " +
+                               "1 0 0 0  0 1 0 0  0 0 1 1  0 0 0 1\n");
+  const std::string anf = (dir / "a.anf").string();
+  WriteFile(dir / "a.anf", "units mm 1\npressfit cube_01 bolt 0 0 1\n");
+  ExpectBadInput(dir / "a.asm", dir, anf + ":2: unknown part 'bolt' (parts: cube_01, cube_02)");
+  WriteFile(dir / "a.anf", "# fits\npressfit cube_01 cube_02 0 0\n");
+  ExpectBadInput(dir / "a.asm", dir, anf + ":2: 'pressfit' takes 5 fields, found 4");
+  WriteFile(dir / "a.anf", "\n\nthreaded cube_01 cube_02 0 0 0\n");
+  ExpectBadInput(dir / "a.asm", dir, anf + ":3: zero direction (0 0 0)");
+  // An explicit --anf is used instead of the sibling.
+  WriteFile(dir / "good.anf", "pressfit cube_02 cube_01 0 0 -1\n");
+  const CommandResult r = RunCli({"plan", (dir / "a.asm").string(), "--anf",
+                                  (dir / "good.anf").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("declarations 1 fits"), std::string::npos) << r.output;
+}
+
+TEST(CliBadInput, GarbageStepLeavesNoResult) {
+  ScratchDir dir;
+  WriteFile(dir / "garbage.stp", "ISO-10303-21;\nthis is not a STEP file\n\x01\x02\x03 garbage\n");
+  ExpectBadInput(dir / "garbage.stp", dir, (dir / "garbage.stp").string() + ": not a readable STEP file");
+  // An earlier result in the output directory is not touched by a failed run.
+  WriteFile(dir / "out" / "result.h5", "earlier result");
+  const CommandResult r = RunCli({"plan", (dir / "garbage.stp").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(fs::file_size(dir / "out" / "result.h5"), 14u);
+}
+
+TEST(CliBadInput, UsageErrorsExitOne) {
+  EXPECT_EQ(RunCli({"plan"}).exit_code, 1);
+  EXPECT_EQ(RunCli({"plan", "x.asm", "--no-such-option"}).exit_code, 1);
+  EXPECT_EQ(RunCli({"frobnicate"}).exit_code, 1);
+  const CommandResult help = RunCli({"plan", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("--tessellation-tolerance"), std::string::npos);
+}
+
+TEST(CliWarnings, DegenerateOpenAndInterpenetratingRunOnWithCounts) {
+  ScratchDir dir;
+  TriangleMesh box = datasets::BoxMesh(Vec3::Zero(), Vec3::Ones());
+  box.triangles.push_back({0, 1, 1});
+  box.triangles.push_back({2, 2, 2});
+  datasets::WriteMesh(box, dir / "in" / "degenerate.obj", datasets::MeshFormat::kObj);
+  TriangleMesh open = datasets::BoxMesh(Vec3(3, 0, 0), Vec3(4, 1, 1));
+  open.triangles.pop_back();
+  datasets::WriteMesh(open, dir / "in" / "open.obj", datasets::MeshFormat::kObj);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(0.75, 0.25, 0.25), Vec3(2, 0.75, 0.75)),
+                      dir / "in" / "stuck.obj", datasets::MeshFormat::kObj);
+  const CommandResult r = RunCli({"plan", (dir / "in").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: part 'degenerate' (" + (dir / "in" / "degenerate.obj").string() +
+                          "): dropped 2 degenerate triangles of 14"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("warning: part 'open' (" + (dir / "in" / "open.obj").string() +
+                          "): the mesh is open (3 boundary edges)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("warning: parts 'degenerate' and 'stuck' interpenetrate by up to 0.25 mm"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("interpenetrating pairs without a declared fit: 1"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out" / "result.h5"));
+  const auto codes = testing::ReadStrings(dir / "out" / "result.h5", "/validation/warning_code");
+  EXPECT_EQ(codes, (std::vector<std::string>{"degenerate-triangles", "open-mesh", "interpenetration"}));
+}
+
+TEST(CliPlan, PatternWheelWritesPartsAndHeader) {
+  ScratchDir dir;
+  const auto generated = datasets::GeneratePatternWheel(dir / "pw");
+  const CommandResult r = RunCli({"plan", generated.entry.string(), "--out", (dir / "out").string(),
+                                  "--threads", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path h5 = dir / "out" / "result.h5";
+  EXPECT_EQ(testing::ReadStrings(h5, "/parts/name"), generated.part_names);
+  EXPECT_EQ(testing::ReadStringAttribute(h5, "format"), "archimedes-result");
+  EXPECT_EQ(testing::ReadStringAttribute(h5, "units"), "inch");
+  EXPECT_EQ(testing::ReadStringAttribute(h5, "input"), generated.entry.string());
+  EXPECT_NE(testing::ReadStringAttribute(h5, "parameters").find("\"contact_tolerance\""),
+            std::string::npos);
+  std::vector<unsigned long long> shape;
+  const auto transforms = testing::ReadDoubles(h5, "/parts/transform", &shape);
+  EXPECT_EQ(shape, (std::vector<unsigned long long>{13, 4, 4}));
+  EXPECT_NEAR(transforms[16 * 1 + 3], 0.305, 1e-12);  // alpin_02 at x = 0.305 in
+  EXPECT_EQ(testing::ReadDoubles(h5, "/parts/bounds", &shape).size(), 13u * 6u);
+  EXPECT_EQ(testing::ReadStrings(h5, "/timings/name"), (std::vector<std::string>{"load", "validate"}));
+  // Nothing else is left in the output directory.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "out")) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+TEST(CliPlan, As1StepWritesEighteenNamedParts) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  ScratchDir dir;
+  const CommandResult r = RunCli({"plan", (shared / "step" / "as1-oc-214.stp").string(), "--out",
+                                  (dir / "as1").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto names = testing::ReadStrings(dir / "as1" / "result.h5", "/parts/name");
+  ASSERT_EQ(names.size(), 18u);
+  EXPECT_EQ(names.front(), "nut_01");
+  EXPECT_NE(std::find(names.begin(), names.end(), "plate_11"), names.end());
+  const auto sources = testing::ReadStrings(dir / "as1" / "result.h5", "/parts/source");
+  for (const auto& s : sources) EXPECT_NE(s.find("as1-oc-214.stp"), std::string::npos);
+  EXPECT_EQ(testing::ReadStringAttribute(dir / "as1" / "result.h5", "units"), "mm");
+}
+
+TEST(CliPlan, EveryStepFileInSharedLoads) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  const std::map<std::string, std::size_t> expected = {
+      {"as1-oc-214.stp", 18}, {"as1-tu-203.stp", 18}, {"trj6_as1-hc-214.stp", 18},
+      {"dm1-oc-214.stp", 7}, {"trj3_s1-ct-214.stp", 11}};
+  for (const auto& [file, parts] : expected) {
+    ScratchDir dir;
+    const CommandResult r = RunCli({"plan", (shared / "step" / file).string(), "--out", dir.path().string()});
+    ASSERT_EQ(r.exit_code, 0) << file << "\n" << r.output;
+    EXPECT_EQ(testing::ReadStrings(dir / "result.h5", "/parts/name").size(), parts) << file;
+  }
+}
+
+}  // namespace
+}  // namespace archimedes

@@ -1,0 +1,375 @@
+// The readers and validation, in process, on files the tests write or datasets/ generates,
+// and on ../shared where present.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <numbers>
+
+#include "archimedes/checks/validate.h"
+#include "archimedes/core/error.h"
+#include "archimedes/datasets/generators.h"
+#include "archimedes/io/assembly_loader.h"
+#include "archimedes/io/mesh_file.h"
+#include "archimedes/kernels/embree_scene.h"
+#include "test_support.h"
+
+namespace archimedes {
+namespace {
+
+using testing::ScratchDir;
+using testing::WriteFile;
+
+struct Loaded {
+  Assembly assembly;
+  Diagnostics diagnostics;
+  ValidationReport validation;
+};
+
+Loaded LoadAndValidate(const std::filesystem::path& input, int threads = 2) {
+  ParallelContext parallel(threads);
+  io::LoadRequest request;
+  request.input = input;
+  io::LoadResult result = io::LoadAssembly(request, parallel);
+  Loaded out{std::move(result.assembly), std::move(result.diagnostics), {}};
+  kernels::EmbreeDevice device;
+  out.validation = ValidateAssembly(out.assembly, ValidationOptions{}, device, parallel, out.diagnostics);
+  return out;
+}
+
+std::vector<std::string> Names(const Assembly& a) {
+  std::vector<std::string> names;
+  for (const Part& p : a.parts) names.push_back(p.name);
+  return names;
+}
+
+std::string ErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+void ExpectBounds(const Bounds& b, const Vec3& min, const Vec3& max, double tol = 1e-9) {
+  EXPECT_TRUE(b.min.isApprox(min, tol) || (b.min - min).norm() < tol) << b.min.transpose();
+  EXPECT_TRUE(b.max.isApprox(max, tol) || (b.max - max).norm() < tol) << b.max.transpose();
+}
+
+TEST(MeshFile, EveryWrittenFormatReadsBackAsTheSameClosedBox) {
+  ScratchDir dir;
+  const TriangleMesh box = datasets::BoxMesh(Vec3(-1, 0, 2), Vec3(3, 1, 2.5));
+  for (auto format : {datasets::MeshFormat::kObj, datasets::MeshFormat::kStlAscii,
+                      datasets::MeshFormat::kStlBinary, datasets::MeshFormat::kPly}) {
+    const auto path = dir / (std::string("box") + std::to_string(int(format)) +
+                             datasets::MeshFormatExtension(format));
+    datasets::WriteMesh(box, path, format);
+    ASSERT_TRUE(io::IsMeshFile(path));
+    Diagnostics d;
+    const TriangleMesh read = io::ReadMeshFile(path, d);
+    EXPECT_EQ(read.triangles.size(), 12u) << path;
+    EXPECT_EQ(read.vertices.size(), 8u) << path;  // welded
+    ExpectBounds(read.bounds(), Vec3(-1, 0, 2), Vec3(3, 1, 2.5), 1e-6);
+    EXPECT_TRUE(d.empty());
+  }
+}
+
+TEST(MeshFile, NonFiniteAndEmptyMeshesAreErrorsWithTheLine) {
+  ScratchDir dir;
+  WriteFile(dir / "nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n");
+  Diagnostics d;
+  EXPECT_EQ(ErrorOf([&] { io::ReadMeshFile(dir / "nan.obj", d); }),
+            (dir / "nan.obj").string() + ":3: coordinate 'nan' is not a finite number");
+  WriteFile(dir / "inf.stl",
+            "solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n"
+            "  vertex 0 -inf 0\n endloop\nendfacet\nendsolid x\n");
+  EXPECT_EQ(ErrorOf([&] { io::ReadMeshFile(dir / "inf.stl", d); }),
+            (dir / "inf.stl").string() + ":6: coordinate '-inf' is not a finite number");
+  WriteFile(dir / "empty.obj", "v 0 0 0\nv 1 0 0\n");
+  EXPECT_NE(ErrorOf([&] { io::ReadMeshFile(dir / "empty.obj", d); }).find("empty.obj: "),
+            std::string::npos);
+  WriteFile(dir / "garbage.stl", "this is not an stl file at all\n\x01\x02");
+  EXPECT_NE(ErrorOf([&] { io::ReadMeshFile(dir / "garbage.stl", d); }).find("garbage.stl: "),
+            std::string::npos);
+}
+
+TEST(AsmFile, RecursiveSubassembliesComposePosesAndNumberInstancesInFileOrder) {
+  ScratchDir dir;
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "cube.stl",
+                      datasets::MeshFormat::kStlAscii);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3(2, 1, 1)), dir / "parts" / "bar.obj",
+                      datasets::MeshFormat::kObj);
+  // sub.asm: a bar at the origin and a cube on top of it; placed twice, once turned 90 degrees
+  // about z and shifted.
+  WriteFile(dir / "parts" / "sub.asm",
+            "bar.obj 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n"
+            "../cube.stl 1 0 0 0  0 1 0 0  0 0 1 1  0 0 0 1  # on top\n");
+  WriteFile(dir / "top.asm",
+            "# two subassemblies and a loose cube\n"
+            "parts/sub.asm 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n"
+            "cube.stl      1 0 0 5  0 1 0 0  0 0 1 0  0 0 0 1\n"
+            "parts/sub.asm 0 -1 0 10  1 0 0 0  0 0 1 0  0 0 0 1\n");
+  WriteFile(dir / "parts" / "sub.anf", "pressfit cube bar 0 0 -1\n");
+  const Loaded l = LoadAndValidate(dir / "top.asm");
+  EXPECT_EQ(Names(l.assembly),
+            (std::vector<std::string>{"bar_01", "cube_02", "cube_03", "bar_04", "cube_05"}));
+  EXPECT_EQ(l.assembly.units.name, "mm");
+  const auto& p = l.assembly.parts;
+  ExpectBounds(p[0].bounds, Vec3(0, 0, 0), Vec3(2, 1, 1));
+  ExpectBounds(p[1].bounds, Vec3(0, 0, 1), Vec3(1, 1, 2));
+  ExpectBounds(p[2].bounds, Vec3(5, 0, 0), Vec3(6, 1, 1));
+  // Rotated 90 degrees about z: the bar's x extent [0, 2] becomes y [0, 2]; x = 10 - y.
+  ExpectBounds(p[3].bounds, Vec3(9, 0, 0), Vec3(10, 2, 1));
+  ExpectBounds(p[4].bounds, Vec3(9, 0, 1), Vec3(10, 1, 2));
+  EXPECT_EQ(p[3].base_name, "bar");
+  EXPECT_NE(p[3].source.find("bar.obj"), std::string::npos);
+  // The nested .anf's bare names cover the instances of its own file only, once per include.
+  ASSERT_EQ(l.assembly.declarations.fits.size(), 2u);
+  EXPECT_TRUE(l.assembly.declarations.HasFit(0, 1));
+  EXPECT_TRUE(l.assembly.declarations.HasFit(3, 4));
+  EXPECT_FALSE(l.assembly.declarations.HasFit(2, 0));
+}
+
+TEST(AsmFile, BadLinesAreErrorsWithFileAndLine) {
+  ScratchDir dir;
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "cube.stl",
+                      datasets::MeshFormat::kStlAscii);
+  const auto error_for = [&](const std::string& text) {
+    WriteFile(dir / "a.asm", text);
+    ParallelContext parallel(1);
+    return ErrorOf([&] { io::LoadRequest request;
+      request.input = dir / "a.asm";
+      io::LoadAssembly(request, parallel); });
+  };
+  const std::string a = (dir / "a.asm").string();
+  EXPECT_EQ(error_for("\ncube.stl 1 0 0 0 0 1 0 0 0 0 1 0\n"),
+            a + ":2: expected a file name and 16 pose numbers (a row-major 4x4 matrix), found 13 "
+                "fields");
+  EXPECT_EQ(error_for("cube.stl 2 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n").substr(0, a.size() + 39),
+            a + ":1: the pose of 'cube.stl' is not rigid");
+  EXPECT_EQ(error_for("cube.stl 1 0 0 inf  0 1 0 0  0 0 1 0  0 0 0 1\n"),
+            a + ":1: pose entry m03 is inf: not finite");
+  EXPECT_EQ(error_for("missing.stl 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n"),
+            a + ":1: no such file '" + (dir / "missing.stl").string() + "'");
+  EXPECT_EQ(error_for("a.asm 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n"),
+            a + ":1: '" + a + "' includes itself (a cycle of subassemblies)");
+  EXPECT_EQ(error_for("cube.stl 1 0 0 x  0 1 0 0  0 0 1 0  0 0 0 1\n"),
+            a + ":1: pose entry m03 'x' is not a number");
+}
+
+TEST(MeshDirectory, PartsAreNamedByStemInSortedOrder) {
+  ScratchDir dir;
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(0, 0, 1), Vec3(1, 1, 2)), dir / "b_top.ply",
+                      datasets::MeshFormat::kPly);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), dir / "a_base.stl",
+                      datasets::MeshFormat::kStlBinary);
+  WriteFile(dir / "notes.md", "not geometry\n");
+  const Loaded l = LoadAndValidate(dir.path());
+  EXPECT_EQ(l.assembly.format, InputFormat::kMeshDirectory);
+  EXPECT_EQ(Names(l.assembly), (std::vector<std::string>{"a_base", "b_top"}));
+  ExpectBounds(l.assembly.parts[1].bounds, Vec3(0, 0, 1), Vec3(1, 1, 2), 1e-6);
+  EXPECT_TRUE(l.validation.interpenetrations.empty());  // stacked, touching
+}
+
+TEST(MeshDirectory, DuplicateStemsAreAnError) {
+  ScratchDir dir;
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "a.stl",
+                      datasets::MeshFormat::kStlAscii);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "a.obj",
+                      datasets::MeshFormat::kObj);
+  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); }).find("duplicate instance name 'a'"),
+            std::string::npos);
+}
+
+TEST(AsapLayout, FinalStatePlacesLocalMeshesWithExtrinsicXyzEuler) {
+  ScratchDir dir;
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(0, 0, 0), Vec3(2, 1, 1)), dir / "0.obj",
+                      datasets::MeshFormat::kObj);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(0, 0, 0), Vec3(2, 1, 1)), dir / "7.obj",
+                      datasets::MeshFormat::kObj);
+  const double q = std::numbers::pi / 2;
+  WriteFile(dir / "config.json",
+            "{\n \"7\": {\"initial_state\": [0,0,0,0,0,0], \"final_state\": [0, 0, 0, 0, 0, 0]},\n"
+            " \"0\": {\"final_state\": [10, 0, 0, " + std::to_string(q) + ", 0, " +
+                std::to_string(q) + "]}\n}\n");
+  const Loaded l = LoadAndValidate(dir.path());
+  EXPECT_EQ(l.assembly.format, InputFormat::kAsap);
+  EXPECT_EQ(Names(l.assembly), (std::vector<std::string>{"7", "0"}));  // file order
+  // Rz(90) Rx(90): x -> y, y -> z, z -> x. The box [0,2]x[0,1]x[0,1] becomes
+  // x [0,1], y [0,2], z [0,1], then shifted by 10 in x.
+  ExpectBounds(l.assembly.parts[1].bounds, Vec3(10, 0, 0), Vec3(11, 2, 1), 1e-5);
+}
+
+TEST(AsapLayout, MalformedConfigIsAnErrorWithTheLine) {
+  ScratchDir dir;
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "0.obj",
+                      datasets::MeshFormat::kObj);
+  WriteFile(dir / "config.json", "{\n \"0\": {\"final_state\": [1, 2, 3]}\n}\n");
+  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); })
+                .find("part '0': final_state must be 6 numbers"),
+            std::string::npos);
+  WriteFile(dir / "config.json", "{\n \"0\": {\"final_state\": [1, 2, 3,\n}\n");
+  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); }).find("config.json:3: invalid JSON"),
+            std::string::npos);
+  WriteFile(dir / "config.json", "{\"1\": {\"final_state\": [0, 0, 0, 0, 0, 0]}}");
+  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); }).find("part '1' has no mesh"),
+            std::string::npos);
+}
+
+TEST(PatternWheel, LoadsThirteenNamedStepPartsInInchesWithTheSeedDeclarations) {
+  ScratchDir dir;
+  const auto generated = datasets::GeneratePatternWheel(dir.path());
+  const Loaded l = LoadAndValidate(generated.entry);
+  EXPECT_EQ(Names(l.assembly), generated.part_names);
+  EXPECT_EQ(l.assembly.units.name, "inch");
+  EXPECT_GT(l.assembly.tessellation_tolerance, 0);
+  const Assembly& a = l.assembly;
+  // The wheels' teeth reach 0.46 / 0.465 in; the shaft runs from z = -0.2 to 0.309.
+  ExpectBounds(a.parts[a.FindPart("shaft_13")].bounds, Vec3(-0.0625, -0.0625, -0.2),
+               Vec3(0.0625, 0.0625, 0.309), 1e-3);
+  const Bounds a2 = a.parts[a.FindPart("a2_01")].bounds;
+  EXPECT_NEAR(a2.max.x(), 0.46, 2e-3);
+  EXPECT_NEAR(a2.min.z(), 0.0, 1e-6);
+  EXPECT_NEAR(a2.max.z(), 0.05, 1e-6);
+  const Bounds pin = a.parts[a.FindPart("alpin_02")].bounds;
+  EXPECT_NEAR(0.5 * (pin.min.x() + pin.max.x()), 0.305, 1e-4);
+  // Figure 2: six bare-name press fits expand to ten pairs; 15 weld sites plus the gear ring.
+  EXPECT_EQ(a.declarations.fits.size(), 10u);
+  EXPECT_EQ(a.declarations.tools.size(), 16u);
+  ASSERT_EQ(a.declarations.subassemblies.size(), 1u);
+  EXPECT_EQ(a.declarations.subassemblies[0].parts.size(), 7u);
+  EXPECT_EQ(a.declarations.gripper_of_part[a.FindPart("a3_07")], "vacuum");
+  EXPECT_EQ(a.declarations.gripper_of_part[a.FindPart("spacer_09")], "parallel_jaw");
+  EXPECT_EQ(a.workcell.Grippers(), (std::vector<std::string>{"parallel_jaw", "bgripper", "vacuum"}));
+  EXPECT_NEAR(*a.workcell.Find("parallel_jaw", "grip_maximum")->length, 7.1 / 2.54, 1e-9);
+  // The press fits are modelled as 0.002 in of interference, and declared: no warning.
+  EXPECT_TRUE(l.validation.interpenetrations.empty());
+  EXPECT_EQ(l.diagnostics.CountOf("open-mesh"), 0);
+  EXPECT_EQ(l.diagnostics.CountOf("non-manifold-mesh"), 0);
+  EXPECT_LT(l.validation.contact_tolerance, 0.002);
+}
+
+TEST(PatternWheel, WithoutTheFiguresDeclarationsTheTenPressFitsAreListed) {
+  ScratchDir dir;
+  const auto generated = datasets::GeneratePatternWheel(dir.path());
+  std::filesystem::remove(dir / "wheels.anf");
+  const Loaded l = LoadAndValidate(generated.entry);
+  ASSERT_EQ(l.validation.interpenetrations.size(), 10u);
+  for (const Interpenetration& i : l.validation.interpenetrations) {
+    const std::string a = l.assembly.parts[i.part_a].base_name, b = l.assembly.parts[i.part_b].base_name;
+    EXPECT_TRUE(a == "a2" || b == "a3") << a << " " << b;
+    EXPECT_NEAR(i.max_depth, 0.002, 0.0005);  // the modelled interference
+  }
+  EXPECT_EQ(l.diagnostics.CountOf("interpenetration"), 10);
+}
+
+TEST(Validation, PinsInPlateInterfereOnlyWithoutDeclaredFits) {
+  for (bool declared : {false, true}) {
+    ScratchDir dir;
+    const auto generated = datasets::GeneratePinsInPlate(dir.path(), 3, declared);
+    const Loaded l = LoadAndValidate(generated.entry);
+    EXPECT_EQ(Names(l.assembly), generated.part_names);
+    EXPECT_EQ(l.validation.interpenetrations.size(), declared ? 0u : 3u);
+    for (const Interpenetration& i : l.validation.interpenetrations) {
+      EXPECT_EQ(i.part_a, 0);
+      // 0.02 through the hole's walls, up to 0.02 * sqrt(2) at its corners.
+      EXPECT_GE(i.max_depth, 0.02 - 1e-9);
+      EXPECT_LE(i.max_depth, 0.02 * std::sqrt(2.0) + 1e-9);
+    }
+    EXPECT_EQ(l.diagnostics.CountOf("open-mesh"), 0);
+  }
+}
+
+TEST(Validation, DegenerateTrianglesAreDroppedOpenAndNonManifoldMeshesWarned) {
+  ScratchDir dir;
+  TriangleMesh box = datasets::BoxMesh(Vec3::Zero(), Vec3::Ones());
+  box.triangles.push_back({0, 1, 1});  // repeated index
+  box.vertices.push_back(Vec3(0.5, 0, 0));
+  box.triangles.push_back({0, 1, 8});  // collinear: zero area
+  datasets::WriteMesh(box, dir / "degenerate.obj", datasets::MeshFormat::kObj);
+  TriangleMesh open = datasets::BoxMesh(Vec3(2, 0, 0), Vec3(3, 1, 1));
+  open.triangles.resize(10);
+  datasets::WriteMesh(open, dir / "open.obj", datasets::MeshFormat::kObj);
+  datasets::WriteMesh(datasets::VoxelSurfaceMesh({2, 2, 1}, 1.0, Vec3(5, 0, 0),
+                                                 [](int i, int j, int) { return i == j; }),
+                      dir / "edgy.obj", datasets::MeshFormat::kObj);
+  const Loaded l = LoadAndValidate(dir.path());
+  const int degenerate = l.assembly.FindPart("degenerate");
+  EXPECT_EQ(l.validation.meshes[degenerate].degenerate_triangles_dropped, 2u);
+  EXPECT_EQ(l.assembly.parts[degenerate].mesh.triangles.size(), 12u);
+  EXPECT_EQ(l.validation.meshes[l.assembly.FindPart("open")].boundary_edges, 4u);
+  EXPECT_EQ(l.validation.meshes[l.assembly.FindPart("edgy")].non_manifold_edges, 1u);
+  EXPECT_EQ(l.diagnostics.CountOf("degenerate-triangles"), 1);
+  EXPECT_EQ(l.diagnostics.CountOf("open-mesh"), 1);
+  EXPECT_EQ(l.diagnostics.CountOf("non-manifold-mesh"), 1);
+  for (const Warning& w : l.diagnostics.warnings()) {
+    if (w.code == "degenerate-triangles") {
+      EXPECT_EQ(w.count, 2);
+    }
+  }
+}
+
+TEST(Validation, ResultsDoNotDependOnTheThreadCount) {
+  ScratchDir dir;
+  const auto generated = datasets::GeneratePinsInPlate(dir.path(), 6, false);
+  const Loaded one = LoadAndValidate(generated.entry, 1);
+  const Loaded two = LoadAndValidate(generated.entry, 2);
+  EXPECT_EQ(Names(one.assembly), Names(two.assembly));
+  ASSERT_EQ(one.diagnostics.warnings().size(), two.diagnostics.warnings().size());
+  for (std::size_t i = 0; i < one.diagnostics.warnings().size(); ++i) {
+    EXPECT_EQ(one.diagnostics.warnings()[i].message, two.diagnostics.warnings()[i].message);
+  }
+  for (std::size_t i = 0; i < one.assembly.parts.size(); ++i) {
+    EXPECT_EQ(one.assembly.parts[i].mesh.vertices, two.assembly.parts[i].mesh.vertices);
+  }
+}
+
+TEST(SharedData, As1StepLoadsEighteenNamedPartsWithPlausibleBounds) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  const Loaded l = LoadAndValidate(shared / "step" / "as1-oc-214.stp");
+  const Assembly& a = l.assembly;
+  ASSERT_EQ(a.parts.size(), 18u);
+  EXPECT_EQ(a.units.name, "mm");
+  std::map<std::string, int> products;
+  for (const Part& p : a.parts) ++products[p.base_name];
+  EXPECT_EQ(products, (std::map<std::string, int>{
+                          {"bolt", 6}, {"l-bracket", 2}, {"nut", 8}, {"plate", 1}, {"rod", 1}}));
+  const Bounds all = a.bounds();
+  EXPECT_GT(all.diagonal(), 100.0);  // mm, not metres or inches
+  EXPECT_LT(all.diagonal(), 1000.0);
+  const Part& plate = a.parts[a.FindPart("plate_11")];
+  for (const Part& p : a.parts) {
+    EXPECT_FALSE(p.bounds.empty());
+    EXPECT_GT(p.mesh.triangles.size(), 10u) << p.name;
+    if (p.base_name == "nut") {
+      EXPECT_LT(p.bounds.diagonal(), 0.3 * plate.bounds.diagonal());
+    }
+  }
+  EXPECT_TRUE(l.validation.interpenetrations.empty());  // flush contacts within tolerance
+}
+
+TEST(SharedData, AsapBeamPostsStandInsideTheBase) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  const Loaded l = LoadAndValidate(shared / "asap_beam");
+  const Assembly& a = l.assembly;
+  ASSERT_EQ(a.parts.size(), 5u);
+  EXPECT_EQ(Names(a), (std::vector<std::string>{"0", "1", "2", "3", "6"}));
+  const Bounds base = a.parts[a.FindPart("6")].bounds;
+  for (const char* post : {"2", "3"}) {
+    const Bounds b = a.parts[a.FindPart(post)].bounds;
+    EXPECT_GE(b.min.x(), base.min.x()) << post;
+    EXPECT_LE(b.max.x(), base.max.x()) << post;
+    EXPECT_GE(b.min.y(), base.min.y()) << post;
+    EXPECT_LE(b.max.y(), base.max.y()) << post;
+    EXPECT_NEAR(b.min.z(), base.min.z(), 0.05) << post;  // down through the base
+    EXPECT_GT(b.max.z(), base.max.z() + 5.0) << post;    // and standing well above it
+  }
+  // The top beams rest above the base, across the posts.
+  for (const char* beam : {"0", "1"}) {
+    EXPECT_GT(a.parts[a.FindPart(beam)].bounds.min.z(), base.max.z());
+  }
+  EXPECT_TRUE(l.validation.interpenetrations.empty());
+}
+
+}  // namespace
+}  // namespace archimedes

@@ -1,0 +1,107 @@
+#include "test_support.h"
+
+#include <H5Cpp.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+
+namespace archimedes::testing {
+
+namespace fs = std::filesystem;
+
+ScratchDir::ScratchDir() {
+  std::random_device rd;
+  path_ = fs::temp_directory_path() /
+          ("archimedes-test-" + std::to_string(getpid()) + "-" + std::to_string(rd()));
+  fs::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+namespace {
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+}  // namespace
+
+CommandResult RunCli(const std::vector<std::string>& args) {
+  std::string command = Quote(ARCHIMEDES_CLI);
+  for (const std::string& a : args) command += " " + Quote(a);
+  command += " 2>&1 </dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw std::runtime_error("popen failed");
+  CommandResult result;
+  std::array<char, 4096> buffer;
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+fs::path SharedDatasets() {
+  const fs::path dir = fs::path(ARCHIMEDES_SOURCE_DIR) / ".." / "shared" / "datasets";
+  return fs::is_directory(dir) ? dir.lexically_normal() : fs::path();
+}
+
+std::vector<std::string> ReadStrings(const fs::path& file, const std::string& name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet set = h5.openDataSet(name);
+  hsize_t n = 0;
+  set.getSpace().getSimpleExtentDims(&n);
+  std::vector<char*> raw(n);
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  if (n) set.read(raw.data(), type);
+  std::vector<std::string> out;
+  for (char* s : raw) {
+    out.emplace_back(s ? s : "");
+    free(s);
+  }
+  return out;
+}
+
+std::vector<double> ReadDoubles(const fs::path& file, const std::string& name,
+                                std::vector<unsigned long long>* shape) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet set = h5.openDataSet(name);
+  H5::DataSpace space = set.getSpace();
+  std::vector<hsize_t> dims(space.getSimpleExtentNdims());
+  space.getSimpleExtentDims(dims.data());
+  std::size_t count = 1;
+  for (hsize_t d : dims) count *= d;
+  std::vector<double> out(count);
+  if (count) set.read(out.data(), H5::PredType::NATIVE_DOUBLE);
+  if (shape) shape->assign(dims.begin(), dims.end());
+  return out;
+}
+
+std::string ReadStringAttribute(const fs::path& file, const std::string& name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::Attribute attribute = h5.openGroup("/").openAttribute(name);
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+}  // namespace archimedes::testing

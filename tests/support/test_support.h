@@ -1,0 +1,46 @@
+// Helpers shared by the tests: scratch directories, files, running the CLI, reading results.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace archimedes::testing {
+
+// A fresh directory under the system temp dir, removed when the object dies.
+class ScratchDir {
+ public:
+  ScratchDir();
+  ~ScratchDir();
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void WriteFile(const std::filesystem::path& path, const std::string& text);
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs the archimedes CLI with these arguments (each shell-quoted).
+CommandResult RunCli(const std::vector<std::string>& args);
+
+// ../shared/datasets, or empty when ../shared is absent (tests then skip).
+std::filesystem::path SharedDatasets();
+
+// Reads a 1-D string dataset, e.g. "/parts/name".
+std::vector<std::string> ReadStrings(const std::filesystem::path& file, const std::string& name);
+// Reads a numeric dataset as doubles (row-major) with its shape.
+std::vector<double> ReadDoubles(const std::filesystem::path& file, const std::string& name,
+                                std::vector<unsigned long long>* shape = nullptr);
+std::string ReadStringAttribute(const std::filesystem::path& file, const std::string& name);
+
+}  // namespace archimedes::testing
+
+#define ARCHIMEDES_REQUIRE_SHARED(dir)                                                   \
+  const std::filesystem::path dir = ::archimedes::testing::SharedDatasets();             \
+  if (dir.empty()) GTEST_SKIP() << "../shared/datasets is absent: skipping this test"

@@ -1,0 +1,202 @@
+#include <gtest/gtest.h>
+
+#include "archimedes/core/error.h"
+#include "archimedes/io/declaration_files.h"
+#include "archimedes/model/assembly.h"
+
+namespace archimedes {
+namespace {
+
+// The error's "file:line: message", for assertions on both.
+std::string ErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+constexpr const char* kFigure2 = R"(# .anf file for pattern-wheels and alignment pins of pattern wheel assembly
+units inch 1.0
+pressfit alpin a3 0 0 1
+pressfit unpin a3 0 0 1
+pressfit hipin a3 0 0 1
+pressfit alpin a2 0 0 -1
+pressfit unpin a2 0 0 -1
+pressfit hipin a2 0 0 -1
+# 2-part-tool toolname part1_NN part2_NN x y z dx dy dz
+2-part-tool laserspot1 alpin_02 a2_01 .3365 0 0 0 0 1
+2-part-tool laserspot1 alpin_02 a2_01 .2893 .0273 0 0 0 1
+)";
+
+std::vector<Part> PatternWheelParts() {
+  std::vector<Part> parts;
+  const char* names[][2] = {{"a2_01", "a2"},       {"alpin_02", "alpin"}, {"alpin_03", "alpin"},
+                            {"alpin_04", "alpin"}, {"unpin_05", "unpin"}, {"hipin_06", "hipin"},
+                            {"a3_07", "a3"},       {"shaft_08", "shaft"}};
+  for (const auto& n : names) {
+    Part p;
+    p.name = n[0];
+    p.base_name = n[1];
+    parts.push_back(p);
+  }
+  return parts;
+}
+
+TEST(Anf, ParsesFigure2) {
+  const Declarations d = io::ParseAnf(kFigure2, "wheels.anf");
+  ASSERT_TRUE(d.units);
+  EXPECT_EQ(d.units->name, "inch");
+  EXPECT_EQ(d.units->scale, 1.0);
+  ASSERT_EQ(d.fits.size(), 6u);
+  EXPECT_EQ(d.fits[0].kind, FitKind::kPressfit);
+  EXPECT_EQ(d.fits[0].part_a, "alpin");
+  EXPECT_EQ(d.fits[3].direction, Vec3(0, 0, -1));
+  EXPECT_EQ(d.fits[3].where.line, 6);
+  ASSERT_EQ(d.tools.size(), 2u);
+  EXPECT_EQ(d.tools[1].tool, "laserspot1");
+  EXPECT_TRUE(d.tools[1].point.isApprox(Vec3(.2893, .0273, 0)));
+  EXPECT_EQ(d.tools[1].where.line, 11);
+}
+
+TEST(Anf, DirectionsAreNormalised) {
+  const Declarations d = io::ParseAnf("threaded bolt nut 0 0 -2\nsnapfit a b 1 1 0\n", "x.anf");
+  EXPECT_EQ(d.fits[0].kind, FitKind::kThreaded);
+  EXPECT_TRUE(d.fits[0].direction.isApprox(Vec3(0, 0, -1)));
+  EXPECT_EQ(d.fits[1].kind, FitKind::kSnapfit);
+  EXPECT_NEAR(d.fits[1].direction.norm(), 1.0, 1e-15);
+}
+
+TEST(Anf, SubassembliesAndGrippers) {
+  const Declarations d = io::ParseAnf(
+      "subassembly wheels a2_01 alpin_02 a3_07\ngripper vacuum a2 a3\n", "x.anf");
+  ASSERT_EQ(d.subassemblies.size(), 1u);
+  EXPECT_EQ(d.subassemblies[0].parts.size(), 3u);
+  ASSERT_EQ(d.grippers.size(), 1u);
+  EXPECT_EQ(d.grippers[0].gripper, "vacuum");
+}
+
+TEST(Anf, ErrorsNameFileAndLine) {
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("units inch 1\n\npressfit a b 0 0\n", "x.anf"); }),
+            "x.anf:3: 'pressfit' takes 5 fields, found 4: expected 'pressfit|threaded|snapfit P Q "
+            "dx dy dz'");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("pressfit a b 0 0 0\n", "x.anf"); }),
+            "x.anf:1: zero direction (0 0 0): give the approach direction, e.g. 0 0 -1");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("# c\nweld a b\n", "x.anf"); }).substr(0, 36),
+            "x.anf:2: unknown declaration 'weld' ");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("pressfit a b 0 x 1\n", "x.anf"); }),
+            "x.anf:1: direction component 'x' is not a number");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("2-part-tool t a_01 b_02 nan 0 0 0 0 1\n", "x.anf"); }),
+            "x.anf:1: coordinate 'nan' is not finite");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("units inch\n", "x.anf"); }).substr(0, 35),
+            "x.anf:1: 'units' takes 2 fields, fo");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("units inch 1\nunits mm 1\n", "x.anf"); }),
+            "x.anf:2: units are declared twice (first at line 1)");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("2-part-tool t a b 0 0 0 0 0 1 9\n", "x.anf"); }).substr(0, 42),
+            "x.anf:1: '2-part-tool' takes 9 fields, fou");
+  EXPECT_EQ(ErrorOf([] { io::ParseAnf("gripper vacuum\n", "x.anf"); }).substr(0, 45),
+            "x.anf:1: 'gripper' takes at least 2 fields, f");
+}
+
+ResolvedDeclarations Resolve(const std::string& text, const std::vector<Part>& parts,
+                             std::vector<int> scope = {}) {
+  if (scope.empty()) {
+    for (std::size_t i = 0; i < parts.size(); ++i) scope.push_back(static_cast<int>(i));
+  }
+  return ResolveDeclarations({ScopedDeclarations{io::ParseAnf(text, "x.anf"), scope, 1.0}}, parts);
+}
+
+TEST(Resolve, BareNamesMeanEveryInstance) {
+  const auto parts = PatternWheelParts();
+  const ResolvedDeclarations r = Resolve(kFigure2, parts);
+  // alpin x a3 (3), unpin x a3 (1), hipin x a3 (1), and the same with a2: 10 pairs.
+  ASSERT_EQ(r.fits.size(), 10u);
+  EXPECT_EQ(r.fits[0].part_a, 1);
+  EXPECT_EQ(r.fits[0].part_b, 6);
+  EXPECT_TRUE(r.fits[0].from_bare_name);
+  EXPECT_TRUE(r.HasFit(6, 3));
+  EXPECT_TRUE(r.HasFit(0, 5));
+  EXPECT_FALSE(r.HasFit(0, 6));
+  EXPECT_FALSE(r.HasFit(7, 0));
+  ASSERT_EQ(r.tools.size(), 2u);
+  EXPECT_EQ(r.tools[0].part_a, 1);
+  EXPECT_EQ(r.tools[0].part_b, 0);
+}
+
+TEST(Resolve, UnknownAndOutOfScopeNames) {
+  const auto parts = PatternWheelParts();
+  EXPECT_EQ(ErrorOf([&] { Resolve("\npressfit bolt a3 0 0 1\n", parts); }).substr(0, 31),
+            "x.anf:2: unknown part 'bolt' (p");
+  EXPECT_EQ(ErrorOf([&] { Resolve("pressfit shaft a3 0 0 1\n", parts, {0, 6}); }).substr(0, 55),
+            "x.anf:1: part 'shaft' is not in the assembly this file ");
+  EXPECT_EQ(ErrorOf([&] { Resolve("2-part-tool t alpin a2_01 0 0 0 0 0 1\n", parts); }).substr(0, 52),
+            "x.anf:1: 'alpin' names 3 instances; this declaration");
+  EXPECT_EQ(ErrorOf([&] { Resolve("pressfit a2_01 a2 0 0 1\n", parts); }),
+            "x.anf:1: pressfit of part 'a2_01' with itself");
+}
+
+TEST(Resolve, GrippersAndSubassemblies) {
+  const auto parts = PatternWheelParts();
+  const auto r = Resolve("gripper vacuum a2 a3\ngripper parallel_jaw alpin\n"
+                         "subassembly wheels a2_01 alpin a3_07\nsubassembly pins alpin\n",
+                         parts);
+  EXPECT_EQ(r.gripper_of_part[0], "vacuum");
+  EXPECT_EQ(r.gripper_of_part[2], "parallel_jaw");
+  EXPECT_EQ(r.gripper_of_part[7], "");
+  ASSERT_EQ(r.subassemblies.size(), 2u);
+  EXPECT_EQ(r.subassemblies[0].parts, (std::vector<int>{0, 1, 2, 3, 6}));
+  EXPECT_EQ(r.subassemblies[1].parts, (std::vector<int>{1, 2, 3}));  // nested: allowed
+  EXPECT_EQ(ErrorOf([&] { Resolve("gripper vacuum a2\ngripper parallel_jaw a2_01\n", parts); }),
+            "x.anf:2: part 'a2_01' is given gripper 'parallel_jaw' but already has 'vacuum' "
+            "(x.anf:1)");
+  EXPECT_EQ(ErrorOf([&] { Resolve("subassembly s1 a2 alpin_02\nsubassembly s2 alpin_02 a3\n", parts); })
+                .substr(0, 60),
+            "x.anf:2: subassembly 's2' shares part 'alpin_02' with subass");
+  EXPECT_EQ(ErrorOf([&] { Resolve("subassembly s a2 a2_01\n", parts); }),
+            "x.anf:1: subassembly 's' lists part 'a2_01' twice");
+}
+
+TEST(Resolve, NestedFilePointsAreScaledToTheRunUnit) {
+  const auto parts = PatternWheelParts();
+  const auto r = ResolveDeclarations(
+      {ScopedDeclarations{io::ParseAnf("2-part-tool t alpin_02 a2_01 1 2 3 0 0 1\n", "x.anf"),
+                          {0, 1}, 25.4}},
+      parts);
+  EXPECT_TRUE(r.tools[0].point.isApprox(Vec3(25.4, 50.8, 76.2)));
+}
+
+TEST(Workcell, ParsesTheSeedExample) {
+  Units run;
+  run.name = "inch";
+  const Workcell cell = io::ParseWorkcell(
+      "remark robot = adept\n\nparallel_jaw file = ~/cim/projects/public/tools/cgripper.ee\n"
+      "parallel_jaw grip_minimum = .15 cm\nparallel_jaw grip_maximum = 7.1 cm\n"
+      "vacuum grip_minimum = 0 cm (this is irrelevant for vacuum grippers)\n",
+      "cell.workcell", run);
+  ASSERT_EQ(cell.entries.size(), 5u);
+  EXPECT_EQ(cell.Find("remark", "robot")->text, "adept");
+  EXPECT_EQ(cell.Find("parallel_jaw", "file")->text, "~/cim/projects/public/tools/cgripper.ee");
+  const WorkcellEntry* max = cell.Find("parallel_jaw", "grip_maximum");
+  ASSERT_TRUE(max && max->number && max->length);
+  EXPECT_DOUBLE_EQ(*max->number, 7.1);
+  EXPECT_EQ(max->unit, "cm");
+  EXPECT_NEAR(*max->length, 71.0 / 25.4, 1e-12);
+  EXPECT_EQ(cell.Find("vacuum", "grip_minimum")->remark, "this is irrelevant for vacuum grippers");
+  EXPECT_EQ(cell.Grippers(), (std::vector<std::string>{"parallel_jaw", "vacuum"}));
+  EXPECT_EQ(cell.Find("vacuum", "file"), nullptr);
+}
+
+TEST(Workcell, MalformedLinesNameFileAndLine) {
+  const Units run;
+  EXPECT_EQ(ErrorOf([&] { io::ParseWorkcell("\nvacuum grip_minimum 3 cm\n", "c.workcell", run); }),
+            "c.workcell:2: expected 'SUBJECT key = value [unit]', e.g. 'parallel_jaw "
+            "grip_maximum = 7.1 cm'");
+  EXPECT_EQ(ErrorOf([&] { io::ParseWorkcell("vacuum grip = 3 cm extra\n", "c.workcell", run); }),
+            "c.workcell:1: unexpected 'extra' after the value and its unit");
+  EXPECT_EQ(ErrorOf([&] { io::ParseWorkcell("vacuum grip = (x)\n", "c.workcell", run); }),
+            "c.workcell:1: 'vacuum grip' has no value");
+}
+
+}  // namespace
+}  // namespace archimedes

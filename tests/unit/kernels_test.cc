@@ -1,0 +1,193 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "archimedes/datasets/primitives.h"
+#include "archimedes/kernels/closest_point.h"
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/interference.h"
+#include "archimedes/kernels/mesh_topology.h"
+
+namespace archimedes {
+namespace {
+
+using datasets::BoxMesh;
+
+TEST(MeshTopology, ClosedBoxHasNoBoundaryAndConsistentOrientation) {
+  const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  const auto topo = kernels::AnalyzeEdges(box.vertices, box.triangles, 1e-9);
+  EXPECT_EQ(topo.edges, 18u);  // 12 box edges + 6 face diagonals
+  EXPECT_EQ(topo.boundary_edges, 0u);
+  EXPECT_EQ(topo.non_manifold_edges, 0u);
+  EXPECT_EQ(topo.inconsistent_edges, 0u);
+}
+
+TEST(MeshTopology, RemovingATriangleOpensThreeEdges) {
+  TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  box.triangles.pop_back();
+  const auto topo = kernels::AnalyzeEdges(box.vertices, box.triangles, 1e-9);
+  EXPECT_EQ(topo.boundary_edges, 3u);
+}
+
+TEST(MeshTopology, EdgeTouchingVoxelsAreNonManifold) {
+  // Two cubes that share only the edge x = 1, y = 1.
+  const TriangleMesh mesh = datasets::VoxelSurfaceMesh(
+      {2, 2, 1}, 1.0, Vec3::Zero(), [](int i, int j, int) { return i == j; });
+  const auto topo = kernels::AnalyzeEdges(mesh.vertices, mesh.triangles, 1e-9);
+  EXPECT_EQ(topo.non_manifold_edges, 1u);
+  EXPECT_EQ(topo.boundary_edges, 0u);
+}
+
+TEST(MeshTopology, SeparatelyTessellatedFacesJoinWithinWeldTolerance) {
+  // Each face of a box with its own vertex copies, as STEP tessellation produces.
+  const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  std::vector<Vec3> vertices;
+  std::vector<Triangle> triangles;
+  for (const Triangle& t : box.triangles) {
+    const auto base = static_cast<std::uint32_t>(vertices.size());
+    // Copies differ in the last bits, as independently computed face boundaries do.
+    const double jitter = 1e-13 * static_cast<double>(1 + base);
+    for (std::uint32_t i : t) vertices.push_back(box.vertices[i] + Vec3::Constant(jitter));
+    triangles.push_back({base, base + 1, base + 2});
+  }
+  EXPECT_EQ(kernels::AnalyzeEdges(vertices, triangles, 0).boundary_edges, 36u);
+  EXPECT_EQ(kernels::AnalyzeEdges(vertices, triangles, 1e-9).boundary_edges, 0u);
+}
+
+TEST(MeshTopology, WeldMergesOnlyBitwiseEqualVertices) {
+  const std::vector<Vec3> vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0),
+                                      Vec3(1, 0, 0), Vec3(-0.0, 1, 0), Vec3(1 + 1e-15, 0, 0)};
+  const std::vector<Triangle> triangles = {{0, 1, 2}, {3, 4, 5}};
+  const auto welded = kernels::WeldExactVertices(vertices, triangles);
+  EXPECT_EQ(welded.vertices.size(), 4u);
+  EXPECT_EQ(welded.triangles[1][0], welded.triangles[0][1]);  // (1,0,0) shared
+  EXPECT_EQ(welded.triangles[1][1], welded.triangles[0][2]);  // -0.0 welds with +0.0
+  EXPECT_NE(welded.triangles[1][2], welded.triangles[0][1]);  // 1 + 1e-15 stays apart
+}
+
+TEST(MeshTopology, DegenerateTrianglesAreFound) {
+  const std::vector<Vec3> vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(2, 0, 0)};
+  const std::vector<Triangle> triangles = {{0, 1, 2}, {0, 0, 1}, {0, 1, 3}};
+  std::vector<bool> flags;
+  EXPECT_EQ(kernels::FindDegenerateTriangles(vertices, triangles, 1e-12, flags), 2u);
+  EXPECT_EQ(flags, (std::vector<bool>{false, true, true}));
+}
+
+TEST(ClosestPoint, AgreesWithDenseSamplingOfTheTriangle) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-2, 2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3 a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const double exact = (kernels::ClosestPointOnTriangle(p, a, b, c) - p).norm();
+    double sampled = std::numeric_limits<double>::infinity();
+    const int n = 200;
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; j <= n - i; ++j) {
+        const Vec3 q = a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n);
+        sampled = std::min(sampled, (q - p).norm());
+      }
+    }
+    EXPECT_LE(exact, sampled + 1e-12);
+    EXPECT_NEAR(exact, sampled, 0.05);
+  }
+}
+
+class EmbreeSceneTest : public ::testing::Test {
+ protected:
+  kernels::EmbreeDevice device_;
+};
+
+TEST_F(EmbreeSceneTest, RayHitsTheNearFaceAtTheRightDistance) {
+  const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  const kernels::TriangleScene scene(device_, box.vertices, box.triangles);
+  const auto hit = scene.FirstHit(Vec3(-2, 0.5, 0.5), Vec3::UnitX());
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.distance, 2.0, 1e-6);
+  EXPECT_LT(hit.exit_cosine, 0);  // entering through the outside of the face
+  const auto from_inside = scene.FirstHit(Vec3(0.5, 0.5, 0.5), Vec3::UnitX());
+  ASSERT_TRUE(from_inside.hit);
+  EXPECT_NEAR(from_inside.distance, 0.5, 1e-6);
+  EXPECT_GT(from_inside.exit_cosine, 0);
+  EXPECT_FALSE(scene.FirstHit(Vec3(-2, 0.5, 0.5), -Vec3::UnitX()).hit);
+  EXPECT_FALSE(scene.FirstHit(Vec3(-2, 0.5, 0.5), Vec3::UnitX(), 0, 1.5).hit);
+}
+
+TEST_F(EmbreeSceneTest, ClosestPointAndContainment) {
+  const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3(2, 1, 1));
+  const kernels::TriangleScene scene(device_, box.vertices, box.triangles);
+  const auto outside = scene.Closest(Vec3(3, 0.5, 0.5));
+  ASSERT_TRUE(outside.found);
+  EXPECT_NEAR(outside.distance, 1.0, 1e-12);
+  EXPECT_NEAR(scene.Closest(Vec3(1.0, 0.5, 0.9)).distance, 0.1, 1e-12);
+  EXPECT_NEAR(scene.Closest(Vec3(3, 2, 0.5)).distance, std::sqrt(2.0), 1e-12);  // edge
+  EXPECT_FALSE(scene.Closest(Vec3(3, 0.5, 0.5), 0.5).found);
+  EXPECT_TRUE(scene.Contains(Vec3(1.0, 0.5, 0.5)));
+  EXPECT_TRUE(scene.Contains(Vec3(0.01, 0.01, 0.99)));
+  EXPECT_FALSE(scene.Contains(Vec3(2.01, 0.5, 0.5)));
+  EXPECT_FALSE(scene.Contains(Vec3(-5, -5, -5)));
+}
+
+TEST_F(EmbreeSceneTest, ClosestPointMatchesBruteForceOnACylinder) {
+  const TriangleMesh cylinder = datasets::CylinderMesh(Vec3::Zero(), 1.0, 2.0, 24);
+  const kernels::TriangleScene scene(device_, cylinder.vertices, cylinder.triangles);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-2, 3);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    double brute = std::numeric_limits<double>::infinity();
+    for (const Triangle& t : cylinder.triangles) {
+      const Vec3 q = kernels::ClosestPointOnTriangle(p, cylinder.vertices[t[0]],
+                                                     cylinder.vertices[t[1]],
+                                                     cylinder.vertices[t[2]]);
+      brute = std::min(brute, (q - p).norm());
+    }
+    EXPECT_NEAR(scene.Closest(p).distance, brute, 1e-9) << p.transpose();
+  }
+}
+
+TEST_F(EmbreeSceneTest, OverlappingBoxesInterfereByTheOverlapDepth) {
+  const TriangleMesh a = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  const TriangleMesh b = BoxMesh(Vec3(0.9, 0.2, 0.2), Vec3(2, 0.8, 0.8));
+  const kernels::TriangleScene sa(device_, a.vertices, a.triangles);
+  const kernels::TriangleScene sb(device_, b.vertices, b.triangles);
+  kernels::InterferenceRequest request;
+  request.tolerance = 0.01;
+  const auto result = kernels::MeasureInterference(sa, sb, request);
+  EXPECT_TRUE(result.interferes);
+  // b's left face lies 0.1 inside a; a's right face lies inside b, up to 0.1 from b's faces.
+  EXPECT_GT(result.max_depth, 0.05);
+  EXPECT_LE(result.max_depth, 0.1 + 1e-9);
+  // Surface inside the other part: b's left face (0.36) + a's right face patch (0.36) + the
+  // strips of b's side faces inside a (4 x 0.6 x 0.1), less what the tolerance excludes.
+  EXPECT_GT(result.area_inside, 0.4);
+  EXPECT_LT(result.area_inside, 0.97);
+}
+
+TEST_F(EmbreeSceneTest, TouchingAndNearlyTouchingBoxesDoNotInterfere) {
+  const TriangleMesh a = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  kernels::InterferenceRequest request;
+  request.tolerance = 0.01;
+  for (double gap : {0.0, 0.005, -0.005}) {  // -0.005: overlap within the tolerance
+    const TriangleMesh b = BoxMesh(Vec3(1 + gap, 0, 0), Vec3(2, 1, 1));
+    const kernels::TriangleScene sa(device_, a.vertices, a.triangles);
+    const kernels::TriangleScene sb(device_, b.vertices, b.triangles);
+    EXPECT_FALSE(kernels::MeasureInterference(sa, sb, request).interferes) << gap;
+  }
+}
+
+TEST_F(EmbreeSceneTest, AContainedPartInterferes) {
+  const TriangleMesh outer = BoxMesh(Vec3::Zero(), Vec3::Constant(3));
+  const TriangleMesh inner = BoxMesh(Vec3::Ones(), Vec3::Constant(2));
+  const kernels::TriangleScene so(device_, outer.vertices, outer.triangles);
+  const kernels::TriangleScene si(device_, inner.vertices, inner.triangles);
+  kernels::InterferenceRequest request;
+  request.tolerance = 0.01;
+  const auto result = kernels::MeasureInterference(so, si, request);
+  EXPECT_TRUE(result.interferes);
+  EXPECT_NEAR(result.max_depth, 1.0, 0.2);
+}
+
+}  // namespace
+}  // namespace archimedes
