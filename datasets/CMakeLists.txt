@@ -3,13 +3,15 @@ add_library(archimedes_datasets STATIC
   src/families.cc
   src/pattern_wheel.cc
   src/primitives.cc
+  src/step_assembly.cc
 )
 add_library(archimedes::datasets ALIAS archimedes_datasets)
 target_include_directories(archimedes_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(archimedes_datasets PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(archimedes_datasets SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(archimedes_datasets
   PUBLIC archimedes::model
-  PRIVATE fmt::fmt TKSTEP TKXSBase TKBO TKPrim TKTopAlgo TKBRep TKG3d TKMath TKernel)
+  PRIVATE fmt::fmt TKXDESTEP TKXCAF TKLCAF TKCAF TKSTEP TKXSBase TKBO TKPrim TKTopAlgo TKBRep TKG3d TKMath TKernel)
 archimedes_target_defaults(archimedes_datasets)
 
 add_executable(archimedes-datasets src/main.cc)

@@ -66,7 +66,8 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
   return {{"stack", "COUNT unit cubes stacked along +z (.asm of STL files)"},
           {"pins", "a plate with COUNT press-fitted pins, fits declared in the .anf"},
           {"pins-undeclared", "the same plate and pins without the .anf (interpenetration)"},
-          {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"}};
+          {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"},
+          {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"}};
 }
 
 GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
@@ -74,6 +75,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "pins") return GeneratePinsInPlate(dir, count, true);
   if (name == "pins-undeclared") return GeneratePinsInPlate(dir, count, false);
   if (name == "pattern-wheel") return GeneratePatternWheel(dir);
+  if (name == "step-assembly") return GenerateStepAssembly(dir);
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }
 

@@ -7,10 +7,11 @@
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <IFSelect_ReturnStatus.hxx>
-#include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
+#include <Interface_Static.hxx>
+#include <STEPControl_Controller.hxx>
 #include <STEPControl_Writer.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS_Shape.hxx>
@@ -26,6 +27,7 @@
 #include <stdexcept>
 
 #include "archimedes/datasets/generators.h"
+#include "datasets/step_writing.h"
 
 namespace archimedes::datasets {
 
@@ -40,22 +42,7 @@ struct Hole {
 };
 
 TopoDS_Shape Cylinder(double x, double y, double z0, double radius, double height) {
-  return BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x * kInch, y * kInch, z0 * kInch), gp::DZ()),
-                                  radius * kInch, height * kInch)
-      .Shape();
-}
-
-TopoDS_Shape Cut(const TopoDS_Shape& body, const std::vector<TopoDS_Shape>& tools) {
-  if (tools.empty()) return body;
-  BRepAlgoAPI_Cut cut;
-  TopTools_ListOfShape arguments, tool_list;
-  arguments.Append(body);
-  for (const TopoDS_Shape& t : tools) tool_list.Append(t);
-  cut.SetArguments(arguments);
-  cut.SetTools(tool_list);
-  cut.Build();
-  if (!cut.IsDone()) throw std::runtime_error("OpenCASCADE boolean cut failed");
-  return cut.Shape();
+  return CylinderMm(x * kInch, y * kInch, z0 * kInch, radius * kInch, height * kInch);
 }
 
 // A spur-gear-like disc: trapezoidal teeth between root and tip radius, extruded along z.
@@ -84,14 +71,9 @@ TopoDS_Shape Ring(double inner, double outer, double z0, double height) {
   return Cut(Cylinder(0, 0, z0, outer, height), {Cylinder(0, 0, z0 - 0.01, inner, height + 0.02)});
 }
 
-std::mutex& WriterMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-
 void WriteStep(const TopoDS_Shape& shape, const fs::path& path) {
-  std::lock_guard<std::mutex> lock(WriterMutex());
-  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+  std::lock_guard<std::mutex> lock(StepWriterMutex());
+  PrepareStepTranslator();
   Interface_Static::SetCVal("xstep.cascade.unit", "MM");
   Interface_Static::SetCVal("write.step.unit", "INCH");
   Interface_Static::SetCVal("write.step.product.name", path.stem().string().c_str());
@@ -180,6 +162,33 @@ vacuum grip_maximum = 100 cm (this is irrelevant for vacuum grippers)
 )";
 
 }  // namespace
+
+std::mutex& StepWriterMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+void PrepareStepTranslator() {
+  STEPControl_Controller::Init();
+  Message::DefaultMessenger()->RemovePrinters(STANDARD_TYPE(Message_PrinterOStream));
+}
+
+TopoDS_Shape CylinderMm(double x, double y, double z0, double radius, double height) {
+  return BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, z0), gp::DZ()), radius, height).Shape();
+}
+
+TopoDS_Shape Cut(const TopoDS_Shape& body, const std::vector<TopoDS_Shape>& tools) {
+  if (tools.empty()) return body;
+  BRepAlgoAPI_Cut cut;
+  TopTools_ListOfShape arguments, tool_list;
+  arguments.Append(body);
+  for (const TopoDS_Shape& t : tools) tool_list.Append(t);
+  cut.SetArguments(arguments);
+  cut.SetTools(tool_list);
+  cut.Build();
+  if (!cut.IsDone()) throw std::runtime_error("OpenCASCADE boolean cut failed");
+  return cut.Shape();
+}
 
 GeneratedAssembly GeneratePatternWheel(const fs::path& dir) {
   fs::create_directories(dir);

@@ -263,6 +263,55 @@ TEST(PatternWheel, WithoutTheFiguresDeclarationsTheTenPressFitsAreListed) {
   EXPECT_EQ(l.diagnostics.CountOf("interpenetration"), 10);
 }
 
+TEST(StepAssembly, ProductStructureNamesPlacementsAndTheFilesUnit) {
+  ScratchDir dir;
+  const auto generated = datasets::GenerateStepAssembly(dir.path());
+  const Loaded l = LoadAndValidate(generated.entry);
+  const Assembly& a = l.assembly;
+  EXPECT_EQ(a.format, InputFormat::kStep);
+  EXPECT_EQ(Names(a), generated.part_names);
+  EXPECT_EQ(a.units.name, "m");  // the file's own unit
+  ExpectBounds(a.parts[0].bounds, Vec3(0, 0, 0), Vec3(0.2, 0.1, 0.01), 1e-9);
+  // Pins: radius 5 mm, 40 mm long from z = -10 mm; the first pair at (50, 50), the second at
+  // (150, 20) turned 90 degrees, so its second pin (local x = 30) lands at (150, 50).
+  const double r = 0.005, tess = a.tessellation_tolerance;
+  const Vec3 centres[4] = {{0.05, 0.05, 0}, {0.08, 0.05, 0}, {0.15, 0.02, 0}, {0.15, 0.05, 0}};
+  for (int i = 0; i < 4; ++i) {
+    const Bounds b = a.parts[1 + i].bounds;
+    EXPECT_NEAR(b.min.z(), -0.01, 1e-9);
+    EXPECT_NEAR(b.max.z(), 0.03, 1e-9);
+    EXPECT_NEAR(0.5 * (b.min.x() + b.max.x()), centres[i].x(), tess + 1e-9) << i;
+    EXPECT_NEAR(0.5 * (b.min.y() + b.max.y()), centres[i].y(), tess + 1e-9) << i;
+    EXPECT_LE(b.max.x() - centres[i].x(), r + 1e-9);
+    EXPECT_NEAR(a.parts[1 + i].transform(2, 3), -0.01, 1e-12);
+  }
+  EXPECT_NEAR(a.parts[3].transform(0, 0), 0.0, 1e-12);  // turned: x axis -> y axis
+  EXPECT_NEAR(a.parts[3].transform(1, 0), 1.0, 1e-12);
+  EXPECT_TRUE(l.validation.interpenetrations.empty());  // pins flush in their holes
+  EXPECT_GT(tess, 0);
+  // Relative to the file's diagonal (200 x 100 x 40 mm with the pins), in metres.
+  EXPECT_NEAR(tess, 2e-4 * std::sqrt(0.2 * 0.2 + 0.1 * 0.1 + 0.04 * 0.04), 1e-7);
+}
+
+TEST(StepAssembly, AnfUnitsConvertAndTheTessellationToleranceIsUsed) {
+  ScratchDir dir;
+  const auto generated = datasets::GenerateStepAssembly(dir.path());
+  WriteFile(dir / "pinned_plate.anf", "units mm 1\npressfit pin plate 0 0 1\n");
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = generated.entry;
+  request.tessellation.linear_deflection_mm = 0.5;
+  const Assembly coarse = io::LoadAssembly(request, parallel).assembly;
+  EXPECT_EQ(coarse.units.name, "mm");
+  ExpectBounds(coarse.parts[0].bounds, Vec3(0, 0, 0), Vec3(200, 100, 10), 1e-6);
+  EXPECT_DOUBLE_EQ(coarse.tessellation_tolerance, 0.5);
+  EXPECT_EQ(coarse.declarations.fits.size(), 4u);
+  request.tessellation.linear_deflection_mm = 0.01;
+  request.tessellation.angular_deflection = 0.1;
+  const Assembly fine = io::LoadAssembly(request, parallel).assembly;
+  EXPECT_GT(fine.parts[1].mesh.triangles.size(), 2 * coarse.parts[1].mesh.triangles.size());
+}
+
 TEST(Validation, PinsInPlateInterfereOnlyWithoutDeclaredFits) {
   for (bool declared : {false, true}) {
     ScratchDir dir;

@@ -30,6 +30,11 @@ GeneratedAssembly GeneratePinsInPlate(const std::filesystem::path& dir, int k, b
 // each a STEP solid; the top-level .anf maps grippers; a workcell file as in seed 2.4.6.
 GeneratedAssembly GeneratePatternWheel(const std::filesystem::path& dir);
 
+// A STEP assembly written with OpenCASCADE XDE in metres: a 200 x 100 x 10 mm plate and two
+// instances of a two-pin subassembly (pins of radius 5 mm, 40 mm long, in holes of their
+// radius), the second turned 90 degrees about z. Names plate_01, pin_02 ... pin_05.
+GeneratedAssembly GenerateStepAssembly(const std::filesystem::path& dir);
+
 // Names accepted by GenerateByName, with one line of description each.
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
 GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,

@@ -1,0 +1,24 @@
+// Shared by the generators that write STEP files. Private to datasets.
+#pragma once
+
+#include <TopoDS_Shape.hxx>
+
+#include <mutex>
+#include <vector>
+
+namespace archimedes::datasets {
+
+// OpenCASCADE's STEP translator keeps its settings in process-wide statics.
+std::mutex& StepWriterMutex();
+
+// Initialises the STEP translator (its settings exist only after that) and removes
+// OpenCASCADE's default printer so translation does not write to stdout.
+void PrepareStepTranslator();
+
+// A cylinder along +z from (x, y, z0), in OpenCASCADE's millimetres.
+TopoDS_Shape CylinderMm(double x, double y, double z0, double radius, double height);
+
+// body minus every tool; throws std::runtime_error if the boolean fails.
+TopoDS_Shape Cut(const TopoDS_Shape& body, const std::vector<TopoDS_Shape>& tools);
+
+}  // namespace archimedes::datasets
