@@ -1,12 +1,16 @@
 # Pure compute kernels: no I/O, no global state. Each has a unit test in tests/unit.
 add_library(archimedes_kernels STATIC
   src/closest_point.cc
+  src/contacts.cc
+  src/depth_raster.cc
+  src/directions.cc
   src/embree_scene.cc
   src/geometry_types.cc
   src/interference.cc
   src/mesh_topology.cc
+  src/ray_sweep.cc
 )
 add_library(archimedes::kernels ALIAS archimedes_kernels)
 target_include_directories(archimedes_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(archimedes_kernels PUBLIC Eigen3::Eigen PRIVATE embree)
+target_link_libraries(archimedes_kernels PUBLIC Eigen3::Eigen opencv_core PRIVATE embree opencv_imgproc)
 archimedes_target_defaults(archimedes_kernels)

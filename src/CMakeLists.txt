@@ -44,6 +44,12 @@ archimedes_target_defaults(archimedes_checks)
 
 add_library(archimedes_outputs STATIC outputs/result_file.cc)
 add_library(archimedes::outputs ALIAS archimedes_outputs)
-target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::model
+target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::blocking archimedes::model
                                          PRIVATE hdf5::hdf5_cpp hdf5::hdf5 fmt::fmt)
 archimedes_target_defaults(archimedes_outputs)
+
+add_library(archimedes_blocking STATIC blocking/blocking_relation.cc blocking/removability.cc)
+add_library(archimedes::blocking ALIAS archimedes_blocking)
+target_link_libraries(archimedes_blocking PUBLIC archimedes::model archimedes::kernels
+                                          PRIVATE fmt::fmt)
+archimedes_target_defaults(archimedes_blocking)

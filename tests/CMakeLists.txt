@@ -31,3 +31,7 @@ target_link_libraries(readers_test PRIVATE archimedes::io archimedes::checks arc
 archimedes_test(cli_test integration/cli_test.cc)
 target_link_libraries(cli_test PRIVATE archimedes::datasets)
 add_dependencies(cli_test archimedes)
+
+archimedes_test(removability_test unit/removability_test.cc)
+target_link_libraries(removability_test PRIVATE archimedes::blocking archimedes::io archimedes::checks
+                                                archimedes::datasets archimedes::kernels)

@@ -39,6 +39,12 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("  warnings   {}{}\n", outcome.diagnostics.warnings().size(), codes);
   fmt::print("  interpenetrating pairs without a declared fit: {}\n",
              outcome.validation.interpenetrations.size());
+  const auto& r = outcome.removability;
+  fmt::print("  contacts   {} patches between {} liaison pairs\n", r.contacts.size(), r.liaisons.size());
+  fmt::print("  blocking   {} directions, {} blocked (direction, part, part) triples; raster "
+             "pixel {:.4g} {}, {} pair tests, {} settled by rays\n",
+             r.directions.size(), r.blocking.Count(), r.stats.pixel, a.units.name,
+             r.stats.pair_tests, r.stats.ambiguous);
   double total = 0;
   for (const auto& t : outcome.timings) total += t.seconds;
   fmt::print("  time       {:.2f} s\n", total);
@@ -86,6 +92,17 @@ int main(int argc, char** argv) {
                        "the tessellation deflection)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  std::string directions = "default";
+  plan_cmd->add_option("--directions", directions,
+                       "direction set: axes (the 6 axes), default (26-neighbourhood, contact "
+                       "normals and axes, declared directions), or N (default plus N evenly "
+                       "spread directions)")
+      ->capture_default_str();
+  plan_cmd->add_option("--raster-resolution", plan.removability.max_resolution,
+                       "depth-raster pixels across the assembly (finer pixels never go below "
+                       "half the contact tolerance)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 16384));
   plan_cmd->add_flag("--no-interference-check", no_interference,
                      "skip the search for interpenetrating parts");
 
@@ -103,6 +120,7 @@ int main(int argc, char** argv) {
       if (!anf.empty()) plan.load.anf = anf;
       if (!workcell.empty()) plan.load.workcell = workcell;
       plan.validation.check_interference = !no_interference;
+      plan.removability.directions = archimedes::DirectionSpec::Parse(directions);
       std::filesystem::path in(input);
       if (out_dir.empty()) {
         const std::string stem = in.has_stem() ? in.stem().string() : in.filename().string();

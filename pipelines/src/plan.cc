@@ -52,6 +52,11 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   p["relative_tolerance"] = request.validation.relative_tolerance;
   p["absolute_tolerance"] = request.validation.absolute_tolerance;
   p["interference_check"] = request.validation.check_interference;
+  p["directions"] = request.removability.directions.ToString();
+  p["raster_max_resolution"] = request.removability.max_resolution;
+  p["raster_pixel"] = outcome.removability.stats.pixel;
+  p["direction_angle"] = request.removability.direction_angle;
+  p["tangent_slack"] = request.removability.tangent_slack;
   p["declarations"] = outcome.assembly.declarations.sources;
   p["workcell"] = outcome.assembly.workcell.file;
   p["format"] = InputFormatName(outcome.assembly.format);
@@ -77,6 +82,11 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     return ValidateAssembly(outcome.assembly, request.validation, device, parallel,
                             outcome.diagnostics);
   });
+  RemovabilityOptions removability = request.removability;
+  removability.contact_tolerance = outcome.validation.contact_tolerance;
+  outcome.removability = clock.Run("removability", [&] {
+    return ComputeRemovability(outcome.assembly, removability, device, parallel);
+  });
   outcome.parameters_json = ParametersJson(request, outcome);
 
   clock.Run("write", [&] {
@@ -92,6 +102,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
                                     outcome.assembly.units.name, outcome.parameters_json});
     writer.WriteParts(outcome.assembly);
     writer.WriteValidation(outcome.validation, outcome.diagnostics);
+    writer.WriteRemovability(outcome.removability);
     // The write stage's own time is not known until it ends; timings hold the stages before.
     writer.WriteTimings(outcome.timings);
     writer.Commit();

@@ -46,6 +46,29 @@ void Array(H5::Group& group, const std::string& name, const std::vector<hsize_t>
   if (!values.empty()) set.write(values.data(), type);
 }
 
+void StringArrayAttribute(H5::H5Object& object, const std::string& name,
+                          const std::vector<std::string>& values) {
+  const H5::StrType type = VariableString();
+  const hsize_t dims[1] = {values.size()};
+  H5::Attribute attribute = object.createAttribute(name, type, H5::DataSpace(1, dims));
+  std::vector<const char*> pointers;
+  for (const std::string& v : values) pointers.push_back(v.c_str());
+  if (!values.empty()) attribute.write(type, pointers.data());
+}
+
+void DoubleAttribute(H5::H5Object& object, const std::string& name, double value) {
+  H5::Attribute attribute =
+      object.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
+  attribute.write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+
+void Vectors(H5::Group& group, const std::string& name, const std::vector<Vec3>& values) {
+  std::vector<double> flat;
+  flat.reserve(3 * values.size());
+  for (const Vec3& v : values) flat.insert(flat.end(), {v.x(), v.y(), v.z()});
+  Array(group, name, {values.size(), 3}, flat, H5::PredType::NATIVE_DOUBLE);
+}
+
 // H5::Exception is not a std::exception; convert at this module's border.
 template <typename Fn>
 void Guarded(const std::filesystem::path& file, const char* what, Fn&& fn) {
@@ -161,6 +184,70 @@ void ResultFileWriter::WriteValidation(const ValidationReport& report,
     Array(group, "degenerate_triangles_dropped", {n}, degenerate, H5::PredType::NATIVE_LLONG);
     Array(group, "boundary_edges", {n}, boundary, H5::PredType::NATIVE_LLONG);
     Array(group, "non_manifold_edges", {n}, non_manifold, H5::PredType::NATIVE_LLONG);
+  });
+}
+
+void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
+  Guarded(temporary_, "/contacts, /directions and /blocking", [&] {
+    H5::Group contacts = file_->h5.createGroup("/contacts");
+    const hsize_t c = r.contacts.size();
+    std::vector<int> pairs;
+    std::vector<std::string> types;
+    std::vector<double> area;
+    std::vector<Vec3> normal, axis, centroid, normals;
+    std::vector<double> normal_area;
+    std::vector<long long> offsets = {0};
+    for (const Contact& contact : r.contacts) {
+      pairs.push_back(contact.part_a);
+      pairs.push_back(contact.part_b);
+      types.push_back(kernels::ContactTypeName(contact.patch.type));
+      area.push_back(contact.patch.area);
+      normal.push_back(contact.patch.normal);
+      axis.push_back(contact.patch.axis);
+      centroid.push_back(contact.patch.centroid);
+      for (const auto& cluster : contact.patch.normals) {
+        normals.push_back(cluster.normal);
+        normal_area.push_back(cluster.area);
+      }
+      offsets.push_back(static_cast<long long>(normals.size()));
+    }
+    Array(contacts, "pairs", {c, 2}, pairs, H5::PredType::NATIVE_INT);
+    Strings(contacts, "type", types);
+    Array(contacts, "area", {c}, area, H5::PredType::NATIVE_DOUBLE);
+    Vectors(contacts, "normal", normal);
+    Vectors(contacts, "axis", axis);
+    Vectors(contacts, "centroid", centroid);
+    Array(contacts, "normal_offset", {offsets.size()}, offsets, H5::PredType::NATIVE_LLONG);
+    Vectors(contacts, "normals", normals);
+    Array(contacts, "normal_area", {normal_area.size()}, normal_area, H5::PredType::NATIVE_DOUBLE);
+    std::vector<int> liaisons;
+    for (const auto& [a, b] : r.liaisons) liaisons.insert(liaisons.end(), {a, b});
+    Array(contacts, "liaisons", {r.liaisons.size(), 2}, liaisons, H5::PredType::NATIVE_INT);
+
+    H5::Group root = file_->h5.openGroup("/");
+    Vectors(root, "directions", r.directions);
+    H5::DataSet directions = file_->h5.openDataSet("/directions");
+    std::vector<std::string> origins;
+    for (DirectionOrigin o : r.direction_origins) origins.push_back(DirectionOriginName(o));
+    StringArrayAttribute(directions, "origin", origins);
+
+    const hsize_t dims[3] = {static_cast<hsize_t>(r.blocking.directions()),
+                             static_cast<hsize_t>(r.blocking.parts()),
+                             static_cast<hsize_t>(r.blocking.parts())};
+    H5::DSetCreatPropList properties;
+    if (dims[0] * dims[1] * dims[2] > 0) {
+      const hsize_t chunk[3] = {1, dims[1], dims[2]};
+      properties.setChunk(3, chunk);
+      properties.setDeflate(4);
+    }
+    H5::DataSet blocking = file_->h5.createDataSet("/blocking", H5::PredType::NATIVE_UINT8,
+                                                   H5::DataSpace(3, dims), properties);
+    const std::vector<std::uint8_t> dense = r.blocking.Dense();
+    if (!dense.empty()) blocking.write(dense.data(), H5::PredType::NATIVE_UINT8);
+    DoubleAttribute(blocking, "raster_pixel", r.stats.pixel);
+    DoubleAttribute(blocking, "renders", static_cast<double>(r.stats.renders));
+    DoubleAttribute(blocking, "pair_tests", static_cast<double>(r.stats.pair_tests));
+    DoubleAttribute(blocking, "ambiguous_settled_by_rays", static_cast<double>(r.stats.ambiguous));
   });
 }
 

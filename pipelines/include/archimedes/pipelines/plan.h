@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
 #include "archimedes/core/diagnostics.h"
 #include "archimedes/io/assembly_loader.h"
@@ -17,6 +18,7 @@ namespace archimedes::pipelines {
 struct PlanRequest {
   io::LoadRequest load;
   ValidationOptions validation;
+  RemovabilityOptions removability;  // contact_tolerance is taken from validation
   std::filesystem::path out_dir;
   int threads = 0;  // 0: all hardware threads
   // Called at the start of each stage (for progress on a terminal); may be empty.
@@ -26,6 +28,7 @@ struct PlanRequest {
 struct PlanOutcome {
   Assembly assembly;
   ValidationReport validation;
+  RemovabilityResult removability;
   Diagnostics diagnostics;
   std::vector<StageTiming> timings;
   std::string parameters_json;

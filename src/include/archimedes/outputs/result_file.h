@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
 #include "archimedes/core/diagnostics.h"
 #include "archimedes/model/assembly.h"
@@ -38,6 +39,8 @@ class ResultFileWriter {
   void WriteHeader(const ResultHeader& header);
   void WriteParts(const Assembly& assembly);
   void WriteValidation(const ValidationReport& report, const Diagnostics& diagnostics);
+  // /contacts, /directions and /blocking.
+  void WriteRemovability(const RemovabilityResult& removability);
   void WriteTimings(const std::vector<StageTiming>& timings);
 
   // Closes the file and renames it to its final name.

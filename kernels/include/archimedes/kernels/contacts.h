@@ -1,0 +1,55 @@
+// Contacts between two parts: near-coincident, opposed surface regions within a tolerance,
+// found with Embree point queries, grouped into patches, each with clustered normals, an area
+// estimate and a type from the seed's table 1.
+#pragma once
+
+#include <vector>
+
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/geometry_types.h"
+
+namespace archimedes::kernels {
+
+enum class ContactType : unsigned char {
+  kPlanePlane = 0,
+  kPlaneCylinder = 1,
+  kPlaneSphere = 2,
+  kCylinderCylinder = 3,
+  kOther = 4,
+};
+const char* ContactTypeName(ContactType type);
+
+enum class SurfaceKind : unsigned char { kPlane, kCylinder, kSphere, kOther };
+
+struct ContactRequest {
+  double tolerance = 0.0;          // surfaces closer than this are in contact
+  double opposed_angle = 0.5236;   // normals must be opposed within this (30 degrees)
+  int samples_per_box_edge = 48;   // sample spacing = overlap-box diagonal / this
+  int max_subdivisions = 48;       // per triangle edge
+  double cluster_angle = 0.0349;   // normals within 2 degrees share a cluster
+};
+
+struct NormalCluster {
+  Vec3 normal = Vec3::Zero();  // unit, from a into b
+  double area = 0.0;
+};
+
+struct ContactPatch {
+  ContactType type = ContactType::kOther;
+  SurfaceKind kind_a = SurfaceKind::kOther, kind_b = SurfaceKind::kOther;
+  Vec3 normal = Vec3::Zero();   // area-weighted mean, from a into b (unit; zero if it cancels)
+  Vec3 axis = Vec3::Zero();     // cylinder axis when a side is cylindrical, else zero
+  Vec3 centroid = Vec3::Zero();
+  double area = 0.0;
+  std::vector<NormalCluster> normals;  // every contact normal of the patch, clustered
+};
+
+struct PairContacts {
+  std::vector<ContactPatch> patches;  // largest area first
+  bool empty() const { return patches.empty(); }
+};
+
+PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
+                          const ContactRequest& request);
+
+}  // namespace archimedes::kernels

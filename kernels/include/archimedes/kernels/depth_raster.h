@@ -1,0 +1,63 @@
+// The seed's z-buffer test (report 2.4.2), in software: each part is projected orthographically
+// along a direction d onto the plane normal to d, keeping per pixel the nearest and farthest
+// depth x.d. Part a moving along +d hits b iff on some line parallel to d b has material
+// beyond a's nearest point: max_b > min_a.
+#pragma once
+
+#include <opencv2/core/mat.hpp>
+#include <span>
+
+#include "archimedes/kernels/geometry_types.h"
+
+namespace archimedes::kernels {
+
+// The pixel grid of one direction, shared by every part so footprints line up.
+struct RasterFrame {
+  Vec3 direction = Vec3::UnitZ(), u = Vec3::UnitX(), v = Vec3::UnitY();
+  double pixel = 1.0;                   // world length of a pixel side
+  double u_origin = 0.0, v_origin = 0.0;  // world (u, v) of pixel (0, 0)'s corner
+  int width = 0, height = 0;
+};
+
+// A frame covering `scene` (the bounds of every part) with square pixels of side `pixel`.
+RasterFrame MakeRasterFrame(const Vec3& direction, const Bounds& scene, double pixel);
+
+// One part's footprint in a frame: the rectangle [x0, x0 + cols) x [y0, y0 + rows) of pixels.
+struct DepthImage {
+  int x0 = 0, y0 = 0;
+  // Depths sampled at pixel centres (+inf / -inf where the centre is not covered).
+  cv::Mat1f front, back;
+  // Conservative bounds of the depths over each pixel square (+inf / -inf where untouched).
+  cv::Mat1f lower, upper;
+  // Pixels whose centres are covered and lie at least `margin` pixels inside the footprint.
+  cv::Mat1b core;
+  float depth_min = 0, depth_max = 0;  // over the whole part
+
+  int cols() const { return front.cols; }
+  int rows() const { return front.rows; }
+};
+
+// Renders a closed mesh. margin_pixels >= 1 erodes the core so that parts touching along a
+// face parallel to d (sliding contact) share no core pixel.
+DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
+                       std::span<const Triangle> triangles, int margin_pixels);
+
+enum class RasterVerdict : unsigned char { kFree = 0, kBlocked = 1, kAmbiguous = 2 };
+
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open, frame pixels
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+struct RasterPairResult {
+  RasterVerdict a_moves = RasterVerdict::kFree;  // a moving along +d, b fixed
+  RasterVerdict b_moves = RasterVerdict::kFree;  // b moving along +d, a fixed
+  PixelRect overlap;  // where the footprints' conservative coverage overlaps
+};
+
+// kBlocked: some core pixel of both has the obstacle's far depth beyond the mover's near depth
+// by more than `tolerance`. kFree: even the conservative bounds leave the obstacle behind the
+// mover everywhere. Otherwise kAmbiguous, for an exact check to settle.
+RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, double tolerance);
+
+}  // namespace archimedes::kernels

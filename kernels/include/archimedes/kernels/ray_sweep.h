@@ -1,0 +1,36 @@
+// Exact sweep checks with Embree: does part a, translated along d to infinity, pass through
+// part b? Sample points on a's surface, pulled into a by `inset`, cast rays along d against b;
+// sample points of b, pulled into b, cast rays along -d against a. The inset makes touching
+// and sliding contacts (and tessellation gaps below it) free, as the definition requires.
+#pragma once
+
+#include <optional>
+
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/geometry_types.h"
+
+namespace archimedes::kernels {
+
+struct SweepRequest {
+  Vec3 direction = Vec3::UnitZ();  // unit
+  double inset = 0.0;              // how far samples are pulled inside their part
+  double spacing = 1.0;            // target distance between samples on a triangle
+  int max_subdivisions = 24;       // per triangle edge
+  // When set, only samples whose projection (p.u, p.v) lies in [u0, u1] x [v0, v1] are cast:
+  // the region where the footprints can overlap.
+  struct Window {
+    Vec3 u, v;
+    double u0, u1, v0, v1;
+  };
+  std::optional<Window> window;
+};
+
+// True iff a moving along request.direction hits b.
+bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request);
+
+// True iff the segment from `point` along `direction` (unit) for `length` hits the scene:
+// the visibility ray for welds and tools.
+bool RayBlocked(const TriangleScene& scene, const Vec3& point, const Vec3& direction,
+                double length = std::numeric_limits<double>::infinity());
+
+}  // namespace archimedes::kernels

@@ -1,0 +1,247 @@
+#include "archimedes/kernels/contacts.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <map>
+#include <unordered_map>
+
+namespace archimedes::kernels {
+
+const char* ContactTypeName(ContactType type) {
+  switch (type) {
+    case ContactType::kPlanePlane: return "plane-plane";
+    case ContactType::kPlaneCylinder: return "plane-cylinder";
+    case ContactType::kPlaneSphere: return "plane-sphere";
+    case ContactType::kCylinderCylinder: return "cylinder-cylinder";
+    case ContactType::kOther: return "other";
+  }
+  return "other";
+}
+
+namespace {
+
+struct Sample {
+  Vec3 point;
+  Vec3 normal_a;  // a's outward normal: from a into b
+  Vec3 normal_b;  // b's outward normal
+  double area;
+  std::uint32_t triangle_a, triangle_b;
+};
+
+Vec3 TriangleNormal(std::span<const Vec3> v, const Triangle& t) {
+  const Vec3 n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
+  const double length = n.norm();
+  return length > 0 ? Vec3(n / length) : Vec3::Zero();
+}
+
+// Samples `surface` in `box`, keeping points within tolerance of `other` whose normals oppose.
+void Collect(const TriangleScene& surface, const TriangleScene& other, const Bounds& box,
+             double spacing, const ContactRequest& request, bool surface_is_a,
+             std::vector<Sample>& out) {
+  const auto v = surface.vertices();
+  const double cos_opposed = std::cos(request.opposed_angle);
+  const auto triangles = surface.triangles();
+  for (std::uint32_t ti = 0; ti < triangles.size(); ++ti) {
+    const Triangle& t = triangles[ti];
+    Bounds tb;
+    for (std::uint32_t i : t) tb.Extend(v[i]);
+    if (!tb.Overlaps(box)) continue;
+    const Vec3 n = TriangleNormal(v, t);
+    if (n.isZero()) continue;
+    const Vec3 &a = v[t[0]], &b = v[t[1]], &c = v[t[2]];
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int k = std::clamp(static_cast<int>(std::ceil(longest / spacing)), 1,
+                             request.max_subdivisions);
+    const double area = 0.5 * (b - a).cross(c - a).norm() / ((k + 1) * (k + 2) / 2);
+    for (int i = 0; i <= k; ++i) {
+      for (int j = 0; j <= k - i; ++j) {
+        const double s = (i + 1.0 / 3.0) / (k + 1.0), r = (j + 1.0 / 3.0) / (k + 1.0);
+        const Vec3 p = a + s * (b - a) + r * (c - a);
+        if (!box.Contains(p)) continue;
+        const ClosestPoint q = other.Closest(p, request.tolerance);
+        if (!q.found) continue;
+        const Vec3 m = TriangleNormal(other.vertices(), other.triangles()[q.triangle]);
+        if (n.dot(m) > -cos_opposed) continue;
+        if (surface_is_a) {
+          out.push_back({p, n, m, area, ti, q.triangle});
+        } else {
+          out.push_back({q.point, m, n, area, q.triangle, ti});
+        }
+      }
+    }
+  }
+}
+
+// Union-find over sample indices.
+struct Groups {
+  std::vector<int> parent;
+  explicit Groups(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int Find(int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void Join(int a, int b) {
+    a = Find(a);
+    b = Find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+SurfaceKind Classify(const std::vector<Vec3>& normals, const std::vector<double>& weights,
+                     const std::vector<Vec3>& points, Vec3& axis) {
+  constexpr double kFlat = 0.0523;  // 3 degrees
+  Vec3 mean = Vec3::Zero();
+  for (std::size_t i = 0; i < normals.size(); ++i) mean += weights[i] * normals[i];
+  if (mean.norm() > 0) mean.normalize();
+  double worst = 0;
+  for (const Vec3& n : normals) worst = std::max(worst, std::acos(std::clamp(n.dot(mean), -1.0, 1.0)));
+  if (worst <= kFlat && mean.norm() > 0) return SurfaceKind::kPlane;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  double total = 0;
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    scatter += weights[i] * normals[i] * normals[i].transpose();
+    total += weights[i];
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter / std::max(total, 1e-300));
+  // All normals nearly perpendicular to one axis: a cylinder (or cone-free revolution).
+  double off_axis = 0;
+  for (const Vec3& n : normals) off_axis = std::max(off_axis, std::abs(n.dot(eig.eigenvectors().col(0))));
+  if (off_axis <= std::sin(kFlat)) {
+    axis = eig.eigenvectors().col(0).normalized();
+    // Deterministic sign: largest component positive.
+    int k = 0;
+    axis.cwiseAbs().maxCoeff(&k);
+    if (axis[k] < 0) axis = -axis;
+    return SurfaceKind::kCylinder;
+  }
+  // Normal lines through a common centre: a sphere. Least-squares point nearest every line.
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Vec3 rhs = Vec3::Zero();
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const Eigen::Matrix3d proj = Eigen::Matrix3d::Identity() - normals[i] * normals[i].transpose();
+    A += proj;
+    rhs += proj * points[i];
+  }
+  const Vec3 centre = A.ldlt().solve(rhs);
+  double radius = 0, spread = 0;
+  for (const Vec3& p : points) radius += (p - centre).norm();
+  radius /= std::max<std::size_t>(1, points.size());
+  for (const Vec3& p : points) spread = std::max(spread, std::abs((p - centre).norm() - radius));
+  if (std::isfinite(radius) && radius > 0 && spread <= 0.05 * radius) return SurfaceKind::kSphere;
+  return SurfaceKind::kOther;
+}
+
+ContactType PairType(SurfaceKind a, SurfaceKind b) {
+  if (a > b) std::swap(a, b);
+  if (a == SurfaceKind::kPlane && b == SurfaceKind::kPlane) return ContactType::kPlanePlane;
+  if (a == SurfaceKind::kPlane && b == SurfaceKind::kCylinder) return ContactType::kPlaneCylinder;
+  if (a == SurfaceKind::kPlane && b == SurfaceKind::kSphere) return ContactType::kPlaneSphere;
+  if (a == SurfaceKind::kCylinder && b == SurfaceKind::kCylinder) return ContactType::kCylinderCylinder;
+  return ContactType::kOther;
+}
+
+}  // namespace
+
+PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
+                          const ContactRequest& request) {
+  PairContacts out;
+  const Bounds box = Bounds::Of(a.vertices())
+                         .Inflated(request.tolerance)
+                         .Intersection(Bounds::Of(b.vertices()).Inflated(request.tolerance));
+  if (box.empty()) return out;
+  const double spacing = std::max(box.diagonal() / request.samples_per_box_edge, 1e-12);
+  std::vector<Sample> samples;
+  Collect(a, b, box, spacing, request, true, samples);
+  Collect(b, a, box, spacing, request, false, samples);
+  if (samples.empty()) return out;
+
+  // Patches: connected regions of contact triangles. Nodes are the triangles of a (first) and
+  // of b (offset by a's count); a sample joins its two triangles, and contact triangles of one
+  // part that share a vertex join when their normals differ by less than 40 degrees (so a
+  // tessellated cylinder stays one patch and a box's faces do not).
+  const auto na = static_cast<std::uint32_t>(a.triangles().size());
+  std::vector<std::uint32_t> nodes;
+  for (const Sample& smp : samples) {
+    nodes.push_back(smp.triangle_a);
+    nodes.push_back(na + smp.triangle_b);
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  const auto node_of = [&](std::uint32_t id) {
+    return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), id) - nodes.begin());
+  };
+  Groups groups(nodes.size());
+  for (const Sample& smp : samples) groups.Join(node_of(smp.triangle_a), node_of(na + smp.triangle_b));
+  const double cos_link = std::cos(0.698);
+  const auto link_side = [&](const TriangleScene& scene, std::uint32_t offset) {
+    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> by_vertex;
+    for (std::uint32_t id : nodes) {
+      if (id < offset || id >= offset + scene.triangles().size()) continue;
+      for (std::uint32_t vtx : scene.triangles()[id - offset]) by_vertex[vtx].push_back(id - offset);
+    }
+    for (const auto& [vtx, list] : by_vertex) {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const Vec3 ni = TriangleNormal(scene.vertices(), scene.triangles()[list[i]]);
+        for (std::size_t j = i + 1; j < list.size(); ++j) {
+          if (ni.dot(TriangleNormal(scene.vertices(), scene.triangles()[list[j]])) >= cos_link) {
+            groups.Join(node_of(offset + list[i]), node_of(offset + list[j]));
+          }
+        }
+      }
+    }
+  };
+  link_side(a, 0);
+  link_side(b, na);
+  std::map<int, std::vector<int>> members;
+  for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
+    members[groups.Find(node_of(samples[i].triangle_a))].push_back(i);
+  }
+
+  const double cos_cluster = std::cos(request.cluster_angle);
+  for (const auto& [root, indices] : members) {
+    ContactPatch patch;
+    std::vector<Vec3> normals_a, normals_b, points;
+    std::vector<double> weights;
+    for (int i : indices) {
+      const Sample& s = samples[i];
+      Vec3 n = s.normal_a - s.normal_b;
+      n = n.norm() > 0 ? Vec3(n.normalized()) : s.normal_a;
+      patch.area += s.area;
+      patch.normal += s.area * n;
+      patch.centroid += s.area * s.point;
+      normals_a.push_back(s.normal_a);
+      normals_b.push_back(s.normal_b);
+      points.push_back(s.point);
+      weights.push_back(s.area);
+      // Greedy clustering in sample order (deterministic).
+      bool placed = false;
+      for (NormalCluster& c : patch.normals) {
+        if (c.normal.dot(n) >= cos_cluster) {
+          c.area += s.area;
+          placed = true;
+          break;
+        }
+      }
+      if (!placed) patch.normals.push_back({n, s.area});
+    }
+    // Both sides of a contact see the same region once: the two sampling passes double it.
+    patch.area *= 0.5;
+    for (NormalCluster& c : patch.normals) c.area *= 0.5;
+    patch.centroid /= std::max(2.0 * patch.area, 1e-300);
+    if (patch.normal.norm() > 1e-12) patch.normal.normalize();
+    Vec3 axis_a = Vec3::Zero(), axis_b = Vec3::Zero();
+    patch.kind_a = Classify(normals_a, weights, points, axis_a);
+    patch.kind_b = Classify(normals_b, weights, points, axis_b);
+    patch.type = PairType(patch.kind_a, patch.kind_b);
+    patch.axis = patch.kind_a == SurfaceKind::kCylinder ? axis_a : axis_b;
+    out.patches.push_back(std::move(patch));
+  }
+  std::stable_sort(out.patches.begin(), out.patches.end(),
+                   [](const ContactPatch& x, const ContactPatch& y) { return x.area > y.area; });
+  return out;
+}
+
+}  // namespace archimedes::kernels

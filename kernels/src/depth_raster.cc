@@ -1,0 +1,214 @@
+#include "archimedes/kernels/depth_raster.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "archimedes/kernels/directions.h"
+
+namespace archimedes::kernels {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Projected {
+  double x, y, depth;
+};
+
+// The x-extent of the triangle's intersection with the horizontal strip [y0, y1] (pixel
+// coordinates); false if they do not meet. Exact: the extremes lie at vertices inside the strip
+// or where edges cross its two lines.
+bool StripExtent(const Projected (&t)[3], double y0, double y1, double& xmin, double& xmax) {
+  xmin = std::numeric_limits<double>::infinity();
+  xmax = -xmin;
+  for (int e = 0; e < 3; ++e) {
+    const Projected& p = t[e];
+    const Projected& q = t[(e + 1) % 3];
+    if (p.y >= y0 && p.y <= y1) {
+      xmin = std::min(xmin, p.x);
+      xmax = std::max(xmax, p.x);
+    }
+    for (double line : {y0, y1}) {
+      if ((p.y - line) * (q.y - line) < 0) {
+        const double x = p.x + (q.x - p.x) * (line - p.y) / (q.y - p.y);
+        xmin = std::min(xmin, x);
+        xmax = std::max(xmax, x);
+      }
+    }
+  }
+  return xmin <= xmax;
+}
+
+}  // namespace
+
+RasterFrame MakeRasterFrame(const Vec3& direction, const Bounds& scene, double pixel) {
+  RasterFrame frame;
+  frame.direction = direction.normalized();
+  OrthonormalFrame(frame.direction, frame.u, frame.v);
+  frame.pixel = pixel;
+  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 corner(c & 1 ? scene.max.x() : scene.min.x(), c & 2 ? scene.max.y() : scene.min.y(),
+                      c & 4 ? scene.max.z() : scene.min.z());
+    umin = std::min(umin, corner.dot(frame.u));
+    umax = std::max(umax, corner.dot(frame.u));
+    vmin = std::min(vmin, corner.dot(frame.v));
+    vmax = std::max(vmax, corner.dot(frame.v));
+  }
+  // Two pixels of border so every footprint has an uncovered rim.
+  frame.u_origin = umin - 2 * pixel;
+  frame.v_origin = vmin - 2 * pixel;
+  frame.width = static_cast<int>(std::ceil((umax - umin) / pixel)) + 4;
+  frame.height = static_cast<int>(std::ceil((vmax - vmin) / pixel)) + 4;
+  return frame;
+}
+
+DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
+                       std::span<const Triangle> triangles, int margin_pixels) {
+  DepthImage image;
+  std::vector<Projected> projected(vertices.size());
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+  double dmin = xmin, dmax = -xmin;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const Vec3& p = vertices[i];
+    projected[i] = {(p.dot(frame.u) - frame.u_origin) / frame.pixel,
+                    (p.dot(frame.v) - frame.v_origin) / frame.pixel, p.dot(frame.direction)};
+  }
+  for (const Triangle& t : triangles) {
+    for (std::uint32_t i : t) {
+      xmin = std::min(xmin, projected[i].x);
+      xmax = std::max(xmax, projected[i].x);
+      ymin = std::min(ymin, projected[i].y);
+      ymax = std::max(ymax, projected[i].y);
+      dmin = std::min(dmin, projected[i].depth);
+      dmax = std::max(dmax, projected[i].depth);
+    }
+  }
+  if (triangles.empty()) return image;
+  image.x0 = static_cast<int>(std::floor(xmin)) - 1;
+  image.y0 = static_cast<int>(std::floor(ymin)) - 1;
+  const int cols = static_cast<int>(std::floor(xmax)) + 2 - image.x0;
+  const int rows = static_cast<int>(std::floor(ymax)) + 2 - image.y0;
+  image.front = cv::Mat1f(rows, cols, kInf);
+  image.back = cv::Mat1f(rows, cols, -kInf);
+  image.lower = cv::Mat1f(rows, cols, kInf);
+  image.upper = cv::Mat1f(rows, cols, -kInf);
+  image.depth_min = static_cast<float>(dmin);
+  image.depth_max = static_cast<float>(dmax);
+
+  for (const Triangle& tri : triangles) {
+    Projected t[3] = {projected[tri[0]], projected[tri[1]], projected[tri[2]]};
+    for (Projected& p : t) {
+      p.x -= image.x0;
+      p.y -= image.y0;
+    }
+    const double tmin = std::min({t[0].depth, t[1].depth, t[2].depth});
+    const double tmax = std::max({t[0].depth, t[1].depth, t[2].depth});
+    const int by0 = std::max(0, static_cast<int>(std::floor(std::min({t[0].y, t[1].y, t[2].y}))));
+    const int by1 = std::min(rows - 1, static_cast<int>(std::floor(std::max({t[0].y, t[1].y, t[2].y}))));
+    // Signed doubled area and the depth plane's gradient in pixel coordinates.
+    const double area = (t[1].x - t[0].x) * (t[2].y - t[0].y) - (t[2].x - t[0].x) * (t[1].y - t[0].y);
+    const bool flat = std::abs(area) < 1e-12;  // seen edge-on: no plane to interpolate
+    double gx = 0, gy = 0;
+    if (!flat) {
+      gx = ((t[1].depth - t[0].depth) * (t[2].y - t[0].y) - (t[2].depth - t[0].depth) * (t[1].y - t[0].y)) / area;
+      gy = ((t[2].depth - t[0].depth) * (t[1].x - t[0].x) - (t[1].depth - t[0].depth) * (t[2].x - t[0].x)) / area;
+    }
+    const auto plane = [&](double x, double y) { return t[0].depth + gx * (x - t[0].x) + gy * (y - t[0].y); };
+    for (int y = by0; y <= by1; ++y) {
+      float* front = image.front[y];
+      float* back = image.back[y];
+      float* lower = image.lower[y];
+      float* upper = image.upper[y];
+      double sx0, sx1;
+      if (!StripExtent(t, y, y + 1, sx0, sx1)) continue;
+      const int cx0 = std::max(0, static_cast<int>(std::floor(sx0)));
+      const int cx1 = std::min(cols - 1, static_cast<int>(std::floor(sx1)));
+      for (int x = cx0; x <= cx1; ++x) {
+        // Conservative depth bounds over the pixel square.
+        double lo = tmin, hi = tmax;
+        if (!flat) {
+          const double c00 = plane(x, y), c10 = plane(x + 1, y), c01 = plane(x, y + 1),
+                       c11 = plane(x + 1, y + 1);
+          lo = std::max(tmin, std::min({c00, c10, c01, c11}));
+          hi = std::min(tmax, std::max({c00, c10, c01, c11}));
+        }
+        lower[x] = std::min(lower[x], static_cast<float>(lo));
+        upper[x] = std::max(upper[x], static_cast<float>(hi));
+      }
+      if (flat) continue;
+      // Pixel centres on the row's centre line inside the triangle, edges inclusive (a hair
+      // wider) so a closed mesh leaves no cracks.
+      const double cy = y + 0.5;
+      double lx, rx;
+      if (!StripExtent(t, cy, cy, lx, rx)) continue;
+      const double hair = 1e-7;
+      const int px0 = std::max(0, static_cast<int>(std::ceil(lx - 0.5 - hair)));
+      const int px1 = std::min(cols - 1, static_cast<int>(std::floor(rx - 0.5 + hair)));
+      for (int x = px0; x <= px1; ++x) {
+        const float depth = static_cast<float>(std::clamp(plane(x + 0.5, cy), tmin, tmax));
+        front[x] = std::min(front[x], depth);
+        back[x] = std::max(back[x], depth);
+      }
+    }
+  }
+  cv::Mat1b covered = image.front < kInf;
+  covered /= 255;
+  const int m = std::max(1, margin_pixels);
+  cv::erode(covered, image.core, cv::getStructuringElement(cv::MORPH_RECT, {2 * m + 1, 2 * m + 1}),
+            cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  return image;
+}
+
+RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, double tolerance) {
+  RasterPairResult result;
+  if (a.front.empty() || b.front.empty()) return result;
+  PixelRect& r = result.overlap;
+  r.x0 = std::max(a.x0, b.x0);
+  r.y0 = std::max(a.y0, b.y0);
+  r.x1 = std::min(a.x0 + a.cols(), b.x0 + b.cols());
+  r.y1 = std::min(a.y0 + a.rows(), b.y0 + b.rows());
+  if (r.empty()) return result;
+  const float tol = static_cast<float>(tolerance);
+  // Nothing of the obstacle lies beyond the mover's nearest point: free without looking.
+  const bool a_can_hit = b.depth_max > a.depth_min;
+  const bool b_can_hit = a.depth_max > b.depth_min;
+  bool a_strong = false, b_strong = false, a_weak = false, b_weak = false;
+  for (int y = r.y0; y < r.y1 && (a_can_hit || b_can_hit); ++y) {
+    const int ya = y - a.y0, yb = y - b.y0;
+    const float* af = a.front[ya];
+    const float* ab = a.back[ya];
+    const float* al = a.lower[ya];
+    const float* au = a.upper[ya];
+    const unsigned char* ac = a.core[ya];
+    const float* bf = b.front[yb];
+    const float* bb = b.back[yb];
+    const float* bl = b.lower[yb];
+    const float* bu = b.upper[yb];
+    const unsigned char* bc = b.core[yb];
+    for (int x = r.x0; x < r.x1; ++x) {
+      const int xa = x - a.x0, xb = x - b.x0;
+      if (ac[xa] && bc[xb]) {
+        a_strong |= bb[xb] - af[xa] > tol;
+        b_strong |= ab[xa] - bf[xb] > tol;
+      }
+      // Touched by both: the conservative bounds decide whether an exact check is needed.
+      if (au[xa] >= al[xa] && bu[xb] >= bl[xb]) {
+        a_weak |= bu[xb] > al[xa];
+        b_weak |= au[xa] > bl[xb];
+      }
+    }
+  }
+  const auto verdict = [&](bool can_hit, bool strong, bool weak) {
+    if (!can_hit) return RasterVerdict::kFree;
+    if (strong) return RasterVerdict::kBlocked;
+    return weak ? RasterVerdict::kAmbiguous : RasterVerdict::kFree;
+  };
+  result.a_moves = verdict(a_can_hit, a_strong, a_weak);
+  result.b_moves = verdict(b_can_hit, b_strong, b_weak);
+  return result;
+}
+
+}  // namespace archimedes::kernels

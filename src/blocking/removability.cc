@@ -1,0 +1,309 @@
+#include "archimedes/blocking/removability.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "archimedes/core/error.h"
+#include "archimedes/kernels/depth_raster.h"
+#include "archimedes/kernels/directions.h"
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/ray_sweep.h"
+
+namespace archimedes {
+
+namespace {
+
+using kernels::RasterVerdict;
+
+// Pairs (a < b) whose bounds, inflated by `margin`, overlap; sorted.
+std::vector<std::pair<int, int>> NearPairs(const std::vector<Part>& parts, double margin) {
+  std::vector<int> order(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int x, int y) {
+    return parts[x].bounds.min.x() < parts[y].bounds.min.x() ||
+           (parts[x].bounds.min.x() == parts[y].bounds.min.x() && x < y);
+  });
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Bounds& bi = parts[order[i]].bounds;
+    for (std::size_t j = i + 1; j < order.size(); ++j) {
+      const Bounds& bj = parts[order[j]].bounds;
+      if (bj.min.x() > bi.max.x() + 2 * margin) break;
+      if (bi.Overlaps(bj, 2 * margin)) {
+        pairs.emplace_back(std::min(order[i], order[j]), std::max(order[i], order[j]));
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+// Pairs whose footprints' rectangles overlap in one direction's frame; sorted.
+std::vector<std::pair<int, int>> OverlappingFootprints(
+    const std::vector<kernels::DepthImage>& images) {
+  std::vector<int> order;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    if (!images[i].front.empty()) order.push_back(static_cast<int>(i));
+  }
+  std::sort(order.begin(), order.end(), [&](int x, int y) {
+    return images[x].x0 < images[y].x0 || (images[x].x0 == images[y].x0 && x < y);
+  });
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const auto& a = images[order[i]];
+    for (std::size_t j = i + 1; j < order.size(); ++j) {
+      const auto& b = images[order[j]];
+      if (b.x0 >= a.x0 + a.cols()) break;
+      if (b.y0 < a.y0 + a.rows() && a.y0 < b.y0 + b.rows()) {
+        pairs.emplace_back(std::min(order[i], order[j]), std::max(order[i], order[j]));
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+struct FitRule {
+  std::vector<Vec3> removal;  // directions in which part_a may leave part_b
+};
+
+}  // namespace
+
+DirectionSpec DirectionSpec::Parse(const std::string& text) {
+  if (text == "axes") return {Kind::kAxes, 0};
+  if (text == "default") return {Kind::kDefault, 0};
+  int n = 0;
+  std::size_t used = 0;
+  try {
+    n = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || used == 0 || n < 1 || n > 100000) {
+    throw InputError("--directions", 0,
+                     fmt::format("'{}' is not axes, default, or a number of extra directions "
+                                 "from 1 to 100000",
+                                 text));
+  }
+  return {Kind::kFibonacci, n};
+}
+
+std::string DirectionSpec::ToString() const {
+  switch (kind) {
+    case Kind::kAxes: return "axes";
+    case Kind::kDefault: return "default";
+    case Kind::kFibonacci: return std::to_string(count);
+  }
+  return "default";
+}
+
+const char* DirectionOriginName(DirectionOrigin origin) {
+  switch (origin) {
+    case DirectionOrigin::kAxis: return "axis";
+    case DirectionOrigin::kNeighbourhood: return "neighbourhood";
+    case DirectionOrigin::kContact: return "contact";
+    case DirectionOrigin::kDeclared: return "declared";
+    case DirectionOrigin::kFibonacci: return "fibonacci";
+  }
+  return "?";
+}
+
+RemovabilityResult ComputeRemovability(const Assembly& assembly,
+                                       const RemovabilityOptions& options,
+                                       const kernels::EmbreeDevice& device,
+                                       ParallelContext& parallel) {
+  RemovabilityResult result;
+  const auto& parts = assembly.parts;
+  const int n = static_cast<int>(parts.size());
+  const double tol = options.contact_tolerance;
+
+  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes(n);
+  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      scenes[i] = std::make_unique<kernels::TriangleScene>(device, parts[i].mesh.vertices,
+                                                           parts[i].mesh.triangles);
+    }
+  });
+
+  // Contacts and the liaison graph.
+  const std::vector<std::pair<int, int>> near = NearPairs(parts, tol);
+  result.stats.contact_pairs = near.size();
+  std::vector<kernels::PairContacts> found(near.size());
+  kernels::ContactRequest contact_request;
+  contact_request.tolerance = tol;
+  parallel.ParallelFor(near.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      found[i] = kernels::FindContacts(*scenes[near[i].first], *scenes[near[i].second],
+                                       contact_request);
+    }
+  });
+  std::map<std::pair<int, int>, bool> is_liaison;
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    for (const kernels::ContactPatch& patch : found[i].patches) {
+      result.contacts.push_back(Contact{near[i].first, near[i].second, patch});
+    }
+    if (!found[i].empty()) is_liaison[near[i]] = true;
+  }
+
+  // Declared fits: explicit instances always apply; "every instance" names apply to the pairs
+  // that are near each other (the seed: all instances of contacts between the named parts).
+  std::map<std::pair<int, int>, FitRule> fits;  // keyed (mover, fixed)
+  const auto near_set = [&](int a, int b) {
+    return std::binary_search(near.begin(), near.end(), std::pair{std::min(a, b), std::max(a, b)});
+  };
+  for (const ResolvedFit& fit : assembly.declarations.fits) {
+    if (fit.from_bare_name && !near_set(fit.part_a, fit.part_b)) continue;
+    // a approaches b along d: in disassembly a leaves b along -d, and b leaves a along +d.
+    fits[{fit.part_a, fit.part_b}].removal.push_back(-fit.direction);
+    fits[{fit.part_b, fit.part_a}].removal.push_back(fit.direction);
+    is_liaison[{std::min(fit.part_a, fit.part_b), std::max(fit.part_a, fit.part_b)}] = true;
+  }
+  for (const auto& [pair, yes] : is_liaison) result.liaisons.push_back(pair);
+
+  // Directions.
+  const double angle = options.direction_angle;
+  const auto add = [&](std::span<const Vec3> candidates, DirectionOrigin origin) {
+    kernels::AppendDistinct(result.directions, candidates, angle);
+    result.direction_origins.resize(result.directions.size(), origin);
+  };
+  if (options.directions.kind == DirectionSpec::Kind::kAxes) {
+    add(kernels::AxisDirections(), DirectionOrigin::kAxis);
+  } else {
+    const auto neighbourhood = kernels::NeighbourhoodDirections();
+    add(std::span(neighbourhood).first(6), DirectionOrigin::kAxis);
+    add(std::span(neighbourhood).subspan(6), DirectionOrigin::kNeighbourhood);
+    std::vector<Vec3> derived;
+    for (const Contact& c : result.contacts) {
+      const auto& p = c.patch;
+      if ((p.kind_a == kernels::SurfaceKind::kPlane || p.kind_b == kernels::SurfaceKind::kPlane) &&
+          !p.normal.isZero()) {
+        derived.push_back(p.normal);
+        derived.push_back(-p.normal);
+      }
+      if (!p.axis.isZero()) {
+        derived.push_back(p.axis);
+        derived.push_back(-p.axis);
+      }
+    }
+    add(derived, DirectionOrigin::kContact);
+    std::vector<Vec3> declared;
+    for (const ResolvedFit& f : assembly.declarations.fits) {
+      declared.push_back(f.direction);
+      declared.push_back(-f.direction);
+    }
+    for (const ResolvedTool& t : assembly.declarations.tools) {
+      declared.push_back(t.direction);
+      declared.push_back(-t.direction);
+    }
+    add(declared, DirectionOrigin::kDeclared);
+    if (options.directions.kind == DirectionSpec::Kind::kFibonacci) {
+      add(kernels::FibonacciDirections(options.directions.count), DirectionOrigin::kFibonacci);
+    }
+  }
+  const int num_directions = static_cast<int>(result.directions.size());
+  result.blocking = BlockingRelation(num_directions, n);
+
+  // Sweeps: depth rasters per (direction, part), compared per (direction, pair), with the
+  // ambiguous comparisons settled by Embree.
+  const Bounds scene = assembly.bounds();
+  const double pixel = std::max(scene.diagonal() / std::max(16, options.max_resolution), 0.5 * tol);
+  result.stats.pixel = pixel;
+  const int margin = std::max(1, static_cast<int>(std::ceil(tol / pixel)));
+  const auto has_fit = [&](int a, int b) { return fits.count({a, b}) > 0; };
+  // Directions per batch, so that the depth images of a batch stay within a few thousand.
+  const int batch = std::clamp(4096 / std::max(1, n), 1, std::max(1, num_directions));
+  for (int first = 0; first < num_directions; first += batch) {
+    const int count = std::min(batch, num_directions - first);
+    std::vector<kernels::RasterFrame> frames(count);
+    for (int k = 0; k < count; ++k) frames[k] = kernels::MakeRasterFrame(result.directions[first + k], scene, pixel);
+    std::vector<kernels::DepthImage> images(static_cast<std::size_t>(count) * n);
+    parallel.ParallelFor(images.size(), 1, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
+        images[i] = kernels::RenderDepth(frames[k], parts[p].mesh.vertices, parts[p].mesh.triangles, margin);
+      }
+    });
+    result.stats.renders += images.size();
+    struct Task {
+      int k, a, b;
+    };
+    std::vector<Task> tasks;
+    for (int k = 0; k < count; ++k) {
+      const auto begin = images.begin() + static_cast<long>(k) * n;
+      for (const auto& [a, b] : OverlappingFootprints({begin, begin + n})) {
+        if (has_fit(a, b)) continue;  // declared fits replace geometry
+        tasks.push_back({k, a, b});
+      }
+    }
+    struct Outcome {
+      bool a_blocked = false, b_blocked = false, ambiguous = false;
+    };
+    std::vector<Outcome> outcomes(tasks.size());
+    parallel.ParallelFor(tasks.size(), 16, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const Task& t = tasks[i];
+        const kernels::DepthImage& ia = images[static_cast<std::size_t>(t.k) * n + t.a];
+        const kernels::DepthImage& ib = images[static_cast<std::size_t>(t.k) * n + t.b];
+        const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol);
+        Outcome& o = outcomes[i];
+        o.a_blocked = r.a_moves == RasterVerdict::kBlocked;
+        o.b_blocked = r.b_moves == RasterVerdict::kBlocked;
+        if (r.a_moves != RasterVerdict::kAmbiguous && r.b_moves != RasterVerdict::kAmbiguous) continue;
+        o.ambiguous = true;
+        const kernels::RasterFrame& f = frames[t.k];
+        kernels::SweepRequest sweep;
+        sweep.inset = 0.75 * tol;
+        sweep.spacing = pixel;
+        sweep.window = kernels::SweepRequest::Window{
+            f.u, f.v, f.u_origin + (r.overlap.x0 - 1) * pixel, f.u_origin + (r.overlap.x1 + 1) * pixel,
+            f.v_origin + (r.overlap.y0 - 1) * pixel, f.v_origin + (r.overlap.y1 + 1) * pixel};
+        if (r.a_moves == RasterVerdict::kAmbiguous) {
+          sweep.direction = f.direction;
+          o.a_blocked = kernels::SweepBlocked(*scenes[t.a], *scenes[t.b], sweep);
+        }
+        if (r.b_moves == RasterVerdict::kAmbiguous) {
+          sweep.direction = f.direction;
+          o.b_blocked = kernels::SweepBlocked(*scenes[t.b], *scenes[t.a], sweep);
+        }
+      }
+    });
+    result.stats.pair_tests += tasks.size();
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      const int d = first + tasks[i].k;
+      if (outcomes[i].a_blocked) result.blocking.Set(d, tasks[i].a, tasks[i].b);
+      if (outcomes[i].b_blocked) result.blocking.Set(d, tasks[i].b, tasks[i].a);
+      result.stats.ambiguous += outcomes[i].ambiguous;
+    }
+  }
+
+  // Infinitesimal constraints of the contacts: a may move along d only if d.n <= 0 for every
+  // contact normal n pointing from a into b.
+  for (const Contact& c : result.contacts) {
+    if (has_fit(c.part_a, c.part_b)) continue;
+    for (const kernels::NormalCluster& cluster : c.patch.normals) {
+      for (int d = 0; d < num_directions; ++d) {
+        const double along = result.directions[d].dot(cluster.normal);
+        if (along > options.tangent_slack) result.blocking.Set(d, c.part_a, c.part_b);
+        if (-along > options.tangent_slack) result.blocking.Set(d, c.part_b, c.part_a);
+      }
+    }
+  }
+
+  // Declared fits: the pair may separate only along the declared approach, reversed.
+  const double cos_angle = std::cos(angle);
+  for (const auto& [pair, rule] : fits) {
+    for (int d = 0; d < num_directions; ++d) {
+      const bool allowed = std::any_of(rule.removal.begin(), rule.removal.end(), [&](const Vec3& r) {
+        return result.directions[d].dot(r) >= cos_angle;
+      });
+      result.blocking.Set(d, pair.first, pair.second, !allowed);
+    }
+  }
+  return result;
+}
+
+}  // namespace archimedes

@@ -1,0 +1,69 @@
+// The removability stage (seed 2.4.2's geometric engine): contacts and the liaison graph, the
+// direction set, and the blocking relation over it, from depth rasters settled by Embree
+// sweeps, combined with the contacts' infinitesimal constraints and the declared fits.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "archimedes/blocking/blocking_relation.h"
+#include "archimedes/core/parallel.h"
+#include "archimedes/kernels/contacts.h"
+#include "archimedes/model/assembly.h"
+
+namespace archimedes {
+
+namespace kernels {
+class EmbreeDevice;
+}
+
+// `axes`, `default`, or a number N (the default set plus N Fibonacci-sphere directions).
+struct DirectionSpec {
+  enum class Kind { kAxes, kDefault, kFibonacci } kind = Kind::kDefault;
+  int count = 0;
+
+  // Throws InputError (naming the option) for anything else.
+  static DirectionSpec Parse(const std::string& text);
+  std::string ToString() const;
+};
+
+struct RemovabilityOptions {
+  DirectionSpec directions;
+  double contact_tolerance = 0.0;  // run units; > 0
+  int max_resolution = 1024;       // raster pixels across the assembly's projection
+  double direction_angle = 0.0175;  // directions within 1 degree are one
+  // Infinitesimal constraint: a blocked along d by a contact of normal n iff d.n > this.
+  double tangent_slack = 1e-3;
+};
+
+struct Contact {
+  int part_a = -1, part_b = -1;  // a < b; normals point from a into b
+  kernels::ContactPatch patch;
+};
+
+enum class DirectionOrigin : unsigned char { kAxis, kNeighbourhood, kContact, kDeclared, kFibonacci };
+const char* DirectionOriginName(DirectionOrigin origin);
+
+struct RemovabilityStats {
+  double pixel = 0.0;              // raster pixel side, run units
+  std::size_t renders = 0;         // (direction, part) depth images
+  std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
+  std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
+  std::size_t contact_pairs = 0;   // pairs examined for contacts
+};
+
+struct RemovabilityResult {
+  std::vector<Vec3> directions;
+  std::vector<DirectionOrigin> direction_origins;
+  std::vector<Contact> contacts;                // by pair, then largest patch first
+  std::vector<std::pair<int, int>> liaisons;    // the contact graph: unique pairs, a < b
+  BlockingRelation blocking;
+  RemovabilityStats stats;
+};
+
+RemovabilityResult ComputeRemovability(const Assembly& assembly,
+                                       const RemovabilityOptions& options,
+                                       const kernels::EmbreeDevice& device,
+                                       ParallelContext& parallel);
+
+}  // namespace archimedes

@@ -1,0 +1,377 @@
+// The removability stage on generated cases with exact expected relations, on the
+// interlocking puzzles against a voxel reference, and the raster against the Embree sweeps.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "archimedes/blocking/removability.h"
+#include "archimedes/checks/validate.h"
+#include "archimedes/datasets/generators.h"
+#include "archimedes/datasets/primitives.h"
+#include "archimedes/io/assembly_loader.h"
+#include "archimedes/kernels/depth_raster.h"
+#include "archimedes/kernels/directions.h"
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/ray_sweep.h"
+#include "test_support.h"
+
+namespace archimedes {
+namespace {
+
+using datasets::BoxMesh;
+using datasets::VoxelSurfaceMesh;
+
+Part MakePart(const std::string& name, TriangleMesh mesh) {
+  Part p;
+  p.name = name;
+  p.base_name = name;
+  p.source = name + ".test";
+  p.mesh = std::move(mesh);
+  p.bounds = p.mesh.bounds();
+  return p;
+}
+
+Assembly MakeAssembly(std::vector<Part> parts) {
+  Assembly a;
+  a.input = "test";
+  a.parts = std::move(parts);
+  a.declarations.gripper_of_part.assign(a.parts.size(), "");
+  return a;
+}
+
+void Rotate(Assembly& a, const Eigen::Matrix3d& r) {
+  Pose pose = MakePose(r, Vec3::Zero());
+  for (Part& p : a.parts) {
+    p.mesh.Transform(pose);
+    p.bounds = p.mesh.bounds();
+    p.transform = pose;
+  }
+}
+
+RemovabilityResult Analyse(const Assembly& a, DirectionSpec::Kind kind = DirectionSpec::Kind::kDefault,
+                       int threads = 2, int count = 0) {
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(threads);
+  RemovabilityOptions options;
+  options.directions = {kind, count};
+  options.contact_tolerance = 1e-4 * a.bounds().diagonal();
+  return ComputeRemovability(a, options, device, parallel);
+}
+
+// Checks every direction and ordered pair against `expected(d, a, b)`.
+void ExpectRelation(const RemovabilityResult& r,
+                    const std::function<bool(const Vec3&, int, int)>& expected,
+                    const std::vector<std::string>& names) {
+  int mismatches = 0;
+  for (int d = 0; d < r.blocking.directions(); ++d) {
+    for (int a = 0; a < r.blocking.parts(); ++a) {
+      for (int b = 0; b < r.blocking.parts(); ++b) {
+        if (a == b) continue;
+        const bool want = expected(r.directions[d], a, b);
+        if (r.blocking.Get(d, a, b) != want && ++mismatches <= 20) {
+          ADD_FAILURE() << names[a] << " moving along (" << r.directions[d].transpose()
+                        << ") blocked by " << names[b] << ": expected " << want;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+std::vector<std::string> NamesOf(const Assembly& a) {
+  std::vector<std::string> names;
+  for (const Part& p : a.parts) names.push_back(p.name);
+  return names;
+}
+
+constexpr double kSlack = 1e-3;
+
+TEST(DirectionSets, AxesDefaultAndFibonacci) {
+  EXPECT_EQ(kernels::AxisDirections().size(), 6u);
+  EXPECT_EQ(kernels::AxisDirections()[1], -Vec3::UnitX());
+  const auto n = kernels::NeighbourhoodDirections();
+  ASSERT_EQ(n.size(), 26u);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(n[i], kernels::AxisDirections()[i]);
+  const auto f = kernels::FibonacciDirections(100);
+  ASSERT_EQ(f.size(), 100u);
+  for (const Vec3& d : f) EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+  std::vector<Vec3> set = n;
+  kernels::AppendDistinct(set, std::vector<Vec3>{Vec3(1, 1e-5, 0), Vec3(0, 0, 0), Vec3(2, 2, 2)}, 0.0175);
+  EXPECT_EQ(set.size(), 26u);  // near +x, zero, and the (1,1,1) diagonal are all known
+  EXPECT_EQ(DirectionSpec::Parse("axes").kind, DirectionSpec::Kind::kAxes);
+  EXPECT_EQ(DirectionSpec::Parse("40").count, 40);
+  EXPECT_THROW(DirectionSpec::Parse("lots"), InputError);
+  EXPECT_THROW(DirectionSpec::Parse("-3"), InputError);
+}
+
+TEST(Removability, AxesGiveExactlySixDirectionsInOrder) {
+  const Assembly a = MakeAssembly({MakePart("a", BoxMesh(Vec3::Zero(), Vec3::Ones())),
+                                   MakePart("b", BoxMesh(Vec3(0, 0, 1), Vec3(1, 1, 2)))});
+  const RemovabilityResult r = Analyse(a, DirectionSpec::Kind::kAxes);
+  EXPECT_EQ(r.directions, kernels::AxisDirections());
+}
+
+TEST(Removability, StackedBlocks) {
+  const Assembly a = MakeAssembly({MakePart("bottom", BoxMesh(Vec3::Zero(), Vec3::Ones())),
+                                   MakePart("top", BoxMesh(Vec3(0, 0, 1), Vec3(1, 1, 2)))});
+  const RemovabilityResult r = Analyse(a);
+  ExpectRelation(r, [](const Vec3& d, int m, int) { return m == 1 ? d.z() < -kSlack : d.z() > kSlack; },
+                 NamesOf(a));
+  ASSERT_EQ(r.liaisons.size(), 1u);
+  ASSERT_EQ(r.contacts.size(), 1u);
+  EXPECT_EQ(r.contacts[0].patch.type, kernels::ContactType::kPlanePlane);
+  EXPECT_TRUE(r.contacts[0].patch.normal.isApprox(Vec3::UnitZ(), 1e-9));
+  EXPECT_NEAR(r.contacts[0].patch.area, 1.0, 0.05);
+}
+
+TEST(Removability, TouchingSideBySideBlocksMaySlide) {
+  const Assembly a = MakeAssembly({MakePart("left", BoxMesh(Vec3::Zero(), Vec3::Ones())),
+                                   MakePart("right", BoxMesh(Vec3(1, 0, 0), Vec3(2, 1, 1)))});
+  for (auto kind : {DirectionSpec::Kind::kAxes, DirectionSpec::Kind::kDefault}) {
+    const RemovabilityResult r = Analyse(a, kind);
+    ExpectRelation(r, [](const Vec3& d, int m, int) { return m == 0 ? d.x() > kSlack : d.x() < -kSlack; },
+                   NamesOf(a));
+  }
+}
+
+// A plate of 3 x 3 cells with the centre cell open (a square hole) or closed at the bottom
+// (a pocket), and a peg filling it and standing out above.
+Assembly PegInPlate(bool through) {
+  const double c = 1.0;
+  TriangleMesh plate = VoxelSurfaceMesh({3, 3, 2}, c, Vec3::Zero(), [&](int i, int j, int k) {
+    return !(i == 1 && j == 1 && (through || k == 1));
+  });
+  const double bottom = through ? -1.0 : 1.0;
+  return MakeAssembly({MakePart("plate", plate), MakePart("peg", BoxMesh(Vec3(1, 1, bottom), Vec3(2, 2, 4)))});
+}
+
+TEST(Removability, PegInAThroughHoleIsFreeAlongTheAxisOnly) {
+  const Assembly a = PegInPlate(true);
+  const RemovabilityResult r = Analyse(a);
+  const auto axial = [](const Vec3& d) { return std::abs(d.z()) > 1 - 1e-9; };
+  ExpectRelation(r, [&](const Vec3& d, int, int) { return !axial(d); }, NamesOf(a));
+}
+
+TEST(Removability, PegFreeOnlyAlongADiagonal) {
+  // A peg in a pocket, the whole assembly turned so the pocket opens along (1, 1, 1).
+  Assembly a = PegInPlate(false);
+  const Vec3 axis = Vec3(1, 1, 1).normalized();
+  Rotate(a, Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis).toRotationMatrix());
+  const RemovabilityResult r = Analyse(a);
+  ASSERT_GE(kernels::FindDirection(r.directions, axis, 1e-6), 0);
+  ExpectRelation(r,
+                 [&](const Vec3& d, int m, int) {
+                   const Vec3 out = m == 1 ? axis : Vec3(-axis);  // the peg leaves along +axis
+                   return d.dot(out) < 1 - 1e-9;
+                 },
+                 NamesOf(a));
+  const RemovabilityResult axes = Analyse(a, DirectionSpec::Kind::kAxes);
+  EXPECT_EQ(axes.blocking.Count(), 12u);  // blocked both ways along all six axes
+}
+
+TEST(Removability, PinThroughTwoPlates) {
+  TriangleMesh lower = VoxelSurfaceMesh({3, 3, 1}, 1.0, Vec3::Zero(), [](int i, int j, int) { return !(i == 1 && j == 1); });
+  TriangleMesh upper = VoxelSurfaceMesh({3, 3, 1}, 1.0, Vec3(0, 0, 1), [](int i, int j, int) { return !(i == 1 && j == 1); });
+  const Assembly a = MakeAssembly({MakePart("lower", lower), MakePart("upper", upper),
+                                   MakePart("pin", BoxMesh(Vec3(1, 1, -0.5), Vec3(2, 2, 2.5)))});
+  const RemovabilityResult r = Analyse(a);
+  ExpectRelation(r,
+                 [](const Vec3& d, int m, int b) {
+                   const bool axial = std::abs(d.z()) > 1 - 1e-9;
+                   if (m == 2 || b == 2) return !axial;  // the pin and either plate
+                   // lower (0) under upper (1): lower can leave downward only, upper upward.
+                   if (m == 0) return d.z() > kSlack;
+                   return d.z() < -kSlack;
+                 },
+                 NamesOf(a));
+}
+
+TEST(Removability, PartInsideAClosedBoxIsBlockedEverywhere) {
+  TriangleMesh shell = VoxelSurfaceMesh({3, 3, 3}, 1.0, Vec3::Zero(), [](int i, int j, int k) {
+    return !(i == 1 && j == 1 && k == 1);
+  });
+  const Assembly a = MakeAssembly({MakePart("box", shell), MakePart("inside", BoxMesh(Vec3::Ones(), Vec3::Constant(2)))});
+  for (auto kind : {DirectionSpec::Kind::kAxes, DirectionSpec::Kind::kDefault, DirectionSpec::Kind::kFibonacci}) {
+    const RemovabilityResult r = Analyse(a, kind, 2, 50);
+    ExpectRelation(r, [](const Vec3&, int, int) { return true; }, NamesOf(a));
+  }
+}
+
+TEST(Removability, ThinPlateBetweenTwoBlocks) {
+  const double t = 0.02;
+  const Assembly a = MakeAssembly({MakePart("below", BoxMesh(Vec3::Zero(), Vec3::Ones())),
+                                   MakePart("plate", BoxMesh(Vec3(0, 0, 1), Vec3(1, 1, 1 + t))),
+                                   MakePart("above", BoxMesh(Vec3(0, 0, 1 + t), Vec3(1, 1, 2 + t)))});
+  const RemovabilityResult r = Analyse(a);
+  // Everything is stacked in z: a part is blocked by every part above it moving up and by
+  // every part below it moving down, including parts that do not touch it.
+  ExpectRelation(r, [](const Vec3& d, int m, int b) { return b > m ? d.z() > kSlack : d.z() < -kSlack; },
+                 NamesOf(a));
+}
+
+TEST(Removability, DeclaredFitsReplaceGeometry) {
+  Assembly a = PegInPlate(true);
+  // The peg is 0.05 wider than its hole (interference) and declared press-fitted from above.
+  a.parts[1] = MakePart("peg", BoxMesh(Vec3(0.95, 0.95, -1), Vec3(2.05, 2.05, 4)));
+  a.declarations.fits.push_back(ResolvedFit{FitKind::kPressfit, 1, 0, Vec3(0, 0, -1), false, {}});
+  const RemovabilityResult r = Analyse(a);
+  // peg approaches plate along -z: the peg leaves along +z only; the plate leaves along -z.
+  ExpectRelation(r,
+                 [](const Vec3& d, int m, int) {
+                   return m == 1 ? d.dot(Vec3::UnitZ()) < 1 - 1e-9 : d.dot(-Vec3::UnitZ()) < 1 - 1e-9;
+                 },
+                 NamesOf(a));
+}
+
+TEST(Removability, BlockingDoesNotDependOnTheThreadCount) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePatternWheel(dir.path());
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = generated.entry;
+  Assembly a = io::LoadAssembly(request, parallel).assembly;
+  const RemovabilityResult one = Analyse(a, DirectionSpec::Kind::kDefault, 1);
+  const RemovabilityResult two = Analyse(a, DirectionSpec::Kind::kDefault, 2);
+  EXPECT_EQ(one.directions, two.directions);
+  EXPECT_TRUE(one.blocking == two.blocking);
+  EXPECT_EQ(one.contacts.size(), two.contacts.size());
+  EXPECT_EQ(one.liaisons, two.liaisons);
+  EXPECT_GT(one.blocking.Count(), 0u);
+}
+
+TEST(Removability, PinsInTheStepAssemblyAreFreeAlongTheirAxesOnly) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateStepAssembly(dir.path());
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = generated.entry;
+  const Assembly a = io::LoadAssembly(request, parallel).assembly;
+  kernels::EmbreeDevice device;
+  RemovabilityOptions options;
+  options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
+  int cylinders = 0;
+  for (const Contact& c : r.contacts) {
+    if (c.patch.type == kernels::ContactType::kCylinderCylinder) {
+      ++cylinders;
+      EXPECT_NEAR(std::abs(c.patch.axis.z()), 1.0, 1e-6);
+    }
+  }
+  EXPECT_EQ(cylinders, 4);
+  for (int pin = 1; pin <= 4; ++pin) {
+    for (int d = 0; d < r.blocking.directions(); ++d) {
+      const bool axial = std::abs(r.directions[d].z()) > 1 - 1e-9;
+      EXPECT_EQ(r.blocking.Get(d, pin, 0), !axial) << "pin " << pin << " d " << r.directions[d].transpose();
+      EXPECT_EQ(r.blocking.Get(d, 0, pin), !axial);
+    }
+  }
+}
+
+// ---- Interlocking puzzles: /blocking along the axes equals the voxel grid's relation. ----
+
+struct Puzzle {
+  std::array<int, 3> dims{};
+  Vec3 voxel = Vec3::Zero();
+  std::vector<int> labels;
+  int Label(int i, int j, int k) const { return labels[(k * dims[1] + j) * dims[0] + i]; }
+};
+
+Puzzle ReadPuz(const std::filesystem::path& path) {
+  // Lines starting with '#' are comments (one puzzle has a "# 2.052" header).
+  std::ifstream file(path);
+  std::stringstream in;
+  for (std::string line; std::getline(file, line);) {
+    if (!line.starts_with("#")) in << line << "\n";
+  }
+  Puzzle p;
+  in >> p.dims[0] >> p.dims[1] >> p.dims[2] >> p.voxel.x() >> p.voxel.y() >> p.voxel.z();
+  p.labels.resize(static_cast<std::size_t>(p.dims[0]) * p.dims[1] * p.dims[2]);
+  for (int& l : p.labels) in >> l;
+  return p;
+}
+
+// Piece a moving along axis `axis` (0..5 as AxisDirections) is blocked by b iff some voxel of
+// b lies beyond a voxel of a on the same grid line.
+bool VoxelBlocked(const Puzzle& p, int axis, int a, int b) {
+  const int dim = axis / 2;
+  const int sign = axis % 2 == 0 ? 1 : -1;
+  const int u = (dim + 1) % 3, v = (dim + 2) % 3;
+  for (int iu = 0; iu < p.dims[u]; ++iu) {
+    for (int iv = 0; iv < p.dims[v]; ++iv) {
+      bool seen_a = false;
+      for (int s = 0; s < p.dims[dim]; ++s) {
+        const int t = sign > 0 ? s : p.dims[dim] - 1 - s;
+        int idx[3];
+        idx[dim] = t;
+        idx[u] = iu;
+        idx[v] = iv;
+        const int label = p.Label(idx[0], idx[1], idx[2]);
+        if (label == a) seen_a = true;
+        if (label == b && seen_a) return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::vector<std::filesystem::path> PuzzleDirs(const std::filesystem::path& shared) {
+  std::vector<std::filesystem::path> dirs;
+  for (const auto& group : std::filesystem::directory_iterator(shared / "puzzles")) {
+    for (const auto& dir : std::filesystem::directory_iterator(group.path())) dirs.push_back(dir.path());
+  }
+  std::sort(dirs.begin(), dirs.end());
+  return dirs;
+}
+
+TEST(Puzzles, AxesBlockingEqualsTheVoxelReference) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  int checked = 0;
+  for (const auto& dir : PuzzleDirs(shared)) {
+    std::filesystem::path puz;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() == ".puz") puz = e.path();
+    }
+    ASSERT_FALSE(puz.empty()) << dir;
+    const Puzzle p = ReadPuz(puz);
+    ParallelContext parallel(2);
+    io::LoadRequest request;
+    request.input = dir;
+    const Assembly a = io::LoadAssembly(request, parallel).assembly;
+    // piece<L>.obj is label L: check the mapping on the bounds before trusting it.
+    const Vec3 origin = -0.5 * Vec3(p.dims[0] * p.voxel.x(), p.dims[1] * p.voxel.y(), p.dims[2] * p.voxel.z());
+    for (std::size_t i = 0; i < a.parts.size(); ++i) {
+      const int label = std::stoi(a.parts[i].name.substr(5));
+      Bounds voxels;
+      for (int z = 0; z < p.dims[2]; ++z) {
+        for (int y = 0; y < p.dims[1]; ++y) {
+          for (int x = 0; x < p.dims[0]; ++x) {
+            if (p.Label(x, y, z) != label) continue;
+            voxels.Extend(origin + Vec3(x, y, z).cwiseProduct(p.voxel));
+            voxels.Extend(origin + Vec3(x + 1, y + 1, z + 1).cwiseProduct(p.voxel));
+          }
+        }
+      }
+      ASSERT_LT((voxels.min - a.parts[i].bounds.min).norm(), 1e-5) << dir << " " << a.parts[i].name << " " << voxels.min.transpose() << " vs " << a.parts[i].bounds.min.transpose();
+      ASSERT_LT((voxels.max - a.parts[i].bounds.max).norm(), 1e-5) << dir << " " << a.parts[i].name << " " << voxels.max.transpose() << " vs " << a.parts[i].bounds.max.transpose();
+    }
+    const RemovabilityResult r = Analyse(a, DirectionSpec::Kind::kAxes);
+    for (int d = 0; d < 6; ++d) {
+      for (std::size_t i = 0; i < a.parts.size(); ++i) {
+        for (std::size_t j = 0; j < a.parts.size(); ++j) {
+          if (i == j) continue;
+          const int li = std::stoi(a.parts[i].name.substr(5)), lj = std::stoi(a.parts[j].name.substr(5));
+          EXPECT_EQ(r.blocking.Get(d, static_cast<int>(i), static_cast<int>(j)), VoxelBlocked(p, d, li, lj))
+              << dir.filename() << " " << a.parts[i].name << " along axis " << d << " by " << a.parts[j].name;
+        }
+      }
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+}  // namespace
+}  // namespace archimedes
