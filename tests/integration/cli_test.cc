@@ -185,7 +185,8 @@ TEST(CliPlan, PatternWheelWritesPartsAndHeader) {
   EXPECT_EQ(shape, (std::vector<unsigned long long>{13, 4, 4}));
   EXPECT_NEAR(transforms[16 * 1 + 3], 0.305, 1e-12);  // alpin_02 at x = 0.305 in
   EXPECT_EQ(testing::ReadDoubles(h5, "/parts/bounds", &shape).size(), 13u * 6u);
-  EXPECT_EQ(testing::ReadStrings(h5, "/timings/name"), (std::vector<std::string>{"load", "validate"}));
+  EXPECT_EQ(testing::ReadStrings(h5, "/timings/name"),
+            (std::vector<std::string>{"load", "validate", "removability"}));
   // Nothing else is left in the output directory.
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir / "out")) files += e.is_regular_file();
@@ -205,6 +206,49 @@ TEST(CliPlan, As1StepWritesEighteenNamedParts) {
   const auto sources = testing::ReadStrings(dir / "as1" / "result.h5", "/parts/source");
   for (const auto& s : sources) EXPECT_NE(s.find("as1-oc-214.stp"), std::string::npos);
   EXPECT_EQ(testing::ReadStringAttribute(dir / "as1" / "result.h5", "units"), "mm");
+  // The removability stage: contacts, the default directions, and the blocking relation.
+  std::vector<unsigned long long> shape;
+  const fs::path h5 = dir / "as1" / "result.h5";
+  const auto pairs = testing::ReadDoubles(h5, "/contacts/pairs", &shape);
+  ASSERT_EQ(shape.size(), 2u);
+  EXPECT_GT(shape[0], 18u);  // every part touches something, most several
+  for (std::size_t i = 0; i < pairs.size(); i += 2) EXPECT_LT(pairs[i], pairs[i + 1]);
+  const auto types = testing::ReadStrings(h5, "/contacts/type");
+  EXPECT_EQ(types.size(), shape[0]);
+  EXPECT_NE(std::find(types.begin(), types.end(), "cylinder-cylinder"), types.end());  // bolts
+  EXPECT_NE(std::find(types.begin(), types.end(), "plane-plane"), types.end());
+  const auto directions = testing::ReadDoubles(h5, "/directions", &shape);
+  ASSERT_EQ(shape.size(), 2u);
+  EXPECT_GE(shape[0], 26u);
+  const auto blocking = testing::ReadDoubles(h5, "/blocking", &shape);
+  EXPECT_EQ(shape, (std::vector<unsigned long long>{shape[0], 18, 18}));
+  for (std::size_t d = 0; d < shape[0]; ++d) {
+    for (std::size_t a = 0; a < 18; ++a) EXPECT_EQ(blocking[(d * 18 + a) * 18 + a], 0.0);
+  }
+}
+
+TEST(CliPlan, DirectionsOptionChoosesTheSet) {
+  ScratchDir dir;
+  const auto generated = datasets::GenerateBlockStack(dir / "stack", 3);
+  for (const auto& [option, count] : std::vector<std::pair<std::string, unsigned long long>>{
+           {"axes", 6}, {"default", 26}, {"30", 56}}) {
+    const CommandResult r = RunCli({"plan", generated.entry.string(), "--out",
+                                    (dir / option).string(), "--directions", option});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::vector<unsigned long long> shape;
+    testing::ReadDoubles(dir / option / "result.h5", "/directions", &shape);
+    EXPECT_EQ(shape[0], count) << option;
+    // Three stacked cubes: along each axis direction exactly the vertical neighbours block.
+    const auto blocking = testing::ReadDoubles(dir / option / "result.h5", "/blocking", &shape);
+    EXPECT_EQ(blocking[(4 * 3 + 0) * 3 + 1], 1.0);  // +z: bottom blocked by middle
+    EXPECT_EQ(blocking[(4 * 3 + 0) * 3 + 2], 1.0);  // and by the top, further along
+    EXPECT_EQ(blocking[(4 * 3 + 2) * 3 + 0], 0.0);  // the top leaves upward
+    EXPECT_EQ(blocking[(0 * 3 + 1) * 3 + 0], 0.0);  // +x: sliding sideways is free
+  }
+  const CommandResult bad = RunCli({"plan", generated.entry.string(), "--directions", "many"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("--directions: 'many' is not axes, default, or a number"), std::string::npos)
+      << bad.output;
 }
 
 TEST(CliPlan, EveryStepFileInSharedLoads) {
