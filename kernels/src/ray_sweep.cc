@@ -53,9 +53,12 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
         const double r = n > 0 ? static_cast<double>(j) / n : 0.0;
         const Vec3 p = a + s * (b - a) + r * (c - a) + request.inset * inward;
         if (request.window && !InWindow(*request.window, p)) continue;
-        // Only points at least (nearly) `inset` inside the part: near acute or concave edges,
-        // and on triangles thinner than the inset, the offset can land too close to the surface.
-        if (request.inset > 0 && surface.Closest(p, 0.9 * request.inset).found) continue;
+        // Where the part is thinner than the inset, the offset point would lie outside it.
+        // (A ray from the surface point inward meets the part's surface again within the inset.)
+        if (request.inset > 0 && surface.FirstHit(p - request.inset * inward, inward,
+                                                  0.01 * request.inset, request.inset).hit) {
+          continue;
+        }
         if (obstacle.FirstHit(p, direction).hit) return true;
       }
     }

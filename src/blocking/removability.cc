@@ -112,6 +112,23 @@ const char* DirectionOriginName(DirectionOrigin origin) {
   return "?";
 }
 
+double RasterPixel(const Bounds& scene, const RemovabilityOptions& options) {
+  return std::max(scene.diagonal() / std::max(16, options.max_resolution),
+                  0.5 * options.contact_tolerance);
+}
+
+int RasterMargin(double tolerance, double pixel) {
+  return std::max(1, static_cast<int>(std::ceil(tolerance / pixel)));
+}
+
+kernels::SweepRequest SettlingSweep(double tolerance, double pixel) {
+  kernels::SweepRequest sweep;
+  // Deeper than the tessellation deviation (at most half the tolerance) on either side.
+  sweep.inset = 0.75 * tolerance;
+  sweep.spacing = 2 * pixel;
+  return sweep;
+}
+
 RemovabilityResult ComputeRemovability(const Assembly& assembly,
                                        const RemovabilityOptions& options,
                                        const kernels::EmbreeDevice& device,
@@ -210,9 +227,9 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   // Sweeps: depth rasters per (direction, part), compared per (direction, pair), with the
   // ambiguous comparisons settled by Embree.
   const Bounds scene = assembly.bounds();
-  const double pixel = std::max(scene.diagonal() / std::max(16, options.max_resolution), 0.5 * tol);
+  const double pixel = RasterPixel(scene, options);
   result.stats.pixel = pixel;
-  const int margin = std::max(1, static_cast<int>(std::ceil(tol / pixel)));
+  const int margin = RasterMargin(tol, pixel);
   const auto has_fit = [&](int a, int b) { return fits.count({a, b}) > 0; };
   // Directions per batch, so that the depth images of a batch stay within a few thousand.
   const int batch = std::clamp(4096 / std::max(1, n), 1, std::max(1, num_directions));
@@ -255,9 +272,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
         if (r.a_moves != RasterVerdict::kAmbiguous && r.b_moves != RasterVerdict::kAmbiguous) continue;
         o.ambiguous = true;
         const kernels::RasterFrame& f = frames[t.k];
-        kernels::SweepRequest sweep;
-        sweep.inset = 0.75 * tol;
-        sweep.spacing = pixel;
+        kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
         sweep.window = kernels::SweepRequest::Window{
             f.u, f.v, f.u_origin + (r.overlap.x0 - 1) * pixel, f.u_origin + (r.overlap.x1 + 1) * pixel,
             f.v_origin + (r.overlap.y0 - 1) * pixel, f.v_origin + (r.overlap.y1 + 1) * pixel};

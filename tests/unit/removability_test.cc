@@ -7,6 +7,8 @@
 #include <functional>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
 #include "archimedes/datasets/generators.h"
@@ -371,6 +373,98 @@ TEST(Puzzles, AxesBlockingEqualsTheVoxelReference) {
     ++checked;
   }
   EXPECT_GE(checked, 10);
+}
+
+// ---- The raster against the Embree sweeps, on every pair and direction. ----
+
+struct Agreement {
+  int blocked = 0, free = 0, ambiguous = 0, disagreements = 0;
+};
+
+// For each default direction and each pair: a decided raster verdict must equal the full
+// Embree sweep (no window); ambiguous verdicts are what the sweep settles.
+Agreement CheckRasterAgainstRays(const Assembly& a) {
+  Agreement out;
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  RemovabilityOptions options;
+  options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
+  const double tol = options.contact_tolerance;
+  const double pixel = RasterPixel(a.bounds(), options);
+  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes;
+  for (const Part& p : a.parts) {
+    scenes.push_back(std::make_unique<kernels::TriangleScene>(device, p.mesh.vertices, p.mesh.triangles));
+  }
+  const int n = static_cast<int>(a.parts.size());
+  for (const Vec3& d : r.directions) {
+    const auto frame = kernels::MakeRasterFrame(d, a.bounds(), pixel);
+    std::vector<kernels::DepthImage> images;
+    for (const Part& p : a.parts) {
+      images.push_back(kernels::RenderDepth(frame, p.mesh.vertices, p.mesh.triangles, RasterMargin(tol, pixel)));
+    }
+    std::vector<std::array<int, 3>> work;  // (a, b, verdict of a moving)
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const auto cmp = kernels::CompareDepthImages(images[i], images[j], tol);
+        work.push_back({i, j, static_cast<int>(cmp.a_moves)});
+        work.push_back({j, i, static_cast<int>(cmp.b_moves)});
+      }
+    }
+    std::vector<int> exact(work.size());
+    parallel.ParallelFor(work.size(), 1, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        if (static_cast<kernels::RasterVerdict>(work[k][2]) == kernels::RasterVerdict::kAmbiguous) continue;
+        kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
+        sweep.direction = d;
+        exact[k] = kernels::SweepBlocked(*scenes[work[k][0]], *scenes[work[k][1]], sweep);
+      }
+    });
+    for (std::size_t k = 0; k < work.size(); ++k) {
+      const auto verdict = static_cast<kernels::RasterVerdict>(work[k][2]);
+      if (verdict == kernels::RasterVerdict::kAmbiguous) {
+        ++out.ambiguous;
+        continue;
+      }
+      const bool raster = verdict == kernels::RasterVerdict::kBlocked;
+      (raster ? out.blocked : out.free)++;
+      if (raster != static_cast<bool>(exact[k])) {
+        ++out.disagreements;
+        ADD_FAILURE() << a.input << ": " << a.parts[work[k][0]].name << " moving along ("
+                      << d.transpose() << ") against " << a.parts[work[k][1]].name
+                      << ": raster says " << (raster ? "blocked" : "free") << ", the exact sweep "
+                      << (exact[k] ? "blocked" : "free");
+      }
+    }
+  }
+  return out;
+}
+
+TEST(RasterAgainstRays, PatternWheel) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePatternWheel(dir.path());
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = generated.entry;
+  const Agreement agreement = CheckRasterAgainstRays(io::LoadAssembly(request, parallel).assembly);
+  EXPECT_EQ(agreement.disagreements, 0);
+  EXPECT_GT(agreement.blocked, 0);
+  EXPECT_GT(agreement.free, 0);
+}
+
+TEST(RasterAgainstRays, As1AndThePuzzles) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  std::vector<std::filesystem::path> inputs = {shared / "step" / "as1-oc-214.stp"};
+  for (const auto& dir : PuzzleDirs(shared)) inputs.push_back(dir);
+  for (const auto& input : inputs) {
+    ParallelContext parallel(2);
+    io::LoadRequest request;
+    request.input = input;
+    const Agreement agreement = CheckRasterAgainstRays(io::LoadAssembly(request, parallel).assembly);
+    EXPECT_EQ(agreement.disagreements, 0) << input;
+    RecordProperty(input.filename().string(), fmt::format("{} blocked, {} free, {} ambiguous",
+                                                          agreement.blocked, agreement.free, agreement.ambiguous));
+  }
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ struct SweepRequest {
   Vec3 direction = Vec3::UnitZ();  // unit
   double inset = 0.0;              // how far samples are pulled inside their part
   double spacing = 1.0;            // target distance between samples on a triangle
-  int max_subdivisions = 24;       // per triangle edge
+  int max_subdivisions = 16;       // per triangle edge
   // When set, only samples whose projection (p.u, p.v) lies in [u0, u1] x [v0, v1] are cast:
   // the region where the footprints can overlap.
   struct Window {

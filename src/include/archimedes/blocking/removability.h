@@ -9,6 +9,7 @@
 #include "archimedes/blocking/blocking_relation.h"
 #include "archimedes/core/parallel.h"
 #include "archimedes/kernels/contacts.h"
+#include "archimedes/kernels/ray_sweep.h"
 #include "archimedes/model/assembly.h"
 
 namespace archimedes {
@@ -60,6 +61,13 @@ struct RemovabilityResult {
   BlockingRelation blocking;
   RemovabilityStats stats;
 };
+
+// The raster pixel side for an assembly with these bounds, and the erosion margin in pixels.
+double RasterPixel(const Bounds& scene, const RemovabilityOptions& options);
+int RasterMargin(double tolerance, double pixel);
+
+// The inset and sample spacing of the Embree sweeps that settle ambiguous raster results.
+kernels::SweepRequest SettlingSweep(double tolerance, double pixel);
 
 RemovabilityResult ComputeRemovability(const Assembly& assembly,
                                        const RemovabilityOptions& options,
