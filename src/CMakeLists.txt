@@ -51,5 +51,5 @@ archimedes_target_defaults(archimedes_outputs)
 add_library(archimedes_blocking STATIC blocking/blocking_relation.cc blocking/removability.cc)
 add_library(archimedes::blocking ALIAS archimedes_blocking)
 target_link_libraries(archimedes_blocking PUBLIC archimedes::model archimedes::kernels
-                                          PRIVATE fmt::fmt)
+                                          PRIVATE fmt::fmt opencv_imgproc)
 archimedes_target_defaults(archimedes_blocking)

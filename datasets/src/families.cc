@@ -62,11 +62,37 @@ GeneratedAssembly GeneratePinsInPlate(const fs::path& dir, int k, bool declare_f
   return out;
 }
 
+GeneratedAssembly GenerateBlockGrid(const fs::path& dir, int nx, int ny, int nz) {
+  if (nx < 1 || ny < 1 || nz < 1) throw std::invalid_argument("a grid needs at least one block");
+  fs::create_directories(dir);
+  const double third = 1.0 / 3.0;
+  WriteMesh(VoxelSurfaceMesh({3, 3, 1}, third, Vec3::Zero(), [](int i, int j, int) { return !(i == 1 && j == 1); })
+                .Scaled(Vec3(1, 1, 3)),
+            dir / "block.obj", MeshFormat::kObj);
+  WriteMesh(BoxMesh(Vec3(third, third, 0), Vec3(2 * third, 2 * third, 1)), dir / "pin.obj", MeshFormat::kObj);
+  GeneratedAssembly out{dir / "grid.asm", 2 * nx * ny * nz, {}};
+  std::string asm_text = fmt::format("# {} x {} x {} blocks with pins\n", nx, ny, nz);
+  int number = 0;
+  for (int k = 0; k < nz; ++k) {
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        for (const char* file : {"block", "pin"}) {
+          asm_text += fmt::format("{}.obj  {}\n", file, Translation(Vec3(i, j, k)));
+          out.part_names.push_back(fmt::format("{}_{:02d}", file, ++number));
+        }
+      }
+    }
+  }
+  WriteText(out.entry, asm_text);
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> GeneratorNames() {
   return {{"stack", "COUNT unit cubes stacked along +z (.asm of STL files)"},
           {"pins", "a plate with COUNT press-fitted pins, fits declared in the .anf"},
           {"pins-undeclared", "the same plate and pins without the .anf (interpenetration)"},
           {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"},
+          {"grid", "COUNT x COUNT x COUNT/2 blocks each with a pin (COUNT=10: 1,000 parts)"},
           {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"}};
 }
 
@@ -76,6 +102,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "pins-undeclared") return GeneratePinsInPlate(dir, count, false);
   if (name == "pattern-wheel") return GeneratePatternWheel(dir);
   if (name == "step-assembly") return GenerateStepAssembly(dir);
+  if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }
 

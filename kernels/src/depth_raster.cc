@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <limits>
+#include <map>
 #include <opencv2/imgproc.hpp>
 
 #include "archimedes/kernels/directions.h"
@@ -41,7 +43,58 @@ bool StripExtent(const Projected (&t)[3], double y0, double y1, double& xmin, do
   return xmin <= xmax;
 }
 
+// Andrew's monotone chain; counter-clockwise, no collinear points.
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], points[i - 1]) <= 0) --k;
+    hull[k++] = points[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
 }  // namespace
+
+double FootprintHullOverlap(const DepthImage& a, const DepthImage& b) {
+  if (a.hull.empty() || b.hull.empty()) return -1.0;
+  double smallest = std::numeric_limits<double>::infinity();
+  const auto axes_of = [&](const std::vector<Eigen::Vector2d>& hull) {
+    if (hull.size() < 2) return;
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
+      const double length = edge.norm();
+      if (!(length > 0)) continue;
+      const Eigen::Vector2d axis(-edge.y() / length, edge.x() / length);
+      double amin = std::numeric_limits<double>::infinity(), amax = -amin, bmin = amin, bmax = -amin;
+      for (const auto& p : a.hull) {
+        amin = std::min(amin, p.dot(axis));
+        amax = std::max(amax, p.dot(axis));
+      }
+      for (const auto& p : b.hull) {
+        bmin = std::min(bmin, p.dot(axis));
+        bmax = std::max(bmax, p.dot(axis));
+      }
+      smallest = std::min(smallest, std::min(amax, bmax) - std::max(amin, bmin));
+    }
+  };
+  axes_of(a.hull);
+  axes_of(b.hull);
+  return std::isfinite(smallest) ? smallest : -1.0;
+}
 
 RasterFrame MakeRasterFrame(const Vec3& direction, const Bounds& scene, double pixel) {
   RasterFrame frame;
@@ -87,6 +140,17 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     }
   }
   if (triangles.empty()) return image;
+  {
+    std::vector<Eigen::Vector2d> points;
+    points.reserve(vertices.size());
+    for (const Triangle& t : triangles) {
+      for (std::uint32_t i : t) {
+        points.emplace_back(frame.u_origin + projected[i].x * frame.pixel,
+                            frame.v_origin + projected[i].y * frame.pixel);
+      }
+    }
+    image.hull = ConvexHull(std::move(points));
+  }
   image.x0 = static_cast<int>(std::floor(xmin)) - 1;
   image.y0 = static_cast<int>(std::floor(ymin)) - 1;
   const int cols = static_cast<int>(std::floor(xmax)) + 2 - image.x0;
@@ -95,6 +159,13 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   image.back = cv::Mat1f(rows, cols, -kInf);
   image.lower = cv::Mat1f(rows, cols, kInf);
   image.upper = cv::Mat1f(rows, cols, -kInf);
+  image.front_corner = cv::Mat1f(rows + 1, cols + 1, kInf);
+  image.back_corner = cv::Mat1f(rows + 1, cols + 1, -kInf);
+  // Per pixel, the plane of the front-facing and of the back-facing triangles touching it:
+  // kNone, an index into `planes`, or kMixed when they are not all one plane.
+  constexpr int kNone = -1, kMixed = -2;
+  cv::Mat1i front_plane(rows, cols, kNone), back_plane(rows, cols, kNone);
+  std::map<std::array<long long, 4>, int> planes;
   image.depth_min = static_cast<float>(dmin);
   image.depth_max = static_cast<float>(dmax);
 
@@ -117,6 +188,18 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       gy = ((t[2].depth - t[0].depth) * (t[1].x - t[0].x) - (t[1].depth - t[0].depth) * (t[2].x - t[0].x)) / area;
     }
     const auto plane = [&](double x, double y) { return t[0].depth + gx * (x - t[0].x) + gy * (y - t[0].y); };
+    // Facing: the sign of the projected area (counter-clockwise from outside faces -d).
+    const bool facing_front = area > 0;
+    int plane_id = kMixed;
+    if (!flat) {
+      // Coplanar triangles (one face, tessellated) share a plane: key on the depth plane in
+      // frame coordinates, quantised.
+      const double ox = t[0].x + image.x0, oy = t[0].y + image.y0;
+      const std::array<long long, 4> key = {std::llround(gx * 1e6), std::llround(gy * 1e6),
+                                            std::llround((t[0].depth - gx * ox - gy * oy) / frame.pixel * 1e4),
+                                            facing_front ? 1 : 0};
+      plane_id = planes.try_emplace(key, static_cast<int>(planes.size())).first->second;
+    }
     for (int y = by0; y <= by1; ++y) {
       float* front = image.front[y];
       float* back = image.back[y];
@@ -137,6 +220,8 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
         }
         lower[x] = std::min(lower[x], static_cast<float>(lo));
         upper[x] = std::max(upper[x], static_cast<float>(hi));
+        int& id = facing_front ? front_plane(y, x) : back_plane(y, x);
+        id = id == kNone ? plane_id : (id == plane_id ? id : kMixed);
       }
       if (flat) continue;
       // Pixel centres on the row's centre line inside the triangle, edges inclusive (a hair
@@ -153,6 +238,31 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
         back[x] = std::max(back[x], depth);
       }
     }
+    // Depths at the pixel corners inside the triangle (edges inclusive).
+    if (!flat) {
+      for (int y = by0; y <= std::min(rows, by1 + 1); ++y) {
+        double lx, rx;
+        if (!StripExtent(t, y, y, lx, rx)) continue;
+        const double hair = 1e-7;
+        const int x0 = std::max(0, static_cast<int>(std::ceil(lx - hair)));
+        const int x1 = std::min(cols, static_cast<int>(std::floor(rx + hair)));
+        float* fc = image.front_corner[y];
+        float* bc = image.back_corner[y];
+        for (int x = x0; x <= x1; ++x) {
+          const float depth = static_cast<float>(std::clamp(plane(x, y), tmin, tmax));
+          fc[x] = std::min(fc[x], depth);
+          bc[x] = std::max(bc[x], depth);
+        }
+      }
+    }
+  }
+  image.simple = cv::Mat1b(rows, cols, static_cast<unsigned char>(0));
+  for (int y = 0; y < rows; ++y) {
+    for (int x = 0; x < cols; ++x) {
+      const bool corners = image.front_corner(y, x) < kInf && image.front_corner(y, x + 1) < kInf &&
+                           image.front_corner(y + 1, x) < kInf && image.front_corner(y + 1, x + 1) < kInf;
+      image.simple(y, x) = corners && front_plane(y, x) >= 0 && back_plane(y, x) >= 0;
+    }
   }
   cv::Mat1b covered = image.front < kInf;
   covered /= 255;
@@ -162,7 +272,8 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   return image;
 }
 
-RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, double tolerance) {
+RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, double tolerance,
+                                    double slack) {
   RasterPairResult result;
   if (a.front.empty() || b.front.empty()) return result;
   PixelRect& r = result.overlap;
@@ -172,21 +283,20 @@ RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, do
   r.y1 = std::min(a.y0 + a.rows(), b.y0 + b.rows());
   if (r.empty()) return result;
   const float tol = static_cast<float>(tolerance);
+  const float weak = static_cast<float>(slack);
   // Nothing of the obstacle lies beyond the mover's nearest point: free without looking.
-  const bool a_can_hit = b.depth_max > a.depth_min;
-  const bool b_can_hit = a.depth_max > b.depth_min;
+  const bool a_can_hit = b.depth_max - a.depth_min > weak;
+  const bool b_can_hit = a.depth_max - b.depth_min > weak;
   bool a_strong = false, b_strong = false, a_weak = false, b_weak = false;
-  for (int y = r.y0; y < r.y1 && (a_can_hit || b_can_hit); ++y) {
+  // Pass 1: a decisive block on core pixels, stopping as soon as both movers are decided.
+  for (int y = r.y0; y < r.y1; ++y) {
+    if ((a_strong || !a_can_hit) && (b_strong || !b_can_hit)) break;
     const int ya = y - a.y0, yb = y - b.y0;
     const float* af = a.front[ya];
     const float* ab = a.back[ya];
-    const float* al = a.lower[ya];
-    const float* au = a.upper[ya];
     const unsigned char* ac = a.core[ya];
     const float* bf = b.front[yb];
     const float* bb = b.back[yb];
-    const float* bl = b.lower[yb];
-    const float* bu = b.upper[yb];
     const unsigned char* bc = b.core[yb];
     for (int x = r.x0; x < r.x1; ++x) {
       const int xa = x - a.x0, xb = x - b.x0;
@@ -194,17 +304,49 @@ RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, do
         a_strong |= bb[xb] - af[xa] > tol;
         b_strong |= ab[xa] - bf[xb] > tol;
       }
-      // Touched by both: the conservative bounds decide whether an exact check is needed.
-      if (au[xa] >= al[xa] && bu[xb] >= bl[xb]) {
-        a_weak |= bu[xb] > al[xa];
-        b_weak |= au[xa] > bl[xb];
+    }
+  }
+  // Pass 2, for a mover still undecided: the pixels where an exact sweep could hit. The lead
+  // over a pixel is bounded exactly where both depths are linear there (at the corners), else
+  // by the conservative bounds.
+  const bool check_a = a_can_hit && !a_strong, check_b = b_can_hit && !b_strong;
+  if (check_a) result.a_suspects = cv::Mat1b(r.y1 - r.y0, r.x1 - r.x0, static_cast<unsigned char>(0));
+  if (check_b) result.b_suspects = cv::Mat1b(r.y1 - r.y0, r.x1 - r.x0, static_cast<unsigned char>(0));
+  const auto corner_lead = [](const DepthImage& far, int xf, int yf, const DepthImage& near, int xn,
+                              int yn) {
+    float lead = -kInf;
+    for (int c = 0; c < 4; ++c) {
+      const int dx = c & 1, dy = c >> 1;
+      lead = std::max(lead, far.back_corner(yf + dy, xf + dx) - near.front_corner(yn + dy, xn + dx));
+    }
+    return lead;
+  };
+  for (int y = r.y0; y < r.y1 && (check_a || check_b); ++y) {
+    const int ya = y - a.y0, yb = y - b.y0;
+    const float* al = a.lower[ya];
+    const float* au = a.upper[ya];
+    const unsigned char* as = a.simple[ya];
+    const float* bl = b.lower[yb];
+    const float* bu = b.upper[yb];
+    const unsigned char* bs = b.simple[yb];
+    for (int x = r.x0; x < r.x1; ++x) {
+      const int xa = x - a.x0, xb = x - b.x0;
+      if (!(au[xa] >= al[xa] && bu[xb] >= bl[xb])) continue;  // not touched by both
+      const bool linear = as[xa] && bs[xb];
+      if (check_a && (linear ? corner_lead(b, xb, yb, a, xa, ya) : bu[xb] - al[xa]) > weak) {
+        a_weak = true;
+        result.a_suspects(y - r.y0, x - r.x0) = 1;
+      }
+      if (check_b && (linear ? corner_lead(a, xa, ya, b, xb, yb) : au[xa] - bl[xb]) > weak) {
+        b_weak = true;
+        result.b_suspects(y - r.y0, x - r.x0) = 1;
       }
     }
   }
-  const auto verdict = [&](bool can_hit, bool strong, bool weak) {
+  const auto verdict = [&](bool can_hit, bool strong, bool maybe) {
     if (!can_hit) return RasterVerdict::kFree;
     if (strong) return RasterVerdict::kBlocked;
-    return weak ? RasterVerdict::kAmbiguous : RasterVerdict::kFree;
+    return maybe ? RasterVerdict::kAmbiguous : RasterVerdict::kFree;
   };
   result.a_moves = verdict(a_can_hit, a_strong, a_weak);
   result.b_moves = verdict(b_can_hit, b_strong, b_weak);

@@ -3,19 +3,43 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "archimedes/kernels/directions.h"
+#include <opencv2/imgproc.hpp>
 
 namespace archimedes::kernels {
 
 namespace {
 
 bool InWindow(const SweepRequest::Window& w, const Vec3& p) {
-  const double u = p.dot(w.u), v = p.dot(w.v);
-  return u >= w.u0 && u <= w.u1 && v >= w.v0 && v <= w.v1;
+  const int x = static_cast<int>(std::floor((p.dot(w.u) - w.u_origin) / w.pixel)) - w.x0;
+  const int y = static_cast<int>(std::floor((p.dot(w.v) - w.v_origin) / w.pixel)) - w.y0;
+  return x >= 0 && y >= 0 && x < w.mask.cols && y < w.mask.rows && w.mask(y, x);
 }
 
-// Casts rays from inset samples of `surface` along `direction` against `obstacle`.
+// Casts rays from inset samples of `surface` along `direction` against `obstacle`. Rays from
+// points on one line parallel to the direction are nested (the one starting farthest back
+// covers the rest), so samples are binned on a grid across the direction and only the
+// farthest-back sample of each cell is cast.
 bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
                    const Vec3& direction, const SweepRequest& request) {
+  Vec3 u, v;
+  OrthonormalFrame(direction, u, v);
+  const double cell = 0.5 * request.spacing;
+  struct Candidate {
+    double depth;
+    Vec3 point;
+    Vec3 inward;
+    bool from_small_triangle;  // its lateral distance to the surface is not known
+  };
+  std::unordered_map<std::uint64_t, Candidate> best;
+  // Summed-area table of the window's mask, to skip triangles whose projection covers no
+  // marked pixel.
+  cv::Mat1i marked;
+  if (request.window) cv::integral(request.window->mask, marked, CV_32S);
   const auto vertices = surface.vertices();
   for (const Triangle& t : surface.triangles()) {
     Vec3 a = vertices[t[0]], b = vertices[t[1]], c = vertices[t[2]];
@@ -26,10 +50,23 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
     if (request.window) {
       // Skip triangles whose projection misses the window entirely.
       const auto& w = *request.window;
+      const double u0 = w.u_origin + w.x0 * w.pixel, u1 = u0 + w.mask.cols * w.pixel;
+      const double v0 = w.v_origin + w.y0 * w.pixel, v1 = v0 + w.mask.rows * w.pixel;
       const double us[3] = {a.dot(w.u), b.dot(w.u), c.dot(w.u)};
       const double vs[3] = {a.dot(w.v), b.dot(w.v), c.dot(w.v)};
-      if (*std::max_element(us, us + 3) < w.u0 || *std::min_element(us, us + 3) > w.u1 ||
-          *std::max_element(vs, vs + 3) < w.v0 || *std::min_element(vs, vs + 3) > w.v1) {
+      if (*std::max_element(us, us + 3) < u0 || *std::min_element(us, us + 3) > u1 ||
+          *std::max_element(vs, vs + 3) < v0 || *std::min_element(vs, vs + 3) > v1) {
+        continue;
+      }
+      const auto px = [&](double value, double origin, int limit) {
+        return std::clamp(static_cast<int>(std::floor((value - origin) / w.pixel)), 0, limit);
+      };
+      const int x0 = px(*std::min_element(us, us + 3), u0, w.mask.cols);
+      const int x1 = px(*std::max_element(us, us + 3), u0, w.mask.cols - 1) + 1;
+      const int y0 = px(*std::min_element(vs, vs + 3), v0, w.mask.rows);
+      const int y1 = px(*std::max_element(vs, vs + 3), v0, w.mask.rows - 1) + 1;
+      if (x1 <= x0 || y1 <= y0 ||
+          marked(y1, x1) - marked(y0, x1) - marked(y1, x0) + marked(y0, x0) == 0) {
         continue;
       }
     }
@@ -53,15 +90,33 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
         const double r = n > 0 ? static_cast<double>(j) / n : 0.0;
         const Vec3 p = a + s * (b - a) + r * (c - a) + request.inset * inward;
         if (request.window && !InWindow(*request.window, p)) continue;
-        // Where the part is thinner than the inset, the offset point would lie outside it.
-        // (A ray from the surface point inward meets the part's surface again within the inset.)
-        if (request.inset > 0 && surface.FirstHit(p - request.inset * inward, inward,
-                                                  0.01 * request.inset, request.inset).hit) {
-          continue;
-        }
-        if (obstacle.FirstHit(p, direction).hit) return true;
+        const auto cu = static_cast<std::int64_t>(std::floor(p.dot(u) / cell));
+        const auto cv = static_cast<std::int64_t>(std::floor(p.dot(v) / cell));
+        const std::uint64_t key = (static_cast<std::uint64_t>(cu) << 32) ^ static_cast<std::uint32_t>(cv);
+        const double depth = p.dot(direction);
+        const Candidate candidate{depth, p, inward, keep == 0.0};
+        auto [it, inserted] = best.try_emplace(key, candidate);
+        if (!inserted && depth < it->second.depth) it->second = candidate;
       }
     }
+  }
+  std::vector<std::pair<std::uint64_t, Candidate>> ordered(best.begin(), best.end());
+  std::sort(ordered.begin(), ordered.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& [key, candidate] : ordered) {
+    // Where the part is thinner than the inset, the offset point would lie outside it (a ray
+    // from the surface point inward meets the part's surface again within the inset).
+    if (request.inset > 0 &&
+        surface.FirstHit(candidate.point - request.inset * candidate.inward, candidate.inward,
+                         0.01 * request.inset, request.inset)
+            .hit) {
+      continue;
+    }
+    // A triangle narrower than the inset gives only its incentre, which may lie next to an edge
+    // of the part: keep it only if it is truly `inset` inside.
+    if (candidate.from_small_triangle && surface.Closest(candidate.point, 0.9 * request.inset).found) {
+      continue;
+    }
+    if (obstacle.FirstHit(candidate.point, direction).hit) return true;
   }
   return false;
 }

@@ -45,6 +45,8 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
              "pixel {:.4g} {}, {} pair tests, {} settled by rays\n",
              r.directions.size(), r.blocking.Count(), r.stats.pixel, a.units.name,
              r.stats.pair_tests, r.stats.ambiguous);
+  fmt::print("             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",
+             r.stats.contacts_seconds, r.stats.render_seconds, r.stats.compare_seconds);
   double total = 0;
   for (const auto& t : outcome.timings) total += t.seconds;
   fmt::print("  time       {:.2f} s\n", total);
@@ -98,11 +100,11 @@ int main(int argc, char** argv) {
                        "normals and axes, declared directions), or N (default plus N evenly "
                        "spread directions)")
       ->capture_default_str();
-  plan_cmd->add_option("--raster-resolution", plan.removability.max_resolution,
-                       "depth-raster pixels across the assembly (finer pixels never go below "
-                       "half the contact tolerance)")
+  plan_cmd->add_option("--raster-resolution", plan.removability.part_resolution,
+                       "depth-raster pixels across a part of median size (pixels never go below "
+                       "half the contact tolerance; images never beyond 4096 pixels)")
       ->capture_default_str()
-      ->check(CLI::Range(16, 16384));
+      ->check(CLI::Range(4, 4096));
   plan_cmd->add_flag("--no-interference-check", no_interference,
                      "skip the search for interpenetrating parts");
 

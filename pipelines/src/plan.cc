@@ -53,7 +53,7 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   p["absolute_tolerance"] = request.validation.absolute_tolerance;
   p["interference_check"] = request.validation.check_interference;
   p["directions"] = request.removability.directions.ToString();
-  p["raster_max_resolution"] = request.removability.max_resolution;
+  p["raster_part_resolution"] = request.removability.part_resolution;
   p["raster_pixel"] = outcome.removability.stats.pixel;
   p["direction_angle"] = request.removability.direction_angle;
   p["tangent_slack"] = request.removability.tangent_slack;

@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
+
+#include <opencv2/imgproc.hpp>
 
 #include "archimedes/core/error.h"
 #include "archimedes/kernels/depth_raster.h"
@@ -112,9 +115,14 @@ const char* DirectionOriginName(DirectionOrigin origin) {
   return "?";
 }
 
-double RasterPixel(const Bounds& scene, const RemovabilityOptions& options) {
-  return std::max(scene.diagonal() / std::max(16, options.max_resolution),
-                  0.5 * options.contact_tolerance);
+double RasterPixel(const Assembly& assembly, const RemovabilityOptions& options) {
+  std::vector<double> sizes;
+  for (const Part& p : assembly.parts) sizes.push_back(p.bounds.diagonal());
+  if (sizes.empty()) return 1.0;
+  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+  const double median = sizes[sizes.size() / 2];
+  return std::max({median / std::max(4, options.part_resolution),
+                   assembly.bounds().diagonal() / 4096.0, 0.5 * options.contact_tolerance});
 }
 
 int RasterMargin(double tolerance, double pixel) {
@@ -146,6 +154,11 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
     }
   });
 
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  auto phase = Clock::now();
   // Contacts and the liaison graph.
   const std::vector<std::pair<int, int>> near = NearPairs(parts, tol);
   result.stats.contact_pairs = near.size();
@@ -158,6 +171,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
                                        contact_request);
     }
   });
+  result.stats.contacts_seconds = since(phase);
   std::map<std::pair<int, int>, bool> is_liaison;
   for (std::size_t i = 0; i < near.size(); ++i) {
     for (const kernels::ContactPatch& patch : found[i].patches) {
@@ -227,7 +241,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   // Sweeps: depth rasters per (direction, part), compared per (direction, pair), with the
   // ambiguous comparisons settled by Embree.
   const Bounds scene = assembly.bounds();
-  const double pixel = RasterPixel(scene, options);
+  const double pixel = RasterPixel(assembly, options);
   result.stats.pixel = pixel;
   const int margin = RasterMargin(tol, pixel);
   const auto has_fit = [&](int a, int b) { return fits.count({a, b}) > 0; };
@@ -237,6 +251,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
     const int count = std::min(batch, num_directions - first);
     std::vector<kernels::RasterFrame> frames(count);
     for (int k = 0; k < count; ++k) frames[k] = kernels::MakeRasterFrame(result.directions[first + k], scene, pixel);
+    phase = Clock::now();
     std::vector<kernels::DepthImage> images(static_cast<std::size_t>(count) * n);
     parallel.ParallelFor(images.size(), 1, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
@@ -245,6 +260,8 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
       }
     });
     result.stats.renders += images.size();
+    result.stats.render_seconds += since(phase);
+    phase = Clock::now();
     struct Task {
       int k, a, b;
     };
@@ -265,28 +282,38 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
         const Task& t = tasks[i];
         const kernels::DepthImage& ia = images[static_cast<std::size_t>(t.k) * n + t.a];
         const kernels::DepthImage& ib = images[static_cast<std::size_t>(t.k) * n + t.b];
-        const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol);
         Outcome& o = outcomes[i];
+        // Footprints that at most touch (hulls overlapping less than the sweeps' inset, in
+        // every direction of the plane) cannot block: no raster, no rays.
+        if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * SettlingSweep(tol, pixel).inset) continue;
+        // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a
+        // hair for rounding) cannot make them hit.
+        const kernels::RasterPairResult r =
+            kernels::CompareDepthImages(ia, ib, tol, 0.99 * SettlingSweep(tol, pixel).inset);
         o.a_blocked = r.a_moves == RasterVerdict::kBlocked;
         o.b_blocked = r.b_moves == RasterVerdict::kBlocked;
         if (r.a_moves != RasterVerdict::kAmbiguous && r.b_moves != RasterVerdict::kAmbiguous) continue;
         o.ambiguous = true;
         const kernels::RasterFrame& f = frames[t.k];
-        kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
-        sweep.window = kernels::SweepRequest::Window{
-            f.u, f.v, f.u_origin + (r.overlap.x0 - 1) * pixel, f.u_origin + (r.overlap.x1 + 1) * pixel,
-            f.v_origin + (r.overlap.y0 - 1) * pixel, f.v_origin + (r.overlap.y1 + 1) * pixel};
-        if (r.a_moves == RasterVerdict::kAmbiguous) {
+        // Sweep only from the suspect pixels, grown by one for samples on their edges.
+        const auto settle = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
+                                const cv::Mat1b& suspects) {
+          kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
           sweep.direction = f.direction;
-          o.a_blocked = kernels::SweepBlocked(*scenes[t.a], *scenes[t.b], sweep);
-        }
-        if (r.b_moves == RasterVerdict::kAmbiguous) {
-          sweep.direction = f.direction;
-          o.b_blocked = kernels::SweepBlocked(*scenes[t.b], *scenes[t.a], sweep);
-        }
+          kernels::SweepRequest::Window window{f.u, f.v, f.u_origin, f.v_origin, pixel,
+                                               r.overlap.x0 - 1, r.overlap.y0 - 1, {}};
+          cv::Mat1b padded;
+          cv::copyMakeBorder(suspects, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+          cv::dilate(padded, window.mask, cv::Mat());
+          sweep.window = std::move(window);
+          return kernels::SweepBlocked(mover, fixed, sweep);
+        };
+        if (r.a_moves == RasterVerdict::kAmbiguous) o.a_blocked = settle(*scenes[t.a], *scenes[t.b], r.a_suspects);
+        if (r.b_moves == RasterVerdict::kAmbiguous) o.b_blocked = settle(*scenes[t.b], *scenes[t.a], r.b_suspects);
       }
     });
     result.stats.pair_tests += tasks.size();
+    result.stats.compare_seconds += since(phase);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       const int d = first + tasks[i].k;
       if (outcomes[i].a_blocked) result.blocking.Set(d, tasks[i].a, tasks[i].b);

@@ -19,4 +19,10 @@ void TriangleMesh::Transform(const Eigen::Matrix4d& transform) {
   for (Vec3& v : vertices) v = linear * v + translation;
 }
 
+TriangleMesh TriangleMesh::Scaled(const Vec3& factors) const {
+  TriangleMesh out = *this;
+  for (Vec3& v : out.vertices) v = v.cwiseProduct(factors);
+  return out;
+}
+
 }  // namespace archimedes

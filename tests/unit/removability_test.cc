@@ -391,7 +391,7 @@ Agreement CheckRasterAgainstRays(const Assembly& a) {
   options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
   const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
   const double tol = options.contact_tolerance;
-  const double pixel = RasterPixel(a.bounds(), options);
+  const double pixel = RasterPixel(a, options);
   std::vector<std::unique_ptr<kernels::TriangleScene>> scenes;
   for (const Part& p : a.parts) {
     scenes.push_back(std::make_unique<kernels::TriangleScene>(device, p.mesh.vertices, p.mesh.triangles));
@@ -406,7 +406,8 @@ Agreement CheckRasterAgainstRays(const Assembly& a) {
     std::vector<std::array<int, 3>> work;  // (a, b, verdict of a moving)
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
-        const auto cmp = kernels::CompareDepthImages(images[i], images[j], tol);
+        const auto cmp = kernels::CompareDepthImages(images[i], images[j], tol,
+                                                     0.99 * SettlingSweep(tol, pixel).inset);
         work.push_back({i, j, static_cast<int>(cmp.a_moves)});
         work.push_back({j, i, static_cast<int>(cmp.b_moves)});
       }

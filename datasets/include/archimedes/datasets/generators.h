@@ -35,6 +35,10 @@ GeneratedAssembly GeneratePatternWheel(const std::filesystem::path& dir);
 // radius), the second turned 90 degrees about z. Names plate_01, pin_02 ... pin_05.
 GeneratedAssembly GenerateStepAssembly(const std::filesystem::path& dir);
 
+// A grid of nx x ny x nz unit blocks, each with a square vertical hole holding a pin flush with
+// the block's faces: 2 nx ny nz parts (10 x 10 x 5 gives the 1,000-part benchmark case).
+GeneratedAssembly GenerateBlockGrid(const std::filesystem::path& dir, int nx, int ny, int nz);
+
 // Names accepted by GenerateByName, with one line of description each.
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
 GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,

@@ -6,6 +6,7 @@
 
 #include <opencv2/core/mat.hpp>
 #include <span>
+#include <vector>
 
 #include "archimedes/kernels/geometry_types.h"
 
@@ -31,7 +32,14 @@ struct DepthImage {
   cv::Mat1f lower, upper;
   // Pixels whose centres are covered and lie at least `margin` pixels inside the footprint.
   cv::Mat1b core;
+  // Depths at pixel corners ((rows + 1) x (cols + 1)), and the pixels covered whole by one
+  // plane in front and one behind (one face each, however tessellated): there the depths are
+  // linear and the corners bound them exactly.
+  cv::Mat1f front_corner, back_corner;
+  cv::Mat1b simple;
   float depth_min = 0, depth_max = 0;  // over the whole part
+  // Convex hull of the projected vertices, counter-clockwise, in world (u, v) units.
+  std::vector<Eigen::Vector2d> hull;
 
   int cols() const { return front.cols; }
   int rows() const { return front.rows; }
@@ -52,12 +60,22 @@ struct PixelRect {
 struct RasterPairResult {
   RasterVerdict a_moves = RasterVerdict::kFree;  // a moving along +d, b fixed
   RasterVerdict b_moves = RasterVerdict::kFree;  // b moving along +d, a fixed
-  PixelRect overlap;  // where the footprints' conservative coverage overlaps
+  PixelRect overlap;  // the rectangle where both footprints lie
+  // Over `overlap`: the pixels where an exact sweep of a (of b) could find a hit. A sweep
+  // restricted to them decides an ambiguous verdict.
+  cv::Mat1b a_suspects, b_suspects;
 };
 
+// How deeply the convex hulls of two footprints overlap: the smallest overlap of their
+// projections over the hulls' edge normals, in world units (<= 0 when they are apart or only
+// touch). Parts whose hulls overlap by less than the sweeps' inset cannot block each other.
+double FootprintHullOverlap(const DepthImage& a, const DepthImage& b);
+
 // kBlocked: some core pixel of both has the obstacle's far depth beyond the mover's near depth
-// by more than `tolerance`. kFree: even the conservative bounds leave the obstacle behind the
-// mover everywhere. Otherwise kAmbiguous, for an exact check to settle.
-RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, double tolerance);
+// by more than `tolerance`. kFree: even the conservative bounds leave the obstacle no more than
+// `slack` ahead of the mover everywhere (an exact sweep whose samples lie `slack` inside their
+// parts cannot hit there). Otherwise kAmbiguous, for the exact sweep to settle.
+RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, double tolerance,
+                                    double slack = 0.0);
 
 }  // namespace archimedes::kernels

@@ -4,6 +4,7 @@
 // and sliding contacts (and tessellation gaps below it) free, as the definition requires.
 #pragma once
 
+#include <opencv2/core/mat.hpp>
 #include <optional>
 
 #include "archimedes/kernels/embree_scene.h"
@@ -16,11 +17,13 @@ struct SweepRequest {
   double inset = 0.0;              // how far samples are pulled inside their part
   double spacing = 1.0;            // target distance between samples on a triangle
   int max_subdivisions = 16;       // per triangle edge
-  // When set, only samples whose projection (p.u, p.v) lies in [u0, u1] x [v0, v1] are cast:
-  // the region where the footprints can overlap.
+  // When set, only samples whose projection falls in a marked pixel are cast: pixel (x, y)
+  // covers u in [u_origin + (x0 + x) * pixel, ...+ pixel), likewise v with y0 + y.
   struct Window {
     Vec3 u, v;
-    double u0, u1, v0, v1;
+    double u_origin = 0, v_origin = 0, pixel = 1;
+    int x0 = 0, y0 = 0;
+    cv::Mat1b mask;
   };
   std::optional<Window> window;
 };

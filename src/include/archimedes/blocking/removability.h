@@ -31,7 +31,9 @@ struct DirectionSpec {
 struct RemovabilityOptions {
   DirectionSpec directions;
   double contact_tolerance = 0.0;  // run units; > 0
-  int max_resolution = 1024;       // raster pixels across the assembly's projection
+  // Raster pixels across a part of median size; the pixel never goes below half the contact
+  // tolerance, nor the image beyond 4096 pixels across the assembly.
+  int part_resolution = 48;
   double direction_angle = 0.0175;  // directions within 1 degree are one
   // Infinitesimal constraint: a blocked along d by a contact of normal n iff d.n > this.
   double tangent_slack = 1e-3;
@@ -51,6 +53,8 @@ struct RemovabilityStats {
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
   std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
   std::size_t contact_pairs = 0;   // pairs examined for contacts
+  // Wall time of the phases, seconds.
+  double contacts_seconds = 0, render_seconds = 0, compare_seconds = 0;
 };
 
 struct RemovabilityResult {
@@ -62,8 +66,8 @@ struct RemovabilityResult {
   RemovabilityStats stats;
 };
 
-// The raster pixel side for an assembly with these bounds, and the erosion margin in pixels.
-double RasterPixel(const Bounds& scene, const RemovabilityOptions& options);
+// The raster pixel side for an assembly, and the erosion margin in pixels.
+double RasterPixel(const Assembly& assembly, const RemovabilityOptions& options);
 int RasterMargin(double tolerance, double pixel);
 
 // The inset and sample spacing of the Embree sweeps that settle ambiguous raster results.

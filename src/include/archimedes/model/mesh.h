@@ -19,6 +19,8 @@ struct TriangleMesh {
   // Applies a 4x4 rigid or affine transform to every vertex.
   void Transform(const Eigen::Matrix4d& transform);
   Bounds bounds() const { return Bounds::Of(vertices); }
+  // A copy with every vertex scaled per axis.
+  TriangleMesh Scaled(const Vec3& factors) const;
 };
 
 }  // namespace archimedes
