@@ -161,11 +161,19 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   image.upper = cv::Mat1f(rows, cols, -kInf);
   image.front_corner = cv::Mat1f(rows + 1, cols + 1, kInf);
   image.back_corner = cv::Mat1f(rows + 1, cols + 1, -kInf);
-  // Per pixel, the plane of the front-facing and of the back-facing triangles touching it:
-  // kNone, an index into `planes`, or kMixed when they are not all one plane.
-  constexpr int kNone = -1, kMixed = -2;
-  cv::Mat1i front_plane(rows, cols, kNone), back_plane(rows, cols, kNone);
+  // Per pixel, the nearest plane among the triangles facing the viewer (they make the front
+  // depth) with its depth range over the pixel and the nearest depth of any other triangle;
+  // likewise the farthest plane among those facing away (the back depth). Where the nearest
+  // plane lies wholly in front of everything else, the front depth is that plane's.
+  constexpr int kNone = -1;
+  struct PlaneCoefficients {
+    double gx, gy, c;  // depth = c + gx x + gy y, image pixel coordinates
+  };
+  std::vector<PlaneCoefficients> coefficients;
   std::map<std::array<long long, 4>, int> planes;
+  cv::Mat1i near_id(rows, cols, kNone), far_id(rows, cols, kNone);
+  cv::Mat1f near_lo(rows, cols, kInf), near_hi(rows, cols, -kInf), others_lo(rows, cols, kInf);
+  cv::Mat1f far_hi(rows, cols, -kInf), far_lo(rows, cols, kInf), others_hi(rows, cols, -kInf);
   image.depth_min = static_cast<float>(dmin);
   image.depth_max = static_cast<float>(dmax);
 
@@ -188,9 +196,10 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       gy = ((t[2].depth - t[0].depth) * (t[1].x - t[0].x) - (t[1].depth - t[0].depth) * (t[2].x - t[0].x)) / area;
     }
     const auto plane = [&](double x, double y) { return t[0].depth + gx * (x - t[0].x) + gy * (y - t[0].y); };
-    // Facing: the sign of the projected area (counter-clockwise from outside faces -d).
-    const bool facing_front = area > 0;
-    int plane_id = kMixed;
+    // Facing: with (u, v, d) right-handed the projected area has the sign of n.d, so a
+    // negative area faces the viewer (its points start the lines: the front depth).
+    const bool facing_front = area < 0;
+    int plane_id = kNone;
     if (!flat) {
       // Coplanar triangles (one face, tessellated) share a plane: key on the depth plane in
       // frame coordinates, quantised.
@@ -198,7 +207,9 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       const std::array<long long, 4> key = {std::llround(gx * 1e6), std::llround(gy * 1e6),
                                             std::llround((t[0].depth - gx * ox - gy * oy) / frame.pixel * 1e4),
                                             facing_front ? 1 : 0};
-      plane_id = planes.try_emplace(key, static_cast<int>(planes.size())).first->second;
+      auto [it, inserted] = planes.try_emplace(key, static_cast<int>(planes.size()));
+      if (inserted) coefficients.push_back({gx, gy, t[0].depth - gx * t[0].x - gy * t[0].y});
+      plane_id = it->second;
     }
     for (int y = by0; y <= by1; ++y) {
       float* front = image.front[y];
@@ -220,8 +231,39 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
         }
         lower[x] = std::min(lower[x], static_cast<float>(lo));
         upper[x] = std::max(upper[x], static_cast<float>(hi));
-        int& id = facing_front ? front_plane(y, x) : back_plane(y, x);
-        id = id == kNone ? plane_id : (id == plane_id ? id : kMixed);
+        const float flo = static_cast<float>(lo), fhi = static_cast<float>(hi);
+        if (plane_id == kNone) {  // edge-on: part of neither plane
+          others_lo(y, x) = std::min(others_lo(y, x), flo);
+          others_hi(y, x) = std::max(others_hi(y, x), fhi);
+        } else if (facing_front) {
+          int& id = near_id(y, x);
+          if (id == plane_id) {
+            near_lo(y, x) = std::min(near_lo(y, x), flo);
+            near_hi(y, x) = std::max(near_hi(y, x), fhi);
+          } else if (flo < near_lo(y, x)) {
+            if (id != kNone) others_lo(y, x) = std::min(others_lo(y, x), near_lo(y, x));
+            id = plane_id;
+            near_lo(y, x) = flo;
+            near_hi(y, x) = fhi;
+          } else {
+            others_lo(y, x) = std::min(others_lo(y, x), flo);
+          }
+          others_hi(y, x) = std::max(others_hi(y, x), fhi);
+        } else {
+          int& id = far_id(y, x);
+          if (id == plane_id) {
+            far_lo(y, x) = std::min(far_lo(y, x), flo);
+            far_hi(y, x) = std::max(far_hi(y, x), fhi);
+          } else if (fhi > far_hi(y, x)) {
+            if (id != kNone) others_hi(y, x) = std::max(others_hi(y, x), far_hi(y, x));
+            id = plane_id;
+            far_lo(y, x) = flo;
+            far_hi(y, x) = fhi;
+          } else {
+            others_hi(y, x) = std::max(others_hi(y, x), fhi);
+          }
+          others_lo(y, x) = std::min(others_lo(y, x), flo);
+        }
       }
       if (flat) continue;
       // Pixel centres on the row's centre line inside the triangle, edges inclusive (a hair
@@ -261,7 +303,19 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     for (int x = 0; x < cols; ++x) {
       const bool corners = image.front_corner(y, x) < kInf && image.front_corner(y, x + 1) < kInf &&
                            image.front_corner(y + 1, x) < kInf && image.front_corner(y + 1, x + 1) < kInf;
-      image.simple(y, x) = corners && front_plane(y, x) >= 0 && back_plane(y, x) >= 0;
+      const int ni = near_id(y, x), fi = far_id(y, x);
+      bool linear = corners && ni >= 0 && fi >= 0 && near_hi(y, x) < others_lo(y, x) &&
+                    far_lo(y, x) > others_hi(y, x);
+      // The planes must also give the depths at all four corners (cover the whole square).
+      for (int c = 0; linear && c < 4; ++c) {
+        const int cx = x + (c & 1), cy = y + (c >> 1);
+        const PlaneCoefficients& n = coefficients[ni];
+        const PlaneCoefficients& f = coefficients[fi];
+        const double eps = 1e-4 * frame.pixel + 1e-6 * std::abs(image.front_corner(cy, cx));
+        linear = std::abs(image.front_corner(cy, cx) - (n.c + n.gx * cx + n.gy * cy)) <= eps &&
+                 std::abs(image.back_corner(cy, cx) - (f.c + f.gx * cx + f.gy * cy)) <= eps;
+      }
+      image.simple(y, x) = linear;
     }
   }
   cv::Mat1b covered = image.front < kInf;

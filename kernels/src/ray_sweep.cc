@@ -80,23 +80,64 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
     a = incentre + keep * (a - incentre);
     b = incentre + keep * (b - incentre);
     c = incentre + keep * (c - incentre);
+    const bool small = keep == 0.0;
+    const auto add = [&](const Vec3& on_triangle) {
+      const Vec3 p = on_triangle + request.inset * inward;
+      if (request.window && !InWindow(*request.window, p)) return;
+      const auto cu = static_cast<std::int64_t>(std::floor(p.dot(u) / cell));
+      const auto cv = static_cast<std::int64_t>(std::floor(p.dot(v) / cell));
+      const std::uint64_t key = (static_cast<std::uint64_t>(cu) << 32) ^ static_cast<std::uint32_t>(cv);
+      const double depth = p.dot(direction);
+      const Candidate candidate{depth, p, inward, small};
+      auto [it, inserted] = best.try_emplace(key, candidate);
+      if (!inserted && depth < it->second.depth) it->second = candidate;
+    };
+    if (request.window && !small) {
+      // Sample where it matters: the marked pixels the (shrunk) triangle projects onto, at
+      // 2 x 2 points a pixel. A triangle seen edge-on projects to a segment; the farthest-back
+      // point of each of its lines lies on its boundary, so its edges are sampled instead.
+      const auto& w = *request.window;
+      const auto to_pixel = [&](const Vec3& q) {
+        return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0,
+                               (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
+      };
+      const Eigen::Vector2d A = to_pixel(a), B = to_pixel(b), C = to_pixel(c);
+      const double det = (B - A).x() * (C - A).y() - (C - A).x() * (B - A).y();
+      const double longest_px = std::max({(B - A).norm(), (C - B).norm(), (A - C).norm()});
+      if (std::abs(det) >= 0.5 * longest_px) {
+        const int px0 = std::max(0, static_cast<int>(std::floor(std::min({A.x(), B.x(), C.x()}))));
+        const int px1 = std::min(w.mask.cols - 1, static_cast<int>(std::floor(std::max({A.x(), B.x(), C.x()}))));
+        const int py0 = std::max(0, static_cast<int>(std::floor(std::min({A.y(), B.y(), C.y()}))));
+        const int py1 = std::min(w.mask.rows - 1, static_cast<int>(std::floor(std::max({A.y(), B.y(), C.y()}))));
+        for (int y = py0; y <= py1; ++y) {
+          for (int x = px0; x <= px1; ++x) {
+            if (!w.mask(y, x)) continue;
+            for (int k = 0; k < 4; ++k) {
+              const Eigen::Vector2d q(x + 0.25 + 0.5 * (k & 1), y + 0.25 + 0.5 * (k >> 1));
+              const double l1 = ((q - A).x() * (C - A).y() - (C - A).x() * (q - A).y()) / det;
+              const double l2 = ((B - A).x() * (q - A).y() - (q - A).x() * (B - A).y()) / det;
+              if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+              add(a + l1 * (b - a) + l2 * (c - a));
+            }
+          }
+        }
+        continue;
+      }
+      for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+        const int steps = std::clamp(static_cast<int>(std::ceil((to - from).norm() / (0.5 * request.spacing))), 1, 4 * request.max_subdivisions);
+        for (int i = 0; i <= steps; ++i) add(from + (to - from) * (static_cast<double>(i) / steps));
+      }
+      continue;
+    }
     const double longest = std::max({la, lb, lc}) * keep;
-    const int n = keep > 0 ? std::clamp(static_cast<int>(std::ceil(longest / request.spacing)), 1,
-                                        request.max_subdivisions)
-                           : 0;
+    const int n = !small ? std::clamp(static_cast<int>(std::ceil(longest / request.spacing)), 1,
+                                      request.max_subdivisions)
+                         : 0;
     for (int i = 0; i <= n; ++i) {
       for (int j = 0; j <= n - i; ++j) {
         const double s = n > 0 ? static_cast<double>(i) / n : 0.0;
         const double r = n > 0 ? static_cast<double>(j) / n : 0.0;
-        const Vec3 p = a + s * (b - a) + r * (c - a) + request.inset * inward;
-        if (request.window && !InWindow(*request.window, p)) continue;
-        const auto cu = static_cast<std::int64_t>(std::floor(p.dot(u) / cell));
-        const auto cv = static_cast<std::int64_t>(std::floor(p.dot(v) / cell));
-        const std::uint64_t key = (static_cast<std::uint64_t>(cu) << 32) ^ static_cast<std::uint32_t>(cv);
-        const double depth = p.dot(direction);
-        const Candidate candidate{depth, p, inward, keep == 0.0};
-        auto [it, inserted] = best.try_emplace(key, candidate);
-        if (!inserted && depth < it->second.depth) it->second = candidate;
+        add(a + s * (b - a) + r * (c - a));
       }
     }
   }

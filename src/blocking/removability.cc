@@ -326,11 +326,12 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   // contact normal n pointing from a into b.
   for (const Contact& c : result.contacts) {
     if (has_fit(c.part_a, c.part_b)) continue;
+    const double slack = std::max(options.tangent_slack, tol / std::max(c.patch.extent, tol));
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
       for (int d = 0; d < num_directions; ++d) {
         const double along = result.directions[d].dot(cluster.normal);
-        if (along > options.tangent_slack) result.blocking.Set(d, c.part_a, c.part_b);
-        if (-along > options.tangent_slack) result.blocking.Set(d, c.part_b, c.part_a);
+        if (along > slack) result.blocking.Set(d, c.part_a, c.part_b);
+        if (-along > slack) result.blocking.Set(d, c.part_b, c.part_a);
       }
     }
   }

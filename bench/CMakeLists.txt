@@ -1,0 +1,8 @@
+# Benchmarks: executables run by hand, figures recorded in the README (not tests).
+find_package(fcl 0.7 REQUIRED)
+add_executable(removability_bench removability_bench.cc)
+target_link_libraries(removability_bench PRIVATE archimedes::blocking archimedes::io
+                      archimedes::checks archimedes::datasets archimedes::kernels fcl fmt::fmt)
+target_compile_definitions(removability_bench PRIVATE ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+archimedes_target_defaults(removability_bench)
+set_target_properties(removability_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,199 @@
+// Benchmark of the removability stage (not a test): wall time and pair-direction queries per
+// second at 1 and 2 threads on AS1, the interlocking puzzles and a generated 1,000-part grid,
+// side by side with a baseline answering sampled queries of the same relation with FCL.
+//
+//   build/removability_bench [--shared DIR] [--grid NX NY NZ] [--fcl-samples K]
+#include <fcl/fcl.h>
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "archimedes/blocking/removability.h"
+#include "archimedes/checks/validate.h"
+#include "archimedes/datasets/generators.h"
+#include "archimedes/io/assembly_loader.h"
+#include "archimedes/kernels/embree_scene.h"
+
+namespace fs = std::filesystem;
+using namespace archimedes;
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double PeakRssMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+struct FclBaseline {
+  double queries_per_second = 0;
+  double agreement = 0;  // fraction of sampled queries where FCL and Archimedes agree
+  std::size_t samples = 0;
+  double step = 0;
+  std::size_t mean_steps = 0;
+};
+
+// Each sampled (direction, a, b) query: a moves along d from `tol` away to where its bounds
+// clear b's, with FCL's continuous collision, CCDC_NAIVE: num_max_iterations discrete
+// collision checks along the translation (conservative advancement misses translations into a
+// mesh, DESIGN.md section 7). `step` is the distance between checks. Sampling stops after
+// `budget` seconds.
+FclBaseline RunFcl(const Assembly& a, const RemovabilityResult& ours, double tol, double step,
+                   std::size_t samples, double budget) {
+  using Model = fcl::BVHModel<fcl::OBBRSSd>;
+  std::vector<std::shared_ptr<Model>> models;
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (const Part& p : a.parts) {
+    auto model = std::make_shared<Model>();
+    std::vector<fcl::Vector3d> points(p.mesh.vertices.begin(), p.mesh.vertices.end());
+    std::vector<fcl::Triangle> triangles;
+    for (const Triangle& t : p.mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    model->beginModel();
+    model->addSubModel(points, triangles);
+    model->endModel();
+    models.push_back(model);
+    thinnest = std::min(thinnest, p.bounds.size().minCoeff());
+  }
+  FclBaseline out;
+  out.step = step > 0 ? step : std::max(0.5 * thinnest, tol);
+  std::mt19937_64 rng(12345);
+  const int n = static_cast<int>(a.parts.size());
+  std::uniform_int_distribution<int> pick_part(0, n - 1);
+  std::uniform_int_distribution<int> pick_direction(0, static_cast<int>(ours.directions.size()) - 1);
+  std::size_t agree = 0, total_steps = 0;
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t q = 0;
+  for (; q < samples && (q % 64 != 0 || Seconds(start) < budget); ++q) {
+    const int d = pick_direction(rng);
+    const int i = pick_part(rng);
+    int j = pick_part(rng);
+    if (j == i) j = (j + 1) % n;
+    const Vec3& dir = ours.directions[d];
+    const Bounds& bi = a.parts[i].bounds;
+    const Bounds& bj = a.parts[j].bounds;
+    double reach = -std::numeric_limits<double>::infinity();
+    double from = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 pj(c & 1 ? bj.max.x() : bj.min.x(), c & 2 ? bj.max.y() : bj.min.y(), c & 4 ? bj.max.z() : bj.min.z());
+      const Vec3 pi(c & 1 ? bi.max.x() : bi.min.x(), c & 2 ? bi.max.y() : bi.min.y(), c & 4 ? bi.max.z() : bi.min.z());
+      reach = std::max(reach, pj.dot(dir));
+      from = std::min(from, pi.dot(dir));
+    }
+    const double length = std::max(tol, reach - from + tol);
+    fcl::ContinuousCollisionRequestd request;
+    request.ccd_solver_type = fcl::CCDC_NAIVE;
+    request.ccd_motion_type = fcl::CCDM_TRANS;
+    request.num_max_iterations = static_cast<std::size_t>(std::ceil(length / out.step)) + 1;
+    total_steps += request.num_max_iterations;
+    fcl::ContinuousCollisionResultd result;
+    fcl::Transform3d begin = fcl::Transform3d::Identity(), end = fcl::Transform3d::Identity();
+    begin.translation() = tol * dir;
+    end.translation() = (tol + length) * dir;
+    fcl::continuousCollide(models[i].get(), begin, end, models[j].get(), fcl::Transform3d::Identity(),
+                           fcl::Transform3d::Identity(), request, result);
+    agree += result.is_collide == ours.blocking.Get(d, i, j);
+  }
+  const double seconds = Seconds(start);
+  out.samples = q;
+  out.queries_per_second = q / seconds;
+  out.agreement = static_cast<double>(agree) / std::max<std::size_t>(1, q);
+  out.mean_steps = total_steps / std::max<std::size_t>(1, q);
+  return out;
+}
+
+void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samples) {
+  ParallelContext loader(2);
+  io::LoadRequest load;
+  load.input = input;
+  const Assembly assembly = io::LoadAssembly(load, loader).assembly;
+  kernels::EmbreeDevice device;
+  RemovabilityOptions options;
+  options.contact_tolerance = ContactTolerance(assembly, ValidationOptions{});
+  const std::size_t n = assembly.parts.size();
+  double seconds[3] = {0, 0, 0};
+  RemovabilityResult result;
+  for (int threads : {1, 2}) {
+    ParallelContext parallel(threads);
+    const auto start = std::chrono::steady_clock::now();
+    result = ComputeRemovability(assembly, options, device, parallel);
+    seconds[threads] = Seconds(start);
+  }
+  const double queries = static_cast<double>(result.directions.size()) * n * (n - 1);
+  // The issue's baseline: discrete checks at the contact tolerance. And, for reference, the
+  // fastest FCL setting that cannot tunnel through a whole part: half the thinnest part.
+  const FclBaseline fine = RunFcl(assembly, result, options.contact_tolerance,
+                                  options.contact_tolerance, fcl_samples, 3.0);
+  const FclBaseline coarse = RunFcl(assembly, result, options.contact_tolerance, 0, fcl_samples, 3.0);
+  fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g} {:>10.3g} {:>9.0f}x {:>10.3g} "
+             "{:>7.1f}x {:>8.0f}\n",
+             label, n, result.directions.size(), seconds[1], seconds[2], queries / seconds[1],
+             queries / seconds[2], fine.queries_per_second, queries / seconds[2] / fine.queries_per_second,
+             coarse.queries_per_second, queries / seconds[2] / coarse.queries_per_second, PeakRssMiB());
+  fmt::print("{:<34} stage at 2 threads: contacts {:.2f} s, rasters {:.2f} s, pair tests {:.2f} s; "
+             "{} pair tests, {} settled by rays\n",
+             "", result.stats.contacts_seconds, result.stats.render_seconds,
+             result.stats.compare_seconds, result.stats.pair_tests, result.stats.ambiguous);
+  fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, {} steps a query, agrees {:.1f}%;"
+             " at part steps: {} samples, step {:.3g}, {} steps, agrees {:.1f}%\n",
+             "", fine.samples, fine.step, fine.mean_steps, 100 * fine.agreement, coarse.samples,
+             coarse.step, coarse.mean_steps, 100 * coarse.agreement);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path shared = fs::path(ARCHIMEDES_SOURCE_DIR) / ".." / "shared" / "datasets";
+  int grid[3] = {10, 10, 5};
+  std::size_t fcl_samples = 20000;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--shared" && i + 1 < argc) shared = argv[++i];
+    else if (arg == "--grid" && i + 3 < argc) {
+      for (int& g : grid) g = std::stoi(argv[++i]);
+    } else if (arg == "--fcl-samples" && i + 1 < argc) fcl_samples = std::stoul(argv[++i]);
+    else {
+      fmt::print(stderr, "usage: {} [--shared DIR] [--grid NX NY NZ] [--fcl-samples K]\n", argv[0]);
+      return 1;
+    }
+  }
+  fmt::print("Removability stage (contacts, directions, blocking) over the default directions.\n"
+             "Queries = directions x N x (N-1) ordered (direction, part, part) triples of the\n"
+             "blocking relation; q/s = queries per second of the whole stage.\n"
+             "Baseline: FCL 0.7 continuousCollide on BVHModel<OBBRSSd> with CCDC_NAIVE and\n"
+             "CCDM_TRANS (discrete checks along the translation; its conservative advancement\n"
+             "misses translations into a mesh), the mover starting one contact tolerance away and\n"
+             "moving until its bounds clear the other part's, on randomly sampled queries of the\n"
+             "same relation (at most 3 s of them). 'FCL tol': a check every contact tolerance, as\n"
+             "the issue asks; 'FCL part': a check every half of the thinnest part (fewest checks\n"
+             "that cannot step over a part). ratio = Archimedes q/s at 2 threads / FCL q/s.\n\n");
+  fmt::print("{:<34} {:>5} {:>4} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8}\n",
+             "input", "parts", "dirs", "1 thr s", "2 thr s", "q/s 1 thr", "q/s 2 thr", "FCL tol",
+             "ratio", "FCL part", "ratio", "peak MiB");
+  const fs::path scratch = fs::temp_directory_path() / "archimedes-bench";
+  const auto generated = datasets::GenerateBlockGrid(scratch / "grid", grid[0], grid[1], grid[2]);
+  if (fs::is_directory(shared)) {
+    Bench("AS1 (as1-oc-214.stp)", shared / "step" / "as1-oc-214.stp", fcl_samples);
+    std::vector<fs::path> puzzles;
+    for (const auto& group : fs::directory_iterator(shared / "puzzles")) {
+      for (const auto& dir : fs::directory_iterator(group.path())) puzzles.push_back(dir.path());
+    }
+    std::sort(puzzles.begin(), puzzles.end());
+    for (const auto& dir : puzzles) Bench("puzzle " + dir.filename().string(), dir, fcl_samples);
+  } else {
+    fmt::print("({} is absent: AS1 and the puzzles are skipped)\n", shared.string());
+  }
+  Bench(fmt::format("grid {}x{}x{} blocks with pins", grid[0], grid[1], grid[2]), generated.entry,
+        fcl_samples);
+  fs::remove_all(scratch);
+  return 0;
+}
