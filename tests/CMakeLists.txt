@@ -3,7 +3,8 @@ include(GoogleTest)
 
 add_library(archimedes_test_support STATIC support/test_support.cc)
 target_include_directories(archimedes_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(archimedes_test_support PUBLIC GTest::gtest PRIVATE hdf5::hdf5_cpp hdf5::hdf5)
+target_link_libraries(archimedes_test_support PUBLIC GTest::gtest archimedes::model
+                                              PRIVATE hdf5::hdf5_cpp hdf5::hdf5)
 target_compile_definitions(archimedes_test_support PRIVATE
   ARCHIMEDES_CLI="$<TARGET_FILE:archimedes>"
   ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -73,26 +73,25 @@ void CheckAndCleanMesh(Part& part, double model_diagonal, PartMeshReport& report
   report.boundary_edges = topo.boundary_edges;
   report.non_manifold_edges = topo.non_manifold_edges;
   report.inconsistent_edges = topo.inconsistent_edges;
-  if (topo.boundary_edges > 0) {
-    diagnostics.Warn("open-mesh",
-                     fmt::format("part '{}' ({}): the mesh is open ({} boundary edges); inside "
-                                 "tests on it are unreliable",
-                                 part.name, part.source, topo.boundary_edges),
-                     static_cast<long long>(topo.boundary_edges));
-  }
-  if (topo.non_manifold_edges > 0) {
-    diagnostics.Warn("non-manifold-mesh",
-                     fmt::format("part '{}' ({}): {} non-manifold edges (shared by three or more "
-                                 "triangles)",
-                                 part.name, part.source, topo.non_manifold_edges),
-                     static_cast<long long>(topo.non_manifold_edges));
-  }
-  if (topo.inconsistent_edges > 0) {
-    diagnostics.Warn("inconsistent-orientation",
-                     fmt::format("part '{}' ({}): {} edges where neighbouring triangles are "
-                                 "oriented inconsistently",
-                                 part.name, part.source, topo.inconsistent_edges),
-                     static_cast<long long>(topo.inconsistent_edges));
+  struct EdgeWarning {
+    const char* code;
+    std::size_t count;
+    const char* what;  // {} is the count
+  };
+  const EdgeWarning warnings[] = {
+      {"open-mesh", topo.boundary_edges,
+       "the mesh is open ({} boundary edges); inside tests on it are unreliable"},
+      {"non-manifold-mesh", topo.non_manifold_edges,
+       "{} non-manifold edges (shared by three or more triangles)"},
+      {"inconsistent-orientation", topo.inconsistent_edges,
+       "{} edges where neighbouring triangles are oriented inconsistently"},
+  };
+  for (const EdgeWarning& w : warnings) {
+    if (w.count == 0) continue;
+    diagnostics.Warn(w.code,
+                     fmt::format("part '{}' ({}): {}", part.name, part.source,
+                                 fmt::format(fmt::runtime(w.what), w.count)),
+                     static_cast<long long>(w.count));
   }
 }
 

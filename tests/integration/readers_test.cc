@@ -42,14 +42,7 @@ std::vector<std::string> Names(const Assembly& a) {
   return names;
 }
 
-std::string ErrorOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::InputErrorOf;
 
 void ExpectBounds(const Bounds& b, const Vec3& min, const Vec3& max, double tol = 1e-9) {
   EXPECT_TRUE(b.min.isApprox(min, tol) || (b.min - min).norm() < tol) << b.min.transpose();
@@ -78,18 +71,18 @@ TEST(MeshFile, NonFiniteAndEmptyMeshesAreErrorsWithTheLine) {
   ScratchDir dir;
   WriteFile(dir / "nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n");
   Diagnostics d;
-  EXPECT_EQ(ErrorOf([&] { io::ReadMeshFile(dir / "nan.obj", d); }),
+  EXPECT_EQ(InputErrorOf([&] { io::ReadMeshFile(dir / "nan.obj", d); }),
             (dir / "nan.obj").string() + ":3: coordinate 'nan' is not a finite number");
   WriteFile(dir / "inf.stl",
             "solid x\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n"
             "  vertex 0 -inf 0\n endloop\nendfacet\nendsolid x\n");
-  EXPECT_EQ(ErrorOf([&] { io::ReadMeshFile(dir / "inf.stl", d); }),
+  EXPECT_EQ(InputErrorOf([&] { io::ReadMeshFile(dir / "inf.stl", d); }),
             (dir / "inf.stl").string() + ":6: coordinate '-inf' is not a finite number");
   WriteFile(dir / "empty.obj", "v 0 0 0\nv 1 0 0\n");
-  EXPECT_NE(ErrorOf([&] { io::ReadMeshFile(dir / "empty.obj", d); }).find("empty.obj: "),
+  EXPECT_NE(InputErrorOf([&] { io::ReadMeshFile(dir / "empty.obj", d); }).find("empty.obj: "),
             std::string::npos);
   WriteFile(dir / "garbage.stl", "this is not an stl file at all\n\x01\x02");
-  EXPECT_NE(ErrorOf([&] { io::ReadMeshFile(dir / "garbage.stl", d); }).find("garbage.stl: "),
+  EXPECT_NE(InputErrorOf([&] { io::ReadMeshFile(dir / "garbage.stl", d); }).find("garbage.stl: "),
             std::string::npos);
 }
 
@@ -137,7 +130,7 @@ TEST(AsmFile, BadLinesAreErrorsWithFileAndLine) {
   const auto error_for = [&](const std::string& text) {
     WriteFile(dir / "a.asm", text);
     ParallelContext parallel(1);
-    return ErrorOf([&] { io::LoadRequest request;
+    return InputErrorOf([&] { io::LoadRequest request;
       request.input = dir / "a.asm";
       io::LoadAssembly(request, parallel); });
   };
@@ -177,7 +170,7 @@ TEST(MeshDirectory, DuplicateStemsAreAnError) {
                       datasets::MeshFormat::kStlAscii);
   datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "a.obj",
                       datasets::MeshFormat::kObj);
-  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); }).find("duplicate instance name 'a'"),
+  EXPECT_NE(InputErrorOf([&] { LoadAndValidate(dir.path()); }).find("duplicate instance name 'a'"),
             std::string::npos);
 }
 
@@ -205,14 +198,14 @@ TEST(AsapLayout, MalformedConfigIsAnErrorWithTheLine) {
   datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "0.obj",
                       datasets::MeshFormat::kObj);
   WriteFile(dir / "config.json", "{\n \"0\": {\"final_state\": [1, 2, 3]}\n}\n");
-  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); })
+  EXPECT_NE(InputErrorOf([&] { LoadAndValidate(dir.path()); })
                 .find("part '0': final_state must be 6 numbers"),
             std::string::npos);
   WriteFile(dir / "config.json", "{\n \"0\": {\"final_state\": [1, 2, 3,\n}\n");
-  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); }).find("config.json:3: invalid JSON"),
+  EXPECT_NE(InputErrorOf([&] { LoadAndValidate(dir.path()); }).find("config.json:3: invalid JSON"),
             std::string::npos);
   WriteFile(dir / "config.json", "{\"1\": {\"final_state\": [0, 0, 0, 0, 0, 0]}}");
-  EXPECT_NE(ErrorOf([&] { LoadAndValidate(dir.path()); }).find("part '1' has no mesh"),
+  EXPECT_NE(InputErrorOf([&] { LoadAndValidate(dir.path()); }).find("part '1' has no mesh"),
             std::string::npos);
 }
 

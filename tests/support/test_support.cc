@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include "archimedes/core/error.h"
+
 #include <H5Cpp.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -102,6 +104,15 @@ std::string ReadStringAttribute(const fs::path& file, const std::string& name) {
   std::string value;
   attribute.read(attribute.getStrType(), value);
   return value;
+}
+
+std::string InputErrorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 }  // namespace archimedes::testing

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,9 @@ std::vector<std::string> ReadStrings(const std::filesystem::path& file, const st
 std::vector<double> ReadDoubles(const std::filesystem::path& file, const std::string& name,
                                 std::vector<unsigned long long>* shape = nullptr);
 std::string ReadStringAttribute(const std::filesystem::path& file, const std::string& name);
+
+// The what() of the InputError that fn throws ("file:line: message"), or "no error".
+std::string InputErrorOf(const std::function<void()>& fn);
 
 }  // namespace archimedes::testing
 

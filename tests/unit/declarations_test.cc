@@ -3,19 +3,12 @@
 #include "archimedes/core/error.h"
 #include "archimedes/io/declaration_files.h"
 #include "archimedes/model/assembly.h"
+#include "test_support.h"
 
 namespace archimedes {
 namespace {
 
-// The error's "file:line: message", for assertions on both.
-std::string ErrorOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::InputErrorOf;
 
 constexpr const char* kFigure2 = R"(# .anf file for pattern-wheels and alignment pins of pattern wheel assembly
 units inch 1.0
@@ -78,24 +71,24 @@ TEST(Anf, SubassembliesAndGrippers) {
 }
 
 TEST(Anf, ErrorsNameFileAndLine) {
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("units inch 1\n\npressfit a b 0 0\n", "x.anf"); }),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("units inch 1\n\npressfit a b 0 0\n", "x.anf"); }),
             "x.anf:3: 'pressfit' takes 5 fields, found 4: expected 'pressfit|threaded|snapfit P Q "
             "dx dy dz'");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("pressfit a b 0 0 0\n", "x.anf"); }),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("pressfit a b 0 0 0\n", "x.anf"); }),
             "x.anf:1: zero direction (0 0 0): give the approach direction, e.g. 0 0 -1");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("# c\nweld a b\n", "x.anf"); }).substr(0, 36),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("# c\nweld a b\n", "x.anf"); }).substr(0, 36),
             "x.anf:2: unknown declaration 'weld' ");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("pressfit a b 0 x 1\n", "x.anf"); }),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("pressfit a b 0 x 1\n", "x.anf"); }),
             "x.anf:1: direction component 'x' is not a number");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("2-part-tool t a_01 b_02 nan 0 0 0 0 1\n", "x.anf"); }),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("2-part-tool t a_01 b_02 nan 0 0 0 0 1\n", "x.anf"); }),
             "x.anf:1: coordinate 'nan' is not finite");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("units inch\n", "x.anf"); }).substr(0, 35),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("units inch\n", "x.anf"); }).substr(0, 35),
             "x.anf:1: 'units' takes 2 fields, fo");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("units inch 1\nunits mm 1\n", "x.anf"); }),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("units inch 1\nunits mm 1\n", "x.anf"); }),
             "x.anf:2: units are declared twice (first at line 1)");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("2-part-tool t a b 0 0 0 0 0 1 9\n", "x.anf"); }).substr(0, 42),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("2-part-tool t a b 0 0 0 0 0 1 9\n", "x.anf"); }).substr(0, 42),
             "x.anf:1: '2-part-tool' takes 9 fields, fou");
-  EXPECT_EQ(ErrorOf([] { io::ParseAnf("gripper vacuum\n", "x.anf"); }).substr(0, 45),
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("gripper vacuum\n", "x.anf"); }).substr(0, 45),
             "x.anf:1: 'gripper' takes at least 2 fields, f");
 }
 
@@ -126,13 +119,13 @@ TEST(Resolve, BareNamesMeanEveryInstance) {
 
 TEST(Resolve, UnknownAndOutOfScopeNames) {
   const auto parts = PatternWheelParts();
-  EXPECT_EQ(ErrorOf([&] { Resolve("\npressfit bolt a3 0 0 1\n", parts); }).substr(0, 31),
+  EXPECT_EQ(InputErrorOf([&] { Resolve("\npressfit bolt a3 0 0 1\n", parts); }).substr(0, 31),
             "x.anf:2: unknown part 'bolt' (p");
-  EXPECT_EQ(ErrorOf([&] { Resolve("pressfit shaft a3 0 0 1\n", parts, {0, 6}); }).substr(0, 55),
+  EXPECT_EQ(InputErrorOf([&] { Resolve("pressfit shaft a3 0 0 1\n", parts, {0, 6}); }).substr(0, 55),
             "x.anf:1: part 'shaft' is not in the assembly this file ");
-  EXPECT_EQ(ErrorOf([&] { Resolve("2-part-tool t alpin a2_01 0 0 0 0 0 1\n", parts); }).substr(0, 52),
+  EXPECT_EQ(InputErrorOf([&] { Resolve("2-part-tool t alpin a2_01 0 0 0 0 0 1\n", parts); }).substr(0, 52),
             "x.anf:1: 'alpin' names 3 instances; this declaration");
-  EXPECT_EQ(ErrorOf([&] { Resolve("pressfit a2_01 a2 0 0 1\n", parts); }),
+  EXPECT_EQ(InputErrorOf([&] { Resolve("pressfit a2_01 a2 0 0 1\n", parts); }),
             "x.anf:1: pressfit of part 'a2_01' with itself");
 }
 
@@ -147,13 +140,13 @@ TEST(Resolve, GrippersAndSubassemblies) {
   ASSERT_EQ(r.subassemblies.size(), 2u);
   EXPECT_EQ(r.subassemblies[0].parts, (std::vector<int>{0, 1, 2, 3, 6}));
   EXPECT_EQ(r.subassemblies[1].parts, (std::vector<int>{1, 2, 3}));  // nested: allowed
-  EXPECT_EQ(ErrorOf([&] { Resolve("gripper vacuum a2\ngripper parallel_jaw a2_01\n", parts); }),
+  EXPECT_EQ(InputErrorOf([&] { Resolve("gripper vacuum a2\ngripper parallel_jaw a2_01\n", parts); }),
             "x.anf:2: part 'a2_01' is given gripper 'parallel_jaw' but already has 'vacuum' "
             "(x.anf:1)");
-  EXPECT_EQ(ErrorOf([&] { Resolve("subassembly s1 a2 alpin_02\nsubassembly s2 alpin_02 a3\n", parts); })
+  EXPECT_EQ(InputErrorOf([&] { Resolve("subassembly s1 a2 alpin_02\nsubassembly s2 alpin_02 a3\n", parts); })
                 .substr(0, 60),
             "x.anf:2: subassembly 's2' shares part 'alpin_02' with subass");
-  EXPECT_EQ(ErrorOf([&] { Resolve("subassembly s a2 a2_01\n", parts); }),
+  EXPECT_EQ(InputErrorOf([&] { Resolve("subassembly s a2 a2_01\n", parts); }),
             "x.anf:1: subassembly 's' lists part 'a2_01' twice");
 }
 
@@ -189,12 +182,12 @@ TEST(Workcell, ParsesTheSeedExample) {
 
 TEST(Workcell, MalformedLinesNameFileAndLine) {
   const Units run;
-  EXPECT_EQ(ErrorOf([&] { io::ParseWorkcell("\nvacuum grip_minimum 3 cm\n", "c.workcell", run); }),
+  EXPECT_EQ(InputErrorOf([&] { io::ParseWorkcell("\nvacuum grip_minimum 3 cm\n", "c.workcell", run); }),
             "c.workcell:2: expected 'SUBJECT key = value [unit]', e.g. 'parallel_jaw "
             "grip_maximum = 7.1 cm'");
-  EXPECT_EQ(ErrorOf([&] { io::ParseWorkcell("vacuum grip = 3 cm extra\n", "c.workcell", run); }),
+  EXPECT_EQ(InputErrorOf([&] { io::ParseWorkcell("vacuum grip = 3 cm extra\n", "c.workcell", run); }),
             "c.workcell:1: unexpected 'extra' after the value and its unit");
-  EXPECT_EQ(ErrorOf([&] { io::ParseWorkcell("vacuum grip = (x)\n", "c.workcell", run); }),
+  EXPECT_EQ(InputErrorOf([&] { io::ParseWorkcell("vacuum grip = (x)\n", "c.workcell", run); }),
             "c.workcell:1: 'vacuum grip' has no value");
 }
 
