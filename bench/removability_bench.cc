@@ -5,6 +5,7 @@
 //   build/removability_bench [--shared DIR] [--grid NX NY NZ] [--fcl-samples K]
 #include <fcl/fcl.h>
 #include <fmt/format.h>
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -152,6 +153,10 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The stages allocate and free large per-item buffers (depth images, contact samples): keep
+  // freed memory for reuse instead of returning it to the kernel and faulting it in again.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   fs::path shared = fs::path(ARCHIMEDES_SOURCE_DIR) / ".." / "shared" / "datasets";
   int grid[3] = {10, 10, 5};
   std::size_t fcl_samples = 20000;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -14,11 +15,6 @@ namespace archimedes::kernels {
 
 namespace {
 
-bool InWindow(const SweepRequest::Window& w, const Vec3& p) {
-  const int x = static_cast<int>(std::floor((p.dot(w.u) - w.u_origin) / w.pixel)) - w.x0;
-  const int y = static_cast<int>(std::floor((p.dot(w.v) - w.v_origin) / w.pixel)) - w.y0;
-  return x >= 0 && y >= 0 && x < w.mask.cols && y < w.mask.rows && w.mask(y, x);
-}
 
 // Casts rays from inset samples of `surface` along `direction` against `obstacle`. Rays from
 // points on one line parallel to the direction are nested (the one starting farthest back
@@ -35,7 +31,14 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
     Vec3 inward;
     bool from_small_triangle;  // its lateral distance to the surface is not known
   };
+  // Farthest-back candidate per cell: with a window, one cell per pixel of its mask (dense);
+  // without, cells of half the spacing (hashed).
   std::unordered_map<std::uint64_t, Candidate> best;
+  std::vector<Candidate> dense;
+  if (request.window) {
+    dense.assign(static_cast<std::size_t>(request.window->mask.rows) * request.window->mask.cols,
+                 Candidate{std::numeric_limits<double>::infinity(), Vec3::Zero(), Vec3::Zero(), false});
+  }
   // Summed-area table of the window's mask, to skip triangles whose projection covers no
   // marked pixel.
   cv::Mat1i marked;
@@ -83,11 +86,19 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
     const bool small = keep == 0.0;
     const auto add = [&](const Vec3& on_triangle) {
       const Vec3 p = on_triangle + request.inset * inward;
-      if (request.window && !InWindow(*request.window, p)) return;
+      const double depth = p.dot(direction);
+      if (request.window) {
+        const auto& w = *request.window;
+        const int x = static_cast<int>(std::floor((p.dot(w.u) - w.u_origin) / w.pixel)) - w.x0;
+        const int y = static_cast<int>(std::floor((p.dot(w.v) - w.v_origin) / w.pixel)) - w.y0;
+        if (x < 0 || y < 0 || x >= w.mask.cols || y >= w.mask.rows || !w.mask(y, x)) return;
+        Candidate& slot = dense[static_cast<std::size_t>(y) * w.mask.cols + x];
+        if (depth < slot.depth) slot = Candidate{depth, p, inward, small};
+        return;
+      }
       const auto cu = static_cast<std::int64_t>(std::floor(p.dot(u) / cell));
       const auto cv = static_cast<std::int64_t>(std::floor(p.dot(v) / cell));
       const std::uint64_t key = (static_cast<std::uint64_t>(cu) << 32) ^ static_cast<std::uint32_t>(cv);
-      const double depth = p.dot(direction);
       const Candidate candidate{depth, p, inward, small};
       auto [it, inserted] = best.try_emplace(key, candidate);
       if (!inserted && depth < it->second.depth) it->second = candidate;
@@ -141,9 +152,17 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
       }
     }
   }
-  std::vector<std::pair<std::uint64_t, Candidate>> ordered(best.begin(), best.end());
-  std::sort(ordered.begin(), ordered.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  for (const auto& [key, candidate] : ordered) {
+  std::vector<Candidate> ordered;
+  if (request.window) {
+    for (const Candidate& c : dense) {
+      if (c.depth < std::numeric_limits<double>::infinity()) ordered.push_back(c);
+    }
+  } else {
+    std::vector<std::pair<std::uint64_t, Candidate>> keyed(best.begin(), best.end());
+    std::sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& [key, c] : keyed) ordered.push_back(c);
+  }
+  for (const Candidate& candidate : ordered) {
     // Where the part is thinner than the inset, the offset point would lie outside it (a ray
     // from the surface point inward meets the part's surface again within the inset).
     if (request.inset > 0 &&

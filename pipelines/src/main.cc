@@ -2,6 +2,7 @@
 // 2 internal error.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -56,6 +57,10 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The stages allocate and free large per-item buffers (depth images, contact samples): keep
+  // freed memory for reuse instead of returning it to the kernel and faulting it in again.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{"Archimedes: assembly sequence planning from CAD models."};
   app.require_subcommand(1);
   app.set_version_flag("--version", archimedes::pipelines::ToolVersion());
