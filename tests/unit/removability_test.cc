@@ -244,6 +244,47 @@ TEST(Removability, BlockingDoesNotDependOnTheThreadCount) {
   EXPECT_GT(one.blocking.Count(), 0u);
 }
 
+// The exact sweeps settle what the raster cannot decide, so the relation must not depend on
+// the raster's resolution.
+void ExpectResolutionIndependent(const Assembly& a) {
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  RemovabilityOptions coarse;
+  coarse.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  RemovabilityOptions fine = coarse;
+  fine.part_resolution = 150;
+  const RemovabilityResult rc = ComputeRemovability(a, coarse, device, parallel);
+  const RemovabilityResult rf = ComputeRemovability(a, fine, device, parallel);
+  ASSERT_EQ(rc.directions, rf.directions);
+  EXPECT_LT(rf.stats.pixel, 0.5 * rc.stats.pixel);
+  for (int d = 0; d < rc.blocking.directions(); ++d) {
+    for (int i = 0; i < rc.blocking.parts(); ++i) {
+      for (int j = 0; j < rc.blocking.parts(); ++j) {
+        EXPECT_EQ(rc.blocking.Get(d, i, j), rf.blocking.Get(d, i, j))
+            << a.input << ": " << a.parts[i].name << " along (" << rc.directions[d].transpose()
+            << ") against " << a.parts[j].name;
+      }
+    }
+  }
+}
+
+TEST(Removability, PatternWheelDoesNotDependOnTheRasterResolution) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePatternWheel(dir.path());
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = generated.entry;
+  ExpectResolutionIndependent(io::LoadAssembly(request, parallel).assembly);
+}
+
+TEST(Removability, As1DoesNotDependOnTheRasterResolution) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = shared / "step" / "as1-oc-214.stp";
+  ExpectResolutionIndependent(io::LoadAssembly(request, parallel).assembly);
+}
+
 TEST(Removability, PinsInTheStepAssemblyAreFreeAlongTheirAxesOnly) {
   testing::ScratchDir dir;
   const auto generated = datasets::GenerateStepAssembly(dir.path());
