@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <set>
 #include <memory>
 
 #include <opencv2/imgproc.hpp>
@@ -137,121 +138,117 @@ kernels::SweepRequest SettlingSweep(double tolerance, double pixel) {
   return sweep;
 }
 
-RemovabilityResult ComputeRemovability(const Assembly& assembly,
-                                       const RemovabilityOptions& options,
-                                       const kernels::EmbreeDevice& device,
-                                       ParallelContext& parallel) {
-  RemovabilityResult result;
-  const auto& parts = assembly.parts;
-  const int n = static_cast<int>(parts.size());
-  const double tol = options.contact_tolerance;
+namespace {
 
-  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes(n);
-  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      scenes[i] = std::make_unique<kernels::TriangleScene>(device, parts[i].mesh.vertices,
-                                                           parts[i].mesh.triangles);
-    }
-  });
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-  using Clock = std::chrono::steady_clock;
-  const auto since = [](Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  };
-  auto phase = Clock::now();
-  // Contacts and the liaison graph.
-  const std::vector<std::pair<int, int>> near = NearPairs(parts, tol);
-  result.stats.contact_pairs = near.size();
+// Declared fits, keyed (mover, fixed): the directions in which the mover may leave.
+using FitRules = std::map<std::pair<int, int>, FitRule>;
+
+// Contacts of every pair whose bounds come within the tolerance; the liaison graph gets the
+// pairs with contacts.
+void FindAllContacts(const std::vector<std::pair<int, int>>& near,
+                     const std::vector<std::unique_ptr<kernels::TriangleScene>>& scenes, double tol,
+                     ParallelContext& parallel, RemovabilityResult& result,
+                     std::set<std::pair<int, int>>& liaisons) {
   std::vector<kernels::PairContacts> found(near.size());
-  kernels::ContactRequest contact_request;
-  contact_request.tolerance = tol;
+  kernels::ContactRequest request;
+  request.tolerance = tol;
   parallel.ParallelFor(near.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      found[i] = kernels::FindContacts(*scenes[near[i].first], *scenes[near[i].second],
-                                       contact_request);
+      found[i] = kernels::FindContacts(*scenes[near[i].first], *scenes[near[i].second], request);
     }
   });
-  result.stats.contacts_seconds = since(phase);
-  std::map<std::pair<int, int>, bool> is_liaison;
   for (std::size_t i = 0; i < near.size(); ++i) {
     for (const kernels::ContactPatch& patch : found[i].patches) {
       result.contacts.push_back(Contact{near[i].first, near[i].second, patch});
     }
-    if (!found[i].empty()) is_liaison[near[i]] = true;
+    if (!found[i].empty()) liaisons.insert(near[i]);
   }
+}
 
-  // Declared fits: explicit instances always apply; "every instance" names apply to the pairs
-  // that are near each other (the seed: all instances of contacts between the named parts).
-  std::map<std::pair<int, int>, FitRule> fits;  // keyed (mover, fixed)
-  const auto near_set = [&](int a, int b) {
-    return std::binary_search(near.begin(), near.end(), std::pair{std::min(a, b), std::max(a, b)});
-  };
+// Explicit instances always apply; "every instance" names apply to the pairs that are near
+// each other (the seed: all instances of contacts between the named parts).
+FitRules DeclaredFits(const Assembly& assembly, const std::vector<std::pair<int, int>>& near,
+                      std::set<std::pair<int, int>>& liaisons) {
+  FitRules fits;
   for (const ResolvedFit& fit : assembly.declarations.fits) {
-    if (fit.from_bare_name && !near_set(fit.part_a, fit.part_b)) continue;
+    const std::pair<int, int> pair{std::min(fit.part_a, fit.part_b), std::max(fit.part_a, fit.part_b)};
+    if (fit.from_bare_name && !std::binary_search(near.begin(), near.end(), pair)) continue;
     // a approaches b along d: in disassembly a leaves b along -d, and b leaves a along +d.
     fits[{fit.part_a, fit.part_b}].removal.push_back(-fit.direction);
     fits[{fit.part_b, fit.part_a}].removal.push_back(fit.direction);
-    is_liaison[{std::min(fit.part_a, fit.part_b), std::max(fit.part_a, fit.part_b)}] = true;
+    liaisons.insert(pair);
   }
-  for (const auto& [pair, yes] : is_liaison) result.liaisons.push_back(pair);
+  return fits;
+}
 
-  // Directions.
-  const double angle = options.direction_angle;
+void BuildDirections(const Assembly& assembly, const RemovabilityOptions& options,
+                     RemovabilityResult& result) {
   const auto add = [&](std::span<const Vec3> candidates, DirectionOrigin origin) {
-    kernels::AppendDistinct(result.directions, candidates, angle);
+    kernels::AppendDistinct(result.directions, candidates, options.direction_angle);
     result.direction_origins.resize(result.directions.size(), origin);
   };
   if (options.directions.kind == DirectionSpec::Kind::kAxes) {
     add(kernels::AxisDirections(), DirectionOrigin::kAxis);
-  } else {
-    const auto neighbourhood = kernels::NeighbourhoodDirections();
-    add(std::span(neighbourhood).first(6), DirectionOrigin::kAxis);
-    add(std::span(neighbourhood).subspan(6), DirectionOrigin::kNeighbourhood);
-    std::vector<Vec3> derived;
-    for (const Contact& c : result.contacts) {
-      const auto& p = c.patch;
-      if ((p.kind_a == kernels::SurfaceKind::kPlane || p.kind_b == kernels::SurfaceKind::kPlane) &&
-          !p.normal.isZero()) {
-        derived.push_back(p.normal);
-        derived.push_back(-p.normal);
-      }
-      if (!p.axis.isZero()) {
-        derived.push_back(p.axis);
-        derived.push_back(-p.axis);
-      }
+    return;
+  }
+  const auto neighbourhood = kernels::NeighbourhoodDirections();
+  add(std::span(neighbourhood).first(6), DirectionOrigin::kAxis);
+  add(std::span(neighbourhood).subspan(6), DirectionOrigin::kNeighbourhood);
+  std::vector<Vec3> derived;
+  for (const Contact& c : result.contacts) {
+    const auto& p = c.patch;
+    if ((p.kind_a == kernels::SurfaceKind::kPlane || p.kind_b == kernels::SurfaceKind::kPlane) &&
+        !p.normal.isZero()) {
+      derived.push_back(p.normal);
+      derived.push_back(-p.normal);
     }
-    add(derived, DirectionOrigin::kContact);
-    std::vector<Vec3> declared;
-    for (const ResolvedFit& f : assembly.declarations.fits) {
-      declared.push_back(f.direction);
-      declared.push_back(-f.direction);
-    }
-    for (const ResolvedTool& t : assembly.declarations.tools) {
-      declared.push_back(t.direction);
-      declared.push_back(-t.direction);
-    }
-    add(declared, DirectionOrigin::kDeclared);
-    if (options.directions.kind == DirectionSpec::Kind::kFibonacci) {
-      add(kernels::FibonacciDirections(options.directions.count), DirectionOrigin::kFibonacci);
+    if (!p.axis.isZero()) {
+      derived.push_back(p.axis);
+      derived.push_back(-p.axis);
     }
   }
-  const int num_directions = static_cast<int>(result.directions.size());
-  result.blocking = BlockingRelation(num_directions, n);
+  add(derived, DirectionOrigin::kContact);
+  std::vector<Vec3> declared;
+  for (const ResolvedFit& f : assembly.declarations.fits) {
+    declared.push_back(f.direction);
+    declared.push_back(-f.direction);
+  }
+  for (const ResolvedTool& t : assembly.declarations.tools) {
+    declared.push_back(t.direction);
+    declared.push_back(-t.direction);
+  }
+  add(declared, DirectionOrigin::kDeclared);
+  if (options.directions.kind == DirectionSpec::Kind::kFibonacci) {
+    add(kernels::FibonacciDirections(options.directions.count), DirectionOrigin::kFibonacci);
+  }
+}
 
-  // Sweeps: depth rasters per (direction, part), compared per (direction, pair), with the
-  // ambiguous comparisons settled by Embree.
+// Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
+// settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped.
+void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& options,
+                        const std::vector<std::unique_ptr<kernels::TriangleScene>>& scenes,
+                        const FitRules& fits, ParallelContext& parallel, RemovabilityResult& result) {
+  const auto& parts = assembly.parts;
+  const int n = static_cast<int>(parts.size());
+  const int num_directions = static_cast<int>(result.directions.size());
+  const double tol = options.contact_tolerance;
   const Bounds scene = assembly.bounds();
   const double pixel = RasterPixel(assembly, options);
   result.stats.pixel = pixel;
   const int margin = RasterMargin(tol, pixel);
-  const auto has_fit = [&](int a, int b) { return fits.count({a, b}) > 0; };
+  const kernels::SweepRequest settling = SettlingSweep(tol, pixel);
   // Directions per batch, so that the depth images of a batch stay within a few thousand.
   const int batch = std::clamp(4096 / std::max(1, n), 1, std::max(1, num_directions));
   for (int first = 0; first < num_directions; first += batch) {
     const int count = std::min(batch, num_directions - first);
     std::vector<kernels::RasterFrame> frames(count);
-    for (int k = 0; k < count; ++k) frames[k] = kernels::MakeRasterFrame(result.directions[first + k], scene, pixel);
-    phase = Clock::now();
+    for (int k = 0; k < count; ++k) {
+      frames[k] = kernels::MakeRasterFrame(result.directions[first + k], scene, pixel);
+    }
+    auto phase = Clock::now();
     std::vector<kernels::DepthImage> images(static_cast<std::size_t>(count) * n);
     parallel.ParallelFor(images.size(), 1, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
@@ -260,7 +257,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
       }
     });
     result.stats.renders += images.size();
-    result.stats.render_seconds += since(phase);
+    result.stats.render_seconds += Since(phase);
     phase = Clock::now();
     struct Task {
       int k, a, b;
@@ -269,8 +266,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
     for (int k = 0; k < count; ++k) {
       const auto begin = images.begin() + static_cast<long>(k) * n;
       for (const auto& [a, b] : OverlappingFootprints({begin, begin + n})) {
-        if (has_fit(a, b)) continue;  // declared fits replace geometry
-        tasks.push_back({k, a, b});
+        if (!fits.count({a, b})) tasks.push_back({k, a, b});
       }
     }
     struct Outcome {
@@ -285,11 +281,10 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
         Outcome& o = outcomes[i];
         // Footprints that at most touch (hulls overlapping less than the sweeps' inset, in
         // every direction of the plane) cannot block: no raster, no rays.
-        if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * SettlingSweep(tol, pixel).inset) continue;
+        if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * settling.inset) continue;
         // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a
         // hair for rounding) cannot make them hit.
-        const kernels::RasterPairResult r =
-            kernels::CompareDepthImages(ia, ib, tol, 0.99 * SettlingSweep(tol, pixel).inset);
+        const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
         o.a_blocked = r.a_moves == RasterVerdict::kBlocked;
         o.b_blocked = r.b_moves == RasterVerdict::kBlocked;
         if (r.a_moves != RasterVerdict::kAmbiguous && r.b_moves != RasterVerdict::kAmbiguous) continue;
@@ -298,7 +293,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
         // Sweep only from the suspect pixels, grown by one for samples on their edges.
         const auto settle = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
                                 const cv::Mat1b& suspects) {
-          kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
+          kernels::SweepRequest sweep = settling;
           sweep.direction = f.direction;
           kernels::SweepRequest::Window window{f.u, f.v, f.u_origin, f.v_origin, pixel,
                                                r.overlap.x0 - 1, r.overlap.y0 - 1, {}};
@@ -313,7 +308,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
       }
     });
     result.stats.pair_tests += tasks.size();
-    result.stats.compare_seconds += since(phase);
+    result.stats.compare_seconds += Since(phase);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       const int d = first + tasks[i].k;
       if (outcomes[i].a_blocked) result.blocking.Set(d, tasks[i].a, tasks[i].b);
@@ -321,31 +316,68 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
       result.stats.ambiguous += outcomes[i].ambiguous;
     }
   }
+}
 
-  // Infinitesimal constraints of the contacts: a may move along d only if d.n <= 0 for every
-  // contact normal n pointing from a into b.
+// Infinitesimal constraints of the contacts: a may move along d only if d.n <= slack for
+// every contact normal n pointing from a into b.
+void ApplyContactConstraints(const RemovabilityOptions& options, const FitRules& fits,
+                             RemovabilityResult& result) {
   for (const Contact& c : result.contacts) {
-    if (has_fit(c.part_a, c.part_b)) continue;
+    if (fits.count({c.part_a, c.part_b})) continue;
+    const double tol = options.contact_tolerance;
     const double slack = std::max(options.tangent_slack, tol / std::max(c.patch.extent, tol));
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
-      for (int d = 0; d < num_directions; ++d) {
+      for (int d = 0; d < result.blocking.directions(); ++d) {
         const double along = result.directions[d].dot(cluster.normal);
         if (along > slack) result.blocking.Set(d, c.part_a, c.part_b);
         if (-along > slack) result.blocking.Set(d, c.part_b, c.part_a);
       }
     }
   }
+}
 
-  // Declared fits: the pair may separate only along the declared approach, reversed.
-  const double cos_angle = std::cos(angle);
+// A pair with a declared fit may separate only along the declared approach, reversed.
+void ApplyFits(const RemovabilityOptions& options, const FitRules& fits, RemovabilityResult& result) {
+  const double cos_angle = std::cos(options.direction_angle);
   for (const auto& [pair, rule] : fits) {
-    for (int d = 0; d < num_directions; ++d) {
+    for (int d = 0; d < result.blocking.directions(); ++d) {
       const bool allowed = std::any_of(rule.removal.begin(), rule.removal.end(), [&](const Vec3& r) {
         return result.directions[d].dot(r) >= cos_angle;
       });
       result.blocking.Set(d, pair.first, pair.second, !allowed);
     }
   }
+}
+
+}  // namespace
+
+RemovabilityResult ComputeRemovability(const Assembly& assembly,
+                                       const RemovabilityOptions& options,
+                                       const kernels::EmbreeDevice& device,
+                                       ParallelContext& parallel) {
+  RemovabilityResult result;
+  const auto& parts = assembly.parts;
+  const int n = static_cast<int>(parts.size());
+  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes(n);
+  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      scenes[i] = std::make_unique<kernels::TriangleScene>(device, parts[i].mesh.vertices,
+                                                           parts[i].mesh.triangles);
+    }
+  });
+  const auto start = Clock::now();
+  const std::vector<std::pair<int, int>> near = NearPairs(parts, options.contact_tolerance);
+  result.stats.contact_pairs = near.size();
+  std::set<std::pair<int, int>> liaisons;
+  FindAllContacts(near, scenes, options.contact_tolerance, parallel, result, liaisons);
+  result.stats.contacts_seconds = Since(start);
+  const FitRules fits = DeclaredFits(assembly, near, liaisons);
+  result.liaisons.assign(liaisons.begin(), liaisons.end());
+  BuildDirections(assembly, options, result);
+  result.blocking = BlockingRelation(static_cast<int>(result.directions.size()), n);
+  SweepAllDirections(assembly, options, scenes, fits, parallel, result);
+  ApplyContactConstraints(options, fits, result);
+  ApplyFits(options, fits, result);
   return result;
 }
 
