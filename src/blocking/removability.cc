@@ -240,13 +240,27 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   result.stats.pixel = pixel;
   const int margin = RasterMargin(tol, pixel);
   const kernels::SweepRequest settling = SettlingSweep(tol, pixel);
+  // a moving along -d against b is b moving along +d against a: of each direction and its
+  // exact opposite only the first is swept, and the answers are mirrored.
+  std::vector<int> swept, opposite(num_directions, -1);
+  for (int d = 0; d < num_directions; ++d) {
+    for (int e = 0; e < d; ++e) {
+      if (result.directions[d].dot(result.directions[e]) < -1 + 1e-12) opposite[d] = e;
+    }
+    if (opposite[d] < 0) {
+      swept.push_back(d);
+    } else {
+      opposite[opposite[d]] = d;
+    }
+  }
+  const int num_swept = static_cast<int>(swept.size());
   // Directions per batch, so that the depth images of a batch stay within a few thousand.
-  const int batch = std::clamp(4096 / std::max(1, n), 1, std::max(1, num_directions));
-  for (int first = 0; first < num_directions; first += batch) {
-    const int count = std::min(batch, num_directions - first);
+  const int batch = std::clamp(4096 / std::max(1, n), 1, std::max(1, num_swept));
+  for (int first = 0; first < num_swept; first += batch) {
+    const int count = std::min(batch, num_swept - first);
     std::vector<kernels::RasterFrame> frames(count);
     for (int k = 0; k < count; ++k) {
-      frames[k] = kernels::MakeRasterFrame(result.directions[first + k], scene, pixel);
+      frames[k] = kernels::MakeRasterFrame(result.directions[swept[first + k]], scene, pixel);
     }
     auto phase = Clock::now();
     std::vector<kernels::DepthImage> images(static_cast<std::size_t>(count) * n);
@@ -310,9 +324,15 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     result.stats.pair_tests += tasks.size();
     result.stats.compare_seconds += Since(phase);
     for (std::size_t i = 0; i < tasks.size(); ++i) {
-      const int d = first + tasks[i].k;
-      if (outcomes[i].a_blocked) result.blocking.Set(d, tasks[i].a, tasks[i].b);
-      if (outcomes[i].b_blocked) result.blocking.Set(d, tasks[i].b, tasks[i].a);
+      const int d = swept[first + tasks[i].k], back = opposite[d];
+      if (outcomes[i].a_blocked) {
+        result.blocking.Set(d, tasks[i].a, tasks[i].b);
+        if (back >= 0) result.blocking.Set(back, tasks[i].b, tasks[i].a);
+      }
+      if (outcomes[i].b_blocked) {
+        result.blocking.Set(d, tasks[i].b, tasks[i].a);
+        if (back >= 0) result.blocking.Set(back, tasks[i].a, tasks[i].b);
+      }
       result.stats.ambiguous += outcomes[i].ambiguous;
     }
   }

@@ -52,7 +52,7 @@ const char* DirectionOriginName(DirectionOrigin origin);
 
 struct RemovabilityStats {
   double pixel = 0.0;              // raster pixel side, run units
-  std::size_t renders = 0;         // (direction, part) depth images
+  std::size_t renders = 0;         // (direction, part) depth images (one of d and -d each)
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
   std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
   std::size_t contact_pairs = 0;   // pairs examined for contacts
