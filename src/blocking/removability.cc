@@ -345,8 +345,11 @@ void ApplyContactConstraints(const RemovabilityOptions& options, const FitRules&
   for (const Contact& c : result.contacts) {
     if (fits.count({c.part_a, c.part_b})) continue;
     const double tol = options.contact_tolerance;
-    const double slack = std::max(options.tangent_slack, tol / std::max(c.patch.extent, tol));
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
+      // Sliding along a facet of size L tilted by t into the other part sinks it by L t:
+      // within the tolerance, that is tessellation, not a constraint.
+      const double size = std::sqrt(cluster.area);
+      const double slack = std::max(options.tangent_slack, tol / std::max(size, tol));
       for (int d = 0; d < result.blocking.directions(); ++d) {
         const double along = result.directions[d].dot(cluster.normal);
         if (along > slack) result.blocking.Set(d, c.part_a, c.part_b);

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <fstream>
+#include <map>
 #include <functional>
 #include <sstream>
 
@@ -310,6 +311,33 @@ TEST(Removability, PinsInTheStepAssemblyAreFreeAlongTheirAxesOnly) {
       EXPECT_EQ(r.blocking.Get(d, pin, 0), !axial) << "pin " << pin << " d " << r.directions[d].transpose();
       EXPECT_EQ(r.blocking.Get(d, 0, pin), !axial);
     }
+  }
+}
+
+TEST(SharedRemovability, AsapBeamComesApartFromTheTop) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = shared / "asap_beam";
+  const Assembly a = io::LoadAssembly(request, parallel).assembly;
+  kernels::EmbreeDevice device;
+  RemovabilityOptions options;
+  options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
+  // The directions in which each part is blocked by no other part: the top beams lift off
+  // their posts' pegs, the base slides down off the posts, the posts are held between.
+  const std::map<std::string, std::vector<Vec3>> expected = {
+      {"0", {Vec3::UnitZ()}}, {"1", {Vec3::UnitZ()}}, {"2", {}}, {"3", {}}, {"6", {-Vec3::UnitZ()}}};
+  for (const auto& [name, free] : expected) {
+    const int i = a.FindPart(name);
+    std::vector<Vec3> actual;
+    for (int d = 0; d < r.blocking.directions(); ++d) {
+      bool blocked = false;
+      for (int j = 0; j < r.blocking.parts(); ++j) blocked |= r.blocking.Get(d, i, j);
+      if (!blocked) actual.push_back(r.directions[d]);
+    }
+    ASSERT_EQ(actual.size(), free.size()) << "part " << name;
+    for (std::size_t k = 0; k < free.size(); ++k) EXPECT_TRUE(actual[k].isApprox(free[k], 1e-9)) << name;
   }
 }
 

@@ -35,10 +35,10 @@ struct RemovabilityOptions {
   // tolerance, nor the image beyond 4096 pixels across the assembly.
   int part_resolution = 48;
   double direction_angle = 0.0175;  // directions within 1 degree are one
-  // Infinitesimal constraint: a is blocked along d by a contact of normal n iff d.n exceeds
-  // the larger of this and tolerance / (the patch's extent): sliding along a patch that
-  // deviates from d by less than that sinks in by less than the tolerance over its length (a
-  // tessellated bore is faceted slightly askew).
+  // Infinitesimal constraint: a is blocked along d by a contact normal n iff d.n exceeds the
+  // larger of this and tolerance / sqrt(area of the normal's cluster): sliding along facets
+  // that deviate from d by less than that sinks in by less than the tolerance over their size
+  // (tessellated bores and fillets are faceted slightly askew).
   double tangent_slack = 1e-3;
 };
 
