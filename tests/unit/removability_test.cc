@@ -444,6 +444,32 @@ TEST(Puzzles, AxesBlockingEqualsTheVoxelReference) {
   EXPECT_GE(checked, 10);
 }
 
+TEST(Puzzles, NoGroupOfPiecesLeavesTheRestByOneTranslation) {
+  // The puzzles' known answer: every separation needs several moves, so along every direction
+  // (the default set and 40 more) every proper group of pieces is blocked by the rest.
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  for (const auto& dir : PuzzleDirs(shared)) {
+    ParallelContext parallel(2);
+    io::LoadRequest request;
+    request.input = dir;
+    const Assembly a = io::LoadAssembly(request, parallel).assembly;
+    const RemovabilityResult r = Analyse(a, DirectionSpec::Kind::kFibonacci, 2, 40);
+    const int n = r.blocking.parts();
+    for (int d = 0; d < r.blocking.directions(); ++d) {
+      for (unsigned group = 1; group + 1 < (1u << n); ++group) {
+        bool blocked = false;
+        for (int i = 0; i < n && !blocked; ++i) {
+          for (int j = 0; j < n && !blocked; ++j) {
+            blocked = (group >> i & 1) && !(group >> j & 1) && r.blocking.Get(d, i, j);
+          }
+        }
+        EXPECT_TRUE(blocked) << dir.filename() << ": pieces " << group << " leave along ("
+                             << r.directions[d].transpose() << ")";
+      }
+    }
+  }
+}
+
 // ---- The raster against the Embree sweeps, on every pair and direction. ----
 
 struct Agreement {
