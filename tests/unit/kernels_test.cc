@@ -8,6 +8,7 @@
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
 #include "archimedes/kernels/mesh_topology.h"
+#include "archimedes/kernels/ray_sweep.h"
 
 namespace archimedes {
 namespace {
@@ -145,6 +146,39 @@ TEST_F(EmbreeSceneTest, ClosestPointMatchesBruteForceOnACylinder) {
     }
     EXPECT_NEAR(scene.Closest(p).distance, brute, 1e-9) << p.transpose();
   }
+}
+
+TEST_F(EmbreeSceneTest, SweepsHitWhatLiesAheadAndSlideAlongTouchingFaces) {
+  const TriangleMesh low = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  const TriangleMesh high = BoxMesh(Vec3(0.5, 0.5, 3), Vec3(1.5, 1.5, 4));  // ahead, off to a side
+  const TriangleMesh beside = BoxMesh(Vec3(1, 0, 0), Vec3(2, 1, 1));        // touching at x = 1
+  const kernels::TriangleScene sl(device_, low.vertices, low.triangles);
+  const kernels::TriangleScene sh(device_, high.vertices, high.triangles);
+  const kernels::TriangleScene sb(device_, beside.vertices, beside.triangles);
+  kernels::SweepRequest request;
+  request.inset = 0.01;
+  request.spacing = 0.05;
+  request.direction = Vec3::UnitZ();
+  EXPECT_TRUE(kernels::SweepBlocked(sl, sh, request));   // far away, still in the path
+  EXPECT_FALSE(kernels::SweepBlocked(sh, sl, request));  // moving away
+  EXPECT_FALSE(kernels::SweepBlocked(sl, sb, request));  // sliding along the shared face
+  request.direction = Vec3::UnitX();
+  EXPECT_TRUE(kernels::SweepBlocked(sl, sb, request));
+  EXPECT_FALSE(kernels::SweepBlocked(sl, sh, request));
+  request.direction = Vec3(1, 1, 3).normalized();
+  EXPECT_TRUE(kernels::SweepBlocked(sl, sh, request));
+}
+
+TEST_F(EmbreeSceneTest, PointVisibilityRays) {
+  // A weld site above a plate: visible from above, hidden from below, and a ray shorter than
+  // the gap does not reach the plate.
+  const TriangleMesh plate = BoxMesh(Vec3(-1, -1, -0.1), Vec3(1, 1, 0));
+  const kernels::TriangleScene scene(device_, plate.vertices, plate.triangles);
+  const Vec3 site(0.2, 0.3, 0.5);
+  EXPECT_FALSE(kernels::RayBlocked(scene, site, Vec3::UnitZ()));
+  EXPECT_TRUE(kernels::RayBlocked(scene, site, -Vec3::UnitZ()));
+  EXPECT_FALSE(kernels::RayBlocked(scene, site, -Vec3::UnitZ(), 0.4));
+  EXPECT_FALSE(kernels::RayBlocked(scene, Vec3(1.5, 0, 0.5), -Vec3::UnitZ()));
 }
 
 TEST_F(EmbreeSceneTest, OverlappingBoxesInterfereByTheOverlapDepth) {
