@@ -24,7 +24,7 @@ enum class SurfaceKind : unsigned char { kPlane, kCylinder, kSphere, kOther };
 struct ContactRequest {
   double tolerance = 0.0;          // surfaces closer than this are in contact
   double opposed_angle = 0.1745;   // normals must be opposed within this (10 degrees)
-  int samples_per_box_edge = 24;   // sample spacing = overlap-box diagonal / this
+  int samples_per_box_edge = 16;   // sample spacing = overlap-box diagonal / this
   int max_subdivisions = 24;       // per triangle edge
   double cluster_angle = 0.0349;   // normals within 2 degrees share a cluster
 };
