@@ -8,6 +8,7 @@ add_library(archimedes_model STATIC
   model/assembly.cc
   model/declarations.cc
   model/mesh.cc
+  model/part_scenes.cc
   model/pose.cc
   model/units.cc
   model/workcell.cc

@@ -228,7 +228,6 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
       if (!placed) patch.normals.push_back({n, s.area});
     }
     // Both sides of a contact see the same region once: the two sampling passes double it.
-    patch.extent = Bounds::Of(points).diagonal();
     patch.area *= 0.5;
     for (NormalCluster& c : patch.normals) c.area *= 0.5;
     patch.centroid /= std::max(2.0 * patch.area, 1e-300);

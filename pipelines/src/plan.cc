@@ -78,14 +78,15 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   outcome.diagnostics = std::move(loaded.diagnostics);
 
   kernels::EmbreeDevice device;
+  PartScenes scenes;  // built once for validation, reused by removability
   outcome.validation = clock.Run("validate", [&] {
     return ValidateAssembly(outcome.assembly, request.validation, device, parallel,
-                            outcome.diagnostics);
+                            outcome.diagnostics, &scenes);
   });
   RemovabilityOptions removability = request.removability;
   removability.contact_tolerance = outcome.validation.contact_tolerance;
   outcome.removability = clock.Run("removability", [&] {
-    return ComputeRemovability(outcome.assembly, removability, device, parallel);
+    return ComputeRemovability(outcome.assembly, removability, scenes, parallel);
   });
   outcome.parameters_json = ParametersJson(request, outcome);
 

@@ -149,7 +149,7 @@ using FitRules = std::map<std::pair<int, int>, FitRule>;
 // Contacts of every pair whose bounds come within the tolerance; the liaison graph gets the
 // pairs with contacts.
 void FindAllContacts(const std::vector<std::pair<int, int>>& near,
-                     const std::vector<std::unique_ptr<kernels::TriangleScene>>& scenes, double tol,
+                     const PartScenes& scenes, double tol,
                      ParallelContext& parallel, RemovabilityResult& result,
                      std::set<std::pair<int, int>>& liaisons) {
   std::vector<kernels::PairContacts> found(near.size());
@@ -229,7 +229,7 @@ void BuildDirections(const Assembly& assembly, const RemovabilityOptions& option
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
 // settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped.
 void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& options,
-                        const std::vector<std::unique_ptr<kernels::TriangleScene>>& scenes,
+                        const PartScenes& scenes,
                         const FitRules& fits, ParallelContext& parallel, RemovabilityResult& result) {
   const auto& parts = assembly.parts;
   const int n = static_cast<int>(parts.size());
@@ -378,16 +378,16 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
                                        const RemovabilityOptions& options,
                                        const kernels::EmbreeDevice& device,
                                        ParallelContext& parallel) {
+  return ComputeRemovability(assembly, options, BuildPartScenes(assembly.parts, device, parallel),
+                             parallel);
+}
+
+RemovabilityResult ComputeRemovability(const Assembly& assembly,
+                                       const RemovabilityOptions& options,
+                                       const PartScenes& scenes, ParallelContext& parallel) {
   RemovabilityResult result;
   const auto& parts = assembly.parts;
   const int n = static_cast<int>(parts.size());
-  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes(n);
-  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      scenes[i] = std::make_unique<kernels::TriangleScene>(device, parts[i].mesh.vertices,
-                                                           parts[i].mesh.triangles);
-    }
-  });
   const auto start = Clock::now();
   const std::vector<std::pair<int, int>> near = NearPairs(parts, options.contact_tolerance);
   result.stats.contact_pairs = near.size();

@@ -109,7 +109,7 @@ double ContactTolerance(const Assembly& assembly, const ValidationOptions& optio
 
 ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
                                   const kernels::EmbreeDevice& device, ParallelContext& parallel,
-                                  Diagnostics& diagnostics) {
+                                  Diagnostics& diagnostics, PartScenes* scenes) {
   CheckNamesAndPoses(assembly);
   ValidationReport report;
   const std::size_t n = assembly.parts.size();
@@ -123,6 +123,7 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
   });
   for (const Diagnostics& d : per_part) diagnostics.Merge(d);
   report.contact_tolerance = ContactTolerance(assembly, options);
+  if (scenes) *scenes = BuildPartScenes(assembly.parts, device, parallel);
   if (!options.check_interference) return report;
 
   const double tol = report.contact_tolerance;
@@ -137,22 +138,19 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
   }
   report.pairs_checked = pairs.size();
   if (pairs.empty()) return report;
-  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes(n);
-  std::vector<bool> needed(n, false);
-  for (const CandidatePair& p : pairs) needed[p.a] = needed[p.b] = true;
-  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      if (!needed[i]) continue;
-      scenes[i] = std::make_unique<kernels::TriangleScene>(device, assembly.parts[i].mesh.vertices,
-                                                           assembly.parts[i].mesh.triangles);
-    }
-  });
+  PartScenes own;
+  if (!scenes) {
+    std::vector<bool> needed(n, false);
+    for (const CandidatePair& p : pairs) needed[p.a] = needed[p.b] = true;
+    own = BuildPartScenes(assembly.parts, device, parallel, needed);
+  }
+  const PartScenes& built = scenes ? *scenes : own;
   kernels::InterferenceRequest request;
   request.tolerance = tol;
   std::vector<kernels::InterferenceResult> results(pairs.size());
   parallel.ParallelFor(pairs.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      results[i] = kernels::MeasureInterference(*scenes[pairs[i].a], *scenes[pairs[i].b], request);
+      results[i] = kernels::MeasureInterference(*built[pairs[i].a], *built[pairs[i].b], request);
     }
   });
   for (std::size_t i = 0; i < pairs.size(); ++i) {

@@ -54,6 +54,13 @@ void Rotate(Assembly& a, const Eigen::Matrix3d& r) {
   }
 }
 
+Assembly Load(const std::filesystem::path& input) {
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = input;
+  return io::LoadAssembly(request, parallel).assembly;
+}
+
 RemovabilityResult Analyse(const Assembly& a, DirectionSpec::Kind kind = DirectionSpec::Kind::kDefault,
                        int threads = 2, int count = 0) {
   kernels::EmbreeDevice device;
@@ -232,10 +239,7 @@ TEST(Removability, DeclaredFitsReplaceGeometry) {
 TEST(Removability, BlockingDoesNotDependOnTheThreadCount) {
   testing::ScratchDir dir;
   const auto generated = datasets::GeneratePatternWheel(dir.path());
-  ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = generated.entry;
-  Assembly a = io::LoadAssembly(request, parallel).assembly;
+  Assembly a = Load(generated.entry);
   const RemovabilityResult one = Analyse(a, DirectionSpec::Kind::kDefault, 1);
   const RemovabilityResult two = Analyse(a, DirectionSpec::Kind::kDefault, 2);
   EXPECT_EQ(one.directions, two.directions);
@@ -272,27 +276,19 @@ void ExpectResolutionIndependent(const Assembly& a) {
 TEST(Removability, PatternWheelDoesNotDependOnTheRasterResolution) {
   testing::ScratchDir dir;
   const auto generated = datasets::GeneratePatternWheel(dir.path());
-  ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = generated.entry;
-  ExpectResolutionIndependent(io::LoadAssembly(request, parallel).assembly);
+  ExpectResolutionIndependent(Load(generated.entry));
 }
 
 TEST(Removability, As1DoesNotDependOnTheRasterResolution) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
-  ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = shared / "step" / "as1-oc-214.stp";
-  ExpectResolutionIndependent(io::LoadAssembly(request, parallel).assembly);
+  ExpectResolutionIndependent(Load(shared / "step" / "as1-oc-214.stp"));
 }
 
 TEST(Removability, PinsInTheStepAssemblyAreFreeAlongTheirAxesOnly) {
   testing::ScratchDir dir;
   const auto generated = datasets::GenerateStepAssembly(dir.path());
   ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = generated.entry;
-  const Assembly a = io::LoadAssembly(request, parallel).assembly;
+  const Assembly a = Load(generated.entry);
   kernels::EmbreeDevice device;
   RemovabilityOptions options;
   options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
@@ -317,9 +313,7 @@ TEST(Removability, PinsInTheStepAssemblyAreFreeAlongTheirAxesOnly) {
 TEST(SharedRemovability, AsapBeamComesApartFromTheTop) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = shared / "asap_beam";
-  const Assembly a = io::LoadAssembly(request, parallel).assembly;
+  const Assembly a = Load(shared / "asap_beam");
   kernels::EmbreeDevice device;
   RemovabilityOptions options;
   options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
@@ -407,10 +401,7 @@ TEST(Puzzles, AxesBlockingEqualsTheVoxelReference) {
     }
     ASSERT_FALSE(puz.empty()) << dir;
     const Puzzle p = ReadPuz(puz);
-    ParallelContext parallel(2);
-    io::LoadRequest request;
-    request.input = dir;
-    const Assembly a = io::LoadAssembly(request, parallel).assembly;
+    const Assembly a = Load(dir);
     // piece<L>.obj is label L: check the mapping on the bounds before trusting it.
     const Vec3 origin = -0.5 * Vec3(p.dims[0] * p.voxel.x(), p.dims[1] * p.voxel.y(), p.dims[2] * p.voxel.z());
     for (std::size_t i = 0; i < a.parts.size(); ++i) {
@@ -449,10 +440,7 @@ TEST(Puzzles, NoGroupOfPiecesLeavesTheRestByOneTranslation) {
   // (the default set and 40 more) every proper group of pieces is blocked by the rest.
   ARCHIMEDES_REQUIRE_SHARED(shared);
   for (const auto& dir : PuzzleDirs(shared)) {
-    ParallelContext parallel(2);
-    io::LoadRequest request;
-    request.input = dir;
-    const Assembly a = io::LoadAssembly(request, parallel).assembly;
+    const Assembly a = Load(dir);
     const RemovabilityResult r = Analyse(a, DirectionSpec::Kind::kFibonacci, 2, 40);
     const int n = r.blocking.parts();
     for (int d = 0; d < r.blocking.directions(); ++d) {
@@ -487,10 +475,7 @@ Agreement CheckRasterAgainstRays(const Assembly& a) {
   const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
   const double tol = options.contact_tolerance;
   const double pixel = RasterPixel(a, options);
-  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes;
-  for (const Part& p : a.parts) {
-    scenes.push_back(std::make_unique<kernels::TriangleScene>(device, p.mesh.vertices, p.mesh.triangles));
-  }
+  const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
   const int n = static_cast<int>(a.parts.size());
   for (const Vec3& d : r.directions) {
     const auto frame = kernels::MakeRasterFrame(d, a.bounds(), pixel);
@@ -539,10 +524,7 @@ Agreement CheckRasterAgainstRays(const Assembly& a) {
 TEST(RasterAgainstRays, PatternWheel) {
   testing::ScratchDir dir;
   const auto generated = datasets::GeneratePatternWheel(dir.path());
-  ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = generated.entry;
-  const Agreement agreement = CheckRasterAgainstRays(io::LoadAssembly(request, parallel).assembly);
+  const Agreement agreement = CheckRasterAgainstRays(Load(generated.entry));
   EXPECT_EQ(agreement.disagreements, 0);
   EXPECT_GT(agreement.blocked, 0);
   EXPECT_GT(agreement.free, 0);
@@ -553,10 +535,7 @@ TEST(RasterAgainstRays, As1AndThePuzzles) {
   std::vector<std::filesystem::path> inputs = {shared / "step" / "as1-oc-214.stp"};
   for (const auto& dir : PuzzleDirs(shared)) inputs.push_back(dir);
   for (const auto& input : inputs) {
-    ParallelContext parallel(2);
-    io::LoadRequest request;
-    request.input = input;
-    const Agreement agreement = CheckRasterAgainstRays(io::LoadAssembly(request, parallel).assembly);
+    const Agreement agreement = CheckRasterAgainstRays(Load(input));
     EXPECT_EQ(agreement.disagreements, 0) << input;
     RecordProperty(input.filename().string(), fmt::format("{} blocked, {} free, {} ambiguous",
                                                           agreement.blocked, agreement.free, agreement.ambiguous));

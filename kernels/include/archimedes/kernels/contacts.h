@@ -41,7 +41,6 @@ struct ContactPatch {
   Vec3 axis = Vec3::Zero();     // cylinder axis when a side is cylindrical, else zero
   Vec3 centroid = Vec3::Zero();
   double area = 0.0;
-  double extent = 0.0;  // diagonal of the patch's bounding box
   std::vector<NormalCluster> normals;  // every contact normal of the patch, clustered
 };
 

@@ -11,6 +11,7 @@
 #include "archimedes/kernels/contacts.h"
 #include "archimedes/kernels/ray_sweep.h"
 #include "archimedes/model/assembly.h"
+#include "archimedes/model/part_scenes.h"
 
 namespace archimedes {
 
@@ -76,6 +77,10 @@ int RasterMargin(double tolerance, double pixel);
 // The inset and sample spacing of the Embree sweeps that settle ambiguous raster results.
 kernels::SweepRequest SettlingSweep(double tolerance, double pixel);
 
+// With the scenes of every part (BuildPartScenes), or building them.
+RemovabilityResult ComputeRemovability(const Assembly& assembly,
+                                       const RemovabilityOptions& options,
+                                       const PartScenes& scenes, ParallelContext& parallel);
 RemovabilityResult ComputeRemovability(const Assembly& assembly,
                                        const RemovabilityOptions& options,
                                        const kernels::EmbreeDevice& device,

@@ -8,12 +8,9 @@
 #include "archimedes/core/diagnostics.h"
 #include "archimedes/core/parallel.h"
 #include "archimedes/model/assembly.h"
+#include "archimedes/model/part_scenes.h"
 
 namespace archimedes {
-
-namespace kernels {
-class EmbreeDevice;
-}
 
 struct ValidationOptions {
   // Contact tolerance as a fraction of the assembly's bounding-box diagonal. The tolerance
@@ -50,9 +47,10 @@ double ContactTolerance(const Assembly& assembly, const ValidationOptions& optio
 
 // Errors (InputError): no parts, an empty mesh, NaN or infinite coordinates, a transform that
 // is not rigid, duplicate instance names. Warnings: degenerate triangles (dropped), open and
-// non-manifold meshes, and interpenetrating pairs without a declared fit.
+// non-manifold meshes, and interpenetrating pairs without a declared fit. When `scenes` is
+// given it receives the scenes of every part (of the cleaned meshes), for later stages.
 ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
                                   const kernels::EmbreeDevice& device, ParallelContext& parallel,
-                                  Diagnostics& diagnostics);
+                                  Diagnostics& diagnostics, PartScenes* scenes = nullptr);
 
 }  // namespace archimedes
