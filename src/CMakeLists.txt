@@ -45,12 +45,33 @@ archimedes_target_defaults(archimedes_checks)
 
 add_library(archimedes_outputs STATIC outputs/result_file.cc)
 add_library(archimedes::outputs ALIAS archimedes_outputs)
-target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::blocking archimedes::model
+target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::blocking archimedes::planning archimedes::model
                                          PRIVATE hdf5::hdf5_cpp hdf5::hdf5 fmt::fmt)
 archimedes_target_defaults(archimedes_outputs)
 
-add_library(archimedes_blocking STATIC blocking/blocking_relation.cc blocking/removability.cc)
+add_library(archimedes_blocking STATIC blocking/blocking_relation.cc blocking/removability.cc
+                                       blocking/tool_access.cc)
 add_library(archimedes::blocking ALIAS archimedes_blocking)
 target_link_libraries(archimedes_blocking PUBLIC archimedes::model archimedes::kernels
                                           PRIVATE fmt::fmt opencv_imgproc)
 archimedes_target_defaults(archimedes_blocking)
+
+# Sequence planning over the blocking relation: no geometry, no I/O.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+find_package(toml11 REQUIRED)
+add_library(archimedes_planning STATIC
+  planning/enumeration.cc
+  planning/exact_count.cc
+  planning/geometric_engine.cc
+  planning/optimizer.cc
+  planning/plan.cc
+  planning/plan_text.cc
+  planning/separation.cc
+  planning/sequence_planner.cc
+  planning/sequence_problem.cc
+)
+add_library(archimedes::planning ALIAS archimedes_planning)
+target_link_libraries(archimedes_planning PUBLIC archimedes::blocking archimedes::model PkgConfig::GMPXX
+                                          PRIVATE fmt::fmt nlohmann_json::nlohmann_json toml11::toml11)
+archimedes_target_defaults(archimedes_planning)

@@ -17,6 +17,54 @@ namespace {
 constexpr int kExitBadInput = 1;
 constexpr int kExitInternal = 2;
 
+std::string CountText(const archimedes::planning::ExactCount& c) {
+  std::string text = c.decimal.size() <= 24 ? c.decimal : fmt::format("~10^{:.2f}", c.log10);
+  if (!c.exact) text = fmt::format(">= {} (lower bound: the {} budget ran out)", text, c.stopped_by);
+  return text;
+}
+
+void PrintSequences(const archimedes::planning::SequenceResult& s) {
+  namespace planning = archimedes::planning;
+  fmt::print("  sequences  {}; linear {}, trees {}{}\n", s.feasible ? "feasible" : "NOT feasible",
+             CountText(s.counts.linear), CountText(s.counts.trees),
+             s.problem.workcell ? " (workcell mode)" : "");
+  for (const std::string& note : s.notes) fmt::print("  note       {}\n", note);
+  if (s.ranked.empty()) {
+    if (!s.proof.empty()) fmt::print("  proof      {}\n", s.proof.front());
+    if (s.proof.size() > 1) {
+      fmt::print("             (what blocks each part, direction by direction: {} lines in plan.txt)\n",
+                 s.proof.size() - 1);
+    }
+    return;
+  }
+  const planning::Plan& best = s.ranked.front();
+  std::string terms;
+  const auto values = best.terms.Values();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    terms += fmt::format("{}{} {}", i ? ", " : "", planning::CostTerms::kNames[i], values[i]);
+  }
+  fmt::print("  best plan  cost {:g} ({}); {} steps, {}{}\n", best.cost, terms, best.steps.size(),
+             best.origin, best.optimal ? ", optimal" : "");
+  if (s.ranked.size() > 1) {
+    std::string costs;
+    for (const auto& plan : s.ranked) costs += fmt::format("{}{:g}", costs.empty() ? "" : " ", plan.cost);
+    fmt::print("  top {}      costs {}\n", s.ranked.size(), costs);
+  }
+  // One screen: the first steps of the plan.
+  constexpr int kShown = 24;
+  int shown = 0;
+  std::size_t begin = 0;
+  while (begin < s.plan_text.size() && shown < kShown) {
+    const std::size_t end = s.plan_text.find('\n', begin);
+    fmt::print("    {}\n", s.plan_text.substr(begin, end - begin));
+    ++shown;
+    begin = end == std::string::npos ? s.plan_text.size() : end + 1;
+  }
+  if (best.steps.size() > static_cast<std::size_t>(kShown)) {
+    fmt::print("    ... {} more steps in plan.txt\n", best.steps.size() - kShown);
+  }
+}
+
 void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   const archimedes::Assembly& a = outcome.assembly;
   long long triangles = 0;
@@ -48,10 +96,11 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
              r.stats.pair_tests, r.stats.ambiguous);
   fmt::print("             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",
              r.stats.contacts_seconds, r.stats.render_seconds, r.stats.compare_seconds);
+  PrintSequences(outcome.sequences);
   double total = 0;
   for (const auto& t : outcome.timings) total += t.seconds;
   fmt::print("  time       {:.2f} s\n", total);
-  fmt::print("  wrote      {}\n", outcome.result_path.string());
+  fmt::print("  wrote      {}, {}\n", outcome.result_path.string(), outcome.plan_path.string());
 }
 
 }  // namespace
@@ -69,7 +118,8 @@ int main(int argc, char** argv) {
   std::string input, out_dir, anf, workcell;
   bool no_interference = false;
   CLI::App* plan_cmd = app.add_subcommand(
-      "plan", "Load and validate one assembly and write DIR/result.h5.");
+      "plan", "Plan one assembly: contacts, blocking, counts of all sequences, the cheapest plan; writes "
+      "DIR/result.h5 and DIR/plan.txt.");
   plan_cmd->add_option("INPUT", input,
                        "an .asm file, a STEP file (.stp/.step), a directory of meshes in "
                        "assembled pose, or an ASAP directory with config.json")
@@ -112,6 +162,31 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(4, 4096));
   plan_cmd->add_flag("--no-interference-check", no_interference,
                      "skip the search for interpenetrating parts");
+  plan_cmd->add_flag("--connected,!--no-connected", plan.sequences.connected,
+                     "require every intermediate subassembly to be connected through contacts "
+                     "(default; in workcell mode the planner lets parts stand on the fixture)")
+      ->capture_default_str();
+  std::string cost_file;
+  plan_cmd->add_option("--cost", cost_file,
+                       "cost weights, JSON or TOML: tool_change, inversion, direction_change, "
+                       "subassembly_operation, distinct_direction, tree_depth (default: "
+                       "tool_change = inversion = 1, the rest 0)")
+      ->check(CLI::ExistingFile);
+  plan_cmd->add_option("--top", plan.sequences.top_k, "rank the K cheapest sequences")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  plan_cmd->add_option("--max-states", plan.sequences.budget.max_states,
+                       "search budget: states per search (past it counts are lower bounds)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  std::size_t max_memory_mib = plan.sequences.budget.max_memory_bytes >> 20;
+  plan_cmd->add_option("--max-memory", max_memory_mib, "search budget: memory per search, MiB")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  plan_cmd->add_option("--time-limit", plan.sequences.budget.max_seconds,
+                       "search budget: seconds per search")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
@@ -128,6 +203,8 @@ int main(int argc, char** argv) {
       if (!workcell.empty()) plan.load.workcell = workcell;
       plan.validation.check_interference = !no_interference;
       plan.removability.directions = archimedes::DirectionSpec::Parse(directions);
+      if (!cost_file.empty()) plan.sequences.weights = archimedes::planning::CostWeights::Load(cost_file);
+      plan.sequences.budget.max_memory_bytes = max_memory_mib << 20;
       std::filesystem::path in(input);
       if (out_dir.empty()) {
         const std::string stem = in.has_stem() ? in.stem().string() : in.filename().string();

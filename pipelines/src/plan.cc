@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "archimedes/core/error.h"
@@ -57,10 +60,46 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   p["raster_pixel"] = outcome.removability.stats.pixel;
   p["direction_angle"] = request.removability.direction_angle;
   p["tangent_slack"] = request.removability.tangent_slack;
+  const planning::SequenceOptions& s = request.sequences;
+  p["connected"] = s.connected;
+  p["top_k"] = s.top_k;
+  p["cost_weights"] = {{"tool_change", s.weights.tool_change},
+                       {"inversion", s.weights.inversion},
+                       {"direction_change", s.weights.direction_change},
+                       {"subassembly_operation", s.weights.subassembly_operation},
+                       {"distinct_direction", s.weights.distinct_direction},
+                       {"tree_depth", s.weights.tree_depth}};
+  p["budget"] = {{"max_states", s.budget.max_states},
+                 {"max_memory_bytes", s.budget.max_memory_bytes},
+                 {"max_seconds", s.budget.max_seconds}};
+  p["workcell_mode"] = outcome.sequences.problem.workcell;
   p["declarations"] = outcome.assembly.declarations.sources;
   p["workcell"] = outcome.assembly.workcell.file;
   p["format"] = InputFormatName(outcome.assembly.format);
   return p.dump();
+}
+
+// plan.txt: the plan in the seed's format, or the proof that none exists as '#' lines.
+std::string PlanFileText(const planning::SequenceResult& r) {
+  if (!r.plan_text.empty()) return r.plan_text;
+  std::string text;
+  for (const std::string& line : r.proof) text += "# " + line + "\n";
+  return text;
+}
+
+void WriteTextAtomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path temporary =
+      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) {
+      std::filesystem::remove(temporary);
+      throw std::runtime_error(fmt::format("cannot write '{}'", temporary.string()));
+    }
+  }
+  std::filesystem::rename(temporary, path);
 }
 
 }  // namespace
@@ -88,6 +127,13 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   outcome.removability = clock.Run("removability", [&] {
     return ComputeRemovability(outcome.assembly, removability, scenes, parallel);
   });
+  outcome.sequences = clock.Run("sequences", [&] {
+    const std::vector<ToolAccess> access =
+        ComputeToolAccess(outcome.assembly, scenes, outcome.validation.contact_tolerance);
+    return planning::PlanSequences(
+        planning::BuildSequenceProblem(outcome.assembly, outcome.removability, access),
+        request.sequences);
+  });
   outcome.parameters_json = ParametersJson(request, outcome);
 
   clock.Run("write", [&] {
@@ -104,8 +150,12 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     writer.WriteParts(outcome.assembly);
     writer.WriteValidation(outcome.validation, outcome.diagnostics);
     writer.WriteRemovability(outcome.removability);
+    writer.WriteSequences(outcome.sequences);
     // The write stage's own time is not known until it ends; timings hold the stages before.
     writer.WriteTimings(outcome.timings);
+    // plan.txt goes first: a result.h5 on disk means the run's outputs are all there.
+    outcome.plan_path = request.out_dir / "plan.txt";
+    WriteTextAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
     writer.Commit();
     return 0;
   });

@@ -6,6 +6,8 @@
 
 #include <stdexcept>
 
+#include "archimedes/planning/plan_text.h"
+
 namespace archimedes {
 
 namespace {
@@ -248,6 +250,101 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     DoubleAttribute(blocking, "renders", static_cast<double>(r.stats.renders));
     DoubleAttribute(blocking, "pair_tests", static_cast<double>(r.stats.pair_tests));
     DoubleAttribute(blocking, "ambiguous_settled_by_rays", static_cast<double>(r.stats.ambiguous));
+  });
+}
+
+namespace {
+
+void WriteCount(H5::Group& group, const std::string& name, const planning::ExactCount& count) {
+  StringAttribute(group, name, count.decimal);
+  DoubleAttribute(group, "log10_" + name, count.log10);
+  IntAttribute(group, name + "_exact", count.exact ? 1 : 0);
+  IntAttribute(group, name + "_states", static_cast<long long>(count.states));
+  DoubleAttribute(group, name + "_seconds", count.seconds);
+  if (!count.exact) StringAttribute(group, name + "_stopped_by", count.stopped_by);
+}
+
+// Membership matrix (states x parts) of a graph's states.
+void WriteStates(H5::Group& group, const std::vector<planning::PartSet>& states, int parts) {
+  std::vector<std::uint8_t> member(states.size() * parts, 0);
+  for (std::size_t s = 0; s < states.size(); ++s) {
+    states[s].ForEach([&](int p) { member[s * parts + p] = 1; });
+  }
+  Array(group, "states", {states.size(), static_cast<hsize_t>(parts)}, member,
+        H5::PredType::NATIVE_UINT8);
+}
+
+void WriteGraph(H5::Group& parent, const std::string& name, const planning::StateGraph& graph,
+                int parts, bool linear) {
+  H5::Group group = parent.createGroup(name);
+  IntAttribute(group, "complete", graph.complete ? 1 : 0);
+  WriteStates(group, graph.states, parts);
+  std::vector<int> edges;
+  if (linear) {
+    for (const auto& e : graph.linear_edges) edges.insert(edges.end(), {e.from, e.to, e.part, e.direction});
+    Array(group, "edges", {graph.linear_edges.size(), 4}, edges, H5::PredType::NATIVE_INT);
+    StringAttribute(group, "edges_columns", "from, to, part, direction");
+  } else {
+    for (const auto& e : graph.split_edges) edges.insert(edges.end(), {e.node, e.moving, e.rest, e.direction});
+    Array(group, "edges", {graph.split_edges.size(), 4}, edges, H5::PredType::NATIVE_INT);
+    StringAttribute(group, "edges_columns", "node, moving, rest, direction");
+  }
+}
+
+}  // namespace
+
+void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
+  Guarded(temporary_, "/sequences and /plan", [&] {
+    using planning::CostTerms;
+    const int n = r.problem.parts;
+    H5::Group group = file_->h5.createGroup("/sequences");
+    WriteCount(group, "count_linear", r.counts.linear);
+    WriteCount(group, "count_trees", r.counts.trees);
+    IntAttribute(group, "feasible", r.feasible ? 1 : 0);
+    IntAttribute(group, "workcell", r.problem.workcell ? 1 : 0);
+    std::string proof;
+    for (const std::string& line : r.proof) proof += line + "\n";
+    StringAttribute(group, "infeasibility", proof);
+    std::string notes;
+    for (const std::string& line : r.notes) notes += line + "\n";
+    StringAttribute(group, "notes", notes);
+    if (!r.ranked.empty()) DoubleAttribute(group, "best_cost", r.ranked.front().cost);
+
+    H5::Group ranked = group.createGroup("ranked");
+    const hsize_t k = r.ranked.size();
+    const hsize_t t = CostTerms::kNames.size();
+    std::vector<double> cost;
+    std::vector<int> terms, order, linear, optimal;
+    std::vector<std::string> text, origin;
+    for (const planning::Plan& plan : r.ranked) {
+      cost.push_back(plan.cost);
+      for (int v : plan.terms.Values()) terms.push_back(v);
+      std::vector<int> sequence = planning::AssemblyOrder(plan);
+      sequence.resize(n, -1);
+      order.insert(order.end(), sequence.begin(), sequence.end());
+      text.push_back(planning::FormatPlan(r.problem, plan));
+      linear.push_back(plan.linear ? 1 : 0);
+      optimal.push_back(plan.optimal ? 1 : 0);
+      origin.push_back(plan.origin);
+    }
+    Array(ranked, "cost", {k}, cost, H5::PredType::NATIVE_DOUBLE);
+    Array(ranked, "terms", {k, t}, terms, H5::PredType::NATIVE_INT);
+    H5::DataSet terms_set = ranked.openDataSet("terms");
+    StringArrayAttribute(terms_set, "names",
+                         std::vector<std::string>(CostTerms::kNames.begin(), CostTerms::kNames.end()));
+    Array(ranked, "order", {k, static_cast<hsize_t>(n)}, order, H5::PredType::NATIVE_INT);
+    Strings(ranked, "steps", text);
+    Array(ranked, "linear", {k}, linear, H5::PredType::NATIVE_INT);
+    Array(ranked, "optimal", {k}, optimal, H5::PredType::NATIVE_INT);
+    Strings(ranked, "origin", origin);
+
+    WriteGraph(group, "linear_graph", r.counts.linear_graph, n, true);
+    WriteGraph(group, "and_or", r.counts.and_or_graph, n, false);
+
+    H5::Group plan = file_->h5.createGroup("/plan");
+    const H5::StrType type = VariableString();
+    H5::DataSet text_set = plan.createDataSet("text", type, H5::DataSpace(H5S_SCALAR));
+    text_set.write(r.plan_text, type);
   });
 }
 

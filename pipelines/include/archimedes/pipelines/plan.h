@@ -1,4 +1,5 @@
-// The `plan` pipeline for one assembly: load, validate, analyse, write DIR/result.h5.
+// The `plan` pipeline for one assembly: load, validate, removability, sequences; writes
+// DIR/result.h5 and DIR/plan.txt.
 #pragma once
 
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/model/assembly.h"
 #include "archimedes/outputs/result_file.h"
+#include "archimedes/planning/sequence_planner.h"
 
 namespace archimedes::pipelines {
 
@@ -19,6 +21,7 @@ struct PlanRequest {
   io::LoadRequest load;
   ValidationOptions validation;
   RemovabilityOptions removability;  // contact_tolerance is taken from validation
+  planning::SequenceOptions sequences;
   std::filesystem::path out_dir;
   int threads = 0;  // 0: all hardware threads
   // Called at the start of each stage (for progress on a terminal); may be empty.
@@ -29,10 +32,12 @@ struct PlanOutcome {
   Assembly assembly;
   ValidationReport validation;
   RemovabilityResult removability;
+  planning::SequenceResult sequences;
   Diagnostics diagnostics;
   std::vector<StageTiming> timings;
   std::string parameters_json;
   std::filesystem::path result_path;
+  std::filesystem::path plan_path;
 };
 
 // Runs the pipeline. Bad input raises InputError before anything is written; the result file

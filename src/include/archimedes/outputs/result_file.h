@@ -11,6 +11,7 @@
 #include "archimedes/checks/validate.h"
 #include "archimedes/core/diagnostics.h"
 #include "archimedes/model/assembly.h"
+#include "archimedes/planning/sequence_planner.h"
 
 namespace archimedes {
 
@@ -41,6 +42,8 @@ class ResultFileWriter {
   void WriteValidation(const ValidationReport& report, const Diagnostics& diagnostics);
   // /contacts, /directions and /blocking.
   void WriteRemovability(const RemovabilityResult& removability);
+  // /sequences (counts, the ranked sequences, the state graphs when small) and /plan/text.
+  void WriteSequences(const planning::SequenceResult& sequences);
   void WriteTimings(const std::vector<StageTiming>& timings);
 
   // Closes the file and renames it to its final name.

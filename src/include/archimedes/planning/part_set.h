@@ -1,0 +1,197 @@
+// Sets of parts as bitsets (the planner's states), and a flat table that interns them.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace archimedes::planning {
+
+inline int WordsFor(int parts) { return (parts + 63) / 64; }
+
+// A fixed-width bitset over the parts of one problem. Up to 128 parts live inline (no heap),
+// which keeps the hot loops of the planner free of allocation on typical assemblies.
+class PartSet {
+ public:
+  PartSet() = default;
+  explicit PartSet(int words) : words_(words) {
+    if (words_ > kInline) heap_.assign(words_, 0);
+  }
+  static PartSet Full(int parts) {
+    PartSet s(WordsFor(parts));
+    for (int i = 0; i < parts; ++i) s.Set(i);
+    return s;
+  }
+  static PartSet FromWords(std::span<const std::uint64_t> words) {
+    PartSet s(static_cast<int>(words.size()));
+    std::copy(words.begin(), words.end(), s.data());
+    return s;
+  }
+
+  int words() const { return words_; }
+  std::uint64_t* data() { return words_ > kInline ? heap_.data() : inline_.data(); }
+  const std::uint64_t* data() const { return words_ > kInline ? heap_.data() : inline_.data(); }
+  std::span<const std::uint64_t> span() const { return {data(), static_cast<std::size_t>(words_)}; }
+
+  bool Test(int i) const { return (data()[i >> 6] >> (i & 63)) & 1u; }
+  void Set(int i) { data()[i >> 6] |= std::uint64_t{1} << (i & 63); }
+  void Reset(int i) { data()[i >> 6] &= ~(std::uint64_t{1} << (i & 63)); }
+
+  int Count() const {
+    int n = 0;
+    for (int w = 0; w < words_; ++w) n += std::popcount(data()[w]);
+    return n;
+  }
+  bool Empty() const {
+    for (int w = 0; w < words_; ++w)
+      if (data()[w]) return false;
+    return true;
+  }
+  int First() const {  // -1 when empty
+    for (int w = 0; w < words_; ++w)
+      if (data()[w]) return w * 64 + std::countr_zero(data()[w]);
+    return -1;
+  }
+  // Calls fn(i) for every member in ascending order.
+  template <typename Fn>
+  void ForEach(Fn&& fn) const {
+    for (int w = 0; w < words_; ++w) {
+      for (std::uint64_t bits = data()[w]; bits; bits &= bits - 1) {
+        fn(w * 64 + std::countr_zero(bits));
+      }
+    }
+  }
+  std::vector<int> Members() const {
+    std::vector<int> out;
+    ForEach([&](int i) { out.push_back(i); });
+    return out;
+  }
+
+  bool Intersects(std::span<const std::uint64_t> other) const {
+    for (int w = 0; w < words_; ++w)
+      if (data()[w] & other[w]) return true;
+    return false;
+  }
+  bool Intersects(const PartSet& other) const { return Intersects(other.span()); }
+  bool Contains(const PartSet& other) const {  // other is a subset of this
+    for (int w = 0; w < words_; ++w)
+      if (other.data()[w] & ~data()[w]) return false;
+    return true;
+  }
+  PartSet& operator|=(const PartSet& o) {
+    for (int w = 0; w < words_; ++w) data()[w] |= o.data()[w];
+    return *this;
+  }
+  PartSet& operator&=(const PartSet& o) {
+    for (int w = 0; w < words_; ++w) data()[w] &= o.data()[w];
+    return *this;
+  }
+  PartSet Minus(const PartSet& o) const {
+    PartSet r = *this;
+    for (int w = 0; w < words_; ++w) r.data()[w] &= ~o.data()[w];
+    return r;
+  }
+  PartSet Without(int i) const {
+    PartSet r = *this;
+    r.Reset(i);
+    return r;
+  }
+  bool operator==(const PartSet& o) const {
+    return words_ == o.words_ && std::equal(data(), data() + words_, o.data());
+  }
+  // Orders sets by their words from the highest: a total order used for deterministic output.
+  bool operator<(const PartSet& o) const {
+    for (int w = words_ - 1; w >= 0; --w) {
+      if (data()[w] != o.data()[w]) return data()[w] < o.data()[w];
+    }
+    return false;
+  }
+
+  std::uint64_t Hash() const { return HashWords(span()); }
+  static std::uint64_t HashWords(std::span<const std::uint64_t> words) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (std::uint64_t w : words) {
+      h ^= w + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+      h *= 0xbf58476d1ce4e5b9ull;
+      h ^= h >> 31;
+    }
+    return h;
+  }
+
+ private:
+  static constexpr int kInline = 2;
+  int words_ = 0;
+  std::array<std::uint64_t, kInline> inline_{};
+  std::vector<std::uint64_t> heap_;
+};
+
+struct PartSetHash {
+  std::size_t operator()(const PartSet& s) const { return s.Hash(); }
+};
+
+// Interns part sets: each distinct set gets a dense id (0, 1, ...) in order of first insertion.
+// Keys live in one flat array and the index is open addressing, so a million states cost a
+// few tens of megabytes and no per-state allocation.
+class StateTable {
+ public:
+  explicit StateTable(int words) : words_(words) { Rehash(1024); }
+
+  int words() const { return words_; }
+  std::size_t size() const { return size_; }
+  std::size_t bytes() const {
+    return keys_.capacity() * sizeof(std::uint64_t) + slots_.capacity() * sizeof(std::int32_t);
+  }
+
+  // Returns {id, inserted}.
+  std::pair<int, bool> Insert(const PartSet& set) {
+    if ((size_ + 1) * 4 > slots_.size() * 3) Rehash(slots_.size() * 2);
+    std::size_t slot = set.Hash() & (slots_.size() - 1);
+    while (true) {
+      const std::int32_t id = slots_[slot];
+      if (id < 0) break;
+      if (Equal(id, set)) return {id, false};
+      slot = (slot + 1) & (slots_.size() - 1);
+    }
+    const int id = static_cast<int>(size_++);
+    slots_[slot] = id;
+    keys_.insert(keys_.end(), set.data(), set.data() + words_);
+    return {id, true};
+  }
+  int Find(const PartSet& set) const {  // -1 if absent
+    std::size_t slot = set.Hash() & (slots_.size() - 1);
+    while (slots_[slot] >= 0) {
+      if (Equal(slots_[slot], set)) return slots_[slot];
+      slot = (slot + 1) & (slots_.size() - 1);
+    }
+    return -1;
+  }
+  PartSet Get(int id) const {
+    return PartSet::FromWords(
+        {keys_.data() + static_cast<std::size_t>(id) * words_, static_cast<std::size_t>(words_)});
+  }
+
+ private:
+  bool Equal(int id, const PartSet& set) const {
+    return std::equal(set.data(), set.data() + words_,
+                      keys_.data() + static_cast<std::size_t>(id) * words_);
+  }
+  void Rehash(std::size_t capacity) {
+    slots_.assign(capacity, -1);
+    for (std::size_t id = 0; id < size_; ++id) {
+      const std::uint64_t h =
+          PartSet::HashWords({keys_.data() + id * words_, static_cast<std::size_t>(words_)});
+      std::size_t slot = h & (capacity - 1);
+      while (slots_[slot] >= 0) slot = (slot + 1) & (capacity - 1);
+      slots_[slot] = static_cast<std::int32_t>(id);
+    }
+  }
+  int words_;
+  std::size_t size_ = 0;
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::int32_t> slots_;
+};
+
+}  // namespace archimedes::planning

@@ -1,0 +1,45 @@
+// The questions the planners ask of the blocking relation: can this part or subassembly leave
+// the rest along d, which subsets can leave along d (the closed sets of the directional
+// blocking graph, through its strongly connected components), and is a subassembly connected.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "archimedes/planning/part_set.h"
+#include "archimedes/planning/sequence_problem.h"
+
+namespace archimedes::planning {
+
+class SeparationOracle {
+ public:
+  explicit SeparationOracle(const SequenceProblem& problem);
+
+  const SequenceProblem& problem() const { return problem_; }
+
+  // True iff no part of `moving` is blocked along d by a part of `rest`.
+  bool CanLeave(const PartSet& moving, const PartSet& rest, int d) const;
+  bool CanLeave(int part, const PartSet& rest, int d) const {
+    return !rest.Intersects(problem_.blocking.Row(d, part));
+  }
+  // True iff the part can leave `rest` along some direction (the distinct blocking rows of a
+  // part are checked once each, however many directions share them).
+  bool Removable(int part, const PartSet& rest) const;
+  // The first direction (in direction order) along which `moving` leaves `rest`, or -1.
+  int FirstFreeDirection(const PartSet& moving, const PartSet& rest) const;
+  int FirstFreeDirection(int part, const PartSet& rest) const;
+
+  // Connected through contacts (single parts and the empty set are connected).
+  bool Connected(const PartSet& set) const;
+
+  // Calls visit(S) for every non-empty proper subset S of `set` that can leave set \ S along
+  // d; stops early when visit returns false. Returns false if stopped.
+  bool ForEachLeavingSubset(const PartSet& set, int d,
+                            const std::function<bool(const PartSet&)>& visit) const;
+
+ private:
+  const SequenceProblem& problem_;
+  std::vector<std::vector<PartSet>> distinct_rows_;  // per part
+};
+
+}  // namespace archimedes::planning

@@ -1,0 +1,43 @@
+// The sequence stage of `plan`: from the blocking relation to one plan or a proof, exact
+// counts, and the K cheapest sequences (DESIGN.md sections 4 to 6).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "archimedes/blocking/removability.h"
+#include "archimedes/blocking/tool_access.h"
+#include "archimedes/model/assembly.h"
+#include "archimedes/planning/enumeration.h"
+#include "archimedes/planning/geometric_engine.h"
+#include "archimedes/planning/optimizer.h"
+#include "archimedes/planning/plan.h"
+
+namespace archimedes::planning {
+
+struct SequenceOptions {
+  bool connected = true;
+  CostWeights weights;
+  int top_k = 1;
+  SearchBudget budget;
+  std::size_t graph_limit = 200'000;
+};
+
+struct SequenceResult {
+  SequenceProblem problem;
+  EnumerationResult counts;
+  GeometricResult geometric;
+  OptimizeResult optimized;
+  bool feasible = false;      // some plan exists (linear or two-handed) under the rules
+  std::vector<Plan> ranked;   // the K cheapest; the geometric engine's plan when no linear one
+  std::string plan_text;      // of ranked[0]; empty when there is no plan
+  std::vector<std::string> proof;  // why there is no plan
+  std::vector<std::string> notes;
+};
+
+SequenceProblem BuildSequenceProblem(const Assembly& assembly, const RemovabilityResult& removability,
+                                     const std::vector<ToolAccess>& access);
+
+SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& options);
+
+}  // namespace archimedes::planning

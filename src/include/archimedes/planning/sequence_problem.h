@@ -1,0 +1,60 @@
+// What the planner needs to know about an assembly, as plain data: the blocking relation over
+// the directions, the liaison graph, grippers, tool operations (with the parts that would hide
+// each one) and the recommended subassemblies. Built from the model by the pipeline; the
+// planner never sees geometry.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "archimedes/blocking/blocking_relation.h"
+#include "archimedes/kernels/geometry_types.h"
+#include "archimedes/planning/part_set.h"
+
+namespace archimedes::planning {
+
+struct ToolOperation {
+  std::string tool;
+  int part_a = -1, part_b = -1;
+  Vec3 point = Vec3::Zero();      // run units, model frame
+  Vec3 direction = Vec3::Zero();  // the tool works along this (unit)
+  // Parts that the ray from the point back along -direction passes through: the operation is
+  // possible only while none of them is present.
+  PartSet occluders;
+};
+
+struct SubassemblyUnit {
+  std::string name;
+  PartSet parts;
+};
+
+struct SequenceProblem {
+  int parts = 0;
+  std::vector<std::string> names;
+  std::vector<Vec3> directions;
+  BlockingRelation blocking;          // blocking[d][a][b]
+  std::vector<PartSet> neighbours;    // the liaison (contact) graph, one set per part
+  std::vector<int> gripper;           // per part: index into grippers, -1 when none declared
+  std::vector<std::string> grippers;
+  std::vector<ToolOperation> tools;
+  std::vector<SubassemblyUnit> subassemblies;
+  // Workcell mode (seed 2.4.3): every insertion goes down world -z, the product may be
+  // inverted (180 degrees about x), tools work downward, and parts may stand on the fixture.
+  bool workcell = false;
+  std::string fixture = "fixture";
+  double direction_cosine = std::cos(0.0175);  // directions this close are the same
+
+  int words() const { return WordsFor(parts); }
+  PartSet AllParts() const { return PartSet::Full(parts); }
+  // Index of the direction in `directions` closest to v within direction_cosine, or -1.
+  int FindDirection(const Vec3& v) const;
+  // Throws std::invalid_argument when sizes disagree (a programming error, not bad input).
+  void CheckConsistent() const;
+};
+
+// Inverting the product (rotation by 180 degrees about x) maps (x, y, z) to (x, -y, -z).
+inline Vec3 Inverted(const Vec3& v) { return Vec3(v.x(), -v.y(), -v.z()); }
+inline Vec3 InOrientation(const Vec3& v, bool inverted) { return inverted ? Inverted(v) : v; }
+
+}  // namespace archimedes::planning

@@ -1,0 +1,256 @@
+#include "archimedes/planning/enumeration.h"
+
+#include <chrono>
+#include <cmath>
+#include <unordered_set>
+
+#include "archimedes/planning/exact_count.h"
+
+namespace archimedes::planning {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Memoized counts over interned states, with the budget and the optional graph.
+class CountingSearch {
+ public:
+  CountingSearch(const SeparationOracle& oracle, const EnumerationRequest& request,
+                 StateGraph* graph)
+      : oracle_(oracle),
+        request_(request),
+        graph_(graph),
+        table_(oracle.problem().words()),
+        start_(Clock::now()) {
+    if (graph_) *graph_ = StateGraph{};
+  }
+
+  // Interns a state; -1 once the budget is spent and the state is new.
+  int Intern(const PartSet& set, bool& is_new) {
+    is_new = false;
+    if (stopped_) return table_.Find(set);
+    const auto [id, inserted] = table_.Insert(set);
+    if (inserted) {
+      is_new = true;
+      counts_.push_back(Count{});
+      flags_.push_back(0);
+      if (request_.connected && oracle_.Connected(set)) flags_.back() |= kConnected;
+      CheckBudget();
+    }
+    return id;
+  }
+  bool Usable(int id) const {
+    return id >= 0 && (!request_.connected || (flags_[id] & kConnected));
+  }
+  bool Done(int id) const { return flags_[id] & kDone; }
+  void Store(int id, const Count& c) {
+    counts_[id] = c;
+    flags_[id] |= kDone;
+  }
+  const Count& Get(int id) const { return counts_[id]; }
+  CountArena& arena() { return arena_; }
+  bool stopped() const { return stopped_; }
+
+  // Work that is not a new state (candidate splits) still meets the time and memory limits.
+  void Tick(std::size_t extra_bytes = 0) {
+    if (!stopped_ && (++ticks_ & 1023) == 0) CheckBudget(extra_bytes);
+  }
+
+  bool Recording() const { return graph_ && recording_; }
+  void RecordLinear(int from, int to, int part, int direction) {
+    graph_->linear_edges.push_back({from, to, part, direction});
+    LimitGraph();
+  }
+  void RecordSplit(int node, int moving, int rest, int direction) {
+    graph_->split_edges.push_back({node, moving, rest, direction});
+    LimitGraph();
+  }
+
+  ExactCount Finish(const Count& total) {
+    ExactCount out;
+    out.decimal = arena_.Decimal(total);
+    out.log10 = arena_.Log10(total);
+    out.exact = !stopped_;
+    out.stopped_by = stopped_by_;
+    out.states = table_.size();
+    out.seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (graph_) {
+      graph_->complete = recording_ && !stopped_;
+      if (graph_->complete) {
+        graph_->states.reserve(table_.size());
+        for (std::size_t id = 0; id < table_.size(); ++id) {
+          graph_->states.push_back(table_.Get(static_cast<int>(id)));
+        }
+      } else {
+        graph_->linear_edges.clear();
+        graph_->split_edges.clear();
+      }
+    }
+    return out;
+  }
+
+ private:
+  static constexpr std::uint8_t kDone = 1, kConnected = 2;
+
+  void CheckBudget(std::size_t extra_bytes = 0) {
+    const SearchBudget& b = request_.budget;
+    const std::size_t bytes = table_.bytes() + counts_.capacity() * sizeof(Count) +
+                              flags_.capacity() + arena_.bytes() + extra_bytes;
+    if (table_.size() >= b.max_states) {
+      Stop("states");
+    } else if (bytes >= b.max_memory_bytes) {
+      Stop("memory");
+    } else if ((table_.size() & 1023) == 0 || (ticks_ & 1023) == 0) {
+      if (std::chrono::duration<double>(Clock::now() - start_).count() > b.max_seconds) {
+        Stop("time");
+      }
+    }
+  }
+  void Stop(const char* why) {
+    stopped_ = true;
+    stopped_by_ = why;
+  }
+  void LimitGraph() {
+    if (table_.size() + graph_->linear_edges.size() + graph_->split_edges.size() >
+        request_.graph_limit) {
+      recording_ = false;
+      graph_->linear_edges.clear();
+      graph_->split_edges.clear();
+    }
+  }
+
+  const SeparationOracle& oracle_;
+  const EnumerationRequest& request_;
+  StateGraph* graph_;
+  StateTable table_;
+  std::vector<Count> counts_;
+  std::vector<std::uint8_t> flags_;
+  CountArena arena_;
+  Clock::time_point start_;
+  std::size_t ticks_ = 0;
+  bool stopped_ = false;
+  bool recording_ = true;
+  std::string stopped_by_;
+};
+
+class LinearCounter {
+ public:
+  LinearCounter(const SeparationOracle& oracle, CountingSearch& search)
+      : oracle_(oracle), search_(search) {}
+
+  // Orderings of the parts of `set` (id) in which each part enters by one translation.
+  Count Visit(int id, const PartSet& set) {
+    Count total;
+    set.ForEach([&](int part) {
+      const PartSet rest = set.Without(part);
+      if (!oracle_.Removable(part, rest)) return;
+      bool is_new = false;
+      const int child = search_.Intern(rest, is_new);
+      if (!search_.Usable(child)) return;
+      if (!search_.Done(child)) {
+        const Count c = rest.Count() == 1 ? Count{1, -1} : Visit(child, rest);
+        search_.Store(child, c);
+      }
+      search_.arena().Add(total, search_.Get(child));
+      if (search_.Recording()) {
+        search_.RecordLinear(id, child, part, oracle_.FirstFreeDirection(part, rest));
+      }
+    });
+    return total;
+  }
+
+ private:
+  const SeparationOracle& oracle_;
+  CountingSearch& search_;
+};
+
+class TreeCounter {
+ public:
+  TreeCounter(const SeparationOracle& oracle, CountingSearch& search)
+      : oracle_(oracle), search_(search) {}
+
+  // Unordered binary trees over `set` whose every split is one translation.
+  Count Visit(int id, const PartSet& set) {
+    struct Split {
+      PartSet moving;
+      int direction;
+    };
+    std::vector<Split> splits;
+    std::unordered_set<PartSet, PartSetHash> seen;
+    const int first = set.First();
+    const int directions = oracle_.problem().blocking.directions();
+    for (int d = 0; d < directions && !search_.stopped(); ++d) {
+      oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
+        // {S, R} is one split whichever side moves; keep the side holding the first part.
+        PartSet canonical = moving.Test(first) ? moving : set.Minus(moving);
+        if (seen.insert(std::move(canonical)).second) splits.push_back({moving, d});
+        search_.Tick(seen.size() * (sizeof(PartSet) * 2 + 16));
+        return !search_.stopped();
+      });
+    }
+    Count total;
+    for (const Split& split : splits) {
+      const PartSet rest = set.Minus(split.moving);
+      bool is_new = false;
+      const int moving_id = search_.Intern(split.moving, is_new);
+      if (!search_.Usable(moving_id)) continue;
+      const int rest_id = search_.Intern(rest, is_new);
+      if (!search_.Usable(rest_id)) continue;
+      const Count a = Solve(moving_id, split.moving);
+      const Count b = Solve(rest_id, rest);
+      search_.arena().AddProduct(total, a, b);
+      if (search_.Recording()) search_.RecordSplit(id, moving_id, rest_id, split.direction);
+    }
+    return total;
+  }
+
+  Count Solve(int id, const PartSet& set) {
+    if (!search_.Done(id)) {
+      const Count c = set.Count() == 1 ? Count{1, -1} : Visit(id, set);
+      search_.Store(id, c);
+    }
+    return search_.Get(id);
+  }
+
+ private:
+  const SeparationOracle& oracle_;
+  CountingSearch& search_;
+};
+
+template <typename Counter>
+ExactCount Run(const SeparationOracle& oracle, const PartSet& parts,
+               const EnumerationRequest& request, StateGraph* graph) {
+  CountingSearch search(oracle, request, graph);
+  Counter counter(oracle, search);
+  bool is_new = false;
+  const int root = search.Intern(parts, is_new);
+  Count total;
+  if (parts.Count() == 1) {
+    total = Count{1, -1};
+  } else if (search.Usable(root)) {
+    total = counter.Visit(root, parts);
+  }
+  return search.Finish(total);
+}
+
+}  // namespace
+
+ExactCount CountLinear(const SeparationOracle& oracle, const PartSet& parts,
+                       const EnumerationRequest& request, StateGraph* graph) {
+  return Run<LinearCounter>(oracle, parts, request, graph);
+}
+
+ExactCount CountTrees(const SeparationOracle& oracle, const PartSet& parts,
+                      const EnumerationRequest& request, StateGraph* graph) {
+  return Run<TreeCounter>(oracle, parts, request, graph);
+}
+
+EnumerationResult Enumerate(const SeparationOracle& oracle, const EnumerationRequest& request) {
+  EnumerationResult result;
+  const PartSet all = oracle.problem().AllParts();
+  result.linear = CountLinear(oracle, all, request, &result.linear_graph);
+  result.trees = CountTrees(oracle, all, request, &result.and_or_graph);
+  return result;
+}
+
+}  // namespace archimedes::planning

@@ -1,0 +1,287 @@
+#include "archimedes/planning/geometric_engine.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <unordered_set>
+
+namespace archimedes::planning {
+
+namespace {
+
+class Decomposer {
+ public:
+  Decomposer(const SeparationOracle& oracle, bool connected, const SearchBudget& budget)
+      : oracle_(oracle),
+        connected_(connected),
+        budget_(budget),
+        start_(std::chrono::steady_clock::now()) {}
+
+  // Builds a tree for `set` into tree_, returning its node index, or -1.
+  int Decompose(const PartSet& set) {
+    if (set.Count() == 1) return Leaf(set);
+    if (failed_.count(set) || OutOfBudget()) return -1;
+    // Single parts first, so the plan stays linear where it can.
+    int found = -1;
+    bool any_split = false;
+    set.ForEach([&](int part) {
+      if (found >= 0 || stop_branch_) return;
+      const PartSet rest = set.Without(part);
+      const int d = oracle_.FirstFreeDirection(part, rest);
+      if (d < 0) return;
+      any_split = true;
+      if (connected_ && !oracle_.Connected(rest)) return;
+      const int rest_node = Decompose(rest);
+      if (rest_node < 0) {
+        // Without the connectivity rule, a subset of a plannable set is plannable: one
+        // failure settles the whole set.
+        if (!connected_) stop_branch_ = true;
+        return;
+      }
+      PartSet single(set.words());
+      single.Set(part);
+      found = Node(set, Leaf(single), rest_node, d);
+    });
+    if (stop_branch_) {
+      stop_branch_ = false;
+      return Fail(set);
+    }
+    if (found >= 0) return found;
+    const int directions = oracle_.problem().blocking.directions();
+    for (int d = 0; d < directions && found < 0 && !stop_branch_; ++d) {
+      oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
+        if (moving.Count() == 1) return true;  // tried above
+        any_split = true;
+        const PartSet rest = set.Minus(moving);
+        if (connected_ && (!oracle_.Connected(moving) || !oracle_.Connected(rest))) return true;
+        const int a = Decompose(moving);
+        const int b = a >= 0 ? Decompose(rest) : -1;
+        if (a >= 0 && b >= 0) {
+          found = Node(set, a, b, d);
+          return false;
+        }
+        if (!connected_) {
+          stop_branch_ = true;
+          return false;
+        }
+        return !OutOfBudget();
+      });
+    }
+    if (stop_branch_) {
+      stop_branch_ = false;
+      return Fail(set);
+    }
+    if (found >= 0) return found;
+    if (!any_split && stuck_.Empty()) stuck_ = set;
+    return Fail(set);
+  }
+
+  AssemblyTree TakeTree(int root) {
+    tree_.root = root;
+    return std::move(tree_);
+  }
+  const PartSet& stuck() const { return stuck_; }
+  bool exhausted() const { return exhausted_; }
+
+ private:
+  int Leaf(const PartSet& set) {
+    tree_.nodes.push_back(TreeNode{set, -1, -1, -1});
+    return static_cast<int>(tree_.nodes.size()) - 1;
+  }
+  int Node(const PartSet& set, int moving, int rest, int d) {
+    tree_.nodes.push_back(TreeNode{set, moving, rest, d});
+    return static_cast<int>(tree_.nodes.size()) - 1;
+  }
+  int Fail(const PartSet& set) {
+    failed_.insert(set);
+    return -1;
+  }
+  bool OutOfBudget() {
+    if (exhausted_) return true;
+    if (failed_.size() + tree_.nodes.size() > budget_.max_states ||
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >
+            budget_.max_seconds) {
+      exhausted_ = true;
+    }
+    return exhausted_;
+  }
+
+  const SeparationOracle& oracle_;
+  bool connected_;
+  const SearchBudget& budget_;
+  std::chrono::steady_clock::time_point start_;
+  AssemblyTree tree_;
+  std::unordered_set<PartSet, PartSetHash> failed_;
+  PartSet stuck_;
+  bool stop_branch_ = false;
+  bool exhausted_ = false;
+};
+
+void FillBlockers(const SeparationOracle& oracle, InfeasibilityProof& proof) {
+  const SequenceProblem& p = oracle.problem();
+  for (int d = 0; d < p.blocking.directions(); ++d) {
+    proof.stuck.ForEach([&](int a) {
+      PartSet by = PartSet::FromWords(p.blocking.Row(d, a));
+      by &= proof.stuck;
+      if (!by.Empty()) proof.blockers.push_back(Blocker{d, a, std::move(by)});
+    });
+  }
+}
+
+}  // namespace
+
+bool AssemblyTree::Linear() const {
+  for (const TreeNode& n : nodes) {
+    if (n.moving >= 0 && nodes[n.moving].parts.Count() > 1 && nodes[n.rest].parts.Count() > 1) {
+      return false;
+    }
+  }
+  return true;
+}
+
+GeometricResult FindAssemblyTree(const SeparationOracle& oracle, bool connected,
+                                 const SearchBudget& budget) {
+  GeometricResult result;
+  const PartSet all = oracle.problem().AllParts();
+  Decomposer search(oracle, connected, budget);
+  const int root = (!connected || oracle.Connected(all)) ? search.Decompose(all) : -1;
+  result.exhausted = search.exhausted();
+  if (root >= 0) {
+    result.feasible = true;
+    result.tree = search.TakeTree(root);
+    return result;
+  }
+  if (result.exhausted) return result;
+  // Without the connectivity rule the search is exact and finds the inseparable core.
+  Decomposer free_search(oracle, false, budget);
+  const int free_root = free_search.Decompose(all);
+  if (free_root >= 0) {
+    result.proof.connectivity_only = true;
+    return result;
+  }
+  result.proof.stuck = free_search.stuck();
+  FillBlockers(oracle, result.proof);
+  return result;
+}
+
+namespace {
+
+class TreeEmitter {
+ public:
+  TreeEmitter(const SeparationOracle& oracle, const AssemblyTree& tree)
+      : oracle_(oracle), problem_(oracle.problem()), tree_(tree) {}
+
+  // Appends the steps that build node n; returns the depth of its subtree.
+  int Emit(int n) {
+    const TreeNode& node = tree_.nodes[n];
+    if (node.moving < 0) {
+      PlanStep place;
+      place.moving = node.parts;
+      place.fixed = PartSet(problem_.words());
+      place.with = place.fixed;
+      place.gripper = problem_.gripper[node.parts.First()];
+      steps_.push_back(std::move(place));
+      return 0;
+    }
+    // The side that stays is built first; a moving subassembly is built on its own, then
+    // inserted as one.
+    const TreeNode& rest = tree_.nodes[node.rest];
+    const TreeNode& moving = tree_.nodes[node.moving];
+    const int rest_depth = Emit(node.rest);
+    int moving_depth = 0;
+    int moving_gripper = problem_.gripper[moving.parts.First()];
+    if (moving.moving >= 0) {
+      const std::size_t first = steps_.size();
+      moving_depth = Emit(node.moving);
+      moving_gripper = steps_[first].gripper;
+    }
+    PlanStep mate;
+    mate.moving = moving.parts;
+    mate.fixed = rest.parts;
+    mate.with = Touching(moving.parts, rest.parts);
+    mate.direction = node.direction;
+    mate.insertion = -problem_.directions[node.direction];
+    mate.gripper = moving_gripper;
+    steps_.push_back(mate);
+    for (int t = 0; t < static_cast<int>(problem_.tools.size()); ++t) {
+      const ToolOperation& op = problem_.tools[t];
+      const bool a_moving = moving.parts.Test(op.part_a), b_moving = moving.parts.Test(op.part_b);
+      const bool a_rest = rest.parts.Test(op.part_a), b_rest = rest.parts.Test(op.part_b);
+      if ((a_moving && b_rest) || (b_moving && a_rest)) {
+        PlanStep weld;
+        weld.kind = StepKind::kWeld;
+        weld.tool = t;
+        weld.weld_part = a_moving ? op.part_a : op.part_b;
+        weld.weld_other = a_moving ? op.part_b : op.part_a;
+        steps_.push_back(weld);
+      }
+    }
+    return 1 + std::max(rest_depth, moving_depth);
+  }
+
+  std::vector<PlanStep> Take() { return std::move(steps_); }
+
+ private:
+  PartSet Touching(const PartSet& moving, const PartSet& fixed) const {
+    PartSet with(problem_.words());
+    moving.ForEach([&](int p) { with |= problem_.neighbours[p]; });
+    with &= fixed;
+    return with;
+  }
+  const SeparationOracle& oracle_;
+  const SequenceProblem& problem_;
+  const AssemblyTree& tree_;
+  std::vector<PlanStep> steps_;
+};
+
+}  // namespace
+
+Plan TreeToPlan(const SeparationOracle& oracle, const AssemblyTree& tree) {
+  Plan plan;
+  TreeEmitter emitter(oracle, tree);
+  if (tree.root >= 0) emitter.Emit(tree.root);
+  plan.steps = emitter.Take();
+  plan.terms = MeasurePlan(oracle.problem(), plan.steps);
+  plan.linear = tree.Linear();
+  plan.origin = "geometric engine";
+  return plan;
+}
+
+std::vector<std::string> DescribeProof(const SequenceProblem& problem,
+                                       const InfeasibilityProof& proof) {
+  std::vector<std::string> lines;
+  if (proof.connectivity_only) {
+    lines.push_back(
+        "no plan keeps every intermediate subassembly connected through contacts; plans exist "
+        "without that rule (--no-connected)");
+    return lines;
+  }
+  if (proof.stuck.Empty()) return lines;
+  std::string names;
+  proof.stuck.ForEach([&](int p) { names += (names.empty() ? "" : " ") + problem.names[p]; });
+  lines.push_back(fmt::format(
+      "no assembly plan exists: the subassembly {{{}}} cannot be separated into two groups by "
+      "one translation along any of the {} directions",
+      names, problem.directions.size()));
+  int current = -1;
+  std::string line;
+  auto flush = [&] {
+    if (!line.empty()) lines.push_back(line);
+    line.clear();
+  };
+  for (const Blocker& b : proof.blockers) {
+    if (b.direction != current) {
+      flush();
+      const Vec3& d = problem.directions[b.direction];
+      line = fmt::format("along ({:.4g}, {:.4g}, {:.4g}):", d.x() + 0.0, d.y() + 0.0, d.z() + 0.0);
+      current = b.direction;
+    }
+    std::string by;
+    b.by.ForEach([&](int p) { by += (by.empty() ? "" : ",") + problem.names[p]; });
+    line += fmt::format(" {} by {};", problem.names[b.part], by);
+  }
+  flush();
+  return lines;
+}
+
+}  // namespace archimedes::planning

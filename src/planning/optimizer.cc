@@ -1,0 +1,482 @@
+#include "archimedes/planning/optimizer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <queue>
+#include <unordered_map>
+
+namespace archimedes::planning {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// What moves at one level of the plan: a part, or a recommended subassembly already planned.
+struct Unit {
+  PartSet parts;
+  std::string name;  // the subassembly's name; empty for a part
+  int gripper = -1;  // carries it (for a subassembly: the gripper that finished it)
+  bool built_inverted = false;
+  int depth = 0;
+  std::vector<PlanStep> build;  // a subassembly's own plan
+};
+
+struct Move {
+  int unit = -1;
+  int direction = -1;  // removal direction index
+  bool inverted = false;
+};
+
+struct LevelPlan {
+  std::vector<Move> removals;  // disassembly order
+  int base = -1;
+  bool base_inverted = false;
+  double cost = 0.0;
+};
+
+struct Label {
+  int state = -1;  // -1: a finished plan
+  bool inverted = false;
+  int gripper = -1;
+  int last_direction = -1;
+  int depth = 0;
+  int removed = 0;
+  PartSet used;  // directions used (only when weighted)
+  double g = 0.0;
+  int parent = -1;
+  Move move;
+  int base = -1;
+};
+
+struct Key {
+  int state;
+  int inverted, gripper, last_direction, depth;
+  PartSet used;
+  bool operator==(const Key&) const = default;
+};
+struct KeyHash {
+  std::size_t operator()(const Key& k) const {
+    std::uint64_t h = k.used.words() ? k.used.Hash() : 0x12345;
+    for (std::uint64_t v : {std::uint64_t(k.state), std::uint64_t(k.inverted),
+                            std::uint64_t(k.gripper + 1), std::uint64_t(k.last_direction + 1),
+                            std::uint64_t(k.depth)}) {
+      h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    }
+    return h;
+  }
+};
+
+class LevelSearch {
+ public:
+  LevelSearch(const SeparationOracle& oracle, const OptimizeRequest& request,
+              const std::vector<Unit>& units, const PartSet& parts, Clock::time_point start)
+      : oracle_(oracle),
+        problem_(oracle.problem()),
+        request_(request),
+        units_(units),
+        parts_(parts),
+        table_(problem_.words()),
+        start_(start) {
+    const int up = problem_.FindDirection(Vec3(0, 0, 1));
+    const int down = problem_.FindDirection(Vec3(0, 0, -1));
+    plus_z_ = up;
+    minus_z_ = down;
+    if (up >= 0) preferred_.push_back(up);
+    for (int d = 0; d < static_cast<int>(problem_.directions.size()); ++d) {
+      if (d != up) preferred_.push_back(d);
+    }
+    const CostWeights& w = request_.weights;
+    track_direction_ = w.direction_change > 0;
+    track_used_ = w.distinct_direction > 0;
+    track_depth_ = w.tree_depth > 0;
+    use_heuristic_ = problem_.grippers.size() <= 64;
+    unit_of_part_.assign(problem_.parts, -1);
+    for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
+      units_[u].parts.ForEach([&](int p) { unit_of_part_[p] = u; });
+    }
+  }
+
+  std::vector<LevelPlan> Run(int k, bool& exhausted, std::size_t& expanded) {
+    std::vector<LevelPlan> found;
+    const auto [root, inserted] = table_.Insert(parts_);
+    (void)inserted;
+    Label start;
+    start.state = root;
+    start.used = PartSet(track_used_ ? WordsFor(static_cast<int>(problem_.directions.size())) : 0);
+    Push(std::move(start));
+    while (!open_.empty() && static_cast<int>(found.size()) < k) {
+      const Entry top = open_.top();
+      open_.pop();
+      const Label label = labels_[top.label];
+      if (label.state < 0) {
+        found.push_back(Reconstruct(top.label));
+        continue;
+      }
+      int& settled = settled_[KeyOf(label)];
+      if (settled >= k) continue;
+      ++settled;
+      ++expanded;
+      if (OutOfBudget()) {
+        exhausted = true;
+        break;
+      }
+      Expand(top.label);
+    }
+    return found;
+  }
+
+ private:
+  struct Entry {
+    double f;
+    int remaining;
+    int label;
+    bool operator<(const Entry& o) const {  // std::priority_queue pops the largest
+      if (f != o.f) return f > o.f;
+      if (remaining != o.remaining) return remaining > o.remaining;
+      return label > o.label;
+    }
+  };
+
+  Key KeyOf(const Label& l) const {
+    return Key{l.state,
+               l.inverted ? 1 : 0,
+               l.gripper,
+               track_direction_ ? l.last_direction : -1,
+               track_depth_ ? l.depth : 0,
+               track_used_ ? l.used : PartSet()};
+  }
+
+  bool OutOfBudget() const {
+    if (labels_.size() > request_.budget.max_states) return true;
+    return (labels_.size() & 255) == 0 &&
+           std::chrono::duration<double>(Clock::now() - start_).count() >
+               request_.budget.max_seconds;
+  }
+
+  // Lower bound on tool changes still to come: every gripper of a single part left must be
+  // picked up at least once.
+  double Heuristic(const PartSet& set, int gripper) const {
+    if (!use_heuristic_ || request_.weights.tool_change <= 0) return 0.0;
+    std::uint64_t mask = 0;
+    set.ForEach([&](int p) {
+      const int u = unit_of_part_[p];
+      if (units_[u].parts.Count() == 1 && units_[u].gripper >= 0) mask |= std::uint64_t{1} << units_[u].gripper;
+    });
+    int needed = std::popcount(mask);
+    if (gripper >= 0) {
+      if (mask & (std::uint64_t{1} << gripper)) --needed;
+    } else if (needed > 0) {
+      --needed;
+    }
+    return request_.weights.tool_change * needed;
+  }
+
+  void Push(Label label) {
+    const int remaining = label.state >= 0 ? table_.Get(label.state).Count() : 0;
+    const double h = label.state >= 0 ? Heuristic(table_.Get(label.state), label.gripper) : 0.0;
+    labels_.push_back(std::move(label));
+    const int id = static_cast<int>(labels_.size()) - 1;
+    open_.push(Entry{labels_[id].g + h, remaining, id});
+  }
+
+  bool ConnectedState(int id, const PartSet& set) {
+    auto [it, inserted] = connected_.try_emplace(id, false);
+    if (inserted) it->second = oracle_.Connected(set);
+    return it->second;
+  }
+
+  // Can the tool operations between `unit` and `rest` be done right after the unit goes in,
+  // with the product in this orientation?
+  bool ToolsReachable(const PartSet& unit, const PartSet& present, bool inverted) const {
+    for (const ToolOperation& op : problem_.tools) {
+      const bool a_in = unit.Test(op.part_a), b_in = unit.Test(op.part_b);
+      if (a_in == b_in || !present.Test(op.part_a) || !present.Test(op.part_b)) continue;
+      if (present.Intersects(op.occluders)) return false;
+      if (problem_.workcell &&
+          InOrientation(op.direction, inverted).dot(Vec3(0, 0, -1)) < problem_.direction_cosine) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void Expand(int label_id) {
+    const Label label = labels_[label_id];
+    const PartSet set = table_.Get(label.state);
+    const CostWeights& w = request_.weights;
+    std::vector<int> present_units;
+    for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
+      if (set.Test(units_[u].parts.First())) present_units.push_back(u);
+    }
+    if (present_units.size() == 1) {
+      const Unit& base = units_[present_units[0]];
+      Label goal = label;
+      goal.state = -1;
+      goal.parent = label_id;
+      goal.base = present_units[0];
+      if (label.gripper >= 0 && base.gripper >= 0 && base.gripper != label.gripper) {
+        goal.g += w.tool_change;
+      }
+      if (!base.build.empty() && base.built_inverted != label.inverted) goal.g += w.inversion;
+      const int depth = label.removed + base.depth;
+      if (depth > label.depth) goal.g += w.tree_depth * (depth - label.depth);
+      Push(std::move(goal));
+      return;
+    }
+    const bool free_directions = !track_direction_ && !track_used_;
+    for (int u : present_units) {
+      const Unit& unit = units_[u];
+      const PartSet rest = set.Minus(unit.parts);
+      bool rest_new = false;
+      int rest_id = -1;
+      {
+        const auto [id, inserted] = table_.Insert(rest);
+        rest_id = id;
+        rest_new = inserted;
+      }
+      (void)rest_new;
+      if (request_.connected && !problem_.workcell && !ConnectedState(rest_id, rest)) continue;
+      const int orientations = problem_.workcell ? 2 : 1;
+      for (int o = 0; o < orientations; ++o) {
+        const bool inverted = problem_.workcell ? (o == 0 ? label.inverted : !label.inverted) : false;
+        if (!ToolsReachable(unit.parts, set, inverted)) continue;
+        std::vector<int> candidates;
+        if (problem_.workcell) {
+          // Insertions go down world -z: up +z in the product's frame, or -z when inverted.
+          const int d = inverted ? minus_z_ : plus_z_;
+          if (d >= 0) candidates.push_back(d);
+        } else {
+          candidates = preferred_;
+        }
+        for (int d : candidates) {
+          if (!oracle_.CanLeave(unit.parts, rest, d)) continue;
+          Label child;
+          child.state = rest_id;
+          child.inverted = inverted;
+          child.parent = label_id;
+          child.move = Move{u, d, inverted};
+          child.removed = label.removed + 1;
+          child.g = label.g;
+          child.gripper = label.gripper;
+          if (unit.gripper >= 0) {
+            if (label.gripper >= 0 && unit.gripper != label.gripper) child.g += w.tool_change;
+            child.gripper = unit.gripper;
+          }
+          if (problem_.workcell && inverted != label.inverted) child.g += w.inversion;
+          child.last_direction = d;
+          if (label.last_direction >= 0 && d != label.last_direction) {
+            child.g += w.direction_change;
+          }
+          if (unit.parts.Count() > 1) child.g += w.subassembly_operation;
+          child.used = label.used;
+          if (track_used_ && !child.used.Test(d)) {
+            child.used.Set(d);
+            child.g += w.distinct_direction;
+          }
+          child.depth = label.depth;
+          const int depth = child.removed + unit.depth;
+          if (depth > label.depth) {
+            child.g += w.tree_depth * (depth - label.depth);
+            child.depth = depth;
+          }
+          Push(std::move(child));
+          if (free_directions) break;  // which free direction is taken costs nothing
+        }
+      }
+    }
+  }
+
+  LevelPlan Reconstruct(int goal_id) {
+    LevelPlan plan;
+    const Label& goal = labels_[goal_id];
+    plan.cost = goal.g;
+    plan.base = goal.base;
+    plan.base_inverted = labels_[goal.parent].inverted;
+    for (int id = goal.parent; labels_[id].parent >= 0; id = labels_[id].parent) {
+      plan.removals.push_back(labels_[id].move);
+    }
+    std::reverse(plan.removals.begin(), plan.removals.end());
+    return plan;
+  }
+
+  const SeparationOracle& oracle_;
+  const SequenceProblem& problem_;
+  const OptimizeRequest& request_;
+  std::vector<Unit> units_;
+  PartSet parts_;
+  StateTable table_;
+  Clock::time_point start_;
+  std::vector<int> preferred_;
+  std::vector<int> unit_of_part_;
+  int plus_z_ = -1, minus_z_ = -1;
+  bool track_direction_ = false, track_used_ = false, track_depth_ = false;
+  bool use_heuristic_ = true;
+  std::vector<Label> labels_;
+  std::priority_queue<Entry> open_;
+  std::unordered_map<Key, int, KeyHash> settled_;
+  std::unordered_map<int, bool> connected_;
+};
+
+PartSet Touching(const SequenceProblem& problem, const PartSet& moving, const PartSet& fixed) {
+  PartSet with(problem.words());
+  moving.ForEach([&](int p) { with |= problem.neighbours[p]; });
+  with &= fixed;
+  return with;
+}
+
+void AppendInvert(std::vector<PlanStep>& steps, const PartSet& parts, bool to_inverted) {
+  PlanStep invert;
+  invert.kind = StepKind::kInvert;
+  invert.moving = parts;
+  invert.inverted = to_inverted;
+  steps.push_back(std::move(invert));
+}
+
+// The steps of one level, in assembly order, with the units' own plans where they are built.
+std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vector<Unit>& units,
+                                const LevelPlan& plan, bool& ends_inverted) {
+  std::vector<PlanStep> steps;
+  const Unit& base = units[plan.base];
+  PartSet present = base.parts;
+  bool orientation = plan.base_inverted;
+  if (!base.build.empty()) {
+    steps = base.build;
+    if (base.built_inverted != orientation) AppendInvert(steps, present, orientation);
+  } else {
+    PlanStep place;
+    place.moving = base.parts;
+    place.fixed = PartSet(problem.words());
+    place.with = place.fixed;
+    place.inverted = orientation;
+    place.gripper = base.gripper;
+    steps.push_back(std::move(place));
+  }
+  for (auto it = plan.removals.rbegin(); it != plan.removals.rend(); ++it) {
+    const Unit& unit = units[it->unit];
+    if (it->inverted != orientation) {
+      AppendInvert(steps, present, it->inverted);
+      orientation = it->inverted;
+    }
+    if (!unit.build.empty()) {
+      steps.insert(steps.end(), unit.build.begin(), unit.build.end());
+      if (problem.workcell && unit.built_inverted != orientation) {
+        AppendInvert(steps, unit.parts, orientation);
+      }
+    }
+    PlanStep mate;
+    mate.moving = unit.parts;
+    mate.unit_name = unit.name;
+    mate.fixed = present;
+    mate.with = Touching(problem, unit.parts, present);
+    mate.direction = it->direction;
+    mate.insertion = -problem.directions[it->direction];
+    mate.inverted = orientation;
+    mate.gripper = unit.gripper;
+    steps.push_back(mate);
+    PartSet after = present;
+    after |= unit.parts;
+    for (int t = 0; t < static_cast<int>(problem.tools.size()); ++t) {
+      const ToolOperation& op = problem.tools[t];
+      const bool a_in = unit.parts.Test(op.part_a), b_in = unit.parts.Test(op.part_b);
+      if (a_in == b_in || !after.Test(op.part_a) || !after.Test(op.part_b)) continue;
+      PlanStep weld;
+      weld.kind = StepKind::kWeld;
+      weld.tool = t;
+      weld.inverted = orientation;
+      weld.weld_part = a_in ? op.part_a : op.part_b;
+      weld.weld_other = a_in ? op.part_b : op.part_a;
+      steps.push_back(weld);
+    }
+    present = std::move(after);
+  }
+  ends_inverted = orientation;
+  return steps;
+}
+
+std::vector<Unit> PartUnits(const SequenceProblem& problem, const PartSet& parts) {
+  std::vector<Unit> units;
+  parts.ForEach([&](int p) {
+    Unit u;
+    u.parts = PartSet(problem.words());
+    u.parts.Set(p);
+    u.gripper = problem.gripper[p];
+    units.push_back(std::move(u));
+  });
+  return units;
+}
+
+int LastGripper(const std::vector<PlanStep>& steps) {
+  for (auto it = steps.rbegin(); it != steps.rend(); ++it) {
+    if (it->kind == StepKind::kMate && it->gripper >= 0) return it->gripper;
+  }
+  return -1;
+}
+
+}  // namespace
+
+OptimizeResult OptimizePlans(const SeparationOracle& oracle, const OptimizeRequest& request) {
+  const SequenceProblem& problem = oracle.problem();
+  const auto start = Clock::now();
+  OptimizeResult result;
+  const int k = std::max(1, request.top_k);
+
+  // Recommended subassemblies first, each on its own (seed 2.4.3).
+  std::vector<Unit> units;
+  PartSet covered(problem.words());
+  for (const SubassemblyUnit& sub : problem.subassemblies) {
+    std::vector<Unit> inner = PartUnits(problem, sub.parts);
+    LevelSearch search(oracle, request, inner, sub.parts, start);
+    std::vector<LevelPlan> plans = search.Run(1, result.exhausted, result.expanded);
+    if (plans.empty()) {
+      result.notes.push_back(fmt::format(
+          "the recommended subassembly '{}' has no plan of its own; the product is planned "
+          "without it",
+          sub.name));
+      continue;
+    }
+    Unit unit;
+    unit.parts = sub.parts;
+    unit.name = sub.name;
+    unit.build = EmitLevel(problem, inner, plans[0], unit.built_inverted);
+    unit.gripper = LastGripper(unit.build);
+    unit.depth = MeasurePlan(problem, unit.build).tree_depth;
+    covered |= sub.parts;
+    units.push_back(std::move(unit));
+  }
+  const bool with_subassemblies = !units.empty();
+  for (Unit& u : PartUnits(problem, problem.AllParts().Minus(covered))) units.push_back(std::move(u));
+
+  const PartSet all = problem.AllParts();
+  std::vector<LevelPlan> plans;
+  {
+    LevelSearch search(oracle, request, units, all, start);
+    plans = search.Run(k, result.exhausted, result.expanded);
+  }
+  if (plans.empty() && with_subassemblies) {
+    result.notes.push_back(
+        "no plan moves the recommended subassemblies as units; planned part by part instead");
+    units = PartUnits(problem, all);
+    LevelSearch search(oracle, request, units, all, start);
+    plans = search.Run(k, result.exhausted, result.expanded);
+  }
+  for (const LevelPlan& level : plans) {
+    Plan plan;
+    bool ends_inverted = false;
+    plan.steps = EmitLevel(problem, units, level, ends_inverted);
+    plan.terms = MeasurePlan(problem, plan.steps);
+    plan.cost = plan.terms.Cost(request.weights);
+    plan.linear = true;
+    plan.optimal = !result.exhausted;
+    plan.origin = "optimizer";
+    result.ranked.push_back(std::move(plan));
+  }
+  std::stable_sort(result.ranked.begin(), result.ranked.end(),
+                   [](const Plan& a, const Plan& b) { return a.cost < b.cost; });
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace archimedes::planning

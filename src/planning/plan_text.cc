@@ -1,0 +1,64 @@
+#include "archimedes/planning/plan_text.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace archimedes::planning {
+
+namespace {
+
+std::string Names(const SequenceProblem& problem, const PartSet& parts, bool descending) {
+  std::vector<int> members = parts.Members();
+  if (descending) std::reverse(members.begin(), members.end());
+  std::string out;
+  for (int p : members) out += (out.empty() ? "" : " ") + problem.names[p];
+  return out;
+}
+
+// Directions print without negative zeros; points keep the seed's sign convention ("-0").
+std::string Direction(const Vec3& v) {
+  return fmt::format("({:.4g}, {:.4g}, {:.4g})", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0);
+}
+
+}  // namespace
+
+std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step) {
+  switch (step.kind) {
+    case StepKind::kInvert:
+      return fmt::format("(invert SubAssemblySet: {})", Names(problem, step.moving, false));
+    case StepKind::kWeld: {
+      const ToolOperation& op = problem.tools[step.tool];
+      const Vec3 p = problem.workcell ? InOrientation(op.point, step.inverted) : op.point;
+      return fmt::format("(weld {} to {} at {:.4g}, {:.4g}, {:.4g})", problem.names[step.weld_part],
+                         problem.names[step.weld_other], p.x(), p.y(), p.z());
+    }
+    case StepKind::kMate: {
+      std::string moving;
+      if (!step.unit_name.empty()) {
+        moving = step.unit_name;
+      } else if (step.moving.Count() == 1) {
+        moving = problem.names[step.moving.First()];
+      } else {
+        moving = "SubAssemblySet: " + Names(problem, step.moving, false);
+      }
+      // A part that touches nothing placed yet stands on the fixture.
+      const std::string with =
+          step.with.Empty() ? problem.fixture : Names(problem, step.with, true);
+      Vec3 shown = step.fixed.Empty() ? Vec3(0, 0, -1) : step.insertion;
+      if (problem.workcell && !step.fixed.Empty()) shown = InOrientation(shown, step.inverted);
+      std::string line = fmt::format("(mate {} with {} by {}", moving, with, Direction(shown));
+      if (step.gripper >= 0) line += " using " + problem.grippers[step.gripper];
+      return line + ")";
+    }
+  }
+  return {};
+}
+
+std::string FormatPlan(const SequenceProblem& problem, const Plan& plan) {
+  std::string text;
+  for (const PlanStep& step : plan.steps) text += FormatPlanStep(problem, step) + "\n";
+  return text;
+}
+
+}  // namespace archimedes::planning

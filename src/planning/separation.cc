@@ -1,0 +1,172 @@
+#include "archimedes/planning/separation.h"
+
+#include <algorithm>
+
+namespace archimedes::planning {
+
+SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(problem) {
+  problem_.CheckConsistent();
+  distinct_rows_.resize(problem.parts);
+  for (int a = 0; a < problem.parts; ++a) {
+    std::vector<PartSet>& rows = distinct_rows_[a];
+    for (int d = 0; d < problem.blocking.directions(); ++d) {
+      PartSet row = PartSet::FromWords(problem.blocking.Row(d, a));
+      // A row that contains another one is never the one that frees the part.
+      bool dominated = false;
+      for (const PartSet& kept : rows) {
+        if (row.Contains(kept)) {
+          dominated = true;
+          break;
+        }
+      }
+      if (dominated) continue;
+      std::erase_if(rows, [&](const PartSet& kept) { return kept.Contains(row); });
+      rows.push_back(std::move(row));
+    }
+  }
+}
+
+bool SeparationOracle::CanLeave(const PartSet& moving, const PartSet& rest, int d) const {
+  bool free = true;
+  moving.ForEach([&](int a) {
+    if (free && rest.Intersects(problem_.blocking.Row(d, a))) free = false;
+  });
+  return free;
+}
+
+bool SeparationOracle::Removable(int part, const PartSet& rest) const {
+  for (const PartSet& row : distinct_rows_[part]) {
+    if (!rest.Intersects(row)) return true;
+  }
+  return false;
+}
+
+int SeparationOracle::FirstFreeDirection(const PartSet& moving, const PartSet& rest) const {
+  for (int d = 0; d < problem_.blocking.directions(); ++d) {
+    if (CanLeave(moving, rest, d)) return d;
+  }
+  return -1;
+}
+
+int SeparationOracle::FirstFreeDirection(int part, const PartSet& rest) const {
+  for (int d = 0; d < problem_.blocking.directions(); ++d) {
+    if (CanLeave(part, rest, d)) return d;
+  }
+  return -1;
+}
+
+bool SeparationOracle::Connected(const PartSet& set) const {
+  const int first = set.First();
+  if (first < 0) return true;
+  PartSet reached(set.words());
+  PartSet frontier(set.words());
+  reached.Set(first);
+  frontier.Set(first);
+  while (!frontier.Empty()) {
+    PartSet next(set.words());
+    frontier.ForEach([&](int p) { next |= problem_.neighbours[p]; });
+    next &= set;
+    next = next.Minus(reached);
+    reached |= next;
+    frontier = std::move(next);
+  }
+  return reached == set;
+}
+
+bool SeparationOracle::ForEachLeavingSubset(
+    const PartSet& set, int d, const std::function<bool(const PartSet&)>& visit) const {
+  // Tarjan's strongly connected components of the graph a -> b (a blocked by b) on `set`;
+  // components come out sinks first, so each one's successors are decided before it.
+  const std::vector<int> members = set.Members();
+  const int n = static_cast<int>(members.size());
+  if (n < 2) return true;
+  std::vector<int> local(problem_.parts, -1);
+  for (int i = 0; i < n; ++i) local[members[i]] = i;
+  std::vector<std::vector<int>> out(n);
+  for (int i = 0; i < n; ++i) {
+    PartSet row = PartSet::FromWords(problem_.blocking.Row(d, members[i]));
+    row &= set;
+    row.ForEach([&](int b) {
+      if (b != members[i]) out[i].push_back(local[b]);
+    });
+  }
+  std::vector<int> index(n, -1), low(n, 0), component(n, -1), stack;
+  std::vector<char> on_stack(n, 0);
+  int counter = 0, components = 0;
+  // Iterative Tarjan: (vertex, next edge) frames.
+  std::vector<std::pair<int, std::size_t>> frames;
+  for (int root = 0; root < n; ++root) {
+    if (index[root] >= 0) continue;
+    frames.push_back({root, 0});
+    index[root] = low[root] = counter++;
+    stack.push_back(root);
+    on_stack[root] = 1;
+    while (!frames.empty()) {
+      auto& [v, edge] = frames.back();
+      if (edge < out[v].size()) {
+        const int w = out[v][edge++];
+        if (index[w] < 0) {
+          index[w] = low[w] = counter++;
+          stack.push_back(w);
+          on_stack[w] = 1;
+          frames.push_back({w, 0});
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      if (low[v] == index[v]) {
+        while (true) {
+          const int w = stack.back();
+          stack.pop_back();
+          on_stack[w] = 0;
+          component[w] = components;
+          if (w == v) break;
+        }
+        ++components;
+      }
+      const int finished = v;
+      frames.pop_back();
+      if (!frames.empty()) {
+        const int parent = frames.back().first;
+        low[parent] = std::min(low[parent], low[finished]);
+      }
+    }
+  }
+  if (components < 2) return true;  // strongly connected: nothing can leave along d
+
+  const int cwords = WordsFor(components);
+  std::vector<PartSet> successors(components, PartSet(cwords));
+  std::vector<PartSet> parts_of(components, PartSet(set.words()));
+  for (int i = 0; i < n; ++i) {
+    parts_of[component[i]].Set(members[i]);
+    for (int j : out[i]) {
+      if (component[j] != component[i]) successors[component[i]].Set(component[j]);
+    }
+  }
+  // Down-sets of the condensation, deciding components sinks first: a component may join
+  // only when all its successors have, so every branch ends in a valid subset.
+  PartSet included(cwords);
+  PartSet subset(set.words());
+  bool keep_going = true;
+  std::function<void(int, int)> decide = [&](int c, int chosen) {
+    if (!keep_going) return;
+    if (c == components) {
+      if (chosen > 0 && chosen < components) keep_going = visit(subset);
+      return;
+    }
+    decide(c + 1, chosen);
+    if (included.Contains(successors[c])) {
+      included.Set(c);
+      const PartSet before = subset;
+      subset |= parts_of[c];
+      decide(c + 1, chosen + 1);
+      subset = before;
+      included.Reset(c);
+    }
+  };
+  decide(0, 0);
+  return keep_going;
+}
+
+}  // namespace archimedes::planning
