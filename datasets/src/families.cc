@@ -62,6 +62,44 @@ GeneratedAssembly GeneratePinsInPlate(const fs::path& dir, int k, bool declare_f
   return out;
 }
 
+GeneratedAssembly GeneratePinsOnPlate(const fs::path& dir, int k) {
+  if (k < 1) throw std::invalid_argument("a plate needs at least one pin");
+  fs::create_directories(dir);
+  WriteMesh(BoxMesh(Vec3::Zero(), Vec3(2 * k + 1, 1, 0.5)), dir / "plate.obj", MeshFormat::kObj);
+  WriteMesh(BoxMesh(Vec3(0, 0.25, 0), Vec3(1, 0.75, 1)), dir / "pin.obj", MeshFormat::kObj);
+  GeneratedAssembly out{dir / "pins_on_plate.asm", k + 1, {"plate_01"}};
+  std::string asm_text = fmt::format("# {} pins standing on a plate\nplate.obj  {}\n", k,
+                                     Translation(Vec3::Zero()));
+  for (int i = 1; i <= k; ++i) {
+    asm_text += fmt::format("pin.obj  {}\n", Translation(Vec3(2 * i - 1, 0, 0.5)));
+    out.part_names.push_back(fmt::format("pin_{:02d}", i + 1));
+  }
+  WriteText(out.entry, asm_text);
+  return out;
+}
+
+GeneratedAssembly GeneratePinsThroughPlateAndCap(const fs::path& dir, int k) {
+  if (k < 1) throw std::invalid_argument("a plate needs at least one pin");
+  fs::create_directories(dir);
+  // Cells of 0.5: the holes are at odd cells along x of the middle row of a 3-row plate.
+  const double cell = 0.5;
+  const auto holed = [](int i, int j, int) { return !(j == 1 && i % 2 == 1); };
+  const TriangleMesh layer = VoxelSurfaceMesh({2 * k + 1, 3, 1}, cell, Vec3::Zero(), holed);
+  WriteMesh(layer, dir / "plate.obj", MeshFormat::kObj);
+  WriteMesh(layer, dir / "cap.obj", MeshFormat::kObj);
+  WriteMesh(BoxMesh(Vec3::Zero(), Vec3(cell, cell, 2 * cell)), dir / "pin.obj", MeshFormat::kObj);
+  GeneratedAssembly out{dir / "pins_plate_cap.asm", k + 2, {"plate_01", "cap_02"}};
+  std::string asm_text = fmt::format(
+      "# {} pins through a plate and a cap\nplate.obj  {}\ncap.obj  {}\n", k,
+      Translation(Vec3::Zero()), Translation(Vec3(0, 0, cell)));
+  for (int i = 1; i <= k; ++i) {
+    asm_text += fmt::format("pin.obj  {}\n", Translation(Vec3((2 * i - 1) * cell, cell, 0)));
+    out.part_names.push_back(fmt::format("pin_{:02d}", i + 2));
+  }
+  WriteText(out.entry, asm_text);
+  return out;
+}
+
 GeneratedAssembly GenerateBlockGrid(const fs::path& dir, int nx, int ny, int nz) {
   if (nx < 1 || ny < 1 || nz < 1) throw std::invalid_argument("a grid needs at least one block");
   fs::create_directories(dir);
@@ -91,6 +129,8 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
   return {{"stack", "COUNT unit cubes stacked along +z (.asm of STL files)"},
           {"pins", "a plate with COUNT press-fitted pins, fits declared in the .anf"},
           {"pins-undeclared", "the same plate and pins without the .anf (interpenetration)"},
+          {"pins-on-plate", "COUNT pins standing on a plate (analytic sequence counts)"},
+          {"pins-plate-cap", "COUNT pins through a plate and a cap, flush (analytic counts)"},
           {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"},
           {"grid", "COUNT x COUNT x COUNT/2 blocks each with a pin (COUNT=10: 1,000 parts)"},
           {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"}};
@@ -100,6 +140,8 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "stack") return GenerateBlockStack(dir, count);
   if (name == "pins") return GeneratePinsInPlate(dir, count, true);
   if (name == "pins-undeclared") return GeneratePinsInPlate(dir, count, false);
+  if (name == "pins-on-plate") return GeneratePinsOnPlate(dir, count);
+  if (name == "pins-plate-cap") return GeneratePinsThroughPlateAndCap(dir, count);
   if (name == "pattern-wheel") return GeneratePatternWheel(dir);
   if (name == "step-assembly") return GenerateStepAssembly(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));

@@ -19,6 +19,8 @@ struct Unit {
   PartSet parts;
   std::string name;  // the subassembly's name; empty for a part
   int gripper = -1;  // carries it (for a subassembly: the gripper that finished it)
+  int first_gripper = -1;  // a subassembly's first gripper; the part's own otherwise
+  double build_cost = 0.0;  // a subassembly's own plan: tool changes, inversions, ...
   bool built_inverted = false;
   int depth = 0;
   std::vector<PlanStep> build;  // a subassembly's own plan
@@ -101,8 +103,8 @@ class LevelSearch {
 
   std::vector<LevelPlan> Run(int k, bool& exhausted, std::size_t& expanded) {
     std::vector<LevelPlan> found;
-    const auto [root, inserted] = table_.Insert(parts_);
-    (void)inserted;
+    const int root = table_.Insert(parts_).first;
+    if (request_.connected && !problem_.workcell && !ConnectedState(root, parts_)) return found;
     Label start;
     start.state = root;
     start.used = PartSet(track_used_ ? WordsFor(static_cast<int>(problem_.directions.size())) : 0);
@@ -220,6 +222,7 @@ class LevelSearch {
       if (label.gripper >= 0 && base.gripper >= 0 && base.gripper != label.gripper) {
         goal.g += w.tool_change;
       }
+      goal.g += base.build_cost;
       if (!base.build.empty() && base.built_inverted != label.inverted) goal.g += w.inversion;
       const int depth = label.removed + base.depth;
       if (depth > label.depth) goal.g += w.tree_depth * (depth - label.depth);
@@ -230,14 +233,7 @@ class LevelSearch {
     for (int u : present_units) {
       const Unit& unit = units_[u];
       const PartSet rest = set.Minus(unit.parts);
-      bool rest_new = false;
-      int rest_id = -1;
-      {
-        const auto [id, inserted] = table_.Insert(rest);
-        rest_id = id;
-        rest_new = inserted;
-      }
-      (void)rest_new;
+      const int rest_id = table_.Insert(rest).first;
       if (request_.connected && !problem_.workcell && !ConnectedState(rest_id, rest)) continue;
       const int orientations = problem_.workcell ? 2 : 1;
       for (int o = 0; o < orientations; ++o) {
@@ -261,9 +257,15 @@ class LevelSearch {
           child.removed = label.removed + 1;
           child.g = label.g;
           child.gripper = label.gripper;
+          // In assembly order a subassembly is built (first_gripper ... gripper), then moved
+          // with the gripper that finished it; the step before it meets first_gripper.
           if (unit.gripper >= 0) {
             if (label.gripper >= 0 && unit.gripper != label.gripper) child.g += w.tool_change;
-            child.gripper = unit.gripper;
+            child.gripper = unit.first_gripper >= 0 ? unit.first_gripper : unit.gripper;
+          }
+          child.g += unit.build_cost;
+          if (problem_.workcell && !unit.build.empty() && unit.built_inverted != inverted) {
+            child.g += w.inversion;
           }
           if (problem_.workcell && inverted != label.inverted) child.g += w.inversion;
           child.last_direction = d;
@@ -402,10 +404,17 @@ std::vector<Unit> PartUnits(const SequenceProblem& problem, const PartSet& parts
     Unit u;
     u.parts = PartSet(problem.words());
     u.parts.Set(p);
-    u.gripper = problem.gripper[p];
+    u.gripper = u.first_gripper = problem.gripper[p];
     units.push_back(std::move(u));
   });
   return units;
+}
+
+int FirstGripper(const std::vector<PlanStep>& steps) {
+  for (const PlanStep& step : steps) {
+    if (step.kind == StepKind::kMate && step.gripper >= 0) return step.gripper;
+  }
+  return -1;
 }
 
 int LastGripper(const std::vector<PlanStep>& steps) {
@@ -442,7 +451,13 @@ OptimizeResult OptimizePlans(const SeparationOracle& oracle, const OptimizeReque
     unit.name = sub.name;
     unit.build = EmitLevel(problem, inner, plans[0], unit.built_inverted);
     unit.gripper = LastGripper(unit.build);
-    unit.depth = MeasurePlan(problem, unit.build).tree_depth;
+    unit.first_gripper = FirstGripper(unit.build);
+    const CostTerms built = MeasurePlan(problem, unit.build);
+    unit.depth = built.tree_depth;
+    const CostWeights& w = request.weights;
+    unit.build_cost = w.tool_change * built.tool_changes + w.inversion * built.inversions +
+                      w.direction_change * built.direction_changes +
+                      w.subassembly_operation * built.subassembly_operations;
     covered |= sub.parts;
     units.push_back(std::move(unit));
   }

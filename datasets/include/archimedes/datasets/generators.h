@@ -24,6 +24,16 @@ GeneratedAssembly GenerateBlockStack(const std::filesystem::path& dir, int k,
 // with overlap) and declared in the sibling .anf when `declare_fits` is set.
 GeneratedAssembly GeneratePinsInPlate(const std::filesystem::path& dir, int k, bool declare_fits);
 
+// k pins (0.5 x 0.5 x 1 boxes, a pin width apart) standing on a (2k + 1) x 1 x 0.5 plate,
+// touching only the plate. Analytic counts (N = k + 1): linear 2 k! connected, (k + 1)! not;
+// trees k! connected, (2N - 3)!! not.
+GeneratedAssembly GeneratePinsOnPlate(const std::filesystem::path& dir, int k);
+
+// A plate and a cap on it (each (2k + 1) x 1 x 0.5 with k square holes) and k pins filling the
+// holes through both, flush (zero clearance). Linear count (k + 2)! without the connectivity
+// rule and (k + 2)! - k (k - 1) k! with it.
+GeneratedAssembly GeneratePinsThroughPlateAndCap(const std::filesystem::path& dir, int k);
+
 // The seed's 13-part pattern wheel (report figures 2, 3 and 5), in inches: toothed wheels a2
 // and a3, pins alpin x3, unpin, hipin press-fitted through them (a subassembly file
 // wheels.asm with the .anf of figure 2), three spacers, a lock ring, a gear ring and a shaft,

@@ -1,0 +1,490 @@
+// The sequence engine on blocking relations built by hand or at random, against brute-force
+// references that follow DESIGN.md section 4 literally (all orderings, all bipartitions).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <numeric>
+#include <random>
+
+#include "archimedes/core/error.h"
+#include "archimedes/planning/enumeration.h"
+#include "archimedes/planning/geometric_engine.h"
+#include "archimedes/planning/optimizer.h"
+#include "archimedes/planning/plan_text.h"
+#include "test_support.h"
+
+namespace archimedes::planning {
+namespace {
+
+SequenceProblem EmptyProblem(int parts, std::vector<Vec3> directions) {
+  SequenceProblem p;
+  p.parts = parts;
+  for (int i = 0; i < parts; ++i) p.names.push_back("p" + std::to_string(i));
+  p.directions = std::move(directions);
+  p.blocking = BlockingRelation(static_cast<int>(p.directions.size()), parts);
+  p.neighbours.assign(parts, PartSet(p.words()));
+  p.gripper.assign(parts, -1);
+  return p;
+}
+
+void Touch(SequenceProblem& p, int a, int b) {
+  p.neighbours[a].Set(b);
+  p.neighbours[b].Set(a);
+}
+
+// Random relation over directions +-x, +-y (mirrored, as the removability stage makes it).
+SequenceProblem RandomProblem(std::mt19937& rng, int parts, double density) {
+  SequenceProblem p = EmptyProblem(parts, {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                                           Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  std::bernoulli_distribution blocked(density), touching(0.5);
+  for (int d = 0; d < 6; d += 2) {
+    for (int a = 0; a < parts; ++a) {
+      for (int b = 0; b < parts; ++b) {
+        if (a != b && blocked(rng)) {
+          p.blocking.Set(d, a, b);
+          p.blocking.Set(d + 1, b, a);
+        }
+      }
+    }
+  }
+  for (int a = 0; a < parts; ++a) {
+    for (int b = a + 1; b < parts; ++b) {
+      if (touching(rng)) Touch(p, a, b);
+    }
+  }
+  return p;
+}
+
+// --- brute-force references -------------------------------------------------------------
+
+bool BruteLeaves(const SequenceProblem& p, const std::vector<int>& moving,
+                 const std::vector<int>& rest, int d) {
+  for (int a : moving) {
+    for (int b : rest) {
+      if (p.blocking.Get(d, a, b)) return false;
+    }
+  }
+  return true;
+}
+
+bool BruteSeparable(const SequenceProblem& p, const std::vector<int>& s, const std::vector<int>& r) {
+  for (int d = 0; d < p.blocking.directions(); ++d) {
+    if (BruteLeaves(p, s, r, d) || BruteLeaves(p, r, s, d)) return true;
+  }
+  return false;
+}
+
+bool BruteConnected(const SequenceProblem& p, const std::vector<int>& set) {
+  if (set.size() <= 1) return true;
+  std::vector<int> reached = {set[0]};
+  for (std::size_t i = 0; i < reached.size(); ++i) {
+    for (int q : set) {
+      if (p.neighbours[reached[i]].Test(q) &&
+          std::find(reached.begin(), reached.end(), q) == reached.end()) {
+        reached.push_back(q);
+      }
+    }
+  }
+  return reached.size() == set.size();
+}
+
+long long BruteLinear(const SequenceProblem& p, bool connected) {
+  std::vector<int> order(p.parts);
+  std::iota(order.begin(), order.end(), 0);
+  long long count = 0;
+  do {
+    bool ok = true;
+    for (int k = 1; k < p.parts && ok; ++k) {
+      const std::vector<int> prefix(order.begin(), order.begin() + k);
+      std::vector<int> with = prefix;
+      with.push_back(order[k]);
+      bool free = false;
+      for (int d = 0; d < p.blocking.directions(); ++d) free |= BruteLeaves(p, {order[k]}, prefix, d);
+      ok = free && (!connected || BruteConnected(p, with));
+    }
+    count += ok;
+  } while (std::next_permutation(order.begin(), order.end()));
+  return count;
+}
+
+long long BruteTrees(const SequenceProblem& p, const std::vector<int>& set, bool connected) {
+  if (set.size() == 1) return 1;
+  long long total = 0;
+  const int n = static_cast<int>(set.size());
+  // Every bipartition once: the first part always on the left.
+  for (int mask = 0; mask < (1 << (n - 1)); ++mask) {
+    std::vector<int> s = {set[0]}, r;
+    for (int i = 1; i < n; ++i) ((mask >> (i - 1)) & 1 ? s : r).push_back(set[i]);
+    if (r.empty() || !BruteSeparable(p, s, r)) continue;
+    if (connected && (!BruteConnected(p, s) || !BruteConnected(p, r))) continue;
+    total += BruteTrees(p, s, connected) * BruteTrees(p, r, connected);
+  }
+  return total;
+}
+
+long long BruteTrees(const SequenceProblem& p, bool connected) {
+  std::vector<int> all(p.parts);
+  std::iota(all.begin(), all.end(), 0);
+  if (connected && !BruteConnected(p, all)) return 0;
+  return BruteTrees(p, all, connected);
+}
+
+EnumerationRequest Request(bool connected) {
+  EnumerationRequest r;
+  r.connected = connected;
+  return r;
+}
+
+// --- tests -------------------------------------------------------------------------------
+
+TEST(Separation, LeavingSubsetsAreExactlyTheClosedSets) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 2 + trial % 6;
+    const SequenceProblem p = RandomProblem(rng, n, 0.3);
+    const SeparationOracle oracle(p);
+    const PartSet all = p.AllParts();
+    for (int d = 0; d < p.blocking.directions(); ++d) {
+      std::vector<PartSet> found;
+      oracle.ForEachLeavingSubset(all, d, [&](const PartSet& s) {
+        found.push_back(s);
+        return true;
+      });
+      std::vector<PartSet> expected;
+      for (int mask = 1; mask < (1 << n) - 1; ++mask) {
+        std::vector<int> s, r;
+        PartSet set(p.words());
+        for (int i = 0; i < n; ++i) {
+          if ((mask >> i) & 1) {
+            s.push_back(i);
+            set.Set(i);
+          } else {
+            r.push_back(i);
+          }
+        }
+        if (BruteLeaves(p, s, r, d)) expected.push_back(set);
+      }
+      std::sort(found.begin(), found.end());
+      std::sort(expected.begin(), expected.end());
+      ASSERT_EQ(found, expected) << "trial " << trial << " direction " << d;
+    }
+  }
+}
+
+TEST(Enumeration, CountsEqualBruteForceOnRandomRelations) {
+  std::mt19937 rng(2026);
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 1 + trial % 7;
+    const double density = 0.1 + 0.1 * (trial % 5);
+    const SequenceProblem p = RandomProblem(rng, n, density);
+    const SeparationOracle oracle(p);
+    for (bool connected : {true, false}) {
+      const ExactCount linear = CountLinear(oracle, p.AllParts(), Request(connected));
+      const ExactCount trees = CountTrees(oracle, p.AllParts(), Request(connected));
+      ASSERT_TRUE(linear.exact && trees.exact);
+      EXPECT_EQ(linear.decimal, std::to_string(BruteLinear(p, connected)))
+          << "trial " << trial << " connected " << connected;
+      EXPECT_EQ(trees.decimal, std::to_string(BruteTrees(p, connected)))
+          << "trial " << trial << " connected " << connected;
+    }
+  }
+}
+
+// A tower of k blocks along z, each blocked by every block above it when moving up and by
+// every block below when moving down, touching its neighbours.
+SequenceProblem Tower(int k) {
+  SequenceProblem p = EmptyProblem(k, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b < k; ++b) {
+      if (b > a) p.blocking.Set(0, a, b);
+      if (b < a) p.blocking.Set(1, a, b);
+    }
+    if (a + 1 < k) Touch(p, a, a + 1);
+  }
+  return p;
+}
+
+TEST(Enumeration, TowerCountsBeyond64And128Bits) {
+  // Connected: 2^(k-1) orderings (each block joins an end) and Catalan(k-1) trees.
+  struct Case {
+    int k;
+    const char* linear;
+    const char* trees;
+  };
+  for (const Case& c :
+       {Case{70, "590295810358705651712", "337485502510215975556783793455058624700"},
+        Case{130, "680564733841876926926749214863536422912",
+             "176809220945312585436978572208778500912252165463043129681618151197016257478"}}) {
+    const SequenceProblem p = Tower(c.k);
+    const SeparationOracle oracle(p);
+    const ExactCount linear = CountLinear(oracle, p.AllParts(), Request(true));
+    const ExactCount trees = CountTrees(oracle, p.AllParts(), Request(true));
+    EXPECT_EQ(linear.decimal, c.linear) << c.k;
+    EXPECT_EQ(trees.decimal, c.trees) << c.k;
+    EXPECT_NEAR(linear.log10, (c.k - 1) * std::log10(2.0), 1e-9);
+    EXPECT_EQ(linear.states, static_cast<std::size_t>(c.k * (c.k + 1) / 2));  // the intervals
+  }
+  // Parts that block nothing: n! orderings and (2n - 3)!! trees.
+  SequenceProblem free_parts = EmptyProblem(12, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  const SeparationOracle oracle(free_parts);
+  const ExactCount trees = CountTrees(oracle, free_parts.AllParts(), Request(false));
+  EXPECT_EQ(trees.decimal, "13749310575");  // (2*12 - 3)!! = 21!!
+  EXPECT_EQ(CountLinear(oracle, free_parts.AllParts(), Request(false)).decimal, "479001600");
+}
+
+TEST(Enumeration, BudgetGivesMarkedLowerBounds) {
+  const SequenceProblem p = EmptyProblem(16, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  const SeparationOracle oracle(p);
+  EnumerationRequest r = Request(false);
+  r.budget.max_states = 1000;
+  const ExactCount linear = CountLinear(oracle, p.AllParts(), r);
+  EXPECT_FALSE(linear.exact);
+  EXPECT_EQ(linear.stopped_by, "states");
+  // A lower bound: positive, and below 16!.
+  EXPECT_GT(linear.log10, 0.0);
+  EXPECT_LT(linear.log10, std::log10(20922789888000.0));
+  const ExactCount exact = CountLinear(oracle, p.AllParts(), Request(false));
+  EXPECT_TRUE(exact.exact);
+  EXPECT_EQ(exact.decimal, "20922789888000");
+  EXPECT_EQ(exact.states, (1u << 16) - 1);  // every non-empty subset
+}
+
+TEST(Enumeration, GraphsListEveryStateAndEdge) {
+  // A tower of three: states {0,1,2}, {0,1}, {1,2}, and the singletons.
+  SequenceProblem p = EmptyProblem(3, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      if (b > a) p.blocking.Set(0, a, b);  // moving up, a is blocked by everything above it
+      if (b < a) p.blocking.Set(1, a, b);
+    }
+  }
+  Touch(p, 0, 1);
+  Touch(p, 1, 2);
+  const SeparationOracle oracle(p);
+  const EnumerationResult r = Enumerate(oracle, Request(true));
+  EXPECT_EQ(r.linear.decimal, "4");
+  EXPECT_EQ(r.trees.decimal, "2");
+  ASSERT_TRUE(r.linear_graph.complete);
+  // The top can leave up, the bottom down: 2 edges from the root, 2 from each pair.
+  EXPECT_EQ(r.linear_graph.linear_edges.size(), 6u);
+  ASSERT_TRUE(r.and_or_graph.complete);
+  EXPECT_EQ(r.and_or_graph.split_edges.size(), 4u);  // {0|12}, {01|2}, {0|1}, {1|2}
+}
+
+// Two interlocked pairs: no part can leave the four, the pairs can leave each other (DESIGN
+// section 4's two-handed case with no linear sequence).
+SequenceProblem InterlockedPairs() {
+  SequenceProblem p = EmptyProblem(4, {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)});
+  enum { A, B, C, D };
+  const int plus_x = 0, plus_y = 2;
+  auto edge = [&](int d, int a, int b) {  // a blocked by b along d, and b by a along -d
+    p.blocking.Set(d, a, b);
+    p.blocking.Set(d + 1, b, a);
+  };
+  edge(plus_x, A, B);
+  edge(plus_x, B, D);
+  edge(plus_x, C, A);
+  edge(plus_x, D, C);
+  edge(plus_y, A, B);
+  edge(plus_y, B, A);
+  edge(plus_y, C, A);
+  edge(plus_y, C, D);
+  edge(plus_y, D, C);
+  Touch(p, A, B);
+  Touch(p, A, C);
+  Touch(p, B, D);
+  Touch(p, C, D);
+  return p;
+}
+
+TEST(Enumeration, InterlockedPairsHaveATreeButNoLinearSequence) {
+  const SequenceProblem p = InterlockedPairs();
+  const SeparationOracle oracle(p);
+  const EnumerationResult r = Enumerate(oracle, Request(true));
+  EXPECT_EQ(r.linear.decimal, "0");
+  EXPECT_EQ(r.trees.decimal, "1");
+  EXPECT_EQ(BruteTrees(p, true), 1);
+  EXPECT_EQ(BruteLinear(p, false), 0);
+
+  const GeometricResult g = FindAssemblyTree(oracle, true, SearchBudget{});
+  ASSERT_TRUE(g.feasible);
+  EXPECT_FALSE(g.tree.Linear());
+  const Plan plan = TreeToPlan(oracle, g.tree);
+  EXPECT_FALSE(plan.linear);
+  const std::string text = FormatPlan(p, plan);
+  // The two pairs are built apart, then joined: {p0,p1} moves as one along -y.
+  EXPECT_NE(text.find("(mate SubAssemblySet: p0 p1 with p3 p2 by (0, -1, 0))"), std::string::npos)
+      << text;
+  EXPECT_EQ(plan.terms.subassembly_operations, 1);
+  EXPECT_EQ(plan.terms.tree_depth, 2);
+}
+
+TEST(GeometricEngine, ProofNamesTheStuckSetAndItsBlockers) {
+  SequenceProblem p = EmptyProblem(3, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  // p0 and p1 lock each other in both directions; p2 is free.
+  p.blocking.Set(0, 0, 1);
+  p.blocking.Set(1, 1, 0);
+  p.blocking.Set(0, 1, 0);
+  p.blocking.Set(1, 0, 1);
+  Touch(p, 0, 1);
+  Touch(p, 1, 2);
+  const SeparationOracle oracle(p);
+  const GeometricResult g = FindAssemblyTree(oracle, true, SearchBudget{});
+  ASSERT_FALSE(g.feasible);
+  EXPECT_EQ(g.proof.stuck.Members(), (std::vector<int>{0, 1}));
+  ASSERT_EQ(g.proof.blockers.size(), 4u);
+  const std::vector<std::string> lines = DescribeProof(p, g.proof);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0],
+            "no assembly plan exists: the subassembly {p0 p1} cannot be separated into two "
+            "groups by one translation along any of the 2 directions");
+  EXPECT_EQ(lines[1], "along (0, 0, 1): p0 by p1; p1 by p0;");
+}
+
+TEST(GeometricEngine, ConnectivityAloneCanForbidEveryPlan) {
+  // Two free parts that do not touch: fine without the rule, impossible with it.
+  SequenceProblem p = EmptyProblem(2, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  const SeparationOracle oracle(p);
+  const GeometricResult with_rule = FindAssemblyTree(oracle, true, SearchBudget{});
+  EXPECT_FALSE(with_rule.feasible);
+  EXPECT_TRUE(with_rule.proof.connectivity_only);
+  EXPECT_TRUE(FindAssemblyTree(oracle, false, SearchBudget{}).feasible);
+}
+
+// --- optimizer against brute force -------------------------------------------------------
+
+struct BruteSequence {
+  double cost;
+  std::vector<int> order;
+};
+
+// Every linear sequence with every choice of free direction per insertion (or only the first
+// choice, when directions cost nothing and orders are what differ), costed directly.
+std::vector<double> BruteCosts(const SequenceProblem& p, const CostWeights& w, bool connected,
+                               bool every_direction) {
+  std::vector<double> costs;
+  std::vector<int> order(p.parts);
+  std::iota(order.begin(), order.end(), 0);
+  do {
+    std::vector<std::vector<int>> choices(p.parts);
+    bool ok = true;
+    for (int k = 1; k < p.parts && ok; ++k) {
+      const std::vector<int> prefix(order.begin(), order.begin() + k);
+      std::vector<int> with = prefix;
+      with.push_back(order[k]);
+      if (connected && !BruteConnected(p, with)) ok = false;
+      for (int d = 0; d < p.blocking.directions(); ++d) {
+        if (BruteLeaves(p, {order[k]}, prefix, d)) choices[k].push_back(d);
+      }
+      if (choices[k].empty()) ok = false;
+    }
+    if (!ok) continue;
+    std::vector<int> pick(p.parts, 0);
+    while (true) {
+      int tool = 0, changes = 0;
+      std::vector<int> used;
+      int last_gripper = -1, last_d = -1;
+      for (int k = 0; k < p.parts; ++k) {
+        const int g = p.gripper[order[k]];
+        if (g >= 0) {
+          if (last_gripper >= 0 && g != last_gripper) ++tool;
+          last_gripper = g;
+        }
+        if (k == 0) continue;
+        const int d = choices[k][pick[k]];
+        if (last_d >= 0 && d != last_d) ++changes;
+        last_d = d;
+        if (std::find(used.begin(), used.end(), d) == used.end()) used.push_back(d);
+      }
+      costs.push_back(w.tool_change * tool + w.direction_change * changes +
+                      w.distinct_direction * static_cast<double>(used.size()) +
+                      w.tree_depth * (p.parts - 1));
+      if (!every_direction) break;
+      int k = p.parts - 1;
+      while (k >= 1 && ++pick[k] == static_cast<int>(choices[k].size())) pick[k--] = 0;
+      if (k < 1) break;
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  std::sort(costs.begin(), costs.end());
+  return costs;
+}
+
+TEST(Optimizer, CheapestAndTopKEqualBruteForce) {
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> gripper(-1, 2);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 2 + trial % 5;
+    SequenceProblem p = RandomProblem(rng, n, 0.25);
+    p.grippers = {"parallel_jaw", "vacuum", "magnet"};
+    for (int i = 0; i < n; ++i) p.gripper[i] = gripper(rng);
+    CostWeights w;
+    w.tool_change = 1.0;
+    w.inversion = 0.0;
+    w.direction_change = trial % 2 ? 0.5 : 0.0;
+    w.distinct_direction = trial % 3 == 0 ? 0.25 : 0.0;
+    const bool connected = trial % 4 != 0;
+    // With direction weights every (order, directions) is a sequence of its own; without,
+    // directions cost nothing and the sequences are the orders.
+    const bool per_direction = w.direction_change > 0 || w.distinct_direction > 0;
+    const std::vector<double> brute = BruteCosts(p, w, connected, per_direction);
+    const SeparationOracle oracle(p);
+    OptimizeRequest request;
+    request.weights = w;
+    request.connected = connected;
+    request.top_k = 5;
+    const OptimizeResult r = OptimizePlans(oracle, request);
+    if (brute.empty()) {
+      EXPECT_TRUE(r.ranked.empty()) << "trial " << trial;
+      continue;
+    }
+    ASSERT_FALSE(r.ranked.empty()) << "trial " << trial;
+    EXPECT_TRUE(r.ranked.front().optimal);
+    const std::size_t k = std::min<std::size_t>(5, brute.size());
+    ASSERT_EQ(r.ranked.size(), k) << "trial " << trial;
+    for (std::size_t i = 0; i < k; ++i) EXPECT_DOUBLE_EQ(r.ranked[i].cost, brute[i]) << trial;
+    for (const Plan& plan : r.ranked) {
+      EXPECT_EQ(static_cast<int>(AssemblyOrder(plan).size()), n) << trial;
+    }
+  }
+}
+
+TEST(CostWeights, JsonAndTomlFilesAndTheirErrors) {
+  testing::ScratchDir dir;
+  testing::WriteFile(dir / "c.json", "{\"tool_change\": 2, \"tree_depth\": 0.5}\n");
+  const CostWeights json = CostWeights::Load(dir / "c.json");
+  EXPECT_EQ(json.tool_change, 2.0);
+  EXPECT_EQ(json.tree_depth, 0.5);
+  EXPECT_EQ(json.inversion, 1.0);  // unchanged default
+  testing::WriteFile(dir / "c.toml", "# weights\ninversion = 3\ndirection_change = 0.25\n");
+  const CostWeights toml = CostWeights::Load(dir / "c.toml");
+  EXPECT_EQ(toml.inversion, 3.0);
+  EXPECT_EQ(toml.direction_change, 0.25);
+
+  testing::WriteFile(dir / "bad.toml", "inversion = 1\ntool_changes = 2\n");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "bad.toml"); })
+                .find("bad.toml:2: unknown cost weight 'tool_changes'"),
+            std::string::npos);
+  testing::WriteFile(dir / "neg.json", "{\n \"inversion\": -1\n}\n");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "neg.json"); })
+                .find("neg.json:2: cost weight 'inversion' must be finite and >= 0"),
+            std::string::npos);
+  testing::WriteFile(dir / "text.json", "{\"inversion\": \"high\"}");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "text.json"); })
+                .find("must be a number"),
+            std::string::npos);
+  testing::WriteFile(dir / "broken.json", "{\n\"inversion\": 1,\n");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "broken.json"); })
+                .find("broken.json:3: not valid JSON"),
+            std::string::npos);
+  testing::WriteFile(dir / "broken.toml", "inversion = = 1\n");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "broken.toml"); })
+                .find("broken.toml:1: not valid TOML"),
+            std::string::npos);
+  testing::WriteFile(dir / "c.yaml", "inversion: 1\n");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "c.yaml"); }).find(".json or .toml"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace archimedes::planning
