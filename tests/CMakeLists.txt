@@ -39,3 +39,6 @@ target_link_libraries(removability_test PRIVATE archimedes::blocking archimedes:
 
 archimedes_test(planning_test unit/planning_test.cc)
 target_link_libraries(planning_test PRIVATE archimedes::planning)
+
+archimedes_test(sequences_test integration/sequences_test.cc)
+target_link_libraries(sequences_test PRIVATE archimedes::pipelines archimedes::planning archimedes::datasets)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -14,29 +15,51 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// What moves at one level of the plan: a part, or a recommended subassembly already planned.
+// One way to build a recommended subassembly on its own.
+struct Build {
+  std::vector<PlanStep> steps;
+  int first_gripper = -1, last_gripper = -1;
+  bool inverted = false;  // the orientation it ends in
+  double cost = 0.0;      // its own tool changes, inversions, direction changes, ...
+  int depth = 0;
+};
+
+// What moves at one level of the plan: a part, or a recommended subassembly (with the ways
+// to build it that differ in what the rest of the plan sees: grippers and orientation).
 struct Unit {
   PartSet parts;
   std::string name;  // the subassembly's name; empty for a part
-  int gripper = -1;  // carries it (for a subassembly: the gripper that finished it)
-  int first_gripper = -1;  // a subassembly's first gripper; the part's own otherwise
-  double build_cost = 0.0;  // a subassembly's own plan: tool changes, inversions, ...
-  bool built_inverted = false;
-  int depth = 0;
-  std::vector<PlanStep> build;  // a subassembly's own plan
+  int gripper = -1;  // a part's gripper
+  std::vector<Build> builds;
+  bool IsPart() const { return builds.empty(); }
+  int Variants() const { return IsPart() ? 1 : static_cast<int>(builds.size()); }
+  // The gripper that carries it in, and the one the step before it in the cell meets.
+  int CarryGripper(int v) const { return IsPart() ? gripper : builds[v].last_gripper; }
+  int FirstGripper(int v) const {
+    if (IsPart()) return gripper;
+    return builds[v].first_gripper >= 0 ? builds[v].first_gripper : builds[v].last_gripper;
+  }
 };
 
 struct Move {
   int unit = -1;
+  int build = 0;
   int direction = -1;  // removal direction index
   bool inverted = false;
 };
 
 struct LevelPlan {
   std::vector<Move> removals;  // disassembly order
-  int base = -1;
+  int base = -1, base_build = 0;
   bool base_inverted = false;
   double cost = 0.0;
+};
+
+struct LevelOptions {
+  int k = 1;
+  bool root_inverted = false;  // the orientation the level must end in
+  std::optional<int> last_gripper;  // the gripper of the level's last insertion, if fixed
+  bool best_per_base_gripper = false;  // every goal class, not the first k goals
 };
 
 struct Label {
@@ -50,7 +73,7 @@ struct Label {
   double g = 0.0;
   int parent = -1;
   Move move;
-  int base = -1;
+  int base = -1, base_build = 0;
 };
 
 struct Key {
@@ -101,19 +124,28 @@ class LevelSearch {
     }
   }
 
-  std::vector<LevelPlan> Run(int k, bool& exhausted, std::size_t& expanded) {
+  std::vector<LevelPlan> Run(const LevelOptions& options, bool& exhausted, std::size_t& expanded) {
+    options_ = options;
     std::vector<LevelPlan> found;
+    std::vector<int> classes_seen;
     const int root = table_.Insert(parts_).first;
     if (request_.connected && !problem_.workcell && !ConnectedState(root, parts_)) return found;
     Label start;
     start.state = root;
+    start.inverted = problem_.workcell && options.root_inverted;
     start.used = PartSet(track_used_ ? WordsFor(static_cast<int>(problem_.directions.size())) : 0);
     Push(std::move(start));
-    while (!open_.empty() && static_cast<int>(found.size()) < k) {
+    const int k = options.k;
+    while (!open_.empty() && (options.best_per_base_gripper || static_cast<int>(found.size()) < k)) {
       const Entry top = open_.top();
       open_.pop();
       const Label label = labels_[top.label];
       if (label.state < 0) {
+        if (options.best_per_base_gripper) {
+          const int cls = units_[label.base].FirstGripper(label.base_build);
+          if (std::find(classes_seen.begin(), classes_seen.end(), cls) != classes_seen.end()) continue;
+          classes_seen.push_back(cls);
+        }
         found.push_back(Reconstruct(top.label));
         continue;
       }
@@ -215,23 +247,32 @@ class LevelSearch {
     }
     if (present_units.size() == 1) {
       const Unit& base = units_[present_units[0]];
-      Label goal = label;
-      goal.state = -1;
-      goal.parent = label_id;
-      goal.base = present_units[0];
-      if (label.gripper >= 0 && base.gripper >= 0 && base.gripper != label.gripper) {
-        goal.g += w.tool_change;
+      for (int v = 0; v < base.Variants(); ++v) {
+        Label goal = label;
+        goal.state = -1;
+        goal.parent = label_id;
+        goal.base = present_units[0];
+        goal.base_build = v;
+        const int carry = base.CarryGripper(v);
+        if (label.gripper >= 0 && carry >= 0 && carry != label.gripper) goal.g += w.tool_change;
+        int depth = label.removed;
+        if (!base.IsPart()) {
+          const Build& build = base.builds[v];
+          goal.g += build.cost;
+          if (build.inverted != label.inverted) goal.g += w.inversion;
+          depth += build.depth;
+        }
+        if (depth > label.depth) goal.g += w.tree_depth * (depth - label.depth);
+        Push(std::move(goal));
       }
-      goal.g += base.build_cost;
-      if (!base.build.empty() && base.built_inverted != label.inverted) goal.g += w.inversion;
-      const int depth = label.removed + base.depth;
-      if (depth > label.depth) goal.g += w.tree_depth * (depth - label.depth);
-      Push(std::move(goal));
       return;
     }
     const bool free_directions = !track_direction_ && !track_used_;
     for (int u : present_units) {
       const Unit& unit = units_[u];
+      // The cell has one assembly fixture (seed 2.4.6): a subassembly is built on it first and
+      // the rest goes onto it, so in workcell mode it can only be the base of its level.
+      if (problem_.workcell && !unit.IsPart()) continue;
       const PartSet rest = set.Minus(unit.parts);
       const int rest_id = table_.Insert(rest).first;
       if (request_.connected && !problem_.workcell && !ConnectedState(rest_id, rest)) continue;
@@ -249,23 +290,29 @@ class LevelSearch {
         }
         for (int d : candidates) {
           if (!oracle_.CanLeave(unit.parts, rest, d)) continue;
+          for (int v = 0; v < unit.Variants(); ++v) {
+          const int carry = unit.CarryGripper(v);
+          if (label.parent < 0 && options_.last_gripper && *options_.last_gripper != carry) continue;
           Label child;
           child.state = rest_id;
           child.inverted = inverted;
           child.parent = label_id;
-          child.move = Move{u, d, inverted};
+          child.move = Move{u, v, d, inverted};
           child.removed = label.removed + 1;
           child.g = label.g;
           child.gripper = label.gripper;
-          // In assembly order a subassembly is built (first_gripper ... gripper), then moved
-          // with the gripper that finished it; the step before it meets first_gripper.
-          if (unit.gripper >= 0) {
-            if (label.gripper >= 0 && unit.gripper != label.gripper) child.g += w.tool_change;
-            child.gripper = unit.first_gripper >= 0 ? unit.first_gripper : unit.gripper;
+          // In the cell a subassembly is built (first gripper ... last), then carried in with
+          // the last; the step before it meets the first.
+          if (carry >= 0) {
+            if (label.gripper >= 0 && carry != label.gripper) child.g += w.tool_change;
+            child.gripper = unit.FirstGripper(v);
           }
-          child.g += unit.build_cost;
-          if (problem_.workcell && !unit.build.empty() && unit.built_inverted != inverted) {
-            child.g += w.inversion;
+          int unit_depth = 0;
+          if (!unit.IsPart()) {
+            const Build& build = unit.builds[v];
+            child.g += build.cost;
+            if (problem_.workcell && build.inverted != inverted) child.g += w.inversion;
+            unit_depth = build.depth;
           }
           if (problem_.workcell && inverted != label.inverted) child.g += w.inversion;
           child.last_direction = d;
@@ -279,12 +326,13 @@ class LevelSearch {
             child.g += w.distinct_direction;
           }
           child.depth = label.depth;
-          const int depth = child.removed + unit.depth;
+          const int depth = child.removed + unit_depth;
           if (depth > label.depth) {
             child.g += w.tree_depth * (depth - label.depth);
             child.depth = depth;
           }
           Push(std::move(child));
+          }
           if (free_directions) break;  // which free direction is taken costs nothing
         }
       }
@@ -296,6 +344,7 @@ class LevelSearch {
     const Label& goal = labels_[goal_id];
     plan.cost = goal.g;
     plan.base = goal.base;
+    plan.base_build = goal.base_build;
     plan.base_inverted = labels_[goal.parent].inverted;
     for (int id = goal.parent; labels_[id].parent >= 0; id = labels_[id].parent) {
       plan.removals.push_back(labels_[id].move);
@@ -311,6 +360,7 @@ class LevelSearch {
   PartSet parts_;
   StateTable table_;
   Clock::time_point start_;
+  LevelOptions options_;
   std::vector<int> preferred_;
   std::vector<int> unit_of_part_;
   int plus_z_ = -1, minus_z_ = -1;
@@ -337,16 +387,18 @@ void AppendInvert(std::vector<PlanStep>& steps, const PartSet& parts, bool to_in
   steps.push_back(std::move(invert));
 }
 
-// The steps of one level, in assembly order, with the units' own plans where they are built.
+// The steps of one level, in assembly order, with the subassemblies' own plans where they
+// are built; in workcell mode the product is turned to `end_inverted` at the end.
 std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vector<Unit>& units,
-                                const LevelPlan& plan, bool& ends_inverted) {
+                                const LevelPlan& plan, bool end_inverted) {
   std::vector<PlanStep> steps;
   const Unit& base = units[plan.base];
   PartSet present = base.parts;
   bool orientation = plan.base_inverted;
-  if (!base.build.empty()) {
-    steps = base.build;
-    if (base.built_inverted != orientation) AppendInvert(steps, present, orientation);
+  if (!base.IsPart()) {
+    const Build& build = base.builds[plan.base_build];
+    steps = build.steps;
+    if (build.inverted != orientation) AppendInvert(steps, present, orientation);
   } else {
     PlanStep place;
     place.moving = base.parts;
@@ -362,9 +414,10 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
       AppendInvert(steps, present, it->inverted);
       orientation = it->inverted;
     }
-    if (!unit.build.empty()) {
-      steps.insert(steps.end(), unit.build.begin(), unit.build.end());
-      if (problem.workcell && unit.built_inverted != orientation) {
+    if (!unit.IsPart()) {
+      const Build& build = unit.builds[it->build];
+      steps.insert(steps.end(), build.steps.begin(), build.steps.end());
+      if (problem.workcell && build.inverted != orientation) {
         AppendInvert(steps, unit.parts, orientation);
       }
     }
@@ -376,7 +429,7 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
     mate.direction = it->direction;
     mate.insertion = -problem.directions[it->direction];
     mate.inverted = orientation;
-    mate.gripper = unit.gripper;
+    mate.gripper = unit.CarryGripper(it->build);
     steps.push_back(mate);
     PartSet after = present;
     after |= unit.parts;
@@ -394,7 +447,7 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
     }
     present = std::move(after);
   }
-  ends_inverted = orientation;
+  if (problem.workcell && orientation != end_inverted) AppendInvert(steps, present, end_inverted);
   return steps;
 }
 
@@ -404,7 +457,7 @@ std::vector<Unit> PartUnits(const SequenceProblem& problem, const PartSet& parts
     Unit u;
     u.parts = PartSet(problem.words());
     u.parts.Set(p);
-    u.gripper = u.first_gripper = problem.gripper[p];
+    u.gripper = problem.gripper[p];
     units.push_back(std::move(u));
   });
   return units;
@@ -424,22 +477,70 @@ int LastGripper(const std::vector<PlanStep>& steps) {
   return -1;
 }
 
+// The cheapest ways to build a subassembly on its own, one per (first gripper, last gripper,
+// end orientation): the rest of the plan sees only those, so choosing among them later keeps
+// the hybrid search exact.
+std::vector<Build> PlanSubassembly(const SeparationOracle& oracle, const OptimizeRequest& request,
+                                   const SubassemblyUnit& sub, Clock::time_point start,
+                                   OptimizeResult& result) {
+  const SequenceProblem& problem = oracle.problem();
+  const std::vector<Unit> inner = PartUnits(problem, sub.parts);
+  std::vector<std::optional<int>> last_grippers;
+  for (const Unit& u : inner) {
+    if (std::find(last_grippers.begin(), last_grippers.end(), u.gripper) == last_grippers.end()) {
+      last_grippers.push_back(u.gripper);
+    }
+  }
+  const CostWeights& w = request.weights;
+  std::vector<Build> builds;
+  for (bool end_inverted : problem.workcell ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
+    for (const std::optional<int>& last : last_grippers) {
+      LevelSearch search(oracle, request, inner, sub.parts, start);
+      LevelOptions options;
+      options.root_inverted = end_inverted;
+      options.last_gripper = last;
+      options.best_per_base_gripper = true;
+      for (const LevelPlan& plan : search.Run(options, result.exhausted, result.expanded)) {
+        Build build;
+        build.steps = EmitLevel(problem, inner, plan, end_inverted);
+        build.first_gripper = FirstGripper(build.steps);
+        build.last_gripper = LastGripper(build.steps);
+        build.inverted = end_inverted;
+        const CostTerms terms = MeasurePlan(problem, build.steps);
+        build.depth = terms.tree_depth;
+        build.cost = w.tool_change * terms.tool_changes + w.inversion * terms.inversions +
+                     w.direction_change * terms.direction_changes +
+                     w.subassembly_operation * terms.subassembly_operations;
+        const auto same = std::find_if(builds.begin(), builds.end(), [&](const Build& b) {
+          return b.first_gripper == build.first_gripper && b.last_gripper == build.last_gripper &&
+                 b.inverted == build.inverted;
+        });
+        if (same == builds.end()) {
+          builds.push_back(std::move(build));
+        } else if (build.cost < same->cost) {
+          *same = std::move(build);
+        }
+      }
+    }
+  }
+  std::stable_sort(builds.begin(), builds.end(),
+                   [](const Build& a, const Build& b) { return a.cost < b.cost; });
+  return builds;
+}
+
 }  // namespace
 
 OptimizeResult OptimizePlans(const SeparationOracle& oracle, const OptimizeRequest& request) {
   const SequenceProblem& problem = oracle.problem();
   const auto start = Clock::now();
   OptimizeResult result;
-  const int k = std::max(1, request.top_k);
 
   // Recommended subassemblies first, each on its own (seed 2.4.3).
   std::vector<Unit> units;
   PartSet covered(problem.words());
   for (const SubassemblyUnit& sub : problem.subassemblies) {
-    std::vector<Unit> inner = PartUnits(problem, sub.parts);
-    LevelSearch search(oracle, request, inner, sub.parts, start);
-    std::vector<LevelPlan> plans = search.Run(1, result.exhausted, result.expanded);
-    if (plans.empty()) {
+    std::vector<Build> builds = PlanSubassembly(oracle, request, sub, start, result);
+    if (builds.empty()) {
       result.notes.push_back(fmt::format(
           "the recommended subassembly '{}' has no plan of its own; the product is planned "
           "without it",
@@ -449,15 +550,7 @@ OptimizeResult OptimizePlans(const SeparationOracle& oracle, const OptimizeReque
     Unit unit;
     unit.parts = sub.parts;
     unit.name = sub.name;
-    unit.build = EmitLevel(problem, inner, plans[0], unit.built_inverted);
-    unit.gripper = LastGripper(unit.build);
-    unit.first_gripper = FirstGripper(unit.build);
-    const CostTerms built = MeasurePlan(problem, unit.build);
-    unit.depth = built.tree_depth;
-    const CostWeights& w = request.weights;
-    unit.build_cost = w.tool_change * built.tool_changes + w.inversion * built.inversions +
-                      w.direction_change * built.direction_changes +
-                      w.subassembly_operation * built.subassembly_operations;
+    unit.builds = std::move(builds);
     covered |= sub.parts;
     units.push_back(std::move(unit));
   }
@@ -465,22 +558,23 @@ OptimizeResult OptimizePlans(const SeparationOracle& oracle, const OptimizeReque
   for (Unit& u : PartUnits(problem, problem.AllParts().Minus(covered))) units.push_back(std::move(u));
 
   const PartSet all = problem.AllParts();
+  LevelOptions top;
+  top.k = std::max(1, request.top_k);
   std::vector<LevelPlan> plans;
   {
     LevelSearch search(oracle, request, units, all, start);
-    plans = search.Run(k, result.exhausted, result.expanded);
+    plans = search.Run(top, result.exhausted, result.expanded);
   }
   if (plans.empty() && with_subassemblies) {
     result.notes.push_back(
         "no plan moves the recommended subassemblies as units; planned part by part instead");
     units = PartUnits(problem, all);
     LevelSearch search(oracle, request, units, all, start);
-    plans = search.Run(k, result.exhausted, result.expanded);
+    plans = search.Run(top, result.exhausted, result.expanded);
   }
   for (const LevelPlan& level : plans) {
     Plan plan;
-    bool ends_inverted = false;
-    plan.steps = EmitLevel(problem, units, level, ends_inverted);
+    plan.steps = EmitLevel(problem, units, level, /*end_inverted=*/false);
     plan.terms = MeasurePlan(problem, plan.steps);
     plan.cost = plan.terms.Cost(request.weights);
     plan.linear = true;

@@ -98,11 +98,46 @@ std::vector<double> ReadDoubles(const fs::path& file, const std::string& name,
   return out;
 }
 
+namespace {
+
+// "/group/attr" or "attr" (on the root): the object's path and the attribute's name.
+std::pair<std::string, std::string> SplitAttribute(const std::string& name) {
+  const std::size_t slash = name.rfind('/');
+  if (slash == std::string::npos) return {"/", name};
+  return {slash == 0 ? "/" : name.substr(0, slash), name.substr(slash + 1)};
+}
+
+H5::Attribute OpenAttribute(H5::H5File& h5, const std::string& name) {
+  const auto [object, attribute] = SplitAttribute(name);
+  if (h5.nameExists(object) && h5.childObjType(object) == H5O_TYPE_DATASET) {
+    return h5.openDataSet(object).openAttribute(attribute);
+  }
+  return h5.openGroup(object).openAttribute(attribute);
+}
+
+}  // namespace
+
 std::string ReadStringAttribute(const fs::path& file, const std::string& name) {
   H5::H5File h5(file.string(), H5F_ACC_RDONLY);
-  H5::Attribute attribute = h5.openGroup("/").openAttribute(name);
+  H5::Attribute attribute = OpenAttribute(h5, name);
   std::string value;
   attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+double ReadNumberAttribute(const fs::path& file, const std::string& name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::Attribute attribute = OpenAttribute(h5, name);
+  double value = 0;
+  attribute.read(H5::PredType::NATIVE_DOUBLE, &value);
+  return value;
+}
+
+std::string ReadScalarString(const fs::path& file, const std::string& name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet set = h5.openDataSet(name);
+  std::string value;
+  set.read(value, set.getStrType());
   return value;
 }
 

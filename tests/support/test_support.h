@@ -38,7 +38,11 @@ std::vector<std::string> ReadStrings(const std::filesystem::path& file, const st
 // Reads a numeric dataset as doubles (row-major) with its shape.
 std::vector<double> ReadDoubles(const std::filesystem::path& file, const std::string& name,
                                 std::vector<unsigned long long>* shape = nullptr);
+// Attributes by "/object/name" (or "name" on the root group).
 std::string ReadStringAttribute(const std::filesystem::path& file, const std::string& name);
+double ReadNumberAttribute(const std::filesystem::path& file, const std::string& name);
+// A scalar string dataset, e.g. "/plan/text".
+std::string ReadScalarString(const std::filesystem::path& file, const std::string& name);
 
 // The what() of the InputError that fn throws ("file:line: message"), or "no error".
 std::string InputErrorOf(const std::function<void()>& fn);

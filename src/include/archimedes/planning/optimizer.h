@@ -2,6 +2,10 @@
 // last gripper, and whatever else the weighted cost terms need), in disassembly order, with
 // recommended subassemblies planned on their own and then moved as units. Each search state
 // may be settled up to K times, so the first K goals popped are the K cheapest sequences.
+// A subassembly keeps its cheapest build for each (first gripper, last gripper, end
+// orientation), so choosing among them at the level above keeps the hybrid search exact. In
+// workcell mode the cell has one assembly fixture: a subassembly is built on it first, as the
+// base of the level above.
 #pragma once
 
 #include <string>
