@@ -6,3 +6,9 @@ target_link_libraries(removability_bench PRIVATE archimedes::blocking archimedes
 target_compile_definitions(removability_bench PRIVATE ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 archimedes_target_defaults(removability_bench)
 set_target_properties(removability_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(sequences_bench sequences_bench.cc)
+target_link_libraries(sequences_bench PRIVATE archimedes::planning archimedes::blocking archimedes::io
+                      archimedes::checks archimedes::datasets archimedes::kernels fmt::fmt)
+archimedes_target_defaults(sequences_bench)
+set_target_properties(sequences_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

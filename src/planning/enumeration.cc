@@ -178,8 +178,8 @@ class TreeCounter {
     std::vector<Split> splits;
     std::unordered_set<PartSet, PartSetHash> seen;
     const int first = set.First();
-    const int directions = oracle_.problem().blocking.directions();
-    for (int d = 0; d < directions && !search_.stopped(); ++d) {
+    for (int d : oracle_.DistinctSplitDirections(set)) {
+      if (search_.stopped()) break;
       oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
         // {S, R} is one split whichever side moves; keep the side holding the first part.
         PartSet canonical = moving.Test(first) ? moving : set.Minus(moving);

@@ -47,8 +47,8 @@ class Decomposer {
       return Fail(set);
     }
     if (found >= 0) return found;
-    const int directions = oracle_.problem().blocking.directions();
-    for (int d = 0; d < directions && found < 0 && !stop_branch_; ++d) {
+    for (int d : oracle_.DistinctSplitDirections(set)) {
+      if (found >= 0 || stop_branch_) break;
       oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
         if (moving.Count() == 1) return true;  // tried above
         any_split = true;

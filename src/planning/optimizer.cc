@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <limits>
 #include <optional>
 #include <queue>
 #include <unordered_map>
@@ -136,8 +137,16 @@ class LevelSearch {
     start.used = PartSet(track_used_ ? WordsFor(static_cast<int>(problem_.directions.size())) : 0);
     Push(std::move(start));
     const int k = options.k;
+    // With one plan wanted, a greedy plan bounds the search: once every open label costs at
+    // least as much, that plan is proven cheapest.
+    const int greedy = (k == 1 && !options.best_per_base_gripper) ? GreedyGoal(0) : -1;
+    const double bound = greedy >= 0 ? labels_[greedy].g : std::numeric_limits<double>::infinity();
     while (!open_.empty() && (options.best_per_base_gripper || static_cast<int>(found.size()) < k)) {
       const Entry top = open_.top();
+      if (greedy >= 0 && top.f >= bound - 1e-9) {
+        found.push_back(Reconstruct(greedy));
+        return found;
+      }
       open_.pop();
       const Label label = labels_[top.label];
       if (label.state < 0) {
@@ -159,6 +168,7 @@ class LevelSearch {
       }
       Expand(top.label);
     }
+    if (found.empty() && greedy >= 0) found.push_back(Reconstruct(greedy));
     return found;
   }
 
@@ -238,6 +248,13 @@ class LevelSearch {
   }
 
   void Expand(int label_id) {
+    std::vector<Label> children;
+    Successors(label_id, children);
+    for (Label& child : children) Push(std::move(child));
+  }
+
+  // The labels one step on from labels_[label_id] (finished plans have state -1).
+  void Successors(int label_id, std::vector<Label>& out) {
     const Label label = labels_[label_id];
     const PartSet set = table_.Get(label.state);
     const CostWeights& w = request_.weights;
@@ -263,19 +280,27 @@ class LevelSearch {
           depth += build.depth;
         }
         if (depth > label.depth) goal.g += w.tree_depth * (depth - label.depth);
-        Push(std::move(goal));
+        out.push_back(std::move(goal));
       }
       return;
     }
     const bool free_directions = !track_direction_ && !track_used_;
+    const bool connected_rule = request_.connected && !problem_.workcell;
+    // States reached under the rule are connected: a part keeps the rest connected iff it is
+    // not an articulation point.
+    const PartSet cut = connected_rule ? oracle_.CutParts(set) : PartSet();
     for (int u : present_units) {
       const Unit& unit = units_[u];
       // The cell has one assembly fixture (seed 2.4.6): a subassembly is built on it first and
       // the rest goes onto it, so in workcell mode it can only be the base of its level.
       if (problem_.workcell && !unit.IsPart()) continue;
       const PartSet rest = set.Minus(unit.parts);
+      if (connected_rule) {
+        const bool keeps = unit.parts.Count() == 1 ? !cut.Test(unit.parts.First())
+                                                   : oracle_.Connected(rest);
+        if (!keeps) continue;
+      }
       const int rest_id = table_.Insert(rest).first;
-      if (request_.connected && !problem_.workcell && !ConnectedState(rest_id, rest)) continue;
       const int orientations = problem_.workcell ? 2 : 1;
       for (int o = 0; o < orientations; ++o) {
         const bool inverted = problem_.workcell ? (o == 0 ? label.inverted : !label.inverted) : false;
@@ -331,10 +356,86 @@ class LevelSearch {
             child.g += w.tree_depth * (depth - label.depth);
             child.depth = depth;
           }
-          Push(std::move(child));
+          out.push_back(std::move(child));
           }
           if (free_directions) break;  // which free direction is taken costs nothing
         }
+      }
+    }
+  }
+
+  // How many steps a run with this carry gripper goes on from a label at no extra cost.
+  int RunLength(int label_id, int gripper) {
+    const std::size_t mark = labels_.size();
+    int length = 0, current = label_id;
+    std::vector<Label> children;
+    while (true) {
+      children.clear();
+      Successors(current, children);
+      const double g = labels_[current].g;
+      const auto next = std::find_if(children.begin(), children.end(), [&](const Label& c) {
+        return c.state >= 0 && c.g <= g + 1e-12 &&
+               units_[c.move.unit].CarryGripper(c.move.build) == gripper;
+      });
+      if (next == children.end()) break;
+      labels_.push_back(*next);
+      current = static_cast<int>(labels_.size()) - 1;
+      ++length;
+    }
+    labels_.resize(mark);
+    return length;
+  }
+
+  // An upper bound: follow the cheapest step; where grippers tie, take the one whose run of
+  // free steps is longest, so each gripper's parts go in one run. Returns the finished
+  // label's id, or -1.
+  int GreedyGoal(int root) {
+    int current = root;
+    std::vector<Label> children;
+    while (true) {
+      children.clear();
+      Successors(current, children);
+      if (children.empty()) return -1;
+      double cheapest = std::numeric_limits<double>::infinity();
+      for (const Label& c : children) cheapest = std::min(cheapest, c.g);
+      int best = -1;
+      int best_run = -1;
+      std::vector<int> tried;
+      std::vector<int> grippers;
+      for (const Label& c : children) {
+        if (c.g > cheapest + 1e-12 || c.state < 0) continue;
+        const int g = units_[c.move.unit].CarryGripper(c.move.build);
+        if (std::find(grippers.begin(), grippers.end(), g) == grippers.end()) grippers.push_back(g);
+      }
+      const bool simulate = grippers.size() > 1;
+      for (int i = 0; i < static_cast<int>(children.size()); ++i) {
+        const Label& c = children[i];
+        if (c.g > cheapest + 1e-12) continue;
+        if (c.state < 0) {
+          best = i;
+          break;
+        }
+        const int gripper = units_[c.move.unit].CarryGripper(c.move.build);
+        if (std::find(tried.begin(), tried.end(), gripper) != tried.end()) continue;
+        tried.push_back(gripper);
+        if (!simulate) {
+          best = i;
+          break;
+        }
+        labels_.push_back(c);
+        const int run = RunLength(static_cast<int>(labels_.size()) - 1, gripper);
+        labels_.pop_back();
+        if (run > best_run) {
+          best_run = run;
+          best = i;
+        }
+      }
+      labels_.push_back(children[best]);
+      current = static_cast<int>(labels_.size()) - 1;
+      if (labels_[current].state < 0) return current;
+      if (std::chrono::duration<double>(Clock::now() - start_).count() >
+          request_.budget.max_seconds) {
+        return -1;
       }
     }
   }

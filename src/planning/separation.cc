@@ -4,6 +4,19 @@
 
 namespace archimedes::planning {
 
+namespace {
+
+bool Mirrored(const BlockingRelation& blocking, int d, int o) {
+  for (int a = 0; a < blocking.parts(); ++a) {
+    for (int b = 0; b < blocking.parts(); ++b) {
+      if (blocking.Get(d, a, b) != blocking.Get(o, b, a)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(problem) {
   problem_.CheckConsistent();
   distinct_rows_.resize(problem.parts);
@@ -24,6 +37,34 @@ SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(pr
       rows.push_back(std::move(row));
     }
   }
+  const int directions = static_cast<int>(problem.directions.size());
+  for (int d = 0; d < directions; ++d) {
+    bool covered = false;
+    for (int o = 0; o < d && !covered; ++o) {
+      covered = problem.directions[o].dot(problem.directions[d]) <= -problem.direction_cosine &&
+                Mirrored(problem.blocking, d, o);
+    }
+    if (!covered) split_directions_.push_back(d);
+  }
+}
+
+std::vector<int> SeparationOracle::DistinctSplitDirections(const PartSet& set) const {
+  std::vector<int> out;
+  std::vector<std::vector<PartSet>> graphs;
+  const std::vector<int> members = set.Members();
+  for (int d : split_directions_) {
+    std::vector<PartSet> graph;
+    graph.reserve(members.size());
+    for (int a : members) {
+      PartSet row = PartSet::FromWords(problem_.blocking.Row(d, a));
+      row &= set;
+      graph.push_back(std::move(row));
+    }
+    if (std::find(graphs.begin(), graphs.end(), graph) != graphs.end()) continue;
+    graphs.push_back(std::move(graph));
+    out.push_back(d);
+  }
+  return out;
 }
 
 bool SeparationOracle::CanLeave(const PartSet& moving, const PartSet& rest, int d) const {
@@ -71,6 +112,52 @@ bool SeparationOracle::Connected(const PartSet& set) const {
     frontier = std::move(next);
   }
   return reached == set;
+}
+
+PartSet SeparationOracle::CutParts(const PartSet& set) const {
+  PartSet cut(set.words());
+  const int root = set.First();
+  if (root < 0) return cut;
+  // Iterative depth-first search with discovery times and low points (Hopcroft-Tarjan).
+  std::vector<int> discovered(problem_.parts, -1), low(problem_.parts, 0), parent(problem_.parts, -1);
+  struct Frame {
+    int vertex;
+    PartSet pending;  // neighbours in the set not yet looked at
+  };
+  std::vector<Frame> stack;
+  int time = 0, root_children = 0;
+  auto open = [&](int v, int from) {
+    discovered[v] = low[v] = time++;
+    parent[v] = from;
+    PartSet next = problem_.neighbours[v];
+    next &= set;
+    stack.push_back(Frame{v, std::move(next)});
+  };
+  open(root, -1);
+  while (!stack.empty()) {
+    Frame& frame = stack.back();
+    const int w = frame.pending.First();
+    if (w >= 0) {
+      frame.pending.Reset(w);
+      const int v = frame.vertex;
+      if (discovered[w] < 0) {
+        if (v == root) ++root_children;
+        open(w, v);  // invalidates `frame`
+      } else if (w != parent[v]) {
+        low[v] = std::min(low[v], discovered[w]);
+      }
+      continue;
+    }
+    const int v = frame.vertex;
+    stack.pop_back();
+    const int p = parent[v];
+    if (p >= 0) {
+      low[p] = std::min(low[p], low[v]);
+      if (p != root && low[v] >= discovered[p]) cut.Set(p);
+    }
+  }
+  if (root_children > 1) cut.Set(root);
+  return cut;
 }
 
 bool SeparationOracle::ForEachLeavingSubset(

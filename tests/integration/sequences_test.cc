@@ -304,7 +304,9 @@ TEST(PatternWheel, PlanHasTheSeedsStructureAndMinimalToolChangesPlusInversions) 
             1);
   // Every insertion is downward in the cell's frame.
   for (const std::string& line : lines) {
-    if (line.starts_with("(mate ")) EXPECT_NE(line.find("by (0, 0, -1)"), std::string::npos) << line;
+    if (line.starts_with("(mate ")) {
+      EXPECT_NE(line.find("by (0, 0, -1)"), std::string::npos) << line;
+    }
   }
 
   const auto [brute, brute_sequence] = BruteForcePatternWheelCost(s.problem);

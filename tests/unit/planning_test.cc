@@ -172,6 +172,25 @@ TEST(Separation, LeavingSubsetsAreExactlyTheClosedSets) {
   }
 }
 
+TEST(Separation, CutPartsAreThoseWhoseRemovalDisconnects) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 9;
+    const SequenceProblem p = RandomProblem(rng, n, 0.0);
+    const SeparationOracle oracle(p);
+    const PartSet all = p.AllParts();
+    if (!oracle.Connected(all)) continue;
+    const PartSet cut = oracle.CutParts(all);
+    for (int a = 0; a < n; ++a) {
+      std::vector<int> rest;
+      for (int b = 0; b < n; ++b) {
+        if (b != a) rest.push_back(b);
+      }
+      EXPECT_EQ(cut.Test(a), !BruteConnected(p, rest)) << "trial " << trial << " part " << a;
+    }
+  }
+}
+
 TEST(Enumeration, CountsEqualBruteForceOnRandomRelations) {
   std::mt19937 rng(2026);
   for (int trial = 0; trial < 150; ++trial) {

@@ -31,6 +31,16 @@ class SeparationOracle {
 
   // Connected through contacts (single parts and the empty set are connected).
   bool Connected(const PartSet& set) const;
+  // The parts of a connected set whose removal disconnects it (articulation points).
+  PartSet CutParts(const PartSet& set) const;
+
+  // The directions whose leaving subsets give every split {S, R} of a set: one of each pair
+  // d, -d whose relations mirror each other (S leaves along d iff R leaves along -d).
+  const std::vector<int>& split_directions() const { return split_directions_; }
+
+  // Of split_directions(), those whose blocking graph on `set` differs from every earlier one
+  // (equal graphs have equal leaving subsets).
+  std::vector<int> DistinctSplitDirections(const PartSet& set) const;
 
   // Calls visit(S) for every non-empty proper subset S of `set` that can leave set \ S along
   // d; stops early when visit returns false. Returns false if stopped.
@@ -40,6 +50,7 @@ class SeparationOracle {
  private:
   const SequenceProblem& problem_;
   std::vector<std::vector<PartSet>> distinct_rows_;  // per part
+  std::vector<int> split_directions_;
 };
 
 }  // namespace archimedes::planning
