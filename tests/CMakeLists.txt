@@ -42,3 +42,7 @@ target_link_libraries(planning_test PRIVATE archimedes::planning)
 
 archimedes_test(sequences_test integration/sequences_test.cc)
 target_link_libraries(sequences_test PRIVATE archimedes::pipelines archimedes::planning archimedes::datasets)
+
+archimedes_test(cli_sequences_test integration/cli_sequences_test.cc)
+target_link_libraries(cli_sequences_test PRIVATE archimedes::datasets)
+add_dependencies(cli_sequences_test archimedes)

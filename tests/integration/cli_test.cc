@@ -1,6 +1,7 @@
 // The command line as a user runs it: exit codes, messages, and what is (not) written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "archimedes/datasets/generators.h"
@@ -186,11 +187,12 @@ TEST(CliPlan, PatternWheelWritesPartsAndHeader) {
   EXPECT_NEAR(transforms[16 * 1 + 3], 0.305, 1e-12);  // alpin_02 at x = 0.305 in
   EXPECT_EQ(testing::ReadDoubles(h5, "/parts/bounds", &shape).size(), 13u * 6u);
   EXPECT_EQ(testing::ReadStrings(h5, "/timings/name"),
-            (std::vector<std::string>{"load", "validate", "removability"}));
-  // Nothing else is left in the output directory.
-  int files = 0;
-  for (const auto& e : fs::directory_iterator(dir / "out")) files += e.is_regular_file();
-  EXPECT_EQ(files, 1);
+            (std::vector<std::string>{"load", "validate", "removability", "sequences"}));
+  // Nothing else (no temporary file) is left in the output directory.
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir / "out")) files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"plan.txt", "result.h5"}));
 }
 
 TEST(CliPlan, As1StepWritesEighteenNamedParts) {

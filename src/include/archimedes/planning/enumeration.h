@@ -14,9 +14,9 @@
 namespace archimedes::planning {
 
 struct SearchBudget {
-  std::size_t max_states = 5'000'000;
-  std::size_t max_memory_bytes = std::size_t{4} << 30;
-  double max_seconds = 60.0;
+  std::size_t max_states = 4'000'000;
+  std::size_t max_memory_bytes = std::size_t{1} << 30;
+  double max_seconds = 10.0;
 };
 
 struct EnumerationRequest {
