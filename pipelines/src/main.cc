@@ -51,7 +51,7 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
     fmt::print("  top {}      costs {}\n", s.ranked.size(), costs);
   }
   // One screen: the first steps of the plan.
-  constexpr int kShown = 24;
+  constexpr int kShown = 16;
   int shown = 0;
   std::size_t begin = 0;
   while (begin < s.plan_text.size() && shown < kShown) {

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <unordered_set>
 
 #include "archimedes/planning/exact_count.h"
@@ -25,8 +26,11 @@ class CountingSearch {
     if (graph_) *graph_ = StateGraph{};
   }
 
-  // Interns a state; -1 once the budget is spent and the state is new.
-  int Intern(const PartSet& set, bool& is_new) {
+  bool connected_rule() const { return request_.connected; }
+
+  // Interns a state; -1 once the budget is spent and the state is new. `known_connected`
+  // spares the connectivity test when the caller knows the answer.
+  int Intern(const PartSet& set, bool& is_new, std::optional<bool> known_connected = std::nullopt) {
     is_new = false;
     if (stopped_) return table_.Find(set);
     const auto [id, inserted] = table_.Insert(set);
@@ -34,7 +38,10 @@ class CountingSearch {
       is_new = true;
       counts_.push_back(Count{});
       flags_.push_back(0);
-      if (request_.connected && oracle_.Connected(set)) flags_.back() |= kConnected;
+      if (request_.connected &&
+          (known_connected ? *known_connected : oracle_.Connected(set))) {
+        flags_.back() |= kConnected;
+      }
       CheckBudget();
     }
     return id;
@@ -141,11 +148,14 @@ class LinearCounter {
   // Orderings of the parts of `set` (id) in which each part enters by one translation.
   Count Visit(int id, const PartSet& set) {
     Count total;
+    // The set is connected; taking out an articulation point would disconnect it.
+    const PartSet cut = search_.connected_rule() ? oracle_.CutParts(set) : PartSet(set.words());
     set.ForEach([&](int part) {
+      if (cut.Test(part)) return;
       const PartSet rest = set.Without(part);
       if (!oracle_.Removable(part, rest)) return;
       bool is_new = false;
-      const int child = search_.Intern(rest, is_new);
+      const int child = search_.Intern(rest, is_new, true);
       if (!search_.Usable(child)) return;
       if (!search_.Done(child)) {
         const Count c = rest.Count() == 1 ? Count{1, -1} : Visit(child, rest);
