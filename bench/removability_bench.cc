@@ -19,21 +19,14 @@
 #include "archimedes/datasets/generators.h"
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/kernels/embree_scene.h"
+#include "bench_util.h"
 
 namespace fs = std::filesystem;
 using namespace archimedes;
+using bench::PeakRssMiB;
+using bench::Seconds;
 
 namespace {
-
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double PeakRssMiB() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024.0;
-}
 
 struct FclBaseline {
   double queries_per_second = 0;
