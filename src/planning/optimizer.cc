@@ -130,7 +130,7 @@ class LevelSearch {
     std::vector<LevelPlan> found;
     std::vector<int> classes_seen;
     const int root = table_.Insert(parts_).first;
-    if (request_.connected && !problem_.workcell && !ConnectedState(root, parts_)) return found;
+    if (request_.connected && !problem_.workcell && !oracle_.Connected(parts_)) return found;
     Label start;
     start.state = root;
     start.inverted = problem_.workcell && options.root_inverted;
@@ -224,12 +224,6 @@ class LevelSearch {
     labels_.push_back(std::move(label));
     const int id = static_cast<int>(labels_.size()) - 1;
     open_.push(Entry{labels_[id].g + h, remaining, id});
-  }
-
-  bool ConnectedState(int id, const PartSet& set) {
-    auto [it, inserted] = connected_.try_emplace(id, false);
-    if (inserted) it->second = oracle_.Connected(set);
-    return it->second;
   }
 
   // Can the tool operations between `unit` and `rest` be done right after the unit goes in,
@@ -470,7 +464,6 @@ class LevelSearch {
   std::vector<Label> labels_;
   std::priority_queue<Entry> open_;
   std::unordered_map<Key, int, KeyHash> settled_;
-  std::unordered_map<int, bool> connected_;
 };
 
 PartSet Touching(const SequenceProblem& problem, const PartSet& moving, const PartSet& fixed) {
