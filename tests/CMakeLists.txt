@@ -46,3 +46,20 @@ target_link_libraries(sequences_test PRIVATE archimedes::pipelines archimedes::p
 archimedes_test(cli_sequences_test integration/cli_sequences_test.cc)
 target_link_libraries(cli_sequences_test PRIVATE archimedes::datasets)
 add_dependencies(cli_sequences_test archimedes)
+
+archimedes_test(report_test unit/report_test.cc)
+target_link_libraries(report_test PRIVATE archimedes::reports archimedes::pipelines archimedes::datasets)
+target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/reports/src)
+
+# The report in a real browser: Debian's Chromium driven by playwright-core (npm, installed by
+# scripts/setup into tests/browser). Skips (exit 77) with a message when either is missing.
+find_program(ARCHIMEDES_NODE node)
+if(ARCHIMEDES_NODE)
+  add_test(NAME ReportInBrowser
+           COMMAND ${ARCHIMEDES_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_test.mjs
+                   --cli $<TARGET_FILE:archimedes> --datasets $<TARGET_FILE:archimedes-datasets>
+                   --source ${PROJECT_SOURCE_DIR} --artifacts ${PROJECT_BINARY_DIR}/browser-artifacts)
+  set_tests_properties(ReportInBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+else()
+  message(STATUS "node not found: the browser test of the report is not registered")
+endif()

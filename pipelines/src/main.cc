@@ -100,7 +100,8 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   double total = 0;
   for (const auto& t : outcome.timings) total += t.seconds;
   fmt::print("  time       {:.2f} s\n", total);
-  fmt::print("  wrote      {}, {}\n", outcome.result_path.string(), outcome.plan_path.string());
+  fmt::print("  wrote      {}, {}, {}\n", outcome.result_path.string(), outcome.plan_path.string(),
+             outcome.report_path.string());
 }
 
 }  // namespace
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
   bool no_interference = false;
   CLI::App* plan_cmd = app.add_subcommand(
       "plan", "Plan one assembly: contacts, blocking, counts of all sequences, the cheapest plan; writes "
-      "DIR/result.h5 and DIR/plan.txt.");
+      "DIR/result.h5, DIR/plan.txt and DIR/report.html.");
   plan_cmd->add_option("INPUT", input,
                        "an .asm file, a STEP file (.stp/.step), a directory of meshes in "
                        "assembled pose, or an ASAP directory with config.json")

@@ -2,15 +2,15 @@
 
 #include <fmt/format.h>
 
-#include <unistd.h>
 
 #include <chrono>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "archimedes/core/error.h"
 #include "archimedes/core/parallel.h"
 #include "archimedes/kernels/embree_scene.h"
+#include "archimedes/outputs/atomic_file.h"
+#include "archimedes/reports/report.h"
 
 namespace archimedes::pipelines {
 
@@ -87,21 +87,6 @@ std::string PlanFileText(const planning::SequenceResult& r) {
   return text;
 }
 
-void WriteTextAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temporary =
-      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(temporary);
-      throw std::runtime_error(fmt::format("cannot write '{}'", temporary.string()));
-    }
-  }
-  std::filesystem::rename(temporary, path);
-}
-
 }  // namespace
 
 const char* ToolVersion() { return ARCHIMEDES_VERSION; }
@@ -153,9 +138,16 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     writer.WriteSequences(outcome.sequences);
     // The write stage's own time is not known until it ends; timings hold the stages before.
     writer.WriteTimings(outcome.timings);
-    // plan.txt goes first: a result.h5 on disk means the run's outputs are all there.
+    // plan.txt and report.html go first: a result.h5 on disk means the run's outputs are all
+    // there.
     outcome.plan_path = request.out_dir / "plan.txt";
-    WriteTextAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
+    WriteFileAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
+    outcome.report_path = request.out_dir / "report.html";
+    reports::WriteReport(outcome.report_path,
+                         reports::RenderReport(reports::ReportInput{
+                             outcome.assembly, outcome.validation, outcome.diagnostics,
+                             outcome.removability, outcome.sequences, outcome.timings,
+                             ToolVersion()}));
     writer.Commit();
     return 0;
   });

@@ -126,6 +126,7 @@ TEST(CliSequences, CostFileWeightsAndErrors) {
       << r.output;
   EXPECT_FALSE(fs::exists(dir / "bad" / "result.h5"));
   EXPECT_FALSE(fs::exists(dir / "bad" / "plan.txt"));
+  EXPECT_FALSE(fs::exists(dir / "bad" / "report.html"));
 
   r = RunCli({"plan", g.entry.string(), "--out", (dir / "none").string(), "--cost", (dir / "missing.json").string()});
   EXPECT_EQ(r.exit_code, 1) << r.output;

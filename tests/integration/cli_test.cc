@@ -192,7 +192,7 @@ TEST(CliPlan, PatternWheelWritesPartsAndHeader) {
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(dir / "out")) files.push_back(e.path().filename().string());
   std::sort(files.begin(), files.end());
-  EXPECT_EQ(files, (std::vector<std::string>{"plan.txt", "result.h5"}));
+  EXPECT_EQ(files, (std::vector<std::string>{"plan.txt", "report.html", "result.h5"}));
 }
 
 TEST(CliPlan, As1StepWritesEighteenNamedParts) {

@@ -1,5 +1,5 @@
 // The `plan` pipeline for one assembly: load, validate, removability, sequences; writes
-// DIR/result.h5 and DIR/plan.txt.
+// DIR/result.h5, DIR/plan.txt and DIR/report.html.
 #pragma once
 
 #include <filesystem>
@@ -38,6 +38,7 @@ struct PlanOutcome {
   std::string parameters_json;
   std::filesystem::path result_path;
   std::filesystem::path plan_path;
+  std::filesystem::path report_path;
 };
 
 // Runs the pipeline. Bad input raises InputError before anything is written; the result file

@@ -1,0 +1,268 @@
+#include "archimedes/reports/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "archimedes/outputs/atomic_file.h"
+#include "archimedes/planning/plan_text.h"
+#include "display_mesh.h"
+
+namespace archimedes::reports {
+
+namespace assets {
+std::string ThreeJs();
+std::string OrbitControlsJs();
+std::string ReportHtml();
+std::string ReportCss();
+std::string ReportJs();
+}  // namespace assets
+
+namespace {
+
+using json = nlohmann::ordered_json;
+
+std::string Base64(const void* data, std::size_t size) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((size + 2) / 3 * 4);
+  for (std::size_t i = 0; i < size; i += 3) {
+    const unsigned v = (bytes[i] << 16) | ((i + 1 < size ? bytes[i + 1] : 0) << 8) |
+                       (i + 2 < size ? bytes[i + 2] : 0);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < size ? kAlphabet[(v >> 6) & 63] : '=';
+    out += i + 2 < size ? kAlphabet[v & 63] : '=';
+  }
+  return out;
+}
+
+json Vector(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json Members(const planning::PartSet& set) { return set.Members(); }
+
+json Count(const planning::ExactCount& c) {
+  return {{"decimal", c.decimal},
+          {"log10", std::isfinite(c.log10) ? json(c.log10) : json(nullptr)},
+          {"exact", c.exact},
+          {"stopped_by", c.stopped_by}};
+}
+
+json Steps(const planning::SequenceProblem& problem, const planning::Plan& plan) {
+  json steps = json::array();
+  for (const planning::PlanStep& step : plan.steps) {
+    json s;
+    s["text"] = planning::FormatPlanStep(problem, step);
+    s["inverted"] = step.inverted;
+    switch (step.kind) {
+      case planning::StepKind::kMate:
+        s["kind"] = "mate";
+        s["moving"] = Members(step.moving);
+        s["fixed"] = Members(step.fixed);
+        s["insertion"] = Vector(step.fixed.Empty() ? Vec3(0, 0, -1) : step.insertion);
+        break;
+      case planning::StepKind::kWeld: {
+        s["kind"] = "weld";
+        const planning::ToolOperation& op = problem.tools[step.tool];
+        s["point"] = Vector(op.point);
+        s["direction"] = Vector(op.direction);
+        s["parts"] = json::array({step.weld_part, step.weld_other});
+        break;
+      }
+      case planning::StepKind::kInvert:
+        s["kind"] = "invert";
+        s["parts"] = Members(step.moving);
+        break;
+    }
+    steps.push_back(std::move(s));
+  }
+  return steps;
+}
+
+json Data(const ReportInput& in, const ReportOptions& options) {
+  const Assembly& a = in.assembly;
+  json d;
+  d["tool_version"] = in.tool_version;
+  d["input"] = a.input;
+  d["format"] = InputFormatName(a.format);
+  d["units"] = a.units.name;
+  d["contact_tolerance"] = in.validation.contact_tolerance;
+
+  std::vector<const TriangleMesh*> meshes;
+  std::size_t triangles = 0;
+  for (const Part& p : a.parts) {
+    meshes.push_back(&p.mesh);
+    triangles += p.mesh.triangles.size();
+  }
+  bool simplified = false;
+  const std::vector<DisplayMesh> display = DisplayMeshes(meshes, options.display_triangles, simplified);
+  std::size_t shown = 0;
+  json parts = json::array();
+  for (std::size_t i = 0; i < a.parts.size(); ++i) {
+    const Part& p = a.parts[i];
+    const DisplayMesh& m = display[i];
+    shown += m.indices.size() / 3;
+    parts.push_back({{"name", p.name},
+                     {"source", p.source},
+                     {"triangles", p.mesh.triangles.size()},
+                     {"gripper", a.declarations.gripper_of_part[i]},
+                     {"positions", Base64(m.positions.data(), m.positions.size() * sizeof(float))},
+                     {"indices", Base64(m.indices.data(), m.indices.size() * sizeof(std::uint32_t))}});
+  }
+  d["parts"] = std::move(parts);
+  d["triangles"] = triangles;
+  d["display_triangles"] = shown;
+  d["display_simplified"] = simplified;
+
+  const RemovabilityResult& r = in.removability;
+  json contacts = json::array();
+  for (const Contact& c : r.contacts) {
+    contacts.push_back({{"a", c.part_a},
+                        {"b", c.part_b},
+                        {"type", kernels::ContactTypeName(c.patch.type)},
+                        {"area", c.patch.area}});
+  }
+  d["contacts"] = std::move(contacts);
+  json liaisons = json::array();
+  for (const auto& [x, y] : r.liaisons) liaisons.push_back({x, y});
+  d["liaisons"] = std::move(liaisons);
+  json directions = json::array();
+  for (const Vec3& v : r.directions) directions.push_back(Vector(v));
+  d["directions"] = std::move(directions);
+  // Per direction, the N x N relation as bits (bit a * N + b, little-endian within bytes).
+  const int n = r.blocking.parts();
+  json blocking = json::array();
+  for (int dir = 0; dir < r.blocking.directions(); ++dir) {
+    std::vector<unsigned char> bits((static_cast<std::size_t>(n) * n + 7) / 8, 0);
+    for (int x = 0; x < n; ++x) {
+      for (int y = 0; y < n; ++y) {
+        if (r.blocking.Get(dir, x, y)) {
+          const std::size_t bit = static_cast<std::size_t>(x) * n + y;
+          bits[bit >> 3] |= static_cast<unsigned char>(1u << (bit & 7));
+        }
+      }
+    }
+    blocking.push_back(Base64(bits.data(), bits.size()));
+  }
+  d["blocking"] = std::move(blocking);
+
+  const planning::SequenceResult& s = in.sequences;
+  d["counts"] = {{"linear", Count(s.counts.linear)}, {"trees", Count(s.counts.trees)}};
+  d["feasible"] = s.feasible;
+  d["workcell"] = s.problem.workcell;
+  d["proof"] = s.proof;
+  d["notes"] = s.notes;
+  d["stuck"] = Members(s.geometric.proof.stuck.words() ? s.geometric.proof.stuck
+                                                       : planning::PartSet(s.problem.words()));
+  json ranked = json::array();
+  for (const planning::Plan& plan : s.ranked) {
+    json terms;
+    const auto values = plan.terms.Values();
+    for (std::size_t t = 0; t < values.size(); ++t) terms[planning::CostTerms::kNames[t]] = values[t];
+    ranked.push_back({{"cost", plan.cost},
+                      {"terms", std::move(terms)},
+                      {"optimal", plan.optimal},
+                      {"linear", plan.linear},
+                      {"origin", plan.origin},
+                      {"text", planning::FormatPlan(s.problem, plan)},
+                      {"steps", Steps(s.problem, plan)}});
+  }
+  d["ranked"] = std::move(ranked);
+  json timings = json::array();
+  for (const StageTiming& t : in.timings) timings.push_back({{"name", t.name}, {"seconds", t.seconds}});
+  d["timings"] = std::move(timings);
+  json warnings = json::array();
+  for (const auto& w : in.diagnostics.warnings()) warnings.push_back({{"code", w.code}, {"message", w.message}});
+  d["warnings"] = std::move(warnings);
+  return d;
+}
+
+// Puts each value where its marker is in the template; markers are found in the template
+// alone, so nothing inside a value (a part named "@DATA@") is ever taken for one.
+std::string Fill(const std::string& templ, std::vector<std::pair<std::string, std::string>> fills) {
+  std::vector<std::pair<std::size_t, std::size_t>> at;  // position, fill index
+  for (std::size_t i = 0; i < fills.size(); ++i) {
+    const std::size_t pos = templ.find(fills[i].first);
+    if (pos == std::string::npos || templ.find(fills[i].first, pos + 1) != std::string::npos) {
+      throw std::logic_error("the report template must hold " + fills[i].first + " once");
+    }
+    at.push_back({pos, i});
+  }
+  std::sort(at.begin(), at.end());
+  std::string out;
+  std::size_t from = 0;
+  for (const auto& [pos, i] : at) {
+    out.append(templ, from, pos - from);
+    out += fills[i].second;
+    from = pos + fills[i].first.size();
+  }
+  out.append(templ, from, std::string::npos);
+  return out;
+}
+
+}  // namespace
+
+std::string EscapeHtml(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string EscapeJsonForScript(const std::string& json_text) {
+  std::string out;
+  out.reserve(json_text.size());
+  for (std::size_t i = 0; i < json_text.size(); ++i) {
+    const char c = json_text[i];
+    if (c == '<') {
+      out += "\\u003c";
+    } else if (c == '>') {
+      out += "\\u003e";
+    } else if (c == '&') {
+      out += "\\u0026";
+    } else if (c == '\xe2' && i + 2 < json_text.size() && json_text[i + 1] == '\x80' &&
+               (json_text[i + 2] == '\xa8' || json_text[i + 2] == '\xa9')) {
+      out += json_text[i + 2] == '\xa8' ? "\\u2028" : "\\u2029";
+      i += 2;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string RenderReport(const ReportInput& input, const ReportOptions& options) {
+  // Script text must not close its element early.
+  auto script = [](std::string js) {
+    for (std::size_t at = js.find("</"); at != std::string::npos; at = js.find("</", at + 3)) {
+      js.replace(at, 2, "<\\/");
+    }
+    return js;
+  };
+  const json data = Data(input, options);
+  return Fill(assets::ReportHtml(),
+              {{"@TITLE@", EscapeHtml("Archimedes: " + input.assembly.input)},
+               {"/*@CSS@*/", assets::ReportCss()},
+               {"@DATA@", EscapeJsonForScript(data.dump(-1, ' ', false, json::error_handler_t::replace))},
+               {"//@THREE@", script(assets::ThreeJs())},
+               {"//@ORBIT@", script(assets::OrbitControlsJs())},
+               {"//@APP@", script(assets::ReportJs())}});
+}
+
+void WriteReport(const std::filesystem::path& path, const std::string& html) {
+  WriteFileAtomically(path, html);
+}
+
+}  // namespace archimedes::reports

@@ -1,0 +1,409 @@
+// The report's page: summary, 3D viewer with the sequences as flying parts, ranked sequences,
+// liaison graph and blocking heatmap. Text from the data is only ever set with textContent.
+(function () {
+  'use strict';
+  var data = JSON.parse(document.getElementById('archimedes-data').textContent);
+  var report = (window.__report = { ready: false, data: data });
+  var names = data.parts.map(function (p) { return p.name; });
+  var N = names.length;
+
+  function el(tag, text, cls) {
+    var e = document.createElement(tag);
+    if (text !== undefined && text !== null) e.textContent = String(text);
+    if (cls) e.className = cls;
+    return e;
+  }
+  function bytesOf(b64) {
+    var bin = atob(b64);
+    var bytes = new Uint8Array(bin.length);
+    for (var i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    return bytes;
+  }
+  function fmtVec(v) {
+    return '(' + v.map(function (x) { return Math.abs(x) < 5e-5 ? '0' : (+x.toPrecision(4)).toString(); }).join(', ') + ')';
+  }
+  function countText(c) {
+    var t = c.decimal.length <= 24 ? c.decimal : '~10^' + c.log10.toFixed(2);
+    return c.exact ? t : '\u2265 ' + t + ' (lower bound: the ' + c.stopped_by + ' budget ran out)';
+  }
+  function color(i) {
+    return new THREE.Color().setHSL((i * 0.618034) % 1, 0.55, 0.55);
+  }
+
+  // ---- summary -------------------------------------------------------------------------
+  document.getElementById('input-line').textContent = data.input + ' (' + data.format + ', ' + data.units + ')';
+  var verdict = document.getElementById('verdict');
+  if (data.feasible) {
+    verdict.appendChild(el('span', 'Feasible: a plan exists.', 'verdict-ok'));
+  } else {
+    verdict.appendChild(el('span', 'Not feasible: no assembly plan exists.', 'verdict-no'));
+    if (data.proof.length) verdict.appendChild(el('p', data.proof[0]));
+  }
+  var rows = [
+    ['Input', data.input],
+    ['Parts', N + ' (' + data.triangles + ' triangles)'],
+    ['Units', data.units],
+    ['Contacts', data.contacts.length + ' patches between ' + data.liaisons.length + ' liaison pairs'],
+    ['Directions', data.directions.length],
+    ['Linear sequences', countText(data.counts.linear)],
+    ['Assembly trees', countText(data.counts.trees)],
+    ['Mode', data.workcell ? 'workcell (downward insertions, inversions)' : 'free (any direction)']
+  ];
+  if (data.ranked.length) {
+    var best = data.ranked[0];
+    var terms = Object.keys(best.terms).map(function (k) { return k.replace(/_/g, ' ') + ' ' + best.terms[k]; });
+    rows.push(['Best cost', best.cost + ' (' + terms.join(', ') + ')' + (best.optimal ? ', optimal' : '')]);
+  }
+  rows.push(['Stage timings', data.timings.map(function (t) { return t.name + ' ' + t.seconds.toFixed(2) + ' s'; }).join(', ')]);
+  rows.push(['Contact tolerance', data.contact_tolerance.toPrecision(4) + ' ' + data.units]);
+  rows.push(['Tool version', data.tool_version]);
+  var summaryTable = document.getElementById('summary-table');
+  rows.forEach(function (r) {
+    var tr = el('tr');
+    tr.appendChild(el('th', r[0]));
+    var td = el('td', r[1]);
+    if (/lower bound/.test(String(r[1]))) td.className = 'lower-bound';
+    tr.appendChild(td);
+    summaryTable.appendChild(tr);
+  });
+  var notes = document.getElementById('notes');
+  data.notes.forEach(function (n) { notes.appendChild(el('p', n)); });
+  document.getElementById('warnings-title').textContent = 'Validation warnings (' + data.warnings.length + ')';
+  var warnings = document.getElementById('warnings');
+  data.warnings.forEach(function (w) { warnings.appendChild(el('li', w.code + ': ' + w.message)); });
+
+  // ---- 3D viewer -----------------------------------------------------------------------
+  var canvas = document.getElementById('canvas');
+  var renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  renderer.setClearColor(0xeef1f4);
+  var scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 0.45));
+  var sun = new THREE.DirectionalLight(0xffffff, 0.7);
+  sun.position.set(1, 1.5, 2);
+  scene.add(sun);
+  var fill = new THREE.DirectionalLight(0xffffff, 0.3);
+  fill.position.set(-1.5, -1, -0.5);
+  scene.add(fill);
+  var product = new THREE.Group();
+  scene.add(product);
+
+  var box = new THREE.Box3();
+  var partObjects = data.parts.map(function (p, i) {
+    var positions = new Float32Array(bytesOf(p.positions).buffer);
+    var indices = new Uint32Array(bytesOf(p.indices).buffer);
+    var geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+    geometry.setIndex(new THREE.BufferAttribute(indices, 1));
+    geometry.computeVertexNormals();
+    geometry.computeBoundingBox();
+    if (positions.length) box.union(geometry.boundingBox);
+    var material = new THREE.MeshPhongMaterial({ color: color(i), side: THREE.DoubleSide, transparent: true });
+    var mesh = new THREE.Mesh(geometry, material);
+    mesh.userData.part = i;
+    var holder = new THREE.Group();
+    holder.add(mesh);
+    product.add(holder);
+    return { holder: holder, mesh: mesh, material: material };
+  });
+  var center = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
+  var diagonal = box.isEmpty() ? 1 : box.getSize(new THREE.Vector3()).length() || 1;
+  product.position.copy(center).multiplyScalar(-1);
+  var pivot = new THREE.Group();  // inversions turn the product about x through its centre
+  scene.remove(product);
+  pivot.add(product);
+  scene.add(pivot);
+  var camera = new THREE.PerspectiveCamera(40, 1, diagonal / 1000, diagonal * 100);
+  camera.up.set(0, 0, 1);
+  camera.position.set(diagonal * 0.9, -diagonal * 1.2, diagonal * 0.8);
+  var controls = new THREE.OrbitControls(camera, canvas);
+  controls.target.set(0, 0, 0);
+  controls.update();
+  controls.addEventListener('change', render);
+  var flight = diagonal * 0.6;
+
+  document.getElementById('display-note').textContent = data.display_simplified
+      ? 'Display meshes simplified for the viewer: ' + data.display_triangles + ' of ' + data.triangles + ' triangles shown (the analysis used all of them).'
+      : data.triangles + ' triangles.';
+
+  // Weld markers, one per weld step of the selected sequence.
+  var markerGeometry = new THREE.SphereBufferGeometry(diagonal * 0.012, 12, 8);
+  var markerMaterial = new THREE.MeshBasicMaterial({ color: 0xff3b1f });
+  var markers = [];
+
+  var sequence = null;  // the selected ranked sequence
+  var time = 0;
+  var playing = false;
+  var timeline = [];    // per part: the mate steps that move it, and its first step
+
+  function selectSequence(index) {
+    markers.forEach(function (m) { product.remove(m); });
+    markers = [];
+    sequence = data.ranked[index] || null;
+    timeline = names.map(function () { return { first: Infinity, mates: [] }; });
+    if (sequence) {
+      sequence.steps.forEach(function (s, k) {
+        if (s.kind === 'mate') {
+          var away = new THREE.Vector3(s.insertion[0], s.insertion[1], s.insertion[2]).multiplyScalar(-flight);
+          s.moving.forEach(function (p) {
+            timeline[p].mates.push({ step: k, away: away });
+            timeline[p].first = Math.min(timeline[p].first, k);
+          });
+        } else if (s.kind === 'weld') {
+          var m = new THREE.Mesh(markerGeometry, markerMaterial);
+          m.position.set(s.point[0], s.point[1], s.point[2]);
+          m.userData.step = k;
+          product.add(m);
+          markers.push(m);
+        }
+      });
+    }
+    var slider = document.getElementById('slider');
+    slider.max = sequence ? sequence.steps.length : 0;
+    document.getElementById('plan-text').textContent = sequence ? sequence.text : data.proof.map(function (l) { return '# ' + l; }).join('\n');
+    Array.prototype.forEach.call(document.querySelectorAll('#ranked tbody tr'), function (tr, i) {
+      tr.className = i === index ? 'selected' : '';
+    });
+    document.getElementById('sequence-select').value = String(index);
+    setTime(sequence ? sequence.steps.length : 0);  // open on the assembled product
+  }
+
+  function setTime(t) {
+    var steps = sequence ? sequence.steps.length : 0;
+    time = Math.max(0, Math.min(steps, t));
+    var k = Math.floor(time), frac = time - k;
+    if (k >= steps) { k = steps; frac = 0; }
+    var stuck = {};
+    data.stuck.forEach(function (p) { stuck[p] = true; });
+    partObjects.forEach(function (o, p) {
+      if (!sequence) {
+        o.holder.visible = true;
+        o.holder.position.set(0, 0, 0);
+        var isStuck = stuck[p];
+        o.material.color.copy(isStuck ? new THREE.Color(0xd62828) : new THREE.Color(0xb8bec6));
+        o.material.opacity = isStuck || !data.stuck.length ? 1 : 0.25;
+        return;
+      }
+      o.material.color.copy(color(p));
+      o.material.opacity = 1;
+      var line = timeline[p];
+      o.holder.visible = k >= line.first;
+      var offset = new THREE.Vector3();
+      line.mates.forEach(function (m) {
+        if (m.step > k) offset.add(m.away);
+        else if (m.step === k) offset.add(m.away.clone().multiplyScalar(1 - frac));
+      });
+      o.holder.position.copy(offset);
+    });
+    // Orientation: the product is shown as the cell holds it at each step; an invert step
+    // turns it over about x.
+    var turns = 0;
+    if (sequence && steps) {
+      var s = sequence.steps[Math.min(k, steps - 1)];
+      var inverted = s.inverted ? 1 : 0;
+      if (k < steps && s.kind === 'invert') turns = (1 - inverted) + (2 * inverted - 1) * frac;
+      else turns = inverted;
+    }
+    pivot.rotation.x = Math.PI * turns;
+    markers.forEach(function (m) {
+      m.visible = k > m.userData.step || (k === m.userData.step && frac > 0);
+      var pulse = k === m.userData.step ? 1 + 1.5 * Math.sin(Math.PI * frac) : 1;
+      m.scale.set(pulse, pulse, pulse);
+    });
+    document.getElementById('slider').value = String(time);
+    var label = document.getElementById('step-label');
+    var current = document.getElementById('current-step');
+    if (sequence) {
+      label.textContent = 'step ' + Math.min(k + 1, steps) + ' / ' + steps;
+      current.textContent = k < steps ? sequence.steps[k].text : 'assembled';
+    } else {
+      label.textContent = '';
+      current.textContent = data.stuck.length ? 'Stuck subassembly in red.' : '';
+    }
+    render();
+  }
+
+  function resize() {
+    var w = canvas.clientWidth, h = canvas.clientHeight;
+    if (canvas.width !== Math.floor(w * renderer.getPixelRatio()) || canvas.height !== Math.floor(h * renderer.getPixelRatio())) {
+      renderer.setSize(w, h, false);
+      camera.aspect = w / Math.max(h, 1);
+      camera.updateProjectionMatrix();
+    }
+  }
+  function render() {
+    resize();
+    renderer.render(scene, camera);
+  }
+  window.addEventListener('resize', render);
+
+  var last = null;
+  function tick(now) {
+    if (!playing) return;
+    if (last !== null) setTime(time + (now - last) / 800);
+    last = now;
+    if (sequence && time >= sequence.steps.length) { playing = false; playButton.textContent = 'Play'; return; }
+    requestAnimationFrame(tick);
+  }
+  var playButton = document.getElementById('play');
+  playButton.addEventListener('click', function () {
+    playing = !playing;
+    playButton.textContent = playing ? 'Pause' : 'Play';
+    if (playing) {
+      if (sequence && time >= sequence.steps.length) setTime(0);
+      last = null;
+      requestAnimationFrame(tick);
+    }
+  });
+  document.getElementById('step-forward').addEventListener('click', function () { setTime(Math.floor(time) + 1); });
+  document.getElementById('step-back').addEventListener('click', function () { setTime(Math.ceil(time) - 1); });
+  document.getElementById('slider').addEventListener('input', function (e) { setTime(parseFloat(e.target.value)); });
+
+  // Hover: the part's name.
+  var raycaster = new THREE.Raycaster();
+  var tooltip = document.getElementById('tooltip');
+  canvas.addEventListener('pointermove', function (e) {
+    var r = canvas.getBoundingClientRect();
+    var pointer = new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
+    raycaster.setFromCamera(pointer, camera);
+    var hits = raycaster.intersectObjects(partObjects.filter(function (o) { return o.holder.visible; }).map(function (o) { return o.mesh; }));
+    if (!hits.length) { tooltip.hidden = true; return; }
+    var p = hits[0].object.userData.part;
+    tooltip.textContent = names[p] + (data.parts[p].gripper ? '\ngripper: ' + data.parts[p].gripper : '');
+    tooltip.style.left = (e.clientX - r.left + 12) + 'px';
+    tooltip.style.top = (e.clientY - r.top + 12) + 'px';
+    tooltip.hidden = false;
+  });
+  canvas.addEventListener('pointerleave', function () { tooltip.hidden = true; });
+
+  // ---- ranked sequences ------------------------------------------------------------------
+  var ranked = document.getElementById('ranked');
+  var select = document.getElementById('sequence-select');
+  if (data.ranked.length) {
+    var head = el('thead');
+    var hr = el('tr');
+    ['#', 'cost'].concat(Object.keys(data.ranked[0].terms).map(function (k) { return k.replace(/_/g, ' '); }))
+        .concat(['by']).forEach(function (h) { hr.appendChild(el('th', h)); });
+    head.appendChild(hr);
+    ranked.appendChild(head);
+    var body = el('tbody');
+    data.ranked.forEach(function (r, i) {
+      var tr = el('tr');
+      tr.appendChild(el('td', i + 1));
+      tr.appendChild(el('td', r.cost));
+      Object.keys(r.terms).forEach(function (k) { tr.appendChild(el('td', r.terms[k])); });
+      tr.appendChild(el('td', r.origin + (r.optimal ? ' (optimal)' : '')));
+      tr.addEventListener('click', function () { selectSequence(i); });
+      body.appendChild(tr);
+      var option = el('option', (i + 1) + ': cost ' + r.cost);
+      option.value = String(i);
+      select.appendChild(option);
+    });
+    ranked.appendChild(body);
+  } else {
+    ranked.appendChild(el('caption', 'No sequence: ' + (data.proof[0] || 'no plan exists.')));
+    var none = el('option', 'none');
+    none.value = '0';
+    select.appendChild(none);
+  }
+  select.addEventListener('change', function () { selectSequence(parseInt(select.value, 10)); });
+
+  // ---- liaison graph -------------------------------------------------------------------
+  var typeColors = { 'plane-plane': '#1f77b4', 'plane-cylinder': '#2ca02c', 'plane-sphere': '#9467bd', 'cylinder-cylinder': '#ff7f0e', 'other': '#7f7f7f', 'declared fit': '#d62728' };
+  var svgNs = 'http://www.w3.org/2000/svg';
+  var svg = document.createElementNS(svgNs, 'svg');
+  svg.setAttribute('viewBox', '-1.25 -1.15 2.5 2.3');
+  var pairType = {};
+  var pairArea = {};
+  data.contacts.forEach(function (c) {
+    var key = c.a + ',' + c.b;
+    if (!(key in pairArea) || c.area > pairArea[key]) { pairArea[key] = c.area; pairType[key] = c.type; }
+  });
+  function at(i) { var a = 2 * Math.PI * i / Math.max(N, 1) - Math.PI / 2; return [Math.cos(a), Math.sin(a)]; }
+  data.liaisons.forEach(function (l) {
+    var a = at(l[0]), b = at(l[1]);
+    var line = document.createElementNS(svgNs, 'line');
+    line.setAttribute('x1', a[0]); line.setAttribute('y1', a[1]);
+    line.setAttribute('x2', b[0]); line.setAttribute('y2', b[1]);
+    var type = pairType[l[0] + ',' + l[1]] || 'declared fit';
+    line.setAttribute('stroke', typeColors[type] || '#7f7f7f');
+    line.setAttribute('stroke-width', '0.012');
+    var title = document.createElementNS(svgNs, 'title');
+    title.textContent = names[l[0]] + ' \u2013 ' + names[l[1]] + ': ' + type;
+    line.appendChild(title);
+    svg.appendChild(line);
+  });
+  names.forEach(function (name, i) {
+    var p = at(i);
+    var dot = document.createElementNS(svgNs, 'circle');
+    dot.setAttribute('cx', p[0]); dot.setAttribute('cy', p[1]); dot.setAttribute('r', N > 60 ? 0.012 : 0.03);
+    dot.setAttribute('fill', '#' + color(i).getHexString());
+    var title = document.createElementNS(svgNs, 'title');
+    title.textContent = name;
+    dot.appendChild(title);
+    svg.appendChild(dot);
+    if (N <= 60) {
+      var text = document.createElementNS(svgNs, 'text');
+      text.setAttribute('x', p[0] * 1.08); text.setAttribute('y', p[1] * 1.08 + 0.02);
+      text.setAttribute('font-size', '0.06');
+      text.setAttribute('text-anchor', p[0] < -0.1 ? 'end' : p[0] > 0.1 ? 'start' : 'middle');
+      text.textContent = name;
+      svg.appendChild(text);
+    }
+  });
+  document.getElementById('graph').appendChild(svg);
+  var legend = document.getElementById('graph-legend');
+  Object.keys(typeColors).forEach(function (t) {
+    var sw = el('span', null, 'legend-swatch');
+    sw.style.background = typeColors[t];
+    legend.appendChild(sw);
+    legend.appendChild(document.createTextNode(t));
+  });
+
+  // ---- blocking heatmap ----------------------------------------------------------------
+  var heatmap = document.getElementById('heatmap');
+  var directionSelect = document.getElementById('direction-select');
+  data.directions.forEach(function (d, i) {
+    var option = el('option', fmtVec(d));
+    option.value = String(i);
+    directionSelect.appendChild(option);
+  });
+  var cell = Math.max(1, Math.floor(480 / Math.max(N, 1)));
+  heatmap.width = heatmap.height = Math.max(cell * N, 1);
+  var relation = null;
+  function blocked(a, b) { var bit = a * N + b; return (relation[bit >> 3] >> (bit & 7)) & 1; }
+  function drawHeatmap() {
+    var d = parseInt(directionSelect.value || '0', 10);
+    relation = data.blocking.length ? bytesOf(data.blocking[d]) : new Uint8Array(0);
+    var ctx = heatmap.getContext('2d');
+    ctx.fillStyle = '#ffffff';
+    ctx.fillRect(0, 0, heatmap.width, heatmap.height);
+    var count = 0;
+    ctx.fillStyle = '#1f3a5f';
+    for (var a = 0; a < N; a++) {
+      for (var b = 0; b < N; b++) {
+        if (relation.length && blocked(a, b)) { ctx.fillRect(b * cell, a * cell, cell, cell); count++; }
+      }
+    }
+    document.getElementById('heatmap-count').textContent = count + ' blocked pairs along ' + fmtVec(data.directions[d] || [0, 0, 0]);
+    report.heatmapDirection = d;
+    report.heatmapCount = count;
+  }
+  directionSelect.addEventListener('change', drawHeatmap);
+  heatmap.addEventListener('click', function (e) {
+    var r = heatmap.getBoundingClientRect();
+    var b = Math.floor((e.clientX - r.left) / r.width * N), a = Math.floor((e.clientY - r.top) / r.height * N);
+    if (a < 0 || b < 0 || a >= N || b >= N || !relation) return;
+    var d = data.directions[parseInt(directionSelect.value, 10)];
+    document.getElementById('heatmap-cell').textContent = names[a] + (blocked(a, b) ? ' is blocked by ' : ' is not blocked by ') + names[b] + ' along ' + fmtVec(d);
+  });
+
+  // ---- start ---------------------------------------------------------------------------
+  report.setTime = setTime;
+  report.selectSequence = selectSequence;
+  report.render = render;
+  report.time = function () { return time; };
+  drawHeatmap();
+  selectSequence(0);
+  report.ready = true;
+})();

@@ -1,0 +1,176 @@
+// Browser tests of report.html in Debian's Chromium (headless, software WebGL), driven by
+// playwright-core. Run by CTest; exits 77 (skipped) with a message when Chromium or
+// playwright-core is missing.
+//
+//   node report_test.mjs --cli build/archimedes --datasets build/archimedes-datasets
+//                        --source SOURCE_DIR --artifacts DIR
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+
+const args = {};
+for (let i = 2; i < process.argv.length; i += 2) args[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
+const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
+if (!fs.existsSync(chromiumPath)) {
+  console.log(`SKIP: Chromium is not installed at ${chromiumPath} (scripts/setup installs Debian's chromium)`);
+  process.exit(77);
+}
+let chromium;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch (e) {
+  console.log(`SKIP: playwright-core is not installed (scripts/setup runs npm install in tests/browser): ${e.message}`);
+  process.exit(77);
+}
+
+const failures = [];
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures.push(what);
+}
+
+const scratch = fs.mkdtempSync(path.join(os.tmpdir(), 'archimedes-browser-'));
+const artifacts = path.resolve(args.artifacts || path.join(scratch, 'artifacts'));
+fs.mkdirSync(artifacts, { recursive: true });
+const shared = path.join(args.source, '..', 'shared', 'datasets');
+
+function plan(name, input, extra = []) {
+  const out = path.join(scratch, name);
+  execFileSync(args.cli, ['plan', input, '--out', out, ...extra], { stdio: ['ignore', 'ignore', 'inherit'] });
+  return path.join(out, 'report.html');
+}
+
+function cubeObj(x0) {
+  const v = [];
+  for (const [x, y, z] of [[0,0,0],[1,0,0],[1,1,0],[0,1,0],[0,0,1],[1,0,1],[1,1,1],[0,1,1]]) v.push(`v ${x + x0} ${y} ${z}`);
+  const f = ['1 3 2', '1 4 3', '5 6 7', '5 7 8', '1 2 6', '1 6 5', '2 3 7', '2 7 6', '3 4 8', '3 8 7', '4 1 5', '4 5 8'];
+  return v.join('\n') + '\n' + f.map((t) => `f ${t}`).join('\n') + '\n';
+}
+
+// A UV sphere of about `triangles` triangles, centred at (cx, 0, 0) with radius 1.
+function sphereObj(cx, triangles) {
+  const rings = Math.round(Math.sqrt(triangles / 2)), segments = rings * 2;
+  const lines = [];
+  for (let i = 0; i <= rings; i++) {
+    const t = (Math.PI * i) / rings;
+    for (let j = 0; j < segments; j++) {
+      const p = (2 * Math.PI * j) / segments;
+      lines.push(`v ${cx + Math.sin(t) * Math.cos(p)} ${Math.sin(t) * Math.sin(p)} ${Math.cos(t)}`);
+    }
+  }
+  const at = (i, j) => i * segments + (j % segments) + 1;
+  for (let i = 0; i < rings; i++) {
+    for (let j = 0; j < segments; j++) {
+      if (i > 0) lines.push(`f ${at(i, j)} ${at(i + 1, j)} ${at(i, j + 1)}`);
+      if (i < rings - 1) lines.push(`f ${at(i, j + 1)} ${at(i + 1, j)} ${at(i + 1, j + 1)}`);
+    }
+  }
+  return lines.join('\n') + '\n';
+}
+
+const reports = [];
+execFileSync(args.datasets, ['pattern-wheel', '--out', path.join(scratch, 'pw')], { stdio: 'ignore' });
+reports.push({ name: 'pattern_wheel', file: plan('pw-plan', path.join(scratch, 'pw', 'pattern_wheel.asm')), sequences: true });
+if (fs.existsSync(shared)) {
+  reports.push({ name: 'as1', file: plan('as1', path.join(shared, 'step', 'as1-oc-214.stp')), sequences: true });
+  reports.push({ name: 'puzzle_owl', file: plan('owl', path.join(shared, 'puzzles', 'fig_13_results_smooth', 'Owl_5x5x5_K3_L7')), sequences: false });
+} else {
+  console.log(`note: ${shared} is absent: AS1 and the puzzle are not tested`);
+}
+// A part whose name is markup: it must show as text.
+const evilName = '<img src=x onerror=alert(1)>';
+const evilDir = path.join(scratch, 'evil');
+fs.mkdirSync(evilDir);
+fs.writeFileSync(path.join(evilDir, `${evilName}.obj`), cubeObj(0));
+fs.writeFileSync(path.join(evilDir, 'plain.obj'), cubeObj(1));
+reports.push({ name: 'escaping', file: plan('evil-plan', evilDir), sequences: true, evil: true });
+// 100,000 triangles: under 20 MB, open in under 3 s.
+const denseDir = path.join(scratch, 'dense');
+fs.mkdirSync(denseDir);
+for (let i = 0; i < 4; i++) fs.writeFileSync(path.join(denseDir, `sphere${i}.obj`), sphereObj(2 * i, 25000));
+reports.push({ name: 'dense_100k', file: plan('dense-plan', denseDir, ['--no-interference-check']), sequences: false, dense: true });
+
+const browser = await chromium.launch({
+  executablePath: chromiumPath,
+  headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--enable-unsafe-swiftshader', '--disable-background-networking',
+         '--no-first-run', '--disable-component-update', '--disable-sync'],
+});
+
+// Pixels of the WebGL canvas that differ from the background, and a hash of them all.
+const canvasStats = () => {
+  const source = document.getElementById('canvas');
+  const copy = document.createElement('canvas');
+  copy.width = source.width;
+  copy.height = source.height;
+  const ctx = copy.getContext('2d');
+  ctx.drawImage(source, 0, 0);
+  const px = ctx.getImageData(0, 0, copy.width, copy.height).data;
+  let differing = 0, hash = 0;
+  for (let i = 0; i < px.length; i += 4) {
+    if (Math.abs(px[i] - 0xee) + Math.abs(px[i + 1] - 0xf1) + Math.abs(px[i + 2] - 0xf4) > 24) differing++;
+    hash = (hash * 31 + px[i] + 7 * px[i + 1] + 13 * px[i + 2]) >>> 0;
+  }
+  return { differing, total: px.length / 4, hash };
+};
+
+for (const r of reports) {
+  console.log(`-- ${r.name}: ${r.file}`);
+  const size = fs.statSync(r.file).size;
+  if (r.dense) check(size < 20 * 1024 * 1024, `${r.name}: report is ${(size / 1048576).toFixed(1)} MB (< 20 MB)`);
+  const context = await browser.newContext({ viewport: { width: 1400, height: 1100 } });
+  const page = await context.newPage();
+  const errors = [], dialogs = [], requests = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('dialog', async (d) => { dialogs.push(d.message()); await d.dismiss(); });
+  page.on('request', (q) => { if (!q.url().startsWith('file:') && !q.url().startsWith('data:')) requests.push(q.url()); });
+  const start = Date.now();
+  await page.goto('file://' + r.file);
+  await page.waitForFunction(() => window.__report && window.__report.ready, null, { timeout: 30000 });
+  const seconds = (Date.now() - start) / 1000;
+  if (r.dense) check(seconds < 3, `${r.name}: opens in ${seconds.toFixed(2)} s (< 3 s)`);
+  const stats = await page.evaluate(canvasStats);
+  check(stats.differing > stats.total * 0.005, `${r.name}: the 3D view is not blank (${stats.differing} of ${stats.total} pixels drawn)`);
+  if (r.sequences) {
+    await page.click('#step-back');
+    const stepped = await page.evaluate(canvasStats);
+    check(stepped.hash !== stats.hash, `${r.name}: stepping the animation changes the picture`);
+    const label = await page.textContent('#step-label');
+    check(/^step \d+ \/ \d+$/.test(label), `${r.name}: the step label reads '${label}'`);
+  }
+  const directions = await page.$$eval('#direction-select option', (o) => o.length);
+  const before = await page.textContent('#heatmap-count');
+  await page.selectOption('#direction-select', String(Math.min(4, directions - 1)));
+  const after = await page.evaluate(() => ({ d: window.__report.heatmapDirection, text: document.getElementById('heatmap-count').textContent }));
+  check(after.d === Math.min(4, directions - 1) && after.text !== before,
+        `${r.name}: the heatmap follows the direction selector (${before} -> ${after.text})`);
+  await page.click('#heatmap', { position: { x: 2, y: 2 } });
+  const cell = await page.textContent('#heatmap-cell');
+  check(/ is (not )?blocked by /.test(cell), `${r.name}: a heatmap cell names its pair ('${cell}')`);
+  if (r.evil) {
+    const shown = await page.evaluate(() => document.body.innerText);
+    const images = await page.evaluate(() => document.querySelectorAll('img').length);
+    check(dialogs.length === 0 && images === 0 && shown.includes(evilName),
+          `${r.name}: a part named ${evilName} renders as text (dialogs ${dialogs.length}, img elements ${images})`);
+    const title = await page.title();
+    check(title.includes('Archimedes'), `${r.name}: the title is text ('${title}')`);
+  }
+  if (!r.sequences && !r.dense) {
+    const verdict = await page.textContent('#verdict');
+    check(verdict.includes('Not feasible'), `${r.name}: the page says there is no plan`);
+  }
+  check(errors.length === 0, `${r.name}: no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
+  check(requests.length === 0, `${r.name}: no network requests${requests.length ? ': ' + requests.join(' ') : ''}`);
+  await page.screenshot({ path: path.join(artifacts, `${r.name}.png`), fullPage: false });
+  await context.close();
+}
+await browser.close();
+fs.rmSync(scratch, { recursive: true, force: true });
+console.log(`screenshots in ${artifacts}`);
+if (failures.length) {
+  console.log(`${failures.length} check(s) failed`);
+  process.exit(1);
+}
+console.log('all browser checks passed');
