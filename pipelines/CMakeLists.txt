@@ -1,5 +1,5 @@
 # Orchestration (plan; batch and family later) and the command line.
-add_library(archimedes_pipelines STATIC src/plan.cc)
+add_library(archimedes_pipelines STATIC src/plan.cc src/batch.cc)
 add_library(archimedes::pipelines ALIAS archimedes_pipelines)
 target_include_directories(archimedes_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archimedes_pipelines

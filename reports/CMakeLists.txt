@@ -9,11 +9,13 @@ if(NOT ARCHIMEDES_THREE_JS OR NOT ARCHIMEDES_ORBIT_CONTROLS_JS)
   message(FATAL_ERROR "three.js not found: install Debian's libjs-three (scripts/setup does)")
 endif()
 
-set(ASSET_NAMES ThreeJs OrbitControlsJs ReportHtml ReportCss ReportJs)
+set(ASSET_NAMES ThreeJs OrbitControlsJs ReportHtml ReportCss ReportJs BatchHtml BatchJs)
 set(ASSET_FILES ${ARCHIMEDES_THREE_JS} ${ARCHIMEDES_ORBIT_CONTROLS_JS}
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/report.html
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/report.css
-                ${CMAKE_CURRENT_SOURCE_DIR}/template/report.js)
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/report.js
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/batch.html
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/batch.js)
 set(ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
 add_custom_command(
   OUTPUT ${ASSETS_CC}
@@ -23,7 +25,8 @@ add_custom_command(
   COMMENT "Embedding the report's assets"
   VERBATIM)
 
-add_library(archimedes_reports STATIC src/report.cc src/display_mesh.cc ${ASSETS_CC})
+add_library(archimedes_reports STATIC src/report.cc src/batch_report.cc src/display_mesh.cc
+                                      src/template_fill.cc ${ASSETS_CC})
 add_library(archimedes::reports ALIAS archimedes_reports)
 target_include_directories(archimedes_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

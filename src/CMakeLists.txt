@@ -68,6 +68,7 @@ add_library(archimedes_planning STATIC
   planning/plan.cc
   planning/plan_text.cc
   planning/separation.cc
+  planning/score.cc
   planning/sequence_planner.cc
   planning/sequence_problem.cc
 )

@@ -63,3 +63,8 @@ if(ARCHIMEDES_NODE)
 else()
   message(STATUS "node not found: the browser test of the report is not registered")
 endif()
+
+archimedes_test(batch_test integration/batch_test.cc)
+target_link_libraries(batch_test PRIVATE archimedes::datasets hdf5::hdf5_cpp hdf5::hdf5)
+target_compile_definitions(batch_test PRIVATE ARCHIMEDES_CLI_PATH="$<TARGET_FILE:archimedes>")
+add_dependencies(batch_test archimedes)

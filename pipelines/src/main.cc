@@ -10,6 +10,7 @@
 #include <map>
 
 #include "archimedes/core/error.h"
+#include "archimedes/pipelines/batch.h"
 #include "archimedes/pipelines/plan.h"
 
 namespace {
@@ -29,6 +30,8 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
              CountText(s.counts.linear), CountText(s.counts.trees),
              s.problem.workcell ? " (workcell mode)" : "");
   for (const std::string& note : s.notes) fmt::print("  note       {}\n", note);
+  fmt::print("  score      {:.1f} of 100 (cost {:.2f}, directions {:.2f}, freedom {:.2f}, free parts {:.2f})\n",
+             s.score.score, s.score.cost, s.score.directions, s.score.freedom, s.score.free_parts);
   if (s.ranked.empty()) {
     if (!s.proof.empty()) fmt::print("  proof      {}\n", s.proof.front());
     if (s.proof.size() > 1) {
@@ -189,6 +192,49 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
+  archimedes::pipelines::PlanRequest batch_plan;
+  std::vector<std::string> batch_inputs;
+  std::string manifest, batch_out = "batch", batch_directions = "default", batch_cost;
+  int batch_threads = 0;
+  bool resume = false, in_process = false, batch_no_interference = false;
+  std::size_t batch_memory_mib = batch_plan.sequences.budget.max_memory_bytes >> 20;
+  CLI::App* batch_cmd = app.add_subcommand(
+      "batch", "Plan many assemblies in parallel; writes DIR/batch.h5, DIR/batch.html and each "
+               "assembly's outputs in DIR/assemblies/ID.");
+  batch_cmd->add_option("INPUT", batch_inputs, "assemblies to plan (as for plan)");
+  batch_cmd->add_option("--manifest", manifest,
+                        "a text file listing inputs, one per line ('#' comments; paths relative "
+                        "to the manifest)")
+      ->check(CLI::ExistingFile);
+  batch_cmd->add_option("--out", batch_out, "output directory")->capture_default_str();
+  batch_cmd->add_option("--threads", batch_threads, "worker threads shared by all assemblies (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  batch_cmd->add_flag("--resume", resume, "keep the assemblies already complete in DIR; plan the rest");
+  batch_cmd->add_option("--directions", batch_directions, "direction set (as for plan)")->capture_default_str();
+  batch_cmd->add_flag("--connected,!--no-connected", batch_plan.sequences.connected,
+                      "connectivity rule (as for plan)")
+      ->capture_default_str();
+  batch_cmd->add_option("--cost", batch_cost, "cost weights, JSON or TOML (as for plan)")->check(CLI::ExistingFile);
+  batch_cmd->add_option("--top", batch_plan.sequences.top_k, "rank the K cheapest sequences")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  batch_cmd->add_option("--max-states", batch_plan.sequences.budget.max_states,
+                        "per-assembly limit: states per search")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  batch_cmd->add_option("--max-memory", batch_memory_mib, "per-assembly limit: memory per count, MiB")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  batch_cmd->add_option("--time-limit", batch_plan.sequences.budget.max_seconds,
+                        "per-assembly limit: seconds per search")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  batch_cmd->add_flag("--no-interference-check", batch_no_interference,
+                      "skip the search for interpenetrating parts");
+  batch_cmd->add_flag("--in-process", in_process,
+                      "plan in this process only (no supervising process: a crash ends the batch, "
+                      "and --resume continues it)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -224,6 +270,56 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "archimedes: warning: {}\n", w.message);
       }
       PrintSummary(outcome);
+    }
+    if (batch_cmd->parsed()) {
+      namespace pl = archimedes::pipelines;
+      std::vector<pl::BatchItem> items;
+      if (!manifest.empty()) items = pl::ReadManifest(manifest);
+      std::vector<std::filesystem::path> paths(batch_inputs.begin(), batch_inputs.end());
+      for (pl::BatchItem& item : pl::ItemsFor(paths)) items.push_back(std::move(item));
+      if (items.empty()) {
+        throw archimedes::InputError("batch", 0, "no input: give INPUT... or --manifest FILE");
+      }
+      items = [&] {  // ids unique over the manifest and the command line together
+        std::vector<std::filesystem::path> all;
+        for (const pl::BatchItem& item : items) all.push_back(item.input);
+        return pl::ItemsFor(all);
+      }();
+      pl::BatchRequest request;
+      request.items = std::move(items);
+      request.out_dir = batch_out;
+      request.threads = batch_threads;
+      request.resume = resume;
+      request.in_process = in_process;
+      batch_plan.validation.check_interference = !batch_no_interference;
+      batch_plan.removability.directions = archimedes::DirectionSpec::Parse(batch_directions);
+      if (!batch_cost.empty()) batch_plan.sequences.weights = archimedes::planning::CostWeights::Load(batch_cost);
+      batch_plan.sequences.budget.max_memory_bytes = batch_memory_mib << 20;
+      request.plan = batch_plan;
+      const std::size_t step = std::max<std::size_t>(1, request.items.size() / 10);
+      request.on_progress = [terminal, step](const pl::BatchProgress& p) {
+        const double rate = p.seconds > 0 ? p.done / p.seconds : 0;
+        const std::string line = fmt::format(
+            "batch: {}/{} done, {} failed, {:.2f}/s, ETA {:.0f} s", p.done, p.total, p.failed, rate,
+            rate > 0 ? (p.total - p.done) / rate : 0.0);
+        if (terminal) {
+          fmt::print(stderr, "\r{:<70}{}", line, p.done == p.total ? "\n" : "");
+        } else if (p.done % step == 0 || p.done == p.total) {
+          fmt::print(stderr, "{}\n", line);
+        }
+      };
+      const pl::BatchOutcome outcome = pl::RunBatch(request);
+      std::size_t failed = 0, feasible = 0;
+      for (const auto& row : outcome.rows) {
+        failed += !row.ok();
+        feasible += row.ok() && row.feasible;
+      }
+      fmt::print("archimedes batch: {} assemblies ({} already complete), {} planned, {} failed, {} feasible\n",
+                 outcome.rows.size(), outcome.skipped, outcome.rows.size() - failed, failed, feasible);
+      for (const auto& row : outcome.rows) {
+        if (!row.ok()) fmt::print("  failed     {}: {}\n", row.id, row.error);
+      }
+      fmt::print("  wrote      {}, {}\n", outcome.batch_h5.string(), outcome.batch_html.string());
     }
   } catch (const archimedes::InputError& e) {
     fmt::print(stderr, "archimedes: error: {}\n", e.what());

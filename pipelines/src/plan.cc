@@ -4,6 +4,7 @@
 
 
 #include <chrono>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "archimedes/core/error.h"
@@ -93,7 +94,8 @@ const char* ToolVersion() { return ARCHIMEDES_VERSION; }
 
 PlanOutcome RunPlan(const PlanRequest& request) {
   PlanOutcome outcome;
-  ParallelContext parallel(request.threads);
+  std::optional<ParallelContext> own;
+  ParallelContext& parallel = request.parallel ? *request.parallel : own.emplace(request.threads);
   StageClock clock(request, outcome.timings);
 
   io::LoadResult loaded =

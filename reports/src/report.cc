@@ -8,6 +8,7 @@
 #include "archimedes/outputs/atomic_file.h"
 #include "archimedes/planning/plan_text.h"
 #include "display_mesh.h"
+#include "template_fill.h"
 
 namespace archimedes::reports {
 
@@ -152,6 +153,11 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   const planning::SequenceResult& s = in.sequences;
   d["counts"] = {{"linear", Count(s.counts.linear)}, {"trees", Count(s.counts.trees)}};
   d["feasible"] = s.feasible;
+  d["score"] = {{"score", s.score.score},
+                {"cost", s.score.cost},
+                {"directions", s.score.directions},
+                {"freedom", s.score.freedom},
+                {"free_parts", s.score.free_parts}};
   d["workcell"] = s.problem.workcell;
   d["proof"] = s.proof;
   d["notes"] = s.notes;
@@ -178,29 +184,6 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   for (const auto& w : in.diagnostics.warnings()) warnings.push_back({{"code", w.code}, {"message", w.message}});
   d["warnings"] = std::move(warnings);
   return d;
-}
-
-// Puts each value where its marker is in the template; markers are found in the template
-// alone, so nothing inside a value (a part named "@DATA@") is ever taken for one.
-std::string Fill(const std::string& templ, std::vector<std::pair<std::string, std::string>> fills) {
-  std::vector<std::pair<std::size_t, std::size_t>> at;  // position, fill index
-  for (std::size_t i = 0; i < fills.size(); ++i) {
-    const std::size_t pos = templ.find(fills[i].first);
-    if (pos == std::string::npos || templ.find(fills[i].first, pos + 1) != std::string::npos) {
-      throw std::logic_error("the report template must hold " + fills[i].first + " once");
-    }
-    at.push_back({pos, i});
-  }
-  std::sort(at.begin(), at.end());
-  std::string out;
-  std::size_t from = 0;
-  for (const auto& [pos, i] : at) {
-    out.append(templ, from, pos - from);
-    out += fills[i].second;
-    from = pos + fills[i].first.size();
-  }
-  out.append(templ, from, std::string::npos);
-  return out;
 }
 
 }  // namespace
@@ -244,21 +227,14 @@ std::string EscapeJsonForScript(const std::string& json_text) {
 }
 
 std::string RenderReport(const ReportInput& input, const ReportOptions& options) {
-  // Script text must not close its element early.
-  auto script = [](std::string js) {
-    for (std::size_t at = js.find("</"); at != std::string::npos; at = js.find("</", at + 3)) {
-      js.replace(at, 2, "<\\/");
-    }
-    return js;
-  };
   const json data = Data(input, options);
-  return Fill(assets::ReportHtml(),
+  return FillTemplate(assets::ReportHtml(),
               {{"@TITLE@", EscapeHtml("Archimedes: " + input.assembly.input)},
                {"/*@CSS@*/", assets::ReportCss()},
                {"@DATA@", EscapeJsonForScript(data.dump(-1, ' ', false, json::error_handler_t::replace))},
-               {"//@THREE@", script(assets::ThreeJs())},
-               {"//@ORBIT@", script(assets::OrbitControlsJs())},
-               {"//@APP@", script(assets::ReportJs())}});
+               {"//@THREE@", ScriptText(assets::ThreeJs())},
+               {"//@ORBIT@", ScriptText(assets::OrbitControlsJs())},
+               {"//@APP@", ScriptText(assets::ReportJs())}});
 }
 
 void WriteReport(const std::filesystem::path& path, const std::string& html) {

@@ -54,6 +54,9 @@
     var terms = Object.keys(best.terms).map(function (k) { return k.replace(/_/g, ' ') + ' ' + best.terms[k]; });
     rows.push(['Best cost', best.cost + ' (' + terms.join(', ') + ')' + (best.optimal ? ', optimal' : '')]);
   }
+  var sc = data.score;
+  rows.push(['Assemblability score', sc.score.toFixed(1) + ' of 100 (cost ' + sc.cost.toFixed(2) + ', directions ' +
+             sc.directions.toFixed(2) + ', freedom ' + sc.freedom.toFixed(2) + ', free parts ' + sc.free_parts.toFixed(2) + ')']);
   rows.push(['Stage timings', data.timings.map(function (t) { return t.name + ' ' + t.seconds.toFixed(2) + ' s'; }).join(', ')]);
   rows.push(['Contact tolerance', data.contact_tolerance.toPrecision(4) + ' ' + data.units]);
   rows.push(['Tool version', data.tool_version]);

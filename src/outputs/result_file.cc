@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 
+#include "archimedes/outputs/batch_file.h"
 #include "archimedes/planning/plan_text.h"
 
 namespace archimedes {
@@ -309,6 +310,11 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     for (const std::string& line : r.notes) notes += line + "\n";
     StringAttribute(group, "notes", notes);
     if (!r.ranked.empty()) DoubleAttribute(group, "best_cost", r.ranked.front().cost);
+    DoubleAttribute(group, "score", r.score.score);
+    DoubleAttribute(group, "score_cost", r.score.cost);
+    DoubleAttribute(group, "score_directions", r.score.directions);
+    DoubleAttribute(group, "score_freedom", r.score.freedom);
+    DoubleAttribute(group, "score_free_parts", r.score.free_parts);
 
     H5::Group ranked = group.createGroup("ranked");
     const hsize_t k = r.ranked.size();
@@ -367,6 +373,89 @@ void ResultFileWriter::Commit() {
   file_.reset();
   std::filesystem::rename(temporary_, path_);
   committed_ = true;
+}
+
+namespace {
+
+// One row of /assemblies as HDF5 sees it: strings are variable length.
+struct PackedRow {
+  const char* id;
+  const char* input;
+  int parts;
+  int feasible;
+  const char* count_linear;
+  const char* count_trees;
+  double log10_count_linear;
+  double log10_count_trees;
+  int counts_exact;
+  double best_cost;  // NaN when there is no plan
+  double score;
+  double seconds;
+  const char* error;
+};
+
+H5::CompType RowType() {
+  const H5::StrType text = VariableString();
+  H5::CompType type(sizeof(PackedRow));
+  type.insertMember("id", HOFFSET(PackedRow, id), text);
+  type.insertMember("input", HOFFSET(PackedRow, input), text);
+  type.insertMember("parts", HOFFSET(PackedRow, parts), H5::PredType::NATIVE_INT);
+  type.insertMember("feasible", HOFFSET(PackedRow, feasible), H5::PredType::NATIVE_INT);
+  type.insertMember("count_linear", HOFFSET(PackedRow, count_linear), text);
+  type.insertMember("count_trees", HOFFSET(PackedRow, count_trees), text);
+  type.insertMember("log10_count_linear", HOFFSET(PackedRow, log10_count_linear), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("log10_count_trees", HOFFSET(PackedRow, log10_count_trees), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("counts_exact", HOFFSET(PackedRow, counts_exact), H5::PredType::NATIVE_INT);
+  type.insertMember("best_cost", HOFFSET(PackedRow, best_cost), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("score", HOFFSET(PackedRow, score), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("seconds", HOFFSET(PackedRow, seconds), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("error", HOFFSET(PackedRow, error), text);
+  return type;
+}
+
+}  // namespace
+
+void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRow>& rows,
+                    const std::vector<std::filesystem::path>& results) {
+  H5::Exception::dontPrint();
+  const std::filesystem::path temporary =
+      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
+  try {
+    {
+      H5::H5File file(temporary.string(), H5F_ACC_TRUNC);
+      H5::Group root = file.openGroup("/");
+      StringAttribute(root, "format", "archimedes-batch");
+      IntAttribute(root, "format_version", kResultFormatVersion);
+      std::vector<PackedRow> packed;
+      for (const BatchRow& r : rows) {
+        packed.push_back(PackedRow{r.id.c_str(), r.input.c_str(), r.parts, r.feasible ? 1 : 0,
+                                   r.count_linear.c_str(), r.count_trees.c_str(),
+                                   r.log10_count_linear, r.log10_count_trees, r.counts_exact ? 1 : 0,
+                                   r.best_cost ? *r.best_cost : std::nan(""), r.score, r.seconds,
+                                   r.error.c_str()});
+      }
+      const hsize_t dims[1] = {packed.size()};
+      const H5::CompType type = RowType();
+      H5::DataSet table = file.createDataSet("/assemblies", type, H5::DataSpace(1, dims));
+      if (!packed.empty()) table.write(packed.data(), type);
+      for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
+        if (results[i].empty()) continue;
+        H5::H5File source(results[i].string(), H5F_ACC_RDONLY);
+        if (H5Ocopy(source.getId(), "/", file.getId(), rows[i].id.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) {
+          throw std::runtime_error(fmt::format("cannot copy '{}' into '{}'", results[i].string(), temporary.string()));
+        }
+      }
+    }
+    std::filesystem::rename(temporary, path);
+  } catch (const H5::Exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw std::runtime_error(fmt::format("writing '{}' failed: {} ({})", path.string(), e.getDetailMsg(), e.getFuncName()));
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw;
+  }
 }
 
 }  // namespace archimedes

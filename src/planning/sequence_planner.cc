@@ -5,6 +5,7 @@
 #include <map>
 
 #include "archimedes/planning/plan_text.h"
+#include "archimedes/planning/score.h"
 
 namespace archimedes::planning {
 
@@ -101,6 +102,7 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
     }
     result.ranked.push_back(std::move(plan));
   }
+  result.score = ScoreAssemblability(result);
   if (!result.ranked.empty()) {
     result.plan_text = FormatPlan(p, result.ranked.front());
   } else {

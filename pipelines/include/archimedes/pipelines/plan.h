@@ -9,6 +9,7 @@
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
+#include "archimedes/core/parallel.h"
 #include "archimedes/core/diagnostics.h"
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/model/assembly.h"
@@ -24,6 +25,9 @@ struct PlanRequest {
   planning::SequenceOptions sequences;
   std::filesystem::path out_dir;
   int threads = 0;  // 0: all hardware threads
+  // When set, the run uses this context's threads (a batch shares one pool between its
+  // assemblies and their stages) and `threads` is ignored.
+  ParallelContext* parallel = nullptr;
   // Called at the start of each stage (for progress on a terminal); may be empty.
   std::function<void(const std::string& stage)> on_stage;
 };

@@ -70,6 +70,12 @@ struct Plan {
   std::string origin;   // "optimizer" or "geometric engine"
 };
 
+// The assemblability score and its components (planning/score.h defines them).
+struct AssemblabilityScore {
+  double score = 0.0;
+  double cost = 0.0, directions = 0.0, freedom = 0.0, free_parts = 0.0;
+};
+
 // The terms of a plan, from its steps; tree_depth is the depth of the assembly tree the steps
 // build (a chain of k insertions has depth k).
 CostTerms MeasurePlan(const SequenceProblem& problem, const std::vector<PlanStep>& steps);

@@ -33,6 +33,7 @@ struct SequenceResult {
   std::string plan_text;      // of ranked[0]; empty when there is no plan
   std::vector<std::string> proof;  // why there is no plan
   std::vector<std::string> notes;
+  AssemblabilityScore score;
 };
 
 SequenceProblem BuildSequenceProblem(const Assembly& assembly, const RemovabilityResult& removability,

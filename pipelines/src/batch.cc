@@ -1,0 +1,295 @@
+#include "archimedes/pipelines/batch.h"
+
+#include <fmt/format.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "archimedes/core/error.h"
+#include "archimedes/outputs/atomic_file.h"
+#include "archimedes/reports/batch_report.h"
+
+namespace archimedes::pipelines {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using nlohmann::json;
+
+std::string SanitizedId(const std::string& name) {
+  std::string id;
+  for (char c : name) id += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  if (id.empty() || id == "assemblies" || id[0] == '.') id = "a_" + id;
+  return id;
+}
+
+fs::path ItemDir(const BatchRequest& r, const BatchItem& item) { return r.out_dir / "assemblies" / item.id; }
+fs::path RowFile(const BatchRequest& r, const BatchItem& item) { return ItemDir(r, item) / "row.json"; }
+// Present while an assembly is being planned ("running"), or after a crash that it may have
+// caused ("suspect": it will be planned again, alone).
+fs::path RunningMarker(const BatchRequest& r, const BatchItem& item) { return ItemDir(r, item) / ".running"; }
+
+json RowJson(const BatchRow& r) {
+  return {{"id", r.id}, {"input", r.input}, {"error", r.error}, {"parts", r.parts},
+          {"feasible", r.feasible}, {"count_linear", r.count_linear}, {"count_trees", r.count_trees},
+          {"log10_count_linear", std::isfinite(r.log10_count_linear) ? json(r.log10_count_linear) : json(nullptr)},
+          {"log10_count_trees", std::isfinite(r.log10_count_trees) ? json(r.log10_count_trees) : json(nullptr)},
+          {"counts_exact", r.counts_exact}, {"best_cost", r.best_cost ? json(*r.best_cost) : json(nullptr)},
+          {"score", r.score}, {"seconds", r.seconds}};
+}
+
+BatchRow RowFromJson(const json& j) {
+  BatchRow r;
+  r.id = j.at("id");
+  r.input = j.at("input");
+  r.error = j.at("error");
+  r.parts = j.at("parts");
+  r.feasible = j.at("feasible");
+  r.count_linear = j.at("count_linear");
+  r.count_trees = j.at("count_trees");
+  const double minus_inf = -std::numeric_limits<double>::infinity();
+  r.log10_count_linear = j.at("log10_count_linear").is_null() ? minus_inf : j.at("log10_count_linear").get<double>();
+  r.log10_count_trees = j.at("log10_count_trees").is_null() ? minus_inf : j.at("log10_count_trees").get<double>();
+  r.counts_exact = j.at("counts_exact");
+  if (!j.at("best_cost").is_null()) r.best_cost = j.at("best_cost").get<double>();
+  r.score = j.at("score");
+  r.seconds = j.at("seconds");
+  return r;
+}
+
+std::optional<BatchRow> ReadRow(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    return RowFromJson(json::parse(in));
+  } catch (const std::exception&) {
+    return std::nullopt;  // a torn or foreign file: plan the assembly again
+  }
+}
+
+void WriteRow(const BatchRequest& r, const BatchItem& item, const BatchRow& row) {
+  WriteFileAtomically(RowFile(r, item), RowJson(row).dump(2) + "\n");
+}
+
+BatchRow PlanOne(const BatchRequest& request, const BatchItem& item, ParallelContext& parallel) {
+  BatchRow row;
+  row.id = item.id;
+  row.input = item.input.string();
+  const auto start = std::chrono::steady_clock::now();
+  // A test aid: make the planner crash on chosen inputs, to exercise the supervisor.
+  if (const char* crash = std::getenv("ARCHIMEDES_TEST_CRASH_ON")) {
+    if (*crash && row.input.find(crash) != std::string::npos) std::abort();
+  }
+  try {
+    PlanRequest plan = request.plan;
+    plan.load.input = item.input;
+    plan.out_dir = ItemDir(request, item);
+    plan.parallel = &parallel;
+    plan.on_stage = nullptr;
+    const PlanOutcome outcome = RunPlan(plan);
+    const planning::SequenceResult& s = outcome.sequences;
+    row.parts = static_cast<int>(outcome.assembly.parts.size());
+    row.feasible = s.feasible;
+    row.count_linear = s.counts.linear.decimal;
+    row.count_trees = s.counts.trees.decimal;
+    row.log10_count_linear = s.counts.linear.log10;
+    row.log10_count_trees = s.counts.trees.log10;
+    row.counts_exact = s.counts.linear.exact && s.counts.trees.exact;
+    if (!s.ranked.empty()) row.best_cost = s.ranked.front().cost;
+    row.score = s.score.score;
+  } catch (const InputError& e) {
+    row.error = e.what();
+  } catch (const std::exception& e) {
+    row.error = std::string("internal error: ") + e.what();
+  }
+  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return row;
+}
+
+bool InFlight(const fs::path& marker) {
+  std::ifstream in(marker);
+  std::string state;
+  in >> state;
+  return state == "running";
+}
+
+}  // namespace
+
+std::vector<BatchItem> ItemsFor(const std::vector<fs::path>& inputs) {
+  std::vector<BatchItem> items;
+  std::set<std::string> used;
+  for (const fs::path& input : inputs) {
+    const fs::path name = input.filename().empty() ? input.parent_path().filename() : input.filename();
+    const std::string base = SanitizedId(name.stem().string());
+    std::string id = base;
+    for (int k = 2; used.count(id); ++k) id = fmt::format("{}_{}", base, k);
+    used.insert(id);
+    items.push_back({id, input});
+  }
+  return items;
+}
+
+std::vector<BatchItem> ReadManifest(const fs::path& manifest) {
+  std::error_code ec;
+  if (!fs::is_regular_file(manifest, ec)) {
+    throw InputError(manifest.string(), 0, "the manifest is missing or not a file");
+  }
+  std::ifstream in(manifest);
+  if (!in) throw InputError(manifest.string(), 0, "cannot read the manifest");
+  std::vector<fs::path> inputs;
+  for (std::string text; std::getline(in, text);) {
+    if (const std::size_t hash = text.find('#'); hash != std::string::npos) text.resize(hash);
+    const std::size_t first = text.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    const std::size_t last = text.find_last_not_of(" \t\r");
+    const fs::path path = text.substr(first, last - first + 1);
+    inputs.push_back(path.is_absolute() ? path : manifest.parent_path() / path);
+  }
+  if (inputs.empty()) throw InputError(manifest.string(), 0, "the manifest lists no input");
+  return ItemsFor(inputs);
+}
+
+void RunBatchItems(const BatchRequest& request) {
+  ParallelContext parallel(request.threads);
+  std::vector<const BatchItem*> suspects, pending;
+  std::size_t done = 0, failed = 0;
+  for (const BatchItem& item : request.items) {
+    if (const auto row = ReadRow(RowFile(request, item))) {
+      ++done;
+      failed += !row->ok();
+    } else if (fs::exists(RunningMarker(request, item))) {
+      suspects.push_back(&item);
+    } else {
+      pending.push_back(&item);
+    }
+  }
+  std::mutex mutex;
+  const auto start = std::chrono::steady_clock::now();
+  auto run = [&](const BatchItem& item) {
+    std::error_code ec;
+    fs::create_directories(ItemDir(request, item), ec);
+    WriteFileAtomically(RunningMarker(request, item), "running\n");
+    const BatchRow row = PlanOne(request, item, parallel);
+    WriteRow(request, item, row);
+    fs::remove(RunningMarker(request, item), ec);
+    std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    failed += !row.ok();
+    if (request.on_progress) {
+      request.on_progress(BatchProgress{done, request.items.size(), failed,
+                                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+    }
+  };
+  // Inputs that were being planned when a run crashed go first and one at a time, so that a
+  // second crash points at exactly one of them.
+  for (const BatchItem* item : suspects) parallel.Execute([&] { run(*item); });
+  parallel.ParallelFor(pending.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) run(*pending[i]);
+  });
+}
+
+BatchOutcome FinishBatch(const BatchRequest& request) {
+  BatchOutcome outcome;
+  std::vector<fs::path> results;
+  for (const BatchItem& item : request.items) {
+    std::optional<BatchRow> row = ReadRow(RowFile(request, item));
+    if (!row) {
+      row = BatchRow{};
+      row->id = item.id;
+      row->input = item.input.string();
+      row->error = "internal error: the batch ended before this assembly was planned";
+    }
+    const fs::path result = ItemDir(request, item) / "result.h5";
+    results.push_back(row->ok() && fs::exists(result) ? result : fs::path());
+    outcome.rows.push_back(std::move(*row));
+  }
+  outcome.batch_h5 = request.out_dir / "batch.h5";
+  WriteBatchFile(outcome.batch_h5, outcome.rows, results);
+  outcome.batch_html = request.out_dir / "batch.html";
+  std::vector<reports::BatchReportRow> report_rows;
+  for (std::size_t i = 0; i < outcome.rows.size(); ++i) {
+    const fs::path report = ItemDir(request, request.items[i]) / "report.html";
+    report_rows.push_back({outcome.rows[i], fs::exists(report) ? fs::relative(report, request.out_dir).string() : ""});
+  }
+  WriteFileAtomically(outcome.batch_html, reports::RenderBatchReport(report_rows));
+  return outcome;
+}
+
+BatchOutcome RunBatch(const BatchRequest& request) {
+  std::error_code ec;
+  fs::create_directories(request.out_dir / "assemblies", ec);
+  if (ec) {
+    throw InputError(request.out_dir.string(), 0,
+                     fmt::format("cannot create the output directory: {}", ec.message()));
+  }
+  std::size_t complete = 0;
+  for (const BatchItem& item : request.items) {
+    if (!request.resume) {
+      fs::remove(RowFile(request, item), ec);
+      fs::remove(RunningMarker(request, item), ec);
+    } else if (ReadRow(RowFile(request, item))) {
+      ++complete;
+    }
+  }
+  if (request.in_process) {
+    RunBatchItems(request);
+  } else {
+    // A supervising process: the assemblies are planned in a child; if it dies, the inputs it
+    // was planning are the suspects, and one that is planned alone when a child dies is
+    // recorded as the cause.
+    for (int attempt = 0; attempt <= static_cast<int>(request.items.size()) + 1; ++attempt) {
+      const pid_t child = fork();
+      if (child < 0) throw std::runtime_error("fork failed: cannot supervise the batch");
+      if (child == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the supervisor
+        if (getppid() == 1) _exit(4);
+        try {
+          RunBatchItems(request);
+        } catch (const std::exception& e) {
+          fmt::print(stderr, "archimedes: batch worker: {}\n", e.what());
+          _exit(3);
+        }
+        _exit(0);
+      }
+      int status = 0;
+      while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+      }
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;
+      if (WIFEXITED(status)) throw std::runtime_error("the batch worker failed (see above)");
+      const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+      std::vector<const BatchItem*> running;
+      for (const BatchItem& item : request.items) {
+        const fs::path marker = RunningMarker(request, item);
+        if (fs::exists(marker) && InFlight(marker) && !ReadRow(RowFile(request, item))) running.push_back(&item);
+      }
+      for (const BatchItem* item : running) {
+        if (running.size() == 1) {
+          BatchRow row;
+          row.id = item->id;
+          row.input = item->input.string();
+          row.error = fmt::format("internal error: the planner crashed on this input ({})", strsignal(signal));
+          WriteRow(request, *item, row);
+          fs::remove(RunningMarker(request, *item), ec);
+        } else {
+          WriteFileAtomically(RunningMarker(request, *item), "suspect\n");
+        }
+      }
+    }
+  }
+  BatchOutcome outcome = FinishBatch(request);
+  outcome.skipped = complete;
+  return outcome;
+}
+
+}  // namespace archimedes::pipelines

@@ -1,0 +1,197 @@
+// `archimedes batch` as a user runs it: rows for good and bad inputs, a crashing input
+// recorded while the batch goes on, and --resume after the batch is killed.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <H5Cpp.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "archimedes/datasets/generators.h"
+#include "test_support.h"
+
+namespace archimedes {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CommandResult;
+using testing::RunCli;
+using testing::ScratchDir;
+
+struct TableRow {
+  std::string id, count_linear, error;
+  int parts = 0, feasible = 0;
+};
+
+// /assemblies of batch.h5, read with the HDF5 C++ API by member name.
+std::vector<TableRow> ReadTable(const fs::path& file) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet set = h5.openDataSet("/assemblies");
+  hsize_t n = 0;
+  set.getSpace().getSimpleExtentDims(&n);
+  struct Raw {
+    char* id;
+    char* count_linear;
+    char* error;
+    int parts, feasible;
+  };
+  H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
+  text.setCset(H5T_CSET_UTF8);
+  H5::CompType type(sizeof(Raw));
+  type.insertMember("id", HOFFSET(Raw, id), text);
+  type.insertMember("count_linear", HOFFSET(Raw, count_linear), text);
+  type.insertMember("error", HOFFSET(Raw, error), text);
+  type.insertMember("parts", HOFFSET(Raw, parts), H5::PredType::NATIVE_INT);
+  type.insertMember("feasible", HOFFSET(Raw, feasible), H5::PredType::NATIVE_INT);
+  std::vector<Raw> raw(n);
+  if (n) set.read(raw.data(), type);
+  std::vector<TableRow> rows;
+  for (Raw& r : raw) {
+    rows.push_back({r.id, r.count_linear, r.error, r.parts, r.feasible});
+    free(r.id);
+    free(r.count_linear);
+    free(r.error);
+  }
+  return rows;
+}
+
+std::vector<std::string> Groups(const fs::path& file) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  std::vector<std::string> names;
+  H5::Group root = h5.openGroup("/");
+  for (hsize_t i = 0; i < root.getNumObjs(); ++i) names.push_back(root.getObjnameByIdx(i));
+  return names;
+}
+
+// Stacks of 1..k blocks and pins on plates: small assemblies with known counts.
+fs::path WriteManifest(const ScratchDir& dir, int stacks, std::vector<std::string> extra = {}) {
+  std::ofstream manifest(dir / "list.txt");
+  manifest << "# a test batch\n";
+  for (int k = 1; k <= stacks; ++k) {
+    datasets::GenerateBlockStack(dir / ("stack" + std::to_string(k)), k);
+    manifest << "stack" << k << "/stack.asm\n";
+  }
+  for (const std::string& line : extra) manifest << line << "\n";
+  return dir / "list.txt";
+}
+
+TEST(Batch, GoodCorruptAndMissingInputsGiveTheirRows) {
+  ScratchDir dir;
+  testing::WriteFile(dir / "corrupt.stp", "ISO-10303-21;\nthis is not STEP\n");
+  datasets::GeneratePinsOnPlate(dir / "pins", 2);
+  const fs::path manifest = WriteManifest(dir, 3, {"pins/pins_on_plate.asm", "corrupt.stp", "missing.stp"});
+  const CommandResult r = RunCli({"batch", "--manifest", manifest.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("6 assemblies (0 already complete), 4 planned, 2 failed, 4 feasible"), std::string::npos)
+      << r.output;
+  const std::vector<TableRow> rows = ReadTable(dir / "out" / "batch.h5");
+  ASSERT_EQ(rows.size(), 6u);
+  const std::vector<std::string> linear = {"1", "2", "4", "4"};  // towers 2^(k-1); 2 pins: 2*2!
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(rows[i].error, "") << rows[i].id;
+    EXPECT_EQ(rows[i].count_linear, linear[i]) << rows[i].id;
+    EXPECT_EQ(rows[i].feasible, 1);
+  }
+  EXPECT_EQ(rows[0].id, "stack");
+  EXPECT_EQ(rows[1].id, "stack_2");
+  EXPECT_EQ(rows[3].parts, 3);
+  EXPECT_EQ(rows[4].id, "corrupt");
+  EXPECT_NE(rows[4].error.find("corrupt.stp: not a readable STEP file"), std::string::npos) << rows[4].error;
+  EXPECT_EQ(rows[5].id, "missing");
+  EXPECT_NE(rows[5].error.find("missing.stp: no such file or directory"), std::string::npos) << rows[5].error;
+  // One group per planned assembly, with the result.h5 layout.
+  std::vector<std::string> groups = Groups(dir / "out" / "batch.h5");
+  std::sort(groups.begin(), groups.end());
+  EXPECT_EQ(groups, (std::vector<std::string>{"assemblies", "pins_on_plate", "stack", "stack_2", "stack_3"}));
+  EXPECT_EQ(testing::ReadStringAttribute(dir / "out" / "batch.h5", "/stack_3/sequences/count_linear"), "4");
+  EXPECT_TRUE(fs::exists(dir / "out" / "assemblies" / "stack_3" / "report.html"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "batch.html"));
+}
+
+TEST(Batch, ACrashingInputIsRecordedAndTheBatchGoesOn) {
+  ScratchDir dir;
+  datasets::GeneratePinsOnPlate(dir / "pins", 2);
+  const fs::path manifest = WriteManifest(dir, 4, {"pins/pins_on_plate.asm"});
+  const std::string command = "ARCHIMEDES_TEST_CRASH_ON=pins_on_plate.asm " ARCHIMEDES_CLI_PATH " batch --manifest " +
+                              manifest.string() + " --out " + (dir / "out").string() + " --threads 2 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  const std::vector<TableRow> rows = ReadTable(dir / "out" / "batch.h5");
+  ASSERT_EQ(rows.size(), 5u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rows[i].error, "") << rows[i].id << ": " << rows[i].error;
+  EXPECT_EQ(rows[4].id, "pins_on_plate");
+  EXPECT_NE(rows[4].error.find("the planner crashed on this input"), std::string::npos) << rows[4].error;
+}
+
+TEST(Batch, ResumeAfterAKillLosesAndDuplicatesNothing) {
+  ScratchDir dir;
+  const int count = 30;
+  const fs::path manifest = WriteManifest(dir, count);
+  const fs::path out = dir / "out";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    setpgid(0, 0);
+    execl(ARCHIMEDES_CLI_PATH, ARCHIMEDES_CLI_PATH, "batch", "--manifest", manifest.c_str(), "--out",
+          out.c_str(), "--threads", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill the batch (supervisor and worker) once a few assemblies are complete.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  auto complete = [&] {
+    int n = 0;
+    if (!fs::exists(out / "assemblies")) return 0;
+    for (const auto& e : fs::directory_iterator(out / "assemblies")) n += fs::exists(e.path() / "row.json");
+    return n;
+  };
+  while (complete() < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(-child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  const int before = complete();
+  ASSERT_GE(before, 2);
+  ASSERT_LT(before, count) << "the batch finished before it could be killed";
+  EXPECT_FALSE(fs::exists(out / "batch.h5"));
+
+  const CommandResult r = RunCli({"batch", "--manifest", manifest.string(), "--out", out.string(), "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(count) + " assemblies (" + std::to_string(before) + " already complete), " +
+                          std::to_string(count) + " planned, 0 failed"),
+            std::string::npos)
+      << r.output;
+  const std::vector<TableRow> rows = ReadTable(out / "batch.h5");
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(count));
+  std::map<std::string, int> seen;
+  for (int k = 0; k < count; ++k) {
+    EXPECT_EQ(rows[k].error, "");
+    EXPECT_EQ(rows[k].count_linear, std::to_string(1ull << k)) << rows[k].id;  // a tower of k + 1
+    ++seen[rows[k].id];
+  }
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(count));
+  EXPECT_EQ(Groups(out / "batch.h5").size(), static_cast<std::size_t>(count + 1));
+  for (const auto& e : fs::directory_iterator(out / "assemblies")) {
+    EXPECT_FALSE(fs::exists(e.path() / ".running")) << e.path();
+  }
+}
+
+TEST(Batch, BadArgumentsExitOne) {
+  ScratchDir dir;
+  CommandResult r = RunCli({"batch", "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no input: give INPUT... or --manifest FILE"), std::string::npos) << r.output;
+  testing::WriteFile(dir / "empty.txt", "# nothing\n\n");
+  r = RunCli({"batch", "--manifest", (dir / "empty.txt").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("empty.txt: the manifest lists no input"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace archimedes
