@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <unordered_set>
 
@@ -188,13 +189,39 @@ class TreeCounter {
     std::vector<Split> splits;
     std::unordered_set<PartSet, PartSetHash> seen;
     const int first = set.First();
+    // The closed sets of the directional graphs, unless they are far more than the splits the
+    // connectivity rule can keep (many mutually free parts): then the connected sides.
+    const std::size_t members = static_cast<std::size_t>(set.Count());
+    const std::size_t cap = search_.connected_rule() ? 64 + 8 * members * members
+                                                     : std::numeric_limits<std::size_t>::max();
+    std::size_t visited = 0;
+    bool capped = false;
     for (int d : oracle_.DistinctSplitDirections(set)) {
-      if (search_.stopped()) break;
+      if (search_.stopped() || capped) break;
       oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
+        if (++visited > cap) {
+          capped = true;
+          return false;
+        }
         // {S, R} is one split whichever side moves; keep the side holding the first part.
         PartSet canonical = moving.Test(first) ? moving : set.Minus(moving);
         if (seen.insert(std::move(canonical)).second) splits.push_back({moving, d});
         search_.Tick(seen.size() * (sizeof(PartSet) * 2 + 16));
+        return !search_.stopped();
+      });
+    }
+    if (capped) {
+      splits.clear();
+      oracle_.ForEachConnectedSide(set, [&](const PartSet& side) {
+        search_.Tick();
+        const PartSet rest = set.Minus(side);
+        if (!oracle_.Connected(rest)) return !search_.stopped();
+        int d = oracle_.FirstFreeDirection(side, rest);
+        if (d >= 0) {
+          splits.push_back({side, d});
+        } else if ((d = oracle_.FirstFreeDirection(rest, side)) >= 0) {
+          splits.push_back({rest, d});
+        }
         return !search_.stopped();
       });
     }

@@ -160,6 +160,47 @@ PartSet SeparationOracle::CutParts(const PartSet& set) const {
   return cut;
 }
 
+bool SeparationOracle::ForEachConnectedSide(
+    const PartSet& set, const std::function<bool(const PartSet&)>& visit) const {
+  const int first = set.First();
+  if (first < 0) return true;
+  const int words = set.words();
+  // Each connected set holding `first` once: grow by one candidate at a time; candidates
+  // passed over are forbidden in that branch and the ones after it.
+  bool keep_going = true;
+  std::function<void(PartSet&, std::vector<int>, PartSet&)> grow =
+      [&](PartSet& current, std::vector<int> candidates, PartSet& forbidden) {
+        if (!keep_going) return;
+        if (current.Count() < set.Count()) keep_going = visit(current);
+        PartSet banned = forbidden;
+        for (std::size_t i = 0; i < candidates.size() && keep_going; ++i) {
+          const int v = candidates[i];
+          current.Set(v);
+          std::vector<int> next(candidates.begin() + i + 1, candidates.end());
+          PartSet seen = current;
+          seen |= banned;
+          for (int c : next) seen.Set(c);
+          PartSet fresh = problem_.neighbours[v];
+          fresh &= set;
+          fresh = fresh.Minus(seen);
+          fresh.ForEach([&](int u) { next.push_back(u); });
+          grow(current, std::move(next), banned);
+          current.Reset(v);
+          banned.Set(v);
+        }
+      };
+  PartSet current(words);
+  current.Set(first);
+  std::vector<int> candidates;
+  PartSet start = problem_.neighbours[first];
+  start &= set;
+  start.Reset(first);
+  start.ForEach([&](int u) { candidates.push_back(u); });
+  PartSet forbidden(words);
+  grow(current, candidates, forbidden);
+  return keep_going;
+}
+
 bool SeparationOracle::ForEachLeavingSubset(
     const PartSet& set, int d, const std::function<bool(const PartSet&)>& visit) const {
   // Tarjan's strongly connected components of the graph a -> b (a blocked by b) on `set`;

@@ -224,6 +224,20 @@ SequenceProblem Tower(int k) {
   return p;
 }
 
+TEST(Enumeration, MutuallyFreePartsCountedThroughConnectedSides) {
+  // No part blocks another: every split is separable, and the connectivity rule alone decides;
+  // with this many free parts the tree count walks connected sides instead of closed sets.
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 8; ++trial) {
+    const int n = 8 + trial % 2;
+    SequenceProblem p = RandomProblem(rng, n, 0.0);
+    for (int a = 0; a + 1 < n; ++a) Touch(p, a, a + 1);  // connected
+    const SeparationOracle oracle(p);
+    const ExactCount trees = CountTrees(oracle, p.AllParts(), Request(true));
+    EXPECT_EQ(trees.decimal, std::to_string(BruteTrees(p, true))) << "trial " << trial;
+  }
+}
+
 TEST(Enumeration, TowerCountsBeyond64And128Bits) {
   // Connected: 2^(k-1) orderings (each block joins an end) and Catalan(k-1) trees.
   struct Case {

@@ -42,6 +42,11 @@ class SeparationOracle {
   // (equal graphs have equal leaving subsets).
   std::vector<int> DistinctSplitDirections(const PartSet& set) const;
 
+  // Calls visit(S) for every connected proper subset S of `set` that holds the set's first
+  // part (each split {S, R} with S connected once); stops early when visit returns false.
+  bool ForEachConnectedSide(const PartSet& set,
+                            const std::function<bool(const PartSet&)>& visit) const;
+
   // Calls visit(S) for every non-empty proper subset S of `set` that can leave set \ S along
   // d; stops early when visit returns false. Returns false if stopped.
   bool ForEachLeavingSubset(const PartSet& set, int d,
