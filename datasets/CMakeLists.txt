@@ -1,5 +1,6 @@
 # Generators of assemblies with known structure (never data copied from ../shared).
 add_library(archimedes_datasets STATIC
+  src/enclosure.cc
   src/families.cc
   src/pattern_wheel.cc
   src/primitives.cc

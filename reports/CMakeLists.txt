@@ -9,13 +9,16 @@ if(NOT ARCHIMEDES_THREE_JS OR NOT ARCHIMEDES_ORBIT_CONTROLS_JS)
   message(FATAL_ERROR "three.js not found: install Debian's libjs-three (scripts/setup does)")
 endif()
 
-set(ASSET_NAMES ThreeJs OrbitControlsJs ReportHtml ReportCss ReportJs BatchHtml BatchJs)
+set(ASSET_NAMES ThreeJs OrbitControlsJs ReportHtml ReportCss ReportJs BatchHtml BatchJs FamilyHtml
+                FamilyJs)
 set(ASSET_FILES ${ARCHIMEDES_THREE_JS} ${ARCHIMEDES_ORBIT_CONTROLS_JS}
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/report.html
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/report.css
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/report.js
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/batch.html
-                ${CMAKE_CURRENT_SOURCE_DIR}/template/batch.js)
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/batch.js
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/family.html
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/family.js)
 set(ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
 add_custom_command(
   OUTPUT ${ASSETS_CC}
@@ -25,7 +28,7 @@ add_custom_command(
   COMMENT "Embedding the report's assets"
   VERBATIM)
 
-add_library(archimedes_reports STATIC src/report.cc src/batch_report.cc src/display_mesh.cc
+add_library(archimedes_reports STATIC src/report.cc src/batch_report.cc src/family_report.cc src/display_mesh.cc
                                       src/template_fill.cc ${ASSETS_CC})
 add_library(archimedes::reports ALIAS archimedes_reports)
 target_include_directories(archimedes_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -131,6 +131,7 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"pins-undeclared", "the same plate and pins without the .anf (interpenetration)"},
           {"pins-on-plate", "COUNT pins standing on a plate (analytic sequence counts)"},
           {"pins-plate-cap", "COUNT pins through a plate and a cap, flush (analytic counts)"},
+          {"enclosure-family", "an enclosure and its options, with the family file (archimedes family)"},
           {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"},
           {"grid", "COUNT x COUNT x COUNT/2 blocks each with a pin (COUNT=10: 1,000 parts)"},
           {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"}};
@@ -143,6 +144,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "pins-on-plate") return GeneratePinsOnPlate(dir, count);
   if (name == "pins-plate-cap") return GeneratePinsThroughPlateAndCap(dir, count);
   if (name == "pattern-wheel") return GeneratePatternWheel(dir);
+  if (name == "enclosure-family") return GenerateEnclosureFamily(dir);
   if (name == "step-assembly") return GenerateStepAssembly(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));

@@ -46,7 +46,7 @@ json RowJson(const BatchRow& r) {
           {"log10_count_linear", std::isfinite(r.log10_count_linear) ? json(r.log10_count_linear) : json(nullptr)},
           {"log10_count_trees", std::isfinite(r.log10_count_trees) ? json(r.log10_count_trees) : json(nullptr)},
           {"counts_exact", r.counts_exact}, {"best_cost", r.best_cost ? json(*r.best_cost) : json(nullptr)},
-          {"score", r.score}, {"seconds", r.seconds}};
+          {"score", r.score}, {"seconds", r.seconds}, {"sequence", r.sequence}};
 }
 
 BatchRow RowFromJson(const json& j) {
@@ -65,6 +65,7 @@ BatchRow RowFromJson(const json& j) {
   if (!j.at("best_cost").is_null()) r.best_cost = j.at("best_cost").get<double>();
   r.score = j.at("score");
   r.seconds = j.at("seconds");
+  r.sequence = j.value("sequence", std::vector<std::string>{});
   return r;
 }
 
@@ -106,7 +107,10 @@ BatchRow PlanOne(const BatchRequest& request, const BatchItem& item, ParallelCon
     row.log10_count_linear = s.counts.linear.log10;
     row.log10_count_trees = s.counts.trees.log10;
     row.counts_exact = s.counts.linear.exact && s.counts.trees.exact;
-    if (!s.ranked.empty()) row.best_cost = s.ranked.front().cost;
+    if (!s.ranked.empty()) {
+      row.best_cost = s.ranked.front().cost;
+      for (int p : planning::AssemblyOrder(s.ranked.front())) row.sequence.push_back(outcome.assembly.parts[p].name);
+    }
     row.score = s.score.score;
   } catch (const InputError& e) {
     row.error = e.what();
@@ -214,6 +218,8 @@ BatchOutcome FinishBatch(const BatchRequest& request) {
     results.push_back(row->ok() && fs::exists(result) ? result : fs::path());
     outcome.rows.push_back(std::move(*row));
   }
+  outcome.results = results;
+  if (!request.write_batch_files) return outcome;
   outcome.batch_h5 = request.out_dir / "batch.h5";
   WriteBatchFile(outcome.batch_h5, outcome.rows, results);
   outcome.batch_html = request.out_dir / "batch.html";

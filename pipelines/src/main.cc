@@ -6,11 +6,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
 #include "archimedes/core/error.h"
 #include "archimedes/pipelines/batch.h"
+#include "archimedes/pipelines/family.h"
 #include "archimedes/pipelines/plan.h"
 
 namespace {
@@ -235,6 +237,21 @@ int main(int argc, char** argv) {
                       "plan in this process only (no supervising process: a crash ends the batch, "
                       "and --resume continues it)");
 
+  std::string family_file, family_out = "family";
+  int family_threads = 0;
+  bool family_in_process = false;
+  archimedes::pipelines::PlanRequest family_plan;
+  CLI::App* family_cmd = app.add_subcommand(
+      "family", "Plan a product family (a base and its variants, from a JSON family file) and "
+                "compare them; writes DIR/family.h5 and DIR/family.html.");
+  family_cmd->add_option("FAMILY_FILE", family_file, "the family file (JSON)")->required()->check(CLI::ExistingFile);
+  family_cmd->add_option("--out", family_out, "output directory")->capture_default_str();
+  family_cmd->add_option("--threads", family_threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  family_cmd->add_option("--time-limit", family_plan.sequences.budget.max_seconds, "per-variant limit: seconds per search")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  family_cmd->add_flag("--in-process", family_in_process, "plan in this process only (as for batch)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -320,6 +337,33 @@ int main(int argc, char** argv) {
         if (!row.ok()) fmt::print("  failed     {}: {}\n", row.id, row.error);
       }
       fmt::print("  wrote      {}, {}\n", outcome.batch_h5.string(), outcome.batch_html.string());
+    }
+    if (family_cmd->parsed()) {
+      namespace pl = archimedes::pipelines;
+      pl::FamilyRequest request;
+      request.family_file = family_file;
+      request.out_dir = family_out;
+      request.threads = family_threads;
+      request.in_process = family_in_process;
+      request.plan = family_plan;
+      const pl::FamilyOutcome outcome = pl::RunFamily(request);
+      fmt::print("archimedes family: {} ({} variants, the base first)\n", outcome.name, outcome.rows.size());
+      fmt::print("  platform   {} shared steps: {}\n", outcome.platform.size(), fmt::join(outcome.platform, " "));
+      const auto& base = outcome.rows.front();
+      for (std::size_t i = 0; i < outcome.rows.size(); ++i) {
+        const auto& r = outcome.rows[i];
+        std::string what = !r.ok() ? "error: " + r.error : r.feasible ? "assemblable" : "NOT assemblable";
+        if (r.best_cost) what += fmt::format(", cost {:g}", *r.best_cost);
+        if (std::isfinite(outcome.cost_change[i]) && i > 0) what += fmt::format(" ({:+g})", outcome.cost_change[i]);
+        const int d = outcome.divergence[i];
+        if (i > 0 && d >= 0) {
+          what += fmt::format("; leaves the base at step {}: {} instead of {}", d + 1,
+                              d < static_cast<int>(r.sequence.size()) ? r.sequence[d] : "(ends)",
+                              d < static_cast<int>(base.sequence.size()) ? base.sequence[d] : "(the end)");
+        }
+        fmt::print("  {:<18} {}\n", r.id, what);
+      }
+      fmt::print("  wrote      {}, {}\n", outcome.family_h5.string(), outcome.family_html.string());
     }
   } catch (const archimedes::InputError& e) {
     fmt::print(stderr, "archimedes: error: {}\n", e.what());

@@ -416,7 +416,7 @@ H5::CompType RowType() {
 }  // namespace
 
 void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRow>& rows,
-                    const std::vector<std::filesystem::path>& results) {
+                    const std::vector<std::filesystem::path>& results, const FamilyTable* family) {
   H5::Exception::dontPrint();
   const std::filesystem::path temporary =
       path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
@@ -424,7 +424,7 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
     {
       H5::H5File file(temporary.string(), H5F_ACC_TRUNC);
       H5::Group root = file.openGroup("/");
-      StringAttribute(root, "format", "archimedes-batch");
+      StringAttribute(root, "format", family ? "archimedes-family" : "archimedes-batch");
       IntAttribute(root, "format_version", kResultFormatVersion);
       std::vector<PackedRow> packed;
       for (const BatchRow& r : rows) {
@@ -438,6 +438,22 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
       const H5::CompType type = RowType();
       H5::DataSet table = file.createDataSet("/assemblies", type, H5::DataSpace(1, dims));
       if (!packed.empty()) table.write(packed.data(), type);
+      if (family) {
+        H5::Group group = file.createGroup("/family");
+        StringAttribute(group, "format", "archimedes-family");
+        Strings(group, "platform", family->platform);
+        std::vector<std::string> ids, sequences;
+        for (const BatchRow& r : rows) {
+          ids.push_back(r.id);
+          std::string joined;
+          for (const std::string& name : r.sequence) joined += (joined.empty() ? "" : " ") + name;
+          sequences.push_back(joined);
+        }
+        Strings(group, "variant", ids);
+        Strings(group, "sequence", sequences);
+        Array(group, "divergence", {family->divergence.size()}, family->divergence, H5::PredType::NATIVE_INT);
+        Array(group, "cost_change", {family->cost_change.size()}, family->cost_change, H5::PredType::NATIVE_DOUBLE);
+      }
       for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
         if (results[i].empty()) continue;
         H5::H5File source(results[i].string(), H5F_ACC_RDONLY);

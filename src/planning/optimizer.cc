@@ -72,6 +72,7 @@ struct Label {
   int removed = 0;
   PartSet used;  // directions used (only when weighted)
   double g = 0.0;
+  int sideways = 0;  // insertions not straight down: breaks ties between equal costs
   int parent = -1;
   Move move;
   int base = -1, base_build = 0;
@@ -127,19 +128,44 @@ class LevelSearch {
 
   std::vector<LevelPlan> Run(const LevelOptions& options, bool& exhausted, std::size_t& expanded) {
     options_ = options;
+    if (request_.connected && !problem_.workcell && !oracle_.Connected(parts_)) return {};
+    // With one plan wanted: first a plain A* on a small allowance (its ties keep the parts'
+    // input order); if that is not enough, a greedy plan bounds the search, and once every
+    // open label costs at least as much, that plan is proven cheapest (plateaus of equal cost
+    // are not walked).
+    if (options.k == 1 && !options.best_per_base_gripper) {
+      bool cut = false;
+      std::vector<LevelPlan> found = Search(options, /*use_bound=*/false, kPlainAllowance, cut, expanded);
+      if (!found.empty() || !cut) return found;
+      Reset();
+    }
+    bool cut = false;
+    std::vector<LevelPlan> found =
+        Search(options, options.k == 1 && !options.best_per_base_gripper, request_.budget.max_states, cut, expanded);
+    exhausted = exhausted || cut;
+    return found;
+  }
+
+ private:
+  static constexpr std::size_t kPlainAllowance = 20'000;
+
+  void Reset() {
+    labels_.clear();
+    open_ = {};
+    settled_.clear();
+  }
+
+  std::vector<LevelPlan> Search(const LevelOptions& options, bool use_bound, std::size_t allowance,
+                                bool& cut, std::size_t& expanded) {
     std::vector<LevelPlan> found;
     std::vector<int> classes_seen;
-    const int root = table_.Insert(parts_).first;
-    if (request_.connected && !problem_.workcell && !oracle_.Connected(parts_)) return found;
     Label start;
-    start.state = root;
+    start.state = table_.Insert(parts_).first;
     start.inverted = problem_.workcell && options.root_inverted;
     start.used = PartSet(track_used_ ? WordsFor(static_cast<int>(problem_.directions.size())) : 0);
     Push(std::move(start));
     const int k = options.k;
-    // With one plan wanted, a greedy plan bounds the search: once every open label costs at
-    // least as much, that plan is proven cheapest.
-    const int greedy = (k == 1 && !options.best_per_base_gripper) ? GreedyGoal(0) : -1;
+    const int greedy = use_bound ? GreedyGoal(0) : -1;
     const double bound = greedy >= 0 ? labels_[greedy].g : std::numeric_limits<double>::infinity();
     while (!open_.empty() && (options.best_per_base_gripper || static_cast<int>(found.size()) < k)) {
       const Entry top = open_.top();
@@ -162,8 +188,8 @@ class LevelSearch {
       if (settled >= k) continue;
       ++settled;
       ++expanded;
-      if (OutOfBudget()) {
-        exhausted = true;
+      if (labels_.size() > allowance || OutOfBudget()) {
+        cut = true;
         break;
       }
       Expand(top.label);
@@ -172,13 +198,14 @@ class LevelSearch {
     return found;
   }
 
- private:
   struct Entry {
     double f;
+    int sideways;
     int remaining;
     int label;
     bool operator<(const Entry& o) const {  // std::priority_queue pops the largest
       if (f != o.f) return f > o.f;
+      if (sideways != o.sideways) return sideways > o.sideways;
       if (remaining != o.remaining) return remaining > o.remaining;
       return label > o.label;
     }
@@ -223,7 +250,7 @@ class LevelSearch {
     const double h = label.state >= 0 ? Heuristic(table_.Get(label.state), label.gripper) : 0.0;
     labels_.push_back(std::move(label));
     const int id = static_cast<int>(labels_.size()) - 1;
-    open_.push(Entry{labels_[id].g + h, remaining, id});
+    open_.push(Entry{labels_[id].g + h, labels_[id].sideways, remaining, id});
   }
 
   // Can the tool operations between `unit` and `rest` be done right after the unit goes in,
@@ -283,7 +310,11 @@ class LevelSearch {
     // States reached under the rule are connected: a part keeps the rest connected iff it is
     // not an articulation point.
     const PartSet cut = connected_rule ? oracle_.CutParts(set) : PartSet();
-    for (int u : present_units) {
+    // Later units first: among equally cheap plans the first found then keeps the parts'
+    // input order in assembly order (the designer's order, and stable when a variant of the
+    // product adds parts at the end).
+    for (auto it = present_units.rbegin(); it != present_units.rend(); ++it) {
+      const int u = *it;
       const Unit& unit = units_[u];
       // The cell has one assembly fixture (seed 2.4.6): a subassembly is built on it first and
       // the rest goes onto it, so in workcell mode it can only be the base of its level.
@@ -335,6 +366,7 @@ class LevelSearch {
           }
           if (problem_.workcell && inverted != label.inverted) child.g += w.inversion;
           child.last_direction = d;
+          child.sideways = label.sideways + (d != plus_z_);
           if (label.last_direction >= 0 && d != label.last_direction) {
             child.g += w.direction_change;
           }
@@ -405,6 +437,7 @@ class LevelSearch {
       for (int i = 0; i < static_cast<int>(children.size()); ++i) {
         const Label& c = children[i];
         if (c.g > cheapest + 1e-12) continue;
+        if (best >= 0 && children[best].state >= 0 && c.state >= 0 && c.sideways > children[best].sideways) continue;
         if (c.state < 0) {
           best = i;
           break;

@@ -195,3 +195,66 @@ TEST(Batch, BadArgumentsExitOne) {
 
 }  // namespace
 }  // namespace archimedes
+
+namespace archimedes {
+namespace {
+
+TEST(Family, EnclosurePlatformLineAndDivergences) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateEnclosureFamily(dir / "family");
+  const CommandResult r = RunCli({"family", g.entry.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Every variant keeps the base's first seven steps: the base, its standoffs, its walls.
+  EXPECT_NE(r.output.find("platform   7 shared steps: base_01 standoff_02 standoff_03 standoff_04 "
+                          "standoff_05 wall_07 wall_08"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("fan                assemblable, cost 2 (+0); leaves the base at step 9: fan_10 instead of lid_09"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("battery            assemblable, cost 2 (+0); leaves the base at step 8: battery_10 instead of board_06"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("open               assemblable, cost 2 (+0); leaves the base at step 9: (ends) instead of lid_09"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("connector          assemblable, cost 2 (+0); leaves the base at step 8: "
+                          "board_with_connector_06 instead of board_06"),
+            std::string::npos)
+      << r.output;
+  const fs::path h5 = dir / "out" / "family.h5";
+  EXPECT_EQ(testing::ReadStrings(h5, "/family/platform"),
+            (std::vector<std::string>{"base_01", "standoff_02", "standoff_03", "standoff_04", "standoff_05",
+                                      "wall_07", "wall_08"}));
+  EXPECT_EQ(testing::ReadStrings(h5, "/family/variant"),
+            (std::vector<std::string>{"base", "fan", "battery", "open", "connector", "fan-and-battery"}));
+  EXPECT_EQ(testing::ReadDoubles(h5, "/family/divergence"), (std::vector<double>{-1, 8, 7, 8, 7, 7}));
+  EXPECT_EQ(testing::ReadStrings(h5, "/family/sequence")[0],
+            "base_01 standoff_02 standoff_03 standoff_04 standoff_05 wall_07 wall_08 board_06 lid_09");
+  EXPECT_EQ(ReadTable(h5).size(), 6u);
+  EXPECT_EQ(testing::ReadStringAttribute(h5, "/open/sequences/count_linear"),
+            testing::ReadStringAttribute(dir / "out" / "assemblies" / "open" / "result.h5", "/sequences/count_linear"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "family.html"));
+}
+
+TEST(Family, BadFamilyFilesNameTheLine) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateEnclosureFamily(dir / "family");
+  testing::WriteFile(dir / "family" / "bad.json",
+                     "{\n  \"base\": \"base/enclosure.asm\",\n  \"variants\": [\n    {\"name\": \"x\", \"remove\": [\"lid_99\"]}\n  ]\n}\n");
+  CommandResult r = RunCli({"family", (dir / "family" / "bad.json").string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("bad.json:4: variant 'x': the base has no part 'lid_99'"), std::string::npos) << r.output;
+  testing::WriteFile(dir / "family" / "typo.json",
+                     "{\n  \"base\": \"base/enclosure.asm\",\n  \"variants\": [\n    {\"name\": \"y\", \"ad\": []}\n  ]\n}\n");
+  r = RunCli({"family", (dir / "family" / "typo.json").string(), "--out", (dir / "out2").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("typo.json:4: variant 'y': unknown key 'ad'"), std::string::npos) << r.output;
+  testing::WriteFile(dir / "family" / "broken.json", "{\n  \"variants\": [\n");
+  r = RunCli({"family", (dir / "family" / "broken.json").string(), "--out", (dir / "out3").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("broken.json:3: not valid JSON"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace archimedes

@@ -49,6 +49,12 @@ GeneratedAssembly GenerateStepAssembly(const std::filesystem::path& dir);
 // the block's faces: 2 nx ny nz parts (10 x 10 x 5 gives the 1,000-part benchmark case).
 GeneratedAssembly GenerateBlockGrid(const std::filesystem::path& dir, int nx, int ny, int nz);
 
+// A product family (the README's worked example): an enclosure (base, four standoffs, a
+// board, two walls, a lid; millimetres, with grippers in its .anf) and options (a fan on the
+// board, a battery under it, a board with a tall connector, no lid), with the family file
+// enclosure.family.json, which is `entry`.
+GeneratedAssembly GenerateEnclosureFamily(const std::filesystem::path& dir);
+
 // Names accepted by GenerateByName, with one line of description each.
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
 GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,

@@ -44,10 +44,12 @@ struct BatchRequest {
   // Run the assemblies in this process only (no supervising process, so a crash ends the
   // batch; --resume then continues it).
   bool in_process = false;
+  bool write_batch_files = true;  // batch.h5 and batch.html (a family study writes its own)
 };
 
 struct BatchOutcome {
   std::vector<BatchRow> rows;  // in item order
+  std::vector<std::filesystem::path> results;  // each row's result.h5 (empty when it failed)
   std::filesystem::path batch_h5, batch_html;
   std::size_t skipped = 0;  // complete before this run (--resume)
 };
