@@ -130,6 +130,46 @@ bool InFlight(const fs::path& marker) {
 
 }  // namespace
 
+BatchRow PlanAndRecord(const BatchRequest& request, const BatchItem& item, ParallelContext& parallel) {
+  std::error_code ec;
+  fs::create_directories(ItemDir(request, item), ec);
+  WriteFileAtomically(RunningMarker(request, item), "running\n");
+  BatchRow row = PlanOne(request, item, parallel);
+  WriteRow(request, item, row);
+  fs::remove(RunningMarker(request, item), ec);
+  return row;
+}
+
+std::vector<std::size_t> PendingItems(const BatchRequest& request) {
+  std::vector<std::size_t> suspects, pending;
+  for (std::size_t i = 0; i < request.items.size(); ++i) {
+    const BatchItem& item = request.items[i];
+    if (ReadRow(RowFile(request, item))) continue;
+    (fs::exists(RunningMarker(request, item)) ? suspects : pending).push_back(i);
+  }
+  suspects.insert(suspects.end(), pending.begin(), pending.end());
+  return suspects;
+}
+
+std::size_t PrepareBatch(const BatchRequest& request) {
+  std::error_code ec;
+  fs::create_directories(request.out_dir / "assemblies", ec);
+  if (ec) {
+    throw InputError(request.out_dir.string(), 0,
+                     fmt::format("cannot create the output directory: {}", ec.message()));
+  }
+  std::size_t complete = 0;
+  for (const BatchItem& item : request.items) {
+    if (!request.resume) {
+      fs::remove(RowFile(request, item), ec);
+      fs::remove(RunningMarker(request, item), ec);
+    } else if (ReadRow(RowFile(request, item))) {
+      ++complete;
+    }
+  }
+  return complete;
+}
+
 std::vector<BatchItem> ItemsFor(const std::vector<fs::path>& inputs) {
   std::vector<BatchItem> items;
   std::set<std::string> used;
@@ -181,12 +221,7 @@ void RunBatchItems(const BatchRequest& request) {
   std::mutex mutex;
   const auto start = std::chrono::steady_clock::now();
   auto run = [&](const BatchItem& item) {
-    std::error_code ec;
-    fs::create_directories(ItemDir(request, item), ec);
-    WriteFileAtomically(RunningMarker(request, item), "running\n");
-    const BatchRow row = PlanOne(request, item, parallel);
-    WriteRow(request, item, row);
-    fs::remove(RunningMarker(request, item), ec);
+    const BatchRow row = PlanAndRecord(request, item, parallel);
     std::lock_guard<std::mutex> lock(mutex);
     ++done;
     failed += !row.ok();
@@ -234,20 +269,7 @@ BatchOutcome FinishBatch(const BatchRequest& request) {
 
 BatchOutcome RunBatch(const BatchRequest& request) {
   std::error_code ec;
-  fs::create_directories(request.out_dir / "assemblies", ec);
-  if (ec) {
-    throw InputError(request.out_dir.string(), 0,
-                     fmt::format("cannot create the output directory: {}", ec.message()));
-  }
-  std::size_t complete = 0;
-  for (const BatchItem& item : request.items) {
-    if (!request.resume) {
-      fs::remove(RowFile(request, item), ec);
-      fs::remove(RunningMarker(request, item), ec);
-    } else if (ReadRow(RowFile(request, item))) {
-      ++complete;
-    }
-  }
+  const std::size_t complete = PrepareBatch(request);
   if (request.in_process) {
     RunBatchItems(request);
   } else {

@@ -233,6 +233,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   batch_cmd->add_flag("--no-interference-check", batch_no_interference,
                       "skip the search for interpenetrating parts");
+  bool no_reports = false;
+  batch_cmd->add_flag("--no-reports", no_reports, "write no report.html per assembly (batch.html still)");
+  bool use_mpi = false;
+  batch_cmd->add_flag("--mpi", use_mpi,
+                      "run under mpirun: the ranks share the inputs, rank 0 writes the batch files");
   batch_cmd->add_flag("--in-process", in_process,
                       "plan in this process only (no supervising process: a crash ends the batch, "
                       "and --resume continues it)");
@@ -309,6 +314,7 @@ int main(int argc, char** argv) {
       request.resume = resume;
       request.in_process = in_process;
       batch_plan.validation.check_interference = !batch_no_interference;
+      batch_plan.write_report = !no_reports;
       batch_plan.removability.directions = archimedes::DirectionSpec::Parse(batch_directions);
       if (!batch_cost.empty()) batch_plan.sequences.weights = archimedes::planning::CostWeights::Load(batch_cost);
       batch_plan.sequences.budget.max_memory_bytes = batch_memory_mib << 20;
@@ -325,7 +331,10 @@ int main(int argc, char** argv) {
           fmt::print(stderr, "{}\n", line);
         }
       };
-      const pl::BatchOutcome outcome = pl::RunBatch(request);
+      int rank = 0;
+      if (use_mpi) request.on_progress = nullptr;  // ranks print no interleaved progress lines
+      const pl::BatchOutcome outcome = use_mpi ? pl::RunBatchMpi(request, rank) : pl::RunBatch(request);
+      if (rank != 0) return 0;
       std::size_t failed = 0, feasible = 0;
       for (const auto& row : outcome.rows) {
         failed += !row.ok();

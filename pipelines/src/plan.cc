@@ -144,12 +144,14 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     // there.
     outcome.plan_path = request.out_dir / "plan.txt";
     WriteFileAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
-    outcome.report_path = request.out_dir / "report.html";
-    reports::WriteReport(outcome.report_path,
+    if (request.write_report) {
+      outcome.report_path = request.out_dir / "report.html";
+      reports::WriteReport(outcome.report_path,
                          reports::RenderReport(reports::ReportInput{
                              outcome.assembly, outcome.validation, outcome.diagnostics,
                              outcome.removability, outcome.sequences, outcome.timings,
                              ToolVersion()}));
+    }
     writer.Commit();
     return 0;
   });

@@ -8,6 +8,8 @@
 #include <H5Cpp.h>
 
 #include <chrono>
+#include <cmath>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -254,6 +256,89 @@ TEST(Family, BadFamilyFilesNameTheLine) {
   r = RunCli({"family", (dir / "family" / "broken.json").string(), "--out", (dir / "out3").string()});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("broken.json:3: not valid JSON"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace archimedes
+
+namespace archimedes {
+namespace {
+
+struct FullRow {
+  std::string id, count_linear, count_trees, error;
+  int parts = 0, feasible = 0;
+  double best_cost = 0, score = 0;
+  bool operator==(const FullRow& o) const {
+    return id == o.id && count_linear == o.count_linear && count_trees == o.count_trees &&
+           error == o.error && parts == o.parts && feasible == o.feasible &&
+           (best_cost == o.best_cost || (std::isnan(best_cost) && std::isnan(o.best_cost))) && score == o.score;
+  }
+};
+
+// Every column of /assemblies but the seconds.
+std::vector<FullRow> ReadFullTable(const fs::path& file) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  H5::DataSet set = h5.openDataSet("/assemblies");
+  hsize_t n = 0;
+  set.getSpace().getSimpleExtentDims(&n);
+  struct Raw {
+    char *id, *count_linear, *count_trees, *error;
+    int parts, feasible;
+    double best_cost, score;
+  };
+  H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
+  text.setCset(H5T_CSET_UTF8);
+  H5::CompType type(sizeof(Raw));
+  type.insertMember("id", HOFFSET(Raw, id), text);
+  type.insertMember("count_linear", HOFFSET(Raw, count_linear), text);
+  type.insertMember("count_trees", HOFFSET(Raw, count_trees), text);
+  type.insertMember("error", HOFFSET(Raw, error), text);
+  type.insertMember("parts", HOFFSET(Raw, parts), H5::PredType::NATIVE_INT);
+  type.insertMember("feasible", HOFFSET(Raw, feasible), H5::PredType::NATIVE_INT);
+  type.insertMember("best_cost", HOFFSET(Raw, best_cost), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("score", HOFFSET(Raw, score), H5::PredType::NATIVE_DOUBLE);
+  std::vector<Raw> raw(n);
+  if (n) set.read(raw.data(), type);
+  std::vector<FullRow> rows;
+  for (Raw& r : raw) {
+    rows.push_back({r.id, r.count_linear, r.count_trees, r.error, r.parts, r.feasible, r.best_cost, r.score});
+    for (char* p : {r.id, r.count_linear, r.count_trees, r.error}) free(p);
+  }
+  return rows;
+}
+
+TEST(BatchMpi, TwoRanksOnLocalhostEqualOneProcess) {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed (Debian openmpi-bin)";
+  ScratchDir dir;
+  testing::WriteFile(dir / "corrupt.stp", "not STEP\n");
+  datasets::GeneratePinsOnPlate(dir / "pins", 3);
+  datasets::GeneratePinsThroughPlateAndCap(dir / "cap", 2);
+  const fs::path manifest =
+      WriteManifest(dir, 6, {"pins/pins_on_plate.asm", "cap/pins_plate_cap.asm", "corrupt.stp", "missing.stp"});
+  const CommandResult single = RunCli({"batch", "--manifest", manifest.string(), "--out", (dir / "one").string()});
+  ASSERT_EQ(single.exit_code, 0) << single.output;
+  const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 " ARCHIMEDES_CLI_PATH
+                              " batch --mpi --threads 1 --manifest " + manifest.string() + " --out " +
+                              (dir / "two").string() + " > " + (dir / "mpi.log").string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream log(dir / "mpi.log");
+  const std::string output((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  if (output.find("built without MPI") != std::string::npos) GTEST_SKIP() << "built without MPI";
+  ASSERT_EQ(WEXITSTATUS(status), 0) << output;
+  EXPECT_NE(output.find("10 assemblies (0 already complete), 8 planned, 2 failed"), std::string::npos) << output;
+  const std::vector<FullRow> one = ReadFullTable(dir / "one" / "batch.h5");
+  const std::vector<FullRow> two = ReadFullTable(dir / "two" / "batch.h5");
+  ASSERT_EQ(one.size(), 10u);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(Groups(dir / "one" / "batch.h5"), Groups(dir / "two" / "batch.h5"));
+  // Both ranks took work, and between them every input once.
+  std::map<std::string, int> taken;
+  for (int rank : {0, 1}) {
+    std::ifstream ids(dir / "two" / "ranks" / ("rank-" + std::to_string(rank) + ".txt"));
+    for (std::string id; std::getline(ids, id);) ++taken[id];
+  }
+  EXPECT_EQ(taken.size(), 10u);
+  for (const auto& [id, n] : taken) EXPECT_EQ(n, 1) << id;
 }
 
 }  // namespace

@@ -56,6 +56,21 @@ struct BatchOutcome {
 
 BatchOutcome RunBatch(const BatchRequest& request);
 
+// Under mpirun: the ranks share the items dynamically and rank 0 writes the batch files (the
+// rows and files equal a single-process run's). Crashes are not supervised (fork and MPI do
+// not mix): a crash ends the run and --resume continues it. `rank` is set to this process's
+// rank; only rank 0's outcome holds rows.
+BatchOutcome RunBatchMpi(const BatchRequest& request, int& rank);
+bool BatchMpiAvailable();
+
+// The pieces RunBatch is made of (also used by the MPI driver):
+// creates out_dir and, unless resuming, forgets earlier rows; returns how many are complete.
+std::size_t PrepareBatch(const BatchRequest& request);
+// Indices of the items not complete, those a crashed run was planning first.
+std::vector<std::size_t> PendingItems(const BatchRequest& request);
+// Plans one item and records its row in out_dir.
+BatchRow PlanAndRecord(const BatchRequest& request, const BatchItem& item, ParallelContext& parallel);
+
 // Runs the assemblies not yet complete in request.out_dir (the worker side of RunBatch).
 void RunBatchItems(const BatchRequest& request);
 // Reads the rows the items left in out_dir and writes batch.h5 and batch.html.

@@ -24,6 +24,7 @@ struct PlanRequest {
   RemovabilityOptions removability;  // contact_tolerance is taken from validation
   planning::SequenceOptions sequences;
   std::filesystem::path out_dir;
+  bool write_report = true;  // DIR/report.html
   int threads = 0;  // 0: all hardware threads
   // When set, the run uses this context's threads (a batch shares one pool between its
   // assemblies and their stages) and `threads` is ignored.
