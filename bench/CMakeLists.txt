@@ -12,3 +12,8 @@ target_link_libraries(sequences_bench PRIVATE archimedes::planning archimedes::b
                       archimedes::checks archimedes::datasets archimedes::kernels fmt::fmt)
 archimedes_target_defaults(sequences_bench)
 set_target_properties(sequences_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(batch_bench batch_bench.cc)
+target_link_libraries(batch_bench PRIVATE archimedes::pipelines archimedes::datasets fmt::fmt)
+archimedes_target_defaults(batch_bench)
+set_target_properties(batch_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
