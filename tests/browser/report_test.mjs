@@ -166,6 +166,41 @@ for (const r of reports) {
   await page.screenshot({ path: path.join(artifacts, `${r.name}.png`), fullPage: false });
   await context.close();
 }
+// batch.html and family.html: they load, sort, and list what failed.
+{
+  execFileSync(args.datasets, ['stack', '--out', path.join(scratch, 'bstack'), '--count', '3'], { stdio: 'ignore' });
+  execFileSync(args.cli, ['batch', path.join(scratch, 'bstack', 'stack.asm'), path.join(scratch, 'nothing.stp'),
+                          '--out', path.join(scratch, 'batch')], { stdio: 'ignore' });
+  execFileSync(args.datasets, ['enclosure-family', '--out', path.join(scratch, 'fam')], { stdio: 'ignore' });
+  execFileSync(args.cli, ['family', path.join(scratch, 'fam', 'enclosure.family.json'), '--out', path.join(scratch, 'family')],
+               { stdio: 'ignore' });
+  const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto('file://' + path.join(scratch, 'batch', 'batch.html'));
+  await page.waitForFunction(() => window.__batch && window.__batch.ready, null, { timeout: 30000 });
+  await page.click('th:has-text("score")');
+  const sorted = await page.evaluate(() => window.__batch.sortKey);
+  check(sorted === 'score', `batch.html: a click on a header sorts by it (${sorted})`);
+  const failures = await page.textContent('#failures');
+  check(failures.includes('nothing.stp: no such file or directory'), 'batch.html: lists the failure with its message');
+  const links = await page.$$eval('#table a', (a) => a.map((x) => x.getAttribute('href')));
+  check(links.length === 1 && links[0].endsWith('report.html'), `batch.html: links the planned assembly's report (${links})`);
+  const bars = await page.$$eval('#plot-score rect', (r) => r.length);
+  check(bars === 10, 'batch.html: the score histogram is drawn');
+  await page.screenshot({ path: path.join(artifacts, 'batch.png') });
+  await page.goto('file://' + path.join(scratch, 'family', 'family.html'));
+  await page.waitForFunction(() => window.__family && window.__family.ready, null, { timeout: 30000 });
+  const platform = await page.$$eval('#platform li', (l) => l.length);
+  check(platform === 7, `family.html: the platform line has 7 steps (${platform})`);
+  const diverged = await page.$$eval('#sequences td.diverged', (c) => c.length);
+  check(diverged === 5, `family.html: the 5 variants' divergence steps are marked (${diverged})`);
+  check(errors.length === 0, `batch.html and family.html: no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
+  await page.screenshot({ path: path.join(artifacts, 'family.png') });
+  await context.close();
+}
 await browser.close();
 fs.rmSync(scratch, { recursive: true, force: true });
 console.log(`screenshots in ${artifacts}`);
