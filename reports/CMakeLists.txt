@@ -10,7 +10,7 @@ if(NOT ARCHIMEDES_THREE_JS OR NOT ARCHIMEDES_ORBIT_CONTROLS_JS)
 endif()
 
 set(ASSET_NAMES ThreeJs OrbitControlsJs ReportHtml ReportCss ReportJs BatchHtml BatchJs FamilyHtml
-                FamilyJs)
+                FamilyJs PagesCss PagesJs)
 set(ASSET_FILES ${ARCHIMEDES_THREE_JS} ${ARCHIMEDES_ORBIT_CONTROLS_JS}
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/report.html
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/report.css
@@ -18,7 +18,9 @@ set(ASSET_FILES ${ARCHIMEDES_THREE_JS} ${ARCHIMEDES_ORBIT_CONTROLS_JS}
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/batch.html
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/batch.js
                 ${CMAKE_CURRENT_SOURCE_DIR}/template/family.html
-                ${CMAKE_CURRENT_SOURCE_DIR}/template/family.js)
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/family.js
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/pages.css
+                ${CMAKE_CURRENT_SOURCE_DIR}/template/pages.js)
 set(ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc)
 add_custom_command(
   OUTPUT ${ASSETS_CC}

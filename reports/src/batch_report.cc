@@ -9,6 +9,8 @@
 namespace archimedes::reports {
 
 namespace assets {
+std::string PagesCss();
+std::string PagesJs();
 std::string BatchHtml();
 std::string BatchJs();
 }  // namespace assets
@@ -30,6 +32,8 @@ std::string RenderBatchReport(const std::vector<BatchReportRow>& rows, const std
   return FillTemplate(assets::BatchHtml(),
                       {{"@TITLE@", EscapeHtml(title)},
                        {"@DATA@", EscapeJsonForScript(data.dump(-1, ' ', false, json::error_handler_t::replace))},
+                       {"/*@PAGES_CSS@*/", assets::PagesCss()},
+                       {"//@PAGES_JS@", ScriptText(assets::PagesJs())},
                        {"//@APP@", ScriptText(assets::BatchJs())}});
 }
 

@@ -9,6 +9,8 @@
 namespace archimedes::reports {
 
 namespace assets {
+std::string PagesCss();
+std::string PagesJs();
 std::string FamilyHtml();
 std::string FamilyJs();
 }  // namespace assets
@@ -29,6 +31,8 @@ std::string RenderFamilyReport(const std::string& name, const std::vector<std::s
   return FillTemplate(assets::FamilyHtml(),
                       {{"@TITLE@", EscapeHtml("Archimedes family: " + name)},
                        {"@DATA@", EscapeJsonForScript(data.dump(-1, ' ', false, json::error_handler_t::replace))},
+                       {"/*@PAGES_CSS@*/", assets::PagesCss()},
+                       {"//@PAGES_JS@", ScriptText(assets::PagesJs())},
                        {"//@APP@", ScriptText(assets::FamilyJs())}});
 }
 

@@ -3,12 +3,7 @@
   'use strict';
   var rows = JSON.parse(document.getElementById('batch-data').textContent);
   var page = (window.__batch = { ready: false, rows: rows });
-  function el(tag, text, cls) {
-    var e = document.createElement(tag);
-    if (text !== undefined && text !== null) e.textContent = String(text);
-    if (cls) e.className = cls;
-    return e;
-  }
+  var el = archimedesElement;
   var ok = rows.filter(function (r) { return !r.error; });
   var failed = rows.length - ok.length;
   var seconds = rows.reduce(function (s, r) { return s + r.seconds; }, 0);

@@ -3,12 +3,7 @@
   'use strict';
   var data = JSON.parse(document.getElementById('family-data').textContent);
   var page = (window.__family = { ready: false, data: data });
-  function el(tag, text, cls) {
-    var e = document.createElement(tag);
-    if (text !== undefined && text !== null) e.textContent = String(text);
-    if (cls) e.className = cls;
-    return e;
-  }
+  var el = archimedesElement;
   var rows = data.rows;
   document.getElementById('title').textContent = 'Product family: ' + data.name;
   var feasible = rows.filter(function (r) { return !r.error && r.feasible; }).length;

@@ -27,38 +27,44 @@ using testing::RunCli;
 using testing::ScratchDir;
 
 struct TableRow {
-  std::string id, count_linear, error;
+  std::string id, count_linear, count_trees, error;
   int parts = 0, feasible = 0;
+  double best_cost = 0, score = 0;
+  bool operator==(const TableRow& o) const {
+    return id == o.id && count_linear == o.count_linear && count_trees == o.count_trees &&
+           error == o.error && parts == o.parts && feasible == o.feasible &&
+           (best_cost == o.best_cost || (std::isnan(best_cost) && std::isnan(o.best_cost))) && score == o.score;
+  }
 };
 
-// /assemblies of batch.h5, read with the HDF5 C++ API by member name.
+// Every column of /assemblies but the seconds.
 std::vector<TableRow> ReadTable(const fs::path& file) {
   H5::H5File h5(file.string(), H5F_ACC_RDONLY);
   H5::DataSet set = h5.openDataSet("/assemblies");
   hsize_t n = 0;
   set.getSpace().getSimpleExtentDims(&n);
   struct Raw {
-    char* id;
-    char* count_linear;
-    char* error;
+    char *id, *count_linear, *count_trees, *error;
     int parts, feasible;
+    double best_cost, score;
   };
   H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
   text.setCset(H5T_CSET_UTF8);
   H5::CompType type(sizeof(Raw));
   type.insertMember("id", HOFFSET(Raw, id), text);
   type.insertMember("count_linear", HOFFSET(Raw, count_linear), text);
+  type.insertMember("count_trees", HOFFSET(Raw, count_trees), text);
   type.insertMember("error", HOFFSET(Raw, error), text);
   type.insertMember("parts", HOFFSET(Raw, parts), H5::PredType::NATIVE_INT);
   type.insertMember("feasible", HOFFSET(Raw, feasible), H5::PredType::NATIVE_INT);
+  type.insertMember("best_cost", HOFFSET(Raw, best_cost), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("score", HOFFSET(Raw, score), H5::PredType::NATIVE_DOUBLE);
   std::vector<Raw> raw(n);
   if (n) set.read(raw.data(), type);
   std::vector<TableRow> rows;
   for (Raw& r : raw) {
-    rows.push_back({r.id, r.count_linear, r.error, r.parts, r.feasible});
-    free(r.id);
-    free(r.count_linear);
-    free(r.error);
+    rows.push_back({r.id, r.count_linear, r.count_trees, r.error, r.parts, r.feasible, r.best_cost, r.score});
+    for (char* p : {r.id, r.count_linear, r.count_trees, r.error}) free(p);
   }
   return rows;
 }
@@ -264,49 +270,6 @@ TEST(Family, BadFamilyFilesNameTheLine) {
 namespace archimedes {
 namespace {
 
-struct FullRow {
-  std::string id, count_linear, count_trees, error;
-  int parts = 0, feasible = 0;
-  double best_cost = 0, score = 0;
-  bool operator==(const FullRow& o) const {
-    return id == o.id && count_linear == o.count_linear && count_trees == o.count_trees &&
-           error == o.error && parts == o.parts && feasible == o.feasible &&
-           (best_cost == o.best_cost || (std::isnan(best_cost) && std::isnan(o.best_cost))) && score == o.score;
-  }
-};
-
-// Every column of /assemblies but the seconds.
-std::vector<FullRow> ReadFullTable(const fs::path& file) {
-  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
-  H5::DataSet set = h5.openDataSet("/assemblies");
-  hsize_t n = 0;
-  set.getSpace().getSimpleExtentDims(&n);
-  struct Raw {
-    char *id, *count_linear, *count_trees, *error;
-    int parts, feasible;
-    double best_cost, score;
-  };
-  H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
-  text.setCset(H5T_CSET_UTF8);
-  H5::CompType type(sizeof(Raw));
-  type.insertMember("id", HOFFSET(Raw, id), text);
-  type.insertMember("count_linear", HOFFSET(Raw, count_linear), text);
-  type.insertMember("count_trees", HOFFSET(Raw, count_trees), text);
-  type.insertMember("error", HOFFSET(Raw, error), text);
-  type.insertMember("parts", HOFFSET(Raw, parts), H5::PredType::NATIVE_INT);
-  type.insertMember("feasible", HOFFSET(Raw, feasible), H5::PredType::NATIVE_INT);
-  type.insertMember("best_cost", HOFFSET(Raw, best_cost), H5::PredType::NATIVE_DOUBLE);
-  type.insertMember("score", HOFFSET(Raw, score), H5::PredType::NATIVE_DOUBLE);
-  std::vector<Raw> raw(n);
-  if (n) set.read(raw.data(), type);
-  std::vector<FullRow> rows;
-  for (Raw& r : raw) {
-    rows.push_back({r.id, r.count_linear, r.count_trees, r.error, r.parts, r.feasible, r.best_cost, r.score});
-    for (char* p : {r.id, r.count_linear, r.count_trees, r.error}) free(p);
-  }
-  return rows;
-}
-
 TEST(BatchMpi, TwoRanksOnLocalhostEqualOneProcess) {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed (Debian openmpi-bin)";
   ScratchDir dir;
@@ -326,8 +289,8 @@ TEST(BatchMpi, TwoRanksOnLocalhostEqualOneProcess) {
   if (output.find("built without MPI") != std::string::npos) GTEST_SKIP() << "built without MPI";
   ASSERT_EQ(WEXITSTATUS(status), 0) << output;
   EXPECT_NE(output.find("10 assemblies (0 already complete), 8 planned, 2 failed"), std::string::npos) << output;
-  const std::vector<FullRow> one = ReadFullTable(dir / "one" / "batch.h5");
-  const std::vector<FullRow> two = ReadFullTable(dir / "two" / "batch.h5");
+  const std::vector<TableRow> one = ReadTable(dir / "one" / "batch.h5");
+  const std::vector<TableRow> two = ReadTable(dir / "two" / "batch.h5");
   ASSERT_EQ(one.size(), 10u);
   EXPECT_EQ(one, two);
   EXPECT_EQ(Groups(dir / "one" / "batch.h5"), Groups(dir / "two" / "batch.h5"));
