@@ -23,6 +23,6 @@ endif()
 archimedes_target_defaults(archimedes_pipelines)
 
 add_executable(archimedes src/main.cc)
-target_link_libraries(archimedes PRIVATE archimedes::pipelines CLI11::CLI11 fmt::fmt)
+target_link_libraries(archimedes PRIVATE archimedes::pipelines archimedes::robot archimedes::io archimedes::outputs CLI11::CLI11 fmt::fmt)
 archimedes_target_defaults(archimedes)
 set_target_properties(archimedes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -76,3 +76,9 @@ add_library(archimedes::planning ALIAS archimedes_planning)
 target_link_libraries(archimedes_planning PUBLIC archimedes::blocking archimedes::model PkgConfig::GMPXX
                                           PRIVATE fmt::fmt nlohmann_json::nlohmann_json toml11::toml11)
 archimedes_target_defaults(archimedes_planning)
+
+# From plan to robot program: the task library, the plan's state machine, V+ and JSON output.
+add_library(archimedes_robot STATIC robot/program.cc robot/task_library.cc)
+add_library(archimedes::robot ALIAS archimedes_robot)
+target_link_libraries(archimedes_robot PUBLIC archimedes::model PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+archimedes_target_defaults(archimedes_robot)

@@ -68,3 +68,8 @@ archimedes_test(batch_test integration/batch_test.cc)
 target_link_libraries(batch_test PRIVATE archimedes::datasets hdf5::hdf5_cpp hdf5::hdf5)
 target_compile_definitions(batch_test PRIVATE ARCHIMEDES_CLI_PATH="$<TARGET_FILE:archimedes>")
 add_dependencies(batch_test archimedes)
+
+archimedes_test(robot_test unit/robot_test.cc)
+target_link_libraries(robot_test PRIVATE archimedes::robot archimedes::datasets)
+target_compile_definitions(robot_test PRIVATE ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(robot_test archimedes)

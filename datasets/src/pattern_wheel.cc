@@ -161,6 +161,26 @@ vacuum grip_minimum = 0 cm (this is irrelevant for vacuum grippers)
 vacuum grip_maximum = 100 cm (this is irrelevant for vacuum grippers)
 )";
 
+// Where things are in the cell (inches): the fixture, the first tray slot, the inverter.
+constexpr const char* kLocations = R"(# pattern wheel cell locations (inches, degrees): NAME x y z [theta]
+fixture   12.0  0.0  1.0
+tray       0.0  8.0  0.5
+inverter  16.0  6.0  2.5  90
+)";
+// How each part is held: pins, spacers and the shaft across their diameters with the parallel
+// jaw gripper; the disks and rings with the vacuum gripper, off their holes.
+constexpr const char* kGrasps = R"(# pattern wheel grasps: PART parallel_jaw WIDTH | PART vacuum [DX DY] (inches)
+alpin      parallel_jaw 0.063
+unpin      parallel_jaw 0.063
+hipin      parallel_jaw 0.063
+spacer     parallel_jaw 0.100
+shaft      parallel_jaw 0.125
+a2         vacuum 0.19 0.0
+a3         vacuum 0.19 0.0
+1lockring  vacuum 0.19 0.0
+1elgearing vacuum 0.15 0.0
+)";
+
 }  // namespace
 
 std::mutex& StepWriterMutex() {
@@ -235,6 +255,8 @@ GeneratedAssembly GeneratePatternWheel(const fs::path& dir) {
   WriteText(dir / "pattern_wheel.asm", top);
   WriteText(dir / "pattern_wheel.anf", kTopAnf);
   WriteText(dir / "pattern_wheel.workcell", kWorkcell);
+  WriteText(dir / "pattern_wheel.locations", kLocations);
+  WriteText(dir / "pattern_wheel.grasps", kGrasps);
 
   return GeneratedAssembly{dir / "pattern_wheel.asm", 13,
                            {"a2_01", "alpin_02", "alpin_03", "alpin_04", "unpin_05", "hipin_06",

@@ -7,6 +7,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <cstdio>
 #include <map>
 
@@ -14,6 +16,9 @@
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/pipelines/family.h"
 #include "archimedes/pipelines/plan.h"
+#include "archimedes/io/declaration_files.h"
+#include "archimedes/outputs/atomic_file.h"
+#include "archimedes/robot/program.h"
 
 namespace {
 
@@ -257,6 +262,21 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   family_cmd->add_flag("--in-process", family_in_process, "plan in this process only (as for batch)");
 
+  std::string program_dir, program_workcell, program_locations, program_grasps, program_target = "vplus",
+      program_out;
+  CLI::App* program_cmd = app.add_subcommand(
+      "program", "Translate DIR's plan (from plan) into a robot program: calls of the task library, "
+                 "as V+ source or a JSON task list.");
+  program_cmd->add_option("DIR", program_dir, "an output directory of archimedes plan")->required()->check(CLI::ExistingDirectory);
+  program_cmd->add_option("--workcell", program_workcell, "the workcell file (grippers and their ranges)")
+      ->required()->check(CLI::ExistingFile);
+  program_cmd->add_option("--locations", program_locations, "named cell locations: NAME x y z [theta]")
+      ->required()->check(CLI::ExistingFile);
+  program_cmd->add_option("--grasps", program_grasps, "grasps: PART parallel_jaw WIDTH | PART vacuum [DX DY]")
+      ->required()->check(CLI::ExistingFile);
+  program_cmd->add_option("--target", program_target, "vplus or json")->capture_default_str()->check(CLI::IsMember({"vplus", "json"}));
+  program_cmd->add_option("--out", program_out, "output file (default: DIR/program.v2 or DIR/program.json)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -346,6 +366,37 @@ int main(int argc, char** argv) {
         if (!row.ok()) fmt::print("  failed     {}: {}\n", row.id, row.error);
       }
       fmt::print("  wrote      {}, {}\n", outcome.batch_h5.string(), outcome.batch_html.string());
+    }
+    if (program_cmd->parsed()) {
+      namespace rb = archimedes::robot;
+      const std::filesystem::path dir = program_dir;
+      const archimedes::ResultSummary result = archimedes::ReadResultSummary(dir / "result.h5");
+      std::ifstream plan_in(dir / "plan.txt");
+      if (!plan_in) throw archimedes::InputError((dir / "plan.txt").string(), 0, "no plan.txt (run archimedes plan first)");
+      const std::string plan_text((std::istreambuf_iterator<char>(plan_in)), std::istreambuf_iterator<char>());
+      archimedes::Units units;
+      units.name = result.units;
+      const archimedes::Workcell cell = archimedes::io::ReadWorkcellFile(program_workcell, units);
+      const rb::LocationTable locations = rb::ReadLocations(program_locations);
+      const rb::GraspTable grasps = rb::ReadGrasps(program_grasps);
+      rb::ProgramInput program;
+      program.units = result.units;
+      program.plan_file = (dir / "plan.txt").string();
+      for (std::size_t i = 0; i < result.names.size(); ++i) program.parts.push_back({result.names[i], result.bounds[i]});
+      program.workcell = &cell;
+      program.locations = &locations;
+      program.grasps = &grasps;
+      const auto steps = rb::ParsePlanText(plan_text, program.plan_file);
+      const auto calls = rb::TranslatePlan(steps, program);
+      const bool json = program_target == "json";
+      const std::filesystem::path out = program_out.empty() ? dir / (json ? "program.json" : "program.v2") : std::filesystem::path(program_out);
+      archimedes::WriteFileAtomically(out, json ? rb::EmitJson(calls, program, archimedes::pipelines::ToolVersion())
+                                                : rb::EmitVPlus(calls, program, archimedes::pipelines::ToolVersion()));
+      std::map<std::string, int> by_routine;
+      for (const auto& c : calls) ++by_routine[c.routine];
+      std::string counts;
+      for (const auto& [r, n] : by_routine) counts += fmt::format(" {} x{}", r, n);
+      fmt::print("archimedes program: {} plan steps -> {} calls:{}\n  wrote      {}\n", steps.size(), calls.size(), counts, out.string());
     }
     if (family_cmd->parsed()) {
       namespace pl = archimedes::pipelines;

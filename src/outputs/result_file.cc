@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 
+#include "archimedes/core/error.h"
 #include "archimedes/outputs/batch_file.h"
 #include "archimedes/planning/plan_text.h"
 
@@ -472,6 +473,45 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
     std::filesystem::remove(temporary, ignored);
     throw;
   }
+}
+
+ResultSummary ReadResultSummary(const std::filesystem::path& path) {
+  H5::Exception::dontPrint();
+  ResultSummary out;
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path.string(), 0, "no such result file (run archimedes plan first)");
+  try {
+    H5::H5File file(path.string(), H5F_ACC_RDONLY);
+    H5::Group root = file.openGroup("/");
+    auto text = [&](const char* name) {
+      H5::Attribute a = root.openAttribute(name);
+      std::string v;
+      a.read(a.getStrType(), v);
+      return v;
+    };
+    if (text("format") != "archimedes-result") throw InputError(path.string(), 0, "not an archimedes result file");
+    out.input = text("input");
+    out.units = text("units");
+    H5::DataSet names = file.openDataSet("/parts/name");
+    hsize_t n = 0;
+    names.getSpace().getSimpleExtentDims(&n);
+    std::vector<char*> raw(n);
+    if (n) names.read(raw.data(), VariableString());
+    for (char* s : raw) {
+      out.names.emplace_back(s ? s : "");
+      free(s);
+    }
+    std::vector<double> b(n * 6);
+    if (n) file.openDataSet("/parts/bounds").read(b.data(), H5::PredType::NATIVE_DOUBLE);
+    for (hsize_t i = 0; i < n; ++i) {
+      Bounds box;
+      box.min = Vec3(b[6 * i], b[6 * i + 1], b[6 * i + 2]);
+      box.max = Vec3(b[6 * i + 3], b[6 * i + 4], b[6 * i + 5]);
+      out.bounds.push_back(box);
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError(path.string(), 0, fmt::format("cannot read the result file: {}", e.getDetailMsg()));
+  }
+  return out;
 }
 
 }  // namespace archimedes

@@ -29,6 +29,15 @@ struct ResultHeader {
 
 inline constexpr int kResultFormatVersion = 1;
 
+// What a robot program needs back from a result.h5: the parts and the run's unit.
+struct ResultSummary {
+  std::string input, units;
+  std::vector<std::string> names;
+  std::vector<Bounds> bounds;
+};
+// Throws InputError naming the file when it is missing or not an Archimedes result.
+ResultSummary ReadResultSummary(const std::filesystem::path& path);
+
 class ResultFileWriter {
  public:
   // Creates the temporary file next to `path`. Throws std::runtime_error on I/O failure.

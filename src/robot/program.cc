@@ -1,0 +1,337 @@
+#include "archimedes/robot/program.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "archimedes/robot/task_library.h"
+
+namespace archimedes::robot {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::pair<int, std::vector<std::string>>> TokenLines(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), 0, "cannot read the file");
+  std::vector<std::pair<int, std::vector<std::string>>> out;
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (const std::size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream tokens(line);
+    std::vector<std::string> t;
+    for (std::string s; tokens >> s;) t.push_back(s);
+    if (!t.empty()) out.push_back({number, std::move(t)});
+  }
+  return out;
+}
+
+double Number(const std::string& token, const std::string& file, int line, const char* what) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(token, &used);
+    if (used == token.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(file, line, fmt::format("{} must be a finite number, not '{}'", what, token));
+}
+
+std::string BareName(const std::string& instance) {
+  static const std::regex kNumbered("(.*)_[0-9]+");
+  std::smatch m;
+  return std::regex_match(instance, m, kNumbered) ? m[1].str() : instance;
+}
+
+std::string Num(double v) { return fmt::format("{:.4f}", v + 0.0); }
+std::string Trans(const Vec3& p, double theta) {
+  // Tool pointing down (pitch 180), turned by theta about z.
+  return fmt::format("TRANS({}, {}, {}, 0, 180, {})", Num(p.x()), Num(p.y()), Num(p.z()), Num(theta));
+}
+std::string Quoted(const std::string& s) { return '"' + s + '"'; }
+
+Vec3 InOrientation(const Vec3& v, bool inverted) { return inverted ? Vec3(v.x(), -v.y(), -v.z()) : v; }
+
+}  // namespace
+
+const Location* LocationTable::Find(const std::string& name) const {
+  for (const Location& l : entries) {
+    if (l.name == name) return &l;
+  }
+  return nullptr;
+}
+
+LocationTable ReadLocations(const fs::path& path) {
+  LocationTable table;
+  table.file = path.string();
+  for (const auto& [line, t] : TokenLines(path)) {
+    if (t.size() != 4 && t.size() != 5) {
+      throw InputError(table.file, line, "a location is NAME x y z [theta]");
+    }
+    Location l;
+    l.name = t[0];
+    l.at = Vec3(Number(t[1], table.file, line, "x"), Number(t[2], table.file, line, "y"),
+                Number(t[3], table.file, line, "z"));
+    if (t.size() == 5) l.theta = Number(t[4], table.file, line, "theta");
+    l.where = SourceLocation{table.file, line};
+    if (table.Find(l.name)) throw InputError(table.file, line, fmt::format("location '{}' is given twice", l.name));
+    table.entries.push_back(std::move(l));
+  }
+  return table;
+}
+
+const Grasp* GraspTable::Find(const std::string& instance) const {
+  for (const Grasp& g : entries) {
+    if (g.part == instance) return &g;
+  }
+  const std::string bare = BareName(instance);
+  for (const Grasp& g : entries) {
+    if (g.part == bare) return &g;
+  }
+  return nullptr;
+}
+
+GraspTable ReadGrasps(const fs::path& path) {
+  GraspTable table;
+  table.file = path.string();
+  for (const auto& [line, t] : TokenLines(path)) {
+    Grasp g;
+    if (t.size() < 2) throw InputError(table.file, line, "a grasp is PART parallel_jaw WIDTH or PART vacuum [DX DY]");
+    g.part = t[0];
+    g.gripper = t[1];
+    g.where = SourceLocation{table.file, line};
+    if (g.gripper == "vacuum") {
+      if (t.size() != 2 && t.size() != 4) throw InputError(table.file, line, "a vacuum grasp is PART vacuum [DX DY]");
+      if (t.size() == 4) g.offset = Vec3(Number(t[2], table.file, line, "DX"), Number(t[3], table.file, line, "DY"), 0);
+    } else {
+      if (t.size() != 3) throw InputError(table.file, line, fmt::format("a {} grasp is PART {} WIDTH", g.gripper, g.gripper));
+      g.width = Number(t[2], table.file, line, "WIDTH");
+      if (g.width <= 0) throw InputError(table.file, line, "the grasp width must be positive");
+    }
+    table.entries.push_back(std::move(g));
+  }
+  return table;
+}
+
+const char* CellStateName(CellState state) {
+  switch (state) {
+    case CellState::kPlace: return "place";
+    case CellState::kWeld: return "weld";
+    case CellState::kFlip: return "flip";
+  }
+  return "?";
+}
+
+CellState NextState(CellState /*state*/, PlanVerb verb) {
+  // Figure 4: every state reacts to every verb; the verb decides the next state.
+  switch (verb) {
+    case PlanVerb::kMate: return CellState::kPlace;
+    case PlanVerb::kWeld: return CellState::kWeld;
+    case PlanVerb::kInvert: return CellState::kFlip;
+  }
+  return CellState::kPlace;
+}
+
+std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::string& file) {
+  static const std::regex kMate(R"(\(mate (.+) with (.+) by \(([^,]+), ([^,]+), ([^)]+)\)(?: using (\S+))?\))");
+  static const std::regex kWeld(R"(\(weld (\S+) to (\S+) at ([^,]+), ([^,]+), ([^)]+)\))");
+  static const std::regex kInvert(R"(\(invert SubAssemblySet: (.+)\))");
+  std::vector<PlanOperation> plan;
+  std::istringstream in(text);
+  int number = 0;
+  auto split = [](const std::string& s) {
+    std::istringstream t(s);
+    std::vector<std::string> out;
+    for (std::string w; t >> w;) out.push_back(w);
+    return out;
+  };
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    PlanOperation op;
+    op.text = line;
+    op.line = number;
+    std::smatch m;
+    if (std::regex_match(line, m, kMate)) {
+      op.verb = PlanVerb::kMate;
+      std::string moving = m[1].str();
+      if (moving.starts_with("SubAssemblySet: ")) moving = moving.substr(16);
+      op.moving = split(moving);
+      op.direction = Vec3(Number(m[3], file, number, "x"), Number(m[4], file, number, "y"), Number(m[5], file, number, "z"));
+      op.gripper = m[6].matched ? m[6].str() : "";
+    } else if (std::regex_match(line, m, kWeld)) {
+      op.verb = PlanVerb::kWeld;
+      op.weld_part = m[1];
+      op.weld_other = m[2];
+      op.point = Vec3(Number(m[3], file, number, "x"), Number(m[4], file, number, "y"), Number(m[5], file, number, "z"));
+    } else if (std::regex_match(line, m, kInvert)) {
+      op.verb = PlanVerb::kInvert;
+      op.moving = split(m[1]);
+    } else {
+      throw InputError(file, number, fmt::format("not a plan step (mate, weld or invert): '{}'", line));
+    }
+    plan.push_back(std::move(op));
+  }
+  if (plan.empty()) throw InputError(file, 0, "the plan has no steps (no plan exists for this assembly?)");
+  return plan;
+}
+
+std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, const ProgramInput& in) {
+  const LocationTable& locations = *in.locations;
+  const GraspTable& grasps = *in.grasps;
+  auto location = [&](const std::string& name, const PlanOperation& op) -> const Location& {
+    if (const Location* l = locations.Find(name)) return *l;
+    throw InputError(locations.file, 0,
+                     fmt::format("no location '{}' (needed by {}:{}: {})", name, in.plan_file, op.line, op.text));
+  };
+  std::map<std::string, const PartPose*> part;
+  Bounds all;
+  for (const PartPose& p : in.parts) {
+    part[p.name] = &p;
+    all.Extend(p.bounds);
+  }
+  auto pose = [&](const std::string& name, const PlanOperation& op) -> const PartPose& {
+    const auto it = part.find(name);
+    if (it == part.end()) {
+      throw InputError(in.plan_file, op.line, fmt::format("the plan names '{}', which is not a part of the assembly", name));
+    }
+    return *it->second;
+  };
+  // Parts in order of use, for their tray slots.
+  std::vector<std::string> order;
+  double pitch = 0;
+  for (const PlanOperation& op : plan) {
+    if (op.verb != PlanVerb::kMate) continue;
+    for (const std::string& n : op.moving) {
+      if (std::find(order.begin(), order.end(), n) == order.end()) order.push_back(n);
+      const Vec3 size = pose(n, op).bounds.size();
+      pitch = std::max(pitch, 1.5 * std::max(size.x(), size.y()));
+    }
+  }
+  const double height = all.size().z();
+
+  std::vector<TaskCall> calls;
+  CellState state = CellState::kPlace;
+  // Plans end with the product upright, so an odd number of inversions means it starts
+  // inverted (plan text gives no starting orientation).
+  bool inverted = std::count_if(plan.begin(), plan.end(), [](const PlanOperation& op) {
+                    return op.verb == PlanVerb::kInvert;
+                  }) % 2 == 1;
+  std::string gripper = "none";
+  std::vector<std::string> present;
+  for (const PlanOperation& op : plan) {
+    state = NextState(state, op.verb);
+    if (op.verb == PlanVerb::kMate) {
+      const PartPose& moving = pose(op.moving.front(), op);
+      const Grasp* grasp = grasps.Find(moving.name);
+      if (!grasp) {
+        throw InputError(grasps.file, 0, fmt::format("no grasp for part '{}' (placed at {}:{})", moving.name, in.plan_file, op.line));
+      }
+      if (!op.gripper.empty() && grasp->gripper != op.gripper) {
+        throw InputError(grasp->where, fmt::format("part '{}' is grasped with '{}' here but the plan uses '{}' ({}:{})",
+                                                   moving.name, grasp->gripper, op.gripper, in.plan_file, op.line));
+      }
+      if (grasp->gripper != "vacuum" && in.workcell) {
+        const WorkcellEntry* low = in.workcell->Find(grasp->gripper, "grip_minimum");
+        const WorkcellEntry* high = in.workcell->Find(grasp->gripper, "grip_maximum");
+        const double lo = low && low->length ? *low->length : 0.0;
+        const double hi = high && high->length ? *high->length : std::numeric_limits<double>::infinity();
+        if (grasp->width < lo || grasp->width > hi) {
+          throw InputError(grasp->where,
+                           fmt::format("part '{}' needs a grasp {} {} wide, outside {}'s range {} to {} {} ({})",
+                                       moving.name, Num(grasp->width), in.units, grasp->gripper, Num(lo), Num(hi),
+                                       in.units, high ? high->where.ToString() : in.workcell->file));
+        }
+      }
+      if (grasp->gripper != gripper) {
+        calls.push_back({"tool.change", {{"from", Quoted(gripper)}, {"to", Quoted(grasp->gripper)}}, state,
+                         fmt::format("{} -> {}", gripper, grasp->gripper)});
+        gripper = grasp->gripper;
+      }
+      // Where the part goes: its centre over the fixture, its top as the cell holds it.
+      Bounds unit;
+      for (const std::string& n : op.moving) unit.Extend(pose(n, op).bounds);
+      const Vec3 c = ((unit.min + unit.max) / 2);
+      const Vec3 top = InOrientation(Vec3(c.x(), c.y(), inverted ? unit.min.z() : unit.max.z()), inverted);
+      const Location& fixture = location("fixture", op);
+      const Vec3 place = fixture.at + top;
+      const std::size_t slot = std::find(order.begin(), order.end(), moving.name) - order.begin();
+      const Location* own = locations.Find("tray." + moving.name);
+      const Vec3 pick = own ? own->at : location("tray", op).at + Vec3(pitch * slot, 0, unit.size().z());
+      const std::string clearance = Num(height + unit.size().z());
+      if (grasp->gripper == "vacuum") {
+        calls.push_back({"vac.pick.place",
+                         {{"pick", Trans(pick, 0)}, {"place", Trans(place, fixture.theta)}, {"approach", clearance},
+                          {"depart", clearance}, {"offset.x", Num(grasp->offset.x())}, {"offset.y", Num(grasp->offset.y())}},
+                         state, op.text});
+      } else {
+        calls.push_back({"pj.pick.place",
+                         {{"pick", Trans(pick, 0)}, {"place", Trans(place, fixture.theta)}, {"approach", clearance},
+                          {"depart", clearance}, {"width", Num(grasp->width)}},
+                         state, op.text});
+      }
+      present.insert(present.end(), op.moving.begin(), op.moving.end());
+    } else if (op.verb == PlanVerb::kWeld) {
+      const Location& fixture = location("fixture", op);
+      calls.push_back({"weld", {{"tool", Quoted("laser")}, {"at", Trans(fixture.at + op.point, fixture.theta)}}, state, op.text});
+    } else {
+      const Location& inverter = location("inverter", op);
+      Bounds unit;
+      for (const std::string& n : op.moving) unit.Extend(pose(n, op).bounds);
+      const Vec3 c = InOrientation(((unit.min + unit.max) / 2), inverted);
+      calls.push_back({"invert", {{"x.off", Num(c.x())}, {"y.off", Num(c.y())}, {"theta.off", Num(inverter.theta)}}, state, op.text});
+      inverted = !inverted;
+    }
+  }
+  return calls;
+}
+
+std::string EmitVPlus(const std::vector<TaskCall>& calls, const ProgramInput& in, const std::string& tool_version) {
+  std::string out = fmt::format(".PROGRAM {}()\n", in.name);
+  out += fmt::format("; Generated by archimedes {} from {}.\n", tool_version, fs::path(in.plan_file).filename().string());
+  out += fmt::format("; Lengths in {}, angles in degrees; locations are TRANS(x, y, z, yaw, pitch, roll).\n", in.units);
+  out += "; Task library:";
+  for (const TaskRoutine& r : TaskLibrary()) out += " " + r.name;
+  out += "\n";
+  CellState state = CellState::kPlace;
+  bool first = true;
+  for (const TaskCall& c : calls) {
+    if (first || c.state != state) out += fmt::format("    ; state: {}\n", CellStateName(c.state));
+    first = false;
+    state = c.state;
+    const TaskRoutine& r = Routine(c.routine);
+    std::vector<std::string> values;
+    for (const std::string& p : r.parameters) {
+      const auto it = std::find_if(c.arguments.begin(), c.arguments.end(), [&](const auto& a) { return a.first == p; });
+      values.push_back(it == c.arguments.end() ? "0" : it->second);
+    }
+    if (!c.comment.empty()) out += fmt::format("    ; {}\n", c.comment);
+    out += fmt::format("    CALL {}({})\n", c.routine, fmt::join(values, ", "));
+  }
+  out += ".END\n";
+  return out;
+}
+
+std::string EmitJson(const std::vector<TaskCall>& calls, const ProgramInput& in, const std::string& tool_version) {
+  nlohmann::ordered_json doc;
+  doc["format"] = "archimedes-task-list";
+  doc["tool_version"] = tool_version;
+  doc["plan"] = in.plan_file;
+  doc["units"] = in.units;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const TaskCall& c : calls) {
+    nlohmann::ordered_json args;
+    for (const auto& [k, v] : c.arguments) args[k] = v;
+    list.push_back({{"routine", c.routine}, {"state", CellStateName(c.state)}, {"arguments", args}, {"step", c.comment}});
+  }
+  doc["calls"] = std::move(list);
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace archimedes::robot

@@ -1,0 +1,34 @@
+#include "archimedes/robot/task_library.h"
+
+#include <stdexcept>
+
+namespace archimedes::robot {
+
+const std::vector<TaskRoutine>& TaskLibrary() {
+  static const std::vector<TaskRoutine> kLibrary = {
+      {"pj.pick.place",
+       {"pick", "place", "approach", "depart", "width"},
+       "parallel-jaw pick and place: above `pick` at `approach`, guarded move down, close the "
+       "jaws to `width`, up to `depart`, joint move above `place`, guarded move down, release"},
+      {"vac.pick.place",
+       {"pick", "place", "approach", "depart", "offset.x", "offset.y"},
+       "vacuum pick and place, as pj.pick.place, with the suction cup at the grasp offset "
+       "from the part's centre (so that it is not put on a hole)"},
+      {"invert",
+       {"x.off", "y.off", "theta.off"},
+       "present the subassembly on the fixture to the inverter with these offsets from the "
+       "centre of its jaws, turn it over (180 degrees about x), return it to the fixture"},
+      {"tool.change", {"from", "to"}, "change the gripper on the quick-change wrist"},
+      {"weld", {"tool", "at"}, "a joining operation with `tool` at location `at`"},
+  };
+  return kLibrary;
+}
+
+const TaskRoutine& Routine(const std::string& name) {
+  for (const TaskRoutine& r : TaskLibrary()) {
+    if (r.name == name) return r;
+  }
+  throw std::out_of_range("no task routine named " + name);
+}
+
+}  // namespace archimedes::robot

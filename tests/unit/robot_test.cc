@@ -1,0 +1,124 @@
+// From plan to robot program: the seed's cell state machine, reading plans back, the
+// pattern wheel's V+ program against a reviewed golden file, and the errors a user meets.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "archimedes/datasets/generators.h"
+#include "archimedes/robot/program.h"
+#include "archimedes/robot/task_library.h"
+#include "test_support.h"
+
+namespace archimedes::robot {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(CellStateMachine, EveryTransition) {
+  // Figure 4 of the seed: the verb decides the next state, from any state.
+  for (CellState from : {CellState::kPlace, CellState::kWeld, CellState::kFlip}) {
+    EXPECT_EQ(NextState(from, PlanVerb::kMate), CellState::kPlace) << CellStateName(from);
+    EXPECT_EQ(NextState(from, PlanVerb::kWeld), CellState::kWeld) << CellStateName(from);
+    EXPECT_EQ(NextState(from, PlanVerb::kInvert), CellState::kFlip) << CellStateName(from);
+  }
+  EXPECT_STREQ(CellStateName(CellState::kFlip), "flip");
+}
+
+TEST(PlanText, ReadsTheSeedsFormatBack) {
+  const std::vector<PlanOperation> plan = ParsePlanText(
+      "(mate alpin_02 with fixture by (0, 0, -1) using parallel_jaw)\n"
+      "(mate a2_01 with hipin_06 alpin_02 by (0, 0, -1) using vacuum)\n"
+      "(weld a2_01 to alpin_02 at 0.3365, -0, -0)\n"
+      "(invert SubAssemblySet: a2_01 alpin_02)\n"
+      "(mate SubAssemblySet: p0 p1 with p3 by (0, -1, 0))\n",
+      "plan.txt");
+  ASSERT_EQ(plan.size(), 5u);
+  EXPECT_EQ(plan[0].verb, PlanVerb::kMate);
+  EXPECT_EQ(plan[0].moving, std::vector<std::string>{"alpin_02"});
+  EXPECT_EQ(plan[1].gripper, "vacuum");
+  EXPECT_EQ(plan[2].verb, PlanVerb::kWeld);
+  EXPECT_EQ(plan[2].weld_other, "alpin_02");
+  EXPECT_DOUBLE_EQ(plan[2].point.x(), 0.3365);
+  EXPECT_EQ(plan[3].verb, PlanVerb::kInvert);
+  EXPECT_EQ(plan[3].moving, (std::vector<std::string>{"a2_01", "alpin_02"}));
+  EXPECT_EQ(plan[4].moving, (std::vector<std::string>{"p0", "p1"}));
+  EXPECT_EQ(plan[4].gripper, "");
+  EXPECT_EQ(plan[4].direction, Vec3(0, -1, 0));
+  EXPECT_NE(testing::InputErrorOf([] { ParsePlanText("(mate a with b by (0, 0, -1))\n(place x)\n", "p.txt"); })
+                .find("p.txt:2: not a plan step"),
+            std::string::npos);
+}
+
+TEST(TaskLibrary, OneTableOfSignatures) {
+  EXPECT_EQ(Routine("pj.pick.place").parameters,
+            (std::vector<std::string>{"pick", "place", "approach", "depart", "width"}));
+  EXPECT_EQ(Routine("vac.pick.place").parameters.back(), "offset.y");
+  EXPECT_EQ(Routine("invert").parameters, (std::vector<std::string>{"x.off", "y.off", "theta.off"}));
+  EXPECT_THROW(Routine("teleport"), std::out_of_range);
+}
+
+class PatternWheelProgram : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    datasets::GeneratePatternWheel(dir_ / "in");
+    const auto r = testing::RunCli({"plan", (dir_ / "in" / "pattern_wheel.asm").string(), "--out", (dir_ / "plan").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  testing::CommandResult Program(const fs::path& grasps, const fs::path& locations, const std::string& target = "vplus") {
+    return testing::RunCli({"program", (dir_ / "plan").string(), "--workcell", (dir_ / "in" / "pattern_wheel.workcell").string(),
+                            "--locations", locations.string(), "--grasps", grasps.string(), "--target", target});
+  }
+  fs::path In(const std::string& name) const { return dir_ / "in" / name; }
+  testing::ScratchDir dir_;
+};
+
+TEST_F(PatternWheelProgram, VPlusEqualsTheReviewedGoldenFile) {
+  const auto r = Program(In("pattern_wheel.grasps"), In("pattern_wheel.locations"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("30 plan steps -> 34 calls: invert x1 pj.pick.place x9 tool.change x4 vac.pick.place x4 weld x16"),
+            std::string::npos)
+      << r.output;
+  const std::string golden = ReadText(fs::path(ARCHIMEDES_SOURCE_DIR) / "tests" / "golden" / "pattern_wheel.v2");
+  EXPECT_EQ(ReadText(dir_ / "plan" / "program.v2"), golden);
+  const auto json = Program(In("pattern_wheel.grasps"), In("pattern_wheel.locations"), "json");
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const std::string tasks = ReadText(dir_ / "plan" / "program.json");
+  EXPECT_NE(tasks.find("\"routine\": \"invert\""), std::string::npos);
+  EXPECT_NE(tasks.find("\"state\": \"flip\""), std::string::npos);
+}
+
+TEST_F(PatternWheelProgram, ErrorsNameTheFileAndLine) {
+  // A part with no grasp.
+  std::string grasps = ReadText(In("pattern_wheel.grasps"));
+  testing::WriteFile(dir_ / "no_shaft.grasps", grasps.substr(0, grasps.find("shaft")) + grasps.substr(grasps.find("a2 ")));
+  auto r = Program(dir_ / "no_shaft.grasps", In("pattern_wheel.locations"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no_shaft.grasps: no grasp for part 'shaft_13'"), std::string::npos) << r.output;
+  // A grasp wider than the gripper opens (7.1 cm = 2.795 in).
+  testing::WriteFile(dir_ / "wide.grasps", grasps + "shaft_13 parallel_jaw 3.0\n");
+  r = Program(dir_ / "wide.grasps", In("pattern_wheel.locations"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("wide.grasps:11: part 'shaft_13' needs a grasp 3.0000 inch wide, outside parallel_jaw's range 0.0591 to 2.7953 inch"),
+            std::string::npos)
+      << r.output;
+  // A location that is missing.
+  testing::WriteFile(dir_ / "no_inverter.locations", "fixture 12 0 1\ntray 0 8 0.5\n");
+  r = Program(In("pattern_wheel.grasps"), dir_ / "no_inverter.locations");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no_inverter.locations: no location 'inverter' (needed by"), std::string::npos) << r.output;
+  testing::WriteFile(dir_ / "bad.locations", "fixture 12 0\n");
+  r = Program(In("pattern_wheel.grasps"), dir_ / "bad.locations");
+  EXPECT_NE(r.output.find("bad.locations:1: a location is NAME x y z [theta]"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace archimedes::robot
