@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "archimedes/blocking/removability.h"
+#include "archimedes/blocking/tool_access.h"
 #include "archimedes/checks/validate.h"
 #include "archimedes/datasets/generators.h"
 #include "archimedes/datasets/primitives.h"
@@ -539,6 +540,35 @@ TEST(RasterAgainstRays, As1AndThePuzzles) {
     EXPECT_EQ(agreement.disagreements, 0) << input;
     RecordProperty(input.filename().string(), fmt::format("{} blocked, {} free, {} ambiguous",
                                                           agreement.blocked, agreement.free, agreement.ambiguous));
+  }
+}
+
+}  // namespace
+}  // namespace archimedes
+
+namespace archimedes {
+namespace {
+
+TEST(ToolAccess, ARayOrASweptCylinderOfTheToolsRadius) {
+  // A weld on top of a plate at x = 0.5, approached from above; a post stands 0.3 away.
+  Assembly a = MakeAssembly({MakePart("plate", BoxMesh(Vec3(-2, -2, -0.2), Vec3(2, 2, 0))),
+                             MakePart("post", BoxMesh(Vec3(0.8, -0.2, 0), Vec3(1.2, 0.2, 3))),
+                             MakePart("lid", BoxMesh(Vec3(-2, -2, 5), Vec3(2, 2, 5.2)))});
+  a.declarations.tools.push_back(ResolvedTool{"laser", 0, 1, Vec3(0.5, 0, 0), Vec3(0, 0, -1), {}});
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
+  // A ray: only the lid, far above, is in the way.
+  std::vector<ToolAccess> access = ComputeToolAccess(a, scenes, 1e-3);
+  ASSERT_EQ(access.size(), 1u);
+  EXPECT_EQ(access[0].occluders, std::vector<int>{2});
+  EXPECT_EQ(access[0].radius, 0.0);
+  // A tool of radius 0.4 sweeps into the post as well; one of 0.2 does not.
+  for (const auto& [radius, expected] : {std::pair{0.4, std::vector<int>{1, 2}}, std::pair{0.2, std::vector<int>{2}}}) {
+    a.workcell.entries = {WorkcellEntry{"laser", "radius", "", radius, "in", radius, "", {}}};
+    access = ComputeToolAccess(a, scenes, 1e-3);
+    EXPECT_EQ(access[0].radius, radius);
+    EXPECT_EQ(access[0].occluders, expected) << "radius " << radius;
   }
 }
 
