@@ -2,11 +2,13 @@
 // pattern wheel's V+ program against a reviewed golden file, and the errors a user meets.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "archimedes/datasets/generators.h"
+#include "archimedes/robot/grasp_finder.h"
 #include "archimedes/robot/program.h"
 #include "archimedes/robot/task_library.h"
 #include "test_support.h"
@@ -64,6 +66,74 @@ TEST(TaskLibrary, OneTableOfSignatures) {
   EXPECT_EQ(Routine("vac.pick.place").parameters.back(), "offset.y");
   EXPECT_EQ(Routine("invert").parameters, (std::vector<std::string>{"x.off", "y.off", "theta.off"}));
   EXPECT_THROW(Routine("teleport"), std::out_of_range);
+}
+
+TEST(GraspFinder, BlocksPinsAndRings) {
+  kernels::EmbreeDevice device;
+  const TriangleMesh box = datasets::BoxMesh(Vec3(0, 0, 0), Vec3(1, 2, 3));
+  GraspQuery q;
+  q.part = &box;
+  q.min_width = 0.5;
+  q.max_width = 1.5;
+  q.clearance = 0.05;
+  // Across x (1 wide); across y (2) is beyond the range.
+  std::optional<FoundGrasp> g = FindParallelJawGrasp(q);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->width, 1.0, 1e-9);
+  EXPECT_NEAR(std::abs(g->normal.x()), 1.0, 1e-9);
+  EXPECT_NEAR(g->point.z(), 1.5, 1e-9);
+  q.max_width = 2.5;
+  g = FindParallelJawGrasp(q);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->width, 1.0, 1e-9);  // the larger faces (2 x 3 against 1 x 3) win
+  // A wall just beside the +x face: the jaw cannot come down there; across y it can.
+  const TriangleMesh wall = datasets::BoxMesh(Vec3(1.01, -1, 0), Vec3(1.3, 3, 4));
+  const kernels::TriangleScene wall_scene(device, wall.vertices, wall.triangles);
+  q.obstacles = {&wall_scene};
+  g = FindParallelJawGrasp(q);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->width, 2.0, 1e-9);
+  EXPECT_NEAR(std::abs(g->normal.y()), 1.0, 1e-9);
+  // Too narrow a gripper for either pair.
+  q.obstacles.clear();
+  q.min_width = 0.1;
+  q.max_width = 0.5;
+  EXPECT_FALSE(FindParallelJawGrasp(q));
+
+  // A pin (32-sided cylinder of radius 0.5): opposite facets are parallel, 2 r cos(pi / 32) apart.
+  const TriangleMesh pin = datasets::CylinderMesh(Vec3::Zero(), 0.5, 2.0, 32);
+  GraspQuery p;
+  p.part = &pin;
+  p.min_width = 0.5;
+  p.max_width = 1.5;
+  g = FindParallelJawGrasp(p);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->width, std::cos(M_PI / 32), 1e-9);
+  EXPECT_NEAR(std::abs(g->normal.z()), 0.0, 1e-9);
+
+  // Vacuum: the box's top face; a ring's cup lands on the ring, not in its hole.
+  GraspQuery v;
+  v.part = &box;
+  v.min_face_area = 1.0;
+  g = FindVacuumGrasp(v);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->point.z(), 3.0, 1e-9);
+  EXPECT_NEAR(g->area, 2.0, 1e-9);
+  v.min_face_area = 2.5;
+  EXPECT_FALSE(FindVacuumGrasp(v));
+  const TriangleMesh ring = datasets::VoxelSurfaceMesh({3, 3, 1}, 1.0, Vec3::Zero(), [](int i, int j, int) { return !(i == 1 && j == 1); });
+  GraspQuery r;
+  r.part = &ring;
+  g = FindVacuumGrasp(r);
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->point.z(), 1.0, 1e-9);
+  EXPECT_FALSE(g->point.x() > 1 && g->point.x() < 2 && g->point.y() > 1 && g->point.y() < 2) << g->point.transpose();
+  // Something above the face: no vacuum grasp.
+  const TriangleMesh lid = datasets::BoxMesh(Vec3(-1, -1, 3.5), Vec3(3, 3, 3.6));
+  const kernels::TriangleScene lid_scene(device, lid.vertices, lid.triangles);
+  v.min_face_area = 1.0;
+  v.obstacles = {&lid_scene};
+  EXPECT_FALSE(FindVacuumGrasp(v));
 }
 
 class PatternWheelProgram : public ::testing::Test {

@@ -1,0 +1,39 @@
+// Grasps found from the geometry (seed 5.1.3), for a part in its assembled pose, held from
+// above in the cell's frame:
+//   parallel jaw: two opposed parallel planar faces whose normals are horizontal, a width
+//                 within the gripper's range, and both jaws reachable from above without
+//                 hitting the parts already present (Embree rays);
+//   vacuum:       an upward planar face of sufficient area, the cup on the face itself (not on
+//                 a hole) and nothing above it.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/model/mesh.h"
+
+namespace archimedes::robot {
+
+struct GraspQuery {
+  const TriangleMesh* part = nullptr;                          // cell frame
+  std::vector<const kernels::TriangleScene*> obstacles;        // the parts present
+  double min_width = 0.0, max_width = 1e300;                   // parallel jaw range
+  double min_face_area = 0.0;                                  // vacuum
+  double clearance = 0.0;  // how far outside the faces the jaws must be free
+};
+
+struct FoundGrasp {
+  std::string kind;              // "parallel_jaw" or "vacuum"
+  Vec3 normal = Vec3::Zero();    // jaw axis (horizontal), or the face normal (+z)
+  Vec3 point = Vec3::Zero();     // between the jaws at mid-height, or the cup's centre
+  double width = 0.0;            // jaw opening
+  double area = 0.0;             // of the smaller jaw face, or of the vacuum face
+};
+
+std::optional<FoundGrasp> FindParallelJawGrasp(const GraspQuery& query);
+std::optional<FoundGrasp> FindVacuumGrasp(const GraspQuery& query);
+
+}  // namespace archimedes::robot
