@@ -18,7 +18,10 @@
 #include "archimedes/pipelines/plan.h"
 #include "archimedes/io/declaration_files.h"
 #include "archimedes/outputs/atomic_file.h"
+#include "archimedes/robot/grasp_finder.h"
 #include "archimedes/robot/program.h"
+#include "archimedes/io/assembly_loader.h"
+#include "archimedes/kernels/embree_scene.h"
 
 namespace {
 
@@ -272,8 +275,11 @@ int main(int argc, char** argv) {
       ->required()->check(CLI::ExistingFile);
   program_cmd->add_option("--locations", program_locations, "named cell locations: NAME x y z [theta]")
       ->required()->check(CLI::ExistingFile);
-  program_cmd->add_option("--grasps", program_grasps, "grasps: PART parallel_jaw WIDTH | PART vacuum [DX DY]")
-      ->required()->check(CLI::ExistingFile);
+  program_cmd->add_option("--grasps", program_grasps,
+                          "grasps: a file of PART parallel_jaw WIDTH | PART vacuum [DX DY] lines, or auto "
+                          "(found from the geometry at each step; written to DIR/grasps.auto)")
+      ->required()
+      ->check(CLI::ExistingFile | CLI::IsMember({"auto"}));
   program_cmd->add_option("--target", program_target, "vplus or json")->capture_default_str()->check(CLI::IsMember({"vplus", "json"}));
   program_cmd->add_option("--out", program_out, "output file (default: DIR/program.v2 or DIR/program.json)");
 
@@ -378,7 +384,9 @@ int main(int argc, char** argv) {
       units.name = result.units;
       const archimedes::Workcell cell = archimedes::io::ReadWorkcellFile(program_workcell, units);
       const rb::LocationTable locations = rb::ReadLocations(program_locations);
-      const rb::GraspTable grasps = rb::ReadGrasps(program_grasps);
+      rb::GraspTable grasps;
+      const bool auto_grasps = program_grasps == "auto";
+      if (!auto_grasps) grasps = rb::ReadGrasps(program_grasps);
       rb::ProgramInput program;
       program.units = result.units;
       program.plan_file = (dir / "plan.txt").string();
@@ -387,6 +395,24 @@ int main(int argc, char** argv) {
       program.locations = &locations;
       program.grasps = &grasps;
       const auto steps = rb::ParsePlanText(plan_text, program.plan_file);
+      if (auto_grasps) {
+        // The geometry again, as planned, to find grasps step by step.
+        archimedes::ParallelContext parallel(0);
+        archimedes::io::LoadRequest load;
+        load.input = result.input;
+        const archimedes::Assembly assembly = archimedes::io::LoadAssembly(load, parallel).assembly;
+        std::vector<const archimedes::TriangleMesh*> meshes;
+        for (const auto& part : assembly.parts) meshes.push_back(&part.mesh);
+        archimedes::kernels::EmbreeDevice device;
+        grasps = rb::FindPlanGrasps(steps, result.names, meshes, cell, device, program.plan_file);
+        std::string text = "# grasps found by archimedes program --grasps auto\n";
+        for (const auto& g : grasps.entries) {
+          text += g.gripper == "vacuum" ? fmt::format("{} vacuum {:.4f} {:.4f}\n", g.part, g.offset.x(), g.offset.y())
+                                        : fmt::format("{} {} {:.4f}\n", g.part, g.gripper, g.width);
+        }
+        grasps.file = (dir / "grasps.auto").string();
+        archimedes::WriteFileAtomically(grasps.file, text);
+      }
       const auto calls = rb::TranslatePlan(steps, program);
       const bool json = program_target == "json";
       const std::filesystem::path out = program_out.empty() ? dir / (json ? "program.json" : "program.v2") : std::filesystem::path(program_out);

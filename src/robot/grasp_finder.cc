@@ -1,6 +1,14 @@
 #include "archimedes/robot/grasp_finder.h"
 
+#include <memory>
+
 #include <algorithm>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "archimedes/core/error.h"
+#include "archimedes/robot/program.h"
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -13,7 +21,6 @@ constexpr double kParallel = 0.9962;  // cos 5 degrees
 struct FaceCluster {
   Vec3 normal = Vec3::Zero();  // area-weighted, unit
   double area = 0.0;
-  double offset = 0.0;         // area-weighted mean of centroid . normal
   Vec3 centroid = Vec3::Zero();
   std::vector<std::uint32_t> triangles;
 };
@@ -32,12 +39,11 @@ std::vector<FaceCluster> Clusters(const TriangleMesh& mesh) {
     auto it = std::find_if(clusters.begin(), clusters.end(),
                            [&](const FaceCluster& f) { return f.normal.dot(n) > kParallel; });
     if (it == clusters.end()) {
-      clusters.push_back(FaceCluster{n, 0, 0, Vec3::Zero(), {}});
+      clusters.push_back(FaceCluster{n, 0, Vec3::Zero(), {}});
       it = clusters.end() - 1;
     }
     const double total = it->area + area;
     it->normal = (it->normal * it->area + n * area).normalized();
-    it->offset = (it->offset * it->area + c.dot(n) * area) / total;
     it->centroid = (it->centroid * it->area + c * area) / total;
     it->area = total;
     it->triangles.push_back(t);
@@ -64,7 +70,15 @@ std::optional<FoundGrasp> FindParallelJawGrasp(const GraspQuery& q) {
     for (std::size_t j = 0; j < clusters.size(); ++j) {
       const FaceCluster& g = clusters[j];
       if (j == i || f.normal.dot(g.normal) > -kParallel) continue;
-      const double width = f.offset + g.offset;  // g's offset is along -normal
+      // The jaws touch the outermost points of the two faces along the jaw axis.
+      double outer = -std::numeric_limits<double>::infinity(), inner = std::numeric_limits<double>::infinity();
+      for (std::uint32_t t : f.triangles) {
+        for (std::uint32_t k : q.part->triangles[t]) outer = std::max(outer, q.part->vertices[k].dot(f.normal));
+      }
+      for (std::uint32_t t : g.triangles) {
+        for (std::uint32_t k : q.part->triangles[t]) inner = std::min(inner, q.part->vertices[k].dot(f.normal));
+      }
+      const double width = outer - inner;
       if (width <= 0 || width < q.min_width || width > q.max_width) continue;
       const double area = std::min(f.area, g.area);
       if (best && area <= best->area) continue;
@@ -108,6 +122,66 @@ std::optional<FoundGrasp> FindVacuumGrasp(const GraspQuery& q) {
     best = FoundGrasp{"vacuum", f.normal, cup, 0.0, f.area};
   }
   return best;
+}
+
+GraspTable FindPlanGrasps(const std::vector<PlanOperation>& plan, const std::vector<std::string>& names,
+                          const std::vector<const TriangleMesh*>& meshes, const Workcell& workcell,
+                          const kernels::EmbreeDevice& device, const std::string& plan_file) {
+  // The parts as the cell holds them, upright and inverted (180 degrees about x).
+  std::vector<TriangleMesh> upright, inverted;
+  for (const TriangleMesh* m : meshes) {
+    upright.push_back(*m);
+    TriangleMesh flipped = *m;
+    for (Vec3& v : flipped.vertices) v = Vec3(v.x(), -v.y(), -v.z());  // a rotation: windings stay
+    inverted.push_back(std::move(flipped));
+  }
+  std::vector<std::unique_ptr<kernels::TriangleScene>> scenes[2];
+  for (int o = 0; o < 2; ++o) {
+    for (const TriangleMesh& m : o ? inverted : upright) {
+      scenes[o].push_back(std::make_unique<kernels::TriangleScene>(device, m.vertices, m.triangles));
+    }
+  }
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < names.size(); ++i) index[names[i]] = static_cast<int>(i);
+  bool flipped = std::count_if(plan.begin(), plan.end(), [](const PlanOperation& op) { return op.verb == PlanVerb::kInvert; }) % 2;
+  GraspTable table;
+  table.file = "auto";
+  std::vector<int> present;
+  for (const PlanOperation& op : plan) {
+    if (op.verb == PlanVerb::kInvert) flipped = !flipped;
+    if (op.verb != PlanVerb::kMate) continue;
+    const auto it = index.find(op.moving.front());
+    if (it == index.end()) throw InputError(plan_file, op.line, fmt::format("the plan names '{}', which is not a part", op.moving.front()));
+    const int part = it->second;
+    GraspQuery q;
+    q.part = &(flipped ? inverted : upright)[part];
+    for (int p : present) q.obstacles.push_back(scenes[flipped][p].get());
+    const Bounds b = q.part->bounds();
+    q.clearance = 0.05 * b.diagonal();
+    q.min_face_area = 0.05 * b.size().x() * b.size().y();
+    const WorkcellEntry* low = workcell.Find(op.gripper, "grip_minimum");
+    const WorkcellEntry* high = workcell.Find(op.gripper, "grip_maximum");
+    if (low && low->length) q.min_width = *low->length;
+    if (high && high->length) q.max_width = *high->length;
+    const std::optional<FoundGrasp> found = op.gripper == "vacuum" ? FindVacuumGrasp(q) : FindParallelJawGrasp(q);
+    if (!found) {
+      throw InputError(plan_file, op.line,
+                       fmt::format("no feasible {} grasp for '{}' with the parts present at this step ({})",
+                                   op.gripper.empty() ? "parallel_jaw" : op.gripper, names[part], op.text));
+    }
+    Grasp g;
+    g.part = names[part];
+    g.gripper = op.gripper.empty() ? found->kind : op.gripper;
+    g.width = found->width;
+    const Vec3 centre = (b.min + b.max) / 2;
+    g.offset = Vec3(found->point.x() - centre.x(), found->point.y() - centre.y(), 0);
+    g.where = SourceLocation{plan_file, op.line};
+    table.entries.push_back(std::move(g));
+    for (const std::string& n : op.moving) {
+      if (const auto m = index.find(n); m != index.end()) present.push_back(m->second);
+    }
+  }
+  return table;
 }
 
 }  // namespace archimedes::robot

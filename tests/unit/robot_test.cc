@@ -190,5 +190,25 @@ TEST_F(PatternWheelProgram, ErrorsNameTheFileAndLine) {
   EXPECT_NE(r.output.find("bad.locations:1: a location is NAME x y z [theta]"), std::string::npos) << r.output;
 }
 
+TEST_F(PatternWheelProgram, GraspsFoundFromTheGeometry) {
+  auto r = testing::RunCli({"program", (dir_ / "plan").string(), "--workcell", In("pattern_wheel.workcell").string(),
+                            "--locations", In("pattern_wheel.locations").string(), "--grasps", "auto"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string found = ReadText(dir_ / "plan" / "grasps.auto");
+  // The pins across their 0.063 in diameter; the wheels by vacuum off their centre hole.
+  EXPECT_NE(found.find("alpin_02 parallel_jaw 0.0630\n"), std::string::npos) << found;
+  EXPECT_NE(found.find("shaft_13 parallel_jaw 0.1250\n"), std::string::npos) << found;
+  EXPECT_NE(found.find("a2_01 vacuum "), std::string::npos) << found;
+  EXPECT_NE(ReadText(dir_ / "plan" / "program.v2").find(", 0.0630)"), std::string::npos);  // the jaw width used
+  // A parallel jaw that cannot close below 0.1 in cannot hold a pin.
+  std::string cell = ReadText(In("pattern_wheel.workcell"));
+  cell.replace(cell.find("grip_minimum = .15 cm"), 21, "grip_minimum = .1 inch");
+  testing::WriteFile(dir_ / "wide_jaws.workcell", cell);
+  r = testing::RunCli({"program", (dir_ / "plan").string(), "--workcell", (dir_ / "wide_jaws.workcell").string(),
+                       "--locations", In("pattern_wheel.locations").string(), "--grasps", "auto"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("plan.txt:1: no feasible parallel_jaw grasp for 'alpin_02'"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace archimedes::robot

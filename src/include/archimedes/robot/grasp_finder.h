@@ -14,6 +14,7 @@
 
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/model/mesh.h"
+#include "archimedes/model/workcell.h"
 
 namespace archimedes::robot {
 
@@ -35,5 +36,15 @@ struct FoundGrasp {
 
 std::optional<FoundGrasp> FindParallelJawGrasp(const GraspQuery& query);
 std::optional<FoundGrasp> FindVacuumGrasp(const GraspQuery& query);
+
+// A grasp for every part the plan inserts (`program --grasps auto`): with the plan's gripper,
+// in the orientation the cell holds the product at that step, against the parts present then.
+// Meshes are the parts in assembled pose (product frame), in the order of `names`. Throws
+// InputError naming the plan line when a step has no feasible grasp.
+struct GraspTable;
+struct PlanOperation;
+GraspTable FindPlanGrasps(const std::vector<PlanOperation>& plan, const std::vector<std::string>& names,
+                          const std::vector<const TriangleMesh*>& meshes, const Workcell& workcell,
+                          const kernels::EmbreeDevice& device, const std::string& plan_file);
 
 }  // namespace archimedes::robot
