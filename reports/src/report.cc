@@ -64,6 +64,7 @@ json Steps(const planning::SequenceProblem& problem, const planning::Plan& plan)
         s["moving"] = Members(step.moving);
         s["fixed"] = Members(step.fixed);
         s["insertion"] = Vector(step.fixed.Empty() ? Vec3(0, 0, -1) : step.insertion);
+        s["gripper"] = step.gripper >= 0 ? problem.grippers[step.gripper] : "";
         break;
       case planning::StepKind::kWeld: {
         s["kind"] = "weld";

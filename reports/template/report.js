@@ -134,6 +134,45 @@
   var markerMaterial = new THREE.MeshBasicMaterial({ color: 0xff3b1f });
   var markers = [];
 
+  // ---- the workcell view (seed 2.4.6): tray, fixture, inverter and gripper ----------------
+  var mode = 'flying';
+  var cellGroup = new THREE.Group();
+  cellGroup.visible = false;
+  scene.add(cellGroup);
+  var size = box.isEmpty() ? new THREE.Vector3(1, 1, 1) : box.getSize(new THREE.Vector3());
+  function slab(w, d, h, color) {
+    return new THREE.Mesh(new THREE.BoxBufferGeometry(w, d, h), new THREE.MeshPhongMaterial({ color: color }));
+  }
+  var floorZ = -size.z / 2 - diagonal * 0.02;
+  var fixture = slab(size.x * 1.3 + diagonal * 0.1, size.y * 1.3 + diagonal * 0.1, diagonal * 0.03, 0x8a939c);
+  fixture.position.set(0, 0, floorZ - diagonal * 0.015);
+  cellGroup.add(fixture);
+  var trayOrigin = new THREE.Vector3(-diagonal * 0.9, -diagonal * 1.6, floorZ);
+  // One slot per part, as wide as the widest part.
+  var trayPitch = partObjects.reduce(function (w, o) {
+    var bb = o.mesh.geometry.boundingBox;
+    return bb ? Math.max(w, 1.15 * Math.max(bb.max.x - bb.min.x, bb.max.y - bb.min.y)) : w;
+  }, diagonal * 0.05);
+  var tray = slab(trayPitch * Math.max(N, 1), trayPitch, diagonal * 0.02, 0xc9b38a);
+  tray.position.set(trayOrigin.x + trayPitch * (N - 1) / 2, trayOrigin.y, floorZ - diagonal * 0.01);
+  cellGroup.add(tray);
+  var inverterAt = new THREE.Vector3(diagonal * 1.6, 0, 0);
+  var inverter = slab(diagonal * 0.15, diagonal * 0.5, diagonal * 0.5, 0x5b6770);
+  inverter.position.set(inverterAt.x + diagonal * 0.45, 0, 0);
+  cellGroup.add(inverter);
+  var gripperColors = { vacuum: 0x2f6fdb, parallel_jaw: 0xe07b1f };
+  var gripper = new THREE.Group();
+  var gripperBody = slab(diagonal * 0.06, diagonal * 0.06, diagonal * 0.25, 0x999999);
+  gripperBody.position.z = diagonal * 0.125;
+  gripper.add(gripperBody);
+  cellGroup.add(gripper);
+  var xAxis = new THREE.Vector3(1, 0, 0);
+  var partCentres = data.parts.map(function (p, i) {
+    var g = partObjects[i].mesh.geometry;
+    return g.boundingBox ? g.boundingBox.getCenter(new THREE.Vector3()) : new THREE.Vector3();
+  });
+  function smooth(t) { return t * t * (3 - 2 * t); }
+
   var sequence = null;  // the selected ranked sequence
   var time = 0;
   var playing = false;
@@ -143,6 +182,7 @@
     markers.forEach(function (m) { product.remove(m); });
     markers = [];
     sequence = data.ranked[index] || null;
+    cellPlans = null;
     timeline = names.map(function () { return { first: Infinity, mates: [] }; });
     if (sequence) {
       sequence.steps.forEach(function (s, k) {
@@ -169,6 +209,91 @@
     });
     document.getElementById('sequence-select').value = String(index);
     setTime(sequence ? sequence.steps.length : 0);  // open on the assembled product
+  }
+
+  // Workcell view: parts wait in the tray in order of use, are carried up, over and down onto
+  // the fixture; the product visits the inverter to be turned over.
+  var useOrder = [];
+  var cellPlans = null;
+  function cellPlan() {
+    if (cellPlans) return cellPlans;
+    useOrder = [];
+    sequence.steps.forEach(function (s) {
+      if (s.kind === 'mate') s.moving.forEach(function (p) { if (useOrder.indexOf(p) < 0) useOrder.push(p); });
+    });
+    cellPlans = true;
+    return cellPlans;
+  }
+  function traySlot(p) {
+    var i = Math.max(0, useOrder.indexOf(p));
+    return new THREE.Vector3(trayOrigin.x + trayPitch * i, trayOrigin.y, trayOrigin.z + diagonal * 0.05);
+  }
+  // World position of a part's centre in its final pose, given the product's current turn.
+  function finalWorld(p, angle) {
+    return partCentres[p].clone().add(product.position).applyAxisAngle(xAxis, angle);
+  }
+  function positionCell(k, frac, steps) {
+    cellPlan();
+    var angle = Math.PI * currentTurns(k, frac, steps);
+    partObjects.forEach(function (o, p) {
+      var line = timeline[p];
+      var world = null;
+      if (k < line.first) {
+        world = traySlot(p);
+      } else if (k === line.first && frac < 1) {
+        var from = traySlot(p), to = finalWorld(p, angle);
+        var lift = Math.max(from.z, to.z) + diagonal * 0.6;
+        if (frac < 0.3) world = new THREE.Vector3(from.x, from.y, from.z + (lift - from.z) * smooth(frac / 0.3));
+        else if (frac < 0.7) {
+          var t = smooth((frac - 0.3) / 0.4);
+          world = new THREE.Vector3(from.x + (to.x - from.x) * t, from.y + (to.y - from.y) * t, lift);
+        } else world = new THREE.Vector3(to.x, to.y, lift + (to.z - lift) * smooth((frac - 0.7) / 0.3));
+      }
+      o.holder.visible = true;
+      if (world) {
+        // Into the product's frame (the holder lives there): undo the turn and the centring.
+        var local = world.clone().applyAxisAngle(xAxis, -angle).sub(product.position).sub(partCentres[p]);
+        o.holder.position.copy(local);
+      } else {
+        o.holder.position.set(0, 0, 0);
+      }
+    });
+  }
+  function currentTurns(k, frac, steps) {
+    if (!steps) return 0;
+    var s = sequence.steps[Math.min(k, steps - 1)];
+    var inverted = s.inverted ? 1 : 0;
+    if (k < steps && s.kind === 'invert') return (1 - inverted) + (2 * inverted - 1) * frac;
+    return inverted;
+  }
+  var cellState = 'place', cellGripper = '';
+  function placeCellObjects(k, frac, steps) {
+    var s = k < steps ? sequence.steps[k] : null;
+    // The seed's state machine: the verb decides the state.
+    cellState = !s ? 'done' : s.kind === 'mate' ? 'place' : s.kind === 'weld' ? 'weld' : 'flip';
+    cellGripper = '';
+    for (var i = Math.min(k, steps - 1); i >= 0; i--) {
+      if (sequence.steps[i].kind === 'mate' && sequence.steps[i].gripper) { cellGripper = sequence.steps[i].gripper; break; }
+    }
+    gripperBody.material.color.setHex(gripperColors[cellGripper] || 0x999999);
+    if (s && s.kind === 'invert') {
+      // To the inverter and back.
+      var out = frac < 0.3 ? smooth(frac / 0.3) : frac < 0.7 ? 1 : 1 - smooth((frac - 0.7) / 0.3);
+      pivot.position.copy(inverterAt).multiplyScalar(out);
+    }
+    if (s && s.kind === 'mate') {
+      // The gripper rides on the part it carries.
+      var p = s.moving[0];
+      partObjects[p].holder.updateWorldMatrix(true, false);  // the pose just set, not the last frame's
+      var world = partObjects[p].holder.getWorldPosition(new THREE.Vector3())
+          .add(partCentres[p].clone().applyAxisAngle(xAxis, pivot.rotation.x));
+      var top = world.z + (partObjects[p].mesh.geometry.boundingBox.max.z - partObjects[p].mesh.geometry.boundingBox.min.z) / 2;
+      gripper.position.set(world.x, world.y, top);
+    } else {
+      gripper.position.set(-diagonal * 0.6, diagonal * 0.9, floorZ + diagonal * 0.4);
+    }
+    document.getElementById('cell-state').textContent = 'cell state: ' + cellState + (cellGripper ? ' · gripper: ' + cellGripper : '');
+    report.cellState = cellState;
   }
 
   function setTime(t) {
@@ -198,6 +323,7 @@
       });
       o.holder.position.copy(offset);
     });
+    if (mode === 'workcell' && sequence) positionCell(k, frac, steps);
     // Orientation: the product is shown as the cell holds it at each step; an invert step
     // turns it over about x.
     var turns = 0;
@@ -208,6 +334,8 @@
       else turns = inverted;
     }
     pivot.rotation.x = Math.PI * turns;
+    pivot.position.set(0, 0, 0);
+    if (mode === 'workcell' && sequence) placeCellObjects(k, frac, steps);
     markers.forEach(function (m) {
       m.visible = k > m.userData.step || (k === m.userData.step && frac > 0);
       var pulse = k === m.userData.step ? 1 + 1.5 * Math.sin(Math.PI * frac) : 1;
@@ -310,6 +438,27 @@
     select.appendChild(none);
   }
   select.addEventListener('change', function () { selectSequence(parseInt(select.value, 10)); });
+  function setMode(m) {
+    mode = m;
+    cellGroup.visible = m === 'workcell';
+    document.getElementById('view-mode').value = m;
+    if (m !== 'workcell') document.getElementById('cell-state').textContent = '';
+    if (m === 'workcell') {
+      // Frame the tray, the fixture and the inverter together.
+      var span = Math.max(trayPitch * N, inverterAt.x + diagonal, diagonal * 3);
+      var cx = (trayOrigin.x + Math.max(trayPitch * (N - 1), inverterAt.x)) / 2;
+      controls.target.set(cx, trayOrigin.y / 2, 0);
+      camera.position.set(cx + span * 0.2, trayOrigin.y / 2 - span * 0.9, span * 0.6);
+      camera.far = Math.max(camera.far, span * 20);
+      camera.updateProjectionMatrix();
+    } else {
+      camera.position.set(diagonal * 0.9, -diagonal * 1.2, diagonal * 0.8);
+      controls.target.set(0, 0, 0);
+    }
+    controls.update();
+    setTime(time);
+  }
+  document.getElementById('view-mode').addEventListener('change', function (e) { setMode(e.target.value); });
 
   // ---- liaison graph -------------------------------------------------------------------
   var typeColors = { 'plane-plane': '#1f77b4', 'plane-cylinder': '#2ca02c', 'plane-sphere': '#9467bd', 'cylinder-cylinder': '#ff7f0e', 'other': '#7f7f7f', 'declared fit': '#d62728' };
@@ -403,6 +552,7 @@
 
   // ---- start ---------------------------------------------------------------------------
   report.setTime = setTime;
+  report.setMode = setMode;
   report.selectSequence = selectSequence;
   report.render = render;
   report.time = function () { return time; };

@@ -140,6 +140,19 @@ for (const r of reports) {
     const label = await page.textContent('#step-label');
     check(/^step \d+ \/ \d+$/.test(label), `${r.name}: the step label reads '${label}'`);
   }
+  if (r.sequences) {
+    // The workcell view: tray, fixture, inverter and the gripper; the cell's state follows the plan.
+    await page.selectOption('#view-mode', 'workcell');
+    const cellView = await page.evaluate(canvasStats);
+    check(cellView.hash !== stats.hash, `${r.name}: the workcell view draws another picture`);
+    await page.evaluate(() => window.__report.setTime(0.5));
+    const early = await page.evaluate(canvasStats);
+    const state = await page.textContent('#cell-state');
+    check(early.hash !== cellView.hash && /^cell state: (place|weld|flip)/.test(state),
+          `${r.name}: the workcell animation moves and shows the cell state ('${state}')`);
+    await page.screenshot({ path: path.join(artifacts, `${r.name}_workcell.png`) });
+    await page.selectOption('#view-mode', 'flying');
+  }
   const directions = await page.$$eval('#direction-select option', (o) => o.length);
   const before = await page.textContent('#heatmap-count');
   await page.selectOption('#direction-select', String(Math.min(4, directions - 1)));
