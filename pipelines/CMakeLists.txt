@@ -12,7 +12,7 @@ add_library(archimedes::pipelines ALIAS archimedes_pipelines)
 target_include_directories(archimedes_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archimedes_pipelines
   PUBLIC archimedes::io archimedes::checks archimedes::outputs archimedes::planning archimedes::model
-  PRIVATE archimedes::kernels archimedes::reports archimedes::datasets fmt::fmt
+  PRIVATE archimedes::kernels archimedes::reports archimedes::robot archimedes::datasets fmt::fmt
           nlohmann_json::nlohmann_json)
 target_compile_definitions(archimedes_pipelines PRIVATE ARCHIMEDES_VERSION="${PROJECT_VERSION}")
 if(MPI_C_FOUND)

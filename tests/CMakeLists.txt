@@ -70,6 +70,6 @@ target_compile_definitions(batch_test PRIVATE ARCHIMEDES_CLI_PATH="$<TARGET_FILE
 add_dependencies(batch_test archimedes)
 
 archimedes_test(robot_test unit/robot_test.cc)
-target_link_libraries(robot_test PRIVATE archimedes::robot archimedes::datasets)
+target_link_libraries(robot_test PRIVATE archimedes::robot archimedes::datasets fmt::fmt)
 target_compile_definitions(robot_test PRIVATE ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(robot_test archimedes)

@@ -176,6 +176,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(4, 4096));
   plan_cmd->add_flag("--no-interference-check", no_interference,
                      "skip the search for interpenetrating parts");
+  std::string plan_grasps;
+  plan_cmd->add_option("--grasps", plan_grasps,
+                       "auto: in workcell mode, insert a part only while its gripper can take hold "
+                       "of it (grasps found from the geometry, against the parts present)")
+      ->check(CLI::IsMember({"auto"}));
   plan_cmd->add_flag("--connected,!--no-connected", plan.sequences.connected,
                      "require every intermediate subassembly to be connected through contacts "
                      "(default; in workcell mode the planner lets parts stand on the fixture)")
@@ -297,6 +302,7 @@ int main(int argc, char** argv) {
       if (!anf.empty()) plan.load.anf = anf;
       if (!workcell.empty()) plan.load.workcell = workcell;
       plan.validation.check_interference = !no_interference;
+      plan.check_grasps = plan_grasps == "auto";
       plan.removability.directions = archimedes::DirectionSpec::Parse(directions);
       if (!cost_file.empty()) plan.sequences.weights = archimedes::planning::CostWeights::Load(cost_file);
       plan.sequences.budget.max_memory_bytes = max_memory_mib << 20;

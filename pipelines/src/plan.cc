@@ -12,6 +12,7 @@
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/outputs/atomic_file.h"
 #include "archimedes/reports/report.h"
+#include "archimedes/robot/grasp_finder.h"
 
 namespace archimedes::pipelines {
 
@@ -74,6 +75,7 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
                  {"max_memory_bytes", s.budget.max_memory_bytes},
                  {"max_seconds", s.budget.max_seconds}};
   p["workcell_mode"] = outcome.sequences.problem.workcell;
+  p["grasps_checked"] = outcome.sequences.problem.grasps.enabled;
   p["declarations"] = outcome.assembly.declarations.sources;
   p["workcell"] = outcome.assembly.workcell.file;
   p["format"] = InputFormatName(outcome.assembly.format);
@@ -117,9 +119,27 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   outcome.sequences = clock.Run("sequences", [&] {
     const std::vector<ToolAccess> access =
         ComputeToolAccess(outcome.assembly, scenes, outcome.validation.contact_tolerance);
-    return planning::PlanSequences(
-        planning::BuildSequenceProblem(outcome.assembly, outcome.removability, access),
-        request.sequences);
+    planning::SequenceProblem problem =
+        planning::BuildSequenceProblem(outcome.assembly, outcome.removability, access);
+    if (request.check_grasps && problem.workcell) {
+      robot::GraspOptionsInput grasp_input;
+      for (const Part& part : outcome.assembly.parts) grasp_input.meshes.push_back(&part.mesh);
+      grasp_input.gripper_of_part = outcome.assembly.declarations.gripper_of_part;
+      grasp_input.workcell = &outcome.assembly.workcell;
+      problem.grasps.enabled = true;
+      for (int o = 0; o < 2; ++o) {
+        for (const auto& candidates : robot::ComputeGraspBlockers(grasp_input, device, o)) {
+          std::vector<planning::PartSet> sets;
+          for (const std::vector<int>& blockers : candidates) {
+            planning::PartSet set(problem.words());
+            for (int b : blockers) set.Set(b);
+            sets.push_back(std::move(set));
+          }
+          problem.grasps.candidates[o].push_back(std::move(sets));
+        }
+      }
+    }
+    return planning::PlanSequences(std::move(problem), request.sequences);
   });
   outcome.parameters_json = ParametersJson(request, outcome);
 

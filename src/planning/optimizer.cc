@@ -253,6 +253,13 @@ class LevelSearch {
     open_.push(Entry{labels_[id].g + h, labels_[id].sideways, remaining, id});
   }
 
+  // Can the cell's gripper take hold of the unit with `present` in place?
+  bool Graspable(const Unit& unit, const PartSet& present, bool inverted) const {
+    if (!problem_.grasps.enabled || !unit.IsPart()) return true;
+    const auto& options = problem_.grasps.candidates[inverted ? 1 : 0][unit.parts.First()];
+    return std::any_of(options.begin(), options.end(), [&](const PartSet& blockers) { return !present.Intersects(blockers); });
+  }
+
   // Can the tool operations between `unit` and `rest` be done right after the unit goes in,
   // with the product in this orientation?
   bool ToolsReachable(const PartSet& unit, const PartSet& present, bool inverted) const {
@@ -285,6 +292,7 @@ class LevelSearch {
     }
     if (present_units.size() == 1) {
       const Unit& base = units_[present_units[0]];
+      if (!Graspable(base, PartSet(problem_.words()), label.inverted)) return;
       for (int v = 0; v < base.Variants(); ++v) {
         Label goal = label;
         goal.state = -1;
@@ -330,6 +338,7 @@ class LevelSearch {
       for (int o = 0; o < orientations; ++o) {
         const bool inverted = problem_.workcell ? (o == 0 ? label.inverted : !label.inverted) : false;
         if (!ToolsReachable(unit.parts, set, inverted)) continue;
+        if (!Graspable(unit, rest, inverted)) continue;
         std::vector<int> candidates;
         if (problem_.workcell) {
           // Insertions go down world -z: up +z in the product's frame, or -z when inverted.

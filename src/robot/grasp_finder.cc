@@ -124,6 +124,108 @@ std::optional<FoundGrasp> FindVacuumGrasp(const GraspQuery& q) {
   return best;
 }
 
+std::vector<GraspCandidate> GraspCandidates(const TriangleMesh& part, int self,
+                                            const std::vector<const kernels::TriangleScene*>& scenes,
+                                            const std::string& gripper, double min_width, double max_width) {
+  const std::vector<FaceCluster> clusters = Clusters(part);
+  const Bounds b = part.bounds();
+  const double clearance = 0.05 * b.diagonal();
+  const double top = b.max.z() + clearance + 1.0;
+  auto blockers_of = [&](const std::vector<std::pair<Vec3, double>>& rays) {
+    std::vector<int> out;
+    for (int p = 0; p < static_cast<int>(scenes.size()); ++p) {
+      if (p == self || !scenes[p]) continue;
+      for (const auto& [from, length] : rays) {
+        if (scenes[p]->FirstHit(from, Vec3(0, 0, -1), 0.0, length).hit) {
+          out.push_back(p);
+          break;
+        }
+      }
+    }
+    return out;
+  };
+  std::vector<GraspCandidate> out;
+  if (gripper == "vacuum") {
+    for (const FaceCluster& f : clusters) {
+      if (f.normal.z() < kParallel || f.area < 0.05 * b.size().x() * b.size().y()) continue;
+      double nearest = std::numeric_limits<double>::infinity();
+      Vec3 cup = f.centroid;
+      for (std::uint32_t t : f.triangles) {
+        const Triangle& tri = part.triangles[t];
+        const Vec3 c = (part.vertices[tri[0]] + part.vertices[tri[1]] + part.vertices[tri[2]]) / 3.0;
+        if ((c - f.centroid).squaredNorm() < nearest) {
+          nearest = (c - f.centroid).squaredNorm();
+          cup = c;
+        }
+      }
+      out.push_back({FoundGrasp{"vacuum", f.normal, cup, 0.0, f.area},
+                     blockers_of({{Vec3(cup.x(), cup.y(), top), top - cup.z() - 1e-9}})});
+    }
+    return out;
+  }
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    const FaceCluster& f = clusters[i];
+    if (std::abs(f.normal.z()) > 0.0872) continue;
+    for (std::size_t j = 0; j < clusters.size(); ++j) {
+      const FaceCluster& g = clusters[j];
+      if (j == i || f.normal.dot(g.normal) > -kParallel) continue;
+      double outer = -std::numeric_limits<double>::infinity(), inner = std::numeric_limits<double>::infinity();
+      for (std::uint32_t t : f.triangles) {
+        for (std::uint32_t k : part.triangles[t]) outer = std::max(outer, part.vertices[k].dot(f.normal));
+      }
+      for (std::uint32_t t : g.triangles) {
+        for (std::uint32_t k : part.triangles[t]) inner = std::min(inner, part.vertices[k].dot(f.normal));
+      }
+      const double width = outer - inner;
+      if (width <= 0 || width < min_width || width > max_width) continue;
+      const Vec3 mid = 0.5 * (f.centroid + g.centroid);
+      std::vector<std::pair<Vec3, double>> rays;
+      for (const double side : {1.0, -1.0}) {
+        const Vec3 jaw = mid + side * (0.5 * width + clearance) * f.normal;
+        rays.push_back({Vec3(jaw.x(), jaw.y(), top), top - mid.z()});
+      }
+      out.push_back({FoundGrasp{"parallel_jaw", f.normal, mid, width, std::min(f.area, g.area)}, blockers_of(rays)});
+    }
+  }
+  return out;
+}
+
+std::vector<std::vector<std::vector<int>>> ComputeGraspBlockers(const GraspOptionsInput& input,
+                                                                const kernels::EmbreeDevice& device,
+                                                                int orientation) {
+  std::vector<TriangleMesh> meshes;
+  for (const TriangleMesh* m : input.meshes) {
+    TriangleMesh copy = *m;
+    if (orientation) {
+      for (Vec3& v : copy.vertices) v = Vec3(v.x(), -v.y(), -v.z());  // a rotation: windings stay
+    }
+    meshes.push_back(std::move(copy));
+  }
+  std::vector<std::unique_ptr<kernels::TriangleScene>> owned;
+  std::vector<const kernels::TriangleScene*> scenes;
+  for (const TriangleMesh& m : meshes) {
+    owned.push_back(std::make_unique<kernels::TriangleScene>(device, m.vertices, m.triangles));
+    scenes.push_back(owned.back().get());
+  }
+  std::vector<std::vector<std::vector<int>>> out(meshes.size());
+  for (std::size_t p = 0; p < meshes.size(); ++p) {
+    const std::string& gripper = input.gripper_of_part[p];
+    if (gripper.empty()) {
+      out[p].push_back({});
+      continue;
+    }
+    double lo = 0, hi = std::numeric_limits<double>::infinity();
+    if (input.workcell) {
+      if (const WorkcellEntry* e = input.workcell->Find(gripper, "grip_minimum"); e && e->length) lo = *e->length;
+      if (const WorkcellEntry* e = input.workcell->Find(gripper, "grip_maximum"); e && e->length) hi = *e->length;
+    }
+    for (GraspCandidate& c : GraspCandidates(meshes[p], static_cast<int>(p), scenes, gripper, lo, hi)) {
+      out[p].push_back(std::move(c.blockers));
+    }
+  }
+  return out;
+}
+
 GraspTable FindPlanGrasps(const std::vector<PlanOperation>& plan, const std::vector<std::string>& names,
                           const std::vector<const TriangleMesh*>& meshes, const Workcell& workcell,
                           const kernels::EmbreeDevice& device, const std::string& plan_file) {

@@ -1,5 +1,6 @@
 // From plan to robot program: the seed's cell state machine, reading plans back, the
 // pattern wheel's V+ program against a reviewed golden file, and the errors a user meets.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -208,6 +209,70 @@ TEST_F(PatternWheelProgram, GraspsFoundFromTheGeometry) {
                        "--locations", In("pattern_wheel.locations").string(), "--grasps", "auto"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("plan.txt:1: no feasible parallel_jaw grasp for 'alpin_02'"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace archimedes::robot
+
+namespace archimedes::robot {
+namespace {
+
+// A block with four walls around it on a base: once the walls stand, the jaws cannot reach the
+// block's sides, so a plan that checks grasps puts the block in before them.
+fs::path WriteWalledBlock(const fs::path& dir) {
+  fs::create_directories(dir);
+  struct Box {
+    const char* name;
+    Vec3 min, max;
+  };
+  const Box boxes[] = {{"base", {0, 0, 0}, {10, 10, 1}}, {"wall", {3, 4, 1}, {4, 6, 3}}, {"wall", {6, 4, 1}, {7, 6, 3}},
+                       {"wall", {4, 3, 1}, {6, 4, 3}},  {"wall", {4, 6, 1}, {6, 7, 3}}, {"block", {4, 4, 1}, {6, 6, 3}}};
+  std::string asm_text;
+  int n = 0;
+  for (const Box& b : boxes) {
+    const std::string file = fmt::format("{}{}.obj", b.name, ++n);
+    datasets::WriteMesh(datasets::BoxMesh(b.min, b.max), dir / file, datasets::MeshFormat::kObj);
+    asm_text += file + " 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n";
+  }
+  testing::WriteFile(dir / "walled.asm", asm_text);
+  testing::WriteFile(dir / "walled.anf", "gripper vacuum base1\ngripper parallel_jaw wall2 wall3 wall4 wall5 block6\n");
+  testing::WriteFile(dir / "walled.workcell",
+                     "parallel_jaw grip_minimum = 0.5 mm\nparallel_jaw grip_maximum = 5 mm\n"
+                     "vacuum grip_minimum = 0 mm\nvacuum grip_maximum = 100 mm\n");
+  testing::WriteFile(dir / "walled.locations", "fixture 100 0 0\ntray 0 50 0\n");
+  return dir / "walled.asm";
+}
+
+TEST(GraspChecks, ThePlannerPutsTheBlockInBeforeItsWalls) {
+  testing::ScratchDir dir;
+  const fs::path input = WriteWalledBlock(dir / "in");
+  auto order = [&](const fs::path& out) {
+    std::vector<std::string> names;
+    std::istringstream plan(ReadText(out / "plan.txt"));
+    for (std::string line; std::getline(plan, line);) names.push_back(line.substr(6, line.find(' ', 6) - 6));
+    return names;
+  };
+  auto r = testing::RunCli({"plan", input.string(), "--out", (dir / "free").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> free = order(dir / "free");
+  ASSERT_EQ(free.size(), 6u);
+  EXPECT_EQ(free.back(), "block6_06");  // equal costs keep the input order
+  r = testing::RunCli({"plan", input.string(), "--out", (dir / "checked").string(), "--grasps", "auto"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> checked = order(dir / "checked");
+  ASSERT_EQ(checked.size(), 6u);
+  const auto block = std::find(checked.begin(), checked.end(), "block6_06") - checked.begin();
+  EXPECT_LE(block, 3) << "the block must go in before a pair of facing walls closes around it";
+  // The robot program agrees: grasps exist at every step of the checked plan, not of the other.
+  auto program = [&](const fs::path& plan_dir) {
+    return testing::RunCli({"program", plan_dir.string(), "--workcell", (dir / "in" / "walled.workcell").string(),
+                            "--locations", (dir / "in" / "walled.locations").string(), "--grasps", "auto"});
+  };
+  r = program(dir / "checked");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = program(dir / "free");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("plan.txt:6: no feasible parallel_jaw grasp for 'block6_06'"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -25,6 +25,8 @@ struct PlanRequest {
   planning::SequenceOptions sequences;
   std::filesystem::path out_dir;
   bool write_report = true;  // DIR/report.html
+  // Workcell mode: insert a part only while a grasp of its gripper is free (plan --grasps auto).
+  bool check_grasps = false;
   int threads = 0;  // 0: all hardware threads
   // When set, the run uses this context's threads (a batch shares one pool between its
   // assemblies and their stages) and `threads` is ignored.

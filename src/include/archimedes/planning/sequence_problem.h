@@ -29,6 +29,15 @@ struct SubassemblyUnit {
   PartSet parts;
 };
 
+// Grasps the cell can use (workcell mode with `plan --grasps auto`): per orientation (0
+// upright, 1 inverted) and part, each candidate grasp as the set of parts that would be in
+// its gripper's way. A part can be inserted only while some candidate's set misses every part
+// present.
+struct GraspOptions {
+  bool enabled = false;
+  std::vector<std::vector<PartSet>> candidates[2];
+};
+
 struct SequenceProblem {
   int parts = 0;
   std::vector<std::string> names;
@@ -39,6 +48,7 @@ struct SequenceProblem {
   std::vector<std::string> grippers;
   std::vector<ToolOperation> tools;
   std::vector<SubassemblyUnit> subassemblies;
+  GraspOptions grasps;
   // Workcell mode (seed 2.4.3): every insertion goes down world -z, the product may be
   // inverted (180 degrees about x), tools work downward, and parts may stand on the fixture.
   bool workcell = false;

@@ -37,6 +37,29 @@ struct FoundGrasp {
 std::optional<FoundGrasp> FindParallelJawGrasp(const GraspQuery& query);
 std::optional<FoundGrasp> FindVacuumGrasp(const GraspQuery& query);
 
+// Every grasp of a part with `gripper` ("vacuum" or a parallel-jaw gripper with that width
+// range), with the parts (indices into `scenes`, the parts in the same frame) that would be in
+// the way; `self` is the part's own index.
+struct GraspCandidate {
+  FoundGrasp grasp;
+  std::vector<int> blockers;
+};
+std::vector<GraspCandidate> GraspCandidates(const TriangleMesh& part, int self,
+                                            const std::vector<const kernels::TriangleScene*>& scenes,
+                                            const std::string& gripper, double min_width, double max_width);
+
+// The planner's grasp options (SequenceProblem::grasps): per orientation and part, the
+// blocker sets of its candidates with its declared gripper (workcell ranges); parts with no
+// gripper declared get one candidate that nothing blocks.
+struct GraspOptionsInput {
+  std::vector<const TriangleMesh*> meshes;  // product frame
+  std::vector<std::string> gripper_of_part;  // "" when none
+  const Workcell* workcell = nullptr;
+};
+std::vector<std::vector<std::vector<int>>> ComputeGraspBlockers(const GraspOptionsInput& input,
+                                                                const kernels::EmbreeDevice& device,
+                                                                int orientation);
+
 // A grasp for every part the plan inserts (`program --grasps auto`): with the plan's gripper,
 // in the orientation the cell holds the product at that step, against the parts present then.
 // Meshes are the parts in assembled pose (product frame), in the order of `names`. Throws
