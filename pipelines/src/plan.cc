@@ -128,14 +128,17 @@ PlanOutcome RunPlan(const PlanRequest& request) {
       grasp_input.workcell = &outcome.assembly.workcell;
       problem.grasps.enabled = true;
       for (int o = 0; o < 2; ++o) {
-        for (const auto& candidates : robot::ComputeGraspBlockers(grasp_input, device, o)) {
+        for (const auto& candidates : robot::ComputeGraspCandidates(grasp_input, device, o)) {
           std::vector<planning::PartSet> sets;
-          for (const std::vector<int>& blockers : candidates) {
+          std::vector<std::string> labels;
+          for (const robot::GraspCandidate& c : candidates) {
             planning::PartSet set(problem.words());
-            for (int b : blockers) set.Set(b);
+            for (int b : c.blockers) set.Set(b);
             sets.push_back(std::move(set));
+            labels.push_back(robot::GraspLabel(c.grasp));
           }
           problem.grasps.candidates[o].push_back(std::move(sets));
+          problem.grasps.labels[o].push_back(std::move(labels));
         }
       }
     }

@@ -322,7 +322,7 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     const hsize_t t = CostTerms::kNames.size();
     std::vector<double> cost;
     std::vector<int> terms, order, linear, optimal;
-    std::vector<std::string> text, origin;
+    std::vector<std::string> text, origin, grasps;
     for (const planning::Plan& plan : r.ranked) {
       cost.push_back(plan.cost);
       for (int v : plan.terms.Values()) terms.push_back(v);
@@ -333,6 +333,13 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
       linear.push_back(plan.linear ? 1 : 0);
       optimal.push_back(plan.optimal ? 1 : 0);
       origin.push_back(plan.origin);
+      std::string chosen;
+      for (const planning::PlanStep& step : plan.steps) {
+        if (step.kind == planning::StepKind::kMate && !step.grasp.empty()) {
+          chosen += r.problem.names[step.moving.First()] + ": " + step.grasp + "\n";
+        }
+      }
+      grasps.push_back(chosen);
     }
     Array(ranked, "cost", {k}, cost, H5::PredType::NATIVE_DOUBLE);
     Array(ranked, "terms", {k, t}, terms, H5::PredType::NATIVE_INT);
@@ -344,6 +351,7 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     Array(ranked, "linear", {k}, linear, H5::PredType::NATIVE_INT);
     Array(ranked, "optimal", {k}, optimal, H5::PredType::NATIVE_INT);
     Strings(ranked, "origin", origin);
+    Strings(ranked, "grasps", grasps);
 
     WriteGraph(group, "linear_graph", r.counts.linear_graph, n, true);
     WriteGraph(group, "and_or", r.counts.and_or_graph, n, false);

@@ -47,12 +47,14 @@ struct Move {
   int build = 0;
   int direction = -1;  // removal direction index
   bool inverted = false;
+  int grasp = -1;      // the grasp candidate used, when grasps are checked
 };
 
 struct LevelPlan {
   std::vector<Move> removals;  // disassembly order
   int base = -1, base_build = 0;
   bool base_inverted = false;
+  int base_grasp = -1;
   double cost = 0.0;
 };
 
@@ -253,11 +255,15 @@ class LevelSearch {
     open_.push(Entry{labels_[id].g + h, labels_[id].sideways, remaining, id});
   }
 
-  // Can the cell's gripper take hold of the unit with `present` in place?
-  bool Graspable(const Unit& unit, const PartSet& present, bool inverted) const {
-    if (!problem_.grasps.enabled || !unit.IsPart()) return true;
+  // The first grasp of the unit free with `present` in place: -1 when grasps are not
+  // checked, -2 when none is free.
+  int FreeGrasp(const Unit& unit, const PartSet& present, bool inverted) const {
+    if (!problem_.grasps.enabled || !unit.IsPart()) return -1;
     const auto& options = problem_.grasps.candidates[inverted ? 1 : 0][unit.parts.First()];
-    return std::any_of(options.begin(), options.end(), [&](const PartSet& blockers) { return !present.Intersects(blockers); });
+    for (std::size_t c = 0; c < options.size(); ++c) {
+      if (!present.Intersects(options[c])) return static_cast<int>(c);
+    }
+    return -2;
   }
 
   // Can the tool operations between `unit` and `rest` be done right after the unit goes in,
@@ -292,13 +298,15 @@ class LevelSearch {
     }
     if (present_units.size() == 1) {
       const Unit& base = units_[present_units[0]];
-      if (!Graspable(base, PartSet(problem_.words()), label.inverted)) return;
+      const int base_grasp = FreeGrasp(base, PartSet(problem_.words()), label.inverted);
+      if (base_grasp == -2) return;
       for (int v = 0; v < base.Variants(); ++v) {
         Label goal = label;
         goal.state = -1;
         goal.parent = label_id;
         goal.base = present_units[0];
         goal.base_build = v;
+        goal.move.grasp = base_grasp;
         const int carry = base.CarryGripper(v);
         if (label.gripper >= 0 && carry >= 0 && carry != label.gripper) goal.g += w.tool_change;
         int depth = label.removed;
@@ -338,7 +346,8 @@ class LevelSearch {
       for (int o = 0; o < orientations; ++o) {
         const bool inverted = problem_.workcell ? (o == 0 ? label.inverted : !label.inverted) : false;
         if (!ToolsReachable(unit.parts, set, inverted)) continue;
-        if (!Graspable(unit, rest, inverted)) continue;
+        const int grasp = FreeGrasp(unit, rest, inverted);
+        if (grasp == -2) continue;
         std::vector<int> candidates;
         if (problem_.workcell) {
           // Insertions go down world -z: up +z in the product's frame, or -z when inverted.
@@ -356,7 +365,7 @@ class LevelSearch {
           child.state = rest_id;
           child.inverted = inverted;
           child.parent = label_id;
-          child.move = Move{u, v, d, inverted};
+          child.move = Move{u, v, d, inverted, grasp};
           child.removed = label.removed + 1;
           child.g = label.g;
           child.gripper = label.gripper;
@@ -482,6 +491,7 @@ class LevelSearch {
     plan.cost = goal.g;
     plan.base = goal.base;
     plan.base_build = goal.base_build;
+    plan.base_grasp = goal.move.grasp;
     plan.base_inverted = labels_[goal.parent].inverted;
     for (int id = goal.parent; labels_[id].parent >= 0; id = labels_[id].parent) {
       plan.removals.push_back(labels_[id].move);
@@ -515,6 +525,12 @@ PartSet Touching(const SequenceProblem& problem, const PartSet& moving, const Pa
   return with;
 }
 
+std::string GraspLabel(const SequenceProblem& problem, int part, bool inverted, int grasp) {
+  if (grasp < 0 || !problem.grasps.enabled) return "";
+  const auto& labels = problem.grasps.labels[inverted ? 1 : 0];
+  return part < static_cast<int>(labels.size()) && grasp < static_cast<int>(labels[part].size()) ? labels[part][grasp] : "";
+}
+
 void AppendInvert(std::vector<PlanStep>& steps, const PartSet& parts, bool to_inverted) {
   PlanStep invert;
   invert.kind = StepKind::kInvert;
@@ -542,6 +558,7 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
     place.with = place.fixed;
     place.inverted = orientation;
     place.gripper = base.gripper;
+    place.grasp = GraspLabel(problem, base.parts.First(), orientation, plan.base_grasp);
     steps.push_back(std::move(place));
   }
   for (auto it = plan.removals.rbegin(); it != plan.removals.rend(); ++it) {
@@ -566,6 +583,7 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
     mate.insertion = -problem.directions[it->direction];
     mate.inverted = orientation;
     mate.gripper = unit.CarryGripper(it->build);
+    if (unit.IsPart()) mate.grasp = GraspLabel(problem, unit.parts.First(), orientation, it->grasp);
     steps.push_back(mate);
     PartSet after = present;
     after |= unit.parts;

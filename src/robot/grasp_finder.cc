@@ -190,7 +190,14 @@ std::vector<GraspCandidate> GraspCandidates(const TriangleMesh& part, int self,
   return out;
 }
 
-std::vector<std::vector<std::vector<int>>> ComputeGraspBlockers(const GraspOptionsInput& input,
+std::string GraspLabel(const FoundGrasp& g) {
+  if (g.kind.empty()) return "";
+  if (g.kind == "vacuum") return fmt::format("vacuum at ({:.4f}, {:.4f})", g.point.x() + 0.0, g.point.y() + 0.0);
+  return fmt::format("{} {:.4f} across ({:.3g}, {:.3g}, {:.3g})", g.kind, g.width, g.normal.x() + 0.0,
+                     g.normal.y() + 0.0, g.normal.z() + 0.0);
+}
+
+std::vector<std::vector<GraspCandidate>> ComputeGraspCandidates(const GraspOptionsInput& input,
                                                                 const kernels::EmbreeDevice& device,
                                                                 int orientation) {
   std::vector<TriangleMesh> meshes;
@@ -207,11 +214,11 @@ std::vector<std::vector<std::vector<int>>> ComputeGraspBlockers(const GraspOptio
     owned.push_back(std::make_unique<kernels::TriangleScene>(device, m.vertices, m.triangles));
     scenes.push_back(owned.back().get());
   }
-  std::vector<std::vector<std::vector<int>>> out(meshes.size());
+  std::vector<std::vector<GraspCandidate>> out(meshes.size());
   for (std::size_t p = 0; p < meshes.size(); ++p) {
     const std::string& gripper = input.gripper_of_part[p];
     if (gripper.empty()) {
-      out[p].push_back({});
+      out[p].push_back(GraspCandidate{});  // no gripper declared: nothing to check
       continue;
     }
     double lo = 0, hi = std::numeric_limits<double>::infinity();
@@ -219,9 +226,7 @@ std::vector<std::vector<std::vector<int>>> ComputeGraspBlockers(const GraspOptio
       if (const WorkcellEntry* e = input.workcell->Find(gripper, "grip_minimum"); e && e->length) lo = *e->length;
       if (const WorkcellEntry* e = input.workcell->Find(gripper, "grip_maximum"); e && e->length) hi = *e->length;
     }
-    for (GraspCandidate& c : GraspCandidates(meshes[p], static_cast<int>(p), scenes, gripper, lo, hi)) {
-      out[p].push_back(std::move(c.blockers));
-    }
+    out[p] = GraspCandidates(meshes[p], static_cast<int>(p), scenes, gripper, lo, hi);
   }
   return out;
 }

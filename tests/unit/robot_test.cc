@@ -263,6 +263,11 @@ TEST(GraspChecks, ThePlannerPutsTheBlockInBeforeItsWalls) {
   ASSERT_EQ(checked.size(), 6u);
   const auto block = std::find(checked.begin(), checked.end(), "block6_06") - checked.begin();
   EXPECT_LE(block, 3) << "the block must go in before a pair of facing walls closes around it";
+  // The plan records the grasp it chose for each part.
+  const std::string chosen = testing::ReadStrings(dir / "checked" / "result.h5", "/sequences/ranked/grasps")[0];
+  EXPECT_NE(chosen.find("block6_06: parallel_jaw 2.0000 across ("), std::string::npos) << chosen;
+  EXPECT_NE(chosen.find("base1_01: vacuum at ("), std::string::npos) << chosen;
+  EXPECT_EQ(testing::ReadStrings(dir / "free" / "result.h5", "/sequences/ranked/grasps")[0], "");
   // The robot program agrees: grasps exist at every step of the checked plan, not of the other.
   auto program = [&](const fs::path& plan_dir) {
     return testing::RunCli({"program", plan_dir.string(), "--workcell", (dir / "in" / "walled.workcell").string(),

@@ -26,6 +26,7 @@ struct PlanStep {
   int gripper = -1;
   int tool = -1;          // weld: index into the problem's tools
   int weld_part = -1, weld_other = -1;
+  std::string grasp;      // mate: the grasp chosen, when the planner checked grasps
 };
 
 struct CostWeights {

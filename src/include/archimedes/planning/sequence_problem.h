@@ -36,6 +36,7 @@ struct SubassemblyUnit {
 struct GraspOptions {
   bool enabled = false;
   std::vector<std::vector<PartSet>> candidates[2];
+  std::vector<std::vector<std::string>> labels[2];  // what each candidate is, for the plan
 };
 
 struct SequenceProblem {

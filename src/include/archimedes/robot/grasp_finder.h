@@ -56,9 +56,11 @@ struct GraspOptionsInput {
   std::vector<std::string> gripper_of_part;  // "" when none
   const Workcell* workcell = nullptr;
 };
-std::vector<std::vector<std::vector<int>>> ComputeGraspBlockers(const GraspOptionsInput& input,
+std::vector<std::vector<GraspCandidate>> ComputeGraspCandidates(const GraspOptionsInput& input,
                                                                 const kernels::EmbreeDevice& device,
                                                                 int orientation);
+// "parallel_jaw 2.0000 across (1, 0, 0)" or "vacuum at (x, y)": what a candidate is.
+std::string GraspLabel(const FoundGrasp& grasp);
 
 // A grasp for every part the plan inserts (`program --grasps auto`): with the plan's gripper,
 // in the orientation the cell holds the product at that step, against the parts present then.
