@@ -27,12 +27,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string SanitizedId(const std::string& name) {
-  std::string id;
-  for (char c : name) id += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
-  if (id.empty() || id == "assemblies" || id[0] == '.') id = "a_" + id;
-  return id;
-}
 
 fs::path ItemDir(const BatchRequest& r, const BatchItem& item) { return r.out_dir / "assemblies" / item.id; }
 fs::path RowFile(const BatchRequest& r, const BatchItem& item) { return ItemDir(r, item) / "row.json"; }
@@ -170,12 +164,19 @@ std::size_t PrepareBatch(const BatchRequest& request) {
   return complete;
 }
 
+std::string BatchItemId(const std::string& name) {
+  std::string id;
+  for (char c : name) id += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  if (id.empty() || id == "assemblies" || id[0] == '.') id = "a_" + id;
+  return id;
+}
+
 std::vector<BatchItem> ItemsFor(const std::vector<fs::path>& inputs) {
   std::vector<BatchItem> items;
   std::set<std::string> used;
   for (const fs::path& input : inputs) {
     const fs::path name = input.filename().empty() ? input.parent_path().filename() : input.filename();
-    const std::string base = SanitizedId(name.stem().string());
+    const std::string base = BatchItemId(name.stem().string());
     std::string id = base;
     for (int k = 2; used.count(id); ++k) id = fmt::format("{}_{}", base, k);
     used.insert(id);

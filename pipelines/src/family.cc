@@ -255,11 +255,7 @@ FamilyOutcome RunFamily(const FamilyRequest& request) {
 
   BatchRequest batch;
   batch.items = std::move(items);
-  for (BatchItem& item : batch.items) {
-    std::string id;
-    for (char c : item.id) id += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
-    item.id = id;
-  }
+  for (BatchItem& item : batch.items) item.id = BatchItemId(item.id);
   batch.out_dir = request.out_dir;
   batch.threads = request.threads;
   batch.plan = request.plan;

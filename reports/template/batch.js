@@ -47,13 +47,7 @@
       tr.appendChild(el('td', r.log10_count_trees === null ? '' : r.log10_count_trees.toFixed(2), 'num'));
       tr.appendChild(el('td', r.seconds.toFixed(2), 'num'));
       tr.appendChild(el('td', r.error));
-      var link = el('td');
-      if (r.report) {
-        var a = el('a', 'report');
-        a.href = r.report;
-        link.appendChild(a);
-      }
-      tr.appendChild(link);
+      tr.appendChild(archimedesReportCell(r.report));
       table.appendChild(tr);
     });
     page.sortKey = sortKey;

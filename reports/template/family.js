@@ -31,13 +31,7 @@
     }
     tr.appendChild(el('td', there));
     tr.appendChild(el('td', r.error ? '' : r.score.toFixed(1)));
-    var link = el('td');
-    if (r.report) {
-      var a = el('a', 'report');
-      a.href = r.report;
-      link.appendChild(a);
-    }
-    tr.appendChild(link);
+    tr.appendChild(archimedesReportCell(r.report));
     variants.appendChild(tr);
   });
 

@@ -5,3 +5,14 @@ function archimedesElement(tag, text, cls) {
   if (cls) e.className = cls;
   return e;
 }
+
+// A table cell linking an assembly's own report (empty when it has none).
+function archimedesReportCell(href) {
+  var cell = archimedesElement('td');
+  if (href) {
+    var a = archimedesElement('a', 'report');
+    a.href = href;
+    cell.appendChild(a);
+  }
+  return cell;
+}

@@ -31,12 +31,10 @@ class CountingSearch {
 
   // Interns a state; -1 once the budget is spent and the state is new. `known_connected`
   // spares the connectivity test when the caller knows the answer.
-  int Intern(const PartSet& set, bool& is_new, std::optional<bool> known_connected = std::nullopt) {
-    is_new = false;
+  int Intern(const PartSet& set, std::optional<bool> known_connected = std::nullopt) {
     if (stopped_) return table_.Find(set);
     const auto [id, inserted] = table_.Insert(set);
     if (inserted) {
-      is_new = true;
       counts_.push_back(Count{});
       flags_.push_back(0);
       if (request_.connected &&
@@ -155,8 +153,7 @@ class LinearCounter {
       if (cut.Test(part)) return;
       const PartSet rest = set.Without(part);
       if (!oracle_.Removable(part, rest)) return;
-      bool is_new = false;
-      const int child = search_.Intern(rest, is_new, true);
+      const int child = search_.Intern(rest, true);
       if (!search_.Usable(child)) return;
       if (!search_.Done(child)) {
         const Count c = rest.Count() == 1 ? Count{1, -1} : Visit(child, rest);
@@ -228,10 +225,9 @@ class TreeCounter {
     Count total;
     for (const Split& split : splits) {
       const PartSet rest = set.Minus(split.moving);
-      bool is_new = false;
-      const int moving_id = search_.Intern(split.moving, is_new);
+      const int moving_id = search_.Intern(split.moving);
       if (!search_.Usable(moving_id)) continue;
-      const int rest_id = search_.Intern(rest, is_new);
+      const int rest_id = search_.Intern(rest);
       if (!search_.Usable(rest_id)) continue;
       const Count a = Solve(moving_id, split.moving);
       const Count b = Solve(rest_id, rest);
@@ -259,8 +255,7 @@ ExactCount Run(const SeparationOracle& oracle, const PartSet& parts,
                const EnumerationRequest& request, StateGraph* graph) {
   CountingSearch search(oracle, request, graph);
   Counter counter(oracle, search);
-  bool is_new = false;
-  const int root = search.Intern(parts, is_new);
+  const int root = search.Intern(parts);
   Count total;
   if (parts.Count() == 1) {
     total = Count{1, -1};

@@ -17,13 +17,6 @@ using testing::CommandResult;
 using testing::RunCli;
 using testing::ScratchDir;
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
@@ -47,7 +40,7 @@ TEST(CliSequences, As1PrintsAPlanAndExactCounts) {
   EXPECT_NEAR(testing::ReadNumberAttribute(result, "/sequences/log10_count_linear"),
               std::log10(9417793536000.0), 1e-9);
   EXPECT_EQ(testing::ReadNumberAttribute(result, "/sequences/feasible"), 1.0);
-  const std::string plan = ReadText(dir / "out" / "plan.txt");
+  const std::string plan = testing::ReadFile(dir / "out" / "plan.txt");
   const std::vector<std::string> lines = Lines(plan);
   ASSERT_EQ(lines.size(), 18u) << plan;  // one mate per part, no welds, no inversions
   for (const std::string& line : lines) EXPECT_TRUE(line.starts_with("(mate ")) << line;
@@ -65,7 +58,7 @@ TEST(CliSequences, PuzzleIsAResultWithAProofNotAnError) {
   const CommandResult r = RunCli({"plan", puzzle.string(), "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("NOT feasible; linear 0, trees 0"), std::string::npos) << r.output;
-  const std::vector<std::string> lines = Lines(ReadText(dir / "out" / "plan.txt"));
+  const std::vector<std::string> lines = Lines(testing::ReadFile(dir / "out" / "plan.txt"));
   ASSERT_EQ(lines.size(), 27u);  // the statement, then one line per direction
   EXPECT_EQ(lines[0],
             "# no assembly plan exists: the subassembly {piece1 piece2 piece3} cannot be "
@@ -141,7 +134,7 @@ TEST(CliSequences, SequencesDoNotDependOnTheThreadCount) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   const fs::path one = dir / "1" / "result.h5", two = dir / "2" / "result.h5";
-  EXPECT_EQ(ReadText(dir / "1" / "plan.txt"), ReadText(dir / "2" / "plan.txt"));
+  EXPECT_EQ(testing::ReadFile(dir / "1" / "plan.txt"), testing::ReadFile(dir / "2" / "plan.txt"));
   for (const char* name : {"/sequences/count_linear", "/sequences/count_trees"}) {
     EXPECT_EQ(testing::ReadStringAttribute(one, name), testing::ReadStringAttribute(two, name));
   }

@@ -315,10 +315,7 @@ TEST(PatternWheel, PlanHasTheSeedsStructureAndMinimalToolChangesPlusInversions) 
   EXPECT_EQ(plan.terms.inversions, 1);
 
   // plan.txt holds the same text; result.h5 the counts.
-  std::ifstream in(dir / "out" / "plan.txt");
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(text.str(), s.plan_text);
+  EXPECT_EQ(testing::ReadFile(dir / "out" / "plan.txt"), s.plan_text);
   const auto path = dir / "out" / "result.h5";
   EXPECT_EQ(testing::ReadStringAttribute(path, "/sequences/count_linear"), s.counts.linear.decimal);
   EXPECT_EQ(testing::ReadStringAttribute(path, "/sequences/count_trees"), s.counts.trees.decimal);

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <random>
 #include <stdexcept>
 
@@ -64,6 +65,13 @@ CommandResult RunCli(const std::vector<std::string>& args) {
 fs::path SharedDatasets() {
   const fs::path dir = fs::path(ARCHIMEDES_SOURCE_DIR) / ".." / "shared" / "datasets";
   return fs::is_directory(dir) ? dir.lexically_normal() : fs::path();
+}
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 std::vector<std::string> ReadStrings(const fs::path& file, const std::string& name) {

@@ -21,6 +21,8 @@ class ScratchDir {
 };
 
 void WriteFile(const std::filesystem::path& path, const std::string& text);
+// The whole file ("" when it cannot be read).
+std::string ReadFile(const std::filesystem::path& path);
 
 struct CommandResult {
   int exit_code = -1;

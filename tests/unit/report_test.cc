@@ -42,10 +42,7 @@ TEST(Report, PlanWritesASelfContainedPageWithEscapedNames) {
   request.out_dir = dir / "out";
   const auto outcome = pipelines::RunPlan(request);
   ASSERT_EQ(outcome.report_path, dir / "out" / "report.html");
-  std::ifstream in(outcome.report_path);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string html = buffer.str();
+  const std::string html = testing::ReadFile(outcome.report_path);
   EXPECT_TRUE(html.starts_with("<!DOCTYPE html>"));
   for (const char* marker : {"@TITLE@", "/*@CSS@*/", "@DATA@", "//@THREE@", "//@ORBIT@", "//@APP@"}) {
     EXPECT_EQ(html.find(marker), std::string::npos) << marker;

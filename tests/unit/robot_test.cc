@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST(CellStateMachine, EveryTransition) {
   // Figure 4 of the seed: the verb decides the next state, from any state.
   for (CellState from : {CellState::kPlace, CellState::kWeld, CellState::kFlip}) {
@@ -158,18 +151,18 @@ TEST_F(PatternWheelProgram, VPlusEqualsTheReviewedGoldenFile) {
   EXPECT_NE(r.output.find("30 plan steps -> 34 calls: invert x1 pj.pick.place x9 tool.change x4 vac.pick.place x4 weld x16"),
             std::string::npos)
       << r.output;
-  const std::string golden = ReadText(fs::path(ARCHIMEDES_SOURCE_DIR) / "tests" / "golden" / "pattern_wheel.v2");
-  EXPECT_EQ(ReadText(dir_ / "plan" / "program.v2"), golden);
+  const std::string golden = testing::ReadFile(fs::path(ARCHIMEDES_SOURCE_DIR) / "tests" / "golden" / "pattern_wheel.v2");
+  EXPECT_EQ(testing::ReadFile(dir_ / "plan" / "program.v2"), golden);
   const auto json = Program(In("pattern_wheel.grasps"), In("pattern_wheel.locations"), "json");
   ASSERT_EQ(json.exit_code, 0) << json.output;
-  const std::string tasks = ReadText(dir_ / "plan" / "program.json");
+  const std::string tasks = testing::ReadFile(dir_ / "plan" / "program.json");
   EXPECT_NE(tasks.find("\"routine\": \"invert\""), std::string::npos);
   EXPECT_NE(tasks.find("\"state\": \"flip\""), std::string::npos);
 }
 
 TEST_F(PatternWheelProgram, ErrorsNameTheFileAndLine) {
   // A part with no grasp.
-  std::string grasps = ReadText(In("pattern_wheel.grasps"));
+  std::string grasps = testing::ReadFile(In("pattern_wheel.grasps"));
   testing::WriteFile(dir_ / "no_shaft.grasps", grasps.substr(0, grasps.find("shaft")) + grasps.substr(grasps.find("a2 ")));
   auto r = Program(dir_ / "no_shaft.grasps", In("pattern_wheel.locations"));
   EXPECT_EQ(r.exit_code, 1);
@@ -195,14 +188,14 @@ TEST_F(PatternWheelProgram, GraspsFoundFromTheGeometry) {
   auto r = testing::RunCli({"program", (dir_ / "plan").string(), "--workcell", In("pattern_wheel.workcell").string(),
                             "--locations", In("pattern_wheel.locations").string(), "--grasps", "auto"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string found = ReadText(dir_ / "plan" / "grasps.auto");
+  const std::string found = testing::ReadFile(dir_ / "plan" / "grasps.auto");
   // The pins across their 0.063 in diameter; the wheels by vacuum off their centre hole.
   EXPECT_NE(found.find("alpin_02 parallel_jaw 0.0630\n"), std::string::npos) << found;
   EXPECT_NE(found.find("shaft_13 parallel_jaw 0.1250\n"), std::string::npos) << found;
   EXPECT_NE(found.find("a2_01 vacuum "), std::string::npos) << found;
-  EXPECT_NE(ReadText(dir_ / "plan" / "program.v2").find(", 0.0630)"), std::string::npos);  // the jaw width used
+  EXPECT_NE(testing::ReadFile(dir_ / "plan" / "program.v2").find(", 0.0630)"), std::string::npos);  // the jaw width used
   // A parallel jaw that cannot close below 0.1 in cannot hold a pin.
-  std::string cell = ReadText(In("pattern_wheel.workcell"));
+  std::string cell = testing::ReadFile(In("pattern_wheel.workcell"));
   cell.replace(cell.find("grip_minimum = .15 cm"), 21, "grip_minimum = .1 inch");
   testing::WriteFile(dir_ / "wide_jaws.workcell", cell);
   r = testing::RunCli({"program", (dir_ / "plan").string(), "--workcell", (dir_ / "wide_jaws.workcell").string(),
@@ -248,7 +241,7 @@ TEST(GraspChecks, ThePlannerPutsTheBlockInBeforeItsWalls) {
   const fs::path input = WriteWalledBlock(dir / "in");
   auto order = [&](const fs::path& out) {
     std::vector<std::string> names;
-    std::istringstream plan(ReadText(out / "plan.txt"));
+    std::istringstream plan(testing::ReadFile(out / "plan.txt"));
     for (std::string line; std::getline(plan, line);) names.push_back(line.substr(6, line.find(' ', 6) - 6));
     return names;
   };

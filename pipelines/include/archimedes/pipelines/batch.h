@@ -25,6 +25,8 @@ struct BatchItem {
 // One path per line; '#' starts a comment; blank lines are skipped. Paths are relative to the
 // manifest's directory. A manifest that cannot be read raises InputError.
 std::vector<BatchItem> ReadManifest(const std::filesystem::path& manifest);
+// A name made fit for an id: letters, digits, '-' and '.'; anything else becomes '_'.
+std::string BatchItemId(const std::string& name);
 // Items with ids made from the inputs' names (made unique with _2, _3, ...).
 std::vector<BatchItem> ItemsFor(const std::vector<std::filesystem::path>& inputs);
 
