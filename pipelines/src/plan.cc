@@ -127,7 +127,9 @@ PlanOutcome RunPlan(const PlanRequest& request) {
       grasp_input.gripper_of_part = outcome.assembly.declarations.gripper_of_part;
       grasp_input.workcell = &outcome.assembly.workcell;
       problem.grasps.enabled = true;
-      for (int o = 0; o < 2; ++o) {
+      problem.grasps.candidates.resize(problem.orientations);
+      problem.grasps.labels.resize(problem.orientations);
+      for (int o = 0; o < problem.orientations; ++o) {
         for (const auto& candidates : robot::ComputeGraspCandidates(grasp_input, device, o)) {
           std::vector<planning::PartSet> sets;
           std::vector<std::string> labels;

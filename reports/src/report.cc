@@ -45,6 +45,12 @@ json Vector(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json Members(const planning::PartSet& set) { return set.Members(); }
 
+// An orientation as the turns the viewer applies: degrees about x, then about y.
+json Turn(int orientation) {
+  const planning::OrientationTurn t = planning::TurnOf(orientation);
+  return json::array({t.about_x, t.about_y});
+}
+
 json Count(const planning::ExactCount& c) {
   return {{"decimal", c.decimal},
           {"log10", std::isfinite(c.log10) ? json(c.log10) : json(nullptr)},
@@ -57,7 +63,9 @@ json Steps(const planning::SequenceProblem& problem, const planning::Plan& plan)
   for (const planning::PlanStep& step : plan.steps) {
     json s;
     s["text"] = planning::FormatPlanStep(problem, step);
-    s["inverted"] = step.inverted;
+    // As the cell holds the product during the step (an invert or turn: after it).
+    s["orientation"] = Turn(step.orientation);
+    if (step.kind == planning::StepKind::kInvert) s["from"] = Turn(step.turned_from);
     switch (step.kind) {
       case planning::StepKind::kMate:
         s["kind"] = "mate";
@@ -160,6 +168,7 @@ json Data(const ReportInput& in, const ReportOptions& options) {
                 {"freedom", s.score.freedom},
                 {"free_parts", s.score.free_parts}};
   d["workcell"] = s.problem.workcell;
+  d["orientations"] = s.problem.workcell ? s.problem.orientations : 1;
   d["proof"] = s.proof;
   d["notes"] = s.notes;
   d["stuck"] = Members(s.geometric.proof.stuck.words() ? s.geometric.proof.stuck

@@ -47,7 +47,7 @@
     ['Directions', data.directions.length],
     ['Linear sequences', countText(data.counts.linear)],
     ['Assembly trees', countText(data.counts.trees)],
-    ['Mode', data.workcell ? 'workcell (downward insertions, inversions)' : 'free (any direction)']
+    ['Mode', data.workcell ? (data.orientations > 2 ? 'workcell (downward insertions, inversions and turns on a positioner)' : 'workcell (downward insertions, inversions)') : 'free (any direction)']
   ];
   if (data.ranked.length) {
     var best = data.ranked[0];
@@ -166,7 +166,20 @@
   gripperBody.position.z = diagonal * 0.125;
   gripper.add(gripperBody);
   cellGroup.add(gripper);
-  var xAxis = new THREE.Vector3(1, 0, 0);
+  var xAxis = new THREE.Vector3(1, 0, 0), yAxis = new THREE.Vector3(0, 1, 0);
+  // An orientation as the cell holds the product: [degrees about x, then about y].
+  function turnQuaternion(t) {
+    var qx = new THREE.Quaternion().setFromAxisAngle(xAxis, t[0] * Math.PI / 180);
+    return new THREE.Quaternion().setFromAxisAngle(yAxis, t[1] * Math.PI / 180).multiply(qx);
+  }
+  // The product's orientation at time k + frac: an invert or turn step rotates it.
+  function currentQuaternion(k, frac, steps) {
+    if (!sequence || !steps) return new THREE.Quaternion();
+    var s = sequence.steps[Math.min(k, steps - 1)];
+    var to = turnQuaternion(s.orientation);
+    if (k < steps && s.kind === 'invert') return turnQuaternion(s.from).slerp(to, frac);
+    return to;
+  }
   var partCentres = data.parts.map(function (p, i) {
     var g = partObjects[i].mesh.geometry;
     return g.boundingBox ? g.boundingBox.getCenter(new THREE.Vector3()) : new THREE.Vector3();
@@ -229,19 +242,19 @@
     return new THREE.Vector3(trayOrigin.x + trayPitch * i, trayOrigin.y, trayOrigin.z + diagonal * 0.05);
   }
   // World position of a part's centre in its final pose, given the product's current turn.
-  function finalWorld(p, angle) {
-    return partCentres[p].clone().add(product.position).applyAxisAngle(xAxis, angle);
+  function finalWorld(p, turn) {
+    return partCentres[p].clone().add(product.position).applyQuaternion(turn);
   }
   function positionCell(k, frac, steps) {
     cellPlan();
-    var angle = Math.PI * currentTurns(k, frac, steps);
+    var turn = currentQuaternion(k, frac, steps), unturn = turn.clone().conjugate();
     partObjects.forEach(function (o, p) {
       var line = timeline[p];
       var world = null;
       if (k < line.first) {
         world = traySlot(p);
       } else if (k === line.first && frac < 1) {
-        var from = traySlot(p), to = finalWorld(p, angle);
+        var from = traySlot(p), to = finalWorld(p, turn);
         var lift = Math.max(from.z, to.z) + diagonal * 0.6;
         if (frac < 0.3) world = new THREE.Vector3(from.x, from.y, from.z + (lift - from.z) * smooth(frac / 0.3));
         else if (frac < 0.7) {
@@ -252,19 +265,12 @@
       o.holder.visible = true;
       if (world) {
         // Into the product's frame (the holder lives there): undo the turn and the centring.
-        var local = world.clone().applyAxisAngle(xAxis, -angle).sub(product.position).sub(partCentres[p]);
+        var local = world.clone().applyQuaternion(unturn).sub(product.position).sub(partCentres[p]);
         o.holder.position.copy(local);
       } else {
         o.holder.position.set(0, 0, 0);
       }
     });
-  }
-  function currentTurns(k, frac, steps) {
-    if (!steps) return 0;
-    var s = sequence.steps[Math.min(k, steps - 1)];
-    var inverted = s.inverted ? 1 : 0;
-    if (k < steps && s.kind === 'invert') return (1 - inverted) + (2 * inverted - 1) * frac;
-    return inverted;
   }
   var cellState = 'place', cellGripper = '';
   function placeCellObjects(k, frac, steps) {
@@ -286,7 +292,7 @@
       var p = s.moving[0];
       partObjects[p].holder.updateWorldMatrix(true, false);  // the pose just set, not the last frame's
       var world = partObjects[p].holder.getWorldPosition(new THREE.Vector3())
-          .add(partCentres[p].clone().applyAxisAngle(xAxis, pivot.rotation.x));
+          .add(partCentres[p].clone().applyQuaternion(pivot.quaternion));
       var top = world.z + (partObjects[p].mesh.geometry.boundingBox.max.z - partObjects[p].mesh.geometry.boundingBox.min.z) / 2;
       gripper.position.set(world.x, world.y, top);
     } else {
@@ -325,15 +331,8 @@
     });
     if (mode === 'workcell' && sequence) positionCell(k, frac, steps);
     // Orientation: the product is shown as the cell holds it at each step; an invert step
-    // turns it over about x.
-    var turns = 0;
-    if (sequence && steps) {
-      var s = sequence.steps[Math.min(k, steps - 1)];
-      var inverted = s.inverted ? 1 : 0;
-      if (k < steps && s.kind === 'invert') turns = (1 - inverted) + (2 * inverted - 1) * frac;
-      else turns = inverted;
-    }
-    pivot.rotation.x = Math.PI * turns;
+    // turns it over about x, a turn on the positioner about x or y.
+    pivot.quaternion.copy(currentQuaternion(k, frac, steps));
     pivot.position.set(0, 0, 0);
     if (mode === 'workcell' && sequence) placeCellObjects(k, frac, steps);
     markers.forEach(function (m) {

@@ -164,6 +164,18 @@ Workcell ParseWorkcell(std::string_view text, const std::string& file_name,
         if (unit_mm && run_mm) entry.length = *number * *unit_mm / *run_mm;
       }
     }
+    if (entry.subject == "inverter") {
+      if (entry.key != "orientations") {
+        throw InputError(where, fmt::format("unknown inverter setting '{}' (expected 'inverter "
+                                            "orientations = 2' or '= 6')",
+                                            entry.key));
+      }
+      if (!entry.number || (*entry.number != 2 && *entry.number != 6) || !entry.unit.empty()) {
+        throw InputError(where, fmt::format("inverter orientations must be 2 (upright and "
+                                            "inverted) or 6 (any product axis up), not '{}'",
+                                            entry.text));
+      }
+    }
     cell.entries.push_back(std::move(entry));
   }
   return cell;

@@ -20,7 +20,7 @@ using Clock = std::chrono::steady_clock;
 struct Build {
   std::vector<PlanStep> steps;
   int first_gripper = -1, last_gripper = -1;
-  bool inverted = false;  // the orientation it ends in
+  int orientation = kUpright;  // the orientation it ends in
   double cost = 0.0;      // its own tool changes, inversions, direction changes, ...
   int depth = 0;
 };
@@ -46,28 +46,28 @@ struct Move {
   int unit = -1;
   int build = 0;
   int direction = -1;  // removal direction index
-  bool inverted = false;
+  int orientation = kUpright;
   int grasp = -1;      // the grasp candidate used, when grasps are checked
 };
 
 struct LevelPlan {
   std::vector<Move> removals;  // disassembly order
   int base = -1, base_build = 0;
-  bool base_inverted = false;
+  int base_orientation = kUpright;
   int base_grasp = -1;
   double cost = 0.0;
 };
 
 struct LevelOptions {
   int k = 1;
-  bool root_inverted = false;  // the orientation the level must end in
+  int root_orientation = kUpright;  // the orientation the level must end in
   std::optional<int> last_gripper;  // the gripper of the level's last insertion, if fixed
   bool best_per_base_gripper = false;  // every goal class, not the first k goals
 };
 
 struct Label {
   int state = -1;  // -1: a finished plan
-  bool inverted = false;
+  int orientation = kUpright;
   int gripper = -1;
   int last_direction = -1;
   int depth = 0;
@@ -82,14 +82,14 @@ struct Label {
 
 struct Key {
   int state;
-  int inverted, gripper, last_direction, depth;
+  int orientation, gripper, last_direction, depth;
   PartSet used;
   bool operator==(const Key&) const = default;
 };
 struct KeyHash {
   std::size_t operator()(const Key& k) const {
     std::uint64_t h = k.used.words() ? k.used.Hash() : 0x12345;
-    for (std::uint64_t v : {std::uint64_t(k.state), std::uint64_t(k.inverted),
+    for (std::uint64_t v : {std::uint64_t(k.state), std::uint64_t(k.orientation),
                             std::uint64_t(k.gripper + 1), std::uint64_t(k.last_direction + 1),
                             std::uint64_t(k.depth)}) {
       h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
@@ -110,9 +110,9 @@ class LevelSearch {
         table_(problem_.words()),
         start_(start) {
     const int up = problem_.FindDirection(Vec3(0, 0, 1));
-    const int down = problem_.FindDirection(Vec3(0, 0, -1));
     plus_z_ = up;
-    minus_z_ = down;
+    // In the cell a part leaves upward: along the product axis that points up.
+    for (int o = 0; o < kOrientationCount; ++o) removal_up_[o] = problem_.FindDirection(UpAxis(o));
     if (up >= 0) preferred_.push_back(up);
     for (int d = 0; d < static_cast<int>(problem_.directions.size()); ++d) {
       if (d != up) preferred_.push_back(d);
@@ -163,7 +163,7 @@ class LevelSearch {
     std::vector<int> classes_seen;
     Label start;
     start.state = table_.Insert(parts_).first;
-    start.inverted = problem_.workcell && options.root_inverted;
+    start.orientation = problem_.workcell ? options.root_orientation : kUpright;
     start.used = PartSet(track_used_ ? WordsFor(static_cast<int>(problem_.directions.size())) : 0);
     Push(std::move(start));
     const int k = options.k;
@@ -215,7 +215,7 @@ class LevelSearch {
 
   Key KeyOf(const Label& l) const {
     return Key{l.state,
-               l.inverted ? 1 : 0,
+               l.orientation,
                l.gripper,
                track_direction_ ? l.last_direction : -1,
                track_depth_ ? l.depth : 0,
@@ -257,9 +257,9 @@ class LevelSearch {
 
   // The first grasp of the unit free with `present` in place: -1 when grasps are not
   // checked, -2 when none is free.
-  int FreeGrasp(const Unit& unit, const PartSet& present, bool inverted) const {
+  int FreeGrasp(const Unit& unit, const PartSet& present, int orientation) const {
     if (!problem_.grasps.enabled || !unit.IsPart()) return -1;
-    const auto& options = problem_.grasps.candidates[inverted ? 1 : 0][unit.parts.First()];
+    const auto& options = problem_.grasps.candidates[orientation][unit.parts.First()];
     for (std::size_t c = 0; c < options.size(); ++c) {
       if (!present.Intersects(options[c])) return static_cast<int>(c);
     }
@@ -268,13 +268,13 @@ class LevelSearch {
 
   // Can the tool operations between `unit` and `rest` be done right after the unit goes in,
   // with the product in this orientation?
-  bool ToolsReachable(const PartSet& unit, const PartSet& present, bool inverted) const {
+  bool ToolsReachable(const PartSet& unit, const PartSet& present, int orientation) const {
     for (const ToolOperation& op : problem_.tools) {
       const bool a_in = unit.Test(op.part_a), b_in = unit.Test(op.part_b);
       if (a_in == b_in || !present.Test(op.part_a) || !present.Test(op.part_b)) continue;
       if (present.Intersects(op.occluders)) return false;
       if (problem_.workcell &&
-          InOrientation(op.direction, inverted).dot(Vec3(0, 0, -1)) < problem_.direction_cosine) {
+          InOrientation(op.direction, orientation).dot(Vec3(0, 0, -1)) < problem_.direction_cosine) {
         return false;
       }
     }
@@ -298,7 +298,7 @@ class LevelSearch {
     }
     if (present_units.size() == 1) {
       const Unit& base = units_[present_units[0]];
-      const int base_grasp = FreeGrasp(base, PartSet(problem_.words()), label.inverted);
+      const int base_grasp = FreeGrasp(base, PartSet(problem_.words()), label.orientation);
       if (base_grasp == -2) return;
       for (int v = 0; v < base.Variants(); ++v) {
         Label goal = label;
@@ -313,7 +313,7 @@ class LevelSearch {
         if (!base.IsPart()) {
           const Build& build = base.builds[v];
           goal.g += build.cost;
-          if (build.inverted != label.inverted) goal.g += w.inversion;
+          if (build.orientation != label.orientation) goal.g += w.inversion;
           depth += build.depth;
         }
         if (depth > label.depth) goal.g += w.tree_depth * (depth - label.depth);
@@ -342,16 +342,17 @@ class LevelSearch {
         if (!keeps) continue;
       }
       const int rest_id = table_.Insert(rest).first;
-      const int orientations = problem_.workcell ? 2 : 1;
+      // The label's orientation first (no turn), then the others in order.
+      const int orientations = problem_.workcell ? problem_.orientations : 1;
       for (int o = 0; o < orientations; ++o) {
-        const bool inverted = problem_.workcell ? (o == 0 ? label.inverted : !label.inverted) : false;
-        if (!ToolsReachable(unit.parts, set, inverted)) continue;
-        const int grasp = FreeGrasp(unit, rest, inverted);
+        const int orientation = o == 0 ? label.orientation : o <= label.orientation ? o - 1 : o;
+        if (!ToolsReachable(unit.parts, set, orientation)) continue;
+        const int grasp = FreeGrasp(unit, rest, orientation);
         if (grasp == -2) continue;
         std::vector<int> candidates;
         if (problem_.workcell) {
-          // Insertions go down world -z: up +z in the product's frame, or -z when inverted.
-          const int d = inverted ? minus_z_ : plus_z_;
+          // Insertions go down world -z: the unit leaves along the product axis pointing up.
+          const int d = removal_up_[orientation];
           if (d >= 0) candidates.push_back(d);
         } else {
           candidates = preferred_;
@@ -363,9 +364,9 @@ class LevelSearch {
           if (label.parent < 0 && options_.last_gripper && *options_.last_gripper != carry) continue;
           Label child;
           child.state = rest_id;
-          child.inverted = inverted;
+          child.orientation = orientation;
           child.parent = label_id;
-          child.move = Move{u, v, d, inverted, grasp};
+          child.move = Move{u, v, d, orientation, grasp};
           child.removed = label.removed + 1;
           child.g = label.g;
           child.gripper = label.gripper;
@@ -379,10 +380,10 @@ class LevelSearch {
           if (!unit.IsPart()) {
             const Build& build = unit.builds[v];
             child.g += build.cost;
-            if (problem_.workcell && build.inverted != inverted) child.g += w.inversion;
+            if (problem_.workcell && build.orientation != orientation) child.g += w.inversion;
             unit_depth = build.depth;
           }
-          if (problem_.workcell && inverted != label.inverted) child.g += w.inversion;
+          if (problem_.workcell && orientation != label.orientation) child.g += w.inversion;
           child.last_direction = d;
           child.sideways = label.sideways + (d != plus_z_);
           if (label.last_direction >= 0 && d != label.last_direction) {
@@ -492,7 +493,7 @@ class LevelSearch {
     plan.base = goal.base;
     plan.base_build = goal.base_build;
     plan.base_grasp = goal.move.grasp;
-    plan.base_inverted = labels_[goal.parent].inverted;
+    plan.base_orientation = labels_[goal.parent].orientation;
     for (int id = goal.parent; labels_[id].parent >= 0; id = labels_[id].parent) {
       plan.removals.push_back(labels_[id].move);
     }
@@ -510,7 +511,8 @@ class LevelSearch {
   LevelOptions options_;
   std::vector<int> preferred_;
   std::vector<int> unit_of_part_;
-  int plus_z_ = -1, minus_z_ = -1;
+  int plus_z_ = -1;
+  int removal_up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
   bool track_direction_ = false, track_used_ = false, track_depth_ = false;
   bool use_heuristic_ = true;
   std::vector<Label> labels_;
@@ -525,53 +527,54 @@ PartSet Touching(const SequenceProblem& problem, const PartSet& moving, const Pa
   return with;
 }
 
-std::string GraspLabel(const SequenceProblem& problem, int part, bool inverted, int grasp) {
+std::string GraspLabel(const SequenceProblem& problem, int part, int orientation, int grasp) {
   if (grasp < 0 || !problem.grasps.enabled) return "";
-  const auto& labels = problem.grasps.labels[inverted ? 1 : 0];
+  const auto& labels = problem.grasps.labels[orientation];
   return part < static_cast<int>(labels.size()) && grasp < static_cast<int>(labels[part].size()) ? labels[part][grasp] : "";
 }
 
-void AppendInvert(std::vector<PlanStep>& steps, const PartSet& parts, bool to_inverted) {
+void AppendInvert(std::vector<PlanStep>& steps, const PartSet& parts, int from, int to) {
   PlanStep invert;
   invert.kind = StepKind::kInvert;
   invert.moving = parts;
-  invert.inverted = to_inverted;
+  invert.turned_from = from;
+  invert.orientation = to;
   steps.push_back(std::move(invert));
 }
 
 // The steps of one level, in assembly order, with the subassemblies' own plans where they
-// are built; in workcell mode the product is turned to `end_inverted` at the end.
+// are built; in workcell mode the product is turned to `end_orientation` at the end.
 std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vector<Unit>& units,
-                                const LevelPlan& plan, bool end_inverted) {
+                                const LevelPlan& plan, int end_orientation) {
   std::vector<PlanStep> steps;
   const Unit& base = units[plan.base];
   PartSet present = base.parts;
-  bool orientation = plan.base_inverted;
+  int orientation = plan.base_orientation;
   if (!base.IsPart()) {
     const Build& build = base.builds[plan.base_build];
     steps = build.steps;
-    if (build.inverted != orientation) AppendInvert(steps, present, orientation);
+    if (build.orientation != orientation) AppendInvert(steps, present, build.orientation, orientation);
   } else {
     PlanStep place;
     place.moving = base.parts;
     place.fixed = PartSet(problem.words());
     place.with = place.fixed;
-    place.inverted = orientation;
+    place.orientation = orientation;
     place.gripper = base.gripper;
     place.grasp = GraspLabel(problem, base.parts.First(), orientation, plan.base_grasp);
     steps.push_back(std::move(place));
   }
   for (auto it = plan.removals.rbegin(); it != plan.removals.rend(); ++it) {
     const Unit& unit = units[it->unit];
-    if (it->inverted != orientation) {
-      AppendInvert(steps, present, it->inverted);
-      orientation = it->inverted;
+    if (it->orientation != orientation) {
+      AppendInvert(steps, present, orientation, it->orientation);
+      orientation = it->orientation;
     }
     if (!unit.IsPart()) {
       const Build& build = unit.builds[it->build];
       steps.insert(steps.end(), build.steps.begin(), build.steps.end());
-      if (problem.workcell && build.inverted != orientation) {
-        AppendInvert(steps, unit.parts, orientation);
+      if (problem.workcell && build.orientation != orientation) {
+        AppendInvert(steps, unit.parts, build.orientation, orientation);
       }
     }
     PlanStep mate;
@@ -581,7 +584,7 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
     mate.with = Touching(problem, unit.parts, present);
     mate.direction = it->direction;
     mate.insertion = -problem.directions[it->direction];
-    mate.inverted = orientation;
+    mate.orientation = orientation;
     mate.gripper = unit.CarryGripper(it->build);
     if (unit.IsPart()) mate.grasp = GraspLabel(problem, unit.parts.First(), orientation, it->grasp);
     steps.push_back(mate);
@@ -594,14 +597,16 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
       PlanStep weld;
       weld.kind = StepKind::kWeld;
       weld.tool = t;
-      weld.inverted = orientation;
+      weld.orientation = orientation;
       weld.weld_part = a_in ? op.part_a : op.part_b;
       weld.weld_other = a_in ? op.part_b : op.part_a;
       steps.push_back(weld);
     }
     present = std::move(after);
   }
-  if (problem.workcell && orientation != end_inverted) AppendInvert(steps, present, end_inverted);
+  if (problem.workcell && orientation != end_orientation) {
+    AppendInvert(steps, present, orientation, end_orientation);
+  }
   return steps;
 }
 
@@ -647,19 +652,20 @@ std::vector<Build> PlanSubassembly(const SeparationOracle& oracle, const Optimiz
   }
   const CostWeights& w = request.weights;
   std::vector<Build> builds;
-  for (bool end_inverted : problem.workcell ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
+  const int end_orientations = problem.workcell ? problem.orientations : 1;
+  for (int end_orientation = 0; end_orientation < end_orientations; ++end_orientation) {
     for (const std::optional<int>& last : last_grippers) {
       LevelSearch search(oracle, request, inner, sub.parts, start);
       LevelOptions options;
-      options.root_inverted = end_inverted;
+      options.root_orientation = end_orientation;
       options.last_gripper = last;
       options.best_per_base_gripper = true;
       for (const LevelPlan& plan : search.Run(options, result.exhausted, result.expanded)) {
         Build build;
-        build.steps = EmitLevel(problem, inner, plan, end_inverted);
+        build.steps = EmitLevel(problem, inner, plan, end_orientation);
         build.first_gripper = FirstGripper(build.steps);
         build.last_gripper = LastGripper(build.steps);
-        build.inverted = end_inverted;
+        build.orientation = end_orientation;
         const CostTerms terms = MeasurePlan(problem, build.steps);
         build.depth = terms.tree_depth;
         build.cost = w.tool_change * terms.tool_changes + w.inversion * terms.inversions +
@@ -667,7 +673,7 @@ std::vector<Build> PlanSubassembly(const SeparationOracle& oracle, const Optimiz
                      w.subassembly_operation * terms.subassembly_operations;
         const auto same = std::find_if(builds.begin(), builds.end(), [&](const Build& b) {
           return b.first_gripper == build.first_gripper && b.last_gripper == build.last_gripper &&
-                 b.inverted == build.inverted;
+                 b.orientation == build.orientation;
         });
         if (same == builds.end()) {
           builds.push_back(std::move(build));
@@ -728,7 +734,7 @@ OptimizeResult OptimizePlans(const SeparationOracle& oracle, const OptimizeReque
   }
   for (const LevelPlan& level : plans) {
     Plan plan;
-    plan.steps = EmitLevel(problem, units, level, /*end_inverted=*/false);
+    plan.steps = EmitLevel(problem, units, level, kUpright);
     plan.terms = MeasurePlan(problem, plan.steps);
     plan.cost = plan.terms.Cost(request.weights);
     plan.linear = true;

@@ -26,10 +26,14 @@ std::string Direction(const Vec3& v) {
 std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step) {
   switch (step.kind) {
     case StepKind::kInvert:
-      return fmt::format("(invert SubAssemblySet: {})", Names(problem, step.moving, false));
+      if (IsInversion(step.turned_from, step.orientation)) {
+        return fmt::format("(invert SubAssemblySet: {})", Names(problem, step.moving, false));
+      }
+      return fmt::format("(turn SubAssemblySet: {} from {} up to {} up)", Names(problem, step.moving, false),
+                         Direction(UpAxis(step.turned_from)), Direction(UpAxis(step.orientation)));
     case StepKind::kWeld: {
       const ToolOperation& op = problem.tools[step.tool];
-      const Vec3 p = problem.workcell ? InOrientation(op.point, step.inverted) : op.point;
+      const Vec3 p = problem.workcell ? InOrientation(op.point, step.orientation) : op.point;
       return fmt::format("(weld {} to {} at {:.4g}, {:.4g}, {:.4g})", problem.names[step.weld_part],
                          problem.names[step.weld_other], p.x(), p.y(), p.z());
     }
@@ -46,7 +50,7 @@ std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step)
       const std::string with =
           step.with.Empty() ? problem.fixture : Names(problem, step.with, true);
       Vec3 shown = step.fixed.Empty() ? Vec3(0, 0, -1) : step.insertion;
-      if (problem.workcell && !step.fixed.Empty()) shown = InOrientation(shown, step.inverted);
+      if (problem.workcell && !step.fixed.Empty()) shown = InOrientation(shown, step.orientation);
       std::string line = fmt::format("(mate {} with {} by {}", moving, with, Direction(shown));
       if (step.gripper >= 0) line += " using " + problem.grippers[step.gripper];
       return line + ")";

@@ -58,6 +58,7 @@ SequenceProblem BuildSequenceProblem(const Assembly& assembly,
     p.subassemblies.push_back(std::move(unit));
   }
   p.workcell = !assembly.workcell.file.empty();
+  p.orientations = assembly.workcell.Orientations();
   return p;
 }
 
@@ -93,7 +94,8 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
     plan.cost = plan.terms.Cost(options.weights);
     if (p.workcell) {
       result.notes.push_back(
-          "no sequence meets the workcell's rules (downward insertions, inversions about x, "
+          "no sequence meets the workcell's rules (downward insertions, the orientations its "
+          "inverter gives, "
           "tools working downward); the plan below is the geometric engine's");
     } else if (!plan.linear) {
       result.notes.push_back(

@@ -1,5 +1,7 @@
 #include "archimedes/robot/grasp_finder.h"
 
+#include "archimedes/planning/orientation.h"
+
 #include <memory>
 
 #include <algorithm>
@@ -51,6 +53,18 @@ std::vector<FaceCluster> Clusters(const TriangleMesh& mesh) {
   return clusters;
 }
 
+// The lowest and highest points of a face cluster.
+std::pair<double, double> HeightRange(const TriangleMesh& mesh, const FaceCluster& face) {
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (std::uint32_t t : face.triangles) {
+    for (std::uint32_t k : mesh.triangles[t]) {
+      low = std::min(low, mesh.vertices[k].z());
+      high = std::max(high, mesh.vertices[k].z());
+    }
+  }
+  return {low, high};
+}
+
 // Every grasp of the query's part of one kind, each with the obstacles (indices into
 // q.obstacles; null entries are skipped) that would be in the gripper's way.
 std::vector<GraspCandidate> Candidates(const GraspQuery& q, bool vacuum) {
@@ -92,6 +106,7 @@ std::vector<GraspCandidate> Candidates(const GraspQuery& q, bool vacuum) {
     }
     return out;
   }
+  std::vector<GraspCandidate> top_grasps;  // after the mid-height ones
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     const FaceCluster& f = clusters[i];
     if (std::abs(f.normal.z()) > 0.0872) continue;  // jaws close horizontally
@@ -108,16 +123,28 @@ std::vector<GraspCandidate> Candidates(const GraspQuery& q, bool vacuum) {
       }
       const double width = outer - inner;
       if (width <= 0 || width < q.min_width || width > q.max_width) continue;
-      // The jaws come down outside both faces, to the faces' mid-height.
+      // The jaws come down outside both faces, to the faces' mid-height; on a long part also
+      // just into the top of the faces (a rod is held by its end when the rest is inside).
       const Vec3 mid = 0.5 * (f.centroid + g.centroid);
-      std::vector<std::pair<Vec3, double>> rays;
-      for (const double side : {1.0, -1.0}) {
-        const Vec3 jaw = mid + side * (0.5 * width + q.clearance) * f.normal;
-        rays.push_back({Vec3(jaw.x(), jaw.y(), top), top - mid.z()});
-      }
-      out.push_back({FoundGrasp{"parallel_jaw", f.normal, mid, width, std::min(f.area, g.area)}, blockers_of(rays)});
+      const auto grasp_at = [&](const Vec3& at, bool near_top) {
+        std::vector<std::pair<Vec3, double>> rays;
+        for (const double side : {1.0, -1.0}) {
+          const Vec3 jaw = at + side * (0.5 * width + q.clearance) * f.normal;
+          rays.push_back({Vec3(jaw.x(), jaw.y(), top), top - at.z()});
+        }
+        FoundGrasp grasp{"parallel_jaw", f.normal, at, width, std::min(f.area, g.area)};
+        grasp.near_top = near_top;
+        return GraspCandidate{grasp, blockers_of(rays)};
+      };
+      out.push_back(grasp_at(mid, false));
+      const auto [f_low, f_high] = HeightRange(*q.part, f);
+      const auto [g_low, g_high] = HeightRange(*q.part, g);
+      const double high = std::min(f_high, g_high), low = std::max(f_low, g_low);
+      const double depth = std::min(0.5 * (high - low), std::max(width, q.clearance));
+      if (high - depth > mid.z() + q.clearance) top_grasps.push_back(grasp_at(Vec3(mid.x(), mid.y(), high - depth), true));
     }
   }
+  out.insert(out.end(), top_grasps.begin(), top_grasps.end());
   return out;
 }
 
@@ -130,12 +157,10 @@ std::optional<FoundGrasp> Best(const std::vector<GraspCandidate>& candidates) {
   return best;
 }
 
-// The part as the cell holds it; inverting is a rotation, so windings stay outward.
-TriangleMesh Oriented(const TriangleMesh& mesh, bool inverted) {
+// The part as the cell holds it; turning is a rotation, so windings stay outward.
+TriangleMesh Oriented(const TriangleMesh& mesh, int orientation) {
   TriangleMesh copy = mesh;
-  if (inverted) {
-    for (Vec3& v : copy.vertices) v = Vec3(v.x(), -v.y(), -v.z());
-  }
+  for (Vec3& v : copy.vertices) v = planning::InOrientation(v, orientation);
   return copy;
 }
 
@@ -162,8 +187,8 @@ std::vector<GraspCandidate> GraspCandidates(const TriangleMesh& part, int self,
 std::string GraspLabel(const FoundGrasp& g) {
   if (g.kind.empty()) return "";
   if (g.kind == "vacuum") return fmt::format("vacuum at ({:.4f}, {:.4f})", g.point.x() + 0.0, g.point.y() + 0.0);
-  return fmt::format("{} {:.4f} across ({:.3g}, {:.3g}, {:.3g})", g.kind, g.width, g.normal.x() + 0.0,
-                     g.normal.y() + 0.0, g.normal.z() + 0.0);
+  return fmt::format("{} {:.4f} across ({:.3g}, {:.3g}, {:.3g}){}", g.kind, g.width, g.normal.x() + 0.0,
+                     g.normal.y() + 0.0, g.normal.z() + 0.0, g.near_top ? " near the top" : "");
 }
 
 namespace {
@@ -175,10 +200,10 @@ struct OrientedParts {
   std::vector<const kernels::TriangleScene*> scenes;
 };
 
-OrientedParts Orient(const std::vector<const TriangleMesh*>& meshes, bool inverted,
+OrientedParts Orient(const std::vector<const TriangleMesh*>& meshes, int orientation,
                      const kernels::EmbreeDevice& device) {
   OrientedParts out;
-  for (const TriangleMesh* m : meshes) out.meshes.push_back(Oriented(*m, inverted));
+  for (const TriangleMesh* m : meshes) out.meshes.push_back(Oriented(*m, orientation));
   for (const TriangleMesh& m : out.meshes) {
     out.owned.push_back(std::make_unique<kernels::TriangleScene>(device, m.vertices, m.triangles));
     out.scenes.push_back(out.owned.back().get());
@@ -201,7 +226,7 @@ std::pair<double, double> GripRange(const Workcell* workcell, const std::string&
 std::vector<std::vector<GraspCandidate>> ComputeGraspCandidates(const GraspOptionsInput& input,
                                                                 const kernels::EmbreeDevice& device,
                                                                 int orientation) {
-  const OrientedParts parts = Orient(input.meshes, orientation != 0, device);
+  const OrientedParts parts = Orient(input.meshes, orientation, device);
   std::vector<std::vector<GraspCandidate>> out(parts.meshes.size());
   for (std::size_t p = 0; p < parts.meshes.size(); ++p) {
     const std::string& gripper = input.gripper_of_part[p];
@@ -218,20 +243,22 @@ std::vector<std::vector<GraspCandidate>> ComputeGraspCandidates(const GraspOptio
 GraspTable FindPlanGrasps(const std::vector<PlanOperation>& plan, const std::vector<std::string>& names,
                           const std::vector<const TriangleMesh*>& meshes, const Workcell& workcell,
                           const kernels::EmbreeDevice& device, const std::string& plan_file) {
-  const OrientedParts oriented[2] = {Orient(meshes, false, device), Orient(meshes, true, device)};
+  const std::vector<int> orientations = PlanOrientations(plan, plan_file);
+  std::map<int, OrientedParts> oriented;  // built for the orientations the plan uses
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < names.size(); ++i) index[names[i]] = static_cast<int>(i);
-  bool flipped = std::count_if(plan.begin(), plan.end(), [](const PlanOperation& op) { return op.verb == PlanVerb::kInvert; }) % 2;
   GraspTable table;
   table.file = "auto";
   std::vector<bool> present(names.size(), false);
-  for (const PlanOperation& op : plan) {
-    if (op.verb == PlanVerb::kInvert) flipped = !flipped;
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    const PlanOperation& op = plan[i];
     if (op.verb != PlanVerb::kMate) continue;
     const auto it = index.find(op.moving.front());
     if (it == index.end()) throw InputError(plan_file, op.line, fmt::format("the plan names '{}', which is not a part", op.moving.front()));
     const int part = it->second;
-    const OrientedParts& cell = oriented[flipped ? 1 : 0];
+    auto [slot, fresh] = oriented.try_emplace(orientations[i]);
+    if (fresh) slot->second = Orient(meshes, orientations[i], device);
+    const OrientedParts& cell = slot->second;
     // Only the parts present can be in the way.
     std::vector<const kernels::TriangleScene*> obstacles(names.size(), nullptr);
     for (std::size_t p = 0; p < names.size(); ++p) {

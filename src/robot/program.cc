@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 
+#include "archimedes/planning/orientation.h"
 #include "archimedes/robot/task_library.h"
 
 namespace archimedes::robot {
@@ -56,7 +57,18 @@ std::string Trans(const Vec3& p, double theta) {
 }
 std::string Quoted(const std::string& s) { return '"' + s + '"'; }
 
-Vec3 InOrientation(const Vec3& v, bool inverted) { return inverted ? Vec3(v.x(), -v.y(), -v.z()) : v; }
+std::string AxisText(const Vec3& v) { return fmt::format("({}, {}, {})", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0); }
+
+// The unit's box as the cell holds it.
+Bounds InOrientation(const Bounds& b, int orientation) {
+  Bounds out;
+  for (int c = 0; c < 8; ++c) {
+    out.Extend(planning::InOrientation(Vec3(c & 1 ? b.max.x() : b.min.x(), c & 2 ? b.max.y() : b.min.y(),
+                                            c & 4 ? b.max.z() : b.min.z()),
+                                       orientation));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -142,6 +154,8 @@ std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::str
   static const std::regex kMate(R"(\(mate (.+) with (.+) by \(([^,]+), ([^,]+), ([^)]+)\)(?: using (\S+))?\))");
   static const std::regex kWeld(R"(\(weld (\S+) to (\S+) at ([^,]+), ([^,]+), ([^)]+)\))");
   static const std::regex kInvert(R"(\(invert SubAssemblySet: (.+)\))");
+  static const std::regex kTurn(
+      R"(\(turn SubAssemblySet: (.+) from \(([^,]+), ([^,]+), ([^)]+)\) up to \(([^,]+), ([^,]+), ([^)]+)\) up\))");
   std::vector<PlanOperation> plan;
   std::istringstream in(text);
   int number = 0;
@@ -173,13 +187,62 @@ std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::str
     } else if (std::regex_match(line, m, kInvert)) {
       op.verb = PlanVerb::kInvert;
       op.moving = split(m[1]);
+    } else if (std::regex_match(line, m, kTurn)) {
+      op.verb = PlanVerb::kInvert;
+      op.moving = split(m[1]);
+      const auto orientation = [&](int at, const char* which) {
+        const Vec3 up(Number(m[at], file, number, "x"), Number(m[at + 1], file, number, "y"),
+                      Number(m[at + 2], file, number, "z"));
+        const int o = planning::OrientationWithUp(up);
+        if (o < 0) {
+          throw InputError(file, number, fmt::format("the {} axis up of a turn must be a product axis "
+                                                     "(one of +-x, +-y, +-z): '{}'",
+                                                     which, line));
+        }
+        return o;
+      };
+      op.turn_from = orientation(2, "first");
+      op.turn_to = orientation(5, "second");
     } else {
-      throw InputError(file, number, fmt::format("not a plan step (mate, weld or invert): '{}'", line));
+      throw InputError(file, number, fmt::format("not a plan step (mate, weld, invert or turn): '{}'", line));
     }
     plan.push_back(std::move(op));
   }
   if (plan.empty()) throw InputError(file, 0, "the plan has no steps (no plan exists for this assembly?)");
   return plan;
+}
+
+std::vector<int> PlanOrientations(const std::vector<PlanOperation>& plan, const std::string& file) {
+  const auto is_turn = [](const PlanOperation& op) { return op.verb == PlanVerb::kInvert && op.turn_from >= 0; };
+  const auto is_inversion = [&](const PlanOperation& op) { return op.verb == PlanVerb::kInvert && !is_turn(op); };
+  const auto first_turn = std::find_if(plan.begin(), plan.end(), is_turn);
+  const bool odd = std::count_if(plan.begin(), first_turn, is_inversion) % 2 == 1;
+  int orientation = first_turn == plan.end() ? (odd ? planning::kInverted : planning::kUpright)
+                    : odd ? planning::kUpright + planning::kInverted - first_turn->turn_from
+                          : first_turn->turn_from;
+  if (first_turn != plan.end() && odd && first_turn->turn_from > planning::kInverted) {
+    throw InputError(file, first_turn->line, "an inversion comes before this turn, which starts neither upright nor inverted");
+  }
+  std::vector<int> out;
+  for (const PlanOperation& op : plan) {
+    if (is_turn(op)) {
+      if (op.turn_from != orientation) {
+        throw InputError(file, op.line, fmt::format("this turn starts from {} up, but the product has {} up here: '{}'",
+                                                    AxisText(planning::UpAxis(op.turn_from)),
+                                                    AxisText(planning::UpAxis(orientation)), op.text));
+      }
+      orientation = op.turn_to;
+    } else if (is_inversion(op)) {
+      if (orientation > planning::kInverted) {
+        throw InputError(file, op.line, fmt::format("an inversion needs the product upright or inverted, but it has "
+                                                    "{} up here: '{}'",
+                                                    AxisText(planning::UpAxis(orientation)), op.text));
+      }
+      orientation = planning::kUpright + planning::kInverted - orientation;
+    }
+    out.push_back(orientation);
+  }
+  return out;
 }
 
 std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, const ProgramInput& in) {
@@ -218,14 +281,12 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
 
   std::vector<TaskCall> calls;
   CellState state = CellState::kPlace;
-  // Plans end with the product upright, so an odd number of inversions means it starts
-  // inverted (plan text gives no starting orientation).
-  bool inverted = std::count_if(plan.begin(), plan.end(), [](const PlanOperation& op) {
-                    return op.verb == PlanVerb::kInvert;
-                  }) % 2 == 1;
+  const std::vector<int> orientations = PlanOrientations(plan, in.plan_file);
   std::string gripper = "none";
   std::vector<std::string> present;
-  for (const PlanOperation& op : plan) {
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    const PlanOperation& op = plan[i];
+    const int orientation = orientations[i];
     state = NextState(state, op.verb);
     if (op.verb == PlanVerb::kMate) {
       const PartPose& moving = pose(op.moving.front(), op);
@@ -257,8 +318,9 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
       // Where the part goes: its centre over the fixture, its top as the cell holds it.
       Bounds unit;
       for (const std::string& n : op.moving) unit.Extend(pose(n, op).bounds);
-      const Vec3 c = ((unit.min + unit.max) / 2);
-      const Vec3 top = InOrientation(Vec3(c.x(), c.y(), inverted ? unit.min.z() : unit.max.z()), inverted);
+      const Bounds held = InOrientation(unit, orientation);
+      const Vec3 c = (held.min + held.max) / 2;
+      const Vec3 top(c.x(), c.y(), held.max.z());
       const Location& fixture = location("fixture", op);
       const Vec3 place = fixture.at + top;
       const std::size_t slot = std::find(order.begin(), order.end(), moving.name) - order.begin();
@@ -284,9 +346,19 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
       const Location& inverter = location("inverter", op);
       Bounds unit;
       for (const std::string& n : op.moving) unit.Extend(pose(n, op).bounds);
-      const Vec3 c = InOrientation(((unit.min + unit.max) / 2), inverted);
-      calls.push_back({"invert", {{"x.off", Num(c.x())}, {"y.off", Num(c.y())}, {"theta.off", Num(inverter.theta)}}, state, op.text});
-      inverted = !inverted;
+      // Offsets of the product as it is presented: before the turn.
+      const int before = op.turn_from >= 0 ? op.turn_from : planning::kUpright + planning::kInverted - orientation;
+      const Bounds held = InOrientation(unit, before);
+      const Vec3 c = (held.min + held.max) / 2;
+      if (op.turn_from < 0) {
+        calls.push_back({"invert", {{"x.off", Num(c.x())}, {"y.off", Num(c.y())}, {"theta.off", Num(inverter.theta)}}, state, op.text});
+      } else {
+        const planning::OrientationTurn turn = planning::TurnOf(op.turn_to);
+        calls.push_back({"turn",
+                         {{"x.off", Num(c.x())}, {"y.off", Num(c.y())}, {"theta.off", Num(inverter.theta)},
+                          {"about.x", Num(turn.about_x)}, {"about.y", Num(turn.about_y)}},
+                         state, op.text});
+      }
     }
   }
   return calls;

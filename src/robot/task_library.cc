@@ -18,6 +18,12 @@ const std::vector<TaskRoutine>& TaskLibrary() {
        {"x.off", "y.off", "theta.off"},
        "present the subassembly on the fixture to the inverter with these offsets from the "
        "centre of its jaws, turn it over (180 degrees about x), return it to the fixture"},
+      {"turn",
+       {"x.off", "y.off", "theta.off", "about.x", "about.y"},
+       "present the subassembly on the fixture to the positioner with these offsets from the "
+       "centre of its jaws, turn it to `about.x` degrees about x, then `about.y` about y, from "
+       "the product as modelled (so that the axis the next insertions need points up), return "
+       "it to the fixture"},
       {"tool.change", {"from", "to"}, "change the gripper on the quick-change wrist"},
       {"weld", {"tool", "at"}, "a joining operation with `tool` at location `at`"},
   };

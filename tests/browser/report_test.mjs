@@ -74,6 +74,15 @@ execFileSync(args.datasets, ['pattern-wheel', '--out', path.join(scratch, 'pw')]
 reports.push({ name: 'pattern_wheel', file: plan('pw-plan', path.join(scratch, 'pw', 'pattern_wheel.asm')), sequences: true });
 if (fs.existsSync(shared)) {
   reports.push({ name: 'as1', file: plan('as1', path.join(shared, 'step', 'as1-oc-214.stp')), sequences: true });
+  // AS1 in a cell whose positioner can put any product axis up: the plan turns the product.
+  const cellDir = path.join(scratch, 'as1-cell');
+  fs.mkdirSync(cellDir);
+  fs.writeFileSync(path.join(cellDir, 'as1.anf'), 'gripper parallel_jaw nut bolt rod l-bracket\ngripper vacuum plate\n');
+  fs.writeFileSync(path.join(cellDir, 'as1.workcell'),
+                   'parallel_jaw grip_minimum = 2 mm\nparallel_jaw grip_maximum = 71 mm\ninverter orientations = 6\n');
+  reports.push({ name: 'as1_positioner', sequences: true, turns: true,
+                 file: plan('as1-cell-plan', path.join(shared, 'step', 'as1-oc-214.stp'),
+                            ['--anf', path.join(cellDir, 'as1.anf'), '--workcell', path.join(cellDir, 'as1.workcell'), '--grasps', 'auto']) });
   reports.push({ name: 'puzzle_owl', file: plan('owl', path.join(shared, 'puzzles', 'fig_13_results_smooth', 'Owl_5x5x5_K3_L7')), sequences: false });
 } else {
   console.log(`note: ${shared} is absent: AS1 and the puzzle are not tested`);
@@ -150,6 +159,18 @@ for (const r of reports) {
     const state = await page.textContent('#cell-state');
     check(early.hash !== cellView.hash && /^cell state: (place|weld|flip)/.test(state),
           `${r.name}: the workcell animation moves and shows the cell state ('${state}')`);
+    if (r.turns) {
+      // A turn on the positioner: the product rotates through the step, the cell is in 'flip'.
+      const k = await page.evaluate(() => window.__report.data.ranked[0].steps.findIndex((s) => s.text.startsWith('(turn ')));
+      check(k >= 0, `${r.name}: the plan has a turn step`);
+      const at = async (t) => { await page.evaluate((v) => window.__report.setTime(v), t); return page.evaluate(canvasStats); };
+      const before = await at(k), during = await at(k + 0.5), after = await at(k + 0.999);
+      const turnState = await page.textContent('#cell-state');
+      check(before.hash !== during.hash && during.hash !== after.hash && /^cell state: flip/.test(turnState),
+            `${r.name}: the turn at step ${k + 1} animates ('${turnState}')`);
+      await page.evaluate((v) => window.__report.setTime(v), k + 0.5);
+      await page.screenshot({ path: path.join(artifacts, `${r.name}_turn.png`) });
+    }
     await page.screenshot({ path: path.join(artifacts, `${r.name}_workcell.png`) });
     await page.selectOption('#view-mode', 'flying');
   }

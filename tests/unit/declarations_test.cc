@@ -191,5 +191,21 @@ TEST(Workcell, MalformedLinesNameFileAndLine) {
             "c.workcell:1: 'vacuum grip' has no value");
 }
 
+TEST(Workcell, TheInverterGivesTwoOrSixOrientations) {
+  const Units run;
+  EXPECT_EQ(io::ParseWorkcell("vacuum grip_maximum = 3 cm\n", "c.workcell", run).Orientations(), 2);
+  const Workcell cell = io::ParseWorkcell("vacuum grip_maximum = 3 cm\ninverter orientations = 6\n", "c.workcell", run);
+  EXPECT_EQ(cell.Orientations(), 6);
+  EXPECT_EQ(cell.Grippers(), std::vector<std::string>{"vacuum"});  // the inverter is not a gripper
+  EXPECT_EQ(InputErrorOf([&] { io::ParseWorkcell("\ninverter orientations = 4\n", "c.workcell", run); }),
+            "c.workcell:2: inverter orientations must be 2 (upright and inverted) or 6 (any product axis "
+            "up), not '4'");
+  EXPECT_EQ(InputErrorOf([&] { io::ParseWorkcell("inverter orientations = 6 cm\n", "c.workcell", run); }),
+            "c.workcell:1: inverter orientations must be 2 (upright and inverted) or 6 (any product axis "
+            "up), not '6'");
+  EXPECT_EQ(InputErrorOf([&] { io::ParseWorkcell("inverter speed = 6\n", "c.workcell", run); }),
+            "c.workcell:1: unknown inverter setting 'speed' (expected 'inverter orientations = 2' or '= 6')");
+}
+
 }  // namespace
 }  // namespace archimedes

@@ -2,6 +2,10 @@
 // references that follow DESIGN.md section 4 literally (all orderings, all bipartitions).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+
 #include <algorithm>
 #include <functional>
 #include <numeric>
@@ -480,6 +484,111 @@ TEST(Optimizer, CheapestAndTopKEqualBruteForce) {
       EXPECT_EQ(static_cast<int>(AssemblyOrder(plan).size()), n) << trial;
     }
   }
+}
+
+// Workcell mode, brute force: every ordering, and every orientation of the cell for each
+// insertion (the base is placed as the first insertion finds it); a part goes in straight down,
+// so it must leave along the product axis pointing up. Cost: tool changes plus reorientations
+// (inversions and turns), the finished product ending upright.
+double BruteCellCost(const SequenceProblem& p, const CostWeights& w) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> order(p.parts);
+  std::iota(order.begin(), order.end(), 0);
+  const int insertions = p.parts - 1;
+  int assignments = 1;
+  for (int k = 0; k < insertions; ++k) assignments *= p.orientations;
+  do {
+    for (int code = 0; code < assignments; ++code) {
+      std::vector<int> orientation(p.parts, kUpright);
+      for (int k = 1, c = code; k < p.parts; ++k, c /= p.orientations) orientation[k] = c % p.orientations;
+      bool ok = true;
+      for (int k = 1; k < p.parts && ok; ++k) {
+        const int d = p.FindDirection(UpAxis(orientation[k]));
+        ok = d >= 0 && BruteLeaves(p, {order[k]}, std::vector<int>(order.begin(), order.begin() + k), d);
+      }
+      if (!ok) continue;
+      int tools = 0, turns = 0, last = -1;
+      for (int k = 0; k < p.parts; ++k) {
+        const int g = p.gripper[order[k]];
+        if (g >= 0) {
+          if (last >= 0 && g != last) ++tools;
+          last = g;
+        }
+        if (k >= 2 && orientation[k] != orientation[k - 1]) ++turns;
+      }
+      if (p.parts > 1 && orientation[p.parts - 1] != kUpright) ++turns;
+      best = std::min(best, w.tool_change * tools + w.inversion * turns);
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  return best;
+}
+
+TEST(Optimizer, CellPlansWithInverterOrPositionerEqualBruteForce) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> gripper(-1, 1);
+  int turned = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 2 + trial % 4;
+    SequenceProblem p = RandomProblem(rng, n, 0.3);
+    p.workcell = true;
+    p.orientations = trial % 2 ? 6 : 2;
+    p.grippers = {"parallel_jaw", "vacuum"};
+    for (int i = 0; i < n; ++i) p.gripper[i] = gripper(rng);
+    CostWeights w;
+    w.tool_change = 1.0;
+    w.inversion = trial % 3 == 0 ? 2.0 : 1.0;
+    const double brute = BruteCellCost(p, w);
+    const SeparationOracle oracle(p);
+    OptimizeRequest request;
+    request.weights = w;
+    const OptimizeResult r = OptimizePlans(oracle, request);
+    if (!std::isfinite(brute)) {
+      EXPECT_TRUE(r.ranked.empty()) << "trial " << trial;
+      continue;
+    }
+    ASSERT_FALSE(r.ranked.empty()) << "trial " << trial;
+    const Plan& plan = r.ranked.front();
+    EXPECT_TRUE(plan.optimal) << "trial " << trial;
+    EXPECT_DOUBLE_EQ(plan.cost, brute) << "trial " << trial << " orientations " << p.orientations;
+    // The plan's steps are what the cell does: every insertion straight down as held, every
+    // change of orientation one invert (upright <-> inverted) or turn step, ending upright.
+    int orientation = plan.steps.front().orientation;
+    for (const PlanStep& step : plan.steps) {
+      if (step.kind == StepKind::kInvert) {
+        EXPECT_EQ(step.turned_from, orientation) << trial;
+        EXPECT_NE(step.orientation, orientation) << trial;
+        EXPECT_LT(step.orientation, p.orientations) << trial;
+        turned += !IsInversion(step.turned_from, step.orientation);
+        const std::string text = FormatPlanStep(p, step);
+        EXPECT_EQ(text.rfind(IsInversion(step.turned_from, step.orientation) ? "(invert " : "(turn ", 0), 0u) << text;
+      } else if (step.kind == StepKind::kMate) {
+        EXPECT_EQ(step.orientation, orientation) << trial;
+        if (!step.fixed.Empty()) {
+          EXPECT_GT(InOrientation(step.insertion, step.orientation).dot(Vec3(0, 0, -1)), 0.999) << trial;
+        }
+      }
+      orientation = step.orientation;
+    }
+    EXPECT_EQ(orientation, kUpright) << trial;
+  }
+  EXPECT_GT(turned, 0) << "no random case needed the positioner";
+}
+
+TEST(Orientation, EveryOrientationIsTheRotationItsTurnsDescribe) {
+  for (int o = 0; o < kOrientationCount; ++o) {
+    const OrientationTurn t = TurnOf(o);
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(t.about_y * M_PI / 180, Vec3::UnitY()) *
+                               Eigen::AngleAxisd(t.about_x * M_PI / 180, Vec3::UnitX()))
+                                  .toRotationMatrix();
+    for (const Vec3& v : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0.3, -0.5, 0.8)}) {
+      EXPECT_LT((InOrientation(v, o) - r * v).norm(), 1e-12) << "orientation " << o;
+    }
+    EXPECT_LT((InOrientation(UpAxis(o), o) - Vec3(0, 0, 1)).norm(), 1e-12) << o;
+    EXPECT_EQ(OrientationWithUp(UpAxis(o)), o);
+  }
+  EXPECT_TRUE(IsInversion(kUpright, kInverted));
+  EXPECT_FALSE(IsInversion(2, 3));
+  EXPECT_EQ(OrientationWithUp(Vec3(1, 1, 0).normalized()), -1);
 }
 
 TEST(CostWeights, JsonAndTomlFilesAndTheirErrors) {

@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "archimedes/datasets/generators.h"
+#include "archimedes/planning/orientation.h"
 #include "archimedes/robot/grasp_finder.h"
 #include "archimedes/robot/program.h"
 #include "archimedes/robot/task_library.h"
@@ -54,11 +56,46 @@ TEST(PlanText, ReadsTheSeedsFormatBack) {
             std::string::npos);
 }
 
+TEST(PlanText, TurnsGiveTheOrientationOfEveryStep) {
+  const std::string text =
+      "(mate a with fixture by (0, 0, -1))\n"
+      "(invert SubAssemblySet: a)\n"
+      "(mate b with a by (0, 0, -1))\n"
+      "(turn SubAssemblySet: a b from (0, 0, 1) up to (1, 0, 0) up)\n"
+      "(mate c with a by (0, 0, -1))\n"
+      "(turn SubAssemblySet: a b c from (1, 0, 0) up to (0, -1, 0) up)\n"
+      "(turn SubAssemblySet: a b c from (0, -1, 0) up to (0, 0, 1) up)\n";
+  const std::vector<PlanOperation> plan = ParsePlanText(text, "plan.txt");
+  ASSERT_EQ(plan.size(), 7u);
+  EXPECT_EQ(plan[3].verb, PlanVerb::kInvert);
+  EXPECT_EQ(plan[3].turn_from, planning::kUpright);
+  EXPECT_EQ(plan[3].turn_to, planning::OrientationWithUp(Vec3(1, 0, 0)));
+  EXPECT_EQ(plan[3].moving, (std::vector<std::string>{"a", "b"}));
+  // One inversion before the first turn, which starts upright: the plan starts inverted.
+  EXPECT_EQ(PlanOrientations(plan, "plan.txt"),
+            (std::vector<int>{planning::kInverted, planning::kUpright, planning::kUpright, 2, 2, 5, planning::kUpright}));
+  // A turn from another pose than the product's, an inversion while turned, a turn to no axis.
+  const auto error_of = [](const std::string& t) {
+    return testing::InputErrorOf([&] { PlanOrientations(ParsePlanText(t, "p.txt"), "p.txt"); });
+  };
+  EXPECT_EQ(error_of("(turn SubAssemblySet: a from (0, 0, 1) up to (1, 0, 0) up)\n"
+                     "(turn SubAssemblySet: a from (0, 0, 1) up to (0, 1, 0) up)\n"),
+            "p.txt:2: this turn starts from (0, 0, 1) up, but the product has (1, 0, 0) up here: "
+            "'(turn SubAssemblySet: a from (0, 0, 1) up to (0, 1, 0) up)'");
+  EXPECT_EQ(error_of("(turn SubAssemblySet: a from (0, 0, 1) up to (1, 0, 0) up)\n(invert SubAssemblySet: a)\n"),
+            "p.txt:2: an inversion needs the product upright or inverted, but it has (1, 0, 0) up here: "
+            "'(invert SubAssemblySet: a)'");
+  EXPECT_NE(error_of("(turn SubAssemblySet: a from (0, 0, 1) up to (1, 1, 0) up)\n").find("p.txt:1: the second axis up"),
+            std::string::npos);
+}
+
 TEST(TaskLibrary, OneTableOfSignatures) {
   EXPECT_EQ(Routine("pj.pick.place").parameters,
             (std::vector<std::string>{"pick", "place", "approach", "depart", "width"}));
   EXPECT_EQ(Routine("vac.pick.place").parameters.back(), "offset.y");
   EXPECT_EQ(Routine("invert").parameters, (std::vector<std::string>{"x.off", "y.off", "theta.off"}));
+  EXPECT_EQ(Routine("turn").parameters,
+            (std::vector<std::string>{"x.off", "y.off", "theta.off", "about.x", "about.y"}));
   EXPECT_THROW(Routine("teleport"), std::out_of_range);
 }
 
@@ -104,6 +141,21 @@ TEST(GraspFinder, BlocksPinsAndRings) {
   ASSERT_TRUE(g);
   EXPECT_NEAR(g->width, std::cos(M_PI / 32), 1e-9);
   EXPECT_NEAR(std::abs(g->normal.z()), 0.0, 1e-9);
+
+  // A rod standing in a sleeve that hides all but its top 1.5: held by the top of its faces.
+  const TriangleMesh rod = datasets::CylinderMesh(Vec3::Zero(), 0.5, 10.0, 32);
+  const TriangleMesh sleeve = datasets::BoxMesh(Vec3(-2, -2, 0), Vec3(2, 2, 8.5));
+  const kernels::TriangleScene sleeve_scene(device, sleeve.vertices, sleeve.triangles);
+  const std::vector<const kernels::TriangleScene*> sleeve_only = {&sleeve_scene};
+  const std::vector<GraspCandidate> rod_grasps = GraspCandidates(rod, -1, sleeve_only, "parallel_jaw", 0.5, 1.5);
+  ASSERT_FALSE(rod_grasps.empty());
+  EXPECT_FALSE(rod_grasps.front().grasp.near_top);
+  EXPECT_EQ(rod_grasps.front().blockers, std::vector<int>{0});  // at mid-height the sleeve is in the way
+  const auto top = std::find_if(rod_grasps.begin(), rod_grasps.end(),
+                                [](const GraspCandidate& c) { return c.grasp.near_top && c.blockers.empty(); });
+  ASSERT_NE(top, rod_grasps.end());
+  EXPECT_NEAR(top->grasp.point.z(), 10.0 - std::cos(M_PI / 32), 1e-9);  // one width into the top
+  EXPECT_NE(GraspLabel(top->grasp).find(" near the top"), std::string::npos);
 
   // Vacuum: the box's top face; a ring's cup lands on the ring, not in its hole.
   GraspQuery v;
@@ -271,6 +323,54 @@ TEST(GraspChecks, ThePlannerPutsTheBlockInBeforeItsWalls) {
   r = program(dir / "free");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("plan.txt:6: no feasible parallel_jaw grasp for 'block6_06'"), std::string::npos) << r.output;
+}
+
+// AS1 (CAx-IF): its rod and the nuts on it go in along x. The seed's inverter (upright or
+// inverted) cannot present that; a positioner that can put any product axis up can, and the
+// plan, its grasps and its robot program then go through end to end.
+TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  testing::ScratchDir dir;
+  const fs::path input = shared / "step" / "as1-oc-214.stp";
+  testing::WriteFile(dir / "as1.anf", "gripper parallel_jaw nut bolt rod l-bracket\ngripper vacuum plate\n");
+  const std::string cell = "parallel_jaw grip_minimum = 2 mm\nparallel_jaw grip_maximum = 71 mm\n";
+  testing::WriteFile(dir / "inverter.workcell", cell);
+  testing::WriteFile(dir / "positioner.workcell", cell + "inverter orientations = 6\n");
+  testing::WriteFile(dir / "as1.locations", "fixture 600 0 100\ntray 0 400 20\ninverter 900 300 150 90\n");
+  auto plan = [&](const std::string& workcell, const fs::path& out) {
+    return testing::RunCli({"plan", input.string(), "--anf", (dir / "as1.anf").string(), "--workcell",
+                            (dir / workcell).string(), "--grasps", "auto", "--out", out.string()});
+  };
+  auto r = plan("inverter.workcell", dir / "inverter");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no sequence meets the workcell's rules"), std::string::npos) << r.output;
+  r = plan("positioner.workcell", dir / "positioner");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Cheapest: the bolts under the rod go in before it, so the nuts on them either go under the
+  // plate before it (a second tool change) or wait for an inversion: one way or the other, 4.
+  EXPECT_NE(r.output.find("best plan  cost 4 ("), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(", optimizer, optimal"), std::string::npos) << r.output;
+  const std::vector<PlanOperation> ops = ParsePlanText(testing::ReadFile(dir / "positioner" / "plan.txt"), "plan.txt");
+  const std::vector<int> orientations = PlanOrientations(ops, "plan.txt");
+  ASSERT_EQ(orientations.back(), planning::kUpright);
+  int mates = 0;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    if (ops[i].verb != PlanVerb::kMate) continue;
+    ++mates;
+    EXPECT_EQ(ops[i].direction, Vec3(0, 0, -1)) << ops[i].text;  // always straight down in the cell
+    // The rod goes in with its axis (x) up.
+    if (ops[i].moving.front() == "rod_03") EXPECT_EQ(std::abs(planning::UpAxis(orientations[i]).x()), 1.0) << ops[i].text;
+  }
+  EXPECT_EQ(mates, 18);
+  r = testing::RunCli({"program", (dir / "positioner").string(), "--workcell", (dir / "positioner.workcell").string(),
+                       "--locations", (dir / "as1.locations").string(), "--grasps", "auto"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string program = testing::ReadFile(dir / "positioner" / "program.v2");
+  std::size_t picks = 0;
+  for (std::size_t at = program.find(".pick.place("); at != std::string::npos; at = program.find(".pick.place(", at + 1)) ++picks;
+  EXPECT_EQ(picks, 18u);
+  EXPECT_NE(program.find("CALL turn("), std::string::npos);
+  EXPECT_NE(testing::ReadFile(dir / "positioner" / "grasps.auto").find("rod_03 parallel_jaw 10.0000\n"), std::string::npos);
 }
 
 }  // namespace

@@ -25,8 +25,12 @@ struct Workcell {
   std::vector<WorkcellEntry> entries;
 
   const WorkcellEntry* Find(const std::string& subject, const std::string& key) const;
-  // Gripper names in order of first appearance (subjects other than "remark").
+  // Gripper names in order of first appearance (subjects other than "remark", "inverter").
   std::vector<std::string> Grippers() const;
+  // How many orientations the cell can hold the product in (planning/orientation.h): the
+  // seed's inverter gives 2 (upright, inverted); `inverter orientations = 6` declares a
+  // positioner that can also put the product's x or y axis up. Checked at load.
+  int Orientations() const;
 };
 
 }  // namespace archimedes

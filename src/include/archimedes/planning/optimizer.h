@@ -1,4 +1,4 @@
-// The optimizing planner (seed 2.4.3): A* over (parts left, orientation normal or inverted,
+// The optimizing planner (seed 2.4.3): A* over (parts left, the orientation the cell holds it in,
 // last gripper, and whatever else the weighted cost terms need), in disassembly order, with
 // recommended subassemblies planned on their own and then moved as units. Each search state
 // may be settled up to K times, so the first K goals popped are the K cheapest sequences.

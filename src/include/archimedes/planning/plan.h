@@ -15,14 +15,15 @@ enum class StepKind { kMate, kWeld, kInvert };
 
 struct PlanStep {
   StepKind kind = StepKind::kMate;
-  // Mate: the unit inserted; invert: the parts turned over.
+  // Mate: the unit inserted; invert: the parts turned over (or turned on the positioner).
   PartSet moving;
   std::string unit_name;  // a recommended subassembly moved as one
   PartSet fixed;          // mate: the subassembly it joins (empty: it is placed on the fixture)
   PartSet with;           // mate: the parts of `fixed` it touches
   int direction = -1;     // mate: index into the problem's directions of the *removal* motion
   Vec3 insertion = Vec3(0, 0, -1);  // mate: the motion, in the product's frame
-  bool inverted = false;  // the product's orientation during the step
+  int orientation = kUpright;  // the product's orientation during (invert: after) the step
+  int turned_from = kUpright;  // invert: the orientation before
   int gripper = -1;
   int tool = -1;          // weld: index into the problem's tools
   int weld_part = -1, weld_other = -1;

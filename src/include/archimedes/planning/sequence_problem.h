@@ -10,6 +10,7 @@
 
 #include "archimedes/blocking/blocking_relation.h"
 #include "archimedes/kernels/geometry_types.h"
+#include "archimedes/planning/orientation.h"
 #include "archimedes/planning/part_set.h"
 
 namespace archimedes::planning {
@@ -29,14 +30,14 @@ struct SubassemblyUnit {
   PartSet parts;
 };
 
-// Grasps the cell can use (workcell mode with `plan --grasps auto`): per orientation (0
-// upright, 1 inverted) and part, each candidate grasp as the set of parts that would be in
-// its gripper's way. A part can be inserted only while some candidate's set misses every part
-// present.
+// Grasps the cell can use (workcell mode with `plan --grasps auto`): per orientation
+// (planning/orientation.h) and part, each candidate grasp as the set of parts that would be
+// in its gripper's way. A part can be inserted only while some candidate's set misses every
+// part present.
 struct GraspOptions {
   bool enabled = false;
-  std::vector<std::vector<PartSet>> candidates[2];
-  std::vector<std::vector<std::string>> labels[2];  // what each candidate is, for the plan
+  std::vector<std::vector<std::vector<PartSet>>> candidates;    // [orientation][part][candidate]
+  std::vector<std::vector<std::vector<std::string>>> labels;    // what each candidate is
 };
 
 struct SequenceProblem {
@@ -51,8 +52,10 @@ struct SequenceProblem {
   std::vector<SubassemblyUnit> subassemblies;
   GraspOptions grasps;
   // Workcell mode (seed 2.4.3): every insertion goes down world -z, the product may be
-  // inverted (180 degrees about x), tools work downward, and parts may stand on the fixture.
+  // inverted (180 degrees about x) or, with a positioner, turned to any of `orientations`
+  // (planning/orientation.h), tools work downward, and parts may stand on the fixture.
   bool workcell = false;
+  int orientations = 2;
   std::string fixture = "fixture";
   double direction_cosine = std::cos(0.0175);  // directions this close are the same
 
@@ -63,9 +66,5 @@ struct SequenceProblem {
   // Throws std::invalid_argument when sizes disagree (a programming error, not bad input).
   void CheckConsistent() const;
 };
-
-// Inverting the product (rotation by 180 degrees about x) maps (x, y, z) to (x, -y, -z).
-inline Vec3 Inverted(const Vec3& v) { return Vec3(v.x(), -v.y(), -v.z()); }
-inline Vec3 InOrientation(const Vec3& v, bool inverted) { return inverted ? Inverted(v) : v; }
 
 }  // namespace archimedes::planning

@@ -1,8 +1,9 @@
 // Grasps found from the geometry (seed 5.1.3), for a part in its assembled pose, held from
 // above in the cell's frame:
 //   parallel jaw: two opposed parallel planar faces whose normals are horizontal, a width
-//                 within the gripper's range, and both jaws reachable from above without
-//                 hitting the parts already present (Embree rays);
+//                 within the gripper's range, and both jaws reachable from above, to the
+//                 faces' mid-height or just into their top, without hitting the parts
+//                 already present (Embree rays);
 //   vacuum:       an upward planar face of sufficient area, the cup on the face itself (not on
 //                 a hole) and nothing above it.
 #pragma once
@@ -32,6 +33,7 @@ struct FoundGrasp {
   Vec3 point = Vec3::Zero();     // between the jaws at mid-height, or the cup's centre
   double width = 0.0;            // jaw opening
   double area = 0.0;             // of the smaller jaw face, or of the vacuum face
+  bool near_top = false;         // parallel jaw: held by the top of the faces, not mid-height
 };
 
 std::optional<FoundGrasp> FindParallelJawGrasp(const GraspQuery& query);

@@ -59,11 +59,18 @@ struct PlanOperation {
   std::string gripper;              // mate
   std::string weld_part, weld_other;
   Vec3 point = Vec3::Zero();        // weld: in the cell's frame
+  int turn_from = -1, turn_to = -1;  // a turn (positioner): the orientations before and after
   std::string text;
   int line = 0;
 };
 // Reads plan.txt (seed figure 3); InputError with file and line for anything else.
 std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::string& file);
+
+// The orientation (planning/orientation.h) the cell holds the product in at each operation
+// (for an invert or a turn: after it). Plans end upright; a turn names the axes up before and
+// after it, so the start is known from the first turn, else from the number of inversions.
+// InputError naming the line for an inversion while turned or a turn from another pose.
+std::vector<int> PlanOrientations(const std::vector<PlanOperation>& plan, const std::string& file);
 
 struct PartPose {
   std::string name;
