@@ -153,8 +153,11 @@
     var bb = o.mesh.geometry.boundingBox;
     return bb ? Math.max(w, 1.15 * Math.max(bb.max.x - bb.min.x, bb.max.y - bb.min.y)) : w;
   }, diagonal * 0.05);
-  var tray = slab(trayPitch * Math.max(N, 1), trayPitch, diagonal * 0.02, 0xc9b38a);
-  tray.position.set(trayOrigin.x + trayPitch * (N - 1) / 2, trayOrigin.y, floorZ - diagonal * 0.01);
+  // Slots in a square grid, row after row away from the fixture.
+  var trayColumns = Math.max(1, Math.ceil(Math.sqrt(N))), trayRows = Math.max(1, Math.ceil(N / trayColumns));
+  var tray = slab(trayPitch * trayColumns, trayPitch * trayRows, diagonal * 0.02, 0xc9b38a);
+  tray.position.set(trayOrigin.x + trayPitch * (trayColumns - 1) / 2, trayOrigin.y - trayPitch * (trayRows - 1) / 2,
+                    floorZ - diagonal * 0.01);
   cellGroup.add(tray);
   var inverterAt = new THREE.Vector3(diagonal * 1.6, 0, 0);
   var inverter = slab(diagonal * 0.15, diagonal * 0.5, diagonal * 0.5, 0x5b6770);
@@ -239,15 +242,24 @@
   }
   function traySlot(p) {
     var i = Math.max(0, useOrder.indexOf(p));
-    return new THREE.Vector3(trayOrigin.x + trayPitch * i, trayOrigin.y, trayOrigin.z + diagonal * 0.05);
+    return new THREE.Vector3(trayOrigin.x + trayPitch * (i % trayColumns), trayOrigin.y - trayPitch * Math.floor(i / trayColumns),
+                             trayOrigin.z + diagonal * 0.05);
   }
   // World position of a part's centre in its final pose, given the product's current turn.
   function finalWorld(p, turn) {
     return partCentres[p].clone().add(product.position).applyQuaternion(turn);
   }
+  // Where the product is carried: to the inverter and back during an invert or turn step.
+  function pivotOffset(k, frac, steps) {
+    var s = k < steps ? sequence.steps[k] : null;
+    if (!s || s.kind !== 'invert') return new THREE.Vector3();
+    var out = frac < 0.3 ? smooth(frac / 0.3) : frac < 0.7 ? 1 : 1 - smooth((frac - 0.7) / 0.3);
+    return inverterAt.clone().multiplyScalar(out);
+  }
   function positionCell(k, frac, steps) {
     cellPlan();
     var turn = currentQuaternion(k, frac, steps), unturn = turn.clone().conjugate();
+    var carried = pivotOffset(k, frac, steps);
     partObjects.forEach(function (o, p) {
       var line = timeline[p];
       var world = null;
@@ -265,7 +277,7 @@
       o.holder.visible = true;
       if (world) {
         // Into the product's frame (the holder lives there): undo the turn and the centring.
-        var local = world.clone().applyQuaternion(unturn).sub(product.position).sub(partCentres[p]);
+        var local = world.clone().sub(carried).applyQuaternion(unturn).sub(product.position).sub(partCentres[p]);
         o.holder.position.copy(local);
       } else {
         o.holder.position.set(0, 0, 0);
@@ -282,11 +294,7 @@
       if (sequence.steps[i].kind === 'mate' && sequence.steps[i].gripper) { cellGripper = sequence.steps[i].gripper; break; }
     }
     gripperBody.material.color.setHex(gripperColors[cellGripper] || 0x999999);
-    if (s && s.kind === 'invert') {
-      // To the inverter and back.
-      var out = frac < 0.3 ? smooth(frac / 0.3) : frac < 0.7 ? 1 : 1 - smooth((frac - 0.7) / 0.3);
-      pivot.position.copy(inverterAt).multiplyScalar(out);
-    }
+    pivot.position.copy(pivotOffset(k, frac, steps));
     if (s && s.kind === 'mate') {
       // The gripper rides on the part it carries.
       var p = s.moving[0];
@@ -444,10 +452,11 @@
     if (m !== 'workcell') document.getElementById('cell-state').textContent = '';
     if (m === 'workcell') {
       // Frame the tray, the fixture and the inverter together.
-      var span = Math.max(trayPitch * N, inverterAt.x + diagonal, diagonal * 3);
-      var cx = (trayOrigin.x + Math.max(trayPitch * (N - 1), inverterAt.x)) / 2;
-      controls.target.set(cx, trayOrigin.y / 2, 0);
-      camera.position.set(cx + span * 0.2, trayOrigin.y / 2 - span * 0.9, span * 0.6);
+      var trayFar = trayOrigin.y - trayPitch * (trayRows - 1);
+      var span = Math.max(trayPitch * trayColumns, inverterAt.x + diagonal - trayOrigin.x, diagonal - trayFar, diagonal * 3);
+      var cx = (trayOrigin.x + Math.max(trayOrigin.x + trayPitch * (trayColumns - 1), inverterAt.x)) / 2;
+      controls.target.set(cx, trayFar / 2, 0);
+      camera.position.set(cx + span * 0.2, trayFar / 2 - span * 1.1, span * 0.9);
       camera.far = Math.max(camera.far, span * 20);
       camera.updateProjectionMatrix();
     } else {
