@@ -67,7 +67,34 @@ std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
   return hull;
 }
 
+// One pixel of margin around the projected extent (pixel coordinates).
+PixelRect RectAround(double xmin, double xmax, double ymin, double ymax) {
+  PixelRect r;
+  r.x0 = static_cast<int>(std::floor(xmin)) - 1;
+  r.y0 = static_cast<int>(std::floor(ymin)) - 1;
+  r.x1 = static_cast<int>(std::floor(xmax)) + 2;
+  r.y1 = static_cast<int>(std::floor(ymax)) + 2;
+  return r;
+}
+
 }  // namespace
+
+PixelRect FootprintRect(const RasterFrame& frame, std::span<const Vec3> vertices,
+                        std::span<const Triangle> triangles) {
+  if (triangles.empty()) return {};
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+  for (const Triangle& t : triangles) {
+    for (std::uint32_t i : t) {
+      const double x = (vertices[i].dot(frame.u) - frame.u_origin) / frame.pixel;
+      const double y = (vertices[i].dot(frame.v) - frame.v_origin) / frame.pixel;
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
+      ymin = std::min(ymin, y);
+      ymax = std::max(ymax, y);
+    }
+  }
+  return RectAround(xmin, xmax, ymin, ymax);
+}
 
 double FootprintHullOverlap(const DepthImage& a, const DepthImage& b) {
   if (a.hull.empty() || b.hull.empty()) return -1.0;
@@ -141,20 +168,24 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   }
   if (triangles.empty()) return image;
   {
+    // The hull of the vertices the triangles use, each once.
+    std::vector<char> used(vertices.size(), 0);
+    for (const Triangle& t : triangles) used[t[0]] = used[t[1]] = used[t[2]] = 1;
     std::vector<Eigen::Vector2d> points;
     points.reserve(vertices.size());
-    for (const Triangle& t : triangles) {
-      for (std::uint32_t i : t) {
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      if (used[i]) {
         points.emplace_back(frame.u_origin + projected[i].x * frame.pixel,
                             frame.v_origin + projected[i].y * frame.pixel);
       }
     }
     image.hull = ConvexHull(std::move(points));
   }
-  image.x0 = static_cast<int>(std::floor(xmin)) - 1;
-  image.y0 = static_cast<int>(std::floor(ymin)) - 1;
-  const int cols = static_cast<int>(std::floor(xmax)) + 2 - image.x0;
-  const int rows = static_cast<int>(std::floor(ymax)) + 2 - image.y0;
+  const PixelRect rect = RectAround(xmin, xmax, ymin, ymax);
+  image.x0 = rect.x0;
+  image.y0 = rect.y0;
+  const int cols = rect.x1 - rect.x0;
+  const int rows = rect.y1 - rect.y0;
   image.front = cv::Mat1f(rows, cols, kInf);
   image.back = cv::Mat1f(rows, cols, -kInf);
   image.lower = cv::Mat1f(rows, cols, kInf);
@@ -196,6 +227,8 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       gy = ((t[2].depth - t[0].depth) * (t[1].x - t[0].x) - (t[1].depth - t[0].depth) * (t[2].x - t[0].x)) / area;
     }
     const auto plane = [&](double x, double y) { return t[0].depth + gx * (x - t[0].x) + gy * (y - t[0].y); };
+    const double low_step = std::min(0.0, gx) + std::min(0.0, gy);
+    const double high_step = std::max(0.0, gx) + std::max(0.0, gy);
     // Facing: with (u, v, d) right-handed the projected area has the sign of n.d, so a
     // negative area faces the viewer (its points start the lines: the front depth).
     const bool facing_front = area < 0;
@@ -221,13 +254,13 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       const int cx0 = std::max(0, static_cast<int>(std::floor(sx0)));
       const int cx1 = std::min(cols - 1, static_cast<int>(std::floor(sx1)));
       for (int x = cx0; x <= cx1; ++x) {
-        // Conservative depth bounds over the pixel square.
+        // Conservative depth bounds over the pixel square: the plane is linear, so its extremes
+        // over the square are at the corners the gradient's signs pick.
         double lo = tmin, hi = tmax;
         if (!flat) {
-          const double c00 = plane(x, y), c10 = plane(x + 1, y), c01 = plane(x, y + 1),
-                       c11 = plane(x + 1, y + 1);
-          lo = std::max(tmin, std::min({c00, c10, c01, c11}));
-          hi = std::min(tmax, std::max({c00, c10, c01, c11}));
+          const double c00 = plane(x, y);
+          lo = std::max(tmin, c00 + low_step);
+          hi = std::min(tmax, c00 + high_step);
         }
         lower[x] = std::min(lower[x], static_cast<float>(lo));
         upper[x] = std::max(upper[x], static_cast<float>(hi));

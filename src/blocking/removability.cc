@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <span>
 #include <memory>
 
 #include <opencv2/imgproc.hpp>
@@ -47,22 +48,21 @@ std::vector<std::pair<int, int>> NearPairs(const std::vector<Part>& parts, doubl
 }
 
 // Pairs whose footprints' rectangles overlap in one direction's frame; sorted.
-std::vector<std::pair<int, int>> OverlappingFootprints(
-    const std::vector<kernels::DepthImage>& images) {
+std::vector<std::pair<int, int>> OverlappingFootprints(std::span<const kernels::PixelRect> rects) {
   std::vector<int> order;
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    if (!images[i].front.empty()) order.push_back(static_cast<int>(i));
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    if (!rects[i].empty()) order.push_back(static_cast<int>(i));
   }
   std::sort(order.begin(), order.end(), [&](int x, int y) {
-    return images[x].x0 < images[y].x0 || (images[x].x0 == images[y].x0 && x < y);
+    return rects[x].x0 < rects[y].x0 || (rects[x].x0 == rects[y].x0 && x < y);
   });
   std::vector<std::pair<int, int>> pairs;
   for (std::size_t i = 0; i < order.size(); ++i) {
-    const auto& a = images[order[i]];
+    const kernels::PixelRect& a = rects[order[i]];
     for (std::size_t j = i + 1; j < order.size(); ++j) {
-      const auto& b = images[order[j]];
-      if (b.x0 >= a.x0 + a.cols()) break;
-      if (b.y0 < a.y0 + a.rows() && a.y0 < b.y0 + b.rows()) {
+      const kernels::PixelRect& b = rects[order[j]];
+      if (b.x0 >= a.x1) break;
+      if (b.y0 < a.y1 && a.y0 < b.y1) {
         pairs.emplace_back(std::min(order[i], order[j]), std::max(order[i], order[j]));
       }
     }
@@ -227,7 +227,9 @@ void BuildDirections(const Assembly& assembly, const RemovabilityOptions& option
 }
 
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
-// settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped.
+// settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped,
+// and so is a mover the contacts already block (the relation is the union of both): only
+// the parts of the pairs still open in a direction are rendered in it.
 void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& options,
                         const PartScenes& scenes,
                         const FitRules& fits, ParallelContext& parallel, RemovabilityResult& result) {
@@ -263,26 +265,44 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       frames[k] = kernels::MakeRasterFrame(result.directions[swept[first + k]], scene, pixel);
     }
     auto phase = Clock::now();
-    std::vector<kernels::DepthImage> images(static_cast<std::size_t>(count) * n);
-    parallel.ParallelFor(images.size(), 1, [&](std::size_t begin, std::size_t end) {
+    std::vector<kernels::PixelRect> rects(static_cast<std::size_t>(count) * n);
+    parallel.ParallelFor(rects.size(), 64, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
+        const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
+        rects[i] = kernels::FootprintRect(frames[k], parts[p].mesh.vertices, parts[p].mesh.triangles);
+      }
+    });
+    struct Task {
+      int k, a, b;
+      bool test_a, test_b;  // the movers still open
+    };
+    std::vector<Task> tasks;
+    std::vector<char> needed(rects.size(), 0);
+    for (int k = 0; k < count; ++k) {
+      const int d = swept[first + k];
+      for (const auto& [a, b] : OverlappingFootprints(std::span(rects).subspan(static_cast<std::size_t>(k) * n, n))) {
+        if (fits.count({a, b})) continue;
+        const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a)};
+        if (!task.test_a && !task.test_b) continue;
+        tasks.push_back(task);
+        needed[static_cast<std::size_t>(k) * n + a] = needed[static_cast<std::size_t>(k) * n + b] = 1;
+      }
+    }
+    std::vector<std::size_t> renders;
+    for (std::size_t i = 0; i < needed.size(); ++i) {
+      if (needed[i]) renders.push_back(i);
+    }
+    std::vector<kernels::DepthImage> images(rects.size());
+    parallel.ParallelFor(renders.size(), 1, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t r = begin; r < end; ++r) {
+        const std::size_t i = renders[r];
         const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
         images[i] = kernels::RenderDepth(frames[k], parts[p].mesh.vertices, parts[p].mesh.triangles, margin);
       }
     });
-    result.stats.renders += images.size();
+    result.stats.renders += renders.size();
     result.stats.render_seconds += Since(phase);
     phase = Clock::now();
-    struct Task {
-      int k, a, b;
-    };
-    std::vector<Task> tasks;
-    for (int k = 0; k < count; ++k) {
-      const auto begin = images.begin() + static_cast<long>(k) * n;
-      for (const auto& [a, b] : OverlappingFootprints({begin, begin + n})) {
-        if (!fits.count({a, b})) tasks.push_back({k, a, b});
-      }
-    }
     struct Outcome {
       bool a_blocked = false, b_blocked = false, ambiguous = false;
     };
@@ -299,9 +319,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
         // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a
         // hair for rounding) cannot make them hit.
         const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
-        o.a_blocked = r.a_moves == RasterVerdict::kBlocked;
-        o.b_blocked = r.b_moves == RasterVerdict::kBlocked;
-        if (r.a_moves != RasterVerdict::kAmbiguous && r.b_moves != RasterVerdict::kAmbiguous) continue;
+        const bool a_open = t.test_a && r.a_moves == RasterVerdict::kAmbiguous;
+        const bool b_open = t.test_b && r.b_moves == RasterVerdict::kAmbiguous;
+        o.a_blocked = t.test_a && r.a_moves == RasterVerdict::kBlocked;
+        o.b_blocked = t.test_b && r.b_moves == RasterVerdict::kBlocked;
+        if (!a_open && !b_open) continue;
         o.ambiguous = true;
         const kernels::RasterFrame& f = frames[t.k];
         // Sweep only from the suspect pixels, grown by one for samples on their edges.
@@ -317,8 +339,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
           sweep.window = std::move(window);
           return kernels::SweepBlocked(mover, fixed, sweep);
         };
-        if (r.a_moves == RasterVerdict::kAmbiguous) o.a_blocked = settle(*scenes[t.a], *scenes[t.b], r.a_suspects);
-        if (r.b_moves == RasterVerdict::kAmbiguous) o.b_blocked = settle(*scenes[t.b], *scenes[t.a], r.b_suspects);
+        if (a_open) o.a_blocked = settle(*scenes[t.a], *scenes[t.b], r.a_suspects);
+        if (b_open) o.b_blocked = settle(*scenes[t.b], *scenes[t.a], r.b_suspects);
       }
     });
     result.stats.pair_tests += tasks.size();
@@ -398,8 +420,8 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   result.liaisons.assign(liaisons.begin(), liaisons.end());
   BuildDirections(assembly, options, result);
   result.blocking = BlockingRelation(static_cast<int>(result.directions.size()), n);
-  SweepAllDirections(assembly, options, scenes, fits, parallel, result);
   ApplyContactConstraints(options, fits, result);
+  SweepAllDirections(assembly, options, scenes, fits, parallel, result);
   ApplyFits(options, fits, result);
   return result;
 }

@@ -57,6 +57,11 @@ struct PixelRect {
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
 
+// The pixel rectangle RenderDepth gives the part in this frame (empty without triangles),
+// from its vertices alone: the broad phase, before anything is rendered.
+PixelRect FootprintRect(const RasterFrame& frame, std::span<const Vec3> vertices,
+                        std::span<const Triangle> triangles);
+
 struct RasterPairResult {
   RasterVerdict a_moves = RasterVerdict::kFree;  // a moving along +d, b fixed
   RasterVerdict b_moves = RasterVerdict::kFree;  // b moving along +d, a fixed
