@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "archimedes/blocking/removability.h"
@@ -36,71 +37,97 @@ struct FclBaseline {
   std::size_t mean_steps = 0;
 };
 
-// Each sampled (direction, a, b) query: a moves along d from `tol` away to where its bounds
-// clear b's, with FCL's continuous collision, CCDC_NAIVE: num_max_iterations discrete
-// collision checks along the translation (conservative advancement misses translations into a
-// mesh, DESIGN.md section 7). `step` is the distance between checks. Sampling stops after
-// `budget` seconds.
-FclBaseline RunFcl(const Assembly& a, const RemovabilityResult& ours, double tol, double step,
-                   std::size_t samples, double budget) {
-  using Model = fcl::BVHModel<fcl::OBBRSSd>;
-  std::vector<std::shared_ptr<Model>> models;
+using FclModel = fcl::BVHModel<fcl::OBBRSSd>;
+
+struct FclModels {
+  std::vector<std::shared_ptr<FclModel>> models;
   double thinnest = std::numeric_limits<double>::infinity();
+};
+
+FclModels BuildFclModels(const Assembly& a) {
+  FclModels out;
   for (const Part& p : a.parts) {
-    auto model = std::make_shared<Model>();
+    auto model = std::make_shared<FclModel>();
     std::vector<fcl::Vector3d> points(p.mesh.vertices.begin(), p.mesh.vertices.end());
     std::vector<fcl::Triangle> triangles;
     for (const Triangle& t : p.mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     model->beginModel();
     model->addSubModel(points, triangles);
     model->endModel();
-    models.push_back(model);
-    thinnest = std::min(thinnest, p.bounds.size().minCoeff());
+    out.models.push_back(model);
+    out.thinnest = std::min(out.thinnest, p.bounds.size().minCoeff());
   }
+  return out;
+}
+
+// Each sampled (direction, a, b) query: a moves along d from `tol` away to where its bounds
+// clear b's, with FCL's continuous collision, CCDC_NAIVE: num_max_iterations discrete
+// collision checks along the translation (conservative advancement misses translations into a
+// mesh, DESIGN.md section 7). `step` is the distance between checks (0: half the thinnest
+// part). `threads` threads sample independently (their own random streams) until `samples`
+// queries in all, or `budget` seconds.
+FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const RemovabilityResult& ours, double tol,
+                   double step, std::size_t samples, double budget, int threads) {
   FclBaseline out;
-  out.step = step > 0 ? step : std::max(0.5 * thinnest, tol);
-  std::mt19937_64 rng(12345);
+  out.step = step > 0 ? step : std::max(0.5 * fcl_models.thinnest, tol);
   const int n = static_cast<int>(a.parts.size());
-  std::uniform_int_distribution<int> pick_part(0, n - 1);
-  std::uniform_int_distribution<int> pick_direction(0, static_cast<int>(ours.directions.size()) - 1);
-  std::size_t agree = 0, total_steps = 0;
+  struct Tally {
+    std::size_t queries = 0, agree = 0, steps = 0;
+  };
+  std::vector<Tally> tallies(threads);
   const auto start = std::chrono::steady_clock::now();
-  std::size_t q = 0;
-  for (; q < samples && (q % 64 != 0 || Seconds(start) < budget); ++q) {
-    const int d = pick_direction(rng);
-    const int i = pick_part(rng);
-    int j = pick_part(rng);
-    if (j == i) j = (j + 1) % n;
-    const Vec3& dir = ours.directions[d];
-    const Bounds& bi = a.parts[i].bounds;
-    const Bounds& bj = a.parts[j].bounds;
-    double reach = -std::numeric_limits<double>::infinity();
-    double from = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < 8; ++c) {
-      const Vec3 pj(c & 1 ? bj.max.x() : bj.min.x(), c & 2 ? bj.max.y() : bj.min.y(), c & 4 ? bj.max.z() : bj.min.z());
-      const Vec3 pi(c & 1 ? bi.max.x() : bi.min.x(), c & 2 ? bi.max.y() : bi.min.y(), c & 4 ? bi.max.z() : bi.min.z());
-      reach = std::max(reach, pj.dot(dir));
-      from = std::min(from, pi.dot(dir));
+  const auto sample = [&](int thread) {
+    std::mt19937_64 rng(12345 + thread);
+    std::uniform_int_distribution<int> pick_part(0, n - 1);
+    std::uniform_int_distribution<int> pick_direction(0, static_cast<int>(ours.directions.size()) - 1);
+    Tally& tally = tallies[thread];
+    const std::size_t quota = (samples + threads - 1) / threads;
+    for (; tally.queries < quota && (tally.queries % 64 != 0 || Seconds(start) < budget); ++tally.queries) {
+      const int d = pick_direction(rng);
+      const int i = pick_part(rng);
+      int j = pick_part(rng);
+      if (j == i) j = (j + 1) % n;
+      const Vec3& dir = ours.directions[d];
+      const Bounds& bi = a.parts[i].bounds;
+      const Bounds& bj = a.parts[j].bounds;
+      double reach = -std::numeric_limits<double>::infinity();
+      double from = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 pj(c & 1 ? bj.max.x() : bj.min.x(), c & 2 ? bj.max.y() : bj.min.y(), c & 4 ? bj.max.z() : bj.min.z());
+        const Vec3 pi(c & 1 ? bi.max.x() : bi.min.x(), c & 2 ? bi.max.y() : bi.min.y(), c & 4 ? bi.max.z() : bi.min.z());
+        reach = std::max(reach, pj.dot(dir));
+        from = std::min(from, pi.dot(dir));
+      }
+      const double length = std::max(tol, reach - from + tol);
+      fcl::ContinuousCollisionRequestd request;
+      request.ccd_solver_type = fcl::CCDC_NAIVE;
+      request.ccd_motion_type = fcl::CCDM_TRANS;
+      request.num_max_iterations = static_cast<std::size_t>(std::ceil(length / out.step)) + 1;
+      tally.steps += request.num_max_iterations;
+      fcl::ContinuousCollisionResultd result;
+      fcl::Transform3d begin = fcl::Transform3d::Identity(), end = fcl::Transform3d::Identity();
+      begin.translation() = tol * dir;
+      end.translation() = (tol + length) * dir;
+      fcl::continuousCollide(fcl_models.models[i].get(), begin, end, fcl_models.models[j].get(),
+                             fcl::Transform3d::Identity(), fcl::Transform3d::Identity(), request, result);
+      tally.agree += result.is_collide == ours.blocking.Get(d, i, j);
     }
-    const double length = std::max(tol, reach - from + tol);
-    fcl::ContinuousCollisionRequestd request;
-    request.ccd_solver_type = fcl::CCDC_NAIVE;
-    request.ccd_motion_type = fcl::CCDM_TRANS;
-    request.num_max_iterations = static_cast<std::size_t>(std::ceil(length / out.step)) + 1;
-    total_steps += request.num_max_iterations;
-    fcl::ContinuousCollisionResultd result;
-    fcl::Transform3d begin = fcl::Transform3d::Identity(), end = fcl::Transform3d::Identity();
-    begin.translation() = tol * dir;
-    end.translation() = (tol + length) * dir;
-    fcl::continuousCollide(models[i].get(), begin, end, models[j].get(), fcl::Transform3d::Identity(),
-                           fcl::Transform3d::Identity(), request, result);
-    agree += result.is_collide == ours.blocking.Get(d, i, j);
-  }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(sample, t);
+  sample(0);
+  for (std::thread& t : pool) t.join();
   const double seconds = Seconds(start);
-  out.samples = q;
-  out.queries_per_second = q / seconds;
-  out.agreement = static_cast<double>(agree) / std::max<std::size_t>(1, q);
-  out.mean_steps = total_steps / std::max<std::size_t>(1, q);
+  Tally all;
+  for (const Tally& t : tallies) {
+    all.queries += t.queries;
+    all.agree += t.agree;
+    all.steps += t.steps;
+  }
+  out.samples = all.queries;
+  out.queries_per_second = all.queries / seconds;
+  out.agreement = static_cast<double>(all.agree) / std::max<std::size_t>(1, all.queries);
+  out.mean_steps = all.steps / std::max<std::size_t>(1, all.queries);
   return out;
 }
 
@@ -122,23 +149,28 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
     seconds[threads] = Seconds(start);
   }
   const double queries = static_cast<double>(result.directions.size()) * n * (n - 1);
-  // The issue's baseline: discrete checks at the contact tolerance. And, for reference, the
-  // fastest FCL setting that cannot tunnel through a whole part: half the thinnest part.
-  const FclBaseline fine = RunFcl(assembly, result, options.contact_tolerance,
-                                  options.contact_tolerance, fcl_samples, 3.0);
-  const FclBaseline coarse = RunFcl(assembly, result, options.contact_tolerance, 0, fcl_samples, 3.0);
-  fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g} {:>10.3g} {:>9.0f}x {:>10.3g} "
-             "{:>7.1f}x {:>8.0f}\n",
-             label, n, result.directions.size(), seconds[1], seconds[2], queries / seconds[1],
-             queries / seconds[2], fine.queries_per_second, queries / seconds[2] / fine.queries_per_second,
-             coarse.queries_per_second, queries / seconds[2] / coarse.queries_per_second, PeakRssMiB());
-  fmt::print("{:<34} stage at 2 threads: contacts {:.2f} s, rasters {:.2f} s, pair tests {:.2f} s; "
-             "{} pair tests, {} settled by rays\n",
+  // The issue's baseline: discrete checks at the contact tolerance, at 1 and 2 threads like
+  // the stage. And, for reference, the fastest FCL setting that cannot tunnel through a whole
+  // part: half the thinnest part.
+  const FclModels fcl_models = BuildFclModels(assembly);
+  const double tol = options.contact_tolerance;
+  const FclBaseline fine1 = RunFcl(assembly, fcl_models, result, tol, tol, fcl_samples, 3.0, 1);
+  const FclBaseline fine2 = RunFcl(assembly, fcl_models, result, tol, tol, fcl_samples, 3.0, 2);
+  const FclBaseline coarse = RunFcl(assembly, fcl_models, result, tol, 0, fcl_samples, 3.0, 2);
+  const double ours1 = queries / seconds[1], ours2 = queries / seconds[2];
+  fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g} {:>10.3g} {:>10.3g} {:>7.1f}x {:>7.1f}x "
+             "{:>10.3g} {:>7.1f}x {:>8.0f}\n",
+             label, n, result.directions.size(), seconds[1], seconds[2], ours1, ours2,
+             fine1.queries_per_second, fine2.queries_per_second, ours1 / fine1.queries_per_second,
+             ours2 / fine2.queries_per_second, coarse.queries_per_second, ours2 / coarse.queries_per_second,
+             PeakRssMiB());
+  fmt::print("{:<34} stage at 2 threads: contacts {:.3f} s, rasters {:.3f} s, pair tests {:.3f} s; "
+             "{} renders, {} pair tests, {} settled by rays\n",
              "", result.stats.contacts_seconds, result.stats.render_seconds,
-             result.stats.compare_seconds, result.stats.pair_tests, result.stats.ambiguous);
+             result.stats.compare_seconds, result.stats.renders, result.stats.pair_tests, result.stats.ambiguous);
   fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, {} steps a query, agrees {:.1f}%;"
              " at part steps: {} samples, step {:.3g}, {} steps, agrees {:.1f}%\n",
-             "", fine.samples, fine.step, fine.mean_steps, 100 * fine.agreement, coarse.samples,
+             "", fine2.samples, fine2.step, fine2.mean_steps, 100 * fine2.agreement, coarse.samples,
              coarse.step, coarse.mean_steps, 100 * coarse.agreement);
   std::fflush(stdout);
 }
@@ -171,12 +203,13 @@ int main(int argc, char** argv) {
              "CCDM_TRANS (discrete checks along the translation; its conservative advancement\n"
              "misses translations into a mesh), the mover starting one contact tolerance away and\n"
              "moving until its bounds clear the other part's, on randomly sampled queries of the\n"
-             "same relation (at most 3 s of them). 'FCL tol': a check every contact tolerance, as\n"
-             "the issue asks; 'FCL part': a check every half of the thinnest part (fewest checks\n"
-             "that cannot step over a part). ratio = Archimedes q/s at 2 threads / FCL q/s.\n\n");
-  fmt::print("{:<34} {:>5} {:>4} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8}\n",
-             "input", "parts", "dirs", "1 thr s", "2 thr s", "q/s 1 thr", "q/s 2 thr", "FCL tol",
-             "ratio", "FCL part", "ratio", "peak MiB");
+             "same relation (at most 3 s of them), sampled by 1 and by 2 threads. 'FCL tol': a\n"
+             "check every contact tolerance, as the issue asks; 'FCL part': a check every half of\n"
+             "the thinnest part (fewest checks that cannot step over a part), 2 threads. Ratios\n"
+             "compare equal thread counts: Archimedes q/s / FCL q/s at 1 and at 2 threads.\n\n");
+  fmt::print("{:<34} {:>5} {:>4} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>8} {:>8}\n",
+             "input", "parts", "dirs", "1 thr s", "2 thr s", "q/s 1 thr", "q/s 2 thr", "FCL tol 1",
+             "FCL tol 2", "ratio 1", "ratio 2", "FCL part", "ratio", "peak MiB");
   const fs::path scratch = fs::temp_directory_path() / "archimedes-bench";
   const auto generated = datasets::GenerateBlockGrid(scratch / "grid", grid[0], grid[1], grid[2]);
   if (fs::is_directory(shared)) {
