@@ -397,6 +397,9 @@ int main(int argc, char** argv) {
       program.units = result.units;
       program.plan_file = (dir / "plan.txt").string();
       for (std::size_t i = 0; i < result.names.size(); ++i) program.parts.push_back({result.names[i], result.bounds[i]});
+      for (const auto& t : result.tools) {
+        program.tools.push_back({t.tool, result.names.at(t.part_a), result.names.at(t.part_b), t.point});
+      }
       program.workcell = &cell;
       program.locations = &locations;
       program.grasps = &grasps;

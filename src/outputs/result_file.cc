@@ -148,6 +148,27 @@ void ResultFileWriter::WriteParts(const Assembly& assembly) {
     Array(group, "triangles", {n}, triangles, H5::PredType::NATIVE_LLONG);
     Array(group, "vertices", {n}, vertices, H5::PredType::NATIVE_LLONG);
   });
+  // The declared tool operations, so that programs made from plan.txt can name the tools.
+  Guarded(temporary_, "/declarations", [&] {
+    H5::Group group = file_->h5.createGroup("/declarations");
+    H5::Group tools = group.createGroup("tool_operations");
+    const auto& declared = assembly.declarations.tools;
+    std::vector<std::string> names;
+    std::vector<long long> parts;
+    std::vector<double> points, directions;
+    for (const ResolvedTool& t : declared) {
+      names.push_back(t.tool);
+      parts.push_back(t.part_a);
+      parts.push_back(t.part_b);
+      for (int k = 0; k < 3; ++k) points.push_back(t.point[k]);
+      for (int k = 0; k < 3; ++k) directions.push_back(t.direction[k]);
+    }
+    const hsize_t k = declared.size();
+    Strings(tools, "tool", names);
+    Array(tools, "parts", {k, 2}, parts, H5::PredType::NATIVE_LLONG);
+    Array(tools, "point", {k, 3}, points, H5::PredType::NATIVE_DOUBLE);
+    Array(tools, "direction", {k, 3}, directions, H5::PredType::NATIVE_DOUBLE);
+  });
 }
 
 void ResultFileWriter::WriteValidation(const ValidationReport& report,
@@ -515,6 +536,32 @@ ResultSummary ReadResultSummary(const std::filesystem::path& path) {
       box.min = Vec3(b[6 * i], b[6 * i + 1], b[6 * i + 2]);
       box.max = Vec3(b[6 * i + 3], b[6 * i + 4], b[6 * i + 5]);
       out.bounds.push_back(box);
+    }
+    // Tool operations (absent from files of older versions: none read).
+    if (H5Lexists(file.getId(), "/declarations", H5P_DEFAULT) > 0) {
+      H5::DataSet tools = file.openDataSet("/declarations/tool_operations/tool");
+      hsize_t k = 0;
+      tools.getSpace().getSimpleExtentDims(&k);
+      std::vector<char*> tool_names(k);
+      if (k) tools.read(tool_names.data(), VariableString());
+      std::vector<long long> parts(2 * k);
+      std::vector<double> points(3 * k);
+      if (k) {
+        file.openDataSet("/declarations/tool_operations/parts").read(parts.data(), H5::PredType::NATIVE_LLONG);
+        file.openDataSet("/declarations/tool_operations/point").read(points.data(), H5::PredType::NATIVE_DOUBLE);
+      }
+      for (hsize_t t = 0; t < k; ++t) {
+        ResultSummary::ToolOperation op;
+        op.tool = tool_names[t] ? tool_names[t] : "";
+        free(tool_names[t]);
+        op.part_a = static_cast<int>(parts[2 * t]);
+        op.part_b = static_cast<int>(parts[2 * t + 1]);
+        if (op.part_a < 0 || op.part_b < 0 || op.part_a >= static_cast<int>(n) || op.part_b >= static_cast<int>(n)) {
+          throw InputError(path.string(), 0, fmt::format("tool operation {} names a part that is not in /parts", t));
+        }
+        op.point = Vec3(points[3 * t], points[3 * t + 1], points[3 * t + 2]);
+        out.tools.push_back(std::move(op));
+      }
     }
   } catch (const H5::Exception& e) {
     throw InputError(path.string(), 0, fmt::format("cannot read the result file: {}", e.getDetailMsg()));

@@ -341,7 +341,24 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
       present.insert(present.end(), op.moving.begin(), op.moving.end());
     } else if (op.verb == PlanVerb::kWeld) {
       const Location& fixture = location("fixture", op);
-      calls.push_back({"weld", {{"tool", Quoted("laser")}, {"at", Trans(fixture.at + op.point, fixture.theta)}}, state, op.text});
+      // The declared operation of this pair nearest the plan's point (plan text rounds it).
+      const ToolPose* tool = nullptr;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const ToolPose& t : in.tools) {
+        const bool pair = (t.part_a == op.weld_part && t.part_b == op.weld_other) ||
+                          (t.part_a == op.weld_other && t.part_b == op.weld_part);
+        const double distance = (planning::InOrientation(t.point, orientation) - op.point).norm();
+        if (pair && distance < nearest) {
+          nearest = distance;
+          tool = &t;
+        }
+      }
+      if (!tool) {
+        throw InputError(in.plan_file, op.line, fmt::format("no 2-part-tool operation is declared between '{}' and "
+                                                            "'{}' (the result file lists the declared ones): '{}'",
+                                                            op.weld_part, op.weld_other, op.text));
+      }
+      calls.push_back({"weld", {{"tool", Quoted(tool->tool)}, {"at", Trans(fixture.at + op.point, fixture.theta)}}, state, op.text});
     } else {
       const Location& inverter = location("inverter", op);
       Bounds unit;

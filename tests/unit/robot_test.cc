@@ -234,6 +234,18 @@ TEST_F(PatternWheelProgram, ErrorsNameTheFileAndLine) {
   testing::WriteFile(dir_ / "bad.locations", "fixture 12 0\n");
   r = Program(In("pattern_wheel.grasps"), dir_ / "bad.locations");
   EXPECT_NE(r.output.find("bad.locations:1: a location is NAME x y z [theta]"), std::string::npos) << r.output;
+  // A weld between parts that no 2-part-tool joins (the tools come from result.h5).
+  std::string plan = testing::ReadFile(dir_ / "plan" / "plan.txt");
+  const std::size_t weld = plan.find("(weld a2_01 to alpin_02");
+  ASSERT_NE(weld, std::string::npos);
+  const int line = 1 + static_cast<int>(std::count(plan.begin(), plan.begin() + static_cast<long>(weld), '\n'));
+  plan.replace(weld, 23, "(weld a2_01 to spacer_08");
+  testing::WriteFile(dir_ / "plan" / "plan.txt", plan);
+  r = Program(In("pattern_wheel.grasps"), In("pattern_wheel.locations"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(fmt::format("plan.txt:{}: no 2-part-tool operation is declared between 'a2_01' and 'spacer_08'", line)),
+            std::string::npos)
+      << r.output;
 }
 
 TEST_F(PatternWheelProgram, GraspsFoundFromTheGeometry) {

@@ -34,6 +34,12 @@ struct ResultSummary {
   std::string input, units;
   std::vector<std::string> names;
   std::vector<Bounds> bounds;
+  struct ToolOperation {
+    std::string tool;
+    int part_a = -1, part_b = -1;  // indices into names
+    Vec3 point = Vec3::Zero();     // product frame
+  };
+  std::vector<ToolOperation> tools;  // /declarations/tool_operations
 };
 // Throws InputError naming the file when it is missing or not an Archimedes result.
 ResultSummary ReadResultSummary(const std::filesystem::path& path);

@@ -77,11 +77,19 @@ struct PartPose {
   Bounds bounds;  // assembled pose, product frame
 };
 
+// A declared tool operation (`2-part-tool`), to name the tool of a weld step.
+struct ToolPose {
+  std::string tool;
+  std::string part_a, part_b;
+  Vec3 point = Vec3::Zero();  // product frame
+};
+
 struct ProgramInput {
   std::string name = "assemble";
   std::string units;
   std::string plan_file;
   std::vector<PartPose> parts;
+  std::vector<ToolPose> tools;
   const Workcell* workcell = nullptr;
   const LocationTable* locations = nullptr;
   const GraspTable* grasps = nullptr;
