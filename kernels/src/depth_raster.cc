@@ -4,7 +4,8 @@
 #include <cmath>
 #include <array>
 #include <limits>
-#include <map>
+#include <unordered_map>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 #include "archimedes/kernels/directions.h"
@@ -38,6 +39,26 @@ bool StripExtent(const Projected (&t)[3], double y0, double y1, double& xmin, do
         xmin = std::min(xmin, x);
         xmax = std::max(xmax, x);
       }
+    }
+  }
+  return xmin <= xmax;
+}
+
+// The x-extent of the triangle's intersection with the line y = `line` (StripExtent of a
+// strip of no height).
+bool LineExtent(const Projected (&t)[3], double line, double& xmin, double& xmax) {
+  xmin = std::numeric_limits<double>::infinity();
+  xmax = -xmin;
+  for (int e = 0; e < 3; ++e) {
+    const Projected& p = t[e];
+    const Projected& q = t[(e + 1) % 3];
+    if (p.y == line) {
+      xmin = std::min(xmin, p.x);
+      xmax = std::max(xmax, p.x);
+    } else if ((p.y - line) * (q.y - line) < 0) {
+      const double x = p.x + (q.x - p.x) * (line - p.y) / (q.y - p.y);
+      xmin = std::min(xmin, x);
+      xmax = std::max(xmax, x);
     }
   }
   return xmin <= xmax;
@@ -201,7 +222,16 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     double gx, gy, c;  // depth = c + gx x + gy y, image pixel coordinates
   };
   std::vector<PlaneCoefficients> coefficients;
-  std::map<std::array<long long, 4>, int> planes;
+  struct KeyHash {
+    std::size_t operator()(const std::array<long long, 4>& k) const {
+      std::uint64_t h = 0x9e3779b97f4a7c15ull;
+      for (long long v : k) h = (h ^ static_cast<std::uint64_t>(v)) * 0x100000001b3ull;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  std::unordered_map<std::array<long long, 4>, int, KeyHash> planes;
+  // Per triangle, the x-extents of its rows' boundary lines (by0 .. by1 + 1).
+  std::vector<double> line_lo, line_hi;
   cv::Mat1i near_id(rows, cols, kNone), far_id(rows, cols, kNone);
   cv::Mat1f near_lo(rows, cols, kInf), near_hi(rows, cols, -kInf), others_lo(rows, cols, kInf);
   cv::Mat1f far_hi(rows, cols, -kInf), far_lo(rows, cols, kInf), others_hi(rows, cols, -kInf);
@@ -244,13 +274,26 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       if (inserted) coefficients.push_back({gx, gy, t[0].depth - gx * t[0].x - gy * t[0].y});
       plane_id = it->second;
     }
+    // Each line bounds two rows and gives one row of corners: its extent is computed once.
+    const int lines = std::max(0, by1 - by0 + 2);
+    line_lo.assign(lines, std::numeric_limits<double>::infinity());
+    line_hi.assign(lines, -std::numeric_limits<double>::infinity());
+    for (int i = 0; i < lines; ++i) LineExtent(t, by0 + i, line_lo[i], line_hi[i]);
     for (int y = by0; y <= by1; ++y) {
       float* front = image.front[y];
       float* back = image.back[y];
       float* lower = image.lower[y];
       float* upper = image.upper[y];
-      double sx0, sx1;
-      if (!StripExtent(t, y, y + 1, sx0, sx1)) continue;
+      // The strip [y, y + 1]: its two lines and the vertices between them.
+      double sx0 = std::min(line_lo[y - by0], line_lo[y - by0 + 1]);
+      double sx1 = std::max(line_hi[y - by0], line_hi[y - by0 + 1]);
+      for (const Projected& p : t) {
+        if (p.y > y && p.y < y + 1) {
+          sx0 = std::min(sx0, p.x);
+          sx1 = std::max(sx1, p.x);
+        }
+      }
+      if (!(sx0 <= sx1)) continue;
       const int cx0 = std::max(0, static_cast<int>(std::floor(sx0)));
       const int cx1 = std::min(cols - 1, static_cast<int>(std::floor(sx1)));
       for (int x = cx0; x <= cx1; ++x) {
@@ -303,7 +346,7 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       // wider) so a closed mesh leaves no cracks.
       const double cy = y + 0.5;
       double lx, rx;
-      if (!StripExtent(t, cy, cy, lx, rx)) continue;
+      if (!LineExtent(t, cy, lx, rx)) continue;
       const double hair = 1e-7;
       const int px0 = std::max(0, static_cast<int>(std::ceil(lx - 0.5 - hair)));
       const int px1 = std::min(cols - 1, static_cast<int>(std::floor(rx - 0.5 + hair)));
@@ -316,8 +359,8 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     // Depths at the pixel corners inside the triangle (edges inclusive).
     if (!flat) {
       for (int y = by0; y <= std::min(rows, by1 + 1); ++y) {
-        double lx, rx;
-        if (!StripExtent(t, y, y, lx, rx)) continue;
+        const double lx = line_lo[y - by0], rx = line_hi[y - by0];
+        if (!(lx <= rx)) continue;
         const double hair = 1e-7;
         const int x0 = std::max(0, static_cast<int>(std::ceil(lx - hair)));
         const int x1 = std::min(cols, static_cast<int>(std::floor(rx + hair)));
