@@ -20,32 +20,9 @@ struct Projected {
   double x, y, depth;
 };
 
-// The x-extent of the triangle's intersection with the horizontal strip [y0, y1] (pixel
-// coordinates); false if they do not meet. Exact: the extremes lie at vertices inside the strip
-// or where edges cross its two lines.
-bool StripExtent(const Projected (&t)[3], double y0, double y1, double& xmin, double& xmax) {
-  xmin = std::numeric_limits<double>::infinity();
-  xmax = -xmin;
-  for (int e = 0; e < 3; ++e) {
-    const Projected& p = t[e];
-    const Projected& q = t[(e + 1) % 3];
-    if (p.y >= y0 && p.y <= y1) {
-      xmin = std::min(xmin, p.x);
-      xmax = std::max(xmax, p.x);
-    }
-    for (double line : {y0, y1}) {
-      if ((p.y - line) * (q.y - line) < 0) {
-        const double x = p.x + (q.x - p.x) * (line - p.y) / (q.y - p.y);
-        xmin = std::min(xmin, x);
-        xmax = std::max(xmax, x);
-      }
-    }
-  }
-  return xmin <= xmax;
-}
-
-// The x-extent of the triangle's intersection with the line y = `line` (StripExtent of a
-// strip of no height).
+// The x-extent of the triangle's intersection with the line y = `line` (pixel coordinates);
+// false if they do not meet. Exact: the extremes lie at vertices on the line or where edges
+// cross it. A row's strip [y, y + 1] is its two lines and the vertices between them.
 bool LineExtent(const Projected (&t)[3], double line, double& xmin, double& xmax) {
   xmin = std::numeric_limits<double>::infinity();
   xmax = -xmin;
