@@ -30,6 +30,13 @@ void SequenceProblem::CheckConsistent() const {
   for (const ToolOperation& t : tools) {
     if (t.occluders.words() != words()) throw std::invalid_argument("SequenceProblem: occluder width");
   }
+  if (orientations != 2 && orientations != kOrientationCount) {
+    throw std::invalid_argument("SequenceProblem: a cell has 2 or 6 orientations");
+  }
+  if (grasps.enabled && (grasps.candidates.size() != static_cast<std::size_t>(orientations) ||
+                         grasps.labels.size() != static_cast<std::size_t>(orientations))) {
+    throw std::invalid_argument("SequenceProblem: grasp options for every orientation");
+  }
 }
 
 }  // namespace archimedes::planning
