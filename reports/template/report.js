@@ -301,7 +301,10 @@
       partObjects[p].holder.updateWorldMatrix(true, false);  // the pose just set, not the last frame's
       var world = partObjects[p].holder.getWorldPosition(new THREE.Vector3())
           .add(partCentres[p].clone().applyQuaternion(pivot.quaternion));
-      var top = world.z + (partObjects[p].mesh.geometry.boundingBox.max.z - partObjects[p].mesh.geometry.boundingBox.min.z) / 2;
+      // Its height as the cell holds it (a turn may stand it on end).
+      var held = partObjects[p].mesh.geometry.boundingBox.clone()
+          .applyMatrix4(new THREE.Matrix4().makeRotationFromQuaternion(pivot.quaternion));
+      var top = world.z + (held.max.z - held.min.z) / 2;
       gripper.position.set(world.x, world.y, top);
     } else {
       gripper.position.set(-diagonal * 0.6, diagonal * 0.9, floorZ + diagonal * 0.4);
