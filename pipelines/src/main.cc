@@ -2,6 +2,7 @@
 // 2 internal error.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <malloc.h>
 #include <unistd.h>
 
@@ -409,6 +410,15 @@ int main(int argc, char** argv) {
         archimedes::ParallelContext parallel(0);
         archimedes::io::LoadRequest load;
         load.input = result.input;
+        // Tessellated as the plan was, so that the grasps are those of the planned geometry.
+        const auto parameters = nlohmann::json::parse(result.parameters, nullptr, false);
+        if (parameters.is_object() && parameters.contains("tessellation") && parameters["tessellation"].is_object()) {
+          const auto& t = parameters["tessellation"];
+          auto& options = load.tessellation;
+          options.linear_deflection_mm = t.value("linear_deflection_mm", options.linear_deflection_mm);
+          options.relative_deflection = t.value("relative_deflection", options.relative_deflection);
+          options.angular_deflection = t.value("angular_deflection", options.angular_deflection);
+        }
         const archimedes::Assembly assembly = archimedes::io::LoadAssembly(load, parallel).assembly;
         std::vector<const archimedes::TriangleMesh*> meshes;
         for (const auto& part : assembly.parts) meshes.push_back(&part.mesh);

@@ -520,6 +520,7 @@ ResultSummary ReadResultSummary(const std::filesystem::path& path) {
     if (text("format") != "archimedes-result") throw InputError(path.string(), 0, "not an archimedes result file");
     out.input = text("input");
     out.units = text("units");
+    out.parameters = text("parameters");
     H5::DataSet names = file.openDataSet("/parts/name");
     hsize_t n = 0;
     names.getSpace().getSimpleExtentDims(&n);

@@ -337,6 +337,27 @@ TEST(GraspChecks, ThePlannerPutsTheBlockInBeforeItsWalls) {
   EXPECT_NE(r.output.find("plan.txt:6: no feasible parallel_jaw grasp for 'block6_06'"), std::string::npos) << r.output;
 }
 
+// program --grasps auto finds its grasps on the geometry as planned: a coarser tessellation
+// than the default (fewer facets on the pins) gives narrower pins, in the plan and in the
+// program alike.
+TEST(GraspChecks, ProgramTessellatesAsThePlanDid) {
+  testing::ScratchDir dir;
+  datasets::GeneratePatternWheel(dir / "in");
+  auto r = testing::RunCli({"plan", (dir / "in" / "pattern_wheel.asm").string(), "--out", (dir / "plan").string(),
+                            "--tessellation-tolerance", "0.5", "--grasps", "auto"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string chosen = testing::ReadStrings(dir / "plan" / "result.h5", "/sequences/ranked/grasps")[0];
+  const std::size_t at = chosen.find("alpin_02: parallel_jaw ");
+  ASSERT_NE(at, std::string::npos) << chosen;
+  const std::string width = chosen.substr(at + 23, 6);
+  EXPECT_NE(width, "0.0630");  // the default tessellation's width: this plan's pins are coarser
+  r = testing::RunCli({"program", (dir / "plan").string(), "--workcell", (dir / "in" / "pattern_wheel.workcell").string(),
+                       "--locations", (dir / "in" / "pattern_wheel.locations").string(), "--grasps", "auto"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(testing::ReadFile(dir / "plan" / "grasps.auto").find("alpin_02 parallel_jaw " + width + "\n"), std::string::npos)
+      << width;
+}
+
 // AS1 (CAx-IF): its rod and the nuts on it go in along x. The seed's inverter (upright or
 // inverted) cannot present that; a positioner that can put any product axis up can, and the
 // plan, its grasps and its robot program then go through end to end.

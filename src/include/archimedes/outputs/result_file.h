@@ -32,6 +32,7 @@ inline constexpr int kResultFormatVersion = 1;
 // What a robot program needs back from a result.h5: the parts and the run's unit.
 struct ResultSummary {
   std::string input, units;
+  std::string parameters;  // the root's parameters attribute (JSON)
   std::vector<std::string> names;
   std::vector<Bounds> bounds;
   struct ToolOperation {
