@@ -392,7 +392,9 @@ TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
     ++mates;
     EXPECT_EQ(ops[i].direction, Vec3(0, 0, -1)) << ops[i].text;  // always straight down in the cell
     // The rod goes in with its axis (x) up.
-    if (ops[i].moving.front() == "rod_03") EXPECT_EQ(std::abs(planning::UpAxis(orientations[i]).x()), 1.0) << ops[i].text;
+    if (ops[i].moving.front() == "rod_03") {
+      EXPECT_EQ(std::abs(planning::UpAxis(orientations[i]).x()), 1.0) << ops[i].text;
+    }
   }
   EXPECT_EQ(mates, 18);
   r = testing::RunCli({"program", (dir / "positioner").string(), "--workcell", (dir / "positioner.workcell").string(),
