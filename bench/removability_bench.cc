@@ -141,12 +141,14 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   options.contact_tolerance = ContactTolerance(assembly, ValidationOptions{});
   const std::size_t n = assembly.parts.size();
   double seconds[3] = {0, 0, 0};
+  RemovabilityStats phases[3];
   RemovabilityResult result;
   for (int threads : {1, 2}) {
     ParallelContext parallel(threads);
     const auto start = std::chrono::steady_clock::now();
     result = ComputeRemovability(assembly, options, device, parallel);
     seconds[threads] = Seconds(start);
+    phases[threads] = result.stats;
   }
   const double queries = static_cast<double>(result.directions.size()) * n * (n - 1);
   // The baseline: discrete checks at the contact tolerance, at 1 and 2 threads like
@@ -164,10 +166,11 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
              fine1.queries_per_second, fine2.queries_per_second, ours1 / fine1.queries_per_second,
              ours2 / fine2.queries_per_second, coarse.queries_per_second, ours2 / coarse.queries_per_second,
              PeakRssMiB());
-  fmt::print("{:<34} stage at 2 threads: contacts {:.3f} s, rasters {:.3f} s, pair tests {:.3f} s; "
-             "{} renders, {} pair tests, {} settled by rays\n",
-             "", result.stats.contacts_seconds, result.stats.render_seconds,
-             result.stats.compare_seconds, result.stats.renders, result.stats.pair_tests, result.stats.ambiguous);
+  fmt::print("{:<34} stage at 1 / 2 threads: contacts {:.3f} / {:.3f} s, rasters {:.3f} / {:.3f} s, pair tests "
+             "{:.3f} / {:.3f} s; {} renders, {} pair tests, {} settled by rays\n",
+             "", phases[1].contacts_seconds, phases[2].contacts_seconds, phases[1].render_seconds,
+             phases[2].render_seconds, phases[1].compare_seconds, phases[2].compare_seconds, result.stats.renders,
+             result.stats.pair_tests, result.stats.ambiguous);
   fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, {} steps a query, agrees {:.1f}%;"
              " at part steps: {} samples, step {:.3g}, {} steps, agrees {:.1f}%\n",
              "", fine2.samples, fine2.step, fine2.mean_steps, 100 * fine2.agreement, coarse.samples,

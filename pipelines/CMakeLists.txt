@@ -1,4 +1,4 @@
-# Orchestration (plan; batch and family later) and the command line.
+# Orchestration (plan, batch, family, program) and the command line.
 # MPI (Debian's Open MPI) for `batch --mpi`; without it the option says it is missing.
 find_package(MPI COMPONENTS C)
 if(MPI_C_FOUND)
@@ -7,7 +7,7 @@ else()
   set(ARCHIMEDES_BATCH_MPI src/batch_no_mpi.cc)
   message(STATUS "MPI not found: batch --mpi is not available")
 endif()
-add_library(archimedes_pipelines STATIC src/plan.cc src/batch.cc src/family.cc ${ARCHIMEDES_BATCH_MPI})
+add_library(archimedes_pipelines STATIC src/plan.cc src/batch.cc src/family.cc src/program.cc ${ARCHIMEDES_BATCH_MPI})
 add_library(archimedes::pipelines ALIAS archimedes_pipelines)
 target_include_directories(archimedes_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archimedes_pipelines
@@ -23,6 +23,6 @@ endif()
 archimedes_target_defaults(archimedes_pipelines)
 
 add_executable(archimedes src/main.cc)
-target_link_libraries(archimedes PRIVATE archimedes::pipelines archimedes::robot archimedes::io archimedes::outputs CLI11::CLI11 fmt::fmt)
+target_link_libraries(archimedes PRIVATE archimedes::pipelines CLI11::CLI11 fmt::fmt)
 archimedes_target_defaults(archimedes)
 set_target_properties(archimedes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

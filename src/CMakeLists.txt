@@ -80,6 +80,6 @@ archimedes_target_defaults(archimedes_planning)
 # From plan to robot program: the task library, the plan's state machine, V+ and JSON output.
 add_library(archimedes_robot STATIC robot/grasp_finder.cc robot/program.cc robot/task_library.cc)
 add_library(archimedes::robot ALIAS archimedes_robot)
-target_link_libraries(archimedes_robot PUBLIC archimedes::model archimedes::kernels
+target_link_libraries(archimedes_robot PUBLIC archimedes::model archimedes::kernels archimedes::planning
                                        PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 archimedes_target_defaults(archimedes_robot)

@@ -2,14 +2,11 @@
 // 2 internal error.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <cstdio>
 #include <map>
 
@@ -17,12 +14,7 @@
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/pipelines/family.h"
 #include "archimedes/pipelines/plan.h"
-#include "archimedes/io/declaration_files.h"
-#include "archimedes/outputs/atomic_file.h"
-#include "archimedes/robot/grasp_finder.h"
-#include "archimedes/robot/program.h"
-#include "archimedes/io/assembly_loader.h"
-#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/pipelines/program.h"
 
 namespace {
 
@@ -381,67 +373,18 @@ int main(int argc, char** argv) {
       fmt::print("  wrote      {}, {}\n", outcome.batch_h5.string(), outcome.batch_html.string());
     }
     if (program_cmd->parsed()) {
-      namespace rb = archimedes::robot;
-      const std::filesystem::path dir = program_dir;
-      const archimedes::ResultSummary result = archimedes::ReadResultSummary(dir / "result.h5");
-      std::ifstream plan_in(dir / "plan.txt");
-      if (!plan_in) throw archimedes::InputError((dir / "plan.txt").string(), 0, "no plan.txt (run archimedes plan first)");
-      const std::string plan_text((std::istreambuf_iterator<char>(plan_in)), std::istreambuf_iterator<char>());
-      archimedes::Units units;
-      units.name = result.units;
-      const archimedes::Workcell cell = archimedes::io::ReadWorkcellFile(program_workcell, units);
-      const rb::LocationTable locations = rb::ReadLocations(program_locations);
-      rb::GraspTable grasps;
-      const bool auto_grasps = program_grasps == "auto";
-      if (!auto_grasps) grasps = rb::ReadGrasps(program_grasps);
-      rb::ProgramInput program;
-      program.units = result.units;
-      program.plan_file = (dir / "plan.txt").string();
-      for (std::size_t i = 0; i < result.names.size(); ++i) program.parts.push_back({result.names[i], result.bounds[i]});
-      for (const auto& t : result.tools) {
-        program.tools.push_back({t.tool, result.names.at(t.part_a), result.names.at(t.part_b), t.point});
-      }
-      program.workcell = &cell;
-      program.locations = &locations;
-      program.grasps = &grasps;
-      const auto steps = rb::ParsePlanText(plan_text, program.plan_file);
-      if (auto_grasps) {
-        // The geometry again, as planned, to find grasps step by step.
-        archimedes::ParallelContext parallel(0);
-        archimedes::io::LoadRequest load;
-        load.input = result.input;
-        // Tessellated as the plan was, so that the grasps are those of the planned geometry.
-        const auto parameters = nlohmann::json::parse(result.parameters, nullptr, false);
-        if (parameters.is_object() && parameters.contains("tessellation") && parameters["tessellation"].is_object()) {
-          const auto& t = parameters["tessellation"];
-          auto& options = load.tessellation;
-          options.linear_deflection_mm = t.value("linear_deflection_mm", options.linear_deflection_mm);
-          options.relative_deflection = t.value("relative_deflection", options.relative_deflection);
-          options.angular_deflection = t.value("angular_deflection", options.angular_deflection);
-        }
-        const archimedes::Assembly assembly = archimedes::io::LoadAssembly(load, parallel).assembly;
-        std::vector<const archimedes::TriangleMesh*> meshes;
-        for (const auto& part : assembly.parts) meshes.push_back(&part.mesh);
-        archimedes::kernels::EmbreeDevice device;
-        grasps = rb::FindPlanGrasps(steps, result.names, meshes, cell, device, program.plan_file);
-        std::string text = "# grasps found by archimedes program --grasps auto\n";
-        for (const auto& g : grasps.entries) {
-          text += g.gripper == "vacuum" ? fmt::format("{} vacuum {:.4f} {:.4f}\n", g.part, g.offset.x(), g.offset.y())
-                                        : fmt::format("{} {} {:.4f}\n", g.part, g.gripper, g.width);
-        }
-        grasps.file = (dir / "grasps.auto").string();
-        archimedes::WriteFileAtomically(grasps.file, text);
-      }
-      const auto calls = rb::TranslatePlan(steps, program);
-      const bool json = program_target == "json";
-      const std::filesystem::path out = program_out.empty() ? dir / (json ? "program.json" : "program.v2") : std::filesystem::path(program_out);
-      archimedes::WriteFileAtomically(out, json ? rb::EmitJson(calls, program, archimedes::pipelines::ToolVersion())
-                                                : rb::EmitVPlus(calls, program, archimedes::pipelines::ToolVersion()));
-      std::map<std::string, int> by_routine;
-      for (const auto& c : calls) ++by_routine[c.routine];
+      archimedes::pipelines::ProgramRequest request;
+      request.plan_dir = program_dir;
+      request.workcell = program_workcell;
+      request.locations = program_locations;
+      request.grasps = program_grasps;
+      request.target = program_target;
+      request.out = program_out;
+      const archimedes::pipelines::ProgramOutcome outcome = archimedes::pipelines::RunProgram(request);
       std::string counts;
-      for (const auto& [r, n] : by_routine) counts += fmt::format(" {} x{}", r, n);
-      fmt::print("archimedes program: {} plan steps -> {} calls:{}\n  wrote      {}\n", steps.size(), calls.size(), counts, out.string());
+      for (const auto& [r, n] : outcome.calls_by_routine) counts += fmt::format(" {} x{}", r, n);
+      fmt::print("archimedes program: {} plan steps -> {} calls:{}\n  wrote      {}\n", outcome.steps, outcome.calls,
+                 counts, outcome.program_path.string());
     }
     if (family_cmd->parsed()) {
       namespace pl = archimedes::pipelines;

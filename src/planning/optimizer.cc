@@ -109,10 +109,9 @@ class LevelSearch {
         parts_(parts),
         table_(problem_.words()),
         start_(start) {
-    const int up = problem_.FindDirection(Vec3(0, 0, 1));
-    plus_z_ = up;
     // In the cell a part leaves upward: along the product axis that points up.
     for (int o = 0; o < kOrientationCount; ++o) removal_up_[o] = problem_.FindDirection(UpAxis(o));
+    const int up = removal_up_[kUpright];
     if (up >= 0) preferred_.push_back(up);
     for (int d = 0; d < static_cast<int>(problem_.directions.size()); ++d) {
       if (d != up) preferred_.push_back(d);
@@ -385,7 +384,7 @@ class LevelSearch {
           }
           if (problem_.workcell && orientation != label.orientation) child.g += w.inversion;
           child.last_direction = d;
-          child.sideways = label.sideways + (d != plus_z_);
+          child.sideways = label.sideways + (d != removal_up_[kUpright]);
           if (label.last_direction >= 0 && d != label.last_direction) {
             child.g += w.direction_change;
           }
@@ -511,7 +510,6 @@ class LevelSearch {
   LevelOptions options_;
   std::vector<int> preferred_;
   std::vector<int> unit_of_part_;
-  int plus_z_ = -1;
   int removal_up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
   bool track_direction_ = false, track_used_ = false, track_depth_ = false;
   bool use_heuristic_ = true;

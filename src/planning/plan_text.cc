@@ -16,12 +16,12 @@ std::string Names(const SequenceProblem& problem, const PartSet& parts, bool des
   return out;
 }
 
+}  // namespace
+
 // Directions print without negative zeros; points keep the seed's sign convention ("-0").
-std::string Direction(const Vec3& v) {
+std::string FormatDirection(const Vec3& v) {
   return fmt::format("({:.4g}, {:.4g}, {:.4g})", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0);
 }
-
-}  // namespace
 
 std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step) {
   switch (step.kind) {
@@ -30,7 +30,7 @@ std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step)
         return fmt::format("(invert SubAssemblySet: {})", Names(problem, step.moving, false));
       }
       return fmt::format("(turn SubAssemblySet: {} from {} up to {} up)", Names(problem, step.moving, false),
-                         Direction(UpAxis(step.turned_from)), Direction(UpAxis(step.orientation)));
+                         FormatDirection(UpAxis(step.turned_from)), FormatDirection(UpAxis(step.orientation)));
     case StepKind::kWeld: {
       const ToolOperation& op = problem.tools[step.tool];
       const Vec3 p = problem.workcell ? InOrientation(op.point, step.orientation) : op.point;
@@ -51,7 +51,7 @@ std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step)
           step.with.Empty() ? problem.fixture : Names(problem, step.with, true);
       Vec3 shown = step.fixed.Empty() ? Vec3(0, 0, -1) : step.insertion;
       if (problem.workcell && !step.fixed.Empty()) shown = InOrientation(shown, step.orientation);
-      std::string line = fmt::format("(mate {} with {} by {}", moving, with, Direction(shown));
+      std::string line = fmt::format("(mate {} with {} by {}", moving, with, FormatDirection(shown));
       if (step.gripper >= 0) line += " using " + problem.grippers[step.gripper];
       return line + ")";
     }

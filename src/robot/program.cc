@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "archimedes/planning/orientation.h"
+#include "archimedes/planning/plan_text.h"
 #include "archimedes/robot/task_library.h"
 
 namespace archimedes::robot {
@@ -56,8 +57,6 @@ std::string Trans(const Vec3& p, double theta) {
   return fmt::format("TRANS({}, {}, {}, 0, 180, {})", Num(p.x()), Num(p.y()), Num(p.z()), Num(theta));
 }
 std::string Quoted(const std::string& s) { return '"' + s + '"'; }
-
-std::string AxisText(const Vec3& v) { return fmt::format("({}, {}, {})", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0); }
 
 // The unit's box as the cell holds it.
 Bounds InOrientation(const Bounds& b, int orientation) {
@@ -129,6 +128,15 @@ GraspTable ReadGrasps(const fs::path& path) {
     table.entries.push_back(std::move(g));
   }
   return table;
+}
+
+std::string GraspFileText(const GraspTable& grasps) {
+  std::string text;
+  for (const Grasp& g : grasps.entries) {
+    text += g.gripper == "vacuum" ? fmt::format("{} vacuum {:.4f} {:.4f}\n", g.part, g.offset.x(), g.offset.y())
+                                  : fmt::format("{} {} {:.4f}\n", g.part, g.gripper, g.width);
+  }
+  return text;
 }
 
 const char* CellStateName(CellState state) {
@@ -218,7 +226,7 @@ std::vector<int> PlanOrientations(const std::vector<PlanOperation>& plan, const 
   const auto first_turn = std::find_if(plan.begin(), plan.end(), is_turn);
   const bool odd = std::count_if(plan.begin(), first_turn, is_inversion) % 2 == 1;
   int orientation = first_turn == plan.end() ? (odd ? planning::kInverted : planning::kUpright)
-                    : odd ? planning::kUpright + planning::kInverted - first_turn->turn_from
+                    : odd ? planning::InversionOf(first_turn->turn_from)
                           : first_turn->turn_from;
   if (first_turn != plan.end() && odd && first_turn->turn_from > planning::kInverted) {
     throw InputError(file, first_turn->line, "an inversion comes before this turn, which starts neither upright nor inverted");
@@ -228,17 +236,17 @@ std::vector<int> PlanOrientations(const std::vector<PlanOperation>& plan, const 
     if (is_turn(op)) {
       if (op.turn_from != orientation) {
         throw InputError(file, op.line, fmt::format("this turn starts from {} up, but the product has {} up here: '{}'",
-                                                    AxisText(planning::UpAxis(op.turn_from)),
-                                                    AxisText(planning::UpAxis(orientation)), op.text));
+                                                    planning::FormatDirection(planning::UpAxis(op.turn_from)),
+                                                    planning::FormatDirection(planning::UpAxis(orientation)), op.text));
       }
       orientation = op.turn_to;
     } else if (is_inversion(op)) {
       if (orientation > planning::kInverted) {
         throw InputError(file, op.line, fmt::format("an inversion needs the product upright or inverted, but it has "
                                                     "{} up here: '{}'",
-                                                    AxisText(planning::UpAxis(orientation)), op.text));
+                                                    planning::FormatDirection(planning::UpAxis(orientation)), op.text));
       }
-      orientation = planning::kUpright + planning::kInverted - orientation;
+      orientation = planning::InversionOf(orientation);
     }
     out.push_back(orientation);
   }
@@ -364,7 +372,7 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
       Bounds unit;
       for (const std::string& n : op.moving) unit.Extend(pose(n, op).bounds);
       // Offsets of the product as it is presented: before the turn.
-      const int before = op.turn_from >= 0 ? op.turn_from : planning::kUpright + planning::kInverted - orientation;
+      const int before = op.turn_from >= 0 ? op.turn_from : planning::InversionOf(orientation);
       const Bounds held = InOrientation(unit, before);
       const Vec3 c = (held.min + held.max) / 2;
       if (op.turn_from < 0) {

@@ -56,6 +56,9 @@ inline int OrientationWithUp(const Vec3& up) {
   return -1;
 }
 
+// Upright for inverted and inverted for upright: what an inversion turns the product to.
+inline int InversionOf(int orientation) { return orientation == kUpright ? kInverted : kUpright; }
+
 // An inversion is the seed's turn between upright and inverted; any other change of
 // orientation is a turn on the positioner.
 inline bool IsInversion(int from, int to) {

@@ -15,6 +15,8 @@
 
 namespace archimedes::planning {
 
+// "(x, y, z)" as plan text writes directions, 4 significant digits, no negative zeros.
+std::string FormatDirection(const Vec3& v);
 std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step);
 std::string FormatPlan(const SequenceProblem& problem, const Plan& plan);
 

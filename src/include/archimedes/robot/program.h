@@ -45,6 +45,8 @@ struct GraspTable {
   const Grasp* Find(const std::string& instance) const;  // the instance, else its bare name
 };
 GraspTable ReadGrasps(const std::filesystem::path& path);
+// The grasps in the grasps-file format ReadGrasps reads (one line each, no header).
+std::string GraspFileText(const GraspTable& grasps);
 
 // The seed's cell states and their transitions on the plan's verbs.
 enum class CellState { kPlace, kWeld, kFlip };
