@@ -2,14 +2,16 @@
 // second at 1 and 2 threads on AS1, the interlocking puzzles and a generated 1,000-part grid,
 // side by side with a baseline answering sampled queries of the same relation with FCL.
 //
-//   build/removability_bench [--shared DIR] [--grid NX NY NZ] [--fcl-samples K]
+//   build/removability_bench [--shared DIR] [--grid NX NY NZ] [--fcl-samples K] [--only TEXT]
 #include <fcl/fcl.h>
 #include <fmt/format.h>
 #include <malloc.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 #include <thread>
@@ -143,17 +145,36 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   double seconds[3] = {0, 0, 0};
   RemovabilityStats phases[3];
   RemovabilityResult result;
+  int repeats[3] = {0, 0, 0};
   for (int threads : {1, 2}) {
     ParallelContext parallel(threads);
-    const auto start = std::chrono::steady_clock::now();
+    // One untimed run warms the caches and the pool; then the median of repeated runs (at
+    // least 5 and 0.5 s), so that a stage of a few milliseconds is not one noisy reading.
     result = ComputeRemovability(assembly, options, device, parallel);
-    seconds[threads] = Seconds(start);
-    phases[threads] = result.stats;
+    std::vector<std::pair<double, RemovabilityStats>> runs;
+    const auto first = std::chrono::steady_clock::now();
+    while (runs.size() < 5 || (Seconds(first) < 0.5 && runs.size() < 1000)) {
+      const auto start = std::chrono::steady_clock::now();
+      result = ComputeRemovability(assembly, options, device, parallel);
+      runs.emplace_back(Seconds(start), result.stats);
+    }
+    std::nth_element(runs.begin(), runs.begin() + runs.size() / 2, runs.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    seconds[threads] = runs[runs.size() / 2].first;
+    phases[threads] = runs[runs.size() / 2].second;
+    repeats[threads] = static_cast<int>(runs.size());
   }
   const double queries = static_cast<double>(result.directions.size()) * n * (n - 1);
   // The baseline: discrete checks at the contact tolerance, at 1 and 2 threads like
   // the stage. And, for reference, the fastest FCL setting that cannot tunnel through a whole
   // part: half the thinnest part.
+  // FCL's BVHs are built outside its timed queries (the stage builds its Embree BVHs inside).
+  double fcl_build = std::numeric_limits<double>::infinity();
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    const auto start = std::chrono::steady_clock::now();
+    const FclModels built = BuildFclModels(assembly);
+    fcl_build = std::min(fcl_build, Seconds(start));
+  }
   const FclModels fcl_models = BuildFclModels(assembly);
   const double tol = options.contact_tolerance;
   const FclBaseline fine1 = RunFcl(assembly, fcl_models, result, tol, tol, fcl_samples, 3.0, 1);
@@ -166,15 +187,23 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
              fine1.queries_per_second, fine2.queries_per_second, ours1 / fine1.queries_per_second,
              ours2 / fine2.queries_per_second, coarse.queries_per_second, ours2 / coarse.queries_per_second,
              PeakRssMiB());
-  fmt::print("{:<34} stage at 1 / 2 threads: contacts {:.3f} / {:.3f} s, rasters {:.3f} / {:.3f} s, pair tests "
-             "{:.3f} / {:.3f} s; {} renders, {} pair tests, {} settled by rays\n",
-             "", phases[1].contacts_seconds, phases[2].contacts_seconds, phases[1].render_seconds,
-             phases[2].render_seconds, phases[1].compare_seconds, phases[2].compare_seconds, result.stats.renders,
-             result.stats.pair_tests, result.stats.ambiguous);
+  const auto ms = [](double s) { return 1000 * s; };
+  fmt::print("{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, contacts {:.3g} / {:.3g} ms, rasters "
+             "{:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; {} renders, {} pair tests, {} settled by rays\n",
+             "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
+             ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
+             ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),
+             ms(phases[2].compare_seconds), result.stats.renders, result.stats.pair_tests, result.stats.ambiguous);
   fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, {} steps a query, agrees {:.1f}%;"
              " at part steps: {} samples, step {:.3g}, {} steps, agrees {:.1f}%\n",
              "", fine2.samples, fine2.step, fine2.mean_steps, 100 * fine2.agreement, coarse.samples,
              coarse.step, coarse.mean_steps, 100 * coarse.agreement);
+  // Every query of the relation at FCL's sampled rate, plus its BVHs: the time FCL would need
+  // to answer what the stage answers, at one thread.
+  const double fcl_relation = fcl_build + queries / fine1.queries_per_second;
+  fmt::print("{:<34} BVHs: FCL's {:.3g} ms (outside its rate), the stage's Embree {:.3g} ms (inside); the whole "
+             "relation with FCL at 1 thread, BVHs included: {:.3g} s, {:.1f}x the stage's time\n",
+             "", 1000 * fcl_build, 1000 * phases[1].scenes_seconds, fcl_relation, fcl_relation / seconds[1]);
   std::fflush(stdout);
 }
 
@@ -188,20 +217,23 @@ int main(int argc, char** argv) {
   fs::path shared = fs::path(ARCHIMEDES_SOURCE_DIR) / ".." / "shared" / "datasets";
   int grid[3] = {10, 10, 5};
   std::size_t fcl_samples = 20000;
+  std::string only;  // run only the inputs whose label contains this
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--shared" && i + 1 < argc) shared = argv[++i];
     else if (arg == "--grid" && i + 3 < argc) {
       for (int& g : grid) g = std::stoi(argv[++i]);
     } else if (arg == "--fcl-samples" && i + 1 < argc) fcl_samples = std::stoul(argv[++i]);
+    else if (arg == "--only" && i + 1 < argc) only = argv[++i];
     else {
-      fmt::print(stderr, "usage: {} [--shared DIR] [--grid NX NY NZ] [--fcl-samples K]\n", argv[0]);
+      fmt::print(stderr, "usage: {} [--shared DIR] [--grid NX NY NZ] [--fcl-samples K] [--only TEXT]\n", argv[0]);
       return 1;
     }
   }
   fmt::print("Removability stage (contacts, directions, blocking) over the default directions.\n"
              "Queries = directions x N x (N-1) ordered (direction, part, part) triples of the\n"
-             "blocking relation; q/s = queries per second of the whole stage.\n"
+             "blocking relation; q/s = queries per second of the whole stage (the median of\n"
+             "repeated runs after one warm-up run; the parts' Embree BVHs are built in the stage).\n"
              "Baseline: FCL 0.7 continuousCollide on BVHModel<OBBRSSd> with CCDC_NAIVE and\n"
              "CCDM_TRANS (discrete checks along the translation; its conservative advancement\n"
              "misses translations into a mesh), the mover starting one contact tolerance away and\n"
@@ -213,21 +245,29 @@ int main(int argc, char** argv) {
   fmt::print("{:<34} {:>5} {:>4} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>8} {:>8}\n",
              "input", "parts", "dirs", "1 thr s", "2 thr s", "q/s 1 thr", "q/s 2 thr", "FCL tol 1",
              "FCL tol 2", "ratio 1", "ratio 2", "FCL part", "ratio", "peak MiB");
+  const auto bench = [&](const std::string& label, const fs::path& input) {
+    if (label.find(only) != std::string::npos) Bench(label, input, fcl_samples);
+  };
   const fs::path scratch = fs::temp_directory_path() / "archimedes-bench";
-  const auto generated = datasets::GenerateBlockGrid(scratch / "grid", grid[0], grid[1], grid[2]);
-  if (fs::is_directory(shared)) {
-    Bench("AS1 (as1-oc-214.stp)", shared / "step" / "as1-oc-214.stp", fcl_samples);
-    std::vector<fs::path> puzzles;
-    for (const auto& group : fs::directory_iterator(shared / "puzzles")) {
-      for (const auto& dir : fs::directory_iterator(group.path())) puzzles.push_back(dir.path());
+  try {
+    const auto generated = datasets::GenerateBlockGrid(scratch / "grid", grid[0], grid[1], grid[2]);
+    if (fs::is_directory(shared / "step") && fs::is_directory(shared / "puzzles")) {
+      bench("AS1 (as1-oc-214.stp)", shared / "step" / "as1-oc-214.stp");
+      std::vector<fs::path> puzzles;
+      for (const auto& group : fs::directory_iterator(shared / "puzzles")) {
+        for (const auto& dir : fs::directory_iterator(group.path())) puzzles.push_back(dir.path());
+      }
+      std::sort(puzzles.begin(), puzzles.end());
+      for (const auto& dir : puzzles) bench("puzzle " + dir.filename().string(), dir);
+    } else {
+      fmt::print("({} has no step/ and puzzles/: AS1 and the puzzles are skipped)\n", shared.string());
     }
-    std::sort(puzzles.begin(), puzzles.end());
-    for (const auto& dir : puzzles) Bench("puzzle " + dir.filename().string(), dir, fcl_samples);
-  } else {
-    fmt::print("({} is absent: AS1 and the puzzles are skipped)\n", shared.string());
+    bench(fmt::format("grid {}x{}x{} blocks with pins", grid[0], grid[1], grid[2]), generated.entry);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "removability_bench: {}\n", e.what());
+    fs::remove_all(scratch);
+    return 1;
   }
-  Bench(fmt::format("grid {}x{}x{} blocks with pins", grid[0], grid[1], grid[2]), generated.entry,
-        fcl_samples);
   fs::remove_all(scratch);
   return 0;
 }

@@ -31,12 +31,6 @@ struct Sample {
   std::uint32_t triangle_a, triangle_b;
 };
 
-Vec3 TriangleNormal(std::span<const Vec3> v, const Triangle& t) {
-  const Vec3 n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
-  const double length = n.norm();
-  return length > 0 ? Vec3(n / length) : Vec3::Zero();
-}
-
 // Samples `surface` in `box`, keeping points within tolerance of `other` whose normals oppose.
 void Collect(const TriangleScene& surface, const TriangleScene& other, const Bounds& box,
              double spacing, const ContactRequest& request, bool surface_is_a,
@@ -49,7 +43,7 @@ void Collect(const TriangleScene& surface, const TriangleScene& other, const Bou
     Bounds tb;
     for (std::uint32_t i : t) tb.Extend(v[i]);
     if (!tb.Overlaps(box)) continue;
-    const Vec3 n = TriangleNormal(v, t);
+    const Vec3& n = surface.normals()[ti];
     if (n.isZero()) continue;
     const Vec3 &a = v[t[0]], &b = v[t[1]], &c = v[t[2]];
     const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
@@ -63,7 +57,7 @@ void Collect(const TriangleScene& surface, const TriangleScene& other, const Bou
         if (!box.Contains(p)) continue;
         const ClosestPoint q = other.Closest(p, request.tolerance);
         if (!q.found) continue;
-        const Vec3 m = TriangleNormal(other.vertices(), other.triangles()[q.triangle]);
+        const Vec3& m = other.normals()[q.triangle];
         if (n.dot(m) > -cos_opposed) continue;
         if (surface_is_a) {
           out.push_back({p, n, m, area, ti, q.triangle});
@@ -184,9 +178,9 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
     }
     for (const auto& [vtx, list] : by_vertex) {
       for (std::size_t i = 0; i < list.size(); ++i) {
-        const Vec3 ni = TriangleNormal(scene.vertices(), scene.triangles()[list[i]]);
+        const Vec3& ni = scene.normals()[list[i]];
         for (std::size_t j = i + 1; j < list.size(); ++j) {
-          if (ni.dot(TriangleNormal(scene.vertices(), scene.triangles()[list[j]])) >= cos_link) {
+          if (ni.dot(scene.normals()[list[j]]) >= cos_link) {
             groups.Join(node_of(offset + list[i]), node_of(offset + list[j]));
           }
         }

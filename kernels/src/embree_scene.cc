@@ -24,6 +24,12 @@ EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
 TriangleScene::TriangleScene(const EmbreeDevice& device, std::span<const Vec3> vertices,
                              std::span<const Triangle> triangles)
     : vertices_(vertices.begin(), vertices.end()), triangles_(triangles.begin(), triangles.end()) {
+  normals_.reserve(triangles_.size());
+  for (const Triangle& t : triangles_) {
+    const Vec3 n = (vertices_[t[1]] - vertices_[t[0]]).cross(vertices_[t[2]] - vertices_[t[0]]);
+    const double length = n.norm();
+    normals_.push_back(length > 0 ? Vec3(n / length) : Vec3::Zero());
+  }
   scene_ = rtcNewScene(device.handle());
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
@@ -56,7 +62,8 @@ void TriangleScene::Release() {
 TriangleScene::TriangleScene(TriangleScene&& other) noexcept
     : scene_(other.scene_),
       vertices_(std::move(other.vertices_)),
-      triangles_(std::move(other.triangles_)) {
+      triangles_(std::move(other.triangles_)),
+      normals_(std::move(other.normals_)) {
   other.scene_ = nullptr;
 }
 
@@ -67,6 +74,7 @@ TriangleScene& TriangleScene::operator=(TriangleScene&& other) noexcept {
     other.scene_ = nullptr;
     vertices_ = std::move(other.vertices_);
     triangles_ = std::move(other.triangles_);
+    normals_ = std::move(other.normals_);
   }
   return *this;
 }
@@ -96,10 +104,7 @@ RayHit TriangleScene::FirstHit(const Vec3& origin, const Vec3& direction, double
   out.hit = true;
   out.distance = rh.ray.tfar;
   out.triangle = rh.hit.primID;
-  const Triangle& t = triangles_[rh.hit.primID];
-  const Vec3 n = (vertices_[t[1]] - vertices_[t[0]]).cross(vertices_[t[2]] - vertices_[t[0]]);
-  const double length = n.norm();
-  out.exit_cosine = length > 0 ? n.dot(direction) / length : 0.0;
+  out.exit_cosine = normals_[rh.hit.primID].dot(direction);
   return out;
 }
 

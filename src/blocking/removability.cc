@@ -400,8 +400,12 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
                                        const RemovabilityOptions& options,
                                        const kernels::EmbreeDevice& device,
                                        ParallelContext& parallel) {
-  return ComputeRemovability(assembly, options, BuildPartScenes(assembly.parts, device, parallel),
-                             parallel);
+  const auto start = Clock::now();
+  const PartScenes scenes = BuildPartScenes(assembly.parts, device, parallel);
+  const double scenes_seconds = Since(start);
+  RemovabilityResult result = ComputeRemovability(assembly, options, scenes, parallel);
+  result.stats.scenes_seconds = scenes_seconds;
+  return result;
 }
 
 RemovabilityResult ComputeRemovability(const Assembly& assembly,

@@ -69,12 +69,15 @@ class TriangleScene {
 
   std::span<const Vec3> vertices() const { return vertices_; }
   std::span<const Triangle> triangles() const { return triangles_; }
+  // Unit outward normals by triangle (zero for a degenerate one).
+  std::span<const Vec3> normals() const { return normals_; }
 
  private:
   void Release();
   RTCScene scene_ = nullptr;
   std::vector<Vec3> vertices_;       // double copies for exact distances and normals
   std::vector<Triangle> triangles_;
+  std::vector<Vec3> normals_;
 };
 
 }  // namespace archimedes::kernels

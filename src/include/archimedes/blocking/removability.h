@@ -57,8 +57,8 @@ struct RemovabilityStats {
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
   std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
   std::size_t contact_pairs = 0;   // pairs examined for contacts
-  // Wall time of the phases, seconds.
-  double contacts_seconds = 0, render_seconds = 0, compare_seconds = 0;
+  // Wall time of the phases, seconds (scenes: the parts' Embree BVHs, when the stage builds them).
+  double scenes_seconds = 0, contacts_seconds = 0, render_seconds = 0, compare_seconds = 0;
 };
 
 struct RemovabilityResult {
