@@ -157,16 +157,17 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
   // part that share a vertex join when their normals differ by less than 40 degrees (so a
   // tessellated cylinder stays one patch and a box's faces do not).
   const auto na = static_cast<std::uint32_t>(a.triangles().size());
+  // Node numbers in ascending id order, over the ids the samples use.
+  const std::size_t ids = na + b.triangles().size();
+  std::vector<int> node_index(ids, -1);
+  for (const Sample& smp : samples) node_index[smp.triangle_a] = node_index[na + smp.triangle_b] = 0;
   std::vector<std::uint32_t> nodes;
-  for (const Sample& smp : samples) {
-    nodes.push_back(smp.triangle_a);
-    nodes.push_back(na + smp.triangle_b);
+  for (std::uint32_t id = 0; id < ids; ++id) {
+    if (node_index[id] < 0) continue;
+    node_index[id] = static_cast<int>(nodes.size());
+    nodes.push_back(id);
   }
-  std::sort(nodes.begin(), nodes.end());
-  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-  const auto node_of = [&](std::uint32_t id) {
-    return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), id) - nodes.begin());
-  };
+  const auto node_of = [&](std::uint32_t id) { return node_index[id]; };
   Groups groups(nodes.size());
   for (const Sample& smp : samples) groups.Join(node_of(smp.triangle_a), node_of(na + smp.triangle_b));
   const double cos_link = std::cos(0.698);
@@ -189,13 +190,15 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
   };
   link_side(a, 0);
   link_side(b, na);
-  std::map<int, std::vector<int>> members;
+  // Samples by patch root, roots ascending.
+  std::vector<std::vector<int>> by_root(nodes.size());
   for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
-    members[groups.Find(node_of(samples[i].triangle_a))].push_back(i);
+    by_root[groups.Find(node_of(samples[i].triangle_a))].push_back(i);
   }
 
   const double cos_cluster = std::cos(request.cluster_angle);
-  for (const auto& [root, indices] : members) {
+  for (const std::vector<int>& indices : by_root) {
+    if (indices.empty()) continue;
     ContactPatch patch;
     std::vector<Vec3> normals_a, normals_b, points;
     std::vector<double> weights;
