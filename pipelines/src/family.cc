@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/json_input.h"
 #include "archimedes/datasets/generators.h"
 #include "archimedes/outputs/atomic_file.h"
 #include "archimedes/reports/family_report.h"
@@ -200,14 +201,7 @@ fs::path EditedVariant(const json& v, const fs::path& base, const fs::path& fami
 FamilyOutcome RunFamily(const FamilyRequest& request) {
   const fs::path family = request.family_file;
   const std::string text = ReadText(family);
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    const std::size_t byte = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    throw InputError(family.string(), 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n')),
-                     fmt::format("not valid JSON: {}", e.what()));
-  }
+  const json doc = ParseJsonInput<json>(text, family.string());
   if (!doc.is_object() || !doc.contains("variants") || !doc.at("variants").is_array()) {
     throw InputError(family.string(), 1, "a family file is a JSON object with \"base\" and \"variants\"");
   }

@@ -20,13 +20,18 @@ struct Reader {
   std::vector<Open> stack;
 
   void Read(const std::filesystem::path& file, const Pose& parent, const SourceLocation& from) {
-    const std::filesystem::path canonical = std::filesystem::weakly_canonical(file);
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(file, ec);
+    if (ec) {
+      throw InputError(from.line > 0 ? from : SourceLocation{DisplayPath(file), 0},
+                       fmt::format("cannot look up '{}': {}", DisplayPath(file), ec.message()));
+    }
     if (std::any_of(stack.begin(), stack.end(),
                     [&](const Open& open) { return open.canonical == canonical; })) {
       throw InputError(from, fmt::format("'{}' includes itself (a cycle of subassemblies)",
                                          DisplayPath(file)));
     }
-    if (from.line > 0 && !std::filesystem::exists(file)) {
+    if (from.line > 0 && !PathExists(file, from)) {
       throw InputError(from, fmt::format("no such file '{}'", DisplayPath(file)));
     }
     const std::string text = ReadTextFile(file);
@@ -66,7 +71,7 @@ struct Reader {
         Read(child, world, where);
         continue;
       }
-      if (!std::filesystem::exists(child)) {
+      if (!PathExists(child, where)) {
         throw InputError(where, fmt::format("no such file '{}'", DisplayPath(child)));
       }
       const int index = static_cast<int>(tree.instances.size());

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/json_input.h"
 #include "archimedes/io/asm_file.h"
 #include "archimedes/io/declaration_files.h"
 #include "archimedes/io/mesh_file.h"
@@ -274,23 +275,13 @@ Loaded LoadMeshDirectory(const fs::path& input, const std::optional<Declarations
   return loaded;
 }
 
-int LineOfOffset(const std::string& text, std::size_t offset) {
-  offset = std::min(offset, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(offset), '\n'));
-}
-
 Loaded LoadAsap(const fs::path& input, const std::optional<Declarations>& top_anf,
                 const Units& units, const TessellationOptions& tessellation,
                 ParallelContext& parallel, Diagnostics& diagnostics) {
   const fs::path config_path = input / "config.json";
   const std::string config_name = DisplayPath(config_path);
   const std::string text = ReadTextFile(config_path);
-  nlohmann::ordered_json config;
-  try {
-    config = nlohmann::ordered_json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(config_name, LineOfOffset(text, e.byte), fmt::format("invalid JSON: {}", e.what()));
-  }
+  const nlohmann::ordered_json config = ParseJsonInput<nlohmann::ordered_json>(text, config_name);
   if (!config.is_object() || config.empty()) {
     throw InputError(config_name, 0, "expected an object with one entry per part");
   }
@@ -321,7 +312,7 @@ Loaded LoadAsap(const fs::path& input, const std::optional<Declarations>& top_an
   }
   std::vector<fs::path> files;
   for (const Entry& e : entries) {
-    if (!fs::exists(e.file)) {
+    if (!PathExists(e.file, SourceLocation{config_name, 0})) {
       throw InputError(config_name, 0, fmt::format("part '{}' has no mesh '{}'", e.name,
                                                    DisplayPath(e.file)));
     }

@@ -14,6 +14,15 @@ namespace archimedes::io {
 
 std::string DisplayPath(const std::filesystem::path& path) { return path.lexically_normal().string(); }
 
+bool PathExists(const std::filesystem::path& path, const SourceLocation& where) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
+    throw InputError(where, fmt::format("cannot look up '{}': {}", DisplayPath(path), ec.message()));
+  }
+  return std::filesystem::exists(status);
+}
+
 void RequireReadableFile(const std::filesystem::path& path) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);

@@ -7,10 +7,16 @@
 #include <string_view>
 #include <vector>
 
+#include "archimedes/core/error.h"
+
 namespace archimedes::io {
 
 // The whole file; InputError naming it if it is missing, a directory or unreadable.
 std::string ReadTextFile(const std::filesystem::path& path);
+
+// Whether `path` exists; InputError at `where` if the system cannot tell (a name too long, a
+// directory it may not search), naming the path and the reason.
+bool PathExists(const std::filesystem::path& path, const SourceLocation& where);
 
 // Throws InputError unless `path` names a readable regular file.
 void RequireReadableFile(const std::filesystem::path& path);

@@ -7,9 +7,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 #include <toml.hpp>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/json_input.h"
 
 namespace archimedes::planning {
 
@@ -46,19 +48,8 @@ void SetWeight(CostWeights& w, const std::string& file, int line, const std::str
   *field = *value;
 }
 
-int LineOfByte(const std::string& text, std::size_t byte) {
-  byte = std::min(byte, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
-}
-
 CostWeights LoadJson(const std::string& file, const std::string& text) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(file, LineOfByte(text, e.byte > 0 ? e.byte - 1 : 0),
-                     fmt::format("not valid JSON: {}", e.what()));
-  }
+  const nlohmann::json doc = ParseJsonInput(text, file);
   if (!doc.is_object()) throw InputError(file, 1, "a cost file holds one JSON object of weights");
   CostWeights w;
   for (const auto& [key, value] : doc.items()) {
@@ -71,7 +62,39 @@ CostWeights LoadJson(const std::string& file, const std::string& text) {
   return w;
 }
 
+// Offset of the first byte that does not start a well-formed UTF-8 sequence (no overlongs,
+// surrogates or code points past U+10FFFF), or npos.
+std::size_t FirstInvalidUtf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    int length = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) length = 1;
+    else if (c >= 0xC2 && c <= 0xDF) length = 2;
+    else if (c == 0xE0) length = 3, lo = 0xA0;
+    else if (c == 0xED) length = 3, hi = 0x9F;
+    else if (c >= 0xE1 && c <= 0xEF) length = 3;
+    else if (c == 0xF0) length = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3) length = 4;
+    else if (c == 0xF4) length = 4, hi = 0x8F;
+    else return i;
+    if (i + length > text.size()) return i;
+    for (int k = 1; k < length; ++k) {
+      const auto b = static_cast<unsigned char>(text[i + k]);
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return i;
+    }
+    i += length;
+  }
+  return std::string_view::npos;
+}
+
 CostWeights LoadToml(const std::string& file, const std::string& text) {
+  // TOML is UTF-8; toml11 3.7 reads past its buffer on some malformed sequences (found by
+  // fuzzing), so they never reach it.
+  if (const std::size_t bad = FirstInvalidUtf8(text); bad != std::string_view::npos) {
+    throw InputError(file, LineOfByte(text, bad),
+                     fmt::format("not valid TOML: byte {} is not UTF-8 (TOML files are UTF-8)", bad + 1));
+  }
   toml::value doc;
   try {
     std::istringstream in(text);

@@ -148,6 +148,13 @@ TEST(AsmFile, BadLinesAreErrorsWithFileAndLine) {
             a + ":1: '" + a + "' includes itself (a cycle of subassemblies)");
   EXPECT_EQ(error_for("cube.stl 1 0 0 x  0 1 0 0  0 0 1 0  0 0 0 1\n"),
             a + ":1: pose entry m03 'x' is not a number");
+  // A name the system cannot look up (longer than a file name may be; found by fuzzing, it
+  // escaped as a std::filesystem error): an input error at the line, for parts and for .asm.
+  const std::string long_name(300, 'x');
+  for (const std::string& name : {long_name + ".stl", long_name + ".asm"}) {
+    EXPECT_EQ(error_for("\n" + name + " 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n"),
+              a + ":2: cannot look up '" + (dir / name).string() + "': File name too long");
+  }
 }
 
 TEST(MeshDirectory, PartsAreNamedByStemInSortedOrder) {
@@ -202,7 +209,7 @@ TEST(AsapLayout, MalformedConfigIsAnErrorWithTheLine) {
                 .find("part '0': final_state must be 6 numbers"),
             std::string::npos);
   WriteFile(dir / "config.json", "{\n \"0\": {\"final_state\": [1, 2, 3,\n}\n");
-  EXPECT_NE(InputErrorOf([&] { LoadAndValidate(dir.path()); }).find("config.json:3: invalid JSON"),
+  EXPECT_NE(InputErrorOf([&] { LoadAndValidate(dir.path()); }).find("config.json:3: not valid JSON"),
             std::string::npos);
   WriteFile(dir / "config.json", "{\"1\": {\"final_state\": [0, 0, 0, 0, 0, 0]}}");
   EXPECT_NE(InputErrorOf([&] { LoadAndValidate(dir.path()); }).find("part '1' has no mesh"),

@@ -619,6 +619,17 @@ TEST(CostWeights, JsonAndTomlFilesAndTheirErrors) {
   EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "broken.json"); })
                 .find("broken.json:3: not valid JSON"),
             std::string::npos);
+  // A number too large for a double (found by fuzzing: nlohmann reports it apart from syntax
+  // errors, and it escaped as an internal error).
+  testing::WriteFile(dir / "huge.json", "{\n\"inversion\": 1e999\n}\n");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "huge.json"); })
+                .find("huge.json:2: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'"),
+            std::string::npos);
+  // Bytes that are not UTF-8 (found by fuzzing: they made toml11 read past its buffer).
+  testing::WriteFile(dir / "latin1.toml", "inversion = 1\n'\x90\x90' = 4\n");
+  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "latin1.toml"); })
+                .find("latin1.toml:2: not valid TOML: byte 16 is not UTF-8"),
+            std::string::npos);
   testing::WriteFile(dir / "broken.toml", "inversion = = 1\n");
   EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "broken.toml"); })
                 .find("broken.toml:1: not valid TOML"),
