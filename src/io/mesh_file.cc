@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "archimedes/core/error.h"
 #include "archimedes/kernels/mesh_topology.h"
@@ -64,7 +67,49 @@ void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
   }
 }
 
-void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+// Assimp 5.2 loops without end on a PLY header it cannot finish (found by fuzzing: a header
+// whose end_header line is garbled), so the header is checked first: "ply", then only header
+// keywords up to end_header, element counts that fit in the file.
+void CheckPlyHeader(const std::filesystem::path& path) {
+  if (LowerExtension(path) != ".ply") return;
+  const std::string name = DisplayPath(path);
+  std::error_code ec;
+  const auto file_size = std::filesystem::file_size(path, ec);
+  std::ifstream in(path, std::ios::binary);
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream tokens(line);
+    std::string keyword;
+    tokens >> keyword;
+    if (number == 1) {
+      if (keyword != "ply") throw InputError(name, 1, "not a PLY file: the first line is not 'ply'");
+      continue;
+    }
+    if (keyword == "end_header") return;
+    if (keyword == "element") {
+      std::string element, count;
+      tokens >> element >> count;
+      unsigned long long value = 0;
+      const auto [end, error] = std::from_chars(count.data(), count.data() + count.size(), value);
+      if (error != std::errc() || end != count.data() + count.size() || (!ec && value > file_size)) {
+        throw InputError(name, number,
+                         fmt::format("PLY element '{}' has count '{}': not a count this file can hold",
+                                     element, count));
+      }
+      continue;
+    }
+    if (keyword != "format" && keyword != "property" && keyword != "comment" && keyword != "obj_info" &&
+        !keyword.empty()) {
+      throw InputError(name, number, fmt::format("'{}' is not a PLY header line (the header ends at end_header)",
+                                                 line.substr(0, 80)));
+    }
+  }
+  throw InputError(name, number, "the PLY header has no end_header line");
+}
+
+void Collect(const std::string& name, const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
              std::vector<Vec3>& vertices, std::vector<Triangle>& triangles,
              long long& non_triangles) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
@@ -81,12 +126,20 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
         ++non_triangles;
         continue;
       }
+      // Assimp passes a face's indices as written (found by fuzzing: a PLY face naming a
+      // vertex the file does not have reached the welding past its vertices).
+      for (unsigned k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) {
+          throw InputError(name, 0, fmt::format("face {} refers to vertex {}, but the mesh has {} vertices", f,
+                                                face.mIndices[k], mesh->mNumVertices));
+        }
+      }
       triangles.push_back(
           {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) {
-    Collect(scene, node->mChildren[c], transform, vertices, triangles, non_triangles);
+    Collect(name, scene, node->mChildren[c], transform, vertices, triangles, non_triangles);
   }
 }
 
@@ -105,6 +158,7 @@ bool IsMeshFile(const std::filesystem::path& path) {
 TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagnostics) {
   RequireReadableFile(path);
   const std::string name = DisplayPath(path);
+  CheckPlyHeader(path);
   ScanTextForNonFiniteCoordinates(path);
   Assimp::Importer importer;
   // Only triangulation: no step that changes geometry silently (no degenerate removal,
@@ -118,7 +172,7 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
   std::vector<Vec3> vertices;
   std::vector<Triangle> triangles;
   long long non_triangles = 0;
-  Collect(scene, scene->mRootNode, aiMatrix4x4(), vertices, triangles, non_triangles);
+  Collect(name, scene, scene->mRootNode, aiMatrix4x4(), vertices, triangles, non_triangles);
   for (std::size_t i = 0; i < vertices.size(); ++i) {
     if (!vertices[i].allFinite()) {
       throw InputError(name, 0, fmt::format("vertex {} has a NaN or infinite coordinate", i));

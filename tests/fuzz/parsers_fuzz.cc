@@ -1,6 +1,6 @@
-// libFuzzer harness for the text readers: one binary per reader, chosen at compile time by
-// ARCHIMEDES_FUZZ_READER. Bad input must end in an InputError (a message naming file and
-// line); any other exception, a crash or a sanitizer report is a finding.
+// libFuzzer harness for the readers of text and mesh files: one binary per reader, chosen at
+// compile time by ARCHIMEDES_FUZZ_READER. Bad input must end in an InputError (a message naming
+// file and line); any other exception, a crash or a sanitizer report is a finding.
 //
 //   cmake -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DARCHIMEDES_FUZZ=ON
 //   cmake --build build-fuzz --target fuzz_anf && build-fuzz/tests/fuzz/fuzz_anf -max_total_time=60
@@ -16,6 +16,7 @@
 #include "archimedes/core/error.h"
 #include "archimedes/io/asm_file.h"
 #include "archimedes/io/declaration_files.h"
+#include "archimedes/io/mesh_file.h"
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/planning/plan.h"
 #include "archimedes/robot/program.h"
@@ -58,6 +59,15 @@ void Read(std::string_view text) {
   robot::ReadGrasps(WriteInput(text, ".grasps"));
 #elif ARCHIMEDES_FUZZ_READER == 9
   pipelines::ReadManifest(WriteInput(text, ".txt"));
+#elif ARCHIMEDES_FUZZ_READER == 10
+  Diagnostics diagnostics;
+  io::ReadMeshFile(WriteInput(text, ".obj"), diagnostics);
+#elif ARCHIMEDES_FUZZ_READER == 11
+  Diagnostics diagnostics;
+  io::ReadMeshFile(WriteInput(text, ".stl"), diagnostics);
+#elif ARCHIMEDES_FUZZ_READER == 12
+  Diagnostics diagnostics;
+  io::ReadMeshFile(WriteInput(text, ".ply"), diagnostics);
 #else
 #error "ARCHIMEDES_FUZZ_READER must name a reader"
 #endif

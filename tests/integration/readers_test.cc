@@ -86,6 +86,40 @@ TEST(MeshFile, NonFiniteAndEmptyMeshesAreErrorsWithTheLine) {
             std::string::npos);
 }
 
+// Found by fuzzing: Assimp loops without end on a PLY header it cannot finish (the header is
+// checked first), and passes face indices as written.
+TEST(MeshFile, BrokenPlyFilesAreErrorsWithTheLine) {
+  ScratchDir dir;
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const auto error_of = [&](const std::string& text) {
+    WriteFile(dir / "m.ply", text);
+    Diagnostics d;
+    return InputErrorOf([&] { io::ReadMeshFile(dir / "m.ply", d); });
+  };
+  const std::string m = (dir / "m.ply").string();
+  EXPECT_EQ(error_of(header + "property list uchar int vertex_inddoublend_header\n" + body),
+            m + ":9: '0 0 0' is not a PLY header line (the header ends at end_header)");
+  EXPECT_EQ(error_of(header + "property list uchar int vertex_indices\n"),
+            m + ":8: the PLY header has no end_header line");
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 40000000000\n"),
+            m + ":3: PLY element 'vertex' has count '40000000000': not a count this file can hold");
+  EXPECT_EQ(error_of("solid\n"), m + ":1: not a PLY file: the first line is not 'ply'");
+  // A face naming a vertex the file does not have (it reached the welding past the vertices).
+  EXPECT_EQ(error_of(header + "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 3 1\n"),
+            m + ": face 0 refers to vertex 3, but the mesh has 3 vertices");
+  // The same header, finished, reads (with Windows line ends too).
+  WriteFile(dir / "ok.ply", header + "property list uchar int vertex_indices\nend_header\n" + body);
+  Diagnostics d;
+  EXPECT_EQ(io::ReadMeshFile(dir / "ok.ply", d).triangles.size(), 1u);
+  std::string crlf = header + "property list uchar int vertex_indices\nend_header\n" + body;
+  for (std::size_t at = crlf.find('\n'); at != std::string::npos; at = crlf.find('\n', at + 2)) crlf.insert(at, "\r");
+  WriteFile(dir / "crlf.ply", crlf);
+  EXPECT_EQ(io::ReadMeshFile(dir / "crlf.ply", d).triangles.size(), 1u);
+}
+
 TEST(AsmFile, RecursiveSubassembliesComposePosesAndNumberInstancesInFileOrder) {
   ScratchDir dir;
   datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "cube.stl",

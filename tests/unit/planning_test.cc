@@ -603,40 +603,29 @@ TEST(CostWeights, JsonAndTomlFilesAndTheirErrors) {
   EXPECT_EQ(toml.inversion, 3.0);
   EXPECT_EQ(toml.direction_change, 0.25);
 
-  testing::WriteFile(dir / "bad.toml", "inversion = 1\ntool_changes = 2\n");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "bad.toml"); })
-                .find("bad.toml:2: unknown cost weight 'tool_changes'"),
-            std::string::npos);
-  testing::WriteFile(dir / "neg.json", "{\n \"inversion\": -1\n}\n");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "neg.json"); })
-                .find("neg.json:2: cost weight 'inversion' must be finite and >= 0"),
-            std::string::npos);
-  testing::WriteFile(dir / "text.json", "{\"inversion\": \"high\"}");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "text.json"); })
-                .find("must be a number"),
-            std::string::npos);
-  testing::WriteFile(dir / "broken.json", "{\n\"inversion\": 1,\n");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "broken.json"); })
-                .find("broken.json:3: not valid JSON"),
-            std::string::npos);
+  // The message for a cost file `name` holding `text`.
+  const auto error_of = [&](const std::string& name, const std::string& text) {
+    testing::WriteFile(dir / name, text);
+    return testing::InputErrorOf([&] { CostWeights::Load(dir / name); });
+  };
+  const auto has = [](const std::string& message, const std::string& part) {
+    return message.find(part) != std::string::npos;
+  };
+  EXPECT_PRED2(has, error_of("bad.toml", "inversion = 1\ntool_changes = 2\n"),
+               "bad.toml:2: unknown cost weight 'tool_changes'");
+  EXPECT_PRED2(has, error_of("neg.json", "{\n \"inversion\": -1\n}\n"),
+               "neg.json:2: cost weight 'inversion' must be finite and >= 0");
+  EXPECT_PRED2(has, error_of("text.json", "{\"inversion\": \"high\"}"), "must be a number");
+  EXPECT_PRED2(has, error_of("broken.json", "{\n\"inversion\": 1,\n"), "broken.json:3: not valid JSON");
   // A number too large for a double (found by fuzzing: nlohmann reports it apart from syntax
   // errors, and it escaped as an internal error).
-  testing::WriteFile(dir / "huge.json", "{\n\"inversion\": 1e999\n}\n");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "huge.json"); })
-                .find("huge.json:2: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'"),
-            std::string::npos);
+  EXPECT_PRED2(has, error_of("huge.json", "{\n\"inversion\": 1e999\n}\n"),
+               "huge.json:2: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'");
   // Bytes that are not UTF-8 (found by fuzzing: they made toml11 read past its buffer).
-  testing::WriteFile(dir / "latin1.toml", "inversion = 1\n'\x90\x90' = 4\n");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "latin1.toml"); })
-                .find("latin1.toml:2: not valid TOML: byte 16 is not UTF-8"),
-            std::string::npos);
-  testing::WriteFile(dir / "broken.toml", "inversion = = 1\n");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "broken.toml"); })
-                .find("broken.toml:1: not valid TOML"),
-            std::string::npos);
-  testing::WriteFile(dir / "c.yaml", "inversion: 1\n");
-  EXPECT_NE(testing::InputErrorOf([&] { CostWeights::Load(dir / "c.yaml"); }).find(".json or .toml"),
-            std::string::npos);
+  EXPECT_PRED2(has, error_of("latin1.toml", "inversion = 1\n'\x90\x90' = 4\n"),
+               "latin1.toml:2: not valid TOML: byte 16 is not UTF-8");
+  EXPECT_PRED2(has, error_of("broken.toml", "inversion = = 1\n"), "broken.toml:1: not valid TOML");
+  EXPECT_PRED2(has, error_of("c.yaml", "inversion: 1\n"), ".json or .toml");
 }
 
 }  // namespace
