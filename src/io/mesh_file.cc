@@ -109,7 +109,7 @@ void CheckPlyHeader(const std::filesystem::path& path) {
   throw InputError(name, number, "the PLY header has no end_header line");
 }
 
-void Collect(const std::string& name, const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
+void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
              std::vector<Vec3>& vertices, std::vector<Triangle>& triangles,
              long long& non_triangles) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
@@ -126,20 +126,13 @@ void Collect(const std::string& name, const aiScene* scene, const aiNode* node, 
         ++non_triangles;
         continue;
       }
-      // Assimp passes a face's indices as written (found by fuzzing: a PLY face naming a
-      // vertex the file does not have reached the welding past its vertices).
-      for (unsigned k = 0; k < 3; ++k) {
-        if (face.mIndices[k] >= mesh->mNumVertices) {
-          throw InputError(name, 0, fmt::format("face {} refers to vertex {}, but the mesh has {} vertices", f,
-                                                face.mIndices[k], mesh->mNumVertices));
-        }
-      }
+
       triangles.push_back(
           {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) {
-    Collect(name, scene, node->mChildren[c], transform, vertices, triangles, non_triangles);
+    Collect(scene, node->mChildren[c], transform, vertices, triangles, non_triangles);
   }
 }
 
@@ -161,18 +154,49 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
   CheckPlyHeader(path);
   ScanTextForNonFiniteCoordinates(path);
   Assimp::Importer importer;
-  // Only triangulation: no step that changes geometry silently (no degenerate removal,
-  // no normal fixing); our own validation reports those.
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
-  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-    std::string why = importer.GetErrorString();
-    if (why.empty()) why = "the file could not be parsed";
-    throw InputError(name, 0, fmt::format("cannot read mesh: {}", why));
+  const auto fail_unless_read = [&](const aiScene* read) {
+    if (!read || !read->mRootNode || (read->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+      std::string why = importer.GetErrorString();
+      if (why.empty()) why = "the file could not be parsed";
+      throw InputError(name, 0, fmt::format("cannot read mesh: {}", why));
+    }
+    return read;
+  };
+  const aiScene* scene = fail_unless_read(importer.ReadFile(path.string(), 0));
+  // Assimp passes faces as written (found by fuzzing: a PLY face naming a vertex the file does
+  // not have read past the vertices, and a face with no vertices made Assimp's triangulation
+  // abort the process), so they are checked before anything uses them.
+  bool polygons = false;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    aiMesh* mesh = scene->mMeshes[m];
+    const std::string which = scene->mNumMeshes > 1 ? fmt::format(" of mesh {}", m) : "";
+    unsigned types = 0;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices == 0) throw InputError(name, 0, fmt::format("face {}{} has no vertices", f, which));
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
+        if (face.mIndices[k] >= mesh->mNumVertices) {
+          throw InputError(name, 0, fmt::format("face {}{} refers to vertex {}, but the mesh has {} vertices", f,
+                                                which, face.mIndices[k], mesh->mNumVertices));
+        }
+      }
+      const unsigned n = face.mNumIndices;
+      types |= n == 1 ? aiPrimitiveType_POINT
+               : n == 2 ? aiPrimitiveType_LINE
+               : n == 3 ? aiPrimitiveType_TRIANGLE
+                        : aiPrimitiveType_POLYGON;
+    }
+    // The types from the faces themselves: triangulation trusts them.
+    mesh->mPrimitiveTypes = types;
+    polygons = polygons || (types & aiPrimitiveType_POLYGON);
   }
+  // Then only triangulation: no step that changes geometry silently (no degenerate removal,
+  // no normal fixing); our own validation reports those.
+  if (polygons) scene = fail_unless_read(importer.ApplyPostProcessing(aiProcess_Triangulate));
   std::vector<Vec3> vertices;
   std::vector<Triangle> triangles;
   long long non_triangles = 0;
-  Collect(name, scene, scene->mRootNode, aiMatrix4x4(), vertices, triangles, non_triangles);
+  Collect(scene, scene->mRootNode, aiMatrix4x4(), vertices, triangles, non_triangles);
   for (std::size_t i = 0; i < vertices.size(); ++i) {
     if (!vertices[i].allFinite()) {
       throw InputError(name, 0, fmt::format("vertex {} has a NaN or infinite coordinate", i));

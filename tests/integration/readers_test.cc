@@ -86,8 +86,19 @@ TEST(MeshFile, NonFiniteAndEmptyMeshesAreErrorsWithTheLine) {
             std::string::npos);
 }
 
+TEST(MeshFile, PolygonsAreTriangulated) {
+  ScratchDir dir;
+  WriteFile(dir / "quads.obj",
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  Diagnostics d;
+  const TriangleMesh cube = io::ReadMeshFile(dir / "quads.obj", d);
+  EXPECT_EQ(cube.vertices.size(), 8u);
+  EXPECT_EQ(cube.triangles.size(), 12u);
+}
+
 // Found by fuzzing: Assimp loops without end on a PLY header it cannot finish (the header is
-// checked first), and passes face indices as written.
+// checked first), and passes faces as written (they are checked before use).
 TEST(MeshFile, BrokenPlyFilesAreErrorsWithTheLine) {
   ScratchDir dir;
   const std::string header =
@@ -110,6 +121,11 @@ TEST(MeshFile, BrokenPlyFilesAreErrorsWithTheLine) {
   // A face naming a vertex the file does not have (it reached the welding past the vertices).
   EXPECT_EQ(error_of(header + "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 3 1\n"),
             m + ": face 0 refers to vertex 3, but the mesh has 3 vertices");
+  // A face with no vertices among triangles (it made Assimp's triangulation abort the process).
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                     "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                     "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n0\n"),
+            m + ": face 1 has no vertices");
   // The same header, finished, reads (with Windows line ends too).
   WriteFile(dir / "ok.ply", header + "property list uchar int vertex_indices\nend_header\n" + body);
   Diagnostics d;
