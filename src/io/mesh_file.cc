@@ -1,15 +1,16 @@
 #include "archimedes/io/mesh_file.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "archimedes/core/error.h"
@@ -67,44 +68,74 @@ void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
   }
 }
 
-// Assimp 5.2 loops without end on a PLY header it cannot finish (found by fuzzing: a header
-// whose end_header line is garbled), so the header is checked first: "ply", then only header
-// keywords up to end_header, element counts that fit in the file.
+// Assimp 5.2's PLY reader loops without end, or corrupts its heap, on headers it does not
+// expect (found by fuzzing: a garbled end_header, junk after "ply"), so the header is checked
+// first against the format's grammar: "ply", a format line, then comment, obj_info, element
+// and property lines up to end_header, with element counts that fit in the file.
 void CheckPlyHeader(const std::filesystem::path& path) {
   if (LowerExtension(path) != ".ply") return;
   const std::string name = DisplayPath(path);
   std::error_code ec;
   const auto file_size = std::filesystem::file_size(path, ec);
+  const auto is_type = [](const std::string& t) {
+    static const std::set<std::string> kTypes = {
+        "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+        "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+    return kTypes.count(t) > 0;
+  };
   std::ifstream in(path, std::ios::binary);
   int number = 0;
+  bool in_element = false;
   for (std::string line; std::getline(in, line);) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream tokens(line);
-    std::string keyword;
-    tokens >> keyword;
+    std::istringstream stream(line);
+    std::vector<std::string> t;
+    for (std::string token; stream >> token;) t.push_back(token);
+    const auto bad = [&](const std::string& why) {
+      throw InputError(name, number,
+                       fmt::format("not a PLY header line ('{}'): {}", line.substr(0, 60), why));
+    };
     if (number == 1) {
-      if (keyword != "ply") throw InputError(name, 1, "not a PLY file: the first line is not 'ply'");
+      if (line != "ply") throw InputError(name, 1, "not a PLY file: the first line is not 'ply'");
       continue;
     }
-    if (keyword == "end_header") return;
-    if (keyword == "element") {
-      std::string element, count;
-      tokens >> element >> count;
-      unsigned long long value = 0;
-      const auto [end, error] = std::from_chars(count.data(), count.data() + count.size(), value);
-      if (error != std::errc() || end != count.data() + count.size() || (!ec && value > file_size)) {
-        throw InputError(name, number,
-                         fmt::format("PLY element '{}' has count '{}': not a count this file can hold",
-                                     element, count));
+    if (number == 2) {
+      if (t.size() != 3 || t[0] != "format" ||
+          (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian")) {
+        bad("the second line is 'format ascii|binary_little_endian|binary_big_endian VERSION'");
       }
       continue;
     }
-    if (keyword != "format" && keyword != "property" && keyword != "comment" && keyword != "obj_info" &&
-        !keyword.empty()) {
-      throw InputError(name, number, fmt::format("'{}' is not a PLY header line (the header ends at end_header)",
-                                                 line.substr(0, 80)));
+    if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
+    if (t[0] == "end_header" && t.size() == 1) return;
+    if (t[0] == "element") {
+      unsigned long long count = 0;
+      const char* first = t.size() == 3 ? t[2].data() : nullptr;
+      const char* last = first ? first + t[2].size() : nullptr;
+      const auto [end, error] = first
+                                    ? std::from_chars(first, last, count)
+                                    : std::from_chars_result{nullptr, std::errc::invalid_argument};
+      if (t.size() != 3 || error != std::errc() || end != last)
+        bad("expected 'element NAME COUNT'");
+      if (!ec && count > file_size) {
+        throw InputError(
+            name, number,
+            fmt::format("PLY element '{}' has count {}: more than this file of {} bytes can hold",
+                        t[1], count, file_size));
+      }
+      in_element = true;
+      continue;
     }
+    if (t[0] == "property") {
+      if (!in_element) bad("a property before any element");
+      const bool list = t.size() == 5 && t[1] == "list" && is_type(t[2]) && is_type(t[3]);
+      if (!list && !(t.size() == 3 && is_type(t[1]))) {
+        bad("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+      }
+      continue;
+    }
+    bad("the header ends at end_header");
   }
   throw InputError(name, number, "the PLY header has no end_header line");
 }
@@ -173,15 +204,18 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
     unsigned types = 0;
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices == 0) throw InputError(name, 0, fmt::format("face {}{} has no vertices", f, which));
+      if (face.mNumIndices == 0)
+        throw InputError(name, 0, fmt::format("face {}{} has no vertices", f, which));
       for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) {
-          throw InputError(name, 0, fmt::format("face {}{} refers to vertex {}, but the mesh has {} vertices", f,
-                                                which, face.mIndices[k], mesh->mNumVertices));
+          throw InputError(
+              name, 0,
+              fmt::format("face {}{} refers to vertex {}, but the mesh has {} vertices", f, which,
+                          face.mIndices[k], mesh->mNumVertices));
         }
       }
       const unsigned n = face.mNumIndices;
-      types |= n == 1 ? aiPrimitiveType_POINT
+      types |= n == 1   ? aiPrimitiveType_POINT
                : n == 2 ? aiPrimitiveType_LINE
                : n == 3 ? aiPrimitiveType_TRIANGLE
                         : aiPrimitiveType_POLYGON;

@@ -12,13 +12,16 @@
 
 namespace archimedes::io {
 
-std::string DisplayPath(const std::filesystem::path& path) { return path.lexically_normal().string(); }
+std::string DisplayPath(const std::filesystem::path& path) {
+  return path.lexically_normal().string();
+}
 
 bool PathExists(const std::filesystem::path& path, const SourceLocation& where) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
-    throw InputError(where, fmt::format("cannot look up '{}': {}", DisplayPath(path), ec.message()));
+    throw InputError(where,
+                     fmt::format("cannot look up '{}': {}", DisplayPath(path), ec.message()));
   }
   return std::filesystem::exists(status);
 }
@@ -34,8 +37,7 @@ void RequireReadableFile(const std::filesystem::path& path) {
   }
   std::ifstream probe(path, std::ios::binary);
   if (!probe) {
-    throw InputError(DisplayPath(path), 0,
-                     fmt::format("cannot be read: {}", std::strerror(errno)));
+    throw InputError(DisplayPath(path), 0, fmt::format("cannot be read: {}", std::strerror(errno)));
   }
 }
 
@@ -57,7 +59,8 @@ std::vector<TextLine> SplitLines(std::string_view text) {
     if (end == std::string_view::npos) end = text.size();
     std::string_view line = text.substr(pos, end - pos);
     ++number;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    if (const auto hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
     TextLine parsed{number, {}};
     std::size_t i = 0;
     while (i < line.size()) {

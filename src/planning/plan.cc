@@ -69,15 +69,24 @@ std::size_t FirstInvalidUtf8(std::string_view text) {
     const auto c = static_cast<unsigned char>(text[i]);
     int length = 0;
     unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
-    if (c < 0x80) length = 1;
-    else if (c >= 0xC2 && c <= 0xDF) length = 2;
-    else if (c == 0xE0) length = 3, lo = 0xA0;
-    else if (c == 0xED) length = 3, hi = 0x9F;
-    else if (c >= 0xE1 && c <= 0xEF) length = 3;
-    else if (c == 0xF0) length = 4, lo = 0x90;
-    else if (c >= 0xF1 && c <= 0xF3) length = 4;
-    else if (c == 0xF4) length = 4, hi = 0x8F;
-    else return i;
+    if (c < 0x80)
+      length = 1;
+    else if (c >= 0xC2 && c <= 0xDF)
+      length = 2;
+    else if (c == 0xE0)
+      length = 3, lo = 0xA0;
+    else if (c == 0xED)
+      length = 3, hi = 0x9F;
+    else if (c >= 0xE1 && c <= 0xEF)
+      length = 3;
+    else if (c == 0xF0)
+      length = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3)
+      length = 4;
+    else if (c == 0xF4)
+      length = 4, hi = 0x8F;
+    else
+      return i;
     if (i + length > text.size()) return i;
     for (int k = 1; k < length; ++k) {
       const auto b = static_cast<unsigned char>(text[i + k]);
@@ -92,8 +101,9 @@ CostWeights LoadToml(const std::string& file, const std::string& text) {
   // TOML is UTF-8; toml11 3.7 reads past its buffer on some malformed sequences (found by
   // fuzzing), so they never reach it.
   if (const std::size_t bad = FirstInvalidUtf8(text); bad != std::string_view::npos) {
-    throw InputError(file, LineOfByte(text, bad),
-                     fmt::format("not valid TOML: byte {} is not UTF-8 (TOML files are UTF-8)", bad + 1));
+    throw InputError(
+        file, LineOfByte(text, bad),
+        fmt::format("not valid TOML: byte {} is not UTF-8 (TOML files are UTF-8)", bad + 1));
   }
   toml::value doc;
   try {
@@ -101,8 +111,8 @@ CostWeights LoadToml(const std::string& file, const std::string& text) {
     doc = toml::parse(in, file);
   } catch (const toml::syntax_error& e) {
     const int line = static_cast<int>(e.location().line());
-    throw InputError(file, line, "not valid TOML (see the parser's report below)\n" +
-                                     std::string(e.what()));
+    throw InputError(file, line,
+                     "not valid TOML (see the parser's report below)\n" + std::string(e.what()));
   }
   CostWeights w;
   for (const auto& [key, value] : doc.as_table()) {
@@ -125,7 +135,8 @@ CostWeights CostWeights::Load(const std::filesystem::path& path) {
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".json") return LoadJson(file, text);
   if (ext == ".toml") return LoadToml(file, text);
   throw InputError(file, 0, "a cost file must end in .json or .toml");
@@ -133,8 +144,7 @@ CostWeights CostWeights::Load(const std::filesystem::path& path) {
 
 double CostTerms::Cost(const CostWeights& w) const {
   return w.tool_change * tool_changes + w.inversion * inversions +
-         w.direction_change * direction_changes +
-         w.subassembly_operation * subassembly_operations +
+         w.direction_change * direction_changes + w.subassembly_operation * subassembly_operations +
          w.distinct_direction * distinct_directions + w.tree_depth * tree_depth;
 }
 

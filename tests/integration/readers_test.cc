@@ -112,12 +112,19 @@ TEST(MeshFile, BrokenPlyFilesAreErrorsWithTheLine) {
   };
   const std::string m = (dir / "m.ply").string();
   EXPECT_EQ(error_of(header + "property list uchar int vertex_inddoublend_header\n" + body),
-            m + ":9: '0 0 0' is not a PLY header line (the header ends at end_header)");
+            m + ":9: not a PLY header line ('0 0 0'): the header ends at end_header");
   EXPECT_EQ(error_of(header + "property list uchar int vertex_indices\n"),
             m + ":8: the PLY header has no end_header line");
   EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 40000000000\n"),
-            m + ":3: PLY element 'vertex' has count '40000000000': not a count this file can hold");
+            m + ":3: PLY element 'vertex' has count 40000000000: more than this file of 48 bytes can hold");
   EXPECT_EQ(error_of("solid\n"), m + ":1: not a PLY file: the first line is not 'ply'");
+  // Junk after "ply" (Assimp's reader corrupted its heap on it).
+  EXPECT_EQ(error_of("ply lhar\n" + header.substr(4)), m + ":1: not a PLY file: the first line is not 'ply'");
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nproperty float x\n"),
+            m + ":3: not a PLY header line ('property float x'): a property before any element");
+  EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 3\nproperty flaot x\n"),
+            m + ":4: not a PLY header line ('property flaot x'): expected 'property TYPE NAME' or "
+                "'property list TYPE TYPE NAME'");
   // A face naming a vertex the file does not have (it reached the welding past the vertices).
   EXPECT_EQ(error_of(header + "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 3 1\n"),
             m + ": face 0 refers to vertex 3, but the mesh has 3 vertices");

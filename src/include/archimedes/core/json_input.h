@@ -4,10 +4,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 #include "archimedes/core/error.h"
 
@@ -16,7 +15,8 @@ namespace archimedes {
 // 1-based line of a byte offset (clamped to the text).
 inline int LineOfByte(std::string_view text, std::size_t byte) {
   byte = std::min(byte, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte), '\n'));
+  return 1 + static_cast<int>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte), '\n'));
 }
 
 // Parses `text`, the contents of `file`; InputError with file and line if it is not valid JSON
