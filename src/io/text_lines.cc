@@ -27,11 +27,11 @@ bool PathExists(const std::filesystem::path& path, const SourceLocation& where) 
 }
 
 void RequireReadableFile(const std::filesystem::path& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
+  if (!PathExists(path, SourceLocation{DisplayPath(path), 0})) {
     throw InputError(DisplayPath(path), 0, "no such file");
   }
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
   if (std::filesystem::is_directory(status)) {
     throw InputError(DisplayPath(path), 0, "is a directory, expected a file");
   }
