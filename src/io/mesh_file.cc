@@ -10,7 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <set>
+#include <map>
 #include <sstream>
 
 #include "archimedes/core/error.h"
@@ -68,25 +68,44 @@ void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
   }
 }
 
-// Assimp 5.2's PLY reader loops without end, or corrupts its heap, on headers it does not
-// expect (found by fuzzing: a garbled end_header, junk after "ply"), so the header is checked
-// first against the format's grammar: "ply", a format line, then comment, obj_info, element
-// and property lines up to end_header, with element counts that fit in the file.
-void CheckPlyHeader(const std::filesystem::path& path) {
+// Assimp 5.2's PLY reader loops without end, corrupts its heap or allocates gigabytes on
+// files it does not expect (found by fuzzing: a garbled end_header, junk after "ply", a list
+// whose counts run past the data), so a PLY file is checked first against the format: "ply",
+// a format line, comment, obj_info, element and property lines up to end_header, then a body
+// holding exactly what the header declares (numbers in ascii, enough bytes in binary).
+void CheckPly(const std::filesystem::path& path) {
   if (LowerExtension(path) != ".ply") return;
   const std::string name = DisplayPath(path);
-  std::error_code ec;
-  const auto file_size = std::filesystem::file_size(path, ec);
-  const auto is_type = [](const std::string& t) {
-    static const std::set<std::string> kTypes = {
-        "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
-        "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
-    return kTypes.count(t) > 0;
+  static const std::map<std::string, int> kTypeSizes = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto is_integer_type = [](const std::string& t) {
+    return t != "float" && t != "float32" && t != "double" && t != "float64";
   };
-  std::ifstream in(path, std::ios::binary);
+  struct Property {
+    std::string name;
+    bool list = false;
+    int count_size = 0, item_size = 0;  // bytes; count_size 0 for a scalar
+    std::string count_type;
+  };
+  struct Element {
+    std::string name;
+    unsigned long long count = 0;
+    std::vector<Property> properties;
+  };
+  std::vector<Element> elements;
+  std::string format;
+  const std::string text = ReadTextFile(path);
+  std::size_t at = 0;  // start of the next line
   int number = 0;
-  bool in_element = false;
-  for (std::string line; std::getline(in, line);) {
+  bool ended = false;
+  while (!ended) {
+    if (at >= text.size()) throw InputError(name, number, "the PLY header has no end_header line");
+    std::size_t eol = text.find('\n', at);
+    if (eol == std::string::npos) eol = text.size();
+    std::string line = text.substr(at, eol - at);
+    at = eol + 1;
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream stream(line);
@@ -98,18 +117,16 @@ void CheckPlyHeader(const std::filesystem::path& path) {
     };
     if (number == 1) {
       if (line != "ply") throw InputError(name, 1, "not a PLY file: the first line is not 'ply'");
-      continue;
-    }
-    if (number == 2) {
+    } else if (number == 2) {
       if (t.size() != 3 || t[0] != "format" ||
           (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian")) {
         bad("the second line is 'format ascii|binary_little_endian|binary_big_endian VERSION'");
       }
-      continue;
-    }
-    if (t.empty() || t[0] == "comment" || t[0] == "obj_info") continue;
-    if (t[0] == "end_header" && t.size() == 1) return;
-    if (t[0] == "element") {
+      format = t[1];
+    } else if (t.empty() || t[0] == "comment" || t[0] == "obj_info") {
+    } else if (t[0] == "end_header" && t.size() == 1) {
+      ended = true;
+    } else if (t[0] == "element") {
       unsigned long long count = 0;
       const char* first = t.size() == 3 ? t[2].data() : nullptr;
       const char* last = first ? first + t[2].size() : nullptr;
@@ -118,26 +135,110 @@ void CheckPlyHeader(const std::filesystem::path& path) {
                                     : std::from_chars_result{nullptr, std::errc::invalid_argument};
       if (t.size() != 3 || error != std::errc() || end != last)
         bad("expected 'element NAME COUNT'");
-      if (!ec && count > file_size) {
+      if (count > text.size()) {
         throw InputError(
             name, number,
             fmt::format("PLY element '{}' has count {}: more than this file of {} bytes can hold",
-                        t[1], count, file_size));
+                        t[1], count, text.size()));
       }
-      in_element = true;
-      continue;
-    }
-    if (t[0] == "property") {
-      if (!in_element) bad("a property before any element");
-      const bool list = t.size() == 5 && t[1] == "list" && is_type(t[2]) && is_type(t[3]);
-      if (!list && !(t.size() == 3 && is_type(t[1]))) {
-        bad("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+      elements.push_back({t[1], count, {}});
+    } else if (t[0] == "property") {
+      if (elements.empty()) bad("a property before any element");
+      if (t.size() == 5 && t[1] == "list" && kTypeSizes.count(t[2]) && kTypeSizes.count(t[3]) &&
+          is_integer_type(t[2])) {
+        elements.back().properties.push_back(
+            {t[4], true, kTypeSizes.at(t[2]), kTypeSizes.at(t[3]), t[2]});
+      } else if (t.size() == 3 && kTypeSizes.count(t[1])) {
+        elements.back().properties.push_back({t[2], false, 0, kTypeSizes.at(t[1]), ""});
+      } else {
+        bad("expected 'property TYPE NAME' or 'property list INTEGER_TYPE TYPE NAME'");
       }
-      continue;
+    } else {
+      bad("the header ends at end_header");
     }
-    bad("the header ends at end_header");
   }
-  throw InputError(name, number, "the PLY header has no end_header line");
+  const auto short_body = [&](const Element& e, unsigned long long i, int line) {
+    throw InputError(
+        name, line,
+        fmt::format("the file ends inside element '{}' {} of {} (the header declares more)", e.name,
+                    i, e.count));
+  };
+  if (format == "ascii") {
+    int line = number + 1, last_line = number;  // last_line: of the last token read
+    const auto next = [&](std::string_view& token) {
+      while (at < text.size() && std::isspace(static_cast<unsigned char>(text[at]))) {
+        if (text[at] == '\n') ++line;
+        ++at;
+      }
+      const std::size_t from = at;
+      while (at < text.size() && !std::isspace(static_cast<unsigned char>(text[at]))) ++at;
+      token = std::string_view(text).substr(from, at - from);
+      if (!token.empty()) last_line = line;
+      return !token.empty();
+    };
+    const auto number_at = [&](const Element& e, const Property& p, unsigned long long i) {
+      std::string_view token;
+      if (!next(token)) short_body(e, i, last_line);
+      double value = 0;
+      const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+      if (error != std::errc() || end != token.data() + token.size()) {
+        throw InputError(name, line,
+                         fmt::format("'{}' is not a number (property '{}' of element '{}' {})",
+                                     std::string(token.substr(0, 40)), p.name, e.name, i));
+      }
+      return value;
+    };
+    for (const Element& e : elements) {
+      for (unsigned long long i = 0; i < e.count; ++i) {
+        for (const Property& p : e.properties) {
+          const double value = number_at(e, p, i);
+          if (!p.list) continue;
+          if (!(value >= 0) || value != std::floor(value) ||
+              value > static_cast<double>(text.size())) {
+            throw InputError(
+                name, line,
+                fmt::format("list count {} of property '{}' of element '{}' {} is not a "
+                            "count this file can hold",
+                            value, p.name, e.name, i));
+          }
+          for (long long k = 0; k < static_cast<long long>(value); ++k) number_at(e, p, i);
+        }
+      }
+    }
+    return;
+  }
+  const bool big_endian = format == "binary_big_endian";
+  for (const Element& e : elements) {
+    for (unsigned long long i = 0; i < e.count; ++i) {
+      for (const Property& p : e.properties) {
+        unsigned long long items = 1;
+        if (p.list) {
+          if (text.size() - std::min(at, text.size()) < static_cast<std::size_t>(p.count_size))
+            short_body(e, i, 0);
+          unsigned long long count = 0;
+          for (int k = 0; k < p.count_size; ++k) {
+            const auto byte =
+                static_cast<unsigned char>(text[at + (big_endian ? k : p.count_size - 1 - k)]);
+            count = (count << 8) | byte;
+          }
+          const bool is_signed = p.count_type == "char" || p.count_type == "int8" ||
+                                 p.count_type == "short" || p.count_type == "int16" ||
+                                 p.count_type == "int" || p.count_type == "int32";
+          if (is_signed && (count >> (8 * p.count_size - 1)) != 0) {
+            throw InputError(
+                name, 0,
+                fmt::format("a negative list count in property '{}' of element '{}' {}", p.name,
+                            e.name, i));
+          }
+          at += p.count_size;
+          items = count;
+        }
+        const std::size_t left = text.size() - std::min(at, text.size());
+        if (items > left / static_cast<std::size_t>(p.item_size)) short_body(e, i, 0);
+        at += items * p.item_size;
+      }
+    }
+  }
 }
 
 void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
@@ -182,7 +283,7 @@ bool IsMeshFile(const std::filesystem::path& path) {
 TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagnostics) {
   RequireReadableFile(path);
   const std::string name = DisplayPath(path);
-  CheckPlyHeader(path);
+  CheckPly(path);
   ScanTextForNonFiniteCoordinates(path);
   Assimp::Importer importer;
   const auto fail_unless_read = [&](const aiScene* read) {

@@ -124,7 +124,29 @@ TEST(MeshFile, BrokenPlyFilesAreErrorsWithTheLine) {
             m + ":3: not a PLY header line ('property float x'): a property before any element");
   EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 3\nproperty flaot x\n"),
             m + ":4: not a PLY header line ('property flaot x'): expected 'property TYPE NAME' or "
-                "'property list TYPE TYPE NAME'");
+                "'property list INTEGER_TYPE TYPE NAME'");
+  // Bodies that do not hold what the header declares (Assimp allocated gigabytes on one).
+  const std::string full = header + "property list uchar int vertex_indices\nend_header\n";
+  EXPECT_EQ(error_of(full + "0 0 0\n1 0 0\n"), m + ":11: the file ends inside element 'vertex' 2 of 3 (the header "
+                                                  "declares more)");
+  EXPECT_EQ(error_of(full + "0 0 0\n1 0 0\n0 1 0x\n3 0 1 2\n"),
+            m + ":12: '0x' is not a number (property 'z' of element 'vertex' 2)");
+  EXPECT_EQ(error_of(full + "0 0 0\n1 0 0\n0 1 0\n4000 0 1 2\n"),
+            m + ":13: list count 4000 of property 'vertex_indices' of element 'face' 0 is not a count this file "
+                "can hold");
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                       "property float y\nproperty float z\nelement face 1\n"
+                       "property list uchar int vertex_indices\nend_header\n";
+  binary += std::string(36, '\0') + std::string(1, '\x03') + std::string(8, '\0');  // 12 bytes of indices declared
+  EXPECT_EQ(error_of(binary), m + ": the file ends inside element 'face' 0 of 1 (the header declares more)");
+  // The same binary file, whole, reads (this machine is little-endian, as the file says).
+  binary.resize(binary.size() - 45);
+  for (const float c : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) binary.append(reinterpret_cast<const char*>(&c), 4);
+  binary += '\x03';
+  for (const std::int32_t i : {0, 1, 2}) binary.append(reinterpret_cast<const char*>(&i), 4);
+  WriteFile(dir / "binary.ply", binary);
+  Diagnostics binary_diagnostics;
+  EXPECT_EQ(io::ReadMeshFile(dir / "binary.ply", binary_diagnostics).triangles.size(), 1u);
   // A face naming a vertex the file does not have (it reached the welding past the vertices).
   EXPECT_EQ(error_of(header + "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 3 1\n"),
             m + ": face 0 refers to vertex 3, but the mesh has 3 vertices");
