@@ -40,16 +40,11 @@ bool IsNonFiniteToken(std::string_view token) {
 // formats are scanned first to name the line.
 void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
   const std::string ext = LowerExtension(path);
-  if (ext != ".obj" && ext != ".stl" && ext != ".ply" && ext != ".off") return;
+  // (PLY files are checked, finite numbers included, by CheckPly.)
+  if (ext != ".obj" && ext != ".stl" && ext != ".off") return;
   const std::string text = ReadTextFile(path);
   if (ext == ".stl" && !text.starts_with("solid")) return;  // binary STL
-  if (ext == ".ply" && text.find("format ascii") == std::string::npos) return;
-  bool in_ply_body = ext != ".ply";
   for (const TextLine& line : SplitLines(text)) {
-    if (!in_ply_body) {
-      in_ply_body = line.tokens[0] == "end_header";
-      continue;
-    }
     const std::string_view key = line.tokens[0];
     std::size_t first = 0;  // first numeric token
     if (ext == ".obj") {
@@ -186,6 +181,9 @@ void CheckPly(const std::filesystem::path& path) {
                          fmt::format("'{}' is not a number (property '{}' of element '{}' {})",
                                      std::string(token.substr(0, 40)), p.name, e.name, i));
       }
+      if (!std::isfinite(value)) {
+        throw InputError(name, line, fmt::format("coordinate '{}' is not a finite number", token));
+      }
       return value;
     };
     for (const Element& e : elements) {
@@ -258,7 +256,6 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
         ++non_triangles;
         continue;
       }
-
       triangles.push_back(
           {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
     }

@@ -129,6 +129,7 @@ TEST(MeshFile, BrokenPlyFilesAreErrorsWithTheLine) {
   const std::string full = header + "property list uchar int vertex_indices\nend_header\n";
   EXPECT_EQ(error_of(full + "0 0 0\n1 0 0\n"), m + ":11: the file ends inside element 'vertex' 2 of 3 (the header "
                                                   "declares more)");
+  EXPECT_EQ(error_of(full + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"), m + ":11: coordinate 'nan' is not a finite number");
   EXPECT_EQ(error_of(full + "0 0 0\n1 0 0\n0 1 0x\n3 0 1 2\n"),
             m + ":12: '0x' is not a number (property 'z' of element 'vertex' 2)");
   EXPECT_EQ(error_of(full + "0 0 0\n1 0 0\n0 1 0\n4000 0 1 2\n"),
