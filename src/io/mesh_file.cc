@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "archimedes/core/error.h"
@@ -239,6 +240,61 @@ void CheckPly(const std::filesystem::path& path) {
   }
 }
 
+// Assimp's OBJ importer fills a 16 MB stream buffer for every file (about 45 ms a file, most
+// of a small puzzle's plan), so the plain OBJ files, one object of triangles, are read here the
+// way Assimp reads them: a vertex per face corner, in face order, coordinates rounded to float.
+// Anything else (polygons, lines, points, materials, several objects, an index out of range)
+// returns nullopt and goes to Assimp.
+struct CornerMesh {
+  std::vector<Vec3> vertices;
+  std::vector<Triangle> triangles;
+};
+std::optional<CornerMesh> ReadPlainObj(const std::filesystem::path& path) {
+  if (LowerExtension(path) != ".obj") return std::nullopt;
+  const std::string text = ReadTextFile(path);
+  if (text.find('\\') != std::string::npos) return std::nullopt;  // line continuations
+  std::vector<Vec3> positions;
+  CornerMesh mesh;
+  int objects = 0;
+  for (const TextLine& line : SplitLines(text)) {
+    const std::string_view key = line.tokens[0];
+    if (key == "v") {
+      if (line.tokens.size() < 4 || line.tokens.size() > 5) return std::nullopt;
+      Vec3 p;
+      for (int k = 0; k < 3; ++k) {
+        const std::string_view token = line.tokens[1 + k];
+        float value = 0;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+        if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
+        p[k] = value;
+      }
+      positions.push_back(p);
+    } else if (key == "f") {
+      if (line.tokens.size() != 4) return std::nullopt;
+      Triangle t;
+      for (int k = 0; k < 3; ++k) {
+        std::string_view token = line.tokens[1 + k];
+        token = token.substr(0, token.find('/'));
+        long long index = 0;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), index);
+        if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
+        const long long count = static_cast<long long>(positions.size());
+        const long long at = index < 0 ? count + index : index - 1;
+        if (index == 0 || at < 0 || at >= count) return std::nullopt;
+        t[k] = static_cast<std::uint32_t>(mesh.vertices.size());
+        mesh.vertices.push_back(positions[at]);
+      }
+      mesh.triangles.push_back(t);
+    } else if (key == "o" || key == "g") {
+      if (++objects > 1) return std::nullopt;
+    } else if (key != "vn" && key != "vt" && key != "vp" && key != "s") {
+      return std::nullopt;  // l, p, usemtl, mtllib, curves, ...
+    }
+  }
+  if (mesh.triangles.empty()) return std::nullopt;
+  return mesh;
+}
+
 void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
              std::vector<Vec3>& vertices, std::vector<Triangle>& triangles,
              long long& non_triangles) {
@@ -282,6 +338,10 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
   const std::string name = DisplayPath(path);
   CheckPly(path);
   ScanTextForNonFiniteCoordinates(path);
+  if (std::optional<CornerMesh> plain = ReadPlainObj(path)) {
+    kernels::WeldResult welded = kernels::WeldExactVertices(plain->vertices, plain->triangles);
+    return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+  }
   Assimp::Importer importer;
   const auto fail_unless_read = [&](const aiScene* read) {
     if (!read || !read->mRootNode || (read->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {

@@ -86,6 +86,29 @@ TEST(MeshFile, NonFiniteAndEmptyMeshesAreErrorsWithTheLine) {
             std::string::npos);
 }
 
+// Plain OBJ files (one object of triangles) are read without Assimp, whose OBJ importer costs
+// about 45 ms a file; anything else goes to Assimp. Both give the same mesh.
+TEST(MeshFile, PlainObjReadsAsAssimpReadsIt) {
+  ScratchDir dir;
+  const std::string tetrahedron =
+      "# a tetrahedron\no tet\nv 0 0 0\nv 1.1 0 0\nv 0 1.3 0\nv 0 0 0.7 1\nvn 0 0 1\nvt 0 0\ns off\n"
+      "f 1 3 2\nf 1/1 2/1 4/1\nf -4//1 -1//1 -2//1\nf 2/1/1 3/1/1 4/1/1\n";
+  WriteFile(dir / "plain.obj", tetrahedron);
+  WriteFile(dir / "assimp.obj", tetrahedron + "l 1 2\n");  // a line: Assimp's path
+  Diagnostics d;
+  const TriangleMesh plain = io::ReadMeshFile(dir / "plain.obj", d);
+  EXPECT_EQ(d.CountOf("non-triangle-primitives"), 0);
+  const TriangleMesh assimp = io::ReadMeshFile(dir / "assimp.obj", d);
+  EXPECT_EQ(d.CountOf("non-triangle-primitives"), 1);
+  EXPECT_EQ(plain.triangles.size(), 4u);
+  EXPECT_EQ(plain.vertices, assimp.vertices);
+  EXPECT_EQ(plain.triangles, assimp.triangles);
+  EXPECT_EQ(plain.vertices[1], Vec3(0, static_cast<float>(1.3), 0));  // float, as Assimp reads
+  // An index out of range goes to Assimp too, whose error names the file.
+  WriteFile(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+  EXPECT_NE(InputErrorOf([&] { io::ReadMeshFile(dir / "bad.obj", d); }).find("bad.obj"), std::string::npos);
+}
+
 TEST(MeshFile, PolygonsAreTriangulated) {
   ScratchDir dir;
   WriteFile(dir / "quads.obj",
