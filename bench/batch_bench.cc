@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "archimedes/core/memory.h"
 #include "archimedes/datasets/generators.h"
 #include "archimedes/pipelines/batch.h"
 #include "bench_util.h"
@@ -21,6 +22,7 @@ using namespace archimedes;
 using bench::Seconds;
 
 int main(int argc, char** argv) {
+  KeepFreedMemoryForReuse();  // as the CLI runs
   int count = 1000;
   std::string cli = "build/archimedes";
   for (int i = 1; i + 1 < argc; i += 2) {

@@ -5,7 +5,6 @@
 //   build/removability_bench [--shared DIR] [--grid NX NY NZ] [--fcl-samples K] [--only TEXT]
 #include <fcl/fcl.h>
 #include <fmt/format.h>
-#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -19,6 +18,7 @@
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
+#include "archimedes/core/memory.h"
 #include "archimedes/datasets/generators.h"
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/kernels/embree_scene.h"
@@ -210,10 +210,7 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The stages allocate and free large per-item buffers (depth images, contact samples): keep
-  // freed memory for reuse instead of returning it to the kernel and faulting it in again.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  KeepFreedMemoryForReuse();  // as the CLI runs
   fs::path shared = fs::path(ARCHIMEDES_SOURCE_DIR) / ".." / "shared" / "datasets";
   int grid[3] = {10, 10, 5};
   std::size_t fcl_samples = 20000;

@@ -4,6 +4,7 @@ set(ARCHIMEDES_PUBLIC_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 add_library(archimedes_model STATIC
   core/diagnostics.cc
   core/error.cc
+  core/memory.cc
   core/parallel.cc
   model/assembly.cc
   model/declarations.cc

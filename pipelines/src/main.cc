@@ -2,7 +2,6 @@
 // 2 internal error.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <malloc.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -11,6 +10,7 @@
 #include <map>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/memory.h"
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/pipelines/family.h"
 #include "archimedes/pipelines/plan.h"
@@ -113,10 +113,7 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The stages allocate and free large per-item buffers (depth images, contact samples): keep
-  // freed memory for reuse instead of returning it to the kernel and faulting it in again.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  archimedes::KeepFreedMemoryForReuse();
   CLI::App app{"Archimedes: assembly sequence planning from CAD models."};
   app.require_subcommand(1);
   app.set_version_flag("--version", archimedes::pipelines::ToolVersion());
