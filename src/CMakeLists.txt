@@ -25,6 +25,7 @@ add_library(archimedes_io STATIC
   io/assembly_loader.cc
   io/declaration_files.cc
   io/mesh_file.cc
+  io/obj_file.cc
   io/step_file.cc
   io/text_lines.cc
 )

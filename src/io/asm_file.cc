@@ -22,10 +22,7 @@ struct Reader {
   void Read(const std::filesystem::path& file, const Pose& parent, const SourceLocation& from) {
     std::error_code ec;
     const std::filesystem::path canonical = std::filesystem::weakly_canonical(file, ec);
-    if (ec) {
-      throw InputError(from.line > 0 ? from : SourceLocation{DisplayPath(file), 0},
-                       fmt::format("cannot look up '{}': {}", DisplayPath(file), ec.message()));
-    }
+    if (ec) ThrowLookupError(from.line > 0 ? from : SourceLocation{DisplayPath(file), 0}, file, ec);
     if (std::any_of(stack.begin(), stack.end(),
                     [&](const Open& open) { return open.canonical == canonical; })) {
       throw InputError(from, fmt::format("'{}' includes itself (a cycle of subassemblies)",

@@ -16,6 +16,7 @@
 
 #include "archimedes/core/error.h"
 #include "archimedes/kernels/mesh_topology.h"
+#include "io/obj_file.h"
 #include "io/text_lines.h"
 
 namespace archimedes::io {
@@ -29,6 +30,13 @@ std::string LowerExtension(const std::filesystem::path& path) {
   return ext;
 }
 
+// An ASCII STL starts with "solid" (binary ones are not scanned as text).
+bool StartsWithSolid(const std::filesystem::path& path) {
+  char head[5] = {};
+  std::ifstream in(path, std::ios::binary);
+  return in.read(head, 5) && std::string_view(head, 5) == "solid";
+}
+
 bool IsNonFiniteToken(std::string_view token) {
   std::string lower(token);
   std::transform(lower.begin(), lower.end(), lower.begin(),
@@ -37,15 +45,12 @@ bool IsNonFiniteToken(std::string_view token) {
   return lower.starts_with("nan") || lower.starts_with("inf") || lower.starts_with("1.#");
 }
 
-// Assimp's text parsers read "nan" and "inf" without complaint (some as 0), so the text
-// formats are scanned first to name the line.
-void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
-  const std::string ext = LowerExtension(path);
-  // (PLY files are checked, finite numbers included, by CheckPly.)
-  if (ext != ".obj" && ext != ".stl" && ext != ".off") return;
-  const std::string text = ReadTextFile(path);
-  if (ext == ".stl" && !text.starts_with("solid")) return;  // binary STL
-  for (const TextLine& line : SplitLines(text)) {
+// Assimp's text parsers read "nan" and "inf" without complaint (some as 0), so the lines of
+// the text formats are scanned first to name the line. (PLY files are checked, finite numbers
+// included, by CheckPly.)
+void ScanForNonFiniteCoordinates(const std::string& name, const std::string& ext,
+                                 std::span<const TextLine> lines) {
+  for (const TextLine& line : lines) {
     const std::string_view key = line.tokens[0];
     std::size_t first = 0;  // first numeric token
     if (ext == ".obj") {
@@ -57,7 +62,7 @@ void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
     }
     for (std::size_t i = first; i < line.tokens.size(); ++i) {
       if (IsNonFiniteToken(line.tokens[i])) {
-        throw InputError(DisplayPath(path), line.number,
+        throw InputError(name, line.number,
                          fmt::format("coordinate '{}' is not a finite number", line.tokens[i]));
       }
     }
@@ -69,9 +74,7 @@ void ScanTextForNonFiniteCoordinates(const std::filesystem::path& path) {
 // whose counts run past the data), so a PLY file is checked first against the format: "ply",
 // a format line, comment, obj_info, element and property lines up to end_header, then a body
 // holding exactly what the header declares (numbers in ascii, enough bytes in binary).
-void CheckPly(const std::filesystem::path& path) {
-  if (LowerExtension(path) != ".ply") return;
-  const std::string name = DisplayPath(path);
+void CheckPly(const std::string& name, const std::string& text) {
   static const std::map<std::string, int> kTypeSizes = {
       {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
       {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
@@ -79,11 +82,14 @@ void CheckPly(const std::filesystem::path& path) {
   const auto is_integer_type = [](const std::string& t) {
     return t != "float" && t != "float32" && t != "double" && t != "float64";
   };
+  const auto is_signed_type = [](const std::string& t) {
+    return t == "char" || t == "int8" || t == "short" || t == "int16" || t == "int" || t == "int32";
+  };
   struct Property {
     std::string name;
     bool list = false;
     int count_size = 0, item_size = 0;  // bytes; count_size 0 for a scalar
-    std::string count_type;
+    bool count_signed = false;
   };
   struct Element {
     std::string name;
@@ -92,7 +98,6 @@ void CheckPly(const std::filesystem::path& path) {
   };
   std::vector<Element> elements;
   std::string format;
-  const std::string text = ReadTextFile(path);
   std::size_t at = 0;  // start of the next line
   int number = 0;
   bool ended = false;
@@ -143,9 +148,9 @@ void CheckPly(const std::filesystem::path& path) {
       if (t.size() == 5 && t[1] == "list" && kTypeSizes.count(t[2]) && kTypeSizes.count(t[3]) &&
           is_integer_type(t[2])) {
         elements.back().properties.push_back(
-            {t[4], true, kTypeSizes.at(t[2]), kTypeSizes.at(t[3]), t[2]});
+            {t[4], true, kTypeSizes.at(t[2]), kTypeSizes.at(t[3]), is_signed_type(t[2])});
       } else if (t.size() == 3 && kTypeSizes.count(t[1])) {
-        elements.back().properties.push_back({t[2], false, 0, kTypeSizes.at(t[1]), ""});
+        elements.back().properties.push_back({t[2], false, 0, kTypeSizes.at(t[1]), false});
       } else {
         bad("expected 'property TYPE NAME' or 'property list INTEGER_TYPE TYPE NAME'");
       }
@@ -220,10 +225,7 @@ void CheckPly(const std::filesystem::path& path) {
                 static_cast<unsigned char>(text[at + (big_endian ? k : p.count_size - 1 - k)]);
             count = (count << 8) | byte;
           }
-          const bool is_signed = p.count_type == "char" || p.count_type == "int8" ||
-                                 p.count_type == "short" || p.count_type == "int16" ||
-                                 p.count_type == "int" || p.count_type == "int32";
-          if (is_signed && (count >> (8 * p.count_size - 1)) != 0) {
+          if (p.count_signed && (count >> (8 * p.count_size - 1)) != 0) {
             throw InputError(
                 name, 0,
                 fmt::format("a negative list count in property '{}' of element '{}' {}", p.name,
@@ -238,61 +240,6 @@ void CheckPly(const std::filesystem::path& path) {
       }
     }
   }
-}
-
-// Assimp's OBJ importer fills a 16 MB stream buffer for every file (about 45 ms a file, most
-// of a small puzzle's plan), so the plain OBJ files, one object of triangles, are read here the
-// way Assimp reads them: a vertex per face corner, in face order, coordinates rounded to float.
-// Anything else (polygons, lines, points, materials, several objects, an index out of range)
-// returns nullopt and goes to Assimp.
-struct CornerMesh {
-  std::vector<Vec3> vertices;
-  std::vector<Triangle> triangles;
-};
-std::optional<CornerMesh> ReadPlainObj(const std::filesystem::path& path) {
-  if (LowerExtension(path) != ".obj") return std::nullopt;
-  const std::string text = ReadTextFile(path);
-  if (text.find('\\') != std::string::npos) return std::nullopt;  // line continuations
-  std::vector<Vec3> positions;
-  CornerMesh mesh;
-  int objects = 0;
-  for (const TextLine& line : SplitLines(text)) {
-    const std::string_view key = line.tokens[0];
-    if (key == "v") {
-      if (line.tokens.size() < 4 || line.tokens.size() > 5) return std::nullopt;
-      Vec3 p;
-      for (int k = 0; k < 3; ++k) {
-        const std::string_view token = line.tokens[1 + k];
-        float value = 0;
-        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
-        if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
-        p[k] = value;
-      }
-      positions.push_back(p);
-    } else if (key == "f") {
-      if (line.tokens.size() != 4) return std::nullopt;
-      Triangle t;
-      for (int k = 0; k < 3; ++k) {
-        std::string_view token = line.tokens[1 + k];
-        token = token.substr(0, token.find('/'));
-        long long index = 0;
-        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), index);
-        if (error != std::errc() || end != token.data() + token.size()) return std::nullopt;
-        const long long count = static_cast<long long>(positions.size());
-        const long long at = index < 0 ? count + index : index - 1;
-        if (index == 0 || at < 0 || at >= count) return std::nullopt;
-        t[k] = static_cast<std::uint32_t>(mesh.vertices.size());
-        mesh.vertices.push_back(positions[at]);
-      }
-      mesh.triangles.push_back(t);
-    } else if (key == "o" || key == "g") {
-      if (++objects > 1) return std::nullopt;
-    } else if (key != "vn" && key != "vt" && key != "vp" && key != "s") {
-      return std::nullopt;  // l, p, usemtl, mtllib, curves, ...
-    }
-  }
-  if (mesh.triangles.empty()) return std::nullopt;
-  return mesh;
 }
 
 void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
@@ -336,11 +283,19 @@ bool IsMeshFile(const std::filesystem::path& path) {
 TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagnostics) {
   RequireReadableFile(path);
   const std::string name = DisplayPath(path);
-  CheckPly(path);
-  ScanTextForNonFiniteCoordinates(path);
-  if (std::optional<CornerMesh> plain = ReadPlainObj(path)) {
-    kernels::WeldResult welded = kernels::WeldExactVertices(plain->vertices, plain->triangles);
-    return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+  // The text formats are read and split once, for the checks and the plain OBJ reader.
+  const std::string ext = LowerExtension(path);
+  if (ext == ".ply") CheckPly(name, ReadTextFile(path));
+  if (ext == ".obj" || ext == ".off" || (ext == ".stl" && StartsWithSolid(path))) {
+    const std::string text = ReadTextFile(path);
+    const std::vector<TextLine> lines = SplitLines(text);
+    ScanForNonFiniteCoordinates(name, ext, lines);
+    if (ext == ".obj") {
+      if (std::optional<CornerMesh> plain = ReadPlainObj(lines)) {
+        kernels::WeldResult welded = kernels::WeldExactVertices(plain->vertices, plain->triangles);
+        return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+      }
+    }
   }
   Assimp::Importer importer;
   const auto fail_unless_read = [&](const aiScene* read) {

@@ -16,22 +16,33 @@ std::string DisplayPath(const std::filesystem::path& path) {
   return path.lexically_normal().string();
 }
 
-bool PathExists(const std::filesystem::path& path, const SourceLocation& where) {
+void ThrowLookupError(const SourceLocation& where, const std::filesystem::path& path,
+                      std::error_code ec) {
+  throw InputError(where, fmt::format("cannot look up '{}': {}", DisplayPath(path), ec.message()));
+}
+
+namespace {
+
+// The path's status; a lookup error other than "not there" is an InputError at `where`.
+std::filesystem::file_status StatusOf(const std::filesystem::path& path,
+                                      const SourceLocation& where) {
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
-    throw InputError(where,
-                     fmt::format("cannot look up '{}': {}", DisplayPath(path), ec.message()));
+    ThrowLookupError(where, path, ec);
   }
-  return std::filesystem::exists(status);
+  return status;
+}
+
+}  // namespace
+
+bool PathExists(const std::filesystem::path& path, const SourceLocation& where) {
+  return std::filesystem::exists(StatusOf(path, where));
 }
 
 void RequireReadableFile(const std::filesystem::path& path) {
-  if (!PathExists(path, SourceLocation{DisplayPath(path), 0})) {
-    throw InputError(DisplayPath(path), 0, "no such file");
-  }
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
+  const auto status = StatusOf(path, SourceLocation{DisplayPath(path), 0});
+  if (!std::filesystem::exists(status)) throw InputError(DisplayPath(path), 0, "no such file");
   if (std::filesystem::is_directory(status)) {
     throw InputError(DisplayPath(path), 0, "is a directory, expected a file");
   }

@@ -18,6 +18,10 @@ std::string ReadTextFile(const std::filesystem::path& path);
 // directory it may not search), naming the path and the reason.
 bool PathExists(const std::filesystem::path& path, const SourceLocation& where);
 
+// InputError at `where`: "cannot look up 'path': <the system's reason>".
+[[noreturn]] void ThrowLookupError(const SourceLocation& where, const std::filesystem::path& path,
+                                   std::error_code ec);
+
 // Throws InputError unless `path` names a readable regular file.
 void RequireReadableFile(const std::filesystem::path& path);
 

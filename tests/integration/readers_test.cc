@@ -94,7 +94,9 @@ TEST(MeshFile, PlainObjReadsAsAssimpReadsIt) {
       "# a tetrahedron\no tet\nv 0 0 0\nv 1.1 0 0\nv 0 1.3 0\nv 0 0 0.7 1\nvn 0 0 1\nvt 0 0\ns off\n"
       "f 1 3 2\nf 1/1 2/1 4/1\nf -4//1 -1//1 -2//1\nf 2/1/1 3/1/1 4/1/1\n";
   WriteFile(dir / "plain.obj", tetrahedron);
-  WriteFile(dir / "assimp.obj", tetrahedron + "l 1 2\n");  // a line: Assimp's path
+  // plain.obj takes the plain path (PlainObj in model_test reads the same kind of file); a line
+  // sends assimp.obj to Assimp.
+  WriteFile(dir / "assimp.obj", tetrahedron + "l 1 2\n");
   Diagnostics d;
   const TriangleMesh plain = io::ReadMeshFile(dir / "plain.obj", d);
   EXPECT_EQ(d.CountOf("non-triangle-primitives"), 0);

@@ -10,10 +10,31 @@
 #include "archimedes/model/mesh.h"
 #include "archimedes/model/pose.h"
 #include "archimedes/model/units.h"
+#include "io/obj_file.h"
 #include "io/text_lines.h"
 
 namespace archimedes {
 namespace {
+
+// The plain OBJ reader takes one object of triangles (a vertex per corner, relative and
+// slashed indices, floats) and leaves everything else to Assimp.
+TEST(PlainObj, ReadsOneObjectOfTrianglesAndLeavesTheRestToAssimp) {
+  const auto read = [](const std::string& text) { return io::ReadPlainObj(io::SplitLines(text)); };
+  const auto mesh = read("o tet\nv 0 0 0\nv 1.1 0 0\nv 0 1.3 0\nvn 0 0 1\ns off\nf 1 3/1 -2//1\nf 2/1/1 3 1\n");
+  ASSERT_TRUE(mesh.has_value());
+  EXPECT_EQ(mesh->triangles, (std::vector<Triangle>{{0, 1, 2}, {3, 4, 5}}));
+  // -2 is the second vertex of three.
+  EXPECT_EQ(mesh->vertices, (std::vector<Vec3>{Vec3(0, 0, 0), Vec3(0, static_cast<float>(1.3), 0),
+                                               Vec3(static_cast<float>(1.1), 0, 0),
+                                               Vec3(static_cast<float>(1.1), 0, 0),
+                                               Vec3(0, static_cast<float>(1.3), 0), Vec3(0, 0, 0)}));
+  const std::string v = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  for (const std::string& other : {v + "f 1 2 3 4\n", v + "f 1 2 3\nl 1 2\n", v + "usemtl m\nf 1 2 3\n",
+                                   "o a\n" + v + "f 1 2 3\no b\nf 1 2 4\n", v + "f 0 1 2\n", v + "f 1 2 5\n",
+                                   v + "f -5 1 2\n", v + "f 1 2 \\\n 3\n", "v 1e39 0 0\n" + v + "f 2 3 4\n", v}) {
+    EXPECT_FALSE(read(other).has_value()) << other;
+  }
+}
 
 TEST(Pose, RigidMotionsAreAccepted) {
   EXPECT_FALSE(WhyNotRigid(Pose::Identity()));

@@ -608,24 +608,27 @@ TEST(CostWeights, JsonAndTomlFilesAndTheirErrors) {
     testing::WriteFile(dir / name, text);
     return testing::InputErrorOf([&] { CostWeights::Load(dir / name); });
   };
-  const auto has = [](const std::string& message, const std::string& part) {
-    return message.find(part) != std::string::npos;
+  struct Case {
+    std::string file, text, message;  // the message must contain `message`
   };
-  EXPECT_PRED2(has, error_of("bad.toml", "inversion = 1\ntool_changes = 2\n"),
-               "bad.toml:2: unknown cost weight 'tool_changes'");
-  EXPECT_PRED2(has, error_of("neg.json", "{\n \"inversion\": -1\n}\n"),
-               "neg.json:2: cost weight 'inversion' must be finite and >= 0");
-  EXPECT_PRED2(has, error_of("text.json", "{\"inversion\": \"high\"}"), "must be a number");
-  EXPECT_PRED2(has, error_of("broken.json", "{\n\"inversion\": 1,\n"), "broken.json:3: not valid JSON");
-  // A number too large for a double (found by fuzzing: nlohmann reports it apart from syntax
-  // errors, and it escaped as an internal error).
-  EXPECT_PRED2(has, error_of("huge.json", "{\n\"inversion\": 1e999\n}\n"),
-               "huge.json:2: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'");
-  // Bytes that are not UTF-8 (found by fuzzing: they made toml11 read past its buffer).
-  EXPECT_PRED2(has, error_of("latin1.toml", "inversion = 1\n'\x90\x90' = 4\n"),
-               "latin1.toml:2: not valid TOML: byte 16 is not UTF-8");
-  EXPECT_PRED2(has, error_of("broken.toml", "inversion = = 1\n"), "broken.toml:1: not valid TOML");
-  EXPECT_PRED2(has, error_of("c.yaml", "inversion: 1\n"), ".json or .toml");
+  const Case cases[] = {
+      {"bad.toml", "inversion = 1\ntool_changes = 2\n", "bad.toml:2: unknown cost weight 'tool_changes'"},
+      {"neg.json", "{\n \"inversion\": -1\n}\n", "neg.json:2: cost weight 'inversion' must be finite and >= 0"},
+      {"text.json", "{\"inversion\": \"high\"}", "must be a number"},
+      {"broken.json", "{\n\"inversion\": 1,\n", "broken.json:3: not valid JSON"},
+      // A number too large for a double (found by fuzzing: nlohmann reports it apart from
+      // syntax errors, and it escaped as an internal error).
+      {"huge.json", "{\n\"inversion\": 1e999\n}\n",
+       "huge.json:2: not valid JSON: [json.exception.out_of_range.406] number overflow parsing '1e999'"},
+      // Bytes that are not UTF-8 (found by fuzzing: they made toml11 read past its buffer).
+      {"latin1.toml", "inversion = 1\n'\x90\x90' = 4\n", "latin1.toml:2: not valid TOML: byte 16 is not UTF-8"},
+      {"broken.toml", "inversion = = 1\n", "broken.toml:1: not valid TOML"},
+      {"c.yaml", "inversion: 1\n", ".json or .toml"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = error_of(c.file, c.text);
+    EXPECT_NE(message.find(c.message), std::string::npos) << message;
+  }
 }
 
 }  // namespace
