@@ -4,6 +4,7 @@ add_library(archimedes_datasets STATIC
   src/families.cc
   src/pattern_wheel.cc
   src/primitives.cc
+  src/real_cad.cc
   src/step_assembly.cc
 )
 add_library(archimedes::datasets ALIAS archimedes_datasets)

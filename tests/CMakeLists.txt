@@ -73,3 +73,6 @@ archimedes_test(robot_test unit/robot_test.cc)
 target_link_libraries(robot_test PRIVATE archimedes::robot archimedes::datasets fmt::fmt)
 target_compile_definitions(robot_test PRIVATE ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(robot_test archimedes)
+
+archimedes_test(real_cad_test integration/real_cad_test.cc)
+target_link_libraries(real_cad_test PRIVATE archimedes::pipelines archimedes::datasets)

@@ -134,7 +134,12 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"enclosure-family", "an enclosure and its options, with the family file (archimedes family)"},
           {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"},
           {"grid", "COUNT x COUNT x COUNT/2 blocks each with a pin (COUNT=10: 1,000 parts)"},
-          {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"}};
+          {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"},
+          {"cone-sleeves", "two sleeves nested on a 10-degree cone with a flange (STEP, mm)"},
+          {"shaft-bore", "a shaft through a bore of its radius (STEP, mm)"},
+          {"spigot-bore", "a cap with a spigot in a blind bore of its radius (STEP, mm)"},
+          {"press-fit", "a pin 0.5 mm over its hole's radius, no fit declared (STEP, mm)"},
+          {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"}};
 }
 
 GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
@@ -146,6 +151,11 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "pattern-wheel") return GeneratePatternWheel(dir);
   if (name == "enclosure-family") return GenerateEnclosureFamily(dir);
   if (name == "step-assembly") return GenerateStepAssembly(dir);
+  if (name == "cone-sleeves") return GenerateConeSleeves(dir);
+  if (name == "shaft-bore") return GenerateShaftInBore(dir);
+  if (name == "spigot-bore") return GenerateSpigotInBore(dir);
+  if (name == "press-fit") return GeneratePressFit(dir);
+  if (name == "sub-pixel") return GenerateSubPixelCollision(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

@@ -371,11 +371,13 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       image.simple(y, x) = linear;
     }
   }
-  cv::Mat1b covered = image.front < kInf;
-  covered /= 255;
+  // Over the (2m + 1)^2 pixels around each pixel, the farthest front and the nearest back;
+  // uncovered pixels (and those beyond the image) count as +inf and -inf, so only pixels at
+  // least m inside the footprint keep finite values.
   const int m = std::max(1, margin_pixels);
-  cv::erode(covered, image.core, cv::getStructuringElement(cv::MORPH_RECT, {2 * m + 1, 2 * m + 1}),
-            cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, 0);
+  const cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, {2 * m + 1, 2 * m + 1});
+  cv::dilate(image.front, image.front, square, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, kInf);
+  cv::erode(image.back, image.back, square, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, -kInf);
   return image;
 }
 
@@ -395,22 +397,20 @@ RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, do
   const bool a_can_hit = b.depth_max - a.depth_min > weak;
   const bool b_can_hit = a.depth_max - b.depth_min > weak;
   bool a_strong = false, b_strong = false, a_weak = false, b_weak = false;
-  // Pass 1: a decisive block on core pixels, stopping as soon as both movers are decided.
+  // Pass 1: a decisive block, stopping as soon as both movers are decided. The depths are the
+  // robust ones (over each pixel's neighbourhood), so a lead of separately tessellated faces
+  // of one exact surface, narrow across d however long along it, is never decisive.
   for (int y = r.y0; y < r.y1; ++y) {
     if ((a_strong || !a_can_hit) && (b_strong || !b_can_hit)) break;
     const int ya = y - a.y0, yb = y - b.y0;
     const float* af = a.front[ya];
     const float* ab = a.back[ya];
-    const unsigned char* ac = a.core[ya];
     const float* bf = b.front[yb];
     const float* bb = b.back[yb];
-    const unsigned char* bc = b.core[yb];
     for (int x = r.x0; x < r.x1; ++x) {
       const int xa = x - a.x0, xb = x - b.x0;
-      if (ac[xa] && bc[xb]) {
-        a_strong |= bb[xb] - af[xa] > tol;
-        b_strong |= ab[xa] - bf[xb] > tol;
-      }
+      a_strong |= bb[xb] - af[xa] > tol;
+      b_strong |= ab[xa] - bf[xb] > tol;
     }
   }
   // Pass 2, for a mover still undecided: the pixels where an exact sweep could hit. The lead

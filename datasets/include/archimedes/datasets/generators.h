@@ -55,6 +55,27 @@ GeneratedAssembly GenerateBlockGrid(const std::filesystem::path& dir, int nx, in
 // enclosure.family.json, which is `entry`.
 GeneratedAssembly GenerateEnclosureFamily(const std::filesystem::path& dir);
 
+// Real-CAD cases, each one STEP product in millimetres with a known relation.
+//
+// Two sleeves nested on a cone of this half-angle, touching on it and on a flange plane:
+// inner_sleeve_01 leaves outer_sleeve_02 exactly along directions within the half-angle of
+// +z (the cone's opening side), the outer sleeve the same about -z.
+constexpr double kConeSleeveHalfAngleDegrees = 10.0;
+GeneratedAssembly GenerateConeSleeves(const std::filesystem::path& dir);
+// shaft_01 (radius 10) through a bore of its radius in block_02: each leaves along +z or -z.
+GeneratedAssembly GenerateShaftInBore(const std::filesystem::path& dir);
+// cap_01, a plate with a spigot (radius 5) in a blind bore of its radius in base_02, sitting
+// on it: the cap leaves along +z only, the base along -z only.
+GeneratedAssembly GenerateSpigotInBore(const std::filesystem::path& dir);
+// pin_01 (radius 10.5) in a hole of radius 10 through block_02, with no fit declared: a
+// 0.5 mm radial interference, so neither leaves the other in any direction.
+GeneratedAssembly GeneratePressFit(const std::filesystem::path& dir);
+// Two 100 mm cubes apart: obstacle_02 lies 22 mm ahead of mover_01 along (-1, 1, 0)/sqrt(2),
+// their projections across it overlapping by 1 x 1.2 mm (far below the raster pixel): the
+// mover is blocked along that direction and free along the rest of the neighbourhood set
+// that leads away from the obstacle.
+GeneratedAssembly GenerateSubPixelCollision(const std::filesystem::path& dir);
+
 // Names accepted by GenerateByName, with one line of description each.
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
 GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,

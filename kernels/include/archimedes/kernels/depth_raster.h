@@ -26,12 +26,13 @@ RasterFrame MakeRasterFrame(const Vec3& direction, const Bounds& scene, double p
 // One part's footprint in a frame: the rectangle [x0, x0 + cols) x [y0, y0 + rows) of pixels.
 struct DepthImage {
   int x0 = 0, y0 = 0;
-  // Depths sampled at pixel centres (+inf / -inf where the centre is not covered).
+  // Robust depths, from the depths sampled at pixel centres: the farthest front and the
+  // nearest back over the (2 margin + 1)^2 pixels around each pixel, +inf / -inf unless all of
+  // those centres are covered. A lead between them survives any displacement of either
+  // surface by less than `margin` pixels.
   cv::Mat1f front, back;
   // Conservative bounds of the depths over each pixel square (+inf / -inf where untouched).
   cv::Mat1f lower, upper;
-  // Pixels whose centres are covered and lie at least `margin` pixels inside the footprint.
-  cv::Mat1b core;
   // Depths at pixel corners ((rows + 1) x (cols + 1)), and the pixels covered whole by one
   // plane in front and one behind (one face each, however tessellated): there the depths are
   // linear and the corners bound them exactly.
@@ -45,8 +46,9 @@ struct DepthImage {
   int rows() const { return front.rows; }
 };
 
-// Renders a closed mesh. margin_pixels >= 1 erodes the core so that parts touching along a
-// face parallel to d (sliding contact) share no core pixel.
+// Renders a closed mesh. margin_pixels >= 1 sizes the robust depths' neighbourhood, so that
+// parts touching along a face parallel to d (sliding contact), or on one curved surface
+// tessellated twice, never give a decisive lead.
 DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
                        std::span<const Triangle> triangles, int margin_pixels);
 
@@ -76,8 +78,8 @@ struct RasterPairResult {
 // touch). Parts whose hulls overlap by less than the sweeps' inset cannot block each other.
 double FootprintHullOverlap(const DepthImage& a, const DepthImage& b);
 
-// kBlocked: some core pixel of both has the obstacle's far depth beyond the mover's near depth
-// by more than `tolerance`. kFree: even the conservative bounds leave the obstacle no more than
+// kBlocked: at some pixel the obstacle's robust back lies beyond the mover's robust front by
+// more than `tolerance`. kFree: even the conservative bounds leave the obstacle no more than
 // `slack` ahead of the mover everywhere (an exact sweep whose samples lie `slack` inside their
 // parts cannot hit there). Otherwise kAmbiguous, for the exact sweep to settle.
 RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, double tolerance,

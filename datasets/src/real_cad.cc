@@ -1,0 +1,147 @@
+// STEP assemblies (millimetres, one XDE product each) that reproduce what real CAD does to a
+// mesh-based planner: curved faces in exact contact tessellated apart, design interference, a
+// collision smaller than a raster pixel. Each case's exact relation is stated with it.
+#include <fmt/format.h>
+
+#include <BRepAlgoAPI_Fuse.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
+#include <BRepPrimAPI_MakeCone.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Static.hxx>
+#include <STEPCAFControl_Writer.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopLoc_Location.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
+#include <cmath>
+#include <gp_Ax2.hxx>
+#include <gp_Trsf.hxx>
+#include <numbers>
+#include <stdexcept>
+#include <utility>
+
+#include "archimedes/datasets/generators.h"
+#include "datasets/step_writing.h"
+
+namespace archimedes::datasets {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using NamedShape = std::pair<std::string, TopoDS_Shape>;
+
+TopoDS_Shape Box(double x0, double y0, double z0, double x1, double y1, double z1) {
+  return BRepPrimAPI_MakeBox(gp_Pnt(x0, y0, z0), gp_Pnt(x1, y1, z1)).Shape();
+}
+
+// A frustum along +z from z0 (radius r0) to z1 (radius r1).
+TopoDS_Shape Frustum(double z0, double r0, double z1, double r1) {
+  return BRepPrimAPI_MakeCone(gp_Ax2(gp_Pnt(0, 0, z0), gp::DZ()), r0, r1, z1 - z0).Shape();
+}
+
+// Turned about the z axis: a solid of revolution keeps its shape but its seam, and so its
+// tessellation's nodes, move (real CAD puts seams anywhere).
+TopoDS_Shape TurnedAboutZ(const TopoDS_Shape& shape, double degrees) {
+  gp_Trsf turn;
+  turn.SetRotation(gp::OZ(), degrees * std::numbers::pi / 180.0);
+  return BRepBuilderAPI_Transform(shape, turn, true).Shape();
+}
+
+// Seam offset of the inner parts of the nested cases: not a multiple of any facet angle.
+constexpr double kSeamTurnDegrees = 7.3;
+
+TopoDS_Shape Fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) {
+  BRepAlgoAPI_Fuse fuse(a, b);
+  if (!fuse.IsDone()) throw std::runtime_error("OpenCASCADE boolean fuse failed");
+  return fuse.Shape();
+}
+
+// One STEP file holding a product of the given parts, each in place (identity placement).
+void WriteProduct(const fs::path& path, const std::string& product,
+                  const std::vector<NamedShape>& parts) {
+  std::lock_guard<std::mutex> lock(StepWriterMutex());
+  PrepareStepTranslator();
+  Handle(TDocStd_Document) doc;
+  XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+  const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+  const TDF_Label root = shapes->NewShape();
+  TDataStd_Name::Set(root, TCollection_ExtendedString(product.c_str()));
+  for (const auto& [name, shape] : parts) {
+    const TDF_Label label = shapes->AddShape(shape, false);
+    TDataStd_Name::Set(label, TCollection_ExtendedString(name.c_str()));
+    shapes->AddComponent(root, label, TopLoc_Location());
+  }
+  shapes->UpdateAssemblies();
+  Interface_Static::SetCVal("xstep.cascade.unit", "MM");
+  Interface_Static::SetCVal("write.step.unit", "MM");
+  STEPCAFControl_Writer writer;
+  writer.SetNameMode(true);
+  if (!writer.Transfer(doc, STEPControl_AsIs) ||
+      writer.Write(path.string().c_str()) != IFSelect_RetDone) {
+    throw std::runtime_error(fmt::format("cannot write STEP file '{}'", path.string()));
+  }
+  XCAFApp_Application::GetApplication()->Close(doc);
+}
+
+GeneratedAssembly Write(const fs::path& dir, const std::string& product,
+                        const std::vector<NamedShape>& parts) {
+  fs::create_directories(dir);
+  GeneratedAssembly out{dir / (product + ".stp"), static_cast<int>(parts.size()), {}};
+  WriteProduct(out.entry, product, parts);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    out.part_names.push_back(fmt::format("{}_{:02d}", parts[i].first, i + 1));
+  }
+  return out;
+}
+
+}  // namespace
+
+GeneratedAssembly GenerateConeSleeves(const fs::path& dir) {
+  const double slope = std::tan(kConeSleeveHalfAngleDegrees * std::numbers::pi / 180.0);
+  const auto radius = [&](double z) { return 10.0 + z * slope; };
+  // The outer sleeve's bore is the inner sleeve's cone, made a little longer to cut through.
+  const TopoDS_Shape outer =
+      Cut(CylinderMm(0, 0, 0, 25, 40), {Frustum(-1, radius(-1), 41, radius(41))});
+  const TopoDS_Shape inner =
+      Cut(Fuse(Frustum(0, radius(0), 40, radius(40)), CylinderMm(0, 0, 40, 30, 5)),
+          {CylinderMm(0, 0, -1, 5, 47)});
+  return Write(dir, "cone_sleeves",
+               {{"inner_sleeve", TurnedAboutZ(inner, kSeamTurnDegrees)}, {"outer_sleeve", outer}});
+}
+
+GeneratedAssembly GenerateShaftInBore(const fs::path& dir) {
+  const TopoDS_Shape block = Cut(Box(-30, -30, 0, 30, 30, 40), {CylinderMm(0, 0, -1, 10, 42)});
+  return Write(
+      dir, "shaft_bore",
+      {{"shaft", TurnedAboutZ(CylinderMm(0, 0, -20, 10, 80), kSeamTurnDegrees)}, {"block", block}});
+}
+
+GeneratedAssembly GenerateSpigotInBore(const fs::path& dir) {
+  const TopoDS_Shape base = Cut(Box(-30, -30, 0, 30, 30, 30), {CylinderMm(0, 0, 20, 5, 11)});
+  const TopoDS_Shape cap = Fuse(Box(-20, -20, 30, 20, 20, 35), CylinderMm(0, 0, 20, 5, 10));
+  return Write(dir, "spigot_bore", {{"cap", TurnedAboutZ(cap, kSeamTurnDegrees)}, {"base", base}});
+}
+
+GeneratedAssembly GeneratePressFit(const fs::path& dir) {
+  const TopoDS_Shape block = Cut(Box(-30, -30, 0, 30, 30, 20), {CylinderMm(0, 0, -1, 10, 22)});
+  return Write(dir, "press_fit", {{"pin", CylinderMm(0, 0, -10, 10.5, 40)}, {"block", block}});
+}
+
+GeneratedAssembly GenerateSubPixelCollision(const fs::path& dir) {
+  // d = (-1, 1, 0)/sqrt(2); across it u = (1, 1, 0)/sqrt(2) and z. The obstacle's corner
+  // overlaps the mover's projection by 1 mm in u and 1.2 mm in z, 22 mm ahead along d.
+  const double root2 = std::sqrt(2.0);
+  const double u_min = 100.0 * root2 - 1.0;  // obstacle's least (x + y) / sqrt(2)
+  const double ahead = 22.0;                 // obstacle's least (y - x) / sqrt(2)
+  const double x0 = (u_min - ahead) / root2, y0 = (u_min + ahead) / root2;
+  return Write(dir, "sub_pixel",
+               {{"mover", Box(0, 0, 0, 100, 100, 100)},
+                {"obstacle", Box(x0, y0, 98.8, x0 + 100, y0 + 100, 198.8)}});
+}
+
+}  // namespace archimedes::datasets
