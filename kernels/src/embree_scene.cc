@@ -30,6 +30,10 @@ TriangleScene::TriangleScene(const EmbreeDevice& device, std::span<const Vec3> v
     const double length = n.norm();
     normals_.push_back(length > 0 ? Vec3(n / length) : Vec3::Zero());
   }
+  // Past a hit by some float ulps of the coordinates (Embree works in float).
+  double magnitude = 0.0;
+  for (const Vec3& v : vertices_) magnitude = std::max(magnitude, v.cwiseAbs().maxCoeff());
+  hit_step_ = 1e-6 * std::max(magnitude, 1e-30);
   scene_ = rtcNewScene(device.handle());
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
@@ -63,7 +67,8 @@ TriangleScene::TriangleScene(TriangleScene&& other) noexcept
     : scene_(other.scene_),
       vertices_(std::move(other.vertices_)),
       triangles_(std::move(other.triangles_)),
-      normals_(std::move(other.normals_)) {
+      normals_(std::move(other.normals_)),
+      hit_step_(other.hit_step_) {
   other.scene_ = nullptr;
 }
 
@@ -75,6 +80,7 @@ TriangleScene& TriangleScene::operator=(TriangleScene&& other) noexcept {
     vertices_ = std::move(other.vertices_);
     triangles_ = std::move(other.triangles_);
     normals_ = std::move(other.normals_);
+    hit_step_ = other.hit_step_;
   }
   return *this;
 }
@@ -151,15 +157,28 @@ ClosestPoint TriangleScene::Closest(const Vec3& p, double max_distance) const {
 }
 
 bool TriangleScene::Contains(const Vec3& p) const {
+  constexpr int kMaxCrossings = 1 << 16;
   // Skew directions avoid grazing the axis-aligned edges and faces common in CAD models.
   static const std::array<Vec3, 3> kDirections = {
       Vec3(0.5773502691896258, 0.5773502691896258, 0.5773502691896258) +
           Vec3(0.0123, -0.0311, 0.0188),
       Vec3(-0.6421, 0.2917, 0.7089), Vec3(0.3011, -0.8877, -0.3484)};
+  // The winding number along each ray (exits minus entries over every crossing), not the
+  // side of the first hit: a tessellation whose surface folds through itself (seen in real
+  // CAD) shows its back to points outside.
   int inside_votes = 0;
   for (const Vec3& raw : kDirections) {
-    const RayHit hit = FirstHit(p, raw.normalized());
-    if (hit.hit && hit.exit_cosine > 0) ++inside_votes;
+    const Vec3 direction = raw.normalized();
+    int winding = 0;
+    double t = 0.0;
+    for (int crossings = 0; crossings < kMaxCrossings; ++crossings) {
+      const RayHit hit = FirstHit(p, direction, t);
+      if (!hit.hit) break;
+      if (hit.exit_cosine > 0) ++winding;
+      if (hit.exit_cosine < 0) --winding;
+      t = hit.distance + hit_step_;
+    }
+    if (winding > 0) ++inside_votes;
   }
   return inside_votes >= 2;
 }

@@ -8,9 +8,13 @@ namespace archimedes::kernels {
 
 namespace {
 
-// Samples `surface` where it lies within `box` and records those deep inside `solid`.
-void SampleInto(const TriangleScene& surface, const TriangleScene& solid, const Bounds& box,
-                double spacing, const InterferenceRequest& request, InterferenceResult& out) {
+// Samples `surface` where it lies within `box` and records those deep inside `solid`; returns
+// how many lie outside it by more than twice the tolerance (flush faces of a part inside
+// another, tessellated apart, stray by about the tolerance).
+std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid, const Bounds& box,
+                       double spacing, const InterferenceRequest& request,
+                       InterferenceResult& out) {
+  std::size_t outside = 0;
   const auto vertices = surface.vertices();
   for (const Triangle& t : surface.triangles()) {
     const Vec3 &a = vertices[t[0]], &b = vertices[t[1]], &c = vertices[t[2]];
@@ -35,7 +39,10 @@ void SampleInto(const TriangleScene& surface, const TriangleScene& solid, const 
         ++out.samples;
         const ClosestPoint nearest = solid.Closest(p);
         if (!nearest.found || nearest.distance <= request.tolerance) continue;
-        if (!solid.Contains(p)) continue;
+        if (!solid.Contains(p)) {
+          outside += nearest.distance > 2 * request.tolerance;
+          continue;
+        }
         ++out.samples_inside;
         out.area_inside += area_per_sample;
         if (nearest.distance > out.max_depth) {
@@ -45,6 +52,7 @@ void SampleInto(const TriangleScene& surface, const TriangleScene& solid, const 
       }
     }
   }
+  return outside;
 }
 
 }  // namespace
@@ -58,9 +66,20 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
   if (box.empty()) return out;
   const double spacing =
       std::max(box.diagonal() / std::max(1, request.samples_per_box_edge), 1e-12);
-  SampleInto(a, b, box, spacing, request, out);
-  SampleInto(b, a, box, spacing, request, out);
+  const Bounds bounds_a = Bounds::Of(a.vertices()), bounds_b = Bounds::Of(b.vertices());
+  const std::size_t inside_before = out.samples_inside;
+  const std::size_t a_outside = SampleInto(a, b, box, spacing, request, out);
+  const std::size_t a_inside = out.samples_inside - inside_before;
+  const std::size_t b_outside = SampleInto(b, a, box, spacing, request, out);
+  const std::size_t b_inside = out.samples_inside - inside_before - a_inside;
   out.interferes = out.samples_inside > 0;
+  // Only a part whose whole surface lay in the sampled box can be wholly inside.
+  const auto within = [&](const Bounds& inner, const Bounds& outer) {
+    return outer.Inflated(request.tolerance).Contains(inner.min) &&
+           outer.Inflated(request.tolerance).Contains(inner.max);
+  };
+  out.a_inside_b = a_inside > 0 && a_outside == 0 && within(bounds_a, bounds_b);
+  out.b_inside_a = b_inside > 0 && b_outside == 0 && within(bounds_b, bounds_a);
   return out;
 }
 

@@ -113,6 +113,9 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   });
   RemovabilityOptions removability = request.removability;
   removability.contact_tolerance = outcome.validation.contact_tolerance;
+  for (const Interpenetration& i : outcome.validation.interpenetrations) {
+    removability.interpenetrating.emplace_back(i.part_a, i.part_b);
+  }
   outcome.removability = clock.Run("removability", [&] {
     return ComputeRemovability(outcome.assembly, removability, scenes, parallel);
   });

@@ -421,10 +421,19 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   FindAllContacts(near, scenes, options.contact_tolerance, parallel, result, liaisons);
   result.stats.contacts_seconds = Since(start);
   const FitRules fits = DeclaredFits(assembly, near, liaisons);
-  result.liaisons.assign(liaisons.begin(), liaisons.end());
   BuildDirections(assembly, options, result);
   result.blocking = BlockingRelation(static_cast<int>(result.directions.size()), n);
   ApplyContactConstraints(options, fits, result);
+  // Set before the sweeps: a pair blocked both ways is not rendered.
+  for (const auto& [a, b] : options.interpenetrating) {
+    if (fits.count({a, b})) continue;
+    for (int d = 0; d < result.blocking.directions(); ++d) {
+      result.blocking.Set(d, a, b);
+      result.blocking.Set(d, b, a);
+    }
+    liaisons.insert({std::min(a, b), std::max(a, b)});
+  }
+  result.liaisons.assign(liaisons.begin(), liaisons.end());
   SweepAllDirections(assembly, options, scenes, fits, parallel, result);
   ApplyFits(options, fits, result);
   return result;

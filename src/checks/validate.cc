@@ -157,16 +157,32 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     if (!results[i].interferes) continue;
     const Part& a = assembly.parts[pairs[i].a];
     const Part& b = assembly.parts[pairs[i].b];
+    const int inside = results[i].a_inside_b   ? pairs[i].a
+                       : results[i].b_inside_a ? pairs[i].b
+                                               : -1;
     report.interpenetrations.push_back(Interpenetration{pairs[i].a, pairs[i].b, results[i].max_depth,
                                                         results[i].area_inside,
-                                                        results[i].deepest_point});
+                                                        results[i].deepest_point, inside});
     const Vec3& p = results[i].deepest_point;
+    if (inside >= 0) {
+      const Part& inner = assembly.parts[inside];
+      const Part& outer = inside == pairs[i].a ? b : a;
+      diagnostics.Warn(
+          "part-inside-part",
+          fmt::format("part '{}' lies wholly inside part '{}' (down to {:.4g} {} below its "
+                      "surface, deepest near ({:.4g}, {:.4g}, {:.4g})): one of them is "
+                      "misplaced or a duplicate; they block each other in every direction",
+                      inner.name, outer.name, results[i].max_depth, assembly.units.name, p.x(),
+                      p.y(), p.z()));
+      continue;
+    }
     diagnostics.Warn(
         "interpenetration",
         fmt::format("parts '{}' and '{}' interpenetrate by up to {:.4g} {} (over about {:.4g} "
                     "{}^2 of surface; deepest near ({:.4g}, {:.4g}, {:.4g})) and no fit is "
-                    "declared: if this is a press fit, thread or snap fit, declare it in the "
-                    ".anf (e.g. 'pressfit {} {} dx dy dz')",
+                    "declared, so they block each other in every direction: if this is a "
+                    "press fit, thread or snap fit, declare it in the .anf (e.g. 'pressfit "
+                    "{} {} dx dy dz')",
                     a.name, b.name, results[i].max_depth, assembly.units.name, results[i].area_inside,
                     assembly.units.name, p.x(), p.y(), p.z(), a.base_name, b.base_name));
   }

@@ -502,6 +502,31 @@ TEST(SharedData, As1StepLoadsEighteenNamedPartsWithPlausibleBounds) {
   EXPECT_TRUE(l.validation.interpenetrations.empty());  // flush contacts within tolerance
 }
 
+// S1's meshes: HEAD_BACK_05's tessellation folds through itself near MAINBODY_FRONT_06, which
+// a first-hit inside test took for a 3 mm interference (the exact solids do not meet), and
+// HEAD_FRONT_04 lies wholly inside HEAD_BACK_05 (their exact common is HEAD_FRONT_04 whole).
+TEST(SharedData, S1ReportsThePartInsideAnotherAndNoFoldedSurfaceInterference) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  const Loaded l = LoadAndValidate(shared / "step" / "trj3_s1-ct-214.stp");
+  const Assembly& a = l.assembly;
+  const int head_front = a.FindPart("HEAD_FRONT_04"), head_back = a.FindPart("HEAD_BACK_05");
+  const int body_front = a.FindPart("MAINBODY_FRONT_06");
+  ASSERT_GE(head_front, 0);
+  ASSERT_GE(head_back, 0);
+  ASSERT_GE(body_front, 0);
+  const auto find = [&](int x, int y) -> const Interpenetration* {
+    for (const Interpenetration& i : l.validation.interpenetrations) {
+      if (i.part_a == std::min(x, y) && i.part_b == std::max(x, y)) return &i;
+    }
+    return nullptr;
+  };
+  EXPECT_EQ(find(head_back, body_front), nullptr);
+  const Interpenetration* inside = find(head_front, head_back);
+  ASSERT_NE(inside, nullptr);
+  EXPECT_EQ(inside->inside, head_front);
+  EXPECT_EQ(l.diagnostics.CountOf("part-inside-part"), 1);
+}
+
 TEST(SharedData, AsapBeamPostsStandInsideTheBase) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   const Loaded l = LoadAndValidate(shared / "asap_beam");

@@ -87,5 +87,15 @@ TEST(RealCad, SpigotInBlindBoreLeavesUpOnly) {
   });
 }
 
+// Interference beyond the tolerance with no fit declared: stuck both ways in every direction
+// (up to deflection 0.2 mm, whose tolerance 0.4 mm stays under the 0.5 mm interference).
+TEST(RealCad, UndeclaredPressFitBlocksEveryDirection) {
+  testing::ScratchDir dir;
+  ExpectExactRelation(datasets::GeneratePressFit(dir.path()), {0.0, 0.01, 0.05, 0.1, 0.2},
+                      [](const Vec3&) {
+                        return std::pair{true, true};
+                      });
+}
+
 }  // namespace
 }  // namespace archimedes

@@ -130,6 +130,24 @@ TEST_F(EmbreeSceneTest, ClosestPointAndContainment) {
   EXPECT_FALSE(scene.Contains(Vec3(-5, -5, -5)));
 }
 
+// A closed surface that passes through itself (two overlapping boxes in one mesh, as real
+// CAD tessellations sometimes are): a point inside the big box whose rays first cross the
+// slab's faces from outside is still inside (winding 1), and a point in both has winding 2.
+TEST_F(EmbreeSceneTest, ContainmentCountsTheWindingOfSelfOverlappingSurfaces) {
+  TriangleMesh mesh = BoxMesh(Vec3::Zero(), Vec3(10, 10, 10));
+  const TriangleMesh slab = BoxMesh(Vec3(-1, -1, 7), Vec3(11, 11, 8));
+  const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+  mesh.vertices.insert(mesh.vertices.end(), slab.vertices.begin(), slab.vertices.end());
+  for (const Triangle& t : slab.triangles) mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  const kernels::TriangleScene scene(device_, mesh.vertices, mesh.triangles);
+  // Two of the three skew rays from here reach the slab (z = 7) before leaving the box.
+  EXPECT_TRUE(scene.Contains(Vec3(5, 5, 5)));
+  EXPECT_TRUE(scene.Contains(Vec3(5, 5, 7.5)));   // in both
+  EXPECT_TRUE(scene.Contains(Vec3(-0.5, 5, 7.5)));  // in the slab only
+  EXPECT_FALSE(scene.Contains(Vec3(5, 5, 12)));
+  EXPECT_FALSE(scene.Contains(Vec3(5, 5, -3)));  // below: its rays cross the box and the slab
+}
+
 TEST_F(EmbreeSceneTest, ClosestPointMatchesBruteForceOnACylinder) {
   const TriangleMesh cylinder = datasets::CylinderMesh(Vec3::Zero(), 1.0, 2.0, 24);
   const kernels::TriangleScene scene(device_, cylinder.vertices, cylinder.triangles);
@@ -221,6 +239,18 @@ TEST_F(EmbreeSceneTest, AContainedPartInterferes) {
   const auto result = kernels::MeasureInterference(so, si, request);
   EXPECT_TRUE(result.interferes);
   EXPECT_NEAR(result.max_depth, 1.0, 0.2);
+  EXPECT_TRUE(result.b_inside_a);
+  EXPECT_FALSE(result.a_inside_b);
+  // Flush with one face of the outer box, still wholly inside; poking out of it, not.
+  const TriangleMesh flush = BoxMesh(Vec3(1, 1, 1), Vec3(3, 2, 2));
+  const kernels::TriangleScene sf(device_, flush.vertices, flush.triangles);
+  EXPECT_TRUE(kernels::MeasureInterference(sf, so, request).a_inside_b);
+  const TriangleMesh poking = BoxMesh(Vec3(1, 1, 1), Vec3(3.5, 2, 2));
+  const kernels::TriangleScene sp(device_, poking.vertices, poking.triangles);
+  const auto poke = kernels::MeasureInterference(sp, so, request);
+  EXPECT_TRUE(poke.interferes);
+  EXPECT_FALSE(poke.a_inside_b);
+  EXPECT_FALSE(poke.b_inside_a);
 }
 
 }  // namespace

@@ -459,6 +459,35 @@ TEST(Puzzles, NoGroupOfPiecesLeavesTheRestByOneTranslation) {
   }
 }
 
+// Two solids already passing through each other cannot slide apart as if they did not: a pair
+// validation found interpenetrating is blocked both ways in every direction, here two boxes
+// whose geometry alone would let them part along +-x, +-y and +-z.
+TEST(Removability, InterpenetratingPairsBlockEveryDirection) {
+  Assembly a = MakeAssembly({MakePart("left", BoxMesh(Vec3::Zero(), Vec3::Ones())),
+                             MakePart("right", BoxMesh(Vec3(1, 0, 0), Vec3(2, 1, 1))),
+                             MakePart("apart", BoxMesh(Vec3(5, 0, 0), Vec3(6, 1, 1)))});
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  RemovabilityOptions options;
+  options.contact_tolerance = 1e-4;
+  const RemovabilityResult free_pair = ComputeRemovability(a, options, device, parallel);
+  options.interpenetrating = {{0, 1}};
+  const RemovabilityResult stuck = ComputeRemovability(a, options, device, parallel);
+  const int up = 4;  // +z: sliding along the shared face
+  ASSERT_TRUE(stuck.directions[up].isApprox(Vec3::UnitZ()));
+  EXPECT_FALSE(free_pair.blocking.Get(up, 0, 1));
+  for (int d = 0; d < stuck.blocking.directions(); ++d) {
+    EXPECT_TRUE(stuck.blocking.Get(d, 0, 1)) << stuck.directions[d].transpose();
+    EXPECT_TRUE(stuck.blocking.Get(d, 1, 0)) << stuck.directions[d].transpose();
+    // The rest of the relation is the geometry's.
+    for (int x : {0, 1}) {
+      EXPECT_EQ(stuck.blocking.Get(d, x, 2), free_pair.blocking.Get(d, x, 2));
+      EXPECT_EQ(stuck.blocking.Get(d, 2, x), free_pair.blocking.Get(d, 2, x));
+    }
+  }
+  EXPECT_EQ(stuck.liaisons, (std::vector<std::pair<int, int>>{{0, 1}}));
+}
+
 // ---- The raster against the Embree sweeps, on every pair and direction. ----
 
 struct Agreement {

@@ -64,7 +64,8 @@ class TriangleScene {
                        double max_distance = std::numeric_limits<double>::infinity()) const;
 
   // Inside test for closed, outward-oriented meshes: rays in three fixed skew directions vote
-  // by whether they first hit a triangle from behind.
+  // by their winding number (exits minus entries along the whole ray), so a surface that
+  // folds through itself still tells inside from outside.
   bool Contains(const Vec3& p) const;
 
   std::span<const Vec3> vertices() const { return vertices_; }
@@ -78,6 +79,7 @@ class TriangleScene {
   std::vector<Vec3> vertices_;       // double copies for exact distances and normals
   std::vector<Triangle> triangles_;
   std::vector<Vec3> normals_;
+  double hit_step_ = 0.0;  // how far past a hit the next one along a ray is looked for
 };
 
 }  // namespace archimedes::kernels

@@ -23,6 +23,9 @@ struct InterferenceResult {
   std::size_t samples = 0;      // samples tested
   std::size_t samples_inside = 0;
   Vec3 deepest_point = Vec3::Zero();
+  // One part lies wholly inside the other: no sample of its surface lies outside the other by
+  // more than twice the tolerance, and some lie deeper inside than the tolerance.
+  bool a_inside_b = false, b_inside_a = false;
 };
 
 // a and b must be scenes of closed, outward-oriented meshes in one frame.

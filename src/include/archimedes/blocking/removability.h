@@ -41,6 +41,10 @@ struct RemovabilityOptions {
   // that deviate from d by less than that sinks in by less than the tolerance over their size
   // (tessellated bores and fillets are faceted slightly askew).
   double tangent_slack = 1e-3;
+  // Pairs (a < b) that interpenetrate beyond the tolerance with no fit declared (validation
+  // finds them): two solids already passing through each other cannot slide apart, so each
+  // blocks the other in every direction.
+  std::vector<std::pair<int, int>> interpenetrating;
 };
 
 struct Contact {

@@ -33,6 +33,7 @@ struct Interpenetration {
   double max_depth = 0.0;        // run units
   double area = 0.0;             // surface area inside the other part, run units squared
   Vec3 deepest_point = Vec3::Zero();
+  int inside = -1;  // the part that lies wholly inside the other, or -1
 };
 
 struct ValidationReport {
