@@ -409,8 +409,14 @@ RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, do
     const float* bb = b.back[yb];
     for (int x = r.x0; x < r.x1; ++x) {
       const int xa = x - a.x0, xb = x - b.x0;
-      a_strong |= bb[xb] - af[xa] > tol;
-      b_strong |= ab[xa] - bf[xb] > tol;
+      if (!a_strong && bb[xb] - af[xa] > tol) {
+        a_strong = true;
+        result.a_witness = {x, y, af[xa], bb[xb] - af[xa]};
+      }
+      if (!b_strong && ab[xa] - bf[xb] > tol) {
+        b_strong = true;
+        result.b_witness = {x, y, bf[xb], ab[xa] - bf[xb]};
+      }
     }
   }
   // Pass 2, for a mover still undecided: the pixels where an exact sweep could hit. The lead

@@ -20,8 +20,8 @@ namespace {
 // points on one line parallel to the direction are nested (the one starting farthest back
 // covers the rest), so samples are binned on a grid across the direction and only the
 // farthest-back sample of each cell is cast.
-bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
-                   const Vec3& direction, const SweepRequest& request) {
+std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
+                                      const Vec3& direction, const SweepRequest& request) {
   Vec3 u, v;
   OrthonormalFrame(direction, u, v);
   const double cell = 0.5 * request.spacing;
@@ -176,16 +176,30 @@ bool AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
     if (candidate.from_small_triangle && surface.Closest(candidate.point, 0.9 * request.inset).found) {
       continue;
     }
-    if (obstacle.FirstHit(candidate.point, direction).hit) return true;
+    const RayHit hit = obstacle.FirstHit(candidate.point, direction);
+    if (!hit.hit) continue;
+    SweepHit out;
+    out.point = candidate.point + hit.distance * direction;
+    out.distance = hit.distance;
+    // How far the line runs inside the obstacle: to the next face it crosses.
+    const RayHit exit = obstacle.FirstHit(out.point, direction, obstacle.hit_step());
+    out.depth = exit.hit ? exit.distance : 0.0;
+    return out;
   }
-  return false;
+  return std::nullopt;
 }
 
 }  // namespace
 
+std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,
+                                      const SweepRequest& request) {
+  if (auto hit = AnySampleHits(a, b, request.direction, request)) return hit;
+  // b's sample moving back along -d meets a at `point`: the same encounter seen from b.
+  return AnySampleHits(b, a, -request.direction, request);
+}
+
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request) {
-  return AnySampleHits(a, b, request.direction, request) ||
-         AnySampleHits(b, a, -request.direction, request);
+  return FirstSweepHit(a, b, request).has_value();
 }
 
 bool RayBlocked(const TriangleScene& scene, const Vec3& point, const Vec3& direction,

@@ -37,8 +37,18 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
              s.score.score, s.score.cost, s.score.directions, s.score.freedom, s.score.free_parts);
   if (s.ranked.empty()) {
     if (!s.proof.empty()) fmt::print("  proof      {}\n", s.proof.front());
+    // Every stuck group on the console; the witnesses are in plan.txt.
+    const auto& groups = s.geometric.proof.groups;
+    if (groups.size() > 1) {
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        std::string names;
+        groups[g].parts.ForEach([&](int p) { names += (names.empty() ? "" : " ") + s.problem.names[p]; });
+        fmt::print("             group {}: {{{}}}\n", g + 1, names);
+      }
+    }
     if (s.proof.size() > 1) {
-      fmt::print("             (what blocks each part, direction by direction: {} lines in plan.txt)\n",
+      fmt::print("             (what blocks each part and where, direction by direction: {} lines in "
+                 "plan.txt)\n",
                  s.proof.size() - 1);
     }
     return;

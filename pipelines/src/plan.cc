@@ -4,6 +4,7 @@
 
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
 
@@ -90,6 +91,59 @@ std::string PlanFileText(const planning::SequenceResult& r) {
   return text;
 }
 
+// A point or normal as the proof prints it: 4 digits, rounding noise far below its largest
+// coordinate shown as 0.
+std::string Point(const Vec3& p) {
+  const double noise = 1e-9 * p.cwiseAbs().maxCoeff();
+  const auto c = [&](double v) { return std::abs(v) <= noise ? 0.0 : v; };
+  return fmt::format("({:.4g}, {:.4g}, {:.4g})", c(p.x()), c(p.y()), c(p.z()));
+}
+
+// The witnesses a proof of infeasibility gives for what it names, from the geometry. Entry
+// notes recompute one pair in one direction each, so a proof naming many stops giving them.
+planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityOptions& options,
+                                   const RemovabilityResult& result, const PartScenes& scenes) {
+  constexpr int kMaxEntryNotes = 500;
+  auto entries = std::make_shared<int>(0);
+  planning::BlockingNotes notes;
+  const std::string unit = assembly.units.name;
+  notes.pair = [&assembly, &options, unit](int a, int b) -> std::string {
+    for (const auto& i : options.interpenetrating) {
+      if ((i.part_a == a && i.part_b == b) || (i.part_a == b && i.part_b == a)) {
+        if (i.inside >= 0) {
+          return fmt::format(
+              "{} lies wholly inside {} (down to {:.4g} {} below its surface, near {}), so "
+              "each blocks the other in every direction",
+              assembly.parts[i.inside].name, assembly.parts[i.inside == a ? b : a].name, i.depth,
+              unit, Point(i.point));
+        }
+        return fmt::format(
+            "they interpenetrate by up to {:.4g} {} (deepest near {}) and no fit is declared, "
+            "so each blocks the other in every direction",
+            i.depth, unit, Point(i.point));
+      }
+    }
+    return {};
+  };
+  notes.entry = [&, unit, entries](int d, int a, int b) -> std::string {
+    if (++*entries > kMaxEntryNotes) return {};
+    const BlockingWitness w = ExplainBlocking(assembly, options, result, scenes, d, a, b);
+    switch (w.reason) {
+      case BlockingWitness::Reason::kDeclaredFit: return "the declared fit";
+      case BlockingWitness::Reason::kContact:
+        return fmt::format("contact at {}, normal {}", Point(w.point), Point(w.normal));
+      case BlockingWitness::Reason::kCollision:
+        if (w.depth <= 0) return "a collision further on";
+        return fmt::format("meets it at {}, {:.4g} {} deep", Point(w.point), w.depth, unit);
+      case BlockingWitness::Reason::kInterpenetration:
+        return fmt::format("interpenetration, {:.4g} {} deep", w.depth, unit);
+      case BlockingWitness::Reason::kNone: break;
+    }
+    return {};
+  };
+  return notes;
+}
+
 }  // namespace
 
 const char* ToolVersion() { return ARCHIMEDES_VERSION; }
@@ -114,7 +168,8 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   RemovabilityOptions removability = request.removability;
   removability.contact_tolerance = outcome.validation.contact_tolerance;
   for (const Interpenetration& i : outcome.validation.interpenetrations) {
-    removability.interpenetrating.emplace_back(i.part_a, i.part_b);
+    removability.interpenetrating.push_back(
+        {i.part_a, i.part_b, i.max_depth, i.deepest_point, i.inside});
   }
   outcome.removability = clock.Run("removability", [&] {
     return ComputeRemovability(outcome.assembly, removability, scenes, parallel);
@@ -147,7 +202,9 @@ PlanOutcome RunPlan(const PlanRequest& request) {
         }
       }
     }
-    return planning::PlanSequences(std::move(problem), request.sequences);
+    return planning::PlanSequences(std::move(problem), request.sequences,
+                                   ProofNotes(outcome.assembly, removability, outcome.removability,
+                                              scenes));
   });
   outcome.parameters_json = ParametersJson(request, outcome);
 

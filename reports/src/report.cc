@@ -171,8 +171,9 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   d["orientations"] = s.problem.workcell ? s.problem.orientations : 1;
   d["proof"] = s.proof;
   d["notes"] = s.notes;
-  d["stuck"] = Members(s.geometric.proof.stuck.words() ? s.geometric.proof.stuck
-                                                       : planning::PartSet(s.problem.words()));
+  json groups = json::array();  // each stuck group of the proof, shown in its own colour
+  for (const planning::StuckGroup& g : s.geometric.proof.groups) groups.push_back(Members(g.parts));
+  d["stuck_groups"] = std::move(groups);
   json ranked = json::array();
   for (const planning::Plan& plan : s.ranked) {
     json terms;

@@ -26,6 +26,13 @@
     var t = c.decimal.length <= 24 ? c.decimal : '~10^' + c.log10.toFixed(2);
     return c.exact ? t : '\u2265 ' + t + ' (lower bound: the ' + c.stopped_by + ' budget ran out)';
   }
+  // Stuck groups of a proof: red first, then colours far from it and from each other.
+  var groupColors = [0xd62828, 0x1d4ed8, 0x2a9d3f, 0xe09f00, 0x7b2cbf, 0x00a6a6, 0xd9480f, 0x5c677d];
+  function groupColor(i) {
+    if (i < groupColors.length) return new THREE.Color(groupColors[i]);
+    return new THREE.Color().setHSL((i * 0.618034) % 1, 0.75, 0.45);
+  }
+
   function color(i) {
     return new THREE.Color().setHSL((i * 0.618034) % 1, 0.55, 0.55);
   }
@@ -318,15 +325,15 @@
     time = Math.max(0, Math.min(steps, t));
     var k = Math.floor(time), frac = time - k;
     if (k >= steps) { k = steps; frac = 0; }
-    var stuck = {};
-    data.stuck.forEach(function (p) { stuck[p] = true; });
+    var groupOf = {};  // part -> its stuck group
+    data.stuck_groups.forEach(function (g, i) { g.forEach(function (p) { groupOf[p] = i; }); });
     partObjects.forEach(function (o, p) {
       if (!sequence) {
         o.holder.visible = true;
         o.holder.position.set(0, 0, 0);
-        var isStuck = stuck[p];
-        o.material.color.copy(isStuck ? new THREE.Color(0xd62828) : new THREE.Color(0xb8bec6));
-        o.material.opacity = isStuck || !data.stuck.length ? 1 : 0.25;
+        var g = groupOf[p];
+        o.material.color.copy(g !== undefined ? groupColor(g) : new THREE.Color(0xb8bec6));
+        o.material.opacity = g !== undefined || !data.stuck_groups.length ? 1 : 0.25;
         return;
       }
       o.material.color.copy(color(p));
@@ -359,7 +366,9 @@
       current.textContent = k < steps ? sequence.steps[k].text : 'assembled';
     } else {
       label.textContent = '';
-      current.textContent = data.stuck.length ? 'Stuck subassembly in red.' : '';
+      var n = data.stuck_groups.length;
+      current.textContent = n === 1 ? 'The stuck subassembly in red.'
+          : n > 1 ? n + ' stuck subassemblies, each in its own colour (the proof lists them in order: red, blue, green, ...).' : '';
     }
     render();
   }

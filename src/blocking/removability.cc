@@ -226,6 +226,66 @@ void BuildDirections(const Assembly& assembly, const RemovabilityOptions& option
   }
 }
 
+struct PairSettlement {
+  bool a_blocked = false, b_blocked = false, ambiguous = false;
+  BlockingWitness a_witness, b_witness;  // with a block, when asked for
+  bool a_by_raster = false;  // a's witness is a raster pixel's (the mover's point on its line)
+};
+
+BlockingWitness RasterWitnessAt(const kernels::RasterFrame& f, const kernels::RasterWitness& w) {
+  BlockingWitness out;
+  out.reason = BlockingWitness::Reason::kCollision;
+  out.point = (f.u_origin + (w.x + 0.5) * f.pixel) * f.u + (f.v_origin + (w.y + 0.5) * f.pixel) * f.v +
+              static_cast<double>(w.mover_depth) * f.direction;
+  out.depth = w.lead;
+  return out;
+}
+
+// One pair in one direction's frame: the raster's verdicts, the ambiguous ones settled by
+// Embree sweeps from their suspect pixels. Only the movers flagged are tested.
+PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthImage& ia,
+                          const kernels::DepthImage& ib, const kernels::TriangleScene& sa,
+                          const kernels::TriangleScene& sb, bool test_a, bool test_b, double tol,
+                          const kernels::SweepRequest& settling, bool witnesses) {
+  PairSettlement o;
+  // Footprints that at most touch (hulls overlapping less than the sweeps' inset, in every
+  // direction of the plane) cannot block: no raster, no rays.
+  if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * settling.inset) return o;
+  // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
+  // rounding) cannot make them hit.
+  const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
+  const bool a_open = test_a && r.a_moves == RasterVerdict::kAmbiguous;
+  const bool b_open = test_b && r.b_moves == RasterVerdict::kAmbiguous;
+  o.a_blocked = test_a && r.a_moves == RasterVerdict::kBlocked;
+  o.b_blocked = test_b && r.b_moves == RasterVerdict::kBlocked;
+  if (witnesses && o.a_blocked) {
+    o.a_witness = RasterWitnessAt(f, r.a_witness);
+    o.a_by_raster = true;
+  }
+  if (witnesses && o.b_blocked) o.b_witness = RasterWitnessAt(f, r.b_witness);
+  if (!a_open && !b_open) return o;
+  o.ambiguous = true;
+  // Sweep only from the suspect pixels, grown by one for samples on their edges.
+  const auto settle = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
+                          const cv::Mat1b& suspects, BlockingWitness& witness) {
+    kernels::SweepRequest sweep = settling;
+    sweep.direction = f.direction;
+    kernels::SweepRequest::Window window{f.u, f.v, f.u_origin, f.v_origin, f.pixel,
+                                         r.overlap.x0 - 1, r.overlap.y0 - 1, {}};
+    cv::Mat1b padded;
+    cv::copyMakeBorder(suspects, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+    cv::dilate(padded, window.mask, cv::Mat());
+    sweep.window = std::move(window);
+    if (!witnesses) return kernels::SweepBlocked(mover, fixed, sweep);
+    const std::optional<kernels::SweepHit> hit = kernels::FirstSweepHit(mover, fixed, sweep);
+    if (hit) witness = {BlockingWitness::Reason::kCollision, hit->point, Vec3::Zero(), hit->depth};
+    return hit.has_value();
+  };
+  if (a_open) o.a_blocked = settle(sa, sb, r.a_suspects, o.a_witness);
+  if (b_open) o.b_blocked = settle(sb, sa, r.b_suspects, o.b_witness);
+  return o;
+}
+
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
 // settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped,
 // and so is a mover the contacts already block (the relation is the union of both): only
@@ -310,37 +370,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     parallel.ParallelFor(tasks.size(), 16, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
         const Task& t = tasks[i];
-        const kernels::DepthImage& ia = images[static_cast<std::size_t>(t.k) * n + t.a];
-        const kernels::DepthImage& ib = images[static_cast<std::size_t>(t.k) * n + t.b];
-        Outcome& o = outcomes[i];
-        // Footprints that at most touch (hulls overlapping less than the sweeps' inset, in
-        // every direction of the plane) cannot block: no raster, no rays.
-        if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * settling.inset) continue;
-        // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a
-        // hair for rounding) cannot make them hit.
-        const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
-        const bool a_open = t.test_a && r.a_moves == RasterVerdict::kAmbiguous;
-        const bool b_open = t.test_b && r.b_moves == RasterVerdict::kAmbiguous;
-        o.a_blocked = t.test_a && r.a_moves == RasterVerdict::kBlocked;
-        o.b_blocked = t.test_b && r.b_moves == RasterVerdict::kBlocked;
-        if (!a_open && !b_open) continue;
-        o.ambiguous = true;
-        const kernels::RasterFrame& f = frames[t.k];
-        // Sweep only from the suspect pixels, grown by one for samples on their edges.
-        const auto settle = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
-                                const cv::Mat1b& suspects) {
-          kernels::SweepRequest sweep = settling;
-          sweep.direction = f.direction;
-          kernels::SweepRequest::Window window{f.u, f.v, f.u_origin, f.v_origin, pixel,
-                                               r.overlap.x0 - 1, r.overlap.y0 - 1, {}};
-          cv::Mat1b padded;
-          cv::copyMakeBorder(suspects, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-          cv::dilate(padded, window.mask, cv::Mat());
-          sweep.window = std::move(window);
-          return kernels::SweepBlocked(mover, fixed, sweep);
-        };
-        if (a_open) o.a_blocked = settle(*scenes[t.a], *scenes[t.b], r.a_suspects);
-        if (b_open) o.b_blocked = settle(*scenes[t.b], *scenes[t.a], r.b_suspects);
+        const PairSettlement o = SettlePair(frames[t.k], images[static_cast<std::size_t>(t.k) * n + t.a],
+                                            images[static_cast<std::size_t>(t.k) * n + t.b],
+                                            *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
+                                            settling, false);
+        outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous};
       }
     });
     result.stats.pair_tests += tasks.size();
@@ -360,18 +394,23 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   }
 }
 
+// How far a motion may press into a contact normal's cluster before it is blocked: sliding
+// along a facet of size L tilted by t into the other part sinks it by L t, and within the
+// tolerance that is tessellation, not a constraint.
+double ContactSlack(const RemovabilityOptions& options, const kernels::NormalCluster& cluster) {
+  const double tol = options.contact_tolerance;
+  const double size = std::sqrt(cluster.area);
+  return std::max(options.tangent_slack, tol / std::max(size, tol));
+}
+
 // Infinitesimal constraints of the contacts: a may move along d only if d.n <= slack for
 // every contact normal n pointing from a into b.
 void ApplyContactConstraints(const RemovabilityOptions& options, const FitRules& fits,
                              RemovabilityResult& result) {
   for (const Contact& c : result.contacts) {
     if (fits.count({c.part_a, c.part_b})) continue;
-    const double tol = options.contact_tolerance;
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
-      // Sliding along a facet of size L tilted by t into the other part sinks it by L t:
-      // within the tolerance, that is tessellation, not a constraint.
-      const double size = std::sqrt(cluster.area);
-      const double slack = std::max(options.tangent_slack, tol / std::max(size, tol));
+      const double slack = ContactSlack(options, cluster);
       for (int d = 0; d < result.blocking.directions(); ++d) {
         const double along = result.directions[d].dot(cluster.normal);
         if (along > slack) result.blocking.Set(d, c.part_a, c.part_b);
@@ -425,7 +464,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   result.blocking = BlockingRelation(static_cast<int>(result.directions.size()), n);
   ApplyContactConstraints(options, fits, result);
   // Set before the sweeps: a pair blocked both ways is not rendered.
-  for (const auto& [a, b] : options.interpenetrating) {
+  for (const auto& [a, b, depth, point, inside] : options.interpenetrating) {
     if (fits.count({a, b})) continue;
     for (int d = 0; d < result.blocking.directions(); ++d) {
       result.blocking.Set(d, a, b);
@@ -437,6 +476,58 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   SweepAllDirections(assembly, options, scenes, fits, parallel, result);
   ApplyFits(options, fits, result);
   return result;
+}
+
+BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOptions& options,
+                                const RemovabilityResult& result, const PartScenes& scenes,
+                                int d, int a, int b) {
+  using Reason = BlockingWitness::Reason;
+  BlockingWitness out;
+  if (!result.blocking.Get(d, a, b)) return out;
+  if (assembly.declarations.HasFit(a, b)) {
+    out.reason = Reason::kDeclaredFit;
+    return out;
+  }
+  for (const auto& i : options.interpenetrating) {
+    if ((i.part_a == a && i.part_b == b) || (i.part_a == b && i.part_b == a)) {
+      return BlockingWitness{Reason::kInterpenetration, i.point, Vec3::Zero(), i.depth};
+    }
+  }
+  const Vec3& direction = result.directions[d];
+  for (const Contact& c : result.contacts) {
+    if (!((c.part_a == a && c.part_b == b) || (c.part_a == b && c.part_b == a))) continue;
+    const double sign = c.part_a == a ? 1.0 : -1.0;  // normals point from part_a into part_b
+    for (const kernels::NormalCluster& cluster : c.patch.normals) {
+      if (sign * direction.dot(cluster.normal) > ContactSlack(options, cluster)) {
+        return BlockingWitness{Reason::kContact, c.patch.centroid, sign * cluster.normal, 0.0};
+      }
+    }
+  }
+  // A collision further on: the pair tested again as the stage tests it.
+  const double tol = options.contact_tolerance;
+  const double pixel = result.stats.pixel > 0 ? result.stats.pixel : RasterPixel(assembly, options);
+  const kernels::RasterFrame frame = kernels::MakeRasterFrame(direction, assembly.bounds(), pixel);
+  const int margin = RasterMargin(tol, pixel);
+  const auto render = [&](int p) {
+    return kernels::RenderDepth(frame, assembly.parts[p].mesh.vertices, assembly.parts[p].mesh.triangles,
+                                margin);
+  };
+  const PairSettlement settled = SettlePair(frame, render(a), render(b), *scenes[a], *scenes[b],
+                                            true, false, tol, SettlingSweep(tol, pixel), true);
+  out = settled.a_witness;
+  out.reason = Reason::kCollision;
+  if (settled.a_by_raster) {
+    // From the mover's point on the pixel's line, where it meets the obstacle and how deep the
+    // line runs in it (the pixel's lead when the ray misses: the robust depths come from its
+    // neighbourhood).
+    const kernels::RayHit hit = scenes[b]->FirstHit(out.point, direction);
+    if (hit.hit) {
+      out.point += hit.distance * direction;
+      const kernels::RayHit exit = scenes[b]->FirstHit(out.point, direction, scenes[b]->hit_step());
+      out.depth = exit.hit ? exit.distance : out.depth;
+    }
+  }
+  return out;
 }
 
 }  // namespace archimedes

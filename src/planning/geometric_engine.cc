@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <unordered_set>
 
 namespace archimedes::planning {
@@ -23,13 +25,11 @@ class Decomposer {
     if (failed_.count(set) || OutOfBudget()) return -1;
     // Single parts first, so the plan stays linear where it can.
     int found = -1;
-    bool any_split = false;
     set.ForEach([&](int part) {
       if (found >= 0 || stop_branch_) return;
       const PartSet rest = set.Without(part);
       const int d = oracle_.FirstFreeDirection(part, rest);
       if (d < 0) return;
-      any_split = true;
       if (connected_ && !oracle_.Connected(rest)) return;
       const int rest_node = Decompose(rest);
       if (rest_node < 0) {
@@ -51,7 +51,6 @@ class Decomposer {
       if (found >= 0 || stop_branch_) break;
       oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
         if (moving.Count() == 1) return true;  // tried above
-        any_split = true;
         const PartSet rest = set.Minus(moving);
         if (connected_ && (!oracle_.Connected(moving) || !oracle_.Connected(rest))) return true;
         const int a = Decompose(moving);
@@ -72,7 +71,6 @@ class Decomposer {
       return Fail(set);
     }
     if (found >= 0) return found;
-    if (!any_split && stuck_.Empty()) stuck_ = set;
     return Fail(set);
   }
 
@@ -80,7 +78,6 @@ class Decomposer {
     tree_.root = root;
     return std::move(tree_);
   }
-  const PartSet& stuck() const { return stuck_; }
   bool exhausted() const { return exhausted_; }
 
  private:
@@ -112,23 +109,55 @@ class Decomposer {
   std::chrono::steady_clock::time_point start_;
   AssemblyTree tree_;
   std::unordered_set<PartSet, PartSetHash> failed_;
-  PartSet stuck_;
   bool stop_branch_ = false;
   bool exhausted_ = false;
 };
 
-void FillBlockers(const SeparationOracle& oracle, InfeasibilityProof& proof) {
-  const SequenceProblem& p = oracle.problem();
+std::vector<Blocker> BlockersWithin(const SequenceProblem& p, const PartSet& group) {
+  std::vector<Blocker> blockers;
   for (int d = 0; d < p.blocking.directions(); ++d) {
-    proof.stuck.ForEach([&](int a) {
+    group.ForEach([&](int a) {
       PartSet by = PartSet::FromWords(p.blocking.Row(d, a));
-      by &= proof.stuck;
-      if (!by.Empty()) proof.blockers.push_back(Blocker{d, a, std::move(by)});
+      by &= group;
+      if (!by.Empty()) blockers.push_back(Blocker{d, a, std::move(by)});
     });
   }
+  return blockers;
 }
 
 }  // namespace
+
+std::vector<StuckGroup> StuckGroups(const SeparationOracle& oracle) {
+  const SequenceProblem& p = oracle.problem();
+  std::vector<PartSet> pending = {p.AllParts()}, stuck;
+  while (!pending.empty()) {
+    const PartSet set = std::move(pending.back());
+    pending.pop_back();
+    if (set.Count() < 2) continue;
+    std::optional<PartSet> side;
+    for (int d : oracle.DistinctSplitDirections(set)) {
+      oracle.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
+        side = moving;
+        return false;
+      });
+      if (side) break;
+    }
+    if (!side) {
+      stuck.push_back(set);
+      continue;
+    }
+    pending.push_back(set.Minus(*side));
+    pending.push_back(std::move(*side));
+  }
+  std::sort(stuck.begin(), stuck.end(),
+            [](const PartSet& x, const PartSet& y) { return x.First() < y.First(); });
+  std::vector<StuckGroup> groups;
+  for (PartSet& g : stuck) {
+    std::vector<Blocker> blockers = BlockersWithin(p, g);
+    groups.push_back(StuckGroup{std::move(g), std::move(blockers)});
+  }
+  return groups;
+}
 
 bool AssemblyTree::Linear() const {
   for (const TreeNode& n : nodes) {
@@ -159,8 +188,7 @@ GeometricResult FindAssemblyTree(const SeparationOracle& oracle, bool connected,
     result.proof.connectivity_only = true;
     return result;
   }
-  result.proof.stuck = free_search.stuck();
-  FillBlockers(oracle, result.proof);
+  result.proof.groups = StuckGroups(oracle);
   return result;
 }
 
@@ -248,7 +276,8 @@ Plan TreeToPlan(const SeparationOracle& oracle, const AssemblyTree& tree) {
 }
 
 std::vector<std::string> DescribeProof(const SequenceProblem& problem,
-                                       const InfeasibilityProof& proof) {
+                                       const InfeasibilityProof& proof,
+                                       const BlockingNotes& notes) {
   std::vector<std::string> lines;
   if (proof.connectivity_only) {
     lines.push_back(
@@ -256,31 +285,65 @@ std::vector<std::string> DescribeProof(const SequenceProblem& problem,
         "without that rule (--no-connected)");
     return lines;
   }
-  if (proof.stuck.Empty()) return lines;
-  std::string names;
-  proof.stuck.ForEach([&](int p) { names += (names.empty() ? "" : " ") + problem.names[p]; });
-  lines.push_back(fmt::format(
-      "no assembly plan exists: the subassembly {{{}}} cannot be separated into two groups by "
-      "one translation along any of the {} directions",
-      names, problem.directions.size()));
-  int current = -1;
-  std::string line;
-  auto flush = [&] {
-    if (!line.empty()) lines.push_back(line);
-    line.clear();
+  if (proof.groups.empty()) return lines;
+  const auto names_of = [&](const PartSet& set, const char* separator) {
+    std::string names;
+    set.ForEach([&](int p) { names += (names.empty() ? "" : separator) + problem.names[p]; });
+    return names;
   };
-  for (const Blocker& b : proof.blockers) {
-    if (b.direction != current) {
-      flush();
-      const Vec3& d = problem.directions[b.direction];
-      line = fmt::format("along ({:.4g}, {:.4g}, {:.4g}):", d.x() + 0.0, d.y() + 0.0, d.z() + 0.0);
-      current = b.direction;
+  const std::size_t count = proof.groups.size();
+  lines.push_back(fmt::format(
+      "no assembly plan exists: {} cannot be separated into two groups by one translation "
+      "along any of the {} directions",
+      count == 1 ? fmt::format("the subassembly {{{}}}", names_of(proof.groups[0].parts, " "))
+                 : fmt::format("{} subassemblies", count),
+      problem.directions.size()));
+  for (std::size_t g = 0; g < count; ++g) {
+    const StuckGroup& group = proof.groups[g];
+    if (count > 1) lines.push_back(fmt::format("group {}: {{{}}}", g + 1, names_of(group.parts, " ")));
+    // Pairs blocked in every direction whatever the motion: said once, left out below.
+    std::vector<std::pair<int, int>> whole_pairs;
+    if (notes.pair) {
+      group.parts.ForEach([&](int a) {
+        group.parts.ForEach([&](int b) {
+          if (a >= b) return;
+          const std::string note = notes.pair(a, b);
+          if (note.empty()) return;
+          whole_pairs.emplace_back(a, b);
+          lines.push_back(fmt::format("{} and {}: {}", problem.names[a], problem.names[b], note));
+        });
+      });
     }
-    std::string by;
-    b.by.ForEach([&](int p) { by += (by.empty() ? "" : ",") + problem.names[p]; });
-    line += fmt::format(" {} by {};", problem.names[b.part], by);
+    const auto whole = [&](int a, int b) {
+      return std::find(whole_pairs.begin(), whole_pairs.end(),
+                       std::pair{std::min(a, b), std::max(a, b)}) != whole_pairs.end();
+    };
+    int current = -1;
+    std::string line;
+    auto flush = [&] {
+      if (!line.empty()) lines.push_back(line);
+      line.clear();
+    };
+    for (const Blocker& b : group.blockers) {
+      std::string by;
+      std::string note;
+      b.by.ForEach([&](int p) {
+        if (whole(b.part, p)) return;
+        by += (by.empty() ? "" : ",") + problem.names[p];
+        // One witness per part and direction: its first blocker's.
+        if (note.empty() && notes.entry) note = notes.entry(b.direction, b.part, p);
+      });
+      if (by.empty()) continue;
+      if (b.direction != current) {
+        flush();
+        const Vec3& d = problem.directions[b.direction];
+        line = fmt::format("along ({:.4g}, {:.4g}, {:.4g}):", d.x() + 0.0, d.y() + 0.0, d.z() + 0.0);
+        current = b.direction;
+      }
+      line += fmt::format(" {} by {}{};", problem.names[b.part], by, note.empty() ? "" : " (" + note + ")");
+    }
+    flush();
   }
-  flush();
   return lines;
 }
 

@@ -62,7 +62,8 @@ SequenceProblem BuildSequenceProblem(const Assembly& assembly,
   return p;
 }
 
-SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& options) {
+SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& options,
+                             const BlockingNotes& notes) {
   SequenceResult result;
   result.problem = std::move(problem);
   const SequenceProblem& p = result.problem;
@@ -108,7 +109,7 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   if (!result.ranked.empty()) {
     result.plan_text = FormatPlan(p, result.ranked.front());
   } else {
-    result.proof = DescribeProof(p, result.geometric.proof);
+    result.proof = DescribeProof(p, result.geometric.proof, notes);
     if (result.geometric.exhausted) {
       result.proof.insert(result.proof.begin(),
                           "the search budget ran out before a plan or a proof was found");

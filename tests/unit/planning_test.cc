@@ -7,9 +7,12 @@
 #include <limits>
 
 #include <algorithm>
+#include <bit>
 #include <functional>
 #include <numeric>
 #include <random>
+
+#include <fmt/format.h>
 
 #include "archimedes/core/error.h"
 #include "archimedes/planning/enumeration.h"
@@ -369,14 +372,110 @@ TEST(GeometricEngine, ProofNamesTheStuckSetAndItsBlockers) {
   const SeparationOracle oracle(p);
   const GeometricResult g = FindAssemblyTree(oracle, true, SearchBudget{});
   ASSERT_FALSE(g.feasible);
-  EXPECT_EQ(g.proof.stuck.Members(), (std::vector<int>{0, 1}));
-  ASSERT_EQ(g.proof.blockers.size(), 4u);
+  ASSERT_EQ(g.proof.groups.size(), 1u);
+  EXPECT_EQ(g.proof.groups[0].parts.Members(), (std::vector<int>{0, 1}));
+  ASSERT_EQ(g.proof.groups[0].blockers.size(), 4u);
   const std::vector<std::string> lines = DescribeProof(p, g.proof);
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0],
             "no assembly plan exists: the subassembly {p0 p1} cannot be separated into two "
             "groups by one translation along any of the 2 directions");
   EXPECT_EQ(lines[1], "along (0, 0, 1): p0 by p1; p1 by p0;");
+}
+
+// Two stuck groups in one product: the proof names both, each with its blockers and the
+// notes the pipeline gives (a pair note replaces that pair's entries).
+TEST(GeometricEngine, ProofNamesEveryStuckGroupWithItsWitnesses) {
+  SequenceProblem p = EmptyProblem(5, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  const auto lock = [&](int a, int b) {  // a and b lock each other both ways
+    for (int d = 0; d < 2; ++d) {
+      p.blocking.Set(d, a, b);
+      p.blocking.Set(d, b, a);
+    }
+  };
+  lock(0, 1);
+  lock(3, 4);
+  p.blocking.Set(0, 2, 3);  // p2 leaves p3 along -z only
+  p.blocking.Set(1, 3, 2);
+  const SeparationOracle oracle(p);
+  const GeometricResult g = FindAssemblyTree(oracle, false, SearchBudget{});
+  ASSERT_FALSE(g.feasible);
+  ASSERT_EQ(g.proof.groups.size(), 2u);
+  EXPECT_EQ(g.proof.groups[0].parts.Members(), (std::vector<int>{0, 1}));
+  EXPECT_EQ(g.proof.groups[1].parts.Members(), (std::vector<int>{3, 4}));
+  BlockingNotes notes;
+  notes.pair = [](int a, int b) { return a == 3 && b == 4 ? std::string("interpenetrate") : std::string(); };
+  notes.entry = [](int d, int a, int b) { return fmt::format("d{} a{} b{}", d, a, b); };
+  const std::vector<std::string> lines = DescribeProof(p, g.proof, notes);
+  EXPECT_EQ(lines, (std::vector<std::string>{
+                       "no assembly plan exists: 2 subassemblies cannot be separated into two "
+                       "groups by one translation along any of the 2 directions",
+                       "group 1: {p0 p1}",
+                       "along (0, 0, 1): p0 by p1 (d0 a0 b1); p1 by p0 (d0 a1 b0);",
+                       "along (0, 0, -1): p0 by p1 (d1 a0 b1); p1 by p0 (d1 a1 b0);",
+                       "group 2: {p3 p4}",
+                       "p3 and p4: interpenetrate"}));
+}
+
+// The stuck groups against brute force: every subset that no split of it separates, kept when
+// no larger such subset holds it.
+TEST(GeometricEngine, StuckGroupsAreTheMaximalUnsplittableSetsOfBruteForce) {
+  std::mt19937 rng(31);
+  int with_one = 0, with_several = 0;  // the trials cover one group and several
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 2 + trial % 7;
+    // Parts in clusters, dense within and sparse across, so several groups can stick.
+    SequenceProblem p = RandomProblem(rng, n, 0.0);
+    std::uniform_int_distribution<int> cluster_of(0, 2);
+    std::vector<int> cluster(n);
+    for (int& c : cluster) c = cluster_of(rng);
+    for (int d = 0; d < 6; d += 2) {
+      for (int a = 0; a < n; ++a) {
+        for (int b = 0; b < n; ++b) {
+          std::bernoulli_distribution blocked(cluster[a] == cluster[b] ? 0.75 : 0.08);
+          if (a != b && blocked(rng)) {
+            p.blocking.Set(d, a, b);
+            p.blocking.Set(d + 1, b, a);
+          }
+        }
+      }
+    }
+    const SeparationOracle oracle(p);
+    const auto unsplittable = [&](unsigned set) {
+      for (unsigned moving = (set - 1) & set; moving; moving = (moving - 1) & set) {
+        std::vector<int> m, r;
+        for (int i = 0; i < n; ++i) {
+          if (moving >> i & 1) m.push_back(i);
+          else if (set >> i & 1) r.push_back(i);
+        }
+        for (int d = 0; d < 6; ++d) {
+          if (BruteLeaves(p, m, r, d)) return false;
+        }
+      }
+      return true;
+    };
+    std::vector<unsigned> all;
+    for (unsigned set = 1; set < (1u << n); ++set) {
+      if (std::popcount(set) >= 2 && unsplittable(set)) all.push_back(set);
+    }
+    std::vector<std::vector<int>> maximal;
+    for (unsigned s : all) {
+      if (std::any_of(all.begin(), all.end(), [&](unsigned t) { return t != s && (t & s) == s; })) continue;
+      std::vector<int> members;
+      for (int i = 0; i < n; ++i) {
+        if (s >> i & 1) members.push_back(i);
+      }
+      maximal.push_back(members);
+    }
+    std::sort(maximal.begin(), maximal.end());
+    std::vector<std::vector<int>> found;
+    for (const StuckGroup& g : StuckGroups(oracle)) found.push_back(g.parts.Members());
+    EXPECT_EQ(found, maximal) << "trial " << trial;
+    with_one += found.size() == 1;
+    with_several += found.size() > 1;
+  }
+  EXPECT_GT(with_one, 10);
+  EXPECT_GT(with_several, 10);
 }
 
 TEST(GeometricEngine, ConnectivityAloneCanForbidEveryPlan) {

@@ -471,7 +471,7 @@ TEST(Removability, InterpenetratingPairsBlockEveryDirection) {
   RemovabilityOptions options;
   options.contact_tolerance = 1e-4;
   const RemovabilityResult free_pair = ComputeRemovability(a, options, device, parallel);
-  options.interpenetrating = {{0, 1}};
+  options.interpenetrating = {{0, 1, 0.1, Vec3(1, 0.5, 0.5), -1}};
   const RemovabilityResult stuck = ComputeRemovability(a, options, device, parallel);
   const int up = 4;  // +z: sliding along the shared face
   ASSERT_TRUE(stuck.directions[up].isApprox(Vec3::UnitZ()));

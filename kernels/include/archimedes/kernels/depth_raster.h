@@ -64,9 +64,17 @@ struct PixelRect {
 PixelRect FootprintRect(const RasterFrame& frame, std::span<const Vec3> vertices,
                         std::span<const Triangle> triangles);
 
+// Where a decisive block was seen: the pixel (frame coordinates), the mover's robust front
+// depth there and how far beyond it the obstacle reaches (the lead).
+struct RasterWitness {
+  int x = 0, y = 0;
+  float mover_depth = 0, lead = 0;
+};
+
 struct RasterPairResult {
   RasterVerdict a_moves = RasterVerdict::kFree;  // a moving along +d, b fixed
   RasterVerdict b_moves = RasterVerdict::kFree;  // b moving along +d, a fixed
+  RasterWitness a_witness, b_witness;  // set with a kBlocked verdict
   PixelRect overlap;  // the rectangle where both footprints lie
   // Over `overlap`: the pixels where an exact sweep of a (of b) could find a hit. A sweep
   // restricted to them decides an ambiguous verdict.

@@ -72,6 +72,9 @@ class TriangleScene {
   std::span<const Triangle> triangles() const { return triangles_; }
   // Unit outward normals by triangle (zero for a degenerate one).
   std::span<const Vec3> normals() const { return normals_; }
+  // How far past a hit to look for the next one along the ray (some float ulps of the
+  // coordinates: Embree works in float).
+  double hit_step() const { return hit_step_; }
 
  private:
   void Release();

@@ -28,6 +28,19 @@ struct SweepRequest {
   std::optional<Window> window;
 };
 
+// Where a sweep found a moving part meeting the fixed one: the point on the fixed part's
+// surface that the mover's sample reaches, how far the mover travels to get there, and how
+// deep the line then runs inside the fixed part.
+struct SweepHit {
+  Vec3 point = Vec3::Zero();
+  double distance = 0.0, depth = 0.0;
+};
+
+// The first hit of a moving along request.direction against b (b's samples moving the other
+// way against a count too), or none.
+std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,
+                                      const SweepRequest& request);
+
 // True iff a moving along request.direction hits b.
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request);
 

@@ -41,10 +41,16 @@ struct RemovabilityOptions {
   // that deviate from d by less than that sinks in by less than the tolerance over their size
   // (tessellated bores and fillets are faceted slightly askew).
   double tangent_slack = 1e-3;
-  // Pairs (a < b) that interpenetrate beyond the tolerance with no fit declared (validation
-  // finds them): two solids already passing through each other cannot slide apart, so each
-  // blocks the other in every direction.
-  std::vector<std::pair<int, int>> interpenetrating;
+  // Pairs that interpenetrate beyond the tolerance with no fit declared (validation finds
+  // them): two solids already passing through each other cannot slide apart, so each blocks
+  // the other in every direction.
+  struct Interpenetrating {
+    int part_a = -1, part_b = -1;
+    double depth = 0.0;            // run units
+    Vec3 point = Vec3::Zero();     // the deepest point found
+    int inside = -1;               // the part lying wholly inside the other, or -1
+  };
+  std::vector<Interpenetrating> interpenetrating;
 };
 
 struct Contact {
@@ -73,6 +79,25 @@ struct RemovabilityResult {
   BlockingRelation blocking;
   RemovabilityStats stats;
 };
+
+// Why an entry of the relation is set, with where it shows.
+struct BlockingWitness {
+  enum class Reason : unsigned char { kNone, kDeclaredFit, kInterpenetration, kContact, kCollision };
+  Reason reason = Reason::kNone;
+  // Contact: the patch's centroid; collision: where the mover meets the obstacle on its way;
+  // interpenetration: the deepest point found.
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::Zero();  // contact: the normal the motion would press into (mover to obstacle)
+  // Collision: how far the obstacle reaches along the motion from that point; interpenetration:
+  // how deep the parts overlap.
+  double depth = 0.0;
+};
+
+// The witness of blocking[d][a][b] (reason kNone when it is not set): recomputed for this one
+// entry as the stage decided it, for the proofs. `result` is ComputeRemovability's.
+BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOptions& options,
+                                const RemovabilityResult& result, const PartScenes& scenes,
+                                int d, int a, int b);
 
 // The raster pixel side for an assembly, and the erosion margin in pixels.
 double RasterPixel(const Assembly& assembly, const RemovabilityOptions& options);

@@ -39,6 +39,8 @@ struct SequenceResult {
 SequenceProblem BuildSequenceProblem(const Assembly& assembly, const RemovabilityResult& removability,
                                      const std::vector<ToolAccess>& access);
 
-SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& options);
+// `notes` explain the entries a proof of infeasibility names (BlockingNotes).
+SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& options,
+                             const BlockingNotes& notes = {});
 
 }  // namespace archimedes::planning
