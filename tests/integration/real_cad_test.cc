@@ -97,5 +97,22 @@ TEST(RealCad, UndeclaredPressFitBlocksEveryDirection) {
                       });
 }
 
+// The proof names the pair and why: an interference with no fit declared.
+TEST(RealCad, UndeclaredPressFitProofSaysWhy) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePressFit(dir.path());
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  ASSERT_FALSE(outcome.sequences.feasible);
+  const std::string text = testing::ReadFile(outcome.plan_path);
+  EXPECT_NE(text.find("# no assembly plan exists: the subassembly {pin_01 block_02}"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("# pin_01 and block_02: they interpenetrate by up to 0.5"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("and no fit is declared, so each blocks the other in every direction"),
+            std::string::npos)
+      << text;
+}
+
 }  // namespace
 }  // namespace archimedes

@@ -488,6 +488,40 @@ TEST(Removability, InterpenetratingPairsBlockEveryDirection) {
   EXPECT_EQ(stuck.liaisons, (std::vector<std::pair<int, int>>{{0, 1}}));
 }
 
+// The witness of an entry: where the mover meets the obstacle and how deep it runs there (a
+// box under a slab it would hit rising), the contact normal a motion presses into, or the
+// interference the stage was told of.
+TEST(Removability, WitnessesSayWhereAndHowDeep) {
+  Assembly a = MakeAssembly({MakePart("box", BoxMesh(Vec3::Zero(), Vec3::Ones())),
+                             MakePart("slab", BoxMesh(Vec3(0.25, 0.25, 3), Vec3(2, 2, 3.5))),
+                             MakePart("floor", BoxMesh(Vec3(-1, -1, -1), Vec3(2, 2, 0)))});
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  RemovabilityOptions options;
+  options.contact_tolerance = 1e-4;
+  options.interpenetrating = {{1, 2, 0.2, Vec3(1, 1, 1), -1}};  // as if validation said so
+  const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
+  const RemovabilityResult r = ComputeRemovability(a, options, scenes, parallel);
+  const int up = 4, down = 5;
+  ASSERT_TRUE(r.directions[up].isApprox(Vec3::UnitZ()));
+  ASSERT_TRUE(r.directions[down].isApprox(-Vec3::UnitZ()));
+  using Reason = BlockingWitness::Reason;
+  const BlockingWitness hit = ExplainBlocking(a, options, r, scenes, up, 0, 1);
+  EXPECT_EQ(hit.reason, Reason::kCollision);
+  EXPECT_NEAR(hit.point.z(), 3.0, 1e-6);  // on the slab's underside
+  EXPECT_GE(hit.point.x(), 0.25);         // where both are
+  EXPECT_LE(hit.point.x(), 1.0);
+  EXPECT_NEAR(hit.depth, 0.5, 1e-6);      // the slab's thickness
+  const BlockingWitness contact = ExplainBlocking(a, options, r, scenes, down, 0, 2);
+  EXPECT_EQ(contact.reason, Reason::kContact);
+  EXPECT_TRUE(contact.normal.isApprox(-Vec3::UnitZ(), 1e-6));
+  EXPECT_NEAR(contact.point.z(), 0.0, 1e-6);
+  const BlockingWitness stuck = ExplainBlocking(a, options, r, scenes, up, 2, 1);
+  EXPECT_EQ(stuck.reason, Reason::kInterpenetration);
+  EXPECT_EQ(stuck.depth, 0.2);
+  EXPECT_EQ(ExplainBlocking(a, options, r, scenes, up, 1, 0).reason, Reason::kNone);  // free
+}
+
 // ---- The raster against the Embree sweeps, on every pair and direction. ----
 
 struct Agreement {
