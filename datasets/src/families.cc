@@ -139,7 +139,8 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"shaft-bore", "a shaft through a bore of its radius (STEP, mm)"},
           {"spigot-bore", "a cap with a spigot in a blind bore of its radius (STEP, mm)"},
           {"press-fit", "a pin 0.5 mm over its hole's radius, no fit declared (STEP, mm)"},
-          {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"}};
+          {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"},
+          {"tiny-on-huge", "a 3 mm nut on a 20 m plate (STEP, mm)"}};
 }
 
 GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
@@ -156,6 +157,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "spigot-bore") return GenerateSpigotInBore(dir);
   if (name == "press-fit") return GeneratePressFit(dir);
   if (name == "sub-pixel") return GenerateSubPixelCollision(dir);
+  if (name == "tiny-on-huge") return GenerateTinyOnHuge(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

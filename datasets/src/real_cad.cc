@@ -144,4 +144,11 @@ GeneratedAssembly GenerateSubPixelCollision(const fs::path& dir) {
                 {"obstacle", Box(x0, y0, 98.8, x0 + 100, y0 + 100, 198.8)}});
 }
 
+GeneratedAssembly GenerateTinyOnHuge(const fs::path& dir) {
+  // A ring nut (3 mm across, 2 mm high) on a 20 m square plate 100 mm thick.
+  const TopoDS_Shape nut = Cut(CylinderMm(0, 0, 0, 1.5, 2), {CylinderMm(0, 0, -1, 0.8, 4)});
+  return Write(dir, "tiny_on_huge",
+               {{"plate", Box(-10000, -10000, -100, 10000, 10000, 0)}, {"nut", nut}});
+}
+
 }  // namespace archimedes::datasets

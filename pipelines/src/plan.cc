@@ -167,6 +167,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   });
   RemovabilityOptions removability = request.removability;
   removability.contact_tolerance = outcome.validation.contact_tolerance;
+  removability.part_tolerances = outcome.validation.part_tolerances;
   for (const Interpenetration& i : outcome.validation.interpenetrations) {
     removability.interpenetrating.push_back(
         {i.part_a, i.part_b, i.max_depth, i.deepest_point, i.inside});

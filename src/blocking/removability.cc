@@ -149,14 +149,14 @@ using FitRules = std::map<std::pair<int, int>, FitRule>;
 // Contacts of every pair whose bounds come within the tolerance; the liaison graph gets the
 // pairs with contacts.
 void FindAllContacts(const std::vector<std::pair<int, int>>& near,
-                     const PartScenes& scenes, double tol,
+                     const PartScenes& scenes, const RemovabilityOptions& options,
                      ParallelContext& parallel, RemovabilityResult& result,
                      std::set<std::pair<int, int>>& liaisons) {
   std::vector<kernels::PairContacts> found(near.size());
-  kernels::ContactRequest request;
-  request.tolerance = tol;
   parallel.ParallelFor(near.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
+      kernels::ContactRequest request;
+      request.tolerance = options.PairTolerance(near[i].first, near[i].second);
       found[i] = kernels::FindContacts(*scenes[near[i].first], *scenes[near[i].second], request);
     }
   });
@@ -296,12 +296,9 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   const auto& parts = assembly.parts;
   const int n = static_cast<int>(parts.size());
   const int num_directions = static_cast<int>(result.directions.size());
-  const double tol = options.contact_tolerance;
   const Bounds scene = assembly.bounds();
   const double pixel = RasterPixel(assembly, options);
   result.stats.pixel = pixel;
-  const int margin = RasterMargin(tol, pixel);
-  const kernels::SweepRequest settling = SettlingSweep(tol, pixel);
   // a moving along -d against b is b moving along +d against a: of each direction and its
   // exact opposite only the first is swept, and the answers are mirrored.
   std::vector<int> swept, opposite(num_directions, -1);
@@ -357,7 +354,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       for (std::size_t r = begin; r < end; ++r) {
         const std::size_t i = renders[r];
         const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
-        images[i] = kernels::RenderDepth(frames[k], parts[p].mesh.vertices, parts[p].mesh.triangles, margin);
+        images[i] = kernels::RenderDepth(frames[k], parts[p].mesh.vertices, parts[p].mesh.triangles,
+                                         RasterMargin(options.PartTolerance(p), pixel));
       }
     });
     result.stats.renders += renders.size();
@@ -370,10 +368,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     parallel.ParallelFor(tasks.size(), 16, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
         const Task& t = tasks[i];
+        const double tol = options.PairTolerance(t.a, t.b);
         const PairSettlement o = SettlePair(frames[t.k], images[static_cast<std::size_t>(t.k) * n + t.a],
                                             images[static_cast<std::size_t>(t.k) * n + t.b],
                                             *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
-                                            settling, false);
+                                            SettlingSweep(tol, pixel), false);
         outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous};
       }
     });
@@ -397,8 +396,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
 // How far a motion may press into a contact normal's cluster before it is blocked: sliding
 // along a facet of size L tilted by t into the other part sinks it by L t, and within the
 // tolerance that is tessellation, not a constraint.
-double ContactSlack(const RemovabilityOptions& options, const kernels::NormalCluster& cluster) {
-  const double tol = options.contact_tolerance;
+double ContactSlack(const RemovabilityOptions& options, double tol,
+                    const kernels::NormalCluster& cluster) {
   const double size = std::sqrt(cluster.area);
   return std::max(options.tangent_slack, tol / std::max(size, tol));
 }
@@ -410,7 +409,7 @@ void ApplyContactConstraints(const RemovabilityOptions& options, const FitRules&
   for (const Contact& c : result.contacts) {
     if (fits.count({c.part_a, c.part_b})) continue;
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
-      const double slack = ContactSlack(options, cluster);
+      const double slack = ContactSlack(options, options.PairTolerance(c.part_a, c.part_b), cluster);
       for (int d = 0; d < result.blocking.directions(); ++d) {
         const double along = result.directions[d].dot(cluster.normal);
         if (along > slack) result.blocking.Set(d, c.part_a, c.part_b);
@@ -457,7 +456,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   const std::vector<std::pair<int, int>> near = NearPairs(parts, options.contact_tolerance);
   result.stats.contact_pairs = near.size();
   std::set<std::pair<int, int>> liaisons;
-  FindAllContacts(near, scenes, options.contact_tolerance, parallel, result, liaisons);
+  FindAllContacts(near, scenes, options, parallel, result, liaisons);
   result.stats.contacts_seconds = Since(start);
   const FitRules fits = DeclaredFits(assembly, near, liaisons);
   BuildDirections(assembly, options, result);
@@ -498,19 +497,19 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
     if (!((c.part_a == a && c.part_b == b) || (c.part_a == b && c.part_b == a))) continue;
     const double sign = c.part_a == a ? 1.0 : -1.0;  // normals point from part_a into part_b
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
-      if (sign * direction.dot(cluster.normal) > ContactSlack(options, cluster)) {
+      if (sign * direction.dot(cluster.normal) >
+          ContactSlack(options, options.PairTolerance(a, b), cluster)) {
         return BlockingWitness{Reason::kContact, c.patch.centroid, sign * cluster.normal, 0.0};
       }
     }
   }
   // A collision further on: the pair tested again as the stage tests it.
-  const double tol = options.contact_tolerance;
+  const double tol = options.PairTolerance(a, b);
   const double pixel = result.stats.pixel > 0 ? result.stats.pixel : RasterPixel(assembly, options);
   const kernels::RasterFrame frame = kernels::MakeRasterFrame(direction, assembly.bounds(), pixel);
-  const int margin = RasterMargin(tol, pixel);
   const auto render = [&](int p) {
     return kernels::RenderDepth(frame, assembly.parts[p].mesh.vertices, assembly.parts[p].mesh.triangles,
-                                margin);
+                                RasterMargin(options.PartTolerance(p), pixel));
   };
   const PairSettlement settled = SettlePair(frame, render(a), render(b), *scenes[a], *scenes[b],
                                             true, false, tol, SettlingSweep(tol, pixel), true);

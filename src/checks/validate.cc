@@ -107,6 +107,24 @@ double ContactTolerance(const Assembly& assembly, const ValidationOptions& optio
                   2.0 * assembly.tessellation_tolerance);
 }
 
+double PairTolerance(const std::vector<double>& part_tolerances, double model_tolerance, int a,
+                     int b) {
+  if (part_tolerances.empty()) return model_tolerance;
+  return std::min(part_tolerances[a], part_tolerances[b]);
+}
+
+std::vector<double> PartTolerances(const Assembly& assembly, double model_tolerance,
+                                   const ValidationOptions& options) {
+  std::vector<double> out;
+  for (const Part& p : assembly.parts) {
+    const double own = options.part_relative_tolerance * p.bounds.diagonal();
+    // Never below what the part's own tessellation needs (both faces of a curved contact may
+    // deviate by it).
+    out.push_back(std::min(model_tolerance, std::max(own, 2.0 * p.deflection)));
+  }
+  return out;
+}
+
 ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
                                   const kernels::EmbreeDevice& device, ParallelContext& parallel,
                                   Diagnostics& diagnostics, PartScenes* scenes) {
@@ -123,13 +141,26 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
   });
   for (const Diagnostics& d : per_part) diagnostics.Merge(d);
   report.contact_tolerance = ContactTolerance(assembly, options);
+  report.part_tolerances = PartTolerances(assembly, report.contact_tolerance, options);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (report.part_tolerances[i] >= report.contact_tolerance) continue;
+    const Part& part = assembly.parts[i];
+    diagnostics.Warn(
+        "small-part",
+        fmt::format("part '{}' ({}) is {:.4g} {} across, small against the model's contact "
+                    "tolerance {:.4g} {}: its contacts are judged at its own tolerance, {:.4g} {}",
+                    part.name, part.source, part.bounds.diagonal(), assembly.units.name,
+                    report.contact_tolerance, assembly.units.name, report.part_tolerances[i],
+                    assembly.units.name));
+  }
   if (scenes) *scenes = BuildPartScenes(assembly.parts, device, parallel);
   if (!options.check_interference) return report;
 
-  const double tol = report.contact_tolerance;
   std::vector<CandidatePair> pairs;
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t b = a + 1; b < n; ++b) {
+      const double tol = PairTolerance(report.part_tolerances, report.contact_tolerance,
+                                       static_cast<int>(a), static_cast<int>(b));
       const Bounds overlap = assembly.parts[a].bounds.Intersection(assembly.parts[b].bounds);
       if (overlap.empty() || (overlap.size().array() <= tol).any()) continue;
       if (assembly.declarations.HasFit(static_cast<int>(a), static_cast<int>(b))) continue;
@@ -145,11 +176,12 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     own = BuildPartScenes(assembly.parts, device, parallel, needed);
   }
   const PartScenes& built = scenes ? *scenes : own;
-  kernels::InterferenceRequest request;
-  request.tolerance = tol;
   std::vector<kernels::InterferenceResult> results(pairs.size());
   parallel.ParallelFor(pairs.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
+      kernels::InterferenceRequest request;
+      request.tolerance = PairTolerance(report.part_tolerances, report.contact_tolerance,
+                                        pairs[i].a, pairs[i].b);
       results[i] = kernels::MeasureInterference(*built[pairs[i].a], *built[pairs[i].b], request);
     }
   });

@@ -28,6 +28,7 @@ constexpr const char* kSupported =
 struct SourceGeometry {
   TriangleMesh mesh;
   Diagnostics diagnostics;
+  double deflection = 0.0;  // run units: the largest of its STEP solids'; 0 for a mesh
 };
 
 double MillimetresToRun(const Units& units, const std::string& file, const char* what) {
@@ -55,6 +56,7 @@ SourceGeometry LoadSourceGeometry(const fs::path& file, const Units& units,
     for (const StepLeaf& leaf : step.leaves) geometry.mesh.Append(leaf.mesh);
     Scale(geometry.mesh, factor);
     deflection_run = step.deflection_mm * factor;
+    geometry.deflection = deflection_run;
   } else if (IsMeshFile(file)) {
     geometry.mesh = ReadMeshFile(file, geometry.diagnostics);
     if (units.unitless_scale != 1.0) Scale(geometry.mesh, units.unitless_scale);
@@ -158,8 +160,10 @@ std::map<fs::path, SourceGeometry> LoadSources(const std::vector<fs::path>& file
 }
 
 Part MakePart(std::string name, std::string base, const fs::path& source, const Pose& pose,
-              const TriangleMesh& local_mesh) {
+              const SourceGeometry& geometry) {
+  const TriangleMesh& local_mesh = geometry.mesh;
   Part part;
+  part.deflection = geometry.deflection;
   part.name = std::move(name);
   part.base_name = std::move(base);
   part.source = DisplayPath(source);
@@ -185,7 +189,7 @@ Loaded LoadAsm(const fs::path& input, const std::optional<Declarations>& top_anf
     const std::string base = instance.source.stem().string();
     loaded.parts.push_back(MakePart(InstanceName(base, static_cast<int>(i) + 1), base,
                                     instance.source, instance.pose,
-                                    geometry.at(instance.source).mesh));
+                                    geometry.at(instance.source)));
   }
   for (std::size_t f = 0; f < tree.files.size(); ++f) {
     std::optional<Declarations> anf;
@@ -225,6 +229,7 @@ Loaded LoadStepAssembly(const fs::path& input, const std::optional<Declarations>
     part.mesh = std::move(leaf.mesh);  // already in the file (world) frame
     Scale(part.mesh, factor);
     part.bounds = part.mesh.bounds();
+    part.deflection = leaf.deflection_mm * factor;
     loaded.parts.push_back(std::move(part));
   }
   if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
@@ -269,7 +274,7 @@ Loaded LoadMeshDirectory(const fs::path& input, const std::optional<Declarations
   for (const fs::path& file : files) {
     diagnostics.Merge(geometry.at(file).diagnostics);
     const std::string stem = file.stem().string();
-    loaded.parts.push_back(MakePart(stem, stem, file, Pose::Identity(), geometry.at(file).mesh));
+    loaded.parts.push_back(MakePart(stem, stem, file, Pose::Identity(), geometry.at(file)));
   }
   if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
   return loaded;
@@ -322,7 +327,7 @@ Loaded LoadAsap(const fs::path& input, const std::optional<Declarations>& top_an
   auto geometry = LoadSources(files, units, tessellation, parallel, loaded.deflection);
   for (const Entry& e : entries) {
     diagnostics.Merge(geometry.at(e.file).diagnostics);
-    loaded.parts.push_back(MakePart(e.name, e.name, e.file, e.pose, geometry.at(e.file).mesh));
+    loaded.parts.push_back(MakePart(e.name, e.name, e.file, e.pose, geometry.at(e.file)));
   }
   if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
   return loaded;
@@ -385,7 +390,7 @@ LoadResult LoadAssembly(const LoadRequest& request, ParallelContext& parallel) {
       auto& source = geometry.begin()->second;
       result.diagnostics.Merge(source.diagnostics);
       const std::string stem = request.input.stem().string();
-      loaded.parts.push_back(MakePart(stem, stem, request.input, Pose::Identity(), source.mesh));
+      loaded.parts.push_back(MakePart(stem, stem, request.input, Pose::Identity(), source));
       if (top_anf) loaded.declarations.push_back({*top_anf, {0}, 1.0});
       break;
     }

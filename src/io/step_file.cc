@@ -82,7 +82,7 @@ std::string LabelKey(const TDF_Label& label) {
 
 // Tessellated faces of a shape in its own frame; reversed faces are flipped so every triangle
 // winds counter-clockwise seen from outside.
-TriangleMesh Tessellate(const TopoDS_Shape& shape, long long& untessellated_faces) {
+TriangleMesh TessellatedFaces(const TopoDS_Shape& shape, long long& untessellated_faces) {
   TriangleMesh mesh;
   for (TopExp_Explorer it(shape, TopAbs_FACE); it.More(); it.Next()) {
     const TopoDS_Face& face = TopoDS::Face(it.Current());
@@ -111,23 +111,31 @@ TriangleMesh Tessellate(const TopoDS_Shape& shape, long long& untessellated_face
   return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
 }
 
-struct Walker {
-  std::string file;
-  double deflection = 0;
-  double angular = 0.5;
-  std::map<std::string, TriangleMesh> prototype_meshes;  // by label entry
-  long long untessellated_faces = 0;
-  std::vector<StepLeaf> leaves;
+struct Prototype {
+  TriangleMesh mesh;
+  double deflection = 0.0;
+};
 
-  const TriangleMesh& PrototypeMesh(const TDF_Label& label) {
-    const std::string key = LabelKey(label);
-    auto it = prototype_meshes.find(key);
-    if (it != prototype_meshes.end()) return it->second;
-    TopoDS_Shape shape = XCAFDoc_ShapeTool::GetShape(label);
-    shape.Location(TopLoc_Location());  // mesh in the product's own frame
-    BRepMesh_IncrementalMesh mesher(shape, deflection, Standard_False, angular, Standard_True);
-    return prototype_meshes.emplace(key, Tessellate(shape, untessellated_faces)).first->second;
-  }
+Bounds BoxBounds(const Bnd_Box& box) {
+  Bounds b;
+  if (box.IsVoid()) return b;
+  double xmin, ymin, zmin, xmax, ymax, zmax;
+  box.Get(xmin, ymin, zmin, xmax, ymax, zmax);
+  b.Extend(Vec3(xmin, ymin, zmin));
+  b.Extend(Vec3(xmax, ymax, zmax));
+  return b;
+}
+
+// The leaves of the product structure first (names, placements, world boxes), then one mesh
+// per product definition at the deflection its instances allow.
+struct Walker {
+  struct Occurrence {
+    TDF_Label label;
+    std::string key;  // the label's entry: one prototype per product definition
+    Bounds world;     // the B-rep's box where this occurrence is
+  };
+  std::vector<StepLeaf> leaves;
+  std::vector<Occurrence> occurrences;  // one per leaf
 
   void Visit(const TDF_Label& label, const TopLoc_Location& location, const std::string& path) {
     if (XCAFDoc_ShapeTool::IsAssembly(label)) {
@@ -153,9 +161,56 @@ struct Walker {
     if (leaf.product.empty()) leaf.product = "part";
     leaf.path = path;
     leaf.pose = ToPose(full.Transformation());
-    leaf.mesh = PrototypeMesh(label);
-    leaf.mesh.Transform(leaf.pose);
+    Bnd_Box box;
+    BRepBndLib::Add(shape.Located(full), box);
+    occurrences.push_back({label, LabelKey(label), BoxBounds(box)});
     leaves.push_back(std::move(leaf));
+  }
+
+  // Each part's deflection: the file's, but never more than `part_relative` of the part's own
+  // diagonal nor of any part within `reach` of it (so a pair's meshes deviate by a fraction of
+  // its smaller part); a product definition meshed once, at the least of its instances'.
+  void Tessellate(double deflection, double part_relative, double angular, double reach,
+                  long long& untessellated_faces) {
+    const std::size_t n = occurrences.size();
+    std::vector<double> smallest(n);
+    for (std::size_t i = 0; i < n; ++i) smallest[i] = occurrences[i].world.diagonal();
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      return occurrences[x].world.min.x() < occurrences[y].world.min.x();
+    });
+    for (std::size_t i = 0; i < n; ++i) {
+      const Bounds& bi = occurrences[order[i]].world;
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const Bounds& bj = occurrences[order[j]].world;
+        if (bj.min.x() > bi.max.x() + reach) break;
+        if (!bi.Overlaps(bj, reach)) continue;
+        smallest[order[i]] = std::min(smallest[order[i]], bj.diagonal());
+        smallest[order[j]] = std::min(smallest[order[j]], bi.diagonal());
+      }
+    }
+    std::map<std::string, double> wanted;  // by prototype
+    for (std::size_t i = 0; i < n; ++i) {
+      const double own = smallest[i] > 0 ? std::min(deflection, part_relative * smallest[i]) : deflection;
+      auto [it, inserted] = wanted.try_emplace(occurrences[i].key, own);
+      if (!inserted) it->second = std::min(it->second, own);
+    }
+    std::map<std::string, Prototype> prototypes;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string& key = occurrences[i].key;
+      auto it = prototypes.find(key);
+      if (it == prototypes.end()) {
+        TopoDS_Shape shape = XCAFDoc_ShapeTool::GetShape(occurrences[i].label);
+        shape.Location(TopLoc_Location());  // mesh in the product's own frame
+        const double used = wanted.at(key);
+        BRepMesh_IncrementalMesh mesher(shape, used, Standard_False, angular, Standard_True);
+        it = prototypes.emplace(key, Prototype{TessellatedFaces(shape, untessellated_faces), used}).first;
+      }
+      leaves[i].mesh = it->second.mesh;
+      leaves[i].deflection_mm = it->second.deflection;
+      leaves[i].mesh.Transform(leaves[i].pose);
+    }
   }
 };
 
@@ -213,26 +268,31 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
     double xmin, ymin, zmin, xmax, ymax, zmax;
     box.Get(xmin, ymin, zmin, xmax, ymax, zmax);
     const double diagonal = Vec3(xmax - xmin, ymax - ymin, zmax - zmin).norm();
+    const double deflection = options.linear_deflection_mm > 0
+                                  ? options.linear_deflection_mm
+                                  : options.relative_deflection * diagonal;
     Walker walker;
-    walker.file = name;
-    walker.deflection = options.linear_deflection_mm > 0
-                            ? options.linear_deflection_mm
-                            : options.relative_deflection * diagonal;
-    walker.angular = options.angular_deflection;
-    content.deflection_mm = walker.deflection;
     for (int i = 1; i <= roots.Length(); ++i) {
       const TDF_Label& root = roots.Value(i);
       walker.Visit(root, TopLoc_Location(), LabelName(root));
     }
+    // Parts this close may touch: about the contact tolerance the run will use.
+    const double reach = 2 * deflection + 1e-4 * diagonal;
+    long long untessellated_faces = 0;
+    walker.Tessellate(deflection, options.part_relative_deflection, options.angular_deflection,
+                      reach, untessellated_faces);
     XCAFApp_Application::GetApplication()->Close(doc);
-    if (walker.untessellated_faces > 0) {
+    if (untessellated_faces > 0) {
       diagnostics.Warn("untessellated-faces",
                        fmt::format("{}: {} faces could not be tessellated and are missing from "
                                    "the meshes",
-                                   name, walker.untessellated_faces),
-                       walker.untessellated_faces);
+                                   name, untessellated_faces),
+                       untessellated_faces);
     }
     content.leaves = std::move(walker.leaves);
+    for (const StepLeaf& leaf : content.leaves) {
+      content.deflection_mm = std::max(content.deflection_mm, leaf.deflection_mm);
+    }
   } catch (const Standard_Failure& failure) {
     throw InputError(name, 0, fmt::format("OpenCASCADE failed reading the STEP file: {}",
                                           failure.GetMessageString()));

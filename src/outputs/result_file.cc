@@ -128,7 +128,9 @@ void ResultFileWriter::WriteParts(const Assembly& assembly) {
     std::vector<std::string> names, bases, sources;
     std::vector<double> transforms, bounds;
     std::vector<long long> triangles, vertices;
+    std::vector<double> deflections;
     for (const Part& part : assembly.parts) {
+      deflections.push_back(part.deflection);
       names.push_back(part.name);
       bases.push_back(part.base_name);
       sources.push_back(part.source);
@@ -147,6 +149,7 @@ void ResultFileWriter::WriteParts(const Assembly& assembly) {
     Array(group, "bounds", {n, 6}, bounds, H5::PredType::NATIVE_DOUBLE);
     Array(group, "triangles", {n}, triangles, H5::PredType::NATIVE_LLONG);
     Array(group, "vertices", {n}, vertices, H5::PredType::NATIVE_LLONG);
+    Array(group, "deflection", {n}, deflections, H5::PredType::NATIVE_DOUBLE);
   });
   // The declared tool operations, so that programs made from plan.txt can name the tools.
   Guarded(temporary_, "/declarations", [&] {
@@ -194,7 +197,12 @@ void ResultFileWriter::WriteValidation(const ValidationReport& report,
       depth.push_back(i.max_depth);
       area.push_back(i.area);
     }
+    Array(group, "part_tolerance", {report.part_tolerances.size()}, report.part_tolerances,
+          H5::PredType::NATIVE_DOUBLE);
+    std::vector<int> inside;
+    for (const Interpenetration& i : report.interpenetrations) inside.push_back(i.inside);
     const hsize_t m = report.interpenetrations.size();
+    Array(group, "interpenetration_inside", {m}, inside, H5::PredType::NATIVE_INT);
     Array(group, "interpenetration_pairs", {m, 2}, pairs, H5::PredType::NATIVE_INT);
     Array(group, "interpenetration_depth", {m}, depth, H5::PredType::NATIVE_DOUBLE);
     Array(group, "interpenetration_area", {m}, area, H5::PredType::NATIVE_DOUBLE);

@@ -409,12 +409,17 @@ TEST(StepAssembly, AnfUnitsConvertAndTheTessellationToleranceIsUsed) {
   const Assembly coarse = io::LoadAssembly(request, parallel).assembly;
   EXPECT_EQ(coarse.units.name, "mm");
   ExpectBounds(coarse.parts[0].bounds, Vec3(0, 0, 0), Vec3(200, 100, 10), 1e-6);
-  EXPECT_DOUBLE_EQ(coarse.tessellation_tolerance, 0.5);
+  // 0.5 mm is asked for, but no part's deflection exceeds 0.5% of its own diagonal or of a
+  // neighbour's: the pins (10 x 10 x 40 mm) cap their own and the plate's they stand in.
+  const double pin_cap = 0.005 * std::sqrt(10.0 * 10.0 + 10.0 * 10.0 + 40.0 * 40.0);
+  EXPECT_NEAR(coarse.tessellation_tolerance, pin_cap, 1e-6);
+  for (const Part& p : coarse.parts) EXPECT_NEAR(p.deflection, pin_cap, 1e-6) << p.name;
   EXPECT_EQ(coarse.declarations.fits.size(), 4u);
   request.tessellation.linear_deflection_mm = 0.01;
   request.tessellation.angular_deflection = 0.1;
   const Assembly fine = io::LoadAssembly(request, parallel).assembly;
   EXPECT_GT(fine.parts[1].mesh.triangles.size(), 2 * coarse.parts[1].mesh.triangles.size());
+  for (const Part& p : fine.parts) EXPECT_DOUBLE_EQ(p.deflection, 0.01) << p.name;
 }
 
 TEST(Validation, PinsInPlateInterfereOnlyWithoutDeclaredFits) {

@@ -60,8 +60,9 @@ double DegreesFrom(const Vec3& d, const Vec3& axis) {
   return std::acos(std::clamp(d.dot(axis), -1.0, 1.0)) * 180.0 / std::numbers::pi;
 }
 
-// Deflections from far finer than the default to coarser than it (mm).
-const std::vector<double> kDeflections = {0.0, 0.01, 0.05, 0.1, 0.2, 0.5};
+// Deflections from far finer than the default to far coarser (mm): a part's own is capped at
+// 0.5% of its diagonal and its neighbours', so the coarsest requests end at that cap.
+const std::vector<double> kDeflections = {0.0, 0.01, 0.05, 0.1, 0.2, 0.5, 2.0, 20.0};
 
 TEST(RealCad, ConeSleevesSeparateOnlyOnTheOpeningSide) {
   testing::ScratchDir dir;
@@ -95,6 +96,22 @@ TEST(RealCad, UndeclaredPressFitBlocksEveryDirection) {
                       [](const Vec3&) {
                         return std::pair{true, true};
                       });
+}
+
+// A 3 mm nut on a 20 m plate: the model's tolerance (2.8 mm at the default, far more when
+// coarser) would swallow it; its own keeps the contact, and a warning names it.
+TEST(RealCad, TinyPartOnAHugeOneKeepsItsContact) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateTinyOnHuge(dir.path());
+  ExpectExactRelation(generated, {0.0, 1.0, 50.0}, [](const Vec3& d) {
+    return std::pair{d.z() > 1e-9, d.z() < -1e-9};  // the plate rises into the nut; the nut sinks
+  });
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  EXPECT_EQ(outcome.diagnostics.CountOf("small-part"), 1);
+  ASSERT_EQ(outcome.validation.part_tolerances.size(), 2u);
+  EXPECT_EQ(outcome.validation.part_tolerances[0], outcome.validation.contact_tolerance);
+  EXPECT_LT(outcome.validation.part_tolerances[1], 0.01 * 4.7);  // 1% of the nut's diagonal
+  EXPECT_LE(outcome.assembly.parts[1].deflection, 0.005 * 4.7);
 }
 
 // The proof names the pair and why: an interference with no fit declared.

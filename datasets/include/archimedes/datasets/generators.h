@@ -76,6 +76,10 @@ GeneratedAssembly GeneratePressFit(const std::filesystem::path& dir);
 // that leads away from the obstacle.
 GeneratedAssembly GenerateSubPixelCollision(const std::filesystem::path& dir);
 
+// A 3 mm ring nut_02 on a 20 m square plate_01: the nut leaves along every direction with
+// d.z >= 0 (it slides on the plate), the plate along d.z <= 0.
+GeneratedAssembly GenerateTinyOnHuge(const std::filesystem::path& dir);
+
 // Names accepted by GenerateByName, with one line of description each.
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
 GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,

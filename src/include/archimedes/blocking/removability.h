@@ -31,7 +31,14 @@ struct DirectionSpec {
 
 struct RemovabilityOptions {
   DirectionSpec directions;
-  double contact_tolerance = 0.0;  // run units; > 0
+  double contact_tolerance = 0.0;  // run units; > 0: the model's
+  // Per part (run units, each at most contact_tolerance), or empty for the model's: a pair is
+  // judged at the smaller of its parts' (validation's part_tolerances).
+  std::vector<double> part_tolerances;
+  double PartTolerance(int p) const {
+    return part_tolerances.empty() ? contact_tolerance : part_tolerances[p];
+  }
+  double PairTolerance(int a, int b) const { return std::min(PartTolerance(a), PartTolerance(b)); }
   // Raster pixels across a part of median size; the pixel never goes below half the contact
   // tolerance, nor the image beyond 4096 pixels across the assembly.
   int part_resolution = 48;

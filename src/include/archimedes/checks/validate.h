@@ -18,6 +18,9 @@ struct ValidationOptions {
   // contact may deviate by it).
   double relative_tolerance = 1e-4;
   double absolute_tolerance = 0.0;  // > 0 replaces the relative rule
+  // Whichever rule gives it, a part's tolerance never exceeds this fraction of its own
+  // bounding-box diagonal; a pair is judged at the smaller of its parts' tolerances.
+  double part_relative_tolerance = 0.01;
   bool check_interference = true;
 };
 
@@ -37,14 +40,21 @@ struct Interpenetration {
 };
 
 struct ValidationReport {
-  double contact_tolerance = 0.0;  // run units
+  double contact_tolerance = 0.0;  // run units: the model's (the largest a pair gets)
+  std::vector<double> part_tolerances;  // run units, per part (at most contact_tolerance)
   std::vector<PartMeshReport> meshes;  // one per part
   std::vector<Interpenetration> interpenetrations;
   std::size_t pairs_checked = 0;
 };
 
-// The tolerance ValidateAssembly uses for this assembly.
+// The tolerance ValidateAssembly uses for this assembly, and for each part.
 double ContactTolerance(const Assembly& assembly, const ValidationOptions& options);
+std::vector<double> PartTolerances(const Assembly& assembly, double model_tolerance,
+                                   const ValidationOptions& options);
+
+// The tolerance of a pair: the smaller of its parts' (the model's when none are given).
+double PairTolerance(const std::vector<double>& part_tolerances, double model_tolerance, int a,
+                     int b);
 
 // Errors (InputError): no parts, an empty mesh, NaN or infinite coordinates, a transform that
 // is not rigid, duplicate instance names. Warnings: degenerate triangles (dropped), open and

@@ -18,6 +18,9 @@ struct TessellationOptions {
   double linear_deflection_mm = 0.0;
   double relative_deflection = 2e-4;
   double angular_deflection = 0.5;  // radians
+  // Whichever rule gives it, a part's deflection never exceeds this fraction of its own
+  // bounding-box diagonal (a 3 mm nut in a model tens of metres across keeps its shape).
+  double part_relative_deflection = 0.005;
 };
 
 struct StepLeaf {
@@ -25,12 +28,13 @@ struct StepLeaf {
   std::string path;        // occurrence path, e.g. "as1/nut-bolt-assembly/nut_1"
   Pose pose;               // product frame to file frame, translation in mm
   TriangleMesh mesh;       // file frame, mm
+  double deflection_mm = 0.0;  // the chordal deflection its tessellation used
 };
 
 struct StepContent {
   std::vector<StepLeaf> leaves;  // in product-structure order
   std::string file_unit;         // canonical name of the file's length unit ("mm", "inch", ...)
-  double deflection_mm = 0.0;    // the chordal deflection used
+  double deflection_mm = 0.0;    // the largest chordal deflection used (leaves may use less)
 };
 
 // Reads every leaf product occurrence. A file OpenCASCADE cannot read, or one with no solids,

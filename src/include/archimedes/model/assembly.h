@@ -19,6 +19,8 @@ struct Part {
   Pose transform = Pose::Identity();  // local (source file) frame to world
   TriangleMesh mesh;                  // world space, run units
   Bounds bounds;                      // of mesh
+  // Chordal deflection its tessellation used (run units); 0 for a mesh read as it is.
+  double deflection = 0.0;
 };
 
 enum class InputFormat { kAssemblyFile, kStep, kMeshDirectory, kAsap, kSingleMesh };
@@ -31,7 +33,8 @@ struct Assembly {
   std::vector<Part> parts;
   ResolvedDeclarations declarations;
   Workcell workcell;
-  // Chordal deflection of tessellated STEP geometry (run units); 0 when all input was meshes.
+  // Chordal deflection of tessellated STEP geometry (run units), the largest of the parts';
+  // 0 when all input was meshes.
   double tessellation_tolerance = 0.0;
 
   Bounds bounds() const;
