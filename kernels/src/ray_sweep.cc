@@ -35,9 +35,20 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
   // without, cells of half the spacing (hashed).
   std::unordered_map<std::uint64_t, Candidate> best;
   std::vector<Candidate> dense;
+  std::vector<int> first_slot;  // per window pixel: its first candidate in `dense`, or -1
+  const int split = request.window ? std::max(1, request.window->cells) : 1;
   if (request.window) {
-    dense.assign(static_cast<std::size_t>(request.window->mask.rows) * request.window->mask.cols,
-                 Candidate{std::numeric_limits<double>::infinity(), Vec3::Zero(), Vec3::Zero(), false});
+    const cv::Mat1b& mask = request.window->mask;
+    first_slot.assign(static_cast<std::size_t>(mask.rows) * mask.cols, -1);
+    int slots = 0;
+    for (int y = 0; y < mask.rows; ++y) {
+      for (int x = 0; x < mask.cols; ++x) {
+        if (!mask(y, x)) continue;
+        first_slot[static_cast<std::size_t>(y) * mask.cols + x] = slots;
+        slots += mask(y, x) == 2 ? split * split : 1;
+      }
+    }
+    dense.assign(slots, Candidate{std::numeric_limits<double>::infinity(), Vec3::Zero(), Vec3::Zero(), false});
   }
   // Summed-area table of the window's mask, to skip triangles whose projection covers no
   // marked pixel.
@@ -89,10 +100,17 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
       const double depth = p.dot(direction);
       if (request.window) {
         const auto& w = *request.window;
-        const int x = static_cast<int>(std::floor((p.dot(w.u) - w.u_origin) / w.pixel)) - w.x0;
-        const int y = static_cast<int>(std::floor((p.dot(w.v) - w.v_origin) / w.pixel)) - w.y0;
+        const double px = (p.dot(w.u) - w.u_origin) / w.pixel - w.x0;
+        const double py = (p.dot(w.v) - w.v_origin) / w.pixel - w.y0;
+        const int x = static_cast<int>(std::floor(px)), y = static_cast<int>(std::floor(py));
         if (x < 0 || y < 0 || x >= w.mask.cols || y >= w.mask.rows || !w.mask(y, x)) return;
-        Candidate& slot = dense[static_cast<std::size_t>(y) * w.mask.cols + x];
+        int index = first_slot[static_cast<std::size_t>(y) * w.mask.cols + x];
+        if (w.mask(y, x) == 2) {
+          const int cx = std::clamp(static_cast<int>((px - x) * split), 0, split - 1);
+          const int cy = std::clamp(static_cast<int>((py - y) * split), 0, split - 1);
+          index += cy * split + cx;
+        }
+        Candidate& slot = dense[index];
         if (depth < slot.depth) slot = Candidate{depth, p, inward, small};
         return;
       }
@@ -123,8 +141,9 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         for (int y = py0; y <= py1; ++y) {
           for (int x = px0; x <= px1; ++x) {
             if (!w.mask(y, x)) continue;
-            for (int k = 0; k < 4; ++k) {
-              const Eigen::Vector2d q(x + 0.25 + 0.5 * (k & 1), y + 0.25 + 0.5 * (k >> 1));
+            const int side = w.mask(y, x) == 2 ? 2 * split : 2;  // samples across the pixel
+            for (int k = 0; k < side * side; ++k) {
+              const Eigen::Vector2d q(x + (k % side + 0.5) / side, y + (k / side + 0.5) / side);
               const double l1 = ((q - A).x() * (C - A).y() - (C - A).x() * (q - A).y()) / det;
               const double l2 = ((B - A).x() * (q - A).y() - (q - A).x() * (B - A).y()) / det;
               if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
@@ -135,7 +154,9 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         continue;
       }
       for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
-        const int steps = std::clamp(static_cast<int>(std::ceil((to - from).norm() / (0.5 * request.spacing))), 1, 4 * request.max_subdivisions);
+        const double step = 0.5 * request.spacing / split;
+        const int steps = std::clamp(static_cast<int>(std::ceil((to - from).norm() / step)), 1,
+                                     4 * split * request.max_subdivisions);
         for (int i = 0; i <= steps; ++i) add(from + (to - from) * (static_cast<double>(i) / steps));
       }
       continue;

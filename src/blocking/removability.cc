@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <span>
@@ -241,8 +242,29 @@ BlockingWitness RasterWitnessAt(const kernels::RasterFrame& f, const kernels::Ra
   return out;
 }
 
+// Whether a part's footprint covers the frame pixel (x, y) to its four corners.
+bool CoversPixel(const kernels::DepthImage& image, int x, int y) {
+  const int ix = x - image.x0, iy = y - image.y0;
+  if (ix < 0 || iy < 0 || ix >= image.cols() || iy >= image.rows()) return false;
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  return image.front_corner(iy, ix) < kInf && image.front_corner(iy, ix + 1) < kInf &&
+         image.front_corner(iy + 1, ix) < kInf && image.front_corner(iy + 1, ix + 1) < kInf;
+}
+
+// Sub-pixel cells per pixel side for a settling sweep: about one per tolerance, so that a
+// collision wider than twice the tolerance covers a whole cell however large the pixel.
+int CellsPerPixel(double pixel, double tol) {
+  constexpr int kMostCells = 8;
+  return std::clamp(static_cast<int>(std::ceil(pixel / tol)), 1, kMostCells);
+}
+
 // One pair in one direction's frame: the raster's verdicts, the ambiguous ones settled by
-// Embree sweeps from their suspect pixels. Only the movers flagged are tested.
+// Embree sweeps from their suspect pixels (a ray per pixel). Only the movers flagged are
+// tested. Where that finds nothing and a few suspect pixels are only partly covered by either
+// part (two corners overlapping, say), the collision may be smaller than a pixel: those are
+// split into cells, each casting its own ray. Many such pixels are the seam of a sliding fit,
+// whose slivers are narrower than the tolerance: they are not split (it would cost a ray per
+// cell along every seam).
 PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthImage& ia,
                           const kernels::DepthImage& ib, const kernels::TriangleScene& sa,
                           const kernels::TriangleScene& sb, bool test_a, bool test_b, double tol,
@@ -275,10 +297,30 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
     cv::Mat1b padded;
     cv::copyMakeBorder(suspects, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
     cv::dilate(padded, window.mask, cv::Mat());
+    const int cells = CellsPerPixel(f.pixel, tol);
     sweep.window = std::move(window);
-    if (!witnesses) return kernels::SweepBlocked(mover, fixed, sweep);
-    const std::optional<kernels::SweepHit> hit = kernels::FirstSweepHit(mover, fixed, sweep);
-    if (hit) witness = {BlockingWitness::Reason::kCollision, hit->point, Vec3::Zero(), hit->depth};
+    std::optional<kernels::SweepHit> hit = kernels::FirstSweepHit(mover, fixed, sweep);
+    if (!hit && cells > 1) {
+      constexpr int kMostSplitPixels = 16;
+      cv::Mat1b& mask = sweep.window->mask;
+      int split = 0;
+      for (int y = 0; y < mask.rows; ++y) {
+        for (int x = 0; x < mask.cols; ++x) {
+          const int fx = sweep.window->x0 + x, fy = sweep.window->y0 + y;
+          // Only the split pixels are swept again: the rest found nothing already.
+          const bool partial = mask(y, x) && !(CoversPixel(ia, fx, fy) && CoversPixel(ib, fx, fy));
+          mask(y, x) = partial ? 2 : 0;
+          split += partial;
+        }
+      }
+      if (split > 0 && split <= kMostSplitPixels) {
+        sweep.window->cells = cells;
+        hit = kernels::FirstSweepHit(mover, fixed, sweep);
+      }
+    }
+    if (hit && witnesses) {
+      witness = {BlockingWitness::Reason::kCollision, hit->point, Vec3::Zero(), hit->depth};
+    }
     return hit.has_value();
   };
   if (a_open) o.a_blocked = settle(sa, sb, r.a_suspects, o.a_witness);

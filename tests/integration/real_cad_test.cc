@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 
 #include "archimedes/datasets/generators.h"
@@ -112,6 +113,46 @@ TEST(RealCad, TinyPartOnAHugeOneKeepsItsContact) {
   EXPECT_EQ(outcome.validation.part_tolerances[0], outcome.validation.contact_tolerance);
   EXPECT_LT(outcome.validation.part_tolerances[1], 0.01 * 4.7);  // 1% of the nut's diagonal
   EXPECT_LE(outcome.assembly.parts[1].deflection, 0.005 * 4.7);
+}
+
+// Exact answer for two boxes: P moving along d passes through Q's interior iff the ray t d,
+// t > 0, meets the open box (Q.min - P.max, Q.max - P.min) (their Minkowski difference).
+bool BoxSweepHits(const Bounds& p, const Bounds& q, const Vec3& d) {
+  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const double lo = q.min[k] - p.max[k], hi = q.max[k] - p.min[k];
+    if (std::abs(d[k]) < 1e-12) {
+      if (!(lo < 0 && 0 < hi)) return false;
+      continue;
+    }
+    const double a = lo / d[k], b = hi / d[k];
+    t0 = std::max(t0, std::min(a, b));
+    t1 = std::min(t1, std::max(a, b));
+  }
+  return t0 < t1 - 1e-9;
+}
+
+// A collision 22 mm ahead whose projected overlap (1 x 1.2 mm) is far below the raster pixel
+// (3.6 mm): found at every deflection whose tolerance leaves the overlap wider than twice it
+// (up to 0.2 mm deflection: tolerance 0.4 mm), and nothing else is blocked.
+TEST(RealCad, CollisionSmallerThanAPixelIsFound) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateSubPixelCollision(dir.path());
+  const double root2 = std::sqrt(2.0), u = 100.0 * root2 - 1.0;
+  const double x0 = (u - 22.0) / root2, y0 = (u + 22.0) / root2;
+  Bounds mover, obstacle;
+  mover.Extend(Vec3::Zero());
+  mover.Extend(Vec3::Constant(100));
+  obstacle.Extend(Vec3(x0, y0, 98.8));
+  obstacle.Extend(Vec3(x0 + 100, y0 + 100, 198.8));
+  const Vec3 ahead = Vec3(-1, 1, 0).normalized();
+  bool checked_the_diagonal = false;
+  ExpectExactRelation(generated, {0.0, 0.01, 0.05, 0.1, 0.2}, [&](const Vec3& d) {
+    checked_the_diagonal |= d.dot(ahead) > 1 - 1e-9;
+    return std::pair{BoxSweepHits(mover, obstacle, d), BoxSweepHits(obstacle, mover, d)};
+  });
+  EXPECT_TRUE(checked_the_diagonal);
+  EXPECT_TRUE(BoxSweepHits(mover, obstacle, ahead));
 }
 
 // The proof names the pair and why: an interference with no fit declared.

@@ -18,12 +18,16 @@ struct SweepRequest {
   double spacing = 1.0;            // target distance between samples on a triangle
   int max_subdivisions = 16;       // per triangle edge
   // When set, only samples whose projection falls in a marked pixel are cast: pixel (x, y)
-  // covers u in [u_origin + (x0 + x) * pixel, ...+ pixel), likewise v with y0 + y.
+  // covers u in [u_origin + (x0 + x) * pixel, ...+ pixel), likewise v with y0 + y. A pixel
+  // marked 1 casts one ray, from its farthest-back sample; one marked 2 is split into
+  // cells x cells squares, sampled 2 x 2 each and each casting its own (a collision smaller
+  // than the pixel is found when it covers a cell).
   struct Window {
     Vec3 u, v;
     double u_origin = 0, v_origin = 0, pixel = 1;
     int x0 = 0, y0 = 0;
     cv::Mat1b mask;
+    int cells = 1;
   };
   std::optional<Window> window;
 };
