@@ -17,8 +17,53 @@ const char* ContactTypeName(ContactType type) {
     case ContactType::kPlaneSphere: return "plane-sphere";
     case ContactType::kCylinderCylinder: return "cylinder-cylinder";
     case ContactType::kOther: return "other";
+    case ContactType::kConeCone: return "cone-cone";
+    case ContactType::kSphereSphere: return "sphere-sphere";
+    case ContactType::kTorusTorus: return "torus-torus";
   }
   return "other";
+}
+
+ContactType CoincidentSurfaces(const AnalyticSurface& a, const AnalyticSurface& b,
+                               double tolerance, double angle) {
+  using Kind = AnalyticSurface::Kind;
+  if (a.kind != b.kind) return ContactType::kOther;
+  const double cos_angle = std::cos(angle);
+  const bool parallel = std::abs(a.axis.dot(b.axis)) >= cos_angle;
+  // Distance from b's origin to a's axis line.
+  const Vec3 offset = b.origin - a.origin;
+  const double off_axis = (offset - offset.dot(a.axis) * a.axis).norm();
+  switch (a.kind) {
+    case Kind::kPlane:
+      return parallel && std::abs(offset.dot(a.axis)) <= tolerance ? ContactType::kPlanePlane
+                                                                    : ContactType::kOther;
+    case Kind::kCylinder:
+      return parallel && off_axis <= tolerance && std::abs(a.radius - b.radius) <= tolerance
+                 ? ContactType::kCylinderCylinder
+                 : ContactType::kOther;
+    case Kind::kCone: {
+      if (!(a.axis.dot(b.axis) >= cos_angle) || off_axis > tolerance ||
+          std::abs(a.half_angle - b.half_angle) > angle) {
+        return ContactType::kOther;
+      }
+      // a's radius where b's is b.radius, compared across the surface (normal to it).
+      const double radius_there = a.radius + offset.dot(a.axis) * std::tan(a.half_angle);
+      return std::abs(radius_there - b.radius) * std::cos(a.half_angle) <= tolerance
+                 ? ContactType::kConeCone
+                 : ContactType::kOther;
+    }
+    case Kind::kSphere:
+      return offset.norm() <= tolerance && std::abs(a.radius - b.radius) <= tolerance
+                 ? ContactType::kSphereSphere
+                 : ContactType::kOther;
+    case Kind::kTorus:
+      return parallel && offset.norm() <= tolerance && std::abs(a.radius - b.radius) <= tolerance &&
+                     std::abs(a.minor_radius - b.minor_radius) <= tolerance
+                 ? ContactType::kTorusTorus
+                 : ContactType::kOther;
+    case Kind::kOther: break;
+  }
+  return ContactType::kOther;
 }
 
 namespace {
@@ -137,6 +182,74 @@ ContactType PairType(SurfaceKind a, SurfaceKind b) {
   return ContactType::kOther;
 }
 
+SurfaceKind KindOf(AnalyticSurface::Kind kind) {
+  switch (kind) {
+    case AnalyticSurface::Kind::kPlane: return SurfaceKind::kPlane;
+    case AnalyticSurface::Kind::kCylinder: return SurfaceKind::kCylinder;
+    case AnalyticSurface::Kind::kCone: return SurfaceKind::kCone;
+    case AnalyticSurface::Kind::kSphere: return SurfaceKind::kSphere;
+    case AnalyticSurface::Kind::kTorus: return SurfaceKind::kTorus;
+    case AnalyticSurface::Kind::kOther: break;
+  }
+  return SurfaceKind::kOther;
+}
+
+// A patch whose face pairs (each with a twentieth of its area or more) all lie on one exact
+// surface takes its type, kinds and axis from the B-rep.
+void ClassifyFromSurfaces(const std::vector<Sample>& samples, const std::vector<int>& indices,
+                          const ContactRequest& request, ContactPatch& patch) {
+  if (request.surface_of_a.empty() || request.surface_of_b.empty()) return;
+  std::map<std::pair<std::int32_t, std::int32_t>, double> area;
+  double total = 0;
+  for (int i : indices) {
+    const Sample& s = samples[i];
+    area[{request.surface_of_a[s.triangle_a], request.surface_of_b[s.triangle_b]}] += s.area;
+    total += s.area;
+  }
+  std::pair<std::int32_t, std::int32_t> main{-1, -1};
+  double main_area = -1;
+  for (const auto& [faces, a] : area) {
+    if (a < 0.05 * total) continue;
+    if (faces.first < 0 || faces.second < 0) return;
+    const AnalyticSurface& sa = request.surfaces_a[faces.first];
+    const AnalyticSurface& sb = request.surfaces_b[faces.second];
+    const ContactType type = CoincidentSurfaces(sa, sb, request.tolerance, request.surface_angle);
+    if (type == ContactType::kOther) return;
+    if (main.first >= 0) {
+      const AnalyticSurface& ma = request.surfaces_a[main.first];
+      if (CoincidentSurfaces(ma, sa, request.tolerance, request.surface_angle) != type) return;
+    }
+    if (a > main_area) {
+      main = faces;
+      main_area = a;
+    }
+  }
+  if (main.first < 0) return;
+  const AnalyticSurface& surface = request.surfaces_a[main.first];
+  patch.exact = true;
+  patch.type = CoincidentSurfaces(surface, request.surfaces_b[main.second], request.tolerance,
+                                  request.surface_angle);
+  patch.kind_a = patch.kind_b = KindOf(surface.kind);
+  patch.axis = Vec3::Zero();
+  switch (surface.kind) {
+    case AnalyticSurface::Kind::kPlane:
+      // The exact normal, from a into b as the mesh saw it.
+      patch.normal = surface.axis.dot(patch.normal) >= 0 ? surface.axis : Vec3(-surface.axis);
+      for (NormalCluster& c : patch.normals) c.normal = patch.normal;
+      break;
+    case AnalyticSurface::Kind::kCylinder:
+    case AnalyticSurface::Kind::kTorus: {
+      patch.axis = surface.axis;
+      int k = 0;  // deterministic sign, as for a fitted axis: largest component positive
+      patch.axis.cwiseAbs().maxCoeff(&k);
+      if (patch.axis[k] < 0) patch.axis = -patch.axis;
+      break;
+    }
+    case AnalyticSurface::Kind::kCone: patch.axis = surface.axis; break;  // the opening side
+    default: break;
+  }
+}
+
 }  // namespace
 
 PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
@@ -234,6 +347,7 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
     patch.kind_b = Classify(normals_b, weights, points, axis_b);
     patch.type = PairType(patch.kind_a, patch.kind_b);
     patch.axis = patch.kind_a == SurfaceKind::kCylinder ? axis_a : axis_b;
+    ClassifyFromSurfaces(samples, indices, request, patch);
     out.patches.push_back(std::move(patch));
   }
   std::stable_sort(out.patches.begin(), out.patches.end(),

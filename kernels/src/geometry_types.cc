@@ -42,4 +42,14 @@ bool Bounds::Contains(const Vec3& p, double margin) const {
   return (p.array() >= min.array() - margin).all() && (p.array() <= max.array() + margin).all();
 }
 
+AnalyticSurface AnalyticSurface::Transformed(const Eigen::Matrix3d& rotation,
+                                             const Vec3& translation, double scale) const {
+  AnalyticSurface out = *this;
+  out.origin = scale * (rotation * origin + translation);
+  out.axis = (rotation * axis).normalized();
+  out.radius = scale * radius;
+  out.minor_radius = scale * minor_radius;
+  return out;
+}
+
 }  // namespace archimedes

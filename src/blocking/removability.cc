@@ -149,15 +149,25 @@ using FitRules = std::map<std::pair<int, int>, FitRule>;
 
 // Contacts of every pair whose bounds come within the tolerance; the liaison graph gets the
 // pairs with contacts.
-void FindAllContacts(const std::vector<std::pair<int, int>>& near,
+void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair<int, int>>& near,
                      const PartScenes& scenes, const RemovabilityOptions& options,
                      ParallelContext& parallel, RemovabilityResult& result,
                      std::set<std::pair<int, int>>& liaisons) {
   std::vector<kernels::PairContacts> found(near.size());
   parallel.ParallelFor(near.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
+      const auto [a, b] = near[i];
       kernels::ContactRequest request;
-      request.tolerance = options.PairTolerance(near[i].first, near[i].second);
+      request.tolerance = options.PairTolerance(a, b);
+      // The exact surfaces, when both meshes carry them for every triangle.
+      const TriangleMesh &ma = parts[a].mesh, &mb = parts[b].mesh;
+      if (ma.triangle_surface.size() == ma.triangles.size() &&
+          mb.triangle_surface.size() == mb.triangles.size()) {
+        request.surfaces_a = ma.surfaces;
+        request.surfaces_b = mb.surfaces;
+        request.surface_of_a = ma.triangle_surface;
+        request.surface_of_b = mb.triangle_surface;
+      }
       found[i] = kernels::FindContacts(*scenes[near[i].first], *scenes[near[i].second], request);
     }
   });
@@ -498,7 +508,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   const std::vector<std::pair<int, int>> near = NearPairs(parts, options.contact_tolerance);
   result.stats.contact_pairs = near.size();
   std::set<std::pair<int, int>> liaisons;
-  FindAllContacts(near, scenes, options, parallel, result, liaisons);
+  FindAllContacts(parts, near, scenes, options, parallel, result, liaisons);
   result.stats.contacts_seconds = Since(start);
   const FitRules fits = DeclaredFits(assembly, near, liaisons);
   BuildDirections(assembly, options, result);

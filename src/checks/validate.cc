@@ -51,17 +51,15 @@ void CheckAndCleanMesh(Part& part, double model_diagonal, PartMeshReport& report
   report.degenerate_triangles_dropped =
       kernels::FindDegenerateTriangles(part.mesh.vertices, part.mesh.triangles, min_area, degenerate);
   if (report.degenerate_triangles_dropped > 0) {
-    std::vector<Triangle> kept;
-    kept.reserve(part.mesh.triangles.size() - report.degenerate_triangles_dropped);
-    for (std::size_t i = 0; i < part.mesh.triangles.size(); ++i) {
-      if (!degenerate[i]) kept.push_back(part.mesh.triangles[i]);
-    }
+    const std::size_t before = part.mesh.triangles.size();
+    std::vector<bool> keep(degenerate.size());
+    for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = !degenerate[i];
     diagnostics.Warn("degenerate-triangles",
                      fmt::format("part '{}' ({}): dropped {} degenerate triangles of {}",
                                  part.name, part.source, report.degenerate_triangles_dropped,
-                                 part.mesh.triangles.size()),
+                                 before),
                      static_cast<long long>(report.degenerate_triangles_dropped));
-    part.mesh.triangles = std::move(kept);
+    part.mesh.KeepTriangles(keep);
     if (part.mesh.triangles.empty()) {
       throw InputError(part.source, 0, fmt::format("part '{}' has only degenerate triangles: "
                                                    "its mesh is empty",

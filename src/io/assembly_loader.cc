@@ -42,10 +42,6 @@ double MillimetresToRun(const Units& units, const std::string& file, const char*
   return 1.0 / *mm;
 }
 
-void Scale(TriangleMesh& mesh, double factor) {
-  for (Vec3& v : mesh.vertices) v *= factor;
-}
-
 SourceGeometry LoadSourceGeometry(const fs::path& file, const Units& units,
                                   const TessellationOptions& tessellation,
                                   double& deflection_run) {
@@ -54,12 +50,12 @@ SourceGeometry LoadSourceGeometry(const fs::path& file, const Units& units,
     StepContent step = ReadStepFile(file, tessellation, geometry.diagnostics);
     const double factor = MillimetresToRun(units, DisplayPath(file), "STEP geometry");
     for (const StepLeaf& leaf : step.leaves) geometry.mesh.Append(leaf.mesh);
-    Scale(geometry.mesh, factor);
+    geometry.mesh.Scale(factor);
     deflection_run = step.deflection_mm * factor;
     geometry.deflection = deflection_run;
   } else if (IsMeshFile(file)) {
     geometry.mesh = ReadMeshFile(file, geometry.diagnostics);
-    if (units.unitless_scale != 1.0) Scale(geometry.mesh, units.unitless_scale);
+    if (units.unitless_scale != 1.0) geometry.mesh.Scale(units.unitless_scale);
   } else {
     throw InputError(DisplayPath(file), 0,
                      fmt::format("unsupported part file format '{}' (expected a mesh such as "
@@ -227,7 +223,7 @@ Loaded LoadStepAssembly(const fs::path& input, const std::optional<Declarations>
     part.transform = leaf.pose;
     part.transform.topRightCorner<3, 1>() *= factor;
     part.mesh = std::move(leaf.mesh);  // already in the file (world) frame
-    Scale(part.mesh, factor);
+    part.mesh.Scale(factor);
     part.bounds = part.mesh.bounds();
     part.deflection = leaf.deflection_mm * factor;
     loaded.parts.push_back(std::move(part));

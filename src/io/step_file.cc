@@ -1,5 +1,6 @@
 #include "archimedes/io/step_file.h"
 
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRep_Tool.hxx>
@@ -82,6 +83,63 @@ std::string LabelKey(const TDF_Label& label) {
 
 // Tessellated faces of a shape in its own frame; reversed faces are flipped so every triangle
 // winds counter-clockwise seen from outside.
+Vec3 ToVec(const gp_XYZ& p) { return Vec3(p.X(), p.Y(), p.Z()); }
+
+// The analytic surface a face lies on (kOther for B-splines and the rest).
+AnalyticSurface SurfaceOf(const TopoDS_Face& face) {
+  AnalyticSurface s;
+  const BRepAdaptor_Surface surface(face);
+  switch (surface.GetType()) {
+    case GeomAbs_Plane: {
+      const gp_Pln plane = surface.Plane();
+      s.kind = AnalyticSurface::Kind::kPlane;
+      s.origin = ToVec(plane.Location().XYZ());
+      s.axis = ToVec(plane.Axis().Direction().XYZ());
+      break;
+    }
+    case GeomAbs_Cylinder: {
+      const gp_Cylinder cylinder = surface.Cylinder();
+      s.kind = AnalyticSurface::Kind::kCylinder;
+      s.origin = ToVec(cylinder.Location().XYZ());
+      s.axis = ToVec(cylinder.Axis().Direction().XYZ());
+      s.radius = cylinder.Radius();
+      break;
+    }
+    case GeomAbs_Cone: {
+      const gp_Cone cone = surface.Cone();
+      s.kind = AnalyticSurface::Kind::kCone;
+      s.origin = ToVec(cone.Location().XYZ());
+      s.axis = ToVec(cone.Axis().Direction().XYZ());
+      s.radius = cone.RefRadius();
+      s.half_angle = cone.SemiAngle();
+      if (s.half_angle < 0) {  // the radius grows along -axis: say it along +axis
+        s.axis = -s.axis;
+        s.half_angle = -s.half_angle;
+      }
+      break;
+    }
+    case GeomAbs_Sphere: {
+      const gp_Sphere sphere = surface.Sphere();
+      s.kind = AnalyticSurface::Kind::kSphere;
+      s.origin = ToVec(sphere.Location().XYZ());
+      s.radius = sphere.Radius();
+      break;
+    }
+    case GeomAbs_Torus: {
+      const gp_Torus torus = surface.Torus();
+      s.kind = AnalyticSurface::Kind::kTorus;
+      s.origin = ToVec(torus.Location().XYZ());
+      s.axis = ToVec(torus.Axis().Direction().XYZ());
+      s.radius = torus.MajorRadius();
+      s.minor_radius = torus.MinorRadius();
+      break;
+    }
+    default: break;
+  }
+  return s;
+}
+
+// The faces' triangulations as one mesh, each triangle knowing its face's analytic surface.
 TriangleMesh TessellatedFaces(const TopoDS_Shape& shape, long long& untessellated_faces) {
   TriangleMesh mesh;
   for (TopExp_Explorer it(shape, TopAbs_FACE); it.More(); it.Next()) {
@@ -99,6 +157,9 @@ TriangleMesh TessellatedFaces(const TopoDS_Shape& shape, long long& untessellate
       mesh.vertices.emplace_back(p.X(), p.Y(), p.Z());
     }
     const bool reversed = face.Orientation() == TopAbs_REVERSED;
+    const auto surface = static_cast<std::int32_t>(mesh.surfaces.size());
+    mesh.surfaces.push_back(SurfaceOf(face));
+    mesh.triangle_surface.insert(mesh.triangle_surface.end(), tri->NbTriangles(), surface);
     for (int i = 1; i <= tri->NbTriangles(); ++i) {
       int n1, n2, n3;
       tri->Triangle(i).Get(n1, n2, n3);
@@ -108,7 +169,9 @@ TriangleMesh TessellatedFaces(const TopoDS_Shape& shape, long long& untessellate
     }
   }
   kernels::WeldResult welded = kernels::WeldExactVertices(mesh.vertices, mesh.triangles);
-  return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+  mesh.vertices = std::move(welded.vertices);
+  mesh.triangles = std::move(welded.triangles);
+  return mesh;
 }
 
 struct Prototype {

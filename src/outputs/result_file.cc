@@ -230,7 +230,9 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     std::vector<Vec3> normal, axis, centroid, normals;
     std::vector<double> normal_area;
     std::vector<long long> offsets = {0};
+    std::vector<int> exact;
     for (const Contact& contact : r.contacts) {
+      exact.push_back(contact.patch.exact);
       pairs.push_back(contact.part_a);
       pairs.push_back(contact.part_b);
       types.push_back(kernels::ContactTypeName(contact.patch.type));
@@ -246,6 +248,7 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     }
     Array(contacts, "pairs", {c, 2}, pairs, H5::PredType::NATIVE_INT);
     Strings(contacts, "type", types);
+    Array(contacts, "exact", {c}, exact, H5::PredType::NATIVE_INT);
     Array(contacts, "area", {c}, area, H5::PredType::NATIVE_DOUBLE);
     Vectors(contacts, "normal", normal);
     Vectors(contacts, "axis", axis);

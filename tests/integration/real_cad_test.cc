@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <set>
 
 #include "archimedes/datasets/generators.h"
 #include "archimedes/pipelines/plan.h"
@@ -72,6 +73,37 @@ TEST(RealCad, ConeSleevesSeparateOnlyOnTheOpeningSide) {
     return std::pair{!(DegreesFrom(d, Vec3::UnitZ()) < half_angle),
                      !(DegreesFrom(d, -Vec3::UnitZ()) < half_angle)};
   });
+}
+
+// The contacts of the nested cases come from the B-rep's faces: their types and axes are
+// the exact surfaces', not fitted to the facets.
+TEST(RealCad, CurvedContactsAreClassifiedFromTheBrep) {
+  testing::ScratchDir dir;
+  struct Case {
+    datasets::GeneratedAssembly generated;
+    std::multiset<std::string> types;
+  };
+  const std::vector<Case> cases = {
+      {datasets::GenerateConeSleeves(dir / "cone"), {"cone-cone", "plane-plane"}},
+      {datasets::GenerateShaftInBore(dir / "shaft"), {"cylinder-cylinder"}},
+      {datasets::GenerateSpigotInBore(dir / "spigot"), {"cylinder-cylinder", "plane-plane", "plane-plane"}}};
+  for (const Case& c : cases) {
+    for (const double deflection : {0.0, 0.5}) {
+      const pipelines::PlanOutcome outcome = Plan(c.generated.entry, deflection, dir / "plan");
+      std::multiset<std::string> types;
+      for (const Contact& contact : outcome.removability.contacts) {
+        types.insert(kernels::ContactTypeName(contact.patch.type));
+        EXPECT_TRUE(contact.patch.exact) << c.generated.entry.filename();
+        if (contact.patch.type == kernels::ContactType::kPlanePlane) {
+          EXPECT_NEAR(std::abs(contact.patch.normal.z()), 1.0, 1e-12);
+        } else {
+          // The cone's axis points to its opening side (+z); a cylinder's has +z by convention.
+          EXPECT_TRUE(contact.patch.axis.isApprox(Vec3::UnitZ(), 1e-12)) << contact.patch.axis.transpose();
+        }
+      }
+      EXPECT_EQ(types, c.types) << c.generated.entry.filename() << " at deflection " << deflection;
+    }
+  }
 }
 
 TEST(RealCad, ShaftInBoreSlidesAlongItsAxis) {

@@ -5,6 +5,7 @@
 
 #include "archimedes/datasets/primitives.h"
 #include "archimedes/kernels/closest_point.h"
+#include "archimedes/kernels/contacts.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
 #include "archimedes/kernels/mesh_topology.h"
@@ -251,6 +252,52 @@ TEST_F(EmbreeSceneTest, AContainedPartInterferes) {
   EXPECT_TRUE(poke.interferes);
   EXPECT_FALSE(poke.a_inside_b);
   EXPECT_FALSE(poke.b_inside_a);
+}
+
+
+// Coincident analytic surfaces, within a distance and an angle; anything else is not one.
+TEST(Contacts, CoincidentSurfacesWithinTolerance) {
+  using Kind = AnalyticSurface::Kind;
+  const auto make = [](Kind kind, Vec3 origin, Vec3 axis, double radius, double angle = 0) {
+    AnalyticSurface s;
+    s.kind = kind;
+    s.origin = origin;
+    s.axis = axis.normalized();
+    s.radius = radius;
+    s.half_angle = angle;
+    return s;
+  };
+  const double tol = 0.01, angle = 0.0175;
+  using kernels::ContactType;
+  using kernels::CoincidentSurfaces;
+  const auto shaft = make(Kind::kCylinder, Vec3::Zero(), Vec3::UnitZ(), 10);
+  EXPECT_EQ(CoincidentSurfaces(shaft, make(Kind::kCylinder, Vec3(0, 0, 50), -Vec3::UnitZ(), 10.005), tol, angle),
+            ContactType::kCylinderCylinder);  // same axis line, either sense
+  EXPECT_EQ(CoincidentSurfaces(shaft, make(Kind::kCylinder, Vec3::Zero(), Vec3::UnitZ(), 10.5), tol, angle),
+            ContactType::kOther);  // a press fit's radii differ
+  EXPECT_EQ(CoincidentSurfaces(shaft, make(Kind::kCylinder, Vec3(0.1, 0, 0), Vec3::UnitZ(), 10), tol, angle),
+            ContactType::kOther);  // off axis
+  EXPECT_EQ(CoincidentSurfaces(shaft, make(Kind::kCylinder, Vec3::Zero(), Vec3(0.05, 0, 1), 10), tol, angle),
+            ContactType::kOther);  // tilted by 2.9 degrees
+  // A cone described from two reference points of one surface is one cone; opening the other
+  // way or at another angle it is not.
+  const double a10 = 10 * std::acos(-1.0) / 180;
+  const auto cone = make(Kind::kCone, Vec3::Zero(), Vec3::UnitZ(), 10, a10);
+  EXPECT_EQ(CoincidentSurfaces(cone, make(Kind::kCone, Vec3(0, 0, 40), Vec3::UnitZ(), 10 + 40 * std::tan(a10), a10), tol, angle),
+            ContactType::kConeCone);
+  EXPECT_EQ(CoincidentSurfaces(cone, make(Kind::kCone, Vec3::Zero(), -Vec3::UnitZ(), 10, a10), tol, angle),
+            ContactType::kOther);
+  EXPECT_EQ(CoincidentSurfaces(cone, make(Kind::kCone, Vec3::Zero(), Vec3::UnitZ(), 10, 2 * a10), tol, angle),
+            ContactType::kOther);
+  const auto plane = make(Kind::kPlane, Vec3::Zero(), Vec3::UnitZ(), 0);
+  EXPECT_EQ(CoincidentSurfaces(plane, make(Kind::kPlane, Vec3(5, 3, 0.005), -Vec3::UnitZ(), 0), tol, angle),
+            ContactType::kPlanePlane);
+  EXPECT_EQ(CoincidentSurfaces(plane, make(Kind::kPlane, Vec3(5, 3, 0.02), Vec3::UnitZ(), 0), tol, angle),
+            ContactType::kOther);
+  EXPECT_EQ(CoincidentSurfaces(make(Kind::kSphere, Vec3::Ones(), Vec3::UnitZ(), 3),
+                               make(Kind::kSphere, Vec3::Ones(), Vec3::UnitX(), 3.001), tol, angle),
+            ContactType::kSphereSphere);
+  EXPECT_EQ(CoincidentSurfaces(shaft, plane, tol, angle), ContactType::kOther);
 }
 
 }  // namespace

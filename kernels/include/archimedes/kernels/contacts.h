@@ -3,6 +3,8 @@
 // estimate and a type from the seed's table 1.
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "archimedes/kernels/embree_scene.h"
@@ -16,13 +18,28 @@ enum class ContactType : unsigned char {
   kPlaneSphere = 2,
   kCylinderCylinder = 3,
   kOther = 4,
+  // Only from a B-rep's faces (two tessellations of one exact surface):
+  kConeCone = 5,
+  kSphereSphere = 6,
+  kTorusTorus = 7,
 };
 const char* ContactTypeName(ContactType type);
 
-enum class SurfaceKind : unsigned char { kPlane, kCylinder, kSphere, kOther };
+enum class SurfaceKind : unsigned char { kPlane, kCylinder, kSphere, kOther, kCone, kTorus };
+
+// Two faces' exact surfaces that are one surface, within a distance and an angle: coplanar
+// planes, coaxial cylinders of equal radius, coaxial cones of equal angle opening the same
+// way, concentric spheres of equal radius, coincident tori; the contact type, or kOther.
+ContactType CoincidentSurfaces(const AnalyticSurface& a, const AnalyticSurface& b,
+                               double tolerance, double angle);
 
 struct ContactRequest {
   double tolerance = 0.0;          // surfaces closer than this are in contact
+  // When both parts come from a B-rep: their faces' surfaces and each triangle's face. A patch
+  // whose faces are one exact surface is classified from it (ContactPatch::exact).
+  std::span<const AnalyticSurface> surfaces_a, surfaces_b;
+  std::span<const std::int32_t> surface_of_a, surface_of_b;
+  double surface_angle = 0.0175;   // 1 degree
   double opposed_angle = 0.1745;   // normals must be opposed within this (10 degrees)
   int samples_per_box_edge = 16;   // sample spacing = overlap-box diagonal / this
   int max_subdivisions = 24;       // per triangle edge
@@ -38,7 +55,10 @@ struct ContactPatch {
   ContactType type = ContactType::kOther;
   SurfaceKind kind_a = SurfaceKind::kOther, kind_b = SurfaceKind::kOther;
   Vec3 normal = Vec3::Zero();   // area-weighted mean, from a into b (unit; zero if it cancels)
-  Vec3 axis = Vec3::Zero();     // cylinder axis when a side is cylindrical, else zero
+  Vec3 axis = Vec3::Zero();     // cylinder (cone, torus) axis when a side has one, else zero
+  // Classified from the faces' exact surfaces (type, kinds, axis and a plane's normal are the
+  // B-rep's), not fitted to the mesh.
+  bool exact = false;
   Vec3 centroid = Vec3::Zero();
   double area = 0.0;
   std::vector<NormalCluster> normals;  // every contact normal of the patch, clustered

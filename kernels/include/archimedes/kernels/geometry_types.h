@@ -30,4 +30,21 @@ struct Bounds {
   bool Contains(const Vec3& p, double margin = 0.0) const;
 };
 
+// The exact surface a CAD face lies on (BRepAdaptor_Surface's analytic types), in the same
+// frame and units as the mesh tessellating it.
+struct AnalyticSurface {
+  enum class Kind : unsigned char { kPlane, kCylinder, kCone, kSphere, kTorus, kOther };
+  Kind kind = Kind::kOther;
+  Vec3 origin = Vec3::Zero();  // plane: a point on it; cylinder, cone, torus: a point on the
+                               // axis (cone: where its radius is `radius`); sphere: its centre
+  Vec3 axis = Vec3::UnitZ();   // plane: its normal; cylinder, cone, torus: the axis (unit)
+  double radius = 0.0;         // cylinder, sphere; cone: at origin; torus: major
+  double minor_radius = 0.0;   // torus
+  double half_angle = 0.0;     // cone, radians (the radius grows along +axis)
+
+  // Moved by a rigid transform scaled by `scale` (the mesh's Transform and a unit change).
+  AnalyticSurface Transformed(const Eigen::Matrix3d& rotation, const Vec3& translation,
+                              double scale = 1.0) const;
+};
+
 }  // namespace archimedes

@@ -12,14 +12,23 @@ namespace archimedes {
 struct TriangleMesh {
   std::vector<Vec3> vertices;
   std::vector<Triangle> triangles;
+  // From a B-rep: the exact surfaces of its faces, and per triangle the index of its face's
+  // surface (-1 for none). Empty for a mesh read from a mesh file.
+  std::vector<AnalyticSurface> surfaces;
+  std::vector<std::int32_t> triangle_surface;
 
   bool empty() const { return triangles.empty(); }
   // Appends other's triangles (its vertices are copied; indices shifted).
   void Append(const TriangleMesh& other);
-  // Applies a 4x4 rigid or affine transform to every vertex.
+  // Applies a 4x4 rigid transform to every vertex (and surface).
   void Transform(const Eigen::Matrix4d& transform);
+  // Scales every length by `factor` (a unit change).
+  void Scale(double factor);
+  // Keeps the triangles flagged (with their surfaces), in order.
+  void KeepTriangles(const std::vector<bool>& keep);
   Bounds bounds() const { return Bounds::Of(vertices); }
-  // A copy with every vertex scaled per axis.
+  // A copy with every vertex scaled per axis (analytic surfaces are dropped: they would not
+  // stay analytic).
   TriangleMesh Scaled(const Vec3& factors) const;
 };
 
