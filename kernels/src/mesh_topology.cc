@@ -74,9 +74,11 @@ std::size_t FindDegenerateTriangles(std::span<const Vec3> vertices,
   return count;
 }
 
-EdgeTopology AnalyzeEdges(std::span<const Vec3> vertices, std::span<const Triangle> triangles,
-                          double weld_tolerance) {
-  // Snap to a grid so separately tessellated faces share their boundary vertices.
+namespace {
+
+// Vertex ids after snapping to a grid of cell `weld_tolerance`, so that separately tessellated
+// faces share their boundary vertices.
+std::vector<std::uint32_t> SnappedIds(std::span<const Vec3> vertices, double weld_tolerance) {
   const double cell = weld_tolerance > 0 ? weld_tolerance : 1.0;
   std::unordered_map<BitwiseKey, std::uint32_t, BitwiseKeyHash> snapped;
   snapped.reserve(vertices.size());
@@ -86,6 +88,68 @@ EdgeTopology AnalyzeEdges(std::span<const Vec3> vertices, std::span<const Triang
     auto [it, inserted] = snapped.try_emplace(KeyOf(q), static_cast<std::uint32_t>(snapped.size()));
     id[i] = it->second;
   }
+  return id;
+}
+
+std::uint64_t EdgeKey(std::uint32_t a, std::uint32_t b) {
+  return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+}  // namespace
+
+double EstimateChordalDeflection(std::span<const Vec3> vertices, std::span<const Triangle> triangles,
+                                 double weld_tolerance, double smooth_angle) {
+  const std::vector<std::uint32_t> id = SnappedIds(vertices, weld_tolerance);
+  struct EdgeFaces {
+    int count = 0;
+    std::uint32_t first = 0, second = 0;
+  };
+  std::unordered_map<std::uint64_t, EdgeFaces> edges;
+  edges.reserve(triangles.size() * 2);
+  for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+    const Triangle& tri = triangles[t];
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t a = id[tri[e]], b = id[tri[(e + 1) % 3]];
+      if (a == b) continue;
+      EdgeFaces& f = edges[EdgeKey(a, b)];
+      (f.count == 0 ? f.first : f.second) = t;
+      ++f.count;
+    }
+  }
+  const auto normal_and_area = [&](std::uint32_t t, Vec3& n) {
+    const Triangle& tri = triangles[t];
+    const Vec3 c = (vertices[tri[1]] - vertices[tri[0]]).cross(vertices[tri[2]] - vertices[tri[0]]);
+    const double doubled = c.norm();
+    n = doubled > 0 ? Vec3(c / doubled) : Vec3::Zero();
+    return 0.5 * doubled;
+  };
+  const double cos_smooth = std::cos(smooth_angle);
+  double deflection = 0.0;
+  for (const auto& [key, f] : edges) {
+    if (f.count != 2) continue;
+    Vec3 n1, n2;
+    const double a1 = normal_and_area(f.first, n1), a2 = normal_and_area(f.second, n2);
+    const double cosine = std::clamp(n1.dot(n2), -1.0, 1.0);
+    if (n1.isZero() || n2.isZero() || cosine < cos_smooth) continue;
+    // The edge's length, from either triangle's copy of its end points.
+    const Triangle& tri = triangles[f.first];
+    double length = 0;
+    for (int e = 0; e < 3; ++e) {
+      if (EdgeKey(id[tri[e]], id[tri[(e + 1) % 3]]) == key) {
+        length = (vertices[tri[(e + 1) % 3]] - vertices[tri[e]]).norm();
+      }
+    }
+    if (!(length > 0)) continue;
+    const double theta = std::acos(cosine);
+    const double width = 2.0 * std::max(a1, a2) / length;  // across the edge
+    deflection = std::max(deflection, width * theta / 8.0);
+  }
+  return deflection;
+}
+
+EdgeTopology AnalyzeEdges(std::span<const Vec3> vertices, std::span<const Triangle> triangles,
+                          double weld_tolerance) {
+  const std::vector<std::uint32_t> id = SnappedIds(vertices, weld_tolerance);
   struct EdgeUse {
     int forward = 0, backward = 0;
   };
@@ -96,8 +160,7 @@ EdgeTopology AnalyzeEdges(std::span<const Vec3> vertices, std::span<const Triang
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
     for (int e = 0; e < 3; ++e) {
       const std::uint32_t a = v[e], b = v[(e + 1) % 3];
-      const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-      EdgeUse& use = edges[key];
+      EdgeUse& use = edges[EdgeKey(a, b)];
       (a < b ? use.forward : use.backward)++;
     }
   }

@@ -68,6 +68,13 @@ void CheckAndCleanMesh(Part& part, double model_diagonal, PartMeshReport& report
   }
   const kernels::EdgeTopology topo =
       kernels::AnalyzeEdges(part.mesh.vertices, part.mesh.triangles, 1e-9 * length_scale);
+  // A mesh read as it is says nothing of its tessellation: its smooth edges tell how far its
+  // facets may stand off the curved surface they approximate.
+  if (part.deflection == 0 && part.mesh.surfaces.empty()) {
+    part.deflection = kernels::EstimateChordalDeflection(part.mesh.vertices, part.mesh.triangles,
+                                                         1e-9 * length_scale);
+    report.estimated_deflection = part.deflection > 0;
+  }
   report.boundary_edges = topo.boundary_edges;
   report.non_manifold_edges = topo.non_manifold_edges;
   report.inconsistent_edges = topo.inconsistent_edges;
@@ -138,6 +145,9 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     }
   });
   for (const Diagnostics& d : per_part) diagnostics.Merge(d);
+  for (const Part& p : assembly.parts) {
+    assembly.tessellation_tolerance = std::max(assembly.tessellation_tolerance, p.deflection);
+  }
   report.contact_tolerance = ContactTolerance(assembly, options);
   report.part_tolerances = PartTolerances(assembly, report.contact_tolerance, options);
   for (std::size_t i = 0; i < n; ++i) {

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "archimedes/datasets/generators.h"
+#include "archimedes/datasets/primitives.h"
 #include "archimedes/pipelines/plan.h"
 #include "test_support.h"
 
@@ -86,7 +87,8 @@ TEST(RealCad, CurvedContactsAreClassifiedFromTheBrep) {
   const std::vector<Case> cases = {
       {datasets::GenerateConeSleeves(dir / "cone"), {"cone-cone", "plane-plane"}},
       {datasets::GenerateShaftInBore(dir / "shaft"), {"cylinder-cylinder"}},
-      {datasets::GenerateSpigotInBore(dir / "spigot"), {"cylinder-cylinder", "plane-plane", "plane-plane"}}};
+      {datasets::GenerateSpigotInBore(dir / "spigot"),
+       {"cylinder-cylinder", "plane-plane", "plane-plane"}}};
   for (const Case& c : cases) {
     for (const double deflection : {0.0, 0.5}) {
       const pipelines::PlanOutcome outcome = Plan(c.generated.entry, deflection, dir / "plan");
@@ -98,11 +100,52 @@ TEST(RealCad, CurvedContactsAreClassifiedFromTheBrep) {
           EXPECT_NEAR(std::abs(contact.patch.normal.z()), 1.0, 1e-12);
         } else {
           // The cone's axis points to its opening side (+z); a cylinder's has +z by convention.
-          EXPECT_TRUE(contact.patch.axis.isApprox(Vec3::UnitZ(), 1e-12)) << contact.patch.axis.transpose();
+          EXPECT_TRUE(contact.patch.axis.isApprox(Vec3::UnitZ(), 1e-12))
+              << contact.patch.axis.transpose();
         }
       }
       EXPECT_EQ(types, c.types) << c.generated.entry.filename() << " at deflection " << deflection;
     }
+  }
+}
+
+// The same tessellations read as plain meshes (a directory of OBJ files, no B-rep, no stated
+// deflection) give the STEP's relation: the deflection is measured on the meshes' smooth
+// edges, so the tolerance covers the slivers of their curved contacts.
+TEST(RealCad, MeshesOfTheCasesGiveTheStepRelation) {
+  testing::ScratchDir dir;
+  for (const auto& generated :
+       {datasets::GenerateConeSleeves(dir / "cone"), datasets::GenerateShaftInBore(dir / "shaft"),
+        datasets::GenerateSpigotInBore(dir / "spigot")}) {
+    const pipelines::PlanOutcome step = Plan(generated.entry, 0.0, dir / "step-plan");
+    const std::filesystem::path meshes = dir / "meshes" / generated.entry.stem();
+    for (const Part& part : step.assembly.parts) {
+      datasets::WriteMesh(part.mesh, meshes / (part.name + ".obj"), datasets::MeshFormat::kObj);
+    }
+    const pipelines::PlanOutcome mesh = Plan(meshes, 0.0, dir / "mesh-plan");
+    ASSERT_EQ(mesh.assembly.parts.size(), 2u);
+    EXPECT_GT(mesh.assembly.tessellation_tolerance, 0.0);  // measured on the meshes
+    EXPECT_GE(mesh.validation.contact_tolerance, 2 * mesh.assembly.tessellation_tolerance);
+    const auto index_in_mesh = [&](int step_part) {
+      return mesh.assembly.FindPart(step.assembly.parts[step_part].name);
+    };
+    const RemovabilityResult &rs = step.removability, &rm = mesh.removability;
+    int compared = 0;
+    for (int d = 0; d < static_cast<int>(rs.directions.size()); ++d) {
+      int e = -1;
+      for (int k = 0; k < static_cast<int>(rm.directions.size()); ++k) {
+        if (rm.directions[k].dot(rs.directions[d]) > 1 - 1e-9) e = k;
+      }
+      if (e < 0) continue;
+      for (int a = 0; a < 2; ++a) {
+        EXPECT_EQ(rm.blocking.Get(e, index_in_mesh(a), index_in_mesh(1 - a)),
+                  rs.blocking.Get(d, a, 1 - a))
+            << generated.entry.filename() << ": " << step.assembly.parts[a].name << " along ("
+            << rs.directions[d].transpose() << ")";
+      }
+      ++compared;
+    }
+    EXPECT_GE(compared, 26);
   }
 }
 

@@ -68,6 +68,19 @@ TEST(MeshTopology, WeldMergesOnlyBitwiseEqualVertices) {
   EXPECT_NE(welded.triangles[1][2], welded.triangles[0][1]);  // 1 + 1e-15 stays apart
 }
 
+// A regular N-gon prism stands r (1 - cos(pi / N)) off its cylinder; a box, nothing.
+TEST(MeshTopology, ChordalDeflectionOfATessellatedCylinder) {
+  for (const int segments : {12, 24, 96}) {
+    const TriangleMesh cylinder = datasets::CylinderMesh(Vec3::Zero(), 2.0, 5.0, segments);
+    const double sagitta = 2.0 * (1 - std::cos(std::acos(-1.0) / segments));
+    EXPECT_NEAR(kernels::EstimateChordalDeflection(cylinder.vertices, cylinder.triangles, 1e-9), sagitta,
+                0.05 * sagitta)
+        << segments;
+  }
+  const TriangleMesh box = datasets::BoxMesh(Vec3::Zero(), Vec3(3, 2, 1));
+  EXPECT_EQ(kernels::EstimateChordalDeflection(box.vertices, box.triangles, 1e-9), 0.0);
+}
+
 TEST(MeshTopology, DegenerateTrianglesAreFound) {
   const std::vector<Vec3> vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(2, 0, 0)};
   const std::vector<Triangle> triangles = {{0, 1, 2}, {0, 0, 1}, {0, 1, 3}};

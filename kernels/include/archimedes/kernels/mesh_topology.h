@@ -36,4 +36,12 @@ struct EdgeTopology {
 EdgeTopology AnalyzeEdges(std::span<const Vec3> vertices, std::span<const Triangle> triangles,
                           double weld_tolerance);
 
+// The chordal deflection a tessellated curved surface implies: across each edge where the
+// facets bend by less than `smooth_angle` (tessellation, not a feature edge), a facet of
+// width w bending by theta stands w theta / 8 off the circle through its edges (the sagitta);
+// the largest over the mesh. 0 for a mesh of flat faces. Vertices are joined as AnalyzeEdges
+// joins them.
+double EstimateChordalDeflection(std::span<const Vec3> vertices, std::span<const Triangle> triangles,
+                                 double weld_tolerance, double smooth_angle = 0.5236);
+
 }  // namespace archimedes::kernels

@@ -29,6 +29,7 @@ struct PartMeshReport {
   std::size_t boundary_edges = 0;
   std::size_t non_manifold_edges = 0;
   std::size_t inconsistent_edges = 0;
+  bool estimated_deflection = false;  // Part::deflection was measured on the mesh itself
 };
 
 struct Interpenetration {
