@@ -8,9 +8,6 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
-#include <IFSelect_ReturnStatus.hxx>
-#include <Interface_Static.hxx>
-#include <STEPCAFControl_Writer.hxx>
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
 #include <TopLoc_Location.hxx>
@@ -77,15 +74,7 @@ void WriteProduct(const fs::path& path, const std::string& product,
     shapes->AddComponent(root, label, TopLoc_Location());
   }
   shapes->UpdateAssemblies();
-  Interface_Static::SetCVal("xstep.cascade.unit", "MM");
-  Interface_Static::SetCVal("write.step.unit", "MM");
-  STEPCAFControl_Writer writer;
-  writer.SetNameMode(true);
-  if (!writer.Transfer(doc, STEPControl_AsIs) ||
-      writer.Write(path.string().c_str()) != IFSelect_RetDone) {
-    throw std::runtime_error(fmt::format("cannot write STEP file '{}'", path.string()));
-  }
-  XCAFApp_Application::GetApplication()->Close(doc);
+  WriteStepDocument(doc, path, "MM");
 }
 
 GeneratedAssembly Write(const fs::path& dir, const std::string& product,

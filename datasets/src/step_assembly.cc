@@ -39,6 +39,19 @@ void Name(const TDF_Label& label, const char* name) {
 
 }  // namespace
 
+void WriteStepDocument(const Handle(TDocStd_Document)& doc, const std::filesystem::path& path,
+                       const char* unit) {
+  Interface_Static::SetCVal("xstep.cascade.unit", "MM");
+  Interface_Static::SetCVal("write.step.unit", unit);
+  STEPCAFControl_Writer writer;
+  writer.SetNameMode(true);
+  if (!writer.Transfer(doc, STEPControl_AsIs) ||
+      writer.Write(path.string().c_str()) != IFSelect_RetDone) {
+    throw std::runtime_error(fmt::format("cannot write STEP file '{}'", path.string()));
+  }
+  XCAFApp_Application::GetApplication()->Close(doc);
+}
+
 GeneratedAssembly GenerateStepAssembly(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   const std::filesystem::path path = dir / "pinned_plate.stp";
@@ -69,16 +82,7 @@ GeneratedAssembly GenerateStepAssembly(const std::filesystem::path& dir) {
   shapes->AddComponent(root, pair, Placement(50, 50, -10));
   shapes->AddComponent(root, pair, Placement(150, 20, -10, 90));
   shapes->UpdateAssemblies();
-
-  Interface_Static::SetCVal("xstep.cascade.unit", "MM");
-  Interface_Static::SetCVal("write.step.unit", "M");
-  STEPCAFControl_Writer writer;
-  writer.SetNameMode(true);
-  if (!writer.Transfer(doc, STEPControl_AsIs) ||
-      writer.Write(path.string().c_str()) != IFSelect_RetDone) {
-    throw std::runtime_error(fmt::format("cannot write STEP file '{}'", path.string()));
-  }
-  XCAFApp_Application::GetApplication()->Close(doc);
+  WriteStepDocument(doc, path, "M");
   return GeneratedAssembly{path, 5, {"plate_01", "pin_02", "pin_03", "pin_04", "pin_05"}};
 }
 

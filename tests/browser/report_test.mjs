@@ -94,6 +94,11 @@ fs.mkdirSync(evilDir);
 fs.writeFileSync(path.join(evilDir, `${evilName}.obj`), cubeObj(0));
 fs.writeFileSync(path.join(evilDir, 'plain.obj'), cubeObj(1));
 reports.push({ name: 'escaping', file: plan('evil-plan', evilDir), sequences: true, evil: true });
+// Two stuck groups (two pairs of cubes passing through each other, apart): each its colour.
+const stuckDir = path.join(scratch, 'two-stuck');
+fs.mkdirSync(stuckDir);
+for (const [name, x] of [['a', 0], ['b', 0.5], ['c', 4], ['d', 4.5]]) fs.writeFileSync(path.join(stuckDir, `${name}.obj`), cubeObj(x));
+reports.push({ name: 'two_stuck_groups', file: plan('two-stuck-plan', stuckDir), sequences: false, groups: 2 });
 // 100,000 triangles: under 20 MB, open in under 3 s.
 const denseDir = path.join(scratch, 'dense');
 fs.mkdirSync(denseDir);
@@ -194,6 +199,30 @@ for (const r of reports) {
   if (!r.sequences && !r.dense) {
     const verdict = await page.textContent('#verdict');
     check(verdict.includes('Not feasible'), `${r.name}: the page says there is no plan`);
+  }
+  if (r.groups) {
+    // Every stuck group of the proof in its own colour: red for the first, blue for the second.
+    await page.evaluate(() => window.__report.setTime(0));
+    const groups = await page.evaluate(() => window.__report.data.stuck_groups);
+    const caption = await page.textContent('#current-step');
+    const hues = await page.evaluate(() => {
+      const source = document.getElementById('canvas');
+      const copy = document.createElement('canvas');
+      copy.width = source.width;
+      copy.height = source.height;
+      const ctx = copy.getContext('2d');
+      ctx.drawImage(source, 0, 0);
+      const px = ctx.getImageData(0, 0, copy.width, copy.height).data;
+      let red = 0, blue = 0;
+      for (let i = 0; i < px.length; i += 4) {
+        if (px[i] > px[i + 1] + 60 && px[i] > px[i + 2] + 60) red++;
+        if (px[i + 2] > px[i] + 60 && px[i + 2] > px[i + 1] + 30) blue++;
+      }
+      return { red, blue };
+    });
+    check(groups.length === r.groups && caption.includes(`${r.groups} stuck subassemblies`),
+          `${r.name}: ${groups.length} stuck groups, captioned '${caption}'`);
+    check(hues.red > 200 && hues.blue > 200, `${r.name}: the groups show red (${hues.red} px) and blue (${hues.blue} px)`);
   }
   check(errors.length === 0, `${r.name}: no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   check(requests.length === 0, `${r.name}: no network requests${requests.length ? ': ' + requests.join(' ') : ''}`);

@@ -1,7 +1,10 @@
 // Shared by the generators that write STEP files. Private to datasets.
 #pragma once
 
+#include <TDocStd_Document.hxx>
 #include <TopoDS_Shape.hxx>
+
+#include <filesystem>
 
 #include <mutex>
 #include <vector>
@@ -17,6 +20,12 @@ void PrepareStepTranslator();
 
 // A cylinder along +z from (x, y, z0), in OpenCASCADE's millimetres.
 TopoDS_Shape CylinderMm(double x, double y, double z0, double radius, double height);
+
+// Writes an XDE document (geometry in millimetres) as a STEP file in `unit` ("MM", "M",
+// "INCH") with product names, then closes the document. The caller holds StepWriterMutex()
+// and has called PrepareStepTranslator(). Throws std::runtime_error if writing fails.
+void WriteStepDocument(const Handle(TDocStd_Document)& doc, const std::filesystem::path& path,
+                       const char* unit);
 
 // body minus every tool; throws std::runtime_error if the boolean fails.
 TopoDS_Shape Cut(const TopoDS_Shape& body, const std::vector<TopoDS_Shape>& tools);
