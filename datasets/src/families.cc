@@ -140,7 +140,8 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"spigot-bore", "a cap with a spigot in a blind bore of its radius (STEP, mm)"},
           {"press-fit", "a pin 0.5 mm over its hole's radius, no fit declared (STEP, mm)"},
           {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"},
-          {"tiny-on-huge", "a 3 mm nut on a 20 m plate (STEP, mm)"}};
+          {"tiny-on-huge", "a 3 mm nut on a 20 m plate (STEP, mm)"},
+          {"tiny-pair-on-huge", "a 3 mm nut and a 2 mm cap above it on a 200 m plate (STEP, mm)"}};
 }
 
 GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
@@ -158,6 +159,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "press-fit") return GeneratePressFit(dir);
   if (name == "sub-pixel") return GenerateSubPixelCollision(dir);
   if (name == "tiny-on-huge") return GenerateTinyOnHuge(dir);
+  if (name == "tiny-pair-on-huge") return GenerateTinyPairOnHuge(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

@@ -133,11 +133,24 @@ GeneratedAssembly GenerateSubPixelCollision(const fs::path& dir) {
                 {"obstacle", Box(x0, y0, 98.8, x0 + 100, y0 + 100, 198.8)}});
 }
 
+namespace {
+
+// A ring nut (3 mm across, 2 mm high) and a square plate 100 mm thick under it.
+TopoDS_Shape RingNut() { return Cut(CylinderMm(0, 0, 0, 1.5, 2), {CylinderMm(0, 0, -1, 0.8, 4)}); }
+TopoDS_Shape HugePlate(double side_mm) {
+  return Box(-side_mm / 2, -side_mm / 2, -100, side_mm / 2, side_mm / 2, 0);
+}
+
+}  // namespace
+
 GeneratedAssembly GenerateTinyOnHuge(const fs::path& dir) {
-  // A ring nut (3 mm across, 2 mm high) on a 20 m square plate 100 mm thick.
-  const TopoDS_Shape nut = Cut(CylinderMm(0, 0, 0, 1.5, 2), {CylinderMm(0, 0, -1, 0.8, 4)});
-  return Write(dir, "tiny_on_huge",
-               {{"plate", Box(-10000, -10000, -100, 10000, 10000, 0)}, {"nut", nut}});
+  return Write(dir, "tiny_on_huge", {{"plate", HugePlate(20000)}, {"nut", RingNut()}});
+}
+
+GeneratedAssembly GenerateTinyPairOnHuge(const fs::path& dir) {
+  // A 2 mm cap 1 mm above the nut, over one side of it only; the plate 200 m across.
+  return Write(dir, "tiny_pair_on_huge",
+               {{"plate", HugePlate(200000)}, {"nut", RingNut()}, {"cap", Box(0.5, -1, 3, 2.5, 1, 4)}});
 }
 
 }  // namespace archimedes::datasets

@@ -338,6 +338,46 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   return o;
 }
 
+// A pair with a part this few pixels across is not rastered: the model's pixel cannot
+// resolve it (a 3 mm nut on a 20 m plate is a fraction of one).
+constexpr double kFinePairPixels = 12.0;
+
+bool BelowRasterResolution(const Part& a, const Part& b, double pixel) {
+  return std::min(a.bounds.diagonal(), b.bounds.diagonal()) < kFinePairPixels * pixel;
+}
+
+// Such a pair is settled by Embree sweeps at its smaller part's own resolution: the lines
+// where the two can meet all cross that part's footprint, so the sweeps cast only there, a
+// ray per pixel of a frame about 48 pixels across it.
+PairSettlement SettleFinePair(const Vec3& direction, const Part& pa, const Part& pb,
+                              const kernels::TriangleScene& sa, const kernels::TriangleScene& sb,
+                              bool test_a, bool test_b, double tol, int part_resolution,
+                              bool witnesses) {
+  const Part& small = pa.bounds.diagonal() <= pb.bounds.diagonal() ? pa : pb;
+  const double pixel = std::max(small.bounds.diagonal() / std::max(4, part_resolution), 0.5 * tol);
+  const kernels::RasterFrame frame =
+      kernels::MakeRasterFrame(direction, small.bounds.Inflated(tol), pixel);
+  const kernels::PixelRect rect = kernels::FootprintRect(frame, small.mesh.vertices, small.mesh.triangles);
+  kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
+  sweep.direction = frame.direction;
+  sweep.window = kernels::SweepRequest::Window{
+      frame.u, frame.v, frame.u_origin, frame.v_origin, pixel, rect.x0, rect.y0,
+      cv::Mat1b(rect.y1 - rect.y0, rect.x1 - rect.x0, static_cast<unsigned char>(1))};
+  PairSettlement o;
+  o.ambiguous = true;
+  const auto settle = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
+                          BlockingWitness& witness) {
+    const std::optional<kernels::SweepHit> hit = kernels::FirstSweepHit(mover, fixed, sweep);
+    if (hit && witnesses) {
+      witness = {BlockingWitness::Reason::kCollision, hit->point, Vec3::Zero(), hit->depth};
+    }
+    return hit.has_value();
+  };
+  if (test_a) o.a_blocked = settle(sa, sb, o.a_witness);
+  if (test_b) o.b_blocked = settle(sb, sa, o.b_witness);
+  return o;
+}
+
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
 // settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped,
 // and so is a mover the contacts already block (the relation is the union of both): only
@@ -384,6 +424,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     struct Task {
       int k, a, b;
       bool test_a, test_b;  // the movers still open
+      bool fine;            // below the raster's resolution: swept at its own
     };
     std::vector<Task> tasks;
     std::vector<char> needed(rects.size(), 0);
@@ -391,9 +432,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       const int d = swept[first + k];
       for (const auto& [a, b] : OverlappingFootprints(std::span(rects).subspan(static_cast<std::size_t>(k) * n, n))) {
         if (fits.count({a, b})) continue;
-        const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a)};
+        const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a),
+                        BelowRasterResolution(parts[a], parts[b], pixel)};
         if (!task.test_a && !task.test_b) continue;
         tasks.push_back(task);
+        if (task.fine) continue;
         needed[static_cast<std::size_t>(k) * n + a] = needed[static_cast<std::size_t>(k) * n + b] = 1;
       }
     }
@@ -421,7 +464,10 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       for (std::size_t i = begin; i < end; ++i) {
         const Task& t = tasks[i];
         const double tol = options.PairTolerance(t.a, t.b);
-        const PairSettlement o = SettlePair(frames[t.k], images[static_cast<std::size_t>(t.k) * n + t.a],
+        const PairSettlement o =
+            t.fine ? SettleFinePair(frames[t.k].direction, parts[t.a], parts[t.b], *scenes[t.a],
+                                    *scenes[t.b], t.test_a, t.test_b, tol, options.part_resolution, false)
+                   : SettlePair(frames[t.k], images[static_cast<std::size_t>(t.k) * n + t.a],
                                             images[static_cast<std::size_t>(t.k) * n + t.b],
                                             *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
                                             SettlingSweep(tol, pixel), false);
@@ -558,6 +604,13 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
   // A collision further on: the pair tested again as the stage tests it.
   const double tol = options.PairTolerance(a, b);
   const double pixel = result.stats.pixel > 0 ? result.stats.pixel : RasterPixel(assembly, options);
+  if (BelowRasterResolution(assembly.parts[a], assembly.parts[b], pixel)) {
+    out = SettleFinePair(direction, assembly.parts[a], assembly.parts[b], *scenes[a], *scenes[b], true,
+                         false, tol, options.part_resolution, true)
+              .a_witness;
+    out.reason = Reason::kCollision;
+    return out;
+  }
   const kernels::RasterFrame frame = kernels::MakeRasterFrame(direction, assembly.bounds(), pixel);
   const auto render = [&](int p) {
     return kernels::RenderDepth(frame, assembly.parts[p].mesh.vertices, assembly.parts[p].mesh.triangles,

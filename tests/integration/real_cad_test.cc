@@ -13,6 +13,8 @@
 
 #include "archimedes/datasets/generators.h"
 #include "archimedes/datasets/primitives.h"
+#include "archimedes/kernels/embree_scene.h"
+#include "archimedes/kernels/ray_sweep.h"
 #include "archimedes/pipelines/plan.h"
 #include "test_support.h"
 
@@ -188,6 +190,52 @@ TEST(RealCad, TinyPartOnAHugeOneKeepsItsContact) {
   EXPECT_EQ(outcome.validation.part_tolerances[0], outcome.validation.contact_tolerance);
   EXPECT_LT(outcome.validation.part_tolerances[1], 0.01 * 4.7);  // 1% of the nut's diagonal
   EXPECT_LE(outcome.assembly.parts[1].deflection, 0.005 * 4.7);
+}
+
+// Two tiny parts on a huge one, far below the model's raster pixel: each pair with a tiny
+// part is swept at that part's own resolution, and agrees with a brute-force sweep (every
+// sample of both, 0.03 mm apart, up to 32 a triangle edge) in every direction; the nut rising meets
+// the cap, and the witness says where.
+TEST(RealCad, TinyPartsBelowTheRasterPixelAreSweptAtTheirOwnScale) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateTinyPairOnHuge(dir.path());
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  const Assembly& a = outcome.assembly;
+  ASSERT_EQ(a.parts.size(), 3u);
+  const RemovabilityResult& r = outcome.removability;
+  EXPECT_GT(r.stats.pixel, 40.0);  // mm: the nut and the cap are far under a pixel across
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
+  const int nut = 1, cap = 2;
+  const double tol =
+      std::min(outcome.validation.part_tolerances[nut], outcome.validation.part_tolerances[cap]);
+  for (int d = 0; d < static_cast<int>(r.directions.size()); ++d) {
+    kernels::SweepRequest brute;
+    brute.direction = r.directions[d];
+    brute.inset = 0.75 * tol;
+    brute.spacing = 0.03;
+    brute.max_subdivisions = 32;
+    for (const auto [x, y] : {std::pair{nut, cap}, std::pair{cap, nut}}) {
+      EXPECT_EQ(r.blocking.Get(d, x, y), kernels::SweepBlocked(*scenes[x], *scenes[y], brute))
+          << a.parts[x].name << " moving along (" << r.directions[d].transpose() << ") against "
+          << a.parts[y].name;
+    }
+    // The nut on the plate: it sinks into it, or not.
+    EXPECT_EQ(r.blocking.Get(d, nut, 0), r.directions[d].z() < -1e-9)
+        << r.directions[d].transpose();
+  }
+  const int up = 4;
+  ASSERT_TRUE(r.directions[up].isApprox(Vec3::UnitZ()));
+  EXPECT_TRUE(r.blocking.Get(up, nut, cap));
+  const BlockingWitness w =
+      ExplainBlocking(a,
+                      RemovabilityOptions{.contact_tolerance = outcome.validation.contact_tolerance,
+                                          .part_tolerances = outcome.validation.part_tolerances},
+                      r, scenes, up, nut, cap);
+  EXPECT_EQ(w.reason, BlockingWitness::Reason::kCollision);
+  EXPECT_NEAR(w.point.z(), 3.0, 1e-6);  // the cap's underside
+  EXPECT_NEAR(w.depth, 1.0, 1e-6);      // its height
 }
 
 // Exact answer for two boxes: P moving along d passes through Q's interior iff the ray t d,

@@ -79,6 +79,9 @@ GeneratedAssembly GenerateSubPixelCollision(const std::filesystem::path& dir);
 // A 3 mm ring nut_02 on a 20 m square plate_01: the nut leaves along every direction with
 // d.z >= 0 (it slides on the plate), the plate along d.z <= 0.
 GeneratedAssembly GenerateTinyOnHuge(const std::filesystem::path& dir);
+// The same on a 200 m plate, with cap_03, a 2 x 2 x 1 mm block 1 mm above the nut over one
+// side of it: both far below the model's raster pixel (69 mm), the nut rising meets it.
+GeneratedAssembly GenerateTinyPairOnHuge(const std::filesystem::path& dir);
 
 // Names accepted by GenerateByName, with one line of description each.
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
