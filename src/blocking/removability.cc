@@ -168,7 +168,7 @@ void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair
         request.surface_of_a = ma.triangle_surface;
         request.surface_of_b = mb.triangle_surface;
       }
-      found[i] = kernels::FindContacts(*scenes[near[i].first], *scenes[near[i].second], request);
+      found[i] = kernels::FindContacts(*scenes[a], *scenes[b], request);
     }
   });
   for (std::size_t i = 0; i < near.size(); ++i) {
