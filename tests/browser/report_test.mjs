@@ -121,12 +121,14 @@ const canvasStats = () => {
   const ctx = copy.getContext('2d');
   ctx.drawImage(source, 0, 0);
   const px = ctx.getImageData(0, 0, copy.width, copy.height).data;
-  let differing = 0, hash = 0;
+  let differing = 0, hash = 0, red = 0, blue = 0;
   for (let i = 0; i < px.length; i += 4) {
     if (Math.abs(px[i] - 0xee) + Math.abs(px[i + 1] - 0xf1) + Math.abs(px[i + 2] - 0xf4) > 24) differing++;
+    if (px[i] > px[i + 1] + 60 && px[i] > px[i + 2] + 60) red++;
+    if (px[i + 2] > px[i] + 60 && px[i + 2] > px[i + 1] + 30) blue++;
     hash = (hash * 31 + px[i] + 7 * px[i + 1] + 13 * px[i + 2]) >>> 0;
   }
-  return { differing, total: px.length / 4, hash };
+  return { differing, total: px.length / 4, hash, red, blue };
 };
 
 for (const r of reports) {
@@ -215,21 +217,7 @@ for (const r of reports) {
     await page.evaluate(() => window.__report.setTime(0));
     const groups = await page.evaluate(() => window.__report.data.stuck_groups);
     const caption = await page.textContent('#current-step');
-    const hues = await page.evaluate(() => {
-      const source = document.getElementById('canvas');
-      const copy = document.createElement('canvas');
-      copy.width = source.width;
-      copy.height = source.height;
-      const ctx = copy.getContext('2d');
-      ctx.drawImage(source, 0, 0);
-      const px = ctx.getImageData(0, 0, copy.width, copy.height).data;
-      let red = 0, blue = 0;
-      for (let i = 0; i < px.length; i += 4) {
-        if (px[i] > px[i + 1] + 60 && px[i] > px[i + 2] + 60) red++;
-        if (px[i + 2] > px[i] + 60 && px[i + 2] > px[i + 1] + 30) blue++;
-      }
-      return { red, blue };
-    });
+    const hues = await page.evaluate(canvasStats);
     check(groups.length === r.groups && caption.includes(`${r.groups} stuck subassemblies`),
           `${r.name}: ${groups.length} stuck groups, captioned '${caption}'`);
     check(hues.red > 200 && hues.blue > 200, `${r.name}: the groups show red (${hues.red} px) and blue (${hues.blue} px)`);
