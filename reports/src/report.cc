@@ -139,6 +139,11 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   json liaisons = json::array();
   for (const auto& [x, y] : r.liaisons) liaisons.push_back({x, y});
   d["liaisons"] = std::move(liaisons);
+  json interferences = json::array();  // liaisons that are undeclared interference, not contact
+  for (const Interpenetration& i : in.validation.interpenetrations) {
+    interferences.push_back({i.part_a, i.part_b});
+  }
+  d["interferences"] = std::move(interferences);
   json directions = json::array();
   for (const Vec3& v : r.directions) directions.push_back(Vector(v));
   d["directions"] = std::move(directions);

@@ -481,7 +481,11 @@
   document.getElementById('view-mode').addEventListener('change', function (e) { setMode(e.target.value); });
 
   // ---- liaison graph -------------------------------------------------------------------
-  var typeColors = { 'plane-plane': '#1f77b4', 'plane-cylinder': '#2ca02c', 'plane-sphere': '#9467bd', 'cylinder-cylinder': '#ff7f0e', 'other': '#7f7f7f', 'declared fit': '#d62728' };
+  var typeColors = { 'plane-plane': '#1f77b4', 'plane-cylinder': '#2ca02c', 'plane-sphere': '#9467bd', 'cylinder-cylinder': '#ff7f0e',
+                     'cone-cone': '#8c564b', 'sphere-sphere': '#e377c2', 'torus-torus': '#17becf', 'other': '#7f7f7f',
+                     'declared fit': '#d62728', 'interference': '#111111' };
+  var interfering = {};
+  data.interferences.forEach(function (p) { interfering[p[0] + ',' + p[1]] = true; });
   var svgNs = 'http://www.w3.org/2000/svg';
   var svg = document.createElementNS(svgNs, 'svg');
   svg.setAttribute('viewBox', '-1.25 -1.15 2.5 2.3');
@@ -497,7 +501,8 @@
     var line = document.createElementNS(svgNs, 'line');
     line.setAttribute('x1', a[0]); line.setAttribute('y1', a[1]);
     line.setAttribute('x2', b[0]); line.setAttribute('y2', b[1]);
-    var type = pairType[l[0] + ',' + l[1]] || 'declared fit';
+    var key = l[0] + ',' + l[1];
+    var type = pairType[key] || (interfering[key] ? 'interference' : 'declared fit');
     line.setAttribute('stroke', typeColors[type] || '#7f7f7f');
     line.setAttribute('stroke-width', '0.012');
     var title = document.createElementNS(svgNs, 'title');

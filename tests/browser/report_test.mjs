@@ -221,6 +221,9 @@ for (const r of reports) {
     check(groups.length === r.groups && caption.includes(`${r.groups} stuck subassemblies`),
           `${r.name}: ${groups.length} stuck groups, captioned '${caption}'`);
     check(hues.red > 200 && hues.blue > 200, `${r.name}: the groups show red (${hues.red} px) and blue (${hues.blue} px)`);
+    const edges = await page.$$eval('svg line title', (ts) => ts.map((t) => t.textContent));
+    check(edges.length === 2 && edges.every((t) => t.endsWith(': interference')),
+          `${r.name}: the liaison graph calls both pairs interference (${edges.join('; ')})`);
   }
   check(errors.length === 0, `${r.name}: no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   check(requests.length === 0, `${r.name}: no network requests${requests.length ? ': ' + requests.join(' ') : ''}`);
