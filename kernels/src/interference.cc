@@ -60,23 +60,20 @@ std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid,
 InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleScene& b,
                                        const InterferenceRequest& request) {
   InterferenceResult out;
-  const Bounds box = Bounds::Of(a.vertices())
-                         .Intersection(Bounds::Of(b.vertices()))
-                         .Inflated(request.tolerance);
+  const Bounds bounds_a = Bounds::Of(a.vertices()), bounds_b = Bounds::Of(b.vertices());
+  const Bounds box = bounds_a.Intersection(bounds_b).Inflated(request.tolerance);
   if (box.empty()) return out;
   const double spacing =
       std::max(box.diagonal() / std::max(1, request.samples_per_box_edge), 1e-12);
-  const Bounds bounds_a = Bounds::Of(a.vertices()), bounds_b = Bounds::Of(b.vertices());
-  const std::size_t inside_before = out.samples_inside;
   const std::size_t a_outside = SampleInto(a, b, box, spacing, request, out);
-  const std::size_t a_inside = out.samples_inside - inside_before;
+  const std::size_t a_inside = out.samples_inside;
   const std::size_t b_outside = SampleInto(b, a, box, spacing, request, out);
-  const std::size_t b_inside = out.samples_inside - inside_before - a_inside;
+  const std::size_t b_inside = out.samples_inside - a_inside;
   out.interferes = out.samples_inside > 0;
   // Only a part whose whole surface lay in the sampled box can be wholly inside.
   const auto within = [&](const Bounds& inner, const Bounds& outer) {
-    return outer.Inflated(request.tolerance).Contains(inner.min) &&
-           outer.Inflated(request.tolerance).Contains(inner.max);
+    const Bounds reach = outer.Inflated(request.tolerance);
+    return reach.Contains(inner.min) && reach.Contains(inner.max);
   };
   out.a_inside_b = a_inside > 0 && a_outside == 0 && within(bounds_a, bounds_b);
   out.b_inside_a = b_inside > 0 && b_outside == 0 && within(bounds_b, bounds_a);

@@ -88,10 +88,10 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("archimedes plan: {} ({}, units {})\n", a.input, archimedes::InputFormatName(a.format),
              a.units.name);
   fmt::print("  parts      {} ({} triangles)\n", a.parts.size(), triangles);
-  if (a.tessellation_tolerance > 0) {
+  if (a.tessellation_tolerance() > 0) {
     const bool measured = std::any_of(outcome.validation.meshes.begin(), outcome.validation.meshes.end(),
                                       [](const auto& m) { return m.estimated_deflection; });
-    fmt::print("  tessellation deflection {:.4g} {}{}\n", a.tessellation_tolerance, a.units.name,
+    fmt::print("  tessellation deflection {:.4g} {}{}\n", a.tessellation_tolerance(), a.units.name,
                measured ? " (measured on the meshes' smooth edges)" : "");
   }
   fmt::print("  contact tolerance {:.4g} {}\n", outcome.validation.contact_tolerance, a.units.name);

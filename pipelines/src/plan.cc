@@ -53,7 +53,7 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   p["tessellation"] = {{"linear_deflection_mm", t.linear_deflection_mm},
                        {"relative_deflection", t.relative_deflection},
                        {"angular_deflection", t.angular_deflection},
-                       {"deflection_used", outcome.assembly.tessellation_tolerance}};
+                       {"deflection_used", outcome.assembly.tessellation_tolerance()}};
   p["contact_tolerance"] = outcome.validation.contact_tolerance;
   p["relative_tolerance"] = request.validation.relative_tolerance;
   p["absolute_tolerance"] = request.validation.absolute_tolerance;

@@ -109,7 +109,7 @@ struct CandidatePair {
 double ContactTolerance(const Assembly& assembly, const ValidationOptions& options) {
   if (options.absolute_tolerance > 0) return options.absolute_tolerance;
   return std::max(options.relative_tolerance * assembly.bounds().diagonal(),
-                  2.0 * assembly.tessellation_tolerance);
+                  2.0 * assembly.tessellation_tolerance());
 }
 
 double PairTolerance(const std::vector<double>& part_tolerances, double model_tolerance, int a,
@@ -145,9 +145,6 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     }
   });
   for (const Diagnostics& d : per_part) diagnostics.Merge(d);
-  for (const Part& p : assembly.parts) {
-    assembly.tessellation_tolerance = std::max(assembly.tessellation_tolerance, p.deflection);
-  }
   report.contact_tolerance = ContactTolerance(assembly, options);
   report.part_tolerances = PartTolerances(assembly, report.contact_tolerance, options);
   for (std::size_t i = 0; i < n; ++i) {

@@ -43,16 +43,14 @@ double MillimetresToRun(const Units& units, const std::string& file, const char*
 }
 
 SourceGeometry LoadSourceGeometry(const fs::path& file, const Units& units,
-                                  const TessellationOptions& tessellation,
-                                  double& deflection_run) {
+                                  const TessellationOptions& tessellation) {
   SourceGeometry geometry;
   if (IsStepFile(file)) {
     StepContent step = ReadStepFile(file, tessellation, geometry.diagnostics);
     const double factor = MillimetresToRun(units, DisplayPath(file), "STEP geometry");
     for (const StepLeaf& leaf : step.leaves) geometry.mesh.Append(leaf.mesh);
     geometry.mesh.Scale(factor);
-    deflection_run = step.deflection_mm * factor;
-    geometry.deflection = deflection_run;
+    geometry.deflection = step.deflection_mm * factor;
   } else if (IsMeshFile(file)) {
     geometry.mesh = ReadMeshFile(file, geometry.diagnostics);
     if (units.unitless_scale != 1.0) geometry.mesh.Scale(units.unitless_scale);
@@ -128,7 +126,6 @@ std::vector<int> AllParts(std::size_t n) {
 struct Loaded {
   std::vector<Part> parts;
   std::vector<ScopedDeclarations> declarations;
-  double deflection = 0.0;
   std::string file_unit;  // for STEP input
 };
 
@@ -136,20 +133,18 @@ struct Loaded {
 std::map<fs::path, SourceGeometry> LoadSources(const std::vector<fs::path>& files,
                                                const Units& units,
                                                const TessellationOptions& tessellation,
-                                               ParallelContext& parallel, double& deflection) {
+                                               ParallelContext& parallel) {
   std::vector<fs::path> unique(files);
   std::sort(unique.begin(), unique.end());
   unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
   std::vector<SourceGeometry> loaded(unique.size());
-  std::vector<double> deflections(unique.size(), 0.0);
   parallel.ParallelFor(unique.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      loaded[i] = LoadSourceGeometry(unique[i], units, tessellation, deflections[i]);
+      loaded[i] = LoadSourceGeometry(unique[i], units, tessellation);
     }
   });
   std::map<fs::path, SourceGeometry> by_path;
   for (std::size_t i = 0; i < unique.size(); ++i) {
-    deflection = std::max(deflection, deflections[i]);
     by_path.emplace(unique[i], std::move(loaded[i]));
   }
   return by_path;
@@ -178,7 +173,7 @@ Loaded LoadAsm(const fs::path& input, const std::optional<Declarations>& top_anf
   std::vector<fs::path> sources;
   for (const AsmInstance& instance : tree.instances) sources.push_back(instance.source);
   Loaded loaded;
-  auto geometry = LoadSources(sources, units, tessellation, parallel, loaded.deflection);
+  auto geometry = LoadSources(sources, units, tessellation, parallel);
   for (auto& [path, source] : geometry) diagnostics.Merge(source.diagnostics);
   for (std::size_t i = 0; i < tree.instances.size(); ++i) {
     const AsmInstance& instance = tree.instances[i];
@@ -209,7 +204,6 @@ Loaded LoadStepAssembly(const fs::path& input, const std::optional<Declarations>
   loaded.file_unit = step.file_unit;
   if (!(top_anf && top_anf->units)) units.name = step.file_unit;
   const double factor = MillimetresToRun(units, DisplayPath(input), "STEP geometry");
-  loaded.deflection = step.deflection_mm * factor;
   for (std::size_t i = 0; i < step.leaves.size(); ++i) {
     StepLeaf& leaf = step.leaves[i];
     if (const auto why = WhyNotRigid(leaf.pose)) {
@@ -266,7 +260,7 @@ Loaded LoadMeshDirectory(const fs::path& input, const std::optional<Declarations
     }
   }
   Loaded loaded;
-  auto geometry = LoadSources(files, units, tessellation, parallel, loaded.deflection);
+  auto geometry = LoadSources(files, units, tessellation, parallel);
   for (const fs::path& file : files) {
     diagnostics.Merge(geometry.at(file).diagnostics);
     const std::string stem = file.stem().string();
@@ -320,7 +314,7 @@ Loaded LoadAsap(const fs::path& input, const std::optional<Declarations>& top_an
     files.push_back(e.file);
   }
   Loaded loaded;
-  auto geometry = LoadSources(files, units, tessellation, parallel, loaded.deflection);
+  auto geometry = LoadSources(files, units, tessellation, parallel);
   for (const Entry& e : entries) {
     diagnostics.Merge(geometry.at(e.file).diagnostics);
     loaded.parts.push_back(MakePart(e.name, e.name, e.file, e.pose, geometry.at(e.file)));
@@ -381,8 +375,7 @@ LoadResult LoadAssembly(const LoadRequest& request, ParallelContext& parallel) {
                         result.diagnostics);
       break;
     case InputFormat::kSingleMesh: {
-      auto geometry = LoadSources({request.input}, units, request.tessellation, parallel,
-                                  loaded.deflection);
+      auto geometry = LoadSources({request.input}, units, request.tessellation, parallel);
       auto& source = geometry.begin()->second;
       result.diagnostics.Merge(source.diagnostics);
       const std::string stem = request.input.stem().string();
@@ -393,7 +386,6 @@ LoadResult LoadAssembly(const LoadRequest& request, ParallelContext& parallel) {
   }
   assembly.units = units;
   assembly.parts = std::move(loaded.parts);
-  assembly.tessellation_tolerance = loaded.deflection;
   assembly.declarations = ResolveDeclarations(loaded.declarations, assembly.parts);
 
   if (auto path = request.workcell ? request.workcell : FindCompanion(request.input, ".workcell")) {

@@ -1,5 +1,7 @@
 #include "archimedes/model/assembly.h"
 
+#include <algorithm>
+
 namespace archimedes {
 
 const char* InputFormatName(InputFormat format) {
@@ -11,6 +13,12 @@ const char* InputFormatName(InputFormat format) {
     case InputFormat::kSingleMesh: return "mesh";
   }
   return "?";
+}
+
+double Assembly::tessellation_tolerance() const {
+  double largest = 0.0;
+  for (const Part& p : parts) largest = std::max(largest, p.deflection);
+  return largest;
 }
 
 Bounds Assembly::bounds() const {

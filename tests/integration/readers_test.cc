@@ -327,7 +327,7 @@ TEST(PatternWheel, LoadsThirteenNamedStepPartsInInchesWithTheSeedDeclarations) {
   const Loaded l = LoadAndValidate(generated.entry);
   EXPECT_EQ(Names(l.assembly), generated.part_names);
   EXPECT_EQ(l.assembly.units.name, "inch");
-  EXPECT_GT(l.assembly.tessellation_tolerance, 0);
+  EXPECT_GT(l.assembly.tessellation_tolerance(), 0);
   const Assembly& a = l.assembly;
   // The wheels' teeth reach 0.46 / 0.465 in; the shaft runs from z = -0.2 to 0.309.
   ExpectBounds(a.parts[a.FindPart("shaft_13")].bounds, Vec3(-0.0625, -0.0625, -0.2),
@@ -379,7 +379,7 @@ TEST(StepAssembly, ProductStructureNamesPlacementsAndTheFilesUnit) {
   ExpectBounds(a.parts[0].bounds, Vec3(0, 0, 0), Vec3(0.2, 0.1, 0.01), 1e-9);
   // Pins: radius 5 mm, 40 mm long from z = -10 mm; the first pair at (50, 50), the second at
   // (150, 20) turned 90 degrees, so its second pin (local x = 30) lands at (150, 50).
-  const double r = 0.005, tess = a.tessellation_tolerance;
+  const double r = 0.005, tess = a.tessellation_tolerance();
   const Vec3 centres[4] = {{0.05, 0.05, 0}, {0.08, 0.05, 0}, {0.15, 0.02, 0}, {0.15, 0.05, 0}};
   for (int i = 0; i < 4; ++i) {
     const Bounds b = a.parts[1 + i].bounds;
@@ -412,7 +412,7 @@ TEST(StepAssembly, AnfUnitsConvertAndTheTessellationToleranceIsUsed) {
   // 0.5 mm is asked for, but no part's deflection exceeds 0.5% of its own diagonal or of a
   // neighbour's: the pins (10 x 10 x 40 mm) cap their own and the plate's they stand in.
   const double pin_cap = 0.005 * std::sqrt(10.0 * 10.0 + 10.0 * 10.0 + 40.0 * 40.0);
-  EXPECT_NEAR(coarse.tessellation_tolerance, pin_cap, 1e-6);
+  EXPECT_NEAR(coarse.tessellation_tolerance(), pin_cap, 1e-6);
   for (const Part& p : coarse.parts) EXPECT_NEAR(p.deflection, pin_cap, 1e-6) << p.name;
   EXPECT_EQ(coarse.declarations.fits.size(), 4u);
   request.tessellation.linear_deflection_mm = 0.01;

@@ -126,8 +126,8 @@ TEST(RealCad, MeshesOfTheCasesGiveTheStepRelation) {
     }
     const pipelines::PlanOutcome mesh = Plan(meshes, 0.0, dir / "mesh-plan");
     ASSERT_EQ(mesh.assembly.parts.size(), 2u);
-    EXPECT_GT(mesh.assembly.tessellation_tolerance, 0.0);  // measured on the meshes
-    EXPECT_GE(mesh.validation.contact_tolerance, 2 * mesh.assembly.tessellation_tolerance);
+    EXPECT_GT(mesh.assembly.tessellation_tolerance(), 0.0);  // measured on the meshes
+    EXPECT_GE(mesh.validation.contact_tolerance, 2 * mesh.assembly.tessellation_tolerance());
     const auto index_in_mesh = [&](int step_part) {
       return mesh.assembly.FindPart(step.assembly.parts[step_part].name);
     };

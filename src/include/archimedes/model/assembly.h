@@ -33,11 +33,10 @@ struct Assembly {
   std::vector<Part> parts;
   ResolvedDeclarations declarations;
   Workcell workcell;
-  // Chordal deflection of tessellated STEP geometry (run units), the largest of the parts';
-  // 0 when all input was meshes.
-  double tessellation_tolerance = 0.0;
-
   Bounds bounds() const;
+  // The largest of the parts' tessellation deflections (run units); 0 when every mesh was read
+  // as it is and has flat faces only.
+  double tessellation_tolerance() const;
   int FindPart(const std::string& name) const;  // -1 if absent
 };
 
