@@ -9,6 +9,7 @@ add_library(archimedes_kernels STATIC
   src/interference.cc
   src/mesh_topology.cc
   src/ray_sweep.cc
+  src/surface_fit.cc
 )
 add_library(archimedes::kernels ALIAS archimedes_kernels)
 target_include_directories(archimedes_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -114,6 +114,18 @@ void Collect(const TriangleScene& surface, const TriangleScene& other, const Bou
   }
 }
 
+// Greedy clustering in sample order (deterministic).
+void AddToCluster(std::vector<NormalCluster>& clusters, const Vec3& n, double area,
+                  double cos_cluster) {
+  for (NormalCluster& c : clusters) {
+    if (c.normal.dot(n) >= cos_cluster) {
+      c.area += area;
+      return;
+    }
+  }
+  clusters.push_back({n, area});
+}
+
 // Union-find over sample indices.
 struct Groups {
   std::vector<int> parent;
@@ -225,18 +237,46 @@ void ClassifyFromSurfaces(const std::vector<Sample>& samples, const std::vector<
     }
   }
   if (main.first < 0) return;
-  const AnalyticSurface& surface = request.surfaces_a[main.first];
   patch.exact = true;
-  patch.type = CoincidentSurfaces(surface, request.surfaces_b[main.second], request.tolerance,
-                                  request.surface_angle);
+  patch.type = CoincidentSurfaces(request.surfaces_a[main.first], request.surfaces_b[main.second],
+                                  request.tolerance, request.surface_angle);
+  patch.surface = request.surfaces_a[main.first];
+}
+
+ContactType CoincidentType(AnalyticSurface::Kind kind) {
+  switch (kind) {
+    case AnalyticSurface::Kind::kPlane: return ContactType::kPlanePlane;
+    case AnalyticSurface::Kind::kCylinder: return ContactType::kCylinderCylinder;
+    case AnalyticSurface::Kind::kCone: return ContactType::kConeCone;
+    case AnalyticSurface::Kind::kSphere: return ContactType::kSphereSphere;
+    case AnalyticSurface::Kind::kTorus: return ContactType::kTorusTorus;
+    case AnalyticSurface::Kind::kOther: break;
+  }
+  return ContactType::kOther;
+}
+
+// A mesh patch whose two sides are one kind (or neither is a plane, cylinder or sphere: a
+// cone, perhaps) and lie within the tolerance of one fitted primitive is classified from it.
+void ClassifyFromFit(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                     const std::vector<double>& weights, const ContactRequest& request,
+                     ContactPatch& patch) {
+  if (patch.kind_a != patch.kind_b) return;
+  const SurfaceFit fit = FitSurface(points, normals, weights, {.max_distance = request.tolerance});
+  if (!fit.found) return;
+  patch.fitted = true;
+  patch.type = CoincidentType(fit.surface.kind);
+  patch.surface = fit.surface;
+}
+
+// The patch lies on `patch.surface`: its kinds, axis and normals are that surface's, each
+// sample's normal the surface's at the sample, turned from a into b as the mesh saw it.
+void TakeSurface(const std::vector<Sample>& samples, const std::vector<int>& indices,
+                 const std::vector<Vec3>& mesh_normals, double cos_cluster, ContactPatch& patch) {
+  const AnalyticSurface& surface = patch.surface;
   patch.kind_a = patch.kind_b = KindOf(surface.kind);
   patch.axis = Vec3::Zero();
   switch (surface.kind) {
-    case AnalyticSurface::Kind::kPlane:
-      // The exact normal, from a into b as the mesh saw it.
-      patch.normal = surface.axis.dot(patch.normal) >= 0 ? surface.axis : Vec3(-surface.axis);
-      for (NormalCluster& c : patch.normals) c.normal = patch.normal;
-      break;
+    case AnalyticSurface::Kind::kPlane: break;
     case AnalyticSurface::Kind::kCylinder:
     case AnalyticSurface::Kind::kTorus: {
       patch.axis = surface.axis;
@@ -248,6 +288,20 @@ void ClassifyFromSurfaces(const std::vector<Sample>& samples, const std::vector<
     case AnalyticSurface::Kind::kCone: patch.axis = surface.axis; break;  // the opening side
     default: break;
   }
+  patch.normals.clear();
+  Vec3 mean = Vec3::Zero();
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const Sample& s = samples[indices[k]];
+    Vec3 n = surface.NormalAt(s.point);
+    if (n.isZero()) n = mesh_normals[k];
+    if (n.dot(mesh_normals[k]) < 0) n = -n;
+    mean += s.area * n;
+    AddToCluster(patch.normals, n, s.area, cos_cluster);
+  }
+  for (NormalCluster& c : patch.normals) c.area *= 0.5;
+  patch.normal = surface.kind == AnalyticSurface::Kind::kPlane
+                     ? (surface.axis.dot(patch.normal) >= 0 ? surface.axis : Vec3(-surface.axis))
+                     : (mean.norm() > 1e-12 ? Vec3(mean.normalized()) : Vec3::Zero());
 }
 
 }  // namespace
@@ -313,7 +367,7 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
   for (const std::vector<int>& indices : by_root) {
     if (indices.empty()) continue;
     ContactPatch patch;
-    std::vector<Vec3> normals_a, normals_b, points;
+    std::vector<Vec3> normals_a, normals_b, normals_ab, points;
     std::vector<double> weights;
     for (int i : indices) {
       const Sample& s = samples[i];
@@ -324,18 +378,10 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
       patch.centroid += s.area * s.point;
       normals_a.push_back(s.normal_a);
       normals_b.push_back(s.normal_b);
+      normals_ab.push_back(n);
       points.push_back(s.point);
       weights.push_back(s.area);
-      // Greedy clustering in sample order (deterministic).
-      bool placed = false;
-      for (NormalCluster& c : patch.normals) {
-        if (c.normal.dot(n) >= cos_cluster) {
-          c.area += s.area;
-          placed = true;
-          break;
-        }
-      }
-      if (!placed) patch.normals.push_back({n, s.area});
+      AddToCluster(patch.normals, n, s.area, cos_cluster);
     }
     // Both sides of a contact see the same region once: the two sampling passes double it.
     patch.area *= 0.5;
@@ -348,6 +394,8 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
     patch.type = PairType(patch.kind_a, patch.kind_b);
     patch.axis = patch.kind_a == SurfaceKind::kCylinder ? axis_a : axis_b;
     ClassifyFromSurfaces(samples, indices, request, patch);
+    if (!patch.exact) ClassifyFromFit(points, normals_ab, weights, request, patch);
+    if (patch.exact || patch.fitted) TakeSurface(samples, indices, normals_ab, cos_cluster, patch);
     out.patches.push_back(std::move(patch));
   }
   std::stable_sort(out.patches.begin(), out.patches.end(),

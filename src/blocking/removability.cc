@@ -493,9 +493,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
 
 // How far a motion may press into a contact normal's cluster before it is blocked: sliding
 // along a facet of size L tilted by t into the other part sinks it by L t, and within the
-// tolerance that is tessellation, not a constraint.
-double ContactSlack(const RemovabilityOptions& options, double tol,
+// tolerance that is tessellation, not a constraint. A B-rep's normals are exact: no slack
+// beyond rounding.
+double ContactSlack(const RemovabilityOptions& options, double tol, const kernels::ContactPatch& patch,
                     const kernels::NormalCluster& cluster) {
+  if (patch.exact) return options.tangent_slack;
   const double size = std::sqrt(cluster.area);
   return std::max(options.tangent_slack, tol / std::max(size, tol));
 }
@@ -507,7 +509,7 @@ void ApplyContactConstraints(const RemovabilityOptions& options, const FitRules&
   for (const Contact& c : result.contacts) {
     if (fits.count({c.part_a, c.part_b})) continue;
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
-      const double slack = ContactSlack(options, options.PairTolerance(c.part_a, c.part_b), cluster);
+      const double slack = ContactSlack(options, options.PairTolerance(c.part_a, c.part_b), c.patch, cluster);
       for (int d = 0; d < result.blocking.directions(); ++d) {
         const double along = result.directions[d].dot(cluster.normal);
         if (along > slack) result.blocking.Set(d, c.part_a, c.part_b);
@@ -596,7 +598,7 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
     const double sign = c.part_a == a ? 1.0 : -1.0;  // normals point from part_a into part_b
     for (const kernels::NormalCluster& cluster : c.patch.normals) {
       if (sign * direction.dot(cluster.normal) >
-          ContactSlack(options, options.PairTolerance(a, b), cluster)) {
+          ContactSlack(options, options.PairTolerance(a, b), c.patch, cluster)) {
         return BlockingWitness{Reason::kContact, c.patch.centroid, sign * cluster.normal, 0.0};
       }
     }

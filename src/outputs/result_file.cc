@@ -230,9 +230,13 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     std::vector<Vec3> normal, axis, centroid, normals;
     std::vector<double> normal_area;
     std::vector<long long> offsets = {0};
-    std::vector<int> exact;
+    std::vector<int> exact, fitted;
+    std::vector<double> radius;
     for (const Contact& contact : r.contacts) {
       exact.push_back(contact.patch.exact);
+      fitted.push_back(contact.patch.fitted);
+      const bool on_surface = contact.patch.exact || contact.patch.fitted;
+      radius.push_back(on_surface ? contact.patch.surface.radius : 0.0);
       pairs.push_back(contact.part_a);
       pairs.push_back(contact.part_b);
       types.push_back(kernels::ContactTypeName(contact.patch.type));
@@ -249,6 +253,8 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     Array(contacts, "pairs", {c, 2}, pairs, H5::PredType::NATIVE_INT);
     Strings(contacts, "type", types);
     Array(contacts, "exact", {c}, exact, H5::PredType::NATIVE_INT);
+    Array(contacts, "fitted", {c}, fitted, H5::PredType::NATIVE_INT);
+    Array(contacts, "radius", {c}, radius, H5::PredType::NATIVE_DOUBLE);
     Array(contacts, "area", {c}, area, H5::PredType::NATIVE_DOUBLE);
     Vectors(contacts, "normal", normal);
     Vectors(contacts, "axis", axis);

@@ -26,8 +26,9 @@ namespace {
 using ExactRelation = std::function<std::pair<bool, bool>(const Vec3& d)>;
 
 pipelines::PlanOutcome Plan(const std::filesystem::path& input, double deflection_mm,
-                            const std::filesystem::path& out) {
+                            const std::filesystem::path& out, DirectionSpec directions = {}) {
   pipelines::PlanRequest request;
+  request.removability.directions = directions;
   request.load.input = input;
   request.load.tessellation.linear_deflection_mm = deflection_mm;
   request.out_dir = out;
@@ -38,11 +39,12 @@ pipelines::PlanOutcome Plan(const std::filesystem::path& input, double deflectio
 
 // Plans the case at each deflection (0: the default) and checks every entry.
 void ExpectExactRelation(const datasets::GeneratedAssembly& generated,
-                         const std::vector<double>& deflections, const ExactRelation& exact) {
+                         const std::vector<double>& deflections, const ExactRelation& exact,
+                         DirectionSpec directions = {}) {
   testing::ScratchDir out;
   for (const double deflection : deflections) {
     const pipelines::PlanOutcome outcome =
-        Plan(generated.entry, deflection, out / fmt::format("t{}", deflection));
+        Plan(generated.entry, deflection, out / fmt::format("t{}", deflection), directions);
     const RemovabilityResult& r = outcome.removability;
     ASSERT_EQ(outcome.assembly.parts.size(), 2u);
     EXPECT_EQ(outcome.assembly.parts[0].name, generated.part_names[0]);
@@ -72,10 +74,16 @@ const std::vector<double> kDeflections = {0.0, 0.01, 0.05, 0.1, 0.2, 0.5, 2.0, 2
 TEST(RealCad, ConeSleevesSeparateOnlyOnTheOpeningSide) {
   testing::ScratchDir dir;
   const double half_angle = datasets::kConeSleeveHalfAngleDegrees;
-  ExpectExactRelation(datasets::GenerateConeSleeves(dir.path()), kDeflections, [&](const Vec3& d) {
+  const ExactRelation exact = [&](const Vec3& d) {
     return std::pair{!(DegreesFrom(d, Vec3::UnitZ()) < half_angle),
                      !(DegreesFrom(d, -Vec3::UnitZ()) < half_angle)};
-  });
+  };
+  const datasets::GeneratedAssembly sleeves = datasets::GenerateConeSleeves(dir.path());
+  ExpectExactRelation(sleeves, kDeflections, exact);
+  // 1,000 more directions, some a fraction of a degree outside the cone's opening: the
+  // contact's normals are the B-rep's, so the facets' tilt (up to a degree at 0.5 mm) never
+  // lets a motion that presses into the cone pass.
+  ExpectExactRelation(sleeves, {0.5, 2.0}, exact, {DirectionSpec::Kind::kFibonacci, 1000});
 }
 
 // The contacts of the nested cases come from the B-rep's faces: their types and axes are
@@ -112,15 +120,22 @@ TEST(RealCad, CurvedContactsAreClassifiedFromTheBrep) {
 }
 
 // The same tessellations read as plain meshes (a directory of OBJ files, no B-rep, no stated
-// deflection) give the STEP's relation: the deflection is measured on the meshes' smooth
-// edges, so the tolerance covers the slivers of their curved contacts.
+// deflection), fine and coarse, give the STEP's relation: the deflection is measured on the
+// meshes' smooth edges, so the tolerance covers the slivers of their curved contacts, and the
+// contacts are fitted with the B-rep's primitives.
 TEST(RealCad, MeshesOfTheCasesGiveTheStepRelation) {
   testing::ScratchDir dir;
-  for (const auto& generated :
-       {datasets::GenerateConeSleeves(dir / "cone"), datasets::GenerateShaftInBore(dir / "shaft"),
-        datasets::GenerateSpigotInBore(dir / "spigot")}) {
-    const pipelines::PlanOutcome step = Plan(generated.entry, 0.0, dir / "step-plan");
-    const std::filesystem::path meshes = dir / "meshes" / generated.entry.stem();
+  for (const auto& [generated, deflection] : std::vector<std::pair<datasets::GeneratedAssembly, double>>{
+           {datasets::GenerateConeSleeves(dir / "cone"), 0.0},
+           {datasets::GenerateConeSleeves(dir / "cone-coarse"), 2.0},
+           {datasets::GenerateShaftInBore(dir / "shaft"), 0.0},
+           {datasets::GenerateShaftInBore(dir / "shaft-coarse"), 2.0},
+           {datasets::GenerateSpigotInBore(dir / "spigot"), 0.0},
+           {datasets::GenerateSpigotInBore(dir / "spigot-coarse"), 2.0}}) {
+    SCOPED_TRACE(fmt::format("{} at deflection {}", generated.entry.filename().string(), deflection));
+    const pipelines::PlanOutcome step = Plan(generated.entry, deflection, dir / "step-plan");
+    const std::filesystem::path meshes =
+        dir / "meshes" / fmt::format("{}-{}", generated.entry.stem().string(), deflection);
     for (const Part& part : step.assembly.parts) {
       datasets::WriteMesh(part.mesh, meshes / (part.name + ".obj"), datasets::MeshFormat::kObj);
     }
@@ -132,6 +147,20 @@ TEST(RealCad, MeshesOfTheCasesGiveTheStepRelation) {
       return mesh.assembly.FindPart(step.assembly.parts[step_part].name);
     };
     const RemovabilityResult &rs = step.removability, &rm = mesh.removability;
+    // The contacts are the STEP's, fitted to the facets: same types, same axes within a
+    // fraction of a degree, and every one fitted.
+    std::multiset<std::string> step_types, mesh_types;
+    for (const Contact& c : rs.contacts) step_types.insert(kernels::ContactTypeName(c.patch.type));
+    for (const Contact& c : rm.contacts) {
+      mesh_types.insert(kernels::ContactTypeName(c.patch.type));
+      EXPECT_TRUE(c.patch.fitted) << generated.entry.filename() << ": a "
+                                  << kernels::ContactTypeName(c.patch.type) << " contact";
+      EXPECT_FALSE(c.patch.exact);
+      if (!c.patch.axis.isZero()) {
+        EXPECT_LT(DegreesFrom(c.patch.axis, Vec3::UnitZ()), 0.1) << c.patch.axis.transpose();
+      }
+    }
+    EXPECT_EQ(mesh_types, step_types) << generated.entry.filename();
     int compared = 0;
     for (int d = 0; d < static_cast<int>(rs.directions.size()); ++d) {
       int e = -1;

@@ -10,6 +10,7 @@
 #include "archimedes/kernels/interference.h"
 #include "archimedes/kernels/mesh_topology.h"
 #include "archimedes/kernels/ray_sweep.h"
+#include "archimedes/kernels/surface_fit.h"
 
 namespace archimedes {
 namespace {
@@ -311,6 +312,106 @@ TEST(Contacts, CoincidentSurfacesWithinTolerance) {
                                make(Kind::kSphere, Vec3::Ones(), Vec3::UnitX(), 3.001), tol, angle),
             ContactType::kSphereSphere);
   EXPECT_EQ(CoincidentSurfaces(shaft, plane, tol, angle), ContactType::kOther);
+}
+
+
+// Facet samples of a tessellated surface of revolution about +z: a profile of (radius,
+// height) points swept over [0, arc] in `segments` flat quads, each sampled at points of its
+// two triangles with the triangle's normal (outward), then moved by `pose`.
+struct FacetSamples {
+  std::vector<Vec3> points, normals;
+  std::vector<double> weights;
+};
+FacetSamples RevolvedFacets(const std::vector<std::pair<double, double>>& profile, double arc,
+                            int segments, const Eigen::Isometry3d& pose) {
+  FacetSamples out;
+  const auto at = [&](int j, int i) {
+    const double t = arc * i / segments;
+    return Vec3(profile[j].first * std::cos(t), profile[j].first * std::sin(t), profile[j].second);
+  };
+  const auto add = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 n = (b - a).cross(c - a);
+    const double area = 0.5 * n.norm();
+    if (area < 1e-12) return;
+    n.normalize();
+    if (n.dot((a + b + c) / 3 - Vec3(0, 0, ((a + b + c) / 3).z())) < 0) n = -n;  // outward
+    for (const Vec3& w : {Vec3(Vec3::Constant(1.0 / 3)), Vec3(0.6, 0.2, 0.2), Vec3(0.2, 0.6, 0.2), Vec3(0.2, 0.2, 0.6)}) {
+      out.points.push_back(pose * (w[0] * a + w[1] * b + w[2] * c));
+      out.normals.push_back(pose.linear() * n);
+      out.weights.push_back(area / 4);
+    }
+  };
+  for (std::size_t j = 0; j + 1 < profile.size(); ++j) {
+    for (int i = 0; i < segments; ++i) {
+      add(at(j, i), at(j, i + 1), at(j + 1, i + 1));
+      add(at(j, i), at(j + 1, i + 1), at(j + 1, i));
+    }
+  }
+  return out;
+}
+
+double AngleDegrees(const Vec3& a, const Vec3& b) {
+  return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) * 180 /
+         std::acos(-1.0);
+}
+
+// Tessellations of a cylinder, a cone and a sphere (partial arcs, coarse, in a skew pose) fit
+// the primitive they approximate, within the chordal deflection; a bend of two planes and a
+// surface held to less than its deflection fit nothing.
+TEST(SurfaceFit, TessellatedPrimitivesFitTheirSurfaces) {
+  const double pi = std::acos(-1.0);
+  const Eigen::Isometry3d pose =
+      Eigen::Translation3d(3, -7, 11) * Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized());
+  const Vec3 axis = pose.linear() * Vec3::UnitZ(), centre = pose * Vec3::Zero();
+  const int segments = 18;
+  const double arc = 2 * pi / 3, sagitta = 10 * (1 - std::cos(arc / segments / 2));
+  const kernels::SurfaceFitRequest request{.max_distance = 2 * sagitta};
+  using Kind = AnalyticSurface::Kind;
+
+  const FacetSamples cylinder = RevolvedFacets({{10, 0}, {10, 25}}, arc, segments, pose);
+  kernels::SurfaceFit fit = kernels::FitSurface(cylinder.points, cylinder.normals, cylinder.weights, request);
+  ASSERT_TRUE(fit.found);
+  EXPECT_EQ(fit.surface.kind, Kind::kCylinder);
+  EXPECT_LT(AngleDegrees(fit.surface.axis, axis), 0.01);
+  EXPECT_NEAR(fit.surface.radius, 10, sagitta);
+  EXPECT_NEAR(fit.surface.DistanceTo(centre + 10 * (pose.linear() * Vec3::UnitX())), 0, sagitta);
+
+  const double half_angle = 10 * pi / 180;
+  const FacetSamples cone =
+      RevolvedFacets({{10, 0}, {10 + 40 * std::tan(half_angle), 40}}, arc, segments, pose);
+  fit = kernels::FitSurface(cone.points, cone.normals, cone.weights, request);
+  ASSERT_TRUE(fit.found);
+  EXPECT_EQ(fit.surface.kind, Kind::kCone);
+  EXPECT_GT(fit.surface.axis.dot(axis), 0.9999);  // the opening side
+  EXPECT_NEAR(fit.surface.half_angle, half_angle, 1e-3);
+  EXPECT_NEAR(fit.surface.DistanceTo(centre + 10 * (pose.linear() * Vec3::UnitX())), 0, sagitta);
+
+  std::vector<std::pair<double, double>> meridian;
+  for (int k = 0; k <= 8; ++k) {
+    const double t = -pi / 2 + pi * k / 8;
+    meridian.push_back({10 * std::cos(t), 10 * std::sin(t)});
+  }
+  const FacetSamples sphere = RevolvedFacets(meridian, arc, segments, pose);
+  fit = kernels::FitSurface(sphere.points, sphere.normals, sphere.weights,
+                            {.max_distance = 10 * (1 - std::cos(pi / 16))});
+  ASSERT_TRUE(fit.found);
+  EXPECT_EQ(fit.surface.kind, Kind::kSphere);
+  EXPECT_LT((fit.surface.origin - centre).norm(), 0.05);
+  EXPECT_NEAR(fit.surface.radius, 10, 10 * (1 - std::cos(pi / 16)));
+
+  // A bend: two planes at 90 degrees, 20 across.
+  const FacetSamples bend = RevolvedFacets({{0, 20}, {20, 20}, {20, 0}}, pi / 2, 1, pose);
+  EXPECT_FALSE(kernels::FitSurface(bend.points, bend.normals, bend.weights, request).found);
+  // Held to a tenth of its deflection, the cylinder's facets are not a cylinder.
+  EXPECT_FALSE(kernels::FitSurface(cylinder.points, cylinder.normals, cylinder.weights,
+                                   {.max_distance = sagitta / 10})
+                   .found);
+  // A flat patch is a plane whatever its pose.
+  const FacetSamples disc = RevolvedFacets({{0, 5}, {10, 5}}, arc, segments, pose);
+  fit = kernels::FitSurface(disc.points, disc.normals, disc.weights, request);
+  ASSERT_TRUE(fit.found);
+  EXPECT_EQ(fit.surface.kind, Kind::kPlane);
+  EXPECT_LT(AngleDegrees(fit.surface.axis, axis), 1e-9);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/geometry_types.h"
+#include "archimedes/kernels/surface_fit.h"
 
 namespace archimedes::kernels {
 
@@ -59,6 +60,12 @@ struct ContactPatch {
   // Classified from the faces' exact surfaces (type, kinds, axis and a plane's normal are the
   // B-rep's), not fitted to the mesh.
   bool exact = false;
+  // Mesh input: both sides lie within the tolerance of one least-squares primitive (plane,
+  // cylinder, cone, sphere), which gives the type, axis and normals as `exact` would.
+  bool fitted = false;
+  // When exact or fitted: the surface the contact lies on (a's face, or the fit); `normals`
+  // are then its normals at the samples, not the facets'.
+  AnalyticSurface surface;
   Vec3 centroid = Vec3::Zero();
   double area = 0.0;
   std::vector<NormalCluster> normals;  // every contact normal of the patch, clustered

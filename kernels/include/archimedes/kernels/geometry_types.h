@@ -42,6 +42,13 @@ struct AnalyticSurface {
   double minor_radius = 0.0;   // torus
   double half_angle = 0.0;     // cone, radians (the radius grows along +axis)
 
+  // The unit normal at the surface point nearest p, pointing away from the axis (cylinder,
+  // cone, torus: from the axis or the tube's centre circle; sphere: from its centre; plane:
+  // along `axis`); zero where it is undefined (p on the axis or the centre).
+  Vec3 NormalAt(const Vec3& p) const;
+  // Signed distance from p to the surface, along that normal (kOther: 0).
+  double DistanceTo(const Vec3& p) const;
+
   // Moved by a rigid transform scaled by `scale` (the mesh's Transform and a unit change).
   AnalyticSurface Transformed(const Eigen::Matrix3d& rotation, const Vec3& translation,
                               double scale = 1.0) const;
