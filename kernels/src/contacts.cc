@@ -288,6 +288,11 @@ void TakeSurface(const std::vector<Sample>& samples, const std::vector<int>& ind
     case AnalyticSurface::Kind::kCone: patch.axis = surface.axis; break;  // the opening side
     default: break;
   }
+  if (surface.kind == AnalyticSurface::Kind::kPlane) {
+    patch.normal = surface.axis.dot(patch.normal) >= 0 ? surface.axis : Vec3(-surface.axis);
+    patch.normals.assign(1, NormalCluster{patch.normal, patch.area});
+    return;
+  }
   patch.normals.clear();
   Vec3 mean = Vec3::Zero();
   for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -299,9 +304,7 @@ void TakeSurface(const std::vector<Sample>& samples, const std::vector<int>& ind
     AddToCluster(patch.normals, n, s.area, cos_cluster);
   }
   for (NormalCluster& c : patch.normals) c.area *= 0.5;
-  patch.normal = surface.kind == AnalyticSurface::Kind::kPlane
-                     ? (surface.axis.dot(patch.normal) >= 0 ? surface.axis : Vec3(-surface.axis))
-                     : (mean.norm() > 1e-12 ? Vec3(mean.normalized()) : Vec3::Zero());
+  patch.normal = mean.norm() > 1e-12 ? Vec3(mean.normalized()) : Vec3::Zero();
 }
 
 }  // namespace

@@ -123,8 +123,10 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     };
     if (request.window && !small) {
       // Sample where it matters: the marked pixels the (shrunk) triangle projects onto, at
-      // 2 x 2 points a pixel. A triangle seen edge-on projects to a segment; the farthest-back
-      // point of each of its lines lies on its boundary, so its edges are sampled instead.
+      // 2 x 2 points a pixel, or a split pixel's cell centres (the farthest-back point of each
+      // centre's line is on a triangle covering it, so a collision holding a centre is met).
+      // A triangle seen edge-on projects to a segment; the farthest-back point of each of its
+      // lines lies on its boundary, so its edges are sampled instead.
       const auto& w = *request.window;
       const auto to_pixel = [&](const Vec3& q) {
         return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0,
@@ -141,7 +143,7 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         for (int y = py0; y <= py1; ++y) {
           for (int x = px0; x <= px1; ++x) {
             if (!w.mask(y, x)) continue;
-            const int side = w.mask(y, x) == 2 ? 2 * split : 2;  // samples across the pixel
+            const int side = w.mask(y, x) == 2 ? split : 2;  // samples across the pixel
             for (int k = 0; k < side * side; ++k) {
               const Eigen::Vector2d q(x + (k % side + 0.5) / side, y + (k / side + 0.5) / side);
               const double l1 = ((q - A).x() * (C - A).y() - (C - A).x() * (q - A).y()) / det;

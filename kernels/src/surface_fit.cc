@@ -17,10 +17,9 @@ struct Samples {
   double total = 0.0;
 };
 
-double WorstAngleFrom(const Samples& s, const Vec3& mean) {
-  double worst = 0;
-  for (const Vec3& n : s.normals) worst = std::max(worst, std::acos(std::clamp(n.dot(mean), -1.0, 1.0)));
-  return worst;
+bool AllWithinAngle(const Samples& s, const Vec3& mean, double angle) {
+  const double cos_angle = std::cos(angle);
+  return std::all_of(s.normals.begin(), s.normals.end(), [&](const Vec3& n) { return n.dot(mean) >= cos_angle; });
 }
 
 // The weighted point nearest every line p + t m (m: the normals with their component along
@@ -61,7 +60,7 @@ std::optional<AnalyticSurface> FitPlane(const Samples& s, double angle) {
   }
   if (mean.norm() < 1e-12) return std::nullopt;
   mean.normalize();
-  if (WorstAngleFrom(s, mean) > angle) return std::nullopt;
+  if (!AllWithinAngle(s, mean, angle)) return std::nullopt;
   AnalyticSurface plane;
   plane.kind = Kind::kPlane;
   plane.axis = mean;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <map>
 #include <set>
@@ -261,11 +262,12 @@ bool CoversPixel(const kernels::DepthImage& image, int x, int y) {
          image.front_corner(iy + 1, ix) < kInf && image.front_corner(iy + 1, ix + 1) < kInf;
 }
 
-// Sub-pixel cells per pixel side for a settling sweep: about one per tolerance, so that a
-// collision wider than twice the tolerance covers a whole cell however large the pixel.
+// Sub-pixel cells per pixel side for a settling sweep: cells of at most sqrt(2) tolerances,
+// so that a collision wider than twice the tolerance (it holds a disc of that diameter) holds
+// a cell's centre however large the pixel.
 int CellsPerPixel(double pixel, double tol) {
   constexpr int kMostCells = 8;
-  return std::clamp(static_cast<int>(std::ceil(pixel / tol)), 1, kMostCells);
+  return std::clamp(static_cast<int>(std::ceil(pixel / (std::numbers::sqrt2 * tol))), 1, kMostCells);
 }
 
 // One pair in one direction's frame: the raster's verdicts, the ambiguous ones settled by

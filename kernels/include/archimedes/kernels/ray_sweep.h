@@ -20,8 +20,8 @@ struct SweepRequest {
   // When set, only samples whose projection falls in a marked pixel are cast: pixel (x, y)
   // covers u in [u_origin + (x0 + x) * pixel, ...+ pixel), likewise v with y0 + y. A pixel
   // marked 1 casts one ray, from its farthest-back sample; one marked 2 is split into
-  // cells x cells squares, sampled 2 x 2 each and each casting its own (a collision smaller
-  // than the pixel is found when it covers a cell).
+  // cells x cells squares, each casting its own ray through its centre (a collision smaller
+  // than the pixel is found when it holds a cell's centre).
   struct Window {
     Vec3 u, v;
     double u_origin = 0, v_origin = 0, pixel = 1;
