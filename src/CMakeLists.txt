@@ -5,6 +5,7 @@ add_library(archimedes_model STATIC
   core/diagnostics.cc
   core/error.cc
   core/memory.cc
+  core/names.cc
   core/parallel.cc
   model/assembly.cc
   model/declarations.cc

@@ -12,6 +12,7 @@
 
 #include "archimedes/core/error.h"
 #include "archimedes/core/json_input.h"
+#include "archimedes/core/names.h"
 #include "archimedes/datasets/generators.h"
 #include "archimedes/outputs/atomic_file.h"
 #include "archimedes/reports/family_report.h"
@@ -49,11 +50,14 @@ std::vector<AsmLine> ReadFlatAsm(const fs::path& path, const fs::path& family) {
   int number = 0;
   for (std::string text; std::getline(in, text);) {
     ++number;
-    if (const std::size_t hash = text.find('#'); hash != std::string::npos) text.resize(hash);
-    std::istringstream tokens(text);
+    LineWords words = SplitWords(text);
+    if (words.error) {
+      throw InputError(path.string(), number, fmt::format("column {}: {}", words.error_column, *words.error));
+    }
+    if (words.words.empty()) continue;
     AsmLine line;
-    if (!(tokens >> line.file)) continue;
-    for (std::string t; tokens >> t;) line.pose.push_back(t);
+    line.file = words.words[0];
+    line.pose.assign(words.words.begin() + 1, words.words.end());
     if (fs::path(line.file).extension() == ".asm") {
       throw InputError(family.string(), 0,
                        fmt::format("the base {} nests '{}' (line {}): add, remove and replace edit "
@@ -128,7 +132,7 @@ fs::path EditedVariant(const json& v, const fs::path& base, const fs::path& fami
   std::string asm_text = fmt::format("# variant '{}' of {}\n", v.at("name").get<std::string>(), base.filename().string());
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (!keep[i]) continue;
-    asm_text += lines[i].file;
+    asm_text += QuoteName(lines[i].file);
     for (const std::string& t : lines[i].pose) asm_text += " " + t;
     asm_text += "\n";
   }
@@ -160,10 +164,14 @@ fs::path EditedVariant(const json& v, const fs::path& base, const fs::path& fami
     std::string kept;
     if (fs::exists(anf)) {
       std::istringstream in(ReadText(anf));
+      int number = 0;
       for (std::string line; std::getline(in, line);) {
-        std::istringstream stream(line.substr(0, line.find('#')));
-        std::vector<std::string> tokens;
-        for (std::string t; stream >> t;) tokens.push_back(t);
+        ++number;
+        LineWords words = SplitWords(line);
+        if (words.error) {
+          throw InputError(anf.string(), number, fmt::format("column {}: {}", words.error_column, *words.error));
+        }
+        const std::vector<std::string>& tokens = words.words;
         if (tokens.empty() || tokens[0] == "units") {
           kept += line + "\n";
           continue;
@@ -186,7 +194,7 @@ fs::path EditedVariant(const json& v, const fs::path& base, const fs::path& fami
         // A fit or a tool operation without both its parts goes; a list keeps what is left.
         if ((!list && lost) || (list && out.size() <= first)) continue;
         std::string joined;
-        for (const std::string& t : out) joined += (joined.empty() ? "" : " ") + t;
+        for (const std::string& t : out) joined += (joined.empty() ? "" : " ") + QuoteName(t);
         kept += joined + "\n";
       }
     }

@@ -11,6 +11,7 @@
 
 #include "archimedes/core/error.h"
 #include "archimedes/core/memory.h"
+#include "archimedes/core/names.h"
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/pipelines/family.h"
 #include "archimedes/pipelines/plan.h"
@@ -42,7 +43,7 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
     if (groups.size() > 1) {
       for (std::size_t g = 0; g < groups.size(); ++g) {
         std::string names;
-        groups[g].parts.ForEach([&](int p) { names += (names.empty() ? "" : " ") + s.problem.names[p]; });
+        groups[g].parts.ForEach([&](int p) { names += (names.empty() ? "" : " ") + archimedes::QuoteName(s.problem.names[p]); });
         fmt::print("             group {}: {{{}}}\n", g + 1, names);
       }
     }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/names.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
 #include "archimedes/kernels/mesh_topology.h"
@@ -221,7 +222,8 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
                     "press fit, thread or snap fit, declare it in the .anf (e.g. 'pressfit "
                     "{} {} dx dy dz')",
                     a.name, b.name, results[i].max_depth, assembly.units.name, results[i].area_inside,
-                    assembly.units.name, p.x(), p.y(), p.z(), a.base_name, b.base_name));
+                    assembly.units.name, p.x(), p.y(), p.z(), QuoteName(a.base_name),
+                    QuoteName(b.base_name)));
   }
   return report;
 }

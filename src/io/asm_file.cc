@@ -37,7 +37,7 @@ struct Reader {
     tree.instances_of.emplace_back();
     stack.push_back(Open{canonical, file_index});
     const std::string name = DisplayPath(file);
-    for (const TextLine& line : SplitLines(text)) {
+    for (const WordLine& line : SplitWordLines(text, name)) {
       const SourceLocation where{name, line.number};
       if (line.tokens.size() != 17) {
         throw InputError(where, fmt::format("expected a file name and 16 pose numbers (a "

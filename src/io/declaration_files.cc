@@ -11,7 +11,7 @@ namespace archimedes::io {
 
 namespace {
 
-std::string Join(const std::vector<std::string_view>& tokens, std::size_t from) {
+std::string Join(const std::vector<std::string>& tokens, std::size_t from) {
   std::string out;
   for (std::size_t i = from; i < tokens.size(); ++i) {
     if (i > from) out += ' ';
@@ -20,7 +20,7 @@ std::string Join(const std::vector<std::string_view>& tokens, std::size_t from) 
   return out;
 }
 
-double Number(const TextLine& line, std::size_t index, const char* what,
+double Number(const WordLine& line, std::size_t index, const char* what,
               const SourceLocation& where) {
   const std::string_view token = line.tokens[index];
   const auto value = ParseNumber(token);
@@ -29,13 +29,13 @@ double Number(const TextLine& line, std::size_t index, const char* what,
   return *value;
 }
 
-Vec3 Vector(const TextLine& line, std::size_t index, const char* what,
+Vec3 Vector(const WordLine& line, std::size_t index, const char* what,
             const SourceLocation& where) {
   return Vec3(Number(line, index, what, where), Number(line, index + 1, what, where),
               Number(line, index + 2, what, where));
 }
 
-Vec3 Direction(const TextLine& line, std::size_t index, const SourceLocation& where) {
+Vec3 Direction(const WordLine& line, std::size_t index, const SourceLocation& where) {
   const Vec3 d = Vector(line, index, "direction component", where);
   if (d.norm() < 1e-12) {
     throw InputError(where, fmt::format("zero direction ({} {} {}): give the approach direction, "
@@ -46,7 +46,7 @@ Vec3 Direction(const TextLine& line, std::size_t index, const SourceLocation& wh
   return d.normalized();
 }
 
-void RequireArity(const TextLine& line, std::size_t expected, const char* usage,
+void RequireArity(const WordLine& line, std::size_t expected, const char* usage,
                   const SourceLocation& where) {
   if (line.tokens.size() != expected) {
     throw InputError(where, fmt::format("'{}' takes {} fields, found {}: expected '{}'",
@@ -55,7 +55,7 @@ void RequireArity(const TextLine& line, std::size_t expected, const char* usage,
   }
 }
 
-void RequireAtLeast(const TextLine& line, std::size_t minimum, const char* usage,
+void RequireAtLeast(const WordLine& line, std::size_t minimum, const char* usage,
                     const SourceLocation& where) {
   if (line.tokens.size() < minimum) {
     throw InputError(where, fmt::format("'{}' takes at least {} fields, found {}: expected '{}'",
@@ -69,7 +69,7 @@ void RequireAtLeast(const TextLine& line, std::size_t minimum, const char* usage
 Declarations ParseAnf(std::string_view text, const std::string& file_name) {
   Declarations d;
   d.file = file_name;
-  for (const TextLine& line : SplitLines(text)) {
+  for (const WordLine& line : SplitWordLines(text, file_name)) {
     const SourceLocation where{file_name, line.number};
     const std::string_view keyword = line.tokens[0];
     if (keyword == "units") {
@@ -124,7 +124,7 @@ Workcell ParseWorkcell(std::string_view text, const std::string& file_name,
   Workcell cell;
   cell.file = file_name;
   const auto run_mm = MillimetresPerUnit(run_units.name);
-  for (TextLine line : SplitLines(text)) {
+  for (WordLine line : SplitWordLines(text, file_name)) {
     const SourceLocation where{file_name, line.number};
     if (line.tokens.size() < 4 || line.tokens[2] != "=") {
       throw InputError(where, "expected 'SUBJECT key = value [unit]', e.g. "

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/names.h"
 
 namespace archimedes::io {
 
@@ -82,6 +83,25 @@ std::vector<TextLine> SplitLines(std::string_view text) {
       i = j;
     }
     if (!parsed.tokens.empty()) lines.push_back(std::move(parsed));
+    if (end == text.size()) break;
+    pos = end + 1;
+  }
+  return lines;
+}
+
+std::vector<WordLine> SplitWordLines(std::string_view text, const std::string& file_name) {
+  std::vector<WordLine> lines;
+  int number = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    ++number;
+    LineWords words = SplitWords(text.substr(pos, end - pos));
+    if (words.error) {
+      throw InputError(file_name, number, fmt::format("column {}: {}", words.error_column, *words.error));
+    }
+    if (!words.words.empty()) lines.push_back(WordLine{number, std::move(words.words)});
     if (end == text.size()) break;
     pos = end + 1;
   }

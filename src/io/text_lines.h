@@ -30,8 +30,17 @@ struct TextLine {
   std::vector<std::string_view> tokens;  // whitespace separated, '#' comment removed
 };
 
-// Non-empty lines after comment removal. Views point into `text`.
+// Non-empty lines after comment removal. Views point into `text`. For the mesh formats.
 std::vector<TextLine> SplitLines(std::string_view text);
+
+struct WordLine {
+  int number = 0;                   // 1-based
+  std::vector<std::string> tokens;  // bare words and quoted names (SplitWords), no comment
+};
+
+// The non-empty lines of a declaration-style file (.asm, .anf, workcell), names quoted where
+// they need it; InputError naming the file, line and column for a malformed quote.
+std::vector<WordLine> SplitWordLines(std::string_view text, const std::string& file_name);
 
 // A number spelled in full by the token (leading '+' allowed); nullopt if it is not one.
 // NaN and infinities parse (as such) so callers can say the value is not finite.

@@ -7,6 +7,8 @@
 #include <optional>
 #include <unordered_set>
 
+#include "archimedes/core/names.h"
+
 namespace archimedes::planning {
 
 namespace {
@@ -288,7 +290,7 @@ std::vector<std::string> DescribeProof(const SequenceProblem& problem,
   if (proof.groups.empty()) return lines;
   const auto names_of = [&](const PartSet& set, const char* separator) {
     std::string names;
-    set.ForEach([&](int p) { names += (names.empty() ? "" : separator) + problem.names[p]; });
+    set.ForEach([&](int p) { names += (names.empty() ? "" : separator) + QuoteName(problem.names[p]); });
     return names;
   };
   const std::size_t count = proof.groups.size();
@@ -310,7 +312,7 @@ std::vector<std::string> DescribeProof(const SequenceProblem& problem,
           const std::string note = notes.pair(a, b);
           if (note.empty()) return;
           whole_pairs.emplace_back(a, b);
-          lines.push_back(fmt::format("{} and {}: {}", problem.names[a], problem.names[b], note));
+          lines.push_back(fmt::format("{} and {}: {}", QuoteName(problem.names[a]), QuoteName(problem.names[b]), note));
         });
       });
     }
@@ -329,7 +331,7 @@ std::vector<std::string> DescribeProof(const SequenceProblem& problem,
       std::string note;
       b.by.ForEach([&](int p) {
         if (whole(b.part, p)) return;
-        by += (by.empty() ? "" : ",") + problem.names[p];
+        by += (by.empty() ? "" : ",") + QuoteName(problem.names[p]);
         // One witness per part and direction: its first blocker's.
         if (note.empty() && notes.entry) note = notes.entry(b.direction, b.part, p);
       });
@@ -340,7 +342,7 @@ std::vector<std::string> DescribeProof(const SequenceProblem& problem,
         line = fmt::format("along ({:.4g}, {:.4g}, {:.4g}):", d.x() + 0.0, d.y() + 0.0, d.z() + 0.0);
         current = b.direction;
       }
-      line += fmt::format(" {} by {}{};", problem.names[b.part], by, note.empty() ? "" : " (" + note + ")");
+      line += fmt::format(" {} by {}{};", QuoteName(problem.names[b.part]), by, note.empty() ? "" : " (" + note + ")");
     }
     flush();
   }

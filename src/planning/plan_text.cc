@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "archimedes/core/names.h"
+
 namespace archimedes::planning {
 
 namespace {
@@ -12,7 +14,7 @@ std::string Names(const SequenceProblem& problem, const PartSet& parts, bool des
   std::vector<int> members = parts.Members();
   if (descending) std::reverse(members.begin(), members.end());
   std::string out;
-  for (int p : members) out += (out.empty() ? "" : " ") + problem.names[p];
+  for (int p : members) out += (out.empty() ? "" : " ") + QuoteName(problem.names[p]);
   return out;
 }
 
@@ -34,25 +36,25 @@ std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step)
     case StepKind::kWeld: {
       const ToolOperation& op = problem.tools[step.tool];
       const Vec3 p = problem.workcell ? InOrientation(op.point, step.orientation) : op.point;
-      return fmt::format("(weld {} to {} at {:.4g}, {:.4g}, {:.4g})", problem.names[step.weld_part],
-                         problem.names[step.weld_other], p.x(), p.y(), p.z());
+      return fmt::format("(weld {} to {} at {:.4g}, {:.4g}, {:.4g})", QuoteName(problem.names[step.weld_part]),
+                         QuoteName(problem.names[step.weld_other]), p.x(), p.y(), p.z());
     }
     case StepKind::kMate: {
       std::string moving;
       if (!step.unit_name.empty()) {
-        moving = step.unit_name;
+        moving = QuoteName(step.unit_name);
       } else if (step.moving.Count() == 1) {
-        moving = problem.names[step.moving.First()];
+        moving = QuoteName(problem.names[step.moving.First()]);
       } else {
         moving = "SubAssemblySet: " + Names(problem, step.moving, false);
       }
       // A part that touches nothing placed yet stands on the fixture.
       const std::string with =
-          step.with.Empty() ? problem.fixture : Names(problem, step.with, true);
+          step.with.Empty() ? QuoteName(problem.fixture) : Names(problem, step.with, true);
       Vec3 shown = step.fixed.Empty() ? Vec3(0, 0, -1) : step.insertion;
       if (problem.workcell && !step.fixed.Empty()) shown = InOrientation(shown, step.orientation);
       std::string line = fmt::format("(mate {} with {} by {}", moving, with, FormatDirection(shown));
-      if (step.gripper >= 0) line += " using " + problem.grippers[step.gripper];
+      if (step.gripper >= 0) line += " using " + QuoteName(problem.grippers[step.gripper]);
       return line + ")";
     }
   }

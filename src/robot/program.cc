@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 
+#include "archimedes/core/names.h"
 #include "archimedes/planning/orientation.h"
 #include "archimedes/planning/plan_text.h"
 #include "archimedes/robot/task_library.h"
@@ -19,6 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The words of each non-empty line, names quoted where they need it (core/names.h).
 std::vector<std::pair<int, std::vector<std::string>>> TokenLines(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), 0, "cannot read the file");
@@ -26,11 +28,11 @@ std::vector<std::pair<int, std::vector<std::string>>> TokenLines(const fs::path&
   int number = 0;
   for (std::string line; std::getline(in, line);) {
     ++number;
-    if (const std::size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream tokens(line);
-    std::vector<std::string> t;
-    for (std::string s; tokens >> s;) t.push_back(s);
-    if (!t.empty()) out.push_back({number, std::move(t)});
+    LineWords words = SplitWords(line);
+    if (words.error) {
+      throw InputError(path.string(), number, fmt::format("column {}: {}", words.error_column, *words.error));
+    }
+    if (!words.words.empty()) out.push_back({number, std::move(words.words)});
   }
   return out;
 }
@@ -133,8 +135,9 @@ GraspTable ReadGrasps(const fs::path& path) {
 std::string GraspFileText(const GraspTable& grasps) {
   std::string text;
   for (const Grasp& g : grasps.entries) {
-    text += g.gripper == "vacuum" ? fmt::format("{} vacuum {:.4f} {:.4f}\n", g.part, g.offset.x(), g.offset.y())
-                                  : fmt::format("{} {} {:.4f}\n", g.part, g.gripper, g.width);
+    text += g.gripper == "vacuum"
+                ? fmt::format("{} vacuum {:.4f} {:.4f}\n", QuoteName(g.part), g.offset.x(), g.offset.y())
+                : fmt::format("{} {} {:.4f}\n", QuoteName(g.part), QuoteName(g.gripper), g.width);
   }
   return text;
 }
@@ -158,49 +161,125 @@ CellState NextState(CellState /*state*/, PlanVerb verb) {
   return CellState::kPlace;
 }
 
+namespace {
+
+// One step of plan.txt as words: "(", ")" and "," stand alone, names may be quoted, and only
+// an unquoted word is one of the step's own words (with, by, using, ...).
+class StepReader {
+ public:
+  StepReader(const std::string& line, const std::string& file, int number)
+      : line_(line), file_(file), number_(number) {
+    LineWords words = SplitWords(line, "(),");
+    if (words.error) Fail(fmt::format("column {}: {}", words.error_column, *words.error));
+    words_ = std::move(words.words);
+    quoted_ = std::move(words.quoted);
+  }
+  bool AtWord(std::string_view word) const {
+    return next_ < words_.size() && !quoted_[next_] && words_[next_] == word;
+  }
+  bool Accept(std::string_view word) {
+    if (!AtWord(word)) return false;
+    ++next_;
+    return true;
+  }
+  void Expect(std::string_view word) {
+    if (!Accept(word)) Fail(fmt::format("expected '{}'", word));
+  }
+  // Names up to (not including) the unquoted `stop`, or to the step's closing ')'.
+  std::vector<std::string> NamesUntil(std::string_view stop) {
+    std::vector<std::string> names;
+    while (next_ < words_.size() && !AtWord(stop) && !(AtWord(")") && next_ + 1 == words_.size())) {
+      if (!quoted_[next_] && (words_[next_] == "(" || words_[next_] == ")" || words_[next_] == ",")) {
+        Fail(fmt::format("'{}' where a name was expected (quote names holding it)", words_[next_]));
+      }
+      names.push_back(words_[next_++]);
+    }
+    if (names.empty()) Fail(fmt::format("no name before '{}'", stop));
+    return names;
+  }
+  std::string Name(std::string_view stop) {
+    std::vector<std::string> names = NamesUntil(stop);
+    if (names.size() != 1) Fail(fmt::format("expected one name before '{}', found {}", stop, names.size()));
+    return names[0];
+  }
+  double NumberWord(const char* what) {
+    if (next_ >= words_.size()) Fail(fmt::format("the step ends before its {}", what));
+    return Number(words_[next_++], file_, number_, what);
+  }
+  Vec3 Triple(bool parenthesised) {
+    if (parenthesised) Expect("(");
+    Vec3 v;
+    v.x() = NumberWord("x");
+    Expect(",");
+    v.y() = NumberWord("y");
+    Expect(",");
+    v.z() = NumberWord("z");
+    if (parenthesised) Expect(")");
+    return v;
+  }
+  void End() {
+    Expect(")");
+    if (next_ != words_.size()) Fail(fmt::format("unexpected '{}' after the step", words_[next_]));
+  }
+  [[noreturn]] void Fail(const std::string& why) const {
+    throw InputError(file_, number_, fmt::format("not a plan step ({}): '{}'", why, line_));
+  }
+
+ private:
+  const std::string& line_;
+  const std::string& file_;
+  int number_;
+  std::vector<std::string> words_;
+  std::vector<bool> quoted_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
 std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::string& file) {
-  static const std::regex kMate(R"(\(mate (.+) with (.+) by \(([^,]+), ([^,]+), ([^)]+)\)(?: using (\S+))?\))");
-  static const std::regex kWeld(R"(\(weld (\S+) to (\S+) at ([^,]+), ([^,]+), ([^)]+)\))");
-  static const std::regex kInvert(R"(\(invert SubAssemblySet: (.+)\))");
-  static const std::regex kTurn(
-      R"(\(turn SubAssemblySet: (.+) from \(([^,]+), ([^,]+), ([^)]+)\) up to \(([^,]+), ([^,]+), ([^)]+)\) up\))");
   std::vector<PlanOperation> plan;
   std::istringstream in(text);
   int number = 0;
-  auto split = [](const std::string& s) {
-    std::istringstream t(s);
-    std::vector<std::string> out;
-    for (std::string w; t >> w;) out.push_back(w);
-    return out;
-  };
   for (std::string line; std::getline(in, line);) {
     ++number;
     if (line.empty() || line[0] == '#') continue;
     PlanOperation op;
     op.text = line;
     op.line = number;
-    std::smatch m;
-    if (std::regex_match(line, m, kMate)) {
+    StepReader step(line, file, number);
+    if (!step.Accept("(")) {
+      throw InputError(file, number, fmt::format("not a plan step (mate, weld, invert or turn): '{}'", line));
+    }
+    if (step.Accept("mate")) {
       op.verb = PlanVerb::kMate;
-      std::string moving = m[1].str();
-      if (moving.starts_with("SubAssemblySet: ")) moving = moving.substr(16);
-      op.moving = split(moving);
-      op.direction = Vec3(Number(m[3], file, number, "x"), Number(m[4], file, number, "y"), Number(m[5], file, number, "z"));
-      op.gripper = m[6].matched ? m[6].str() : "";
-    } else if (std::regex_match(line, m, kWeld)) {
+      step.Accept("SubAssemblySet:");
+      op.moving = step.NamesUntil("with");
+      step.Expect("with");
+      step.NamesUntil("by");
+      step.Expect("by");
+      op.direction = step.Triple(true);
+      if (step.Accept("using")) op.gripper = step.Name(")");
+      step.End();
+    } else if (step.Accept("weld")) {
       op.verb = PlanVerb::kWeld;
-      op.weld_part = m[1];
-      op.weld_other = m[2];
-      op.point = Vec3(Number(m[3], file, number, "x"), Number(m[4], file, number, "y"), Number(m[5], file, number, "z"));
-    } else if (std::regex_match(line, m, kInvert)) {
+      op.weld_part = step.Name("to");
+      step.Expect("to");
+      op.weld_other = step.Name("at");
+      step.Expect("at");
+      op.point = step.Triple(false);
+      step.End();
+    } else if (step.Accept("invert")) {
       op.verb = PlanVerb::kInvert;
-      op.moving = split(m[1]);
-    } else if (std::regex_match(line, m, kTurn)) {
+      step.Expect("SubAssemblySet:");
+      op.moving = step.NamesUntil(")");
+      step.End();
+    } else if (step.Accept("turn")) {
       op.verb = PlanVerb::kInvert;
-      op.moving = split(m[1]);
-      const auto orientation = [&](int at, const char* which) {
-        const Vec3 up(Number(m[at], file, number, "x"), Number(m[at + 1], file, number, "y"),
-                      Number(m[at + 2], file, number, "z"));
+      step.Expect("SubAssemblySet:");
+      op.moving = step.NamesUntil("from");
+      const auto orientation = [&](const char* which) {
+        const Vec3 up = step.Triple(true);
+        step.Expect("up");
         const int o = planning::OrientationWithUp(up);
         if (o < 0) {
           throw InputError(file, number, fmt::format("the {} axis up of a turn must be a product axis "
@@ -209,8 +288,11 @@ std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::str
         }
         return o;
       };
-      op.turn_from = orientation(2, "first");
-      op.turn_to = orientation(5, "second");
+      step.Expect("from");
+      op.turn_from = orientation("first");
+      step.Expect("to");
+      op.turn_to = orientation("second");
+      step.End();
     } else {
       throw InputError(file, number, fmt::format("not a plan step (mate, weld, invert or turn): '{}'", line));
     }

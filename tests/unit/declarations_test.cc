@@ -1,6 +1,8 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/names.h"
 #include "archimedes/io/declaration_files.h"
 #include "archimedes/model/assembly.h"
 #include "test_support.h"
@@ -90,6 +92,61 @@ TEST(Anf, ErrorsNameFileAndLine) {
             "x.anf:1: '2-part-tool' takes 9 fields, fou");
   EXPECT_EQ(InputErrorOf([] { io::ParseAnf("gripper vacuum\n", "x.anf"); }).substr(0, 45),
             "x.anf:1: 'gripper' takes at least 2 fields, f");
+}
+
+// Names that need quotes round-trip through the writers' quoting and the readers' splitting;
+// the rest stay bare.
+TEST(Names, QuotedNamesRoundTrip) {
+  const std::vector<std::string> names = {"plain_01", "Product 1.1.3.1", "bracket \"A\"", "back\\slash",
+                                          "(paren)", "hash#tag", "comma,x", "Gr\xc3\xb6\xc3\x9f" "e 7",
+                                          "with", "", "tab\there"};
+  std::string line;
+  for (const std::string& name : names) line += QuoteName(name) + " ";
+  line += "# a comment \"not a name\"";
+  const LineWords words = SplitWords(line);
+  ASSERT_FALSE(words.error) << *words.error;
+  EXPECT_EQ(words.words, names);
+  EXPECT_EQ(QuoteName("plain_01"), "plain_01");
+  EXPECT_EQ(QuoteName("Gr\xc3\xb6\xc3\x9f" "e"), "Gr\xc3\xb6\xc3\x9f" "e");  // non-ASCII needs no quotes
+  EXPECT_EQ(QuoteName("Product 1.1.3.1"), "\"Product 1.1.3.1\"");
+  EXPECT_EQ(QuoteName("bracket \"A\""), R"("bracket \"A\"")");
+  EXPECT_EQ(QuoteName("with"), "\"with\"");  // a word of plan.txt's steps
+  // Punctuation splits bare words but not quoted ones.
+  const LineWords step = SplitWords(R"x((mate "a (b)" with fixture by (0, 0, -1)))x", "(),");
+  ASSERT_FALSE(step.error);
+  EXPECT_EQ(step.words, (std::vector<std::string>{"(", "mate", "a (b)", "with", "fixture", "by", "(", "0",
+                                                  ",", "0", ",", "-1", ")", ")"}));
+  EXPECT_EQ(step.quoted[2], true);
+  EXPECT_EQ(step.quoted[3], false);
+}
+
+TEST(Names, MalformedQuotesAreErrorsWithTheColumn) {
+  const auto error = [](std::string_view line) {
+    const LineWords w = SplitWords(line);
+    return w.error ? fmt::format("{}: {}", w.error_column, *w.error) : std::string("none");
+  };
+  EXPECT_EQ(error(R"(pressfit "a b c 0 0 1)"), "10: a quoted name is not closed with '\"'");
+  EXPECT_EQ(error(R"(x "a\n")"), "5: unknown escape '\\n' in a quoted name (only \\\" and \\\\ are escapes)");
+  EXPECT_EQ(error(R"(x ab"c")").substr(0, 21), "5: a '\"' inside a wor");
+  EXPECT_EQ(error(R"(x "ab"c)"), "7: text right after a closing quote: put a space after the name");
+  EXPECT_EQ(InputErrorOf([] { io::ParseAnf("units mm 1\npressfit \"a b 0 0 1\n", "x.anf"); }),
+            "x.anf:2: column 10: a quoted name is not closed with '\"'");
+}
+
+TEST(Anf, QuotedNamesAndCommentsInsideThem) {
+  const Declarations d = io::ParseAnf(
+      "pressfit \"Product 1.1.3.1\" \"Product 1.1.7.1\" 0 0 -1  # from the warning\n"
+      "subassembly \"rotor #2\" \"s1 1.1.1\" plain\n"
+      "gripper vacuum \"cap \\\"A\\\" (2)\"\n",
+      "x.anf");
+  ASSERT_EQ(d.fits.size(), 1u);
+  EXPECT_EQ(d.fits[0].part_a, "Product 1.1.3.1");
+  EXPECT_EQ(d.fits[0].part_b, "Product 1.1.7.1");
+  ASSERT_EQ(d.subassemblies.size(), 1u);
+  EXPECT_EQ(d.subassemblies[0].name, "rotor #2");
+  EXPECT_EQ(d.subassemblies[0].parts, (std::vector<std::string>{"s1 1.1.1", "plain"}));
+  ASSERT_EQ(d.grippers.size(), 1u);
+  EXPECT_EQ(d.grippers[0].parts, (std::vector<std::string>{"cap \"A\" (2)"}));
 }
 
 ResolvedDeclarations Resolve(const std::string& text, const std::vector<Part>& parts,

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "archimedes/core/names.h"
 #include "archimedes/datasets/generators.h"
 #include "archimedes/planning/orientation.h"
 #include "archimedes/robot/grasp_finder.h"
@@ -54,6 +55,32 @@ TEST(PlanText, ReadsTheSeedsFormatBack) {
   EXPECT_NE(testing::InputErrorOf([] { ParsePlanText("(mate a with b by (0, 0, -1))\n(place x)\n", "p.txt"); })
                 .find("p.txt:2: not a plan step"),
             std::string::npos);
+}
+
+// Names with spaces, quotes, parentheses, '#' or one of the steps' own words are quoted, and
+// read back as themselves whatever they hold.
+TEST(PlanText, QuotedNamesReadBack) {
+  const std::vector<PlanOperation> plan = ParsePlanText(
+      "(mate \"base plate_01\" with fixture by (0, 0, -1) using \"jaw #2\")\n"
+      "(mate SubAssemblySet: \"cap \\\"A\\\" (2)_02\" \"with\" with \"base plate_01\" by (0, 0, -1))\n"
+      "(weld \"cap \\\"A\\\" (2)_02\" to \"base plate_01\" at 1, 2, 3)\n"
+      "(turn SubAssemblySet: \"base plate_01\" \"to\" from (0, 0, 1) up to (1, 0, 0) up)\n",
+      "plan.txt");
+  ASSERT_EQ(plan.size(), 4u);
+  EXPECT_EQ(plan[0].moving, std::vector<std::string>{"base plate_01"});
+  EXPECT_EQ(plan[0].gripper, "jaw #2");
+  EXPECT_EQ(plan[1].moving, (std::vector<std::string>{"cap \"A\" (2)_02", "with"}));
+  EXPECT_EQ(plan[2].weld_part, "cap \"A\" (2)_02");
+  EXPECT_EQ(plan[2].weld_other, "base plate_01");
+  EXPECT_EQ(plan[3].moving, (std::vector<std::string>{"base plate_01", "to"}));
+  EXPECT_EQ(plan[3].turn_to, planning::OrientationWithUp(Vec3(1, 0, 0)));
+  // A bare name with a parenthesis is not a name (the writer quotes it).
+  EXPECT_EQ(testing::InputErrorOf([] { ParsePlanText("(mate cap(2) with fixture by (0, 0, -1))\n", "p.txt"); }),
+            "p.txt:1: not a plan step ('(' where a name was expected (quote names holding it)): "
+            "'(mate cap(2) with fixture by (0, 0, -1))'");
+  EXPECT_EQ(testing::InputErrorOf([] { ParsePlanText("(mate \"a b with fixture by (0, 0, -1))\n", "p.txt"); }),
+            "p.txt:1: not a plan step (column 7: a quoted name is not closed with '\"'): "
+            "'(mate \"a b with fixture by (0, 0, -1))'");
 }
 
 TEST(PlanText, TurnsGiveTheOrientationOfEveryStep) {
@@ -406,6 +433,58 @@ TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
   EXPECT_EQ(picks, 18u);
   EXPECT_NE(program.find("CALL turn("), std::string::npos);
   EXPECT_NE(testing::ReadFile(dir / "positioner" / "grasps.auto").find("rod_03 parallel_jaw 10.0000\n"), std::string::npos);
+}
+
+// Parts whose file names hold spaces, quotes, parentheses, '#' and non-ASCII letters, named so
+// in the .asm and the .anf (quoted), plan and program as any other: plan.txt quotes them, the
+// program reads it back and finds their grasps.
+TEST(QuotedNames, PlanAndProgramTakeAnyName) {
+  testing::ScratchDir dir;
+  const fs::path in = dir / "in";
+  fs::create_directories(in);
+  struct Box {
+    std::string file;
+    Vec3 min, max;
+  };
+  const std::vector<Box> boxes = {{"base plate.obj", {0, 0, 0}, {10, 10, 1}},
+                                  {"cap \"A\" (2).obj", {4, 4, 1}, {6, 6, 3}},
+                                  {"Gr\xc3\xb6\xc3\x9f" "e#7.obj", {1, 1, 1}, {3, 3, 2}}};
+  std::string asm_text;
+  for (const Box& b : boxes) {
+    datasets::WriteMesh(datasets::BoxMesh(b.min, b.max), in / b.file, datasets::MeshFormat::kObj);
+    asm_text += QuoteName(b.file) + " 1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n";
+  }
+  testing::WriteFile(in / "named.asm", asm_text);
+  testing::WriteFile(in / "named.anf",
+                     "gripper vacuum \"base plate\"\n"
+                     "gripper parallel_jaw \"cap \\\"A\\\" (2)\" \"Gr\xc3\xb6\xc3\x9f" "e#7\"\n");
+  testing::WriteFile(in / "named.workcell",
+                     "parallel_jaw grip_minimum = 0.5 mm\nparallel_jaw grip_maximum = 5 mm\n"
+                     "vacuum grip_minimum = 0 mm\nvacuum grip_maximum = 100 mm\n");
+  testing::WriteFile(in / "named.locations", "fixture 100 0 0\ntray 0 50 0\n");
+  auto r = testing::RunCli({"plan", (in / "named.asm").string(), "--out", (dir / "plan").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string text = testing::ReadFile(dir / "plan" / "plan.txt");
+  EXPECT_NE(text.find("(mate \"base plate_01\" with fixture by (0, 0, -1) using vacuum)"), std::string::npos) << text;
+  EXPECT_NE(text.find("(mate \"cap \\\"A\\\" (2)_02\" with \"base plate_01\" by (0, 0, -1) using parallel_jaw)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("(mate \"Gr\xc3\xb6\xc3\x9f" "e#7_03\" with \"base plate_01\""), std::string::npos) << text;
+  std::vector<std::string> placed;
+  for (const PlanOperation& op : ParsePlanText(text, "plan.txt")) placed.insert(placed.end(), op.moving.begin(), op.moving.end());
+  std::sort(placed.begin(), placed.end());
+  EXPECT_EQ(placed, (std::vector<std::string>{"Gr\xc3\xb6\xc3\x9f" "e#7_03", "base plate_01", "cap \"A\" (2)_02"}));
+  r = testing::RunCli({"program", (dir / "plan").string(), "--workcell", (in / "named.workcell").string(),
+                       "--locations", (in / "named.locations").string(), "--grasps", "auto"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  // The grasps it found are written with the names quoted, and read back.
+  const GraspTable grasps = ReadGrasps(dir / "plan" / "grasps.auto");
+  ASSERT_EQ(grasps.entries.size(), 3u);
+  EXPECT_NE(grasps.Find("cap \"A\" (2)_02"), nullptr);
+  // A batch over the same input plans it alike.
+  r = testing::RunCli({"batch", (in / "named.asm").string(), "--out", (dir / "batch").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 planned, 0 failed, 1 feasible"), std::string::npos) << r.output;
 }
 
 }  // namespace
