@@ -293,7 +293,7 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
     if (ext == ".obj") {
       if (std::optional<CornerMesh> plain = ReadPlainObj(lines)) {
         kernels::WeldResult welded = kernels::WeldExactVertices(plain->vertices, plain->triangles);
-        return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+        return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles), {}, {}};
       }
     }
   }
@@ -356,7 +356,7 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
                      non_triangles);
   }
   kernels::WeldResult welded = kernels::WeldExactVertices(vertices, triangles);
-  return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles)};
+  return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles), {}, {}};
 }
 
 }  // namespace archimedes::io

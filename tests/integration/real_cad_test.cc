@@ -245,7 +245,7 @@ TEST(RealCad, TinyPartsBelowTheRasterPixelAreSweptAtTheirOwnScale) {
     brute.inset = 0.75 * tol;
     brute.spacing = 0.03;
     brute.max_subdivisions = 32;
-    for (const auto [x, y] : {std::pair{nut, cap}, std::pair{cap, nut}}) {
+    for (const auto& [x, y] : {std::pair{nut, cap}, std::pair{cap, nut}}) {
       EXPECT_EQ(r.blocking.Get(d, x, y), kernels::SweepBlocked(*scenes[x], *scenes[y], brute))
           << a.parts[x].name << " moving along (" << r.directions[d].transpose() << ") against "
           << a.parts[y].name;
@@ -257,11 +257,10 @@ TEST(RealCad, TinyPartsBelowTheRasterPixelAreSweptAtTheirOwnScale) {
   const int up = 4;
   ASSERT_TRUE(r.directions[up].isApprox(Vec3::UnitZ()));
   EXPECT_TRUE(r.blocking.Get(up, nut, cap));
-  const BlockingWitness w =
-      ExplainBlocking(a,
-                      RemovabilityOptions{.contact_tolerance = outcome.validation.contact_tolerance,
-                                          .part_tolerances = outcome.validation.part_tolerances},
-                      r, scenes, up, nut, cap);
+  RemovabilityOptions options;
+  options.contact_tolerance = outcome.validation.contact_tolerance;
+  options.part_tolerances = outcome.validation.part_tolerances;
+  const BlockingWitness w = ExplainBlocking(a, options, r, scenes, up, nut, cap);
   EXPECT_EQ(w.reason, BlockingWitness::Reason::kCollision);
   EXPECT_NEAR(w.point.z(), 3.0, 1e-6);  // the cap's underside
   EXPECT_NEAR(w.depth, 1.0, 1e-6);      // its height
