@@ -178,7 +178,7 @@ fs::path EditedVariant(const json& v, const fs::path& base, const fs::path& fami
         }
         // Which tokens are part names: lists after the keyword and its name, or the fixed
         // positions of fits and tool operations.
-        const bool list = tokens[0] == "gripper" || tokens[0] == "subassembly";
+        const bool list = tokens[0] == "gripper" || tokens[0] == "subassembly" || tokens[0] == "unit";
         const std::size_t first = list ? 2 : tokens[0] == "2-part-tool" ? 2 : 1;
         const std::size_t last = list ? tokens.size() : std::min(tokens.size(), first + 2);
         std::vector<std::string> out(tokens.begin(), tokens.begin() + std::min(first, tokens.size()));

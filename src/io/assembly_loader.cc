@@ -385,6 +385,7 @@ LoadResult LoadAssembly(const LoadRequest& request, ParallelContext& parallel) {
     }
   }
   assembly.units = units;
+  MergePurchasedUnits(loaded.declarations, loaded.parts);
   assembly.parts = std::move(loaded.parts);
   assembly.declarations = ResolveDeclarations(loaded.declarations, assembly.parts);
 

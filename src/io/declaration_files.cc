@@ -100,6 +100,11 @@ Declarations ParseAnf(std::string_view text, const std::string& file_name) {
       SubassemblyDeclaration sub{std::string(line.tokens[1]), {}, where};
       for (std::size_t i = 2; i < line.tokens.size(); ++i) sub.parts.emplace_back(line.tokens[i]);
       d.subassemblies.push_back(std::move(sub));
+    } else if (keyword == "unit") {
+      RequireAtLeast(line, 4, "unit NAME P Q ...", where);
+      PurchasedUnitDeclaration unit{std::string(line.tokens[1]), {}, where};
+      for (std::size_t i = 2; i < line.tokens.size(); ++i) unit.parts.emplace_back(line.tokens[i]);
+      d.purchased.push_back(std::move(unit));
     } else if (keyword == "gripper") {
       RequireAtLeast(line, 3, "gripper GRIPPER P ...", where);
       GripperDeclaration g{std::string(line.tokens[1]), {}, where};
@@ -107,7 +112,7 @@ Declarations ParseAnf(std::string_view text, const std::string& file_name) {
       d.grippers.push_back(std::move(g));
     } else {
       throw InputError(where, fmt::format("unknown declaration '{}' (expected units, pressfit, "
-                                          "threaded, snapfit, 2-part-tool, subassembly or "
+                                          "threaded, snapfit, 2-part-tool, subassembly, unit or "
                                           "gripper)",
                                           keyword));
     }

@@ -163,6 +163,79 @@ void ResolveFile(const ScopedDeclarations& file, const std::vector<Part>& parts,
 
 }  // namespace
 
+void MergePurchasedUnits(std::vector<ScopedDeclarations>& files, std::vector<Part>& parts) {
+  const int count = static_cast<int>(parts.size());
+  std::vector<int> unit_of(count, -1);  // per part: the unit it goes into
+  struct Unit {
+    const PurchasedUnitDeclaration* declaration;
+    std::vector<int> members;  // ascending
+  };
+  std::vector<Unit> units;
+  for (const ScopedDeclarations& file : files) {
+    for (const PurchasedUnitDeclaration& unit : file.declarations.purchased) {
+      std::set<int> members;
+      for (const std::string& name : unit.parts) {
+        for (int p : Match(name, file.scope, parts, unit.where).parts) {
+          if (!members.insert(p).second) {
+            throw InputError(unit.where, fmt::format("unit '{}' lists part '{}' twice", unit.name, parts[p].name));
+          }
+          if (unit_of[p] >= 0) {
+            const PurchasedUnitDeclaration& other = *units[unit_of[p]].declaration;
+            throw InputError(unit.where, fmt::format("part '{}' is already in unit '{}' ({})", parts[p].name,
+                                                     other.name, other.where.ToString()));
+          }
+        }
+      }
+      if (members.size() < 2) {
+        throw InputError(unit.where, fmt::format("unit '{}' has {} part; it needs at least 2", unit.name,
+                                                 members.size()));
+      }
+      for (int p : members) unit_of[p] = static_cast<int>(units.size());
+      units.push_back(Unit{&unit, {members.begin(), members.end()}});
+    }
+  }
+  if (units.empty()) return;
+  for (const Unit& unit : units) {
+    for (int p = 0; p < count; ++p) {
+      if (unit_of[p] < 0 && (parts[p].name == unit.declaration->name || parts[p].base_name == unit.declaration->name)) {
+        throw InputError(unit.declaration->where, fmt::format("unit '{}' is named as part '{}'",
+                                                              unit.declaration->name, parts[p].name));
+      }
+    }
+  }
+  std::vector<Part> merged;
+  std::vector<int> new_index(count, -1);
+  for (int p = 0; p < count; ++p) {
+    const int u = unit_of[p];
+    if (u < 0) {
+      new_index[p] = static_cast<int>(merged.size());
+      merged.push_back(std::move(parts[p]));
+      continue;
+    }
+    const Unit& unit = units[u];
+    if (p != unit.members.front()) {
+      new_index[p] = new_index[unit.members.front()];
+      continue;
+    }
+    Part part;
+    part.name = part.base_name = unit.declaration->name;
+    part.source = parts[p].source;
+    for (int m : unit.members) {
+      part.mesh.Append(parts[m].mesh);
+      part.deflection = std::max(part.deflection, parts[m].deflection);
+    }
+    part.bounds = part.mesh.bounds();
+    new_index[p] = static_cast<int>(merged.size());
+    merged.push_back(std::move(part));
+  }
+  parts = std::move(merged);
+  for (ScopedDeclarations& file : files) {
+    std::set<int> scope;
+    for (int p : file.scope) scope.insert(new_index[p]);
+    file.scope.assign(scope.begin(), scope.end());
+  }
+}
+
 ResolvedDeclarations ResolveDeclarations(const std::vector<ScopedDeclarations>& files,
                                          const std::vector<Part>& parts) {
   ResolvedDeclarations out;

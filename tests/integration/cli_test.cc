@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "archimedes/datasets/generators.h"
+#include "archimedes/datasets/primitives.h"
 #include "test_support.h"
 
 namespace archimedes {
@@ -264,6 +265,50 @@ TEST(CliPlan, EveryStepFileInSharedLoads) {
     ASSERT_EQ(r.exit_code, 0) << file << "\n" << r.output;
     EXPECT_EQ(testing::ReadStrings(dir / "result.h5", "/parts/name").size(), parts) << file;
   }
+}
+
+// Two square chain links passing through each other's holes, standing on a plate: no
+// translation separates the links, so there is no plan; declared a purchased unit, the chain
+// is one part and goes onto the plate.
+TEST(Cli, PurchasedUnitIsPlannedAsOnePart) {
+  ScratchDir dir;
+  const fs::path in = dir / "chain";
+  const auto link_a = [](int x, int y, int z) { return y == 1 && z <= 2 && !(x == 1 && z == 1); };
+  const auto link_b = [](int x, int y, int z) { return x == 1 && z >= 1 && !(y == 1 && z == 2); };
+  datasets::WriteMesh(datasets::VoxelSurfaceMesh({3, 3, 4}, 1.0, Vec3::Zero(), link_a), in / "link a.obj",
+                      datasets::MeshFormat::kObj);
+  datasets::WriteMesh(datasets::VoxelSurfaceMesh({3, 3, 4}, 1.0, Vec3::Zero(), link_b), in / "link b.obj",
+                      datasets::MeshFormat::kObj);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(-1, -1, -1), Vec3(4, 4, 0)), in / "plate.obj", datasets::MeshFormat::kObj);
+  CommandResult r = RunCli({"plan", in.string(), "--out", (dir / "apart").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no assembly plan exists: the subassembly {\"link a\" \"link b\"} cannot be separated"),
+            std::string::npos)
+      << r.output;
+  WriteFile(in / "chain.anf", "unit chain \"link a\" \"link b\"\n");
+  r = RunCli({"plan", in.string(), "--out", (dir / "unit").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("parts      2 ("), std::string::npos) << r.output;
+  EXPECT_EQ(testing::ReadFile(dir / "unit" / "plan.txt"),
+            "(mate plate with fixture by (0, 0, -1))\n(mate chain with plate by (0, 0, -1))\n");
+  EXPECT_EQ(testing::ReadStrings(dir / "unit" / "result.h5", "/parts/name"),
+            (std::vector<std::string>{"chain", "plate"}));
+  // A unit of one part, a part in two units, a unit named as a part: errors naming the line.
+  const auto error_of = [&](const std::string& anf) {
+    WriteFile(in / "chain.anf", anf);
+    const CommandResult e = RunCli({"plan", in.string(), "--out", (dir / "bad").string()});
+    EXPECT_EQ(e.exit_code, 1) << anf;
+    EXPECT_FALSE(fs::exists(dir / "bad" / "result.h5"));
+    return e.output;
+  };
+  EXPECT_NE(error_of("unit chain \"link a\" \"link a\"\n").find("chain.anf:1: unit 'chain' lists part 'link a' twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("unit chain \"link a\" \"link b\"\nunit more \"link b\" plate\n")
+                .find("chain.anf:2: part 'link b' is already in unit 'chain' (" + (in / "chain.anf").string() + ":1)"),
+            std::string::npos);
+  EXPECT_NE(error_of("unit plate \"link a\" \"link b\"\n").find("chain.anf:1: unit 'plate' is named as part 'plate'"),
+            std::string::npos);
+  EXPECT_NE(error_of("unit chain \"link a\"\n").find("chain.anf:1: 'unit' takes at least 3 fields"), std::string::npos);
 }
 
 }  // namespace

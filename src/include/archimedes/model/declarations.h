@@ -51,6 +51,14 @@ struct UnitsDeclaration {
 };
 
 // One .anf file as parsed.
+// `unit NAME P Q ...`: a pre-assembled, purchased group (a bearing: rings and balls), planned
+// as one part named NAME and never split.
+struct PurchasedUnitDeclaration {
+  std::string name;
+  std::vector<std::string> parts;
+  SourceLocation where;
+};
+
 struct Declarations {
   std::string file;
   std::optional<UnitsDeclaration> units;
@@ -58,9 +66,11 @@ struct Declarations {
   std::vector<ToolDeclaration> tools;
   std::vector<SubassemblyDeclaration> subassemblies;
   std::vector<GripperDeclaration> grippers;
+  std::vector<PurchasedUnitDeclaration> purchased;
 
   bool empty() const {
-    return !units && fits.empty() && tools.empty() && subassemblies.empty() && grippers.empty();
+    return !units && fits.empty() && tools.empty() && subassemblies.empty() && grippers.empty() &&
+           purchased.empty();
   }
 };
 
@@ -105,6 +115,12 @@ struct ScopedDeclarations {
   std::vector<int> scope;         // part indices, ascending
   double length_scale = 1.0;      // multiply its points by this to get run units
 };
+
+// Replaces the members of every purchased unit by one part (their meshes together, named as
+// the unit, at the place of its first member) and renumbers the files' scopes. A unit of one
+// part, a part in two units, or a unit named as another part raise InputError naming file and
+// line; later declarations name the unit, not its members.
+void MergePurchasedUnits(std::vector<ScopedDeclarations>& files, std::vector<Part>& parts);
 
 // Resolves names against parts. Unknown names, a fit of a part with itself, a part given two
 // grippers, or a part in two overlapping subassemblies raise InputError naming file and line.
