@@ -1,8 +1,11 @@
 #include "archimedes/kernels/interference.h"
 
+#include "archimedes/kernels/surface_fit.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace archimedes::kernels {
 
@@ -11,12 +14,19 @@ namespace {
 // Samples `surface` where it lies within `box` and records those deep inside `solid`; returns
 // how many lie outside it by more than twice the tolerance (flush faces of a part inside
 // another, tessellated apart, stray by about the tolerance).
+struct InsideSamples {
+  std::vector<Vec3> points, normals;
+  std::vector<double> areas;
+};
+
 std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid, const Bounds& box,
                        double spacing, const InterferenceRequest& request,
-                       InterferenceResult& out) {
+                       InterferenceResult& out, InsideSamples* inside) {
   std::size_t outside = 0;
   const auto vertices = surface.vertices();
-  for (const Triangle& t : surface.triangles()) {
+  const auto triangles = surface.triangles();
+  for (std::size_t ti = 0; ti < triangles.size(); ++ti) {
+    const Triangle& t = triangles[ti];
     const Vec3 &a = vertices[t[0]], &b = vertices[t[1]], &c = vertices[t[2]];
     Bounds tb;
     tb.Extend(a);
@@ -45,6 +55,11 @@ std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid,
         }
         ++out.samples_inside;
         out.area_inside += area_per_sample;
+        if (inside && !surface.normals()[ti].isZero()) {
+          inside->points.push_back(p);
+          inside->normals.push_back(surface.normals()[ti]);
+          inside->areas.push_back(area_per_sample);
+        }
         if (nearest.distance > out.max_depth) {
           out.max_depth = nearest.distance;
           out.deepest_point = p;
@@ -65,9 +80,10 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
   if (box.empty()) return out;
   const double spacing =
       std::max(box.diagonal() / std::max(1, request.samples_per_box_edge), 1e-12);
-  const std::size_t a_outside = SampleInto(a, b, box, spacing, request, out);
+  InsideSamples a_samples;
+  const std::size_t a_outside = SampleInto(a, b, box, spacing, request, out, &a_samples);
   const std::size_t a_inside = out.samples_inside;
-  const std::size_t b_outside = SampleInto(b, a, box, spacing, request, out);
+  const std::size_t b_outside = SampleInto(b, a, box, spacing, request, out, nullptr);
   const std::size_t b_inside = out.samples_inside - a_inside;
   out.interferes = out.samples_inside > 0;
   // Only a part whose whole surface lay in the sampled box can be wholly inside.
@@ -77,6 +93,20 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
   };
   out.a_inside_b = a_inside > 0 && a_outside == 0 && within(bounds_a, bounds_b);
   out.b_inside_a = b_inside > 0 && b_outside == 0 && within(bounds_b, bounds_a);
+  const SurfaceFit fit = FitSurface(a_samples.points, a_samples.normals, a_samples.areas,
+                                    {.max_distance = 2 * request.tolerance});
+  if (fit.found) {
+    out.overlap_surface = fit.surface;
+    double outward = 0, total = 0;
+    Vec3 centroid = Vec3::Zero();
+    for (std::size_t i = 0; i < a_samples.points.size(); ++i) {
+      outward += a_samples.areas[i] * a_samples.normals[i].dot(fit.surface.NormalAt(a_samples.points[i]));
+      centroid += a_samples.areas[i] * a_samples.points[i];
+      total += a_samples.areas[i];
+    }
+    out.a_is_inner = outward > 0;
+    out.overlap_centroid = centroid / total;
+  }
   return out;
 }
 

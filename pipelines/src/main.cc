@@ -122,6 +122,11 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("  time       {:.2f} s\n", total);
   fmt::print("  wrote      {}, {}, {}\n", outcome.result_path.string(), outcome.plan_path.string(),
              outcome.report_path.string());
+  if (outcome.suggestions > 0) {
+    fmt::print("  suggested  {} declaration{} that would remove the proof's obstacles: {} (add them "
+               "to the .anf and plan again)\n",
+               outcome.suggestions, outcome.suggestions == 1 ? "" : "s", outcome.suggested_path.string());
+  }
 }
 
 }  // namespace

@@ -131,6 +131,12 @@ std::vector<double> PartTolerances(const Assembly& assembly, double model_tolera
   return out;
 }
 
+std::string FitLine(const Assembly& assembly, int part, int onto, const Vec3& direction) {
+  return fmt::format("pressfit {} {} {:.4g} {:.4g} {:.4g}", QuoteName(assembly.parts[part].name),
+                     QuoteName(assembly.parts[onto].name), direction.x() + 0.0, direction.y() + 0.0,
+                     direction.z() + 0.0);
+}
+
 ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
                                   const kernels::EmbreeDevice& device, ParallelContext& parallel,
                                   Diagnostics& diagnostics, PartScenes* scenes) {
@@ -198,9 +204,21 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     const int inside = results[i].a_inside_b   ? pairs[i].a
                        : results[i].b_inside_a ? pairs[i].b
                                                : -1;
-    report.interpenetrations.push_back(Interpenetration{pairs[i].a, pairs[i].b, results[i].max_depth,
-                                                        results[i].area_inside,
-                                                        results[i].deepest_point, inside});
+    Interpenetration found{pairs[i].a, pairs[i].b, results[i].max_depth, results[i].area_inside,
+                           results[i].deepest_point, inside};
+    const kernels::InterferenceResult& r = results[i];
+    if (inside < 0 && r.overlap_surface.kind == AnalyticSurface::Kind::kCylinder) {
+      found.fit_part = r.a_is_inner ? pairs[i].a : pairs[i].b;
+      found.fit_onto = r.a_is_inner ? pairs[i].b : pairs[i].a;
+      const Vec3& axis = r.overlap_surface.axis;
+      // The shaft stands out of its bore on the side it came in from; standing out as far on
+      // both, it comes down the axis (whose largest component is positive).
+      const Bounds& shaft = assembly.parts[found.fit_part].bounds;
+      const double out = 0.5 * (shaft.min + shaft.max - 2 * r.overlap_centroid).dot(axis);
+      found.fit_direction = out >= -1e-3 * shaft.diagonal() ? Vec3(-axis) : axis;
+      found.fit_radius = r.overlap_surface.radius;
+    }
+    report.interpenetrations.push_back(found);
     const Vec3& p = results[i].deepest_point;
     if (inside >= 0) {
       const Part& inner = assembly.parts[inside];
@@ -214,16 +232,21 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
                       p.y(), p.z()));
       continue;
     }
+    const std::string advice =
+        found.fit_part >= 0
+            ? fmt::format("if this is a press fit (the overlap is a cylinder of radius {:.4g} {}), "
+                          "declare it in the .anf: '{}'",
+                          found.fit_radius, assembly.units.name,
+                          FitLine(assembly, found.fit_part, found.fit_onto, found.fit_direction))
+            : std::string("if this is a press fit, thread or snap fit, declare it in the .anf "
+                          "('pressfit|threaded|snapfit P Q dx dy dz', P approaching Q along d)");
     diagnostics.Warn(
         "interpenetration",
         fmt::format("parts '{}' and '{}' interpenetrate by up to {:.4g} {} (over about {:.4g} "
                     "{}^2 of surface; deepest near ({:.4g}, {:.4g}, {:.4g})) and no fit is "
-                    "declared, so they block each other in every direction: if this is a "
-                    "press fit, thread or snap fit, declare it in the .anf (e.g. 'pressfit "
-                    "{} {} dx dy dz')",
+                    "declared, so they block each other in every direction: {}",
                     a.name, b.name, results[i].max_depth, assembly.units.name, results[i].area_inside,
-                    assembly.units.name, p.x(), p.y(), p.z(), QuoteName(a.base_name),
-                    QuoteName(b.base_name)));
+                    assembly.units.name, p.x(), p.y(), p.z(), advice));
   }
   return report;
 }

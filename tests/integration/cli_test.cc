@@ -285,6 +285,17 @@ TEST(Cli, PurchasedUnitIsPlannedAsOnePart) {
   EXPECT_NE(r.output.find("no assembly plan exists: the subassembly {\"link a\" \"link b\"} cannot be separated"),
             std::string::npos)
       << r.output;
+  // The run suggests the unit; accepted as written, the next run plans.
+  EXPECT_NE(r.output.find("suggested  1 declaration that would remove the proof's obstacles"), std::string::npos)
+      << r.output;
+  const std::string suggested = testing::ReadFile(dir / "apart" / "suggested.anf");
+  EXPECT_NE(suggested.find("\nunit \"stuck group 1\" \"link a\" \"link b\"  # no translation along the "),
+            std::string::npos)
+      << suggested;
+  WriteFile(in / "chain.anf", suggested);
+  r = RunCli({"plan", in.string(), "--out", (dir / "accepted").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("sequences  feasible"), std::string::npos) << r.output;
   WriteFile(in / "chain.anf", "unit chain \"link a\" \"link b\"\n");
   r = RunCli({"plan", in.string(), "--out", (dir / "unit").string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -323,5 +323,31 @@ TEST(RealCad, UndeclaredPressFitProofSaysWhy) {
       << text;
 }
 
+// The run suggests the fit, with its direction, as a line the .anf reader takes; accepted
+// into the STEP file's sibling .anf, the next run plans (pin down its axis into the block)
+// and the stale suggestion goes.
+TEST(RealCad, UndeclaredPressFitSuggestionIsAcceptedAsWritten) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePressFit(dir.path());
+  pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  ASSERT_FALSE(outcome.sequences.feasible);
+  ASSERT_EQ(outcome.suggestions, 1);
+  const std::string suggested = testing::ReadFile(outcome.suggested_path);
+  EXPECT_NE(suggested.find("\npressfit pin_01 block_02 0 0 -1  # interference 0.5"), std::string::npos)
+      << suggested;
+  const std::vector<Warning>& warnings = outcome.diagnostics.warnings();
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].message.find("declare it in the .anf: 'pressfit pin_01 block_02 0 0 -1'"),
+            std::string::npos)
+      << warnings[0].message;
+  testing::WriteFile(generated.entry.parent_path() / "press_fit.anf", suggested);
+  outcome = Plan(generated.entry, 0.0, dir / "plan");
+  EXPECT_TRUE(outcome.sequences.feasible);
+  EXPECT_EQ(outcome.suggestions, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "plan" / "suggested.anf"));
+  ASSERT_EQ(outcome.assembly.declarations.fits.size(), 1u);
+  EXPECT_TRUE(outcome.assembly.declarations.fits[0].direction.isApprox(-Vec3::UnitZ()));
+}
+
 }  // namespace
 }  // namespace archimedes

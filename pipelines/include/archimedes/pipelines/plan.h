@@ -46,6 +46,9 @@ struct PlanOutcome {
   std::filesystem::path result_path;
   std::filesystem::path plan_path;
   std::filesystem::path report_path;
+  // When no plan exists: DIR/suggested.anf and how many declarations it suggests.
+  std::filesystem::path suggested_path;
+  int suggestions = 0;
 };
 
 // Runs the pipeline. Bad input raises InputError before anything is written; the result file

@@ -38,7 +38,16 @@ struct Interpenetration {
   double area = 0.0;             // surface area inside the other part, run units squared
   Vec3 deepest_point = Vec3::Zero();
   int inside = -1;  // the part that lies wholly inside the other, or -1
+  // Where the overlap is a cylinder (a press fit's shaft in its bore): the declaration that
+  // would make it one, `pressfit P Q d` with P the shaft approaching Q along d (along the axis,
+  // from the side the shaft stands out of). `fit_part` is -1 otherwise.
+  int fit_part = -1, fit_onto = -1;
+  Vec3 fit_direction = Vec3::Zero();
+  double fit_radius = 0.0;
 };
+
+// The .anf line `pressfit P Q dx dy dz` for parts P and Q, names quoted where they need it.
+std::string FitLine(const Assembly& assembly, int part, int onto, const Vec3& direction);
 
 struct ValidationReport {
   double contact_tolerance = 0.0;  // run units: the model's (the largest a pair gets)
