@@ -1,11 +1,11 @@
 #include "archimedes/kernels/interference.h"
 
-#include "archimedes/kernels/surface_fit.h"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "archimedes/kernels/surface_fit.h"
 
 namespace archimedes::kernels {
 

@@ -190,6 +190,12 @@ void MergePurchasedUnits(std::vector<ScopedDeclarations>& files, std::vector<Par
         throw InputError(unit.where, fmt::format("unit '{}' has {} part; it needs at least 2", unit.name,
                                                  members.size()));
       }
+      for (const Unit& other : units) {
+        if (other.declaration->name == unit.name) {
+          throw InputError(unit.where, fmt::format("unit '{}' is declared twice (first at {})", unit.name,
+                                                   other.declaration->where.ToString()));
+        }
+      }
       for (int p : members) unit_of[p] = static_cast<int>(units.size());
       units.push_back(Unit{&unit, {members.begin(), members.end()}});
     }

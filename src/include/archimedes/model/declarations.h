@@ -118,8 +118,8 @@ struct ScopedDeclarations {
 
 // Replaces the members of every purchased unit by one part (their meshes together, named as
 // the unit, at the place of its first member) and renumbers the files' scopes. A unit of one
-// part, a part in two units, or a unit named as another part raise InputError naming file and
-// line; later declarations name the unit, not its members.
+// part, a part in two units, two units of one name, or a unit named as another part raise
+// InputError naming file and line; later declarations name the unit, not its members.
 void MergePurchasedUnits(std::vector<ScopedDeclarations>& files, std::vector<Part>& parts);
 
 // Resolves names against parts. Unknown names, a fit of a part with itself, a part given two
