@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 
+#include "archimedes/core/names.h"
 #include "archimedes/model/assembly.h"
 
 namespace archimedes {
@@ -36,7 +37,7 @@ std::string ListNames(const std::vector<int>& scope, const std::vector<Part>& pa
   const std::size_t shown = std::min<std::size_t>(scope.size(), 12);
   for (std::size_t i = 0; i < shown; ++i) {
     if (i) list += ", ";
-    list += parts[scope[i]].name;
+    list += QuoteName(parts[scope[i]].name);
   }
   if (scope.size() > shown) list += fmt::format(", ... ({} parts)", scope.size());
   return list;
@@ -72,7 +73,7 @@ int MatchOne(const std::string& name, const std::vector<int>& scope,
   if (match.parts.size() != 1) {
     throw InputError(where, fmt::format("'{}' names {} instances; this declaration needs one "
                                         "instance (e.g. {})",
-                                        name, match.parts.size(), parts[match.parts[0]].name));
+                                        name, match.parts.size(), QuoteName(parts[match.parts[0]].name)));
   }
   return match.parts[0];
 }
