@@ -50,10 +50,7 @@ std::vector<AsmLine> ReadFlatAsm(const fs::path& path, const fs::path& family) {
   int number = 0;
   for (std::string text; std::getline(in, text);) {
     ++number;
-    LineWords words = SplitWords(text);
-    if (words.error) {
-      throw InputError(path.string(), number, fmt::format("column {}: {}", words.error_column, *words.error));
-    }
+    const LineWords words = SplitWordsOrThrow(text, path.string(), number);
     if (words.words.empty()) continue;
     AsmLine line;
     line.file = words.words[0];
@@ -167,11 +164,7 @@ fs::path EditedVariant(const json& v, const fs::path& base, const fs::path& fami
       int number = 0;
       for (std::string line; std::getline(in, line);) {
         ++number;
-        LineWords words = SplitWords(line);
-        if (words.error) {
-          throw InputError(anf.string(), number, fmt::format("column {}: {}", words.error_column, *words.error));
-        }
-        const std::vector<std::string>& tokens = words.words;
+        const std::vector<std::string> tokens = SplitWordsOrThrow(line, anf.string(), number).words;
         if (tokens.empty() || tokens[0] == "units") {
           kept += line + "\n";
           continue;

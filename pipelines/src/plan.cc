@@ -95,33 +95,41 @@ std::string PlanFileText(const planning::SequenceResult& r) {
 // DIR/suggested.anf when no plan exists: for every stuck group of the proof, the declarations
 // that would remove it (a press fit for each cylindrical interference in it, with its
 // direction; else a unit of the group, which no translation splits), each with its evidence.
-std::string SuggestedAnf(const PlanOutcome& outcome) {
-  if (!outcome.sequences.plan_text.empty()) return {};
-  const Assembly& assembly = outcome.assembly;
+struct Suggestions {
   std::string text;
+  int count = 0;
+};
+Suggestions SuggestedAnf(const PlanOutcome& outcome) {
+  Suggestions out;
+  if (!outcome.sequences.plan_text.empty()) return out;
+  const Assembly& assembly = outcome.assembly;
   int group_number = 0;
   for (const planning::StuckGroup& group : outcome.sequences.geometric.proof.groups) {
     ++group_number;
     std::string fits;
     for (const Interpenetration& i : outcome.validation.interpenetrations) {
       if (i.fit_part < 0 || !group.parts.Test(i.part_a) || !group.parts.Test(i.part_b)) continue;
+      ++out.count;
       fits += fmt::format("{}  # interference {:.4g} {} deep over a cylinder of radius {:.4g} {}\n",
                           FitLine(assembly, i.fit_part, i.fit_onto, i.fit_direction), i.max_depth,
                           assembly.units.name, i.fit_radius, assembly.units.name);
     }
     if (fits.empty()) {
+      ++out.count;
       std::string names;
       group.parts.ForEach([&](int p) { names += " " + QuoteName(assembly.parts[p].name); });
       fits = fmt::format("unit {}{}  # no translation along the {} directions splits them\n",
                          QuoteName(fmt::format("stuck group {}", group_number)), names,
                          outcome.removability.directions.size());
     }
-    text += fits;
+    out.text += fits;
   }
-  return text.empty() ? text
-                      : "# Declarations that would remove each obstacle of the proof in plan.txt:\n"
-                        "# add them to the .anf and plan again.\n" +
-                            text;
+  if (out.count > 0) {
+    out.text = "# Declarations that would remove each obstacle of the proof in plan.txt:\n"
+               "# add them to the .anf and plan again.\n" +
+               out.text;
+  }
+  return out;
 }
 
 // A point or normal as the proof prints it: 4 digits, rounding noise far below its largest
@@ -263,15 +271,14 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     // there.
     outcome.plan_path = request.out_dir / "plan.txt";
     WriteFileAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
-    const std::string suggested = SuggestedAnf(outcome);
+    const Suggestions suggested = SuggestedAnf(outcome);
     const std::filesystem::path suggested_path = request.out_dir / "suggested.anf";
-    if (suggested.empty()) {
+    if (suggested.count == 0) {
       std::filesystem::remove(suggested_path, ec);  // an earlier run's, no longer true
     } else {
-      WriteFileAtomically(suggested_path, suggested);
+      WriteFileAtomically(suggested_path, suggested.text);
       outcome.suggested_path = suggested_path;
-      for (const char c : suggested) outcome.suggestions += c == '\n';
-      outcome.suggestions -= 2;  // the two comment lines
+      outcome.suggestions = suggested.count;
     }
     if (request.write_report) {
       outcome.report_path = request.out_dir / "report.html";

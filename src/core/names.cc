@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "archimedes/core/error.h"
+
 namespace archimedes {
 
 namespace {
@@ -97,6 +99,15 @@ LineWords SplitWords(std::string_view line, std::string_view punctuation) {
     out.quoted.push_back(false);
   }
   return out;
+}
+
+LineWords SplitWordsOrThrow(std::string_view line, const std::string& file, int number,
+                            std::string_view punctuation) {
+  LineWords words = SplitWords(line, punctuation);
+  if (words.error) {
+    throw InputError(file, number, fmt::format("column {}: {}", words.error_column, *words.error));
+  }
+  return words;
 }
 
 }  // namespace archimedes

@@ -62,17 +62,28 @@ std::string ReadTextFile(const std::filesystem::path& path) {
   return std::move(buffer).str();
 }
 
-std::vector<TextLine> SplitLines(std::string_view text) {
-  std::vector<TextLine> lines;
+namespace {
+
+// Calls visit(line, number) for every line of `text` (1-based numbers, no '\n').
+template <typename Visit>
+void ForEachLine(std::string_view text, Visit visit) {
   int number = 0;
   std::size_t pos = 0;
   while (pos <= text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    ++number;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos)
-      line = line.substr(0, hash);
+    visit(text.substr(pos, end - pos), ++number);
+    if (end == text.size()) break;
+    pos = end + 1;
+  }
+}
+
+}  // namespace
+
+std::vector<TextLine> SplitLines(std::string_view text) {
+  std::vector<TextLine> lines;
+  ForEachLine(text, [&](std::string_view line, int number) {
+    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
     TextLine parsed{number, {}};
     std::size_t i = 0;
     while (i < line.size()) {
@@ -83,28 +94,16 @@ std::vector<TextLine> SplitLines(std::string_view text) {
       i = j;
     }
     if (!parsed.tokens.empty()) lines.push_back(std::move(parsed));
-    if (end == text.size()) break;
-    pos = end + 1;
-  }
+  });
   return lines;
 }
 
 std::vector<WordLine> SplitWordLines(std::string_view text, const std::string& file_name) {
   std::vector<WordLine> lines;
-  int number = 0;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    ++number;
-    LineWords words = SplitWords(text.substr(pos, end - pos));
-    if (words.error) {
-      throw InputError(file_name, number, fmt::format("column {}: {}", words.error_column, *words.error));
-    }
+  ForEachLine(text, [&](std::string_view line, int number) {
+    LineWords words = SplitWordsOrThrow(line, file_name, number);
     if (!words.words.empty()) lines.push_back(WordLine{number, std::move(words.words)});
-    if (end == text.size()) break;
-    pos = end + 1;
-  }
+  });
   return lines;
 }
 

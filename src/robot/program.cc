@@ -28,10 +28,7 @@ std::vector<std::pair<int, std::vector<std::string>>> TokenLines(const fs::path&
   int number = 0;
   for (std::string line; std::getline(in, line);) {
     ++number;
-    LineWords words = SplitWords(line);
-    if (words.error) {
-      throw InputError(path.string(), number, fmt::format("column {}: {}", words.error_column, *words.error));
-    }
+    LineWords words = SplitWordsOrThrow(line, path.string(), number);
     if (!words.words.empty()) out.push_back({number, std::move(words.words)});
   }
   return out;

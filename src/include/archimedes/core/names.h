@@ -31,4 +31,9 @@ struct LineWords {
 };
 LineWords SplitWords(std::string_view line, std::string_view punctuation = {});
 
+// SplitWords for line `number` of `file`: InputError "file:number: column C: ..." when the
+// line is malformed.
+LineWords SplitWordsOrThrow(std::string_view line, const std::string& file, int number,
+                            std::string_view punctuation = {});
+
 }  // namespace archimedes
