@@ -1,6 +1,7 @@
 # Pure compute kernels: no I/O, no global state. Each has a unit test in tests/unit.
 add_library(archimedes_kernels STATIC
   src/closest_point.cc
+  src/coaxial.cc
   src/contacts.cc
   src/depth_raster.cc
   src/directions.cc

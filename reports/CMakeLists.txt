@@ -35,6 +35,6 @@ add_library(archimedes_reports STATIC src/report.cc src/batch_report.cc src/fami
 add_library(archimedes::reports ALIAS archimedes_reports)
 target_include_directories(archimedes_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(archimedes_reports PUBLIC archimedes::planning archimedes::outputs archimedes::model
+target_link_libraries(archimedes_reports PUBLIC archimedes::planning archimedes::outputs archimedes::inference archimedes::model
                                          PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 archimedes_target_defaults(archimedes_reports)

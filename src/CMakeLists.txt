@@ -48,7 +48,7 @@ archimedes_target_defaults(archimedes_checks)
 
 add_library(archimedes_outputs STATIC outputs/atomic_file.cc outputs/result_file.cc)
 add_library(archimedes::outputs ALIAS archimedes_outputs)
-target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::blocking archimedes::planning archimedes::model
+target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::inference archimedes::blocking archimedes::planning archimedes::model
                                          PRIVATE hdf5::hdf5_cpp hdf5::hdf5 fmt::fmt)
 archimedes_target_defaults(archimedes_outputs)
 
@@ -58,6 +58,14 @@ add_library(archimedes::blocking ALIAS archimedes_blocking)
 target_link_libraries(archimedes_blocking PUBLIC archimedes::model archimedes::kernels
                                           PRIVATE fmt::fmt opencv_imgproc)
 archimedes_target_defaults(archimedes_blocking)
+
+# Declarations inferred from the geometry: over the validation's interferences and the
+# removability stage's contacts.
+add_library(archimedes_inference STATIC inference/fit_inference.cc)
+add_library(archimedes::inference ALIAS archimedes_inference)
+target_link_libraries(archimedes_inference PUBLIC archimedes::checks archimedes::blocking archimedes::model
+                                           PRIVATE archimedes::kernels fmt::fmt)
+archimedes_target_defaults(archimedes_inference)
 
 # Sequence planning over the blocking relation: no geometry, no I/O.
 find_package(PkgConfig REQUIRED)

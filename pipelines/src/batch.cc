@@ -35,7 +35,7 @@ fs::path RowFile(const BatchRequest& r, const BatchItem& item) { return ItemDir(
 fs::path RunningMarker(const BatchRequest& r, const BatchItem& item) { return ItemDir(r, item) / ".running"; }
 
 json RowJson(const BatchRow& r) {
-  return {{"id", r.id}, {"input", r.input}, {"error", r.error}, {"parts", r.parts},
+  return {{"id", r.id}, {"input", r.input}, {"error", r.error}, {"parts", r.parts}, {"inferred_fits", r.inferred_fits},
           {"feasible", r.feasible}, {"count_linear", r.count_linear}, {"count_trees", r.count_trees},
           {"log10_count_linear", std::isfinite(r.log10_count_linear) ? json(r.log10_count_linear) : json(nullptr)},
           {"log10_count_trees", std::isfinite(r.log10_count_trees) ? json(r.log10_count_trees) : json(nullptr)},
@@ -49,6 +49,7 @@ BatchRow RowFromJson(const json& j) {
   r.input = j.at("input");
   r.error = j.at("error");
   r.parts = j.at("parts");
+  r.inferred_fits = j.value("inferred_fits", 0);
   r.feasible = j.at("feasible");
   r.count_linear = j.at("count_linear");
   r.count_trees = j.at("count_trees");
@@ -95,6 +96,7 @@ BatchRow PlanOne(const BatchRequest& request, const BatchItem& item, ParallelCon
     const PlanOutcome outcome = RunPlan(plan);
     const planning::SequenceResult& s = outcome.sequences;
     row.parts = static_cast<int>(outcome.assembly.parts.size());
+    row.inferred_fits = static_cast<int>(outcome.inferred.size());
     row.feasible = s.feasible;
     row.count_linear = s.counts.linear.decimal;
     row.count_trees = s.counts.trees.decimal;

@@ -97,10 +97,18 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   }
   fmt::print("  contact tolerance {:.4g} {}\n", outcome.validation.contact_tolerance, a.units.name);
   fmt::print("  declarations {} fits, {} tool operations, {} subassemblies ({})\n",
-             a.declarations.fits.size(), a.declarations.tools.size(),
+             a.declarations.fits.size() - outcome.inferred.size(), a.declarations.tools.size(),
              a.declarations.subassemblies.size(),
              a.declarations.sources.empty() ? std::string("no .anf")
                                             : fmt::format("{}", fmt::join(a.declarations.sources, ", ")));
+  if (!outcome.inferred.empty()) {
+    std::map<std::string, int> by_kind;
+    for (const auto& f : outcome.inferred) ++by_kind[archimedes::FitKindName(f.kind)];
+    std::string kinds;
+    for (const auto& [kind, count] : by_kind) kinds += fmt::format("{}{} {}", kinds.empty() ? "" : ", ", count, kind);
+    fmt::print("  inferred   {} fits from the geometry ({}): {}\n", outcome.inferred.size(), kinds,
+               outcome.inferred_path.string());
+  }
   std::map<std::string, int> by_code;
   for (const auto& w : outcome.diagnostics.warnings()) ++by_code[w.code];
   std::string codes;
@@ -185,6 +193,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(4, 4096));
   plan_cmd->add_flag("--no-interference-check", no_interference,
                      "skip the search for interpenetrating parts");
+  bool no_infer = false;
+  plan_cmd->add_flag("--no-infer", no_infer,
+                     "infer no press fits or threads from the geometry (default: infer them, "
+                     "write DIR/inferred.anf; the .anf's declarations win)");
   std::string plan_grasps;
   plan_cmd->add_option("--grasps", plan_grasps,
                        "auto: in workcell mode, insert a part only while its gripper can take hold "
@@ -255,6 +267,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   batch_cmd->add_flag("--no-interference-check", batch_no_interference,
                       "skip the search for interpenetrating parts");
+  bool batch_no_infer = false;
+  batch_cmd->add_flag("--no-infer", batch_no_infer, "infer no fits or threads (as for plan)");
   bool no_reports = false;
   batch_cmd->add_flag("--no-reports", no_reports, "write no report.html per assembly (batch.html still)");
   bool use_mpi = false;
@@ -278,6 +292,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   family_cmd->add_flag("--in-process", family_in_process, "plan in this process only (as for batch)");
+  bool family_no_infer = false;
+  family_cmd->add_flag("--no-infer", family_no_infer, "infer no fits or threads (as for plan)");
 
   std::string program_dir, program_workcell, program_locations, program_grasps, program_target = "vplus",
       program_out;
@@ -311,6 +327,7 @@ int main(int argc, char** argv) {
       if (!anf.empty()) plan.load.anf = anf;
       if (!workcell.empty()) plan.load.workcell = workcell;
       plan.validation.check_interference = !no_interference;
+      plan.infer = !no_infer;
       plan.check_grasps = plan_grasps == "auto";
       plan.removability.directions = archimedes::DirectionSpec::Parse(directions);
       if (!cost_file.empty()) plan.sequences.weights = archimedes::planning::CostWeights::Load(cost_file);
@@ -355,6 +372,7 @@ int main(int argc, char** argv) {
       request.resume = resume;
       request.in_process = in_process;
       batch_plan.validation.check_interference = !batch_no_interference;
+      batch_plan.infer = !batch_no_infer;
       batch_plan.write_report = !no_reports;
       batch_plan.removability.directions = archimedes::DirectionSpec::Parse(batch_directions);
       if (!batch_cost.empty()) batch_plan.sequences.weights = archimedes::planning::CostWeights::Load(batch_cost);
@@ -409,6 +427,7 @@ int main(int argc, char** argv) {
       request.out_dir = family_out;
       request.threads = family_threads;
       request.in_process = family_in_process;
+      family_plan.infer = !family_no_infer;
       request.plan = family_plan;
       const pl::FamilyOutcome outcome = pl::RunFamily(request);
       fmt::print("archimedes family: {} ({} variants, the base first)\n", outcome.name, outcome.rows.size());

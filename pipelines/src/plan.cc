@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -59,6 +60,7 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   p["relative_tolerance"] = request.validation.relative_tolerance;
   p["absolute_tolerance"] = request.validation.absolute_tolerance;
   p["interference_check"] = request.validation.check_interference;
+  p["infer"] = request.infer;
   p["directions"] = request.removability.directions.ToString();
   p["raster_part_resolution"] = request.removability.part_resolution;
   p["raster_pixel"] = outcome.removability.stats.pixel;
@@ -111,7 +113,7 @@ Suggestions SuggestedAnf(const PlanOutcome& outcome) {
       if (i.fit_part < 0 || !group.parts.Test(i.part_a) || !group.parts.Test(i.part_b)) continue;
       ++out.count;
       fits += fmt::format("{}  # interference {:.4g} {} deep over a cylinder of radius {:.4g} {}\n",
-                          FitLine(assembly, i.fit_part, i.fit_onto, i.fit_direction), i.max_depth,
+                          FitLine(assembly, FitKind::kPressfit, i.fit_part, i.fit_onto, i.fit_direction), i.max_depth,
                           assembly.units.name, i.fit_radius, assembly.units.name);
     }
     if (fits.empty()) {
@@ -130,6 +132,30 @@ Suggestions SuggestedAnf(const PlanOutcome& outcome) {
                out.text;
   }
   return out;
+}
+
+// The inferred fits join the declarations (after the .anf's: their lines are those of
+// DIR/inferred.anf) and the relation; their pairs leave the interferences without a fit.
+void InferredFitsBecomeDeclarations(PlanOutcome& outcome, RemovabilityOptions& options,
+                                    RemovabilityResult& result) {
+  std::vector<ResolvedFit> added;
+  for (std::size_t k = 0; k < outcome.inferred.size(); ++k) {
+    // Line 3 onward: inferred.anf's two comment lines come first.
+    added.push_back(ToResolvedFit(outcome.inferred[k], "inferred.anf", static_cast<int>(k) + 3));
+  }
+  ApplyAddedFits(added, options, result);
+  auto& fits = outcome.assembly.declarations.fits;
+  fits.insert(fits.end(), added.begin(), added.end());
+  const auto fitted = [&](int a, int b) {
+    return std::any_of(added.begin(), added.end(), [&](const ResolvedFit& f) {
+      return (f.part_a == a && f.part_b == b) || (f.part_a == b && f.part_b == a);
+    });
+  };
+  std::erase_if(outcome.validation.interpenetrations,
+                [&](const Interpenetration& i) { return fitted(i.part_a, i.part_b); });
+  std::erase_if(options.interpenetrating, [&](const RemovabilityOptions::Interpenetrating& i) {
+    return fitted(i.part_a, i.part_b);
+  });
 }
 
 // A point or normal as the proof prints it: 4 digits, rounding noise far below its largest
@@ -202,9 +228,11 @@ PlanOutcome RunPlan(const PlanRequest& request) {
 
   kernels::EmbreeDevice device;
   PartScenes scenes;  // built once for validation, reused by removability
+  ValidationOptions validation = request.validation;
+  if (request.infer) validation.inferred_depth_fraction = request.inference.max_depth_fraction;
   outcome.validation = clock.Run("validate", [&] {
-    return ValidateAssembly(outcome.assembly, request.validation, device, parallel,
-                            outcome.diagnostics, &scenes);
+    return ValidateAssembly(outcome.assembly, validation, device, parallel, outcome.diagnostics,
+                            &scenes);
   });
   RemovabilityOptions removability = request.removability;
   removability.contact_tolerance = outcome.validation.contact_tolerance;
@@ -214,7 +242,14 @@ PlanOutcome RunPlan(const PlanRequest& request) {
         {i.part_a, i.part_b, i.max_depth, i.deepest_point, i.inside});
   }
   outcome.removability = clock.Run("removability", [&] {
-    return ComputeRemovability(outcome.assembly, removability, scenes, parallel);
+    RemovabilityResult result = ComputeRemovability(outcome.assembly, removability, scenes, parallel);
+    if (request.infer) {
+      outcome.inferred = InferFits(InferenceInput{&outcome.assembly, outcome.validation.interpenetrations,
+                                                  &result, &removability},
+                                   request.inference);
+      InferredFitsBecomeDeclarations(outcome, removability, result);
+    }
+    return result;
   });
   outcome.sequences = clock.Run("sequences", [&] {
     const std::vector<ToolAccess> access =
@@ -262,6 +297,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     writer.WriteHeader(ResultHeader{ToolVersion(), outcome.assembly.input,
                                     outcome.assembly.units.name, outcome.parameters_json});
     writer.WriteParts(outcome.assembly);
+    writer.WriteInferredFits(outcome.inferred);
     writer.WriteValidation(outcome.validation, outcome.diagnostics);
     writer.WriteRemovability(outcome.removability);
     writer.WriteSequences(outcome.sequences);
@@ -271,6 +307,13 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     // there.
     outcome.plan_path = request.out_dir / "plan.txt";
     WriteFileAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
+    const std::filesystem::path inferred_path = request.out_dir / "inferred.anf";
+    if (outcome.inferred.empty()) {
+      std::filesystem::remove(inferred_path, ec);  // an earlier run's
+    } else {
+      WriteFileAtomically(inferred_path, InferredAnfText(outcome.assembly, outcome.inferred));
+      outcome.inferred_path = inferred_path;
+    }
     const Suggestions suggested = SuggestedAnf(outcome);
     const std::filesystem::path suggested_path = request.out_dir / "suggested.anf";
     if (suggested.count == 0) {
@@ -286,7 +329,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
                          reports::RenderReport(reports::ReportInput{
                              outcome.assembly, outcome.validation, outcome.diagnostics,
                              outcome.removability, outcome.sequences, outcome.timings,
-                             ToolVersion()}));
+                             ToolVersion(), outcome.inferred}));
     }
     writer.Commit();
     return 0;

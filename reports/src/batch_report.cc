@@ -22,7 +22,7 @@ std::string RenderBatchReport(const std::vector<BatchReportRow>& rows, const std
   for (const BatchReportRow& r : rows) {
     const BatchRow& b = r.row;
     data.push_back({{"id", b.id}, {"input", b.input}, {"error", b.error}, {"parts", b.parts},
-                    {"feasible", b.feasible}, {"score", b.score},
+                    {"inferred_fits", b.inferred_fits}, {"feasible", b.feasible}, {"score", b.score},
                     {"best_cost", b.best_cost ? json(*b.best_cost) : json(nullptr)},
                     {"count_linear", b.count_linear}, {"count_trees", b.count_trees},
                     {"log10_count_linear", b.ok() ? finite(b.log10_count_linear) : json(nullptr)},

@@ -144,6 +144,16 @@ json Data(const ReportInput& in, const ReportOptions& options) {
     interferences.push_back({i.part_a, i.part_b});
   }
   d["interferences"] = std::move(interferences);
+  json inferred = json::array();
+  for (const InferredFit& f : in.inferred) {
+    inferred.push_back({{"kind", FitKindName(f.kind)},
+                        {"part", f.part},
+                        {"onto", f.onto},
+                        {"direction", Vector(f.direction)},
+                        {"line", FitLine(a, f.kind, f.part, f.onto, f.direction)},
+                        {"evidence", f.evidence}});
+  }
+  d["inferred"] = std::move(inferred);
   json directions = json::array();
   for (const Vec3& v : r.directions) directions.push_back(Vector(v));
   d["directions"] = std::move(directions);

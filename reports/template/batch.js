@@ -12,7 +12,7 @@
 
   // ---- table ---------------------------------------------------------------------------
   var columns = [
-    ['id', 'id'], ['parts', 'parts'], ['feasible', 'feasible'], ['score', 'score'], ['best_cost', 'best cost'],
+    ['id', 'id'], ['parts', 'parts'], ['inferred_fits', 'inferred fits'], ['feasible', 'feasible'], ['score', 'score'], ['best_cost', 'best cost'],
     ['log10_count_linear', 'log10 linear'], ['log10_count_trees', 'log10 trees'], ['seconds', 'seconds'], ['error', 'error']
   ];
   var sortKey = 'id', ascending = true;
@@ -40,6 +40,7 @@
       var tr = el('tr', null, r.error ? 'failed' : '');
       tr.appendChild(el('td', r.id));
       tr.appendChild(el('td', r.error ? '' : r.parts, 'num'));
+      tr.appendChild(el('td', r.error ? '' : r.inferred_fits, 'num'));
       tr.appendChild(el('td', r.error ? '' : r.feasible ? 'yes' : 'no'));
       tr.appendChild(el('td', r.error ? '' : r.score.toFixed(1), 'num'));
       tr.appendChild(el('td', r.best_cost === null ? '' : r.best_cost, 'num'));

@@ -81,6 +81,15 @@
   document.getElementById('warnings-title').textContent = 'Validation warnings (' + data.warnings.length + ')';
   var warnings = document.getElementById('warnings');
   data.warnings.forEach(function (w) { warnings.appendChild(el('li', w.code + ': ' + w.message)); });
+  document.getElementById('inferred-title').textContent =
+      'Declarations inferred from the geometry (' + data.inferred.length + ', in inferred.anf)';
+  var inferred = document.getElementById('inferred');
+  data.inferred.forEach(function (f) {
+    var li = el('li');
+    li.appendChild(el('code', f.line));
+    li.appendChild(document.createTextNode(' \u2014 ' + f.evidence));
+    inferred.appendChild(li);
+  });
 
   // ---- 3D viewer -----------------------------------------------------------------------
   var canvas = document.getElementById('canvas');

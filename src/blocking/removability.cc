@@ -182,15 +182,22 @@ void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair
 
 // Explicit instances always apply; "every instance" names apply to the pairs that are near
 // each other (the seed: all instances of contacts between the named parts).
+void AddFitRule(const ResolvedFit& fit, FitRules& fits) {
+  // a approaches b along d: in disassembly a leaves b along -d, and b leaves a along +d; but
+  // a thread's b is in place first (a nut goes onto its bolt, never the bolt into a loose
+  // nut), so b never leaves a while a is on it.
+  fits[{fit.part_a, fit.part_b}].removal.push_back(-fit.direction);
+  FitRule& reverse = fits[{fit.part_b, fit.part_a}];
+  if (fit.kind != FitKind::kThreaded) reverse.removal.push_back(fit.direction);
+}
+
 FitRules DeclaredFits(const Assembly& assembly, const std::vector<std::pair<int, int>>& near,
                       std::set<std::pair<int, int>>& liaisons) {
   FitRules fits;
   for (const ResolvedFit& fit : assembly.declarations.fits) {
     const std::pair<int, int> pair{std::min(fit.part_a, fit.part_b), std::max(fit.part_a, fit.part_b)};
     if (fit.from_bare_name && !std::binary_search(near.begin(), near.end(), pair)) continue;
-    // a approaches b along d: in disassembly a leaves b along -d, and b leaves a along +d.
-    fits[{fit.part_a, fit.part_b}].removal.push_back(-fit.direction);
-    fits[{fit.part_b, fit.part_a}].removal.push_back(fit.direction);
+    AddFitRule(fit, fits);
     liaisons.insert(pair);
   }
   return fits;
@@ -535,6 +542,18 @@ void ApplyFits(const RemovabilityOptions& options, const FitRules& fits, Removab
 }
 
 }  // namespace
+
+void ApplyAddedFits(std::span<const ResolvedFit> added, const RemovabilityOptions& options,
+                    RemovabilityResult& result) {
+  FitRules fits;
+  std::set<std::pair<int, int>> liaisons(result.liaisons.begin(), result.liaisons.end());
+  for (const ResolvedFit& fit : added) {
+    AddFitRule(fit, fits);
+    liaisons.insert({std::min(fit.part_a, fit.part_b), std::max(fit.part_a, fit.part_b)});
+  }
+  ApplyFits(options, fits, result);
+  result.liaisons.assign(liaisons.begin(), liaisons.end());
+}
 
 RemovabilityResult ComputeRemovability(const Assembly& assembly,
                                        const RemovabilityOptions& options,

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 
@@ -131,10 +132,15 @@ std::vector<double> PartTolerances(const Assembly& assembly, double model_tolera
   return out;
 }
 
-std::string FitLine(const Assembly& assembly, int part, int onto, const Vec3& direction) {
-  return fmt::format("pressfit {} {} {:.4g} {:.4g} {:.4g}", QuoteName(assembly.parts[part].name),
-                     QuoteName(assembly.parts[onto].name), direction.x() + 0.0, direction.y() + 0.0,
-                     direction.z() + 0.0);
+bool InferableInterference(const Interpenetration& i, double depth_fraction) {
+  return i.fit_part >= 0 && i.max_depth <= depth_fraction * i.fit_radius;
+}
+
+std::string FitLine(const Assembly& assembly, FitKind kind, int part, int onto, const Vec3& direction) {
+  const Vec3 d = direction.normalized();
+  const auto c = [](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; };
+  return fmt::format("{} {} {} {:.4g} {:.4g} {:.4g}", FitKindName(kind), QuoteName(assembly.parts[part].name),
+                     QuoteName(assembly.parts[onto].name), c(d.x()), c(d.y()), c(d.z()));
 }
 
 ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
@@ -217,6 +223,7 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
       const double out = 0.5 * (shaft.min + shaft.max - 2 * r.overlap_centroid).dot(axis);
       found.fit_direction = out >= -1e-3 * shaft.diagonal() ? Vec3(-axis) : axis;
       found.fit_radius = r.overlap_surface.radius;
+      found.fit_axis_point = r.overlap_surface.origin;
     }
     report.interpenetrations.push_back(found);
     const Vec3& p = results[i].deepest_point;
@@ -232,12 +239,17 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
                       p.y(), p.z()));
       continue;
     }
+    if (options.inferred_depth_fraction > 0 &&
+        InferableInterference(found, options.inferred_depth_fraction)) {
+      continue;  // inference declares it, and the run says so
+    }
     const std::string advice =
         found.fit_part >= 0
             ? fmt::format("if this is a press fit (the overlap is a cylinder of radius {:.4g} {}), "
                           "declare it in the .anf: '{}'",
                           found.fit_radius, assembly.units.name,
-                          FitLine(assembly, found.fit_part, found.fit_onto, found.fit_direction))
+                          FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto,
+                                  found.fit_direction))
             : std::string("if this is a press fit, thread or snap fit, declare it in the .anf "
                           "('pressfit|threaded|snapfit P Q dx dy dz', P approaching Q along d)");
     diagnostics.Warn(

@@ -174,6 +174,33 @@ void ResultFileWriter::WriteParts(const Assembly& assembly) {
   });
 }
 
+void ResultFileWriter::WriteInferredFits(std::span<const InferredFit> fits) {
+  Guarded(temporary_, "/declarations/inferred", [&] {
+    H5::Group group = file_->h5.createGroup("/declarations/inferred");
+    std::vector<std::string> kinds, evidence;
+    std::vector<long long> parts;
+    std::vector<double> directions, points, radii, interference;
+    for (const InferredFit& f : fits) {
+      kinds.push_back(FitKindName(f.kind));
+      evidence.push_back(f.evidence);
+      parts.push_back(f.part);
+      parts.push_back(f.onto);
+      for (int k = 0; k < 3; ++k) directions.push_back(f.direction[k]);
+      for (int k = 0; k < 3; ++k) points.push_back(f.axis_point[k]);
+      radii.push_back(f.radius);
+      interference.push_back(f.interference);
+    }
+    const hsize_t k = fits.size();
+    Strings(group, "kind", kinds);
+    Array(group, "parts", {k, 2}, parts, H5::PredType::NATIVE_LLONG);
+    Array(group, "direction", {k, 3}, directions, H5::PredType::NATIVE_DOUBLE);
+    Array(group, "axis_point", {k, 3}, points, H5::PredType::NATIVE_DOUBLE);
+    Array(group, "radius", {k}, radii, H5::PredType::NATIVE_DOUBLE);
+    Array(group, "interference", {k}, interference, H5::PredType::NATIVE_DOUBLE);
+    Strings(group, "evidence", evidence);
+  });
+}
+
 void ResultFileWriter::WriteValidation(const ValidationReport& report,
                                        const Diagnostics& diagnostics) {
   Guarded(temporary_, "/validation", [&] {
@@ -429,6 +456,7 @@ struct PackedRow {
   const char* id;
   const char* input;
   int parts;
+  int inferred_fits;
   int feasible;
   const char* count_linear;
   const char* count_trees;
@@ -447,6 +475,7 @@ H5::CompType RowType() {
   type.insertMember("id", HOFFSET(PackedRow, id), text);
   type.insertMember("input", HOFFSET(PackedRow, input), text);
   type.insertMember("parts", HOFFSET(PackedRow, parts), H5::PredType::NATIVE_INT);
+  type.insertMember("inferred_fits", HOFFSET(PackedRow, inferred_fits), H5::PredType::NATIVE_INT);
   type.insertMember("feasible", HOFFSET(PackedRow, feasible), H5::PredType::NATIVE_INT);
   type.insertMember("count_linear", HOFFSET(PackedRow, count_linear), text);
   type.insertMember("count_trees", HOFFSET(PackedRow, count_trees), text);
@@ -475,7 +504,7 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
       IntAttribute(root, "format_version", kResultFormatVersion);
       std::vector<PackedRow> packed;
       for (const BatchRow& r : rows) {
-        packed.push_back(PackedRow{r.id.c_str(), r.input.c_str(), r.parts, r.feasible ? 1 : 0,
+        packed.push_back(PackedRow{r.id.c_str(), r.input.c_str(), r.parts, r.inferred_fits, r.feasible ? 1 : 0,
                                    r.count_linear.c_str(), r.count_trees.c_str(),
                                    r.log10_count_linear, r.log10_count_trees, r.counts_exact ? 1 : 0,
                                    r.best_cost ? *r.best_cost : std::nan(""), r.score, r.seconds,

@@ -28,11 +28,11 @@ using testing::ScratchDir;
 
 struct TableRow {
   std::string id, count_linear, count_trees, error;
-  int parts = 0, feasible = 0;
+  int parts = 0, feasible = 0, inferred_fits = 0;
   double best_cost = 0, score = 0;
   bool operator==(const TableRow& o) const {
     return id == o.id && count_linear == o.count_linear && count_trees == o.count_trees &&
-           error == o.error && parts == o.parts && feasible == o.feasible &&
+           error == o.error && parts == o.parts && feasible == o.feasible && inferred_fits == o.inferred_fits &&
            (best_cost == o.best_cost || (std::isnan(best_cost) && std::isnan(o.best_cost))) && score == o.score;
   }
 };
@@ -45,7 +45,7 @@ std::vector<TableRow> ReadTable(const fs::path& file) {
   set.getSpace().getSimpleExtentDims(&n);
   struct Raw {
     char *id, *count_linear, *count_trees, *error;
-    int parts, feasible;
+    int parts, feasible, inferred_fits;
     double best_cost, score;
   };
   H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
@@ -57,13 +57,15 @@ std::vector<TableRow> ReadTable(const fs::path& file) {
   type.insertMember("error", HOFFSET(Raw, error), text);
   type.insertMember("parts", HOFFSET(Raw, parts), H5::PredType::NATIVE_INT);
   type.insertMember("feasible", HOFFSET(Raw, feasible), H5::PredType::NATIVE_INT);
+  type.insertMember("inferred_fits", HOFFSET(Raw, inferred_fits), H5::PredType::NATIVE_INT);
   type.insertMember("best_cost", HOFFSET(Raw, best_cost), H5::PredType::NATIVE_DOUBLE);
   type.insertMember("score", HOFFSET(Raw, score), H5::PredType::NATIVE_DOUBLE);
   std::vector<Raw> raw(n);
   if (n) set.read(raw.data(), type);
   std::vector<TableRow> rows;
   for (Raw& r : raw) {
-    rows.push_back({r.id, r.count_linear, r.count_trees, r.error, r.parts, r.feasible, r.best_cost, r.score});
+    rows.push_back({r.id, r.count_linear, r.count_trees, r.error, r.parts, r.feasible, r.inferred_fits,
+                    r.best_cost, r.score});
     for (char* p : {r.id, r.count_linear, r.count_trees, r.error}) free(p);
   }
   return rows;

@@ -2,8 +2,12 @@
 // /sequences and /plan groups, the options, and a proof when no plan exists.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "archimedes/datasets/generators.h"
@@ -24,21 +28,86 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
+// The number of linear sequences (connected rule) of a result file's /blocking and liaisons,
+// by dynamic programming over subsets: an independent reference for the planner's count.
+unsigned long long ReferenceLinearCount(const fs::path& result) {
+  std::vector<unsigned long long> shape, liaison_shape;
+  const std::vector<double> blocking = testing::ReadDoubles(result, "/blocking", &shape);
+  const std::vector<double> liaisons = testing::ReadDoubles(result, "/contacts/liaisons", &liaison_shape);
+  const int directions = static_cast<int>(shape[0]), n = static_cast<int>(shape[1]);
+  std::vector<std::vector<std::uint32_t>> row(n, std::vector<std::uint32_t>(directions, 0));
+  for (int d = 0; d < directions; ++d) {
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {
+        if (blocking[(static_cast<std::size_t>(d) * n + a) * n + b] != 0) row[a][d] |= 1u << b;
+      }
+    }
+  }
+  std::vector<std::uint32_t> touching(n, 0);
+  for (std::size_t k = 0; k + 1 < liaisons.size(); k += 2) {
+    const int a = static_cast<int>(liaisons[k]), b = static_cast<int>(liaisons[k + 1]);
+    touching[a] |= 1u << b;
+    touching[b] |= 1u << a;
+  }
+  const auto connected = [&](std::uint32_t set) {
+    std::uint32_t reached = set & (~set + 1), frontier = reached;
+    while (frontier) {
+      std::uint32_t next = 0;
+      for (int p = 0; p < n; ++p) {
+        if (frontier >> p & 1) next |= touching[p];
+      }
+      frontier = next & set & ~reached;
+      reached |= frontier;
+    }
+    return reached == set;
+  };
+  // count[S]: orderings of S whose every prefix is connected and each part goes into the
+  // parts before it by one translation.
+  std::vector<unsigned long long> count(std::size_t{1} << n, 0);
+  for (std::uint32_t set = 1; set < count.size(); ++set) {
+    if (!connected(set)) continue;
+    if ((set & (set - 1)) == 0) {
+      count[set] = 1;
+      continue;
+    }
+    for (int last = 0; last < n; ++last) {
+      if (!(set >> last & 1)) continue;
+      const std::uint32_t rest = set & ~(1u << last);
+      const bool free = std::any_of(row[last].begin(), row[last].end(),
+                                    [&](std::uint32_t blockers) { return (blockers & rest) == 0; });
+      if (free) count[set] += count[rest];
+    }
+  }
+  return count.back();
+}
+
+// AS1 with its eight threads inferred (each nut after its bolt or rod): the counts agree with
+// the reference over the relation written; without inference, the nuts slide on and off as
+// if unthreaded, and there are many more sequences.
 TEST(CliSequences, As1PrintsAPlanAndExactCounts) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   ScratchDir dir;
   const CommandResult r =
       RunCli({"plan", (shared / "step" / "as1-oc-214.stp").string(), "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("sequences  feasible; linear 9417793536000, trees 9102486965760"),
+  EXPECT_NE(r.output.find("sequences  feasible; linear 17975333376, trees 4251025843200"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("(mate "), std::string::npos);
   const fs::path result = dir / "out" / "result.h5";
-  EXPECT_EQ(testing::ReadStringAttribute(result, "/sequences/count_linear"), "9417793536000");
+  EXPECT_EQ(testing::ReadStringAttribute(result, "/sequences/count_linear"), "17975333376");
+  EXPECT_EQ(ReferenceLinearCount(result), 17975333376ull);
   EXPECT_EQ(testing::ReadNumberAttribute(result, "/sequences/count_linear_exact"), 1.0);
   EXPECT_NEAR(testing::ReadNumberAttribute(result, "/sequences/log10_count_linear"),
-              std::log10(9417793536000.0), 1e-9);
+              std::log10(17975333376.0), 1e-9);
+  const CommandResult unthreaded = RunCli({"plan", (shared / "step" / "as1-oc-214.stp").string(),
+                                           "--no-infer", "--out", (dir / "no-infer").string()});
+  ASSERT_EQ(unthreaded.exit_code, 0) << unthreaded.output;
+  EXPECT_NE(unthreaded.output.find("sequences  feasible; linear 9417793536000, trees 9102486965760"),
+            std::string::npos)
+      << unthreaded.output;
+  EXPECT_EQ(ReferenceLinearCount(dir / "no-infer" / "result.h5"), 9417793536000ull);
+  EXPECT_FALSE(fs::exists(dir / "no-infer" / "inferred.anf"));
   EXPECT_EQ(testing::ReadNumberAttribute(result, "/sequences/feasible"), 1.0);
   const std::string plan = testing::ReadFile(dir / "out" / "plan.txt");
   const std::vector<std::string> lines = Lines(plan);
@@ -49,6 +118,72 @@ TEST(CliSequences, As1PrintsAPlanAndExactCounts) {
   std::vector<unsigned long long> shape;
   testing::ReadDoubles(result, "/sequences/ranked/order", &shape);
   EXPECT_EQ(shape, (std::vector<unsigned long long>{1, 18}));
+}
+
+// AS1's threads inferred from the geometry: exactly its eight threaded joints, each along its
+// axis from the open side, and in every ranked plan each nut after its bolt or rod. The lines
+// of inferred.anf are accepted as written: declared instead of inferred, the same counts.
+TEST(CliSequences, As1InfersItsEightThreadedJoints) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  ScratchDir dir;
+  const fs::path input = shared / "step" / "as1-oc-214.stp";
+  const CommandResult r = RunCli({"plan", input.string(), "--top", "10", "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  inferred   8 fits from the geometry (8 threaded): "), std::string::npos) << r.output;
+  const fs::path result = dir / "out" / "result.h5";
+  const std::vector<std::string> names = testing::ReadStrings(result, "/parts/name");
+  const std::vector<std::string> kinds = testing::ReadStrings(result, "/declarations/inferred/kind");
+  std::vector<unsigned long long> shape;
+  const std::vector<double> pairs = testing::ReadDoubles(result, "/declarations/inferred/parts", &shape);
+  const std::vector<double> directions = testing::ReadDoubles(result, "/declarations/inferred/direction", &shape);
+  ASSERT_EQ(kinds.size(), 8u);
+  // The nut, its bolt or rod, and the way the nut comes on.
+  const std::map<std::pair<std::string, std::string>, Vec3> expected = {
+      {{"nut_01", "rod_03"}, Vec3(-1, 0, 0)},  {{"nut_02", "rod_03"}, Vec3(1, 0, 0)},
+      {{"nut_05", "bolt_04"}, Vec3(0, 0, 1)},  {{"nut_07", "bolt_06"}, Vec3(0, 0, 1)},
+      {{"nut_09", "bolt_08"}, Vec3(0, 0, 1)},  {{"nut_13", "bolt_12"}, Vec3(0, 0, 1)},
+      {{"nut_15", "bolt_14"}, Vec3(0, 0, 1)},  {{"nut_17", "bolt_16"}, Vec3(0, 0, 1)}};
+  std::set<std::pair<std::string, std::string>> found;
+  std::vector<std::pair<int, int>> joints;
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    EXPECT_EQ(kinds[k], "threaded");
+    const int nut = static_cast<int>(pairs[2 * k]), bolt = static_cast<int>(pairs[2 * k + 1]);
+    const std::pair<std::string, std::string> pair{names[nut], names[bolt]};
+    found.insert(pair);
+    joints.emplace_back(nut, bolt);
+    const auto it = expected.find(pair);
+    ASSERT_NE(it, expected.end()) << pair.first << " on " << pair.second;
+    const Vec3 direction(directions[3 * k], directions[3 * k + 1], directions[3 * k + 2]);
+    EXPECT_GT(direction.dot(it->second), 1 - 1e-6) << pair.first << ": " << direction.transpose();
+  }
+  EXPECT_EQ(found.size(), 8u);
+  const std::vector<double> orders = testing::ReadDoubles(result, "/sequences/ranked/order", &shape);
+  ASSERT_EQ(shape.size(), 2u);
+  EXPECT_EQ(shape[0], 10u);
+  for (std::size_t k = 0; k < shape[0]; ++k) {
+    std::vector<int> position(names.size());
+    for (std::size_t step = 0; step < shape[1]; ++step) {
+      position[static_cast<int>(orders[k * shape[1] + step])] = static_cast<int>(step);
+    }
+    for (const auto& [nut, bolt] : joints) {
+      EXPECT_GT(position[nut], position[bolt]) << "ranked plan " << k << ": " << names[nut] << " before " << names[bolt];
+    }
+  }
+  // Each line as the .anf reader takes it, declared instead of inferred.
+  const std::string inferred = testing::ReadFile(dir / "out" / "inferred.anf");
+  EXPECT_NE(inferred.find("\nthreaded nut_05 bolt_04 0 0 1  # nut: a 4-sided prism 15 mm across flats"),
+            std::string::npos)
+      << inferred;
+  const CommandResult declared = RunCli({"plan", input.string(), "--anf", (dir / "out" / "inferred.anf").string(),
+                                         "--no-infer", "--out", (dir / "declared").string()});
+  ASSERT_EQ(declared.exit_code, 0) << declared.output;
+  EXPECT_NE(declared.output.find("declarations 8 fits"), std::string::npos) << declared.output;
+  EXPECT_NE(declared.output.find("sequences  feasible; linear 17975333376, trees 4251025843200"),
+            std::string::npos)
+      << declared.output;
+  // The report lists them.
+  const std::string report = testing::ReadFile(dir / "out" / "report.html");
+  EXPECT_NE(report.find("threaded nut_17 bolt_16 0 0 1"), std::string::npos);
 }
 
 TEST(CliSequences, PuzzleIsAResultWithAProofNotAnError) {

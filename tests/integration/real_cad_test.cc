@@ -26,8 +26,10 @@ namespace {
 using ExactRelation = std::function<std::pair<bool, bool>(const Vec3& d)>;
 
 pipelines::PlanOutcome Plan(const std::filesystem::path& input, double deflection_mm,
-                            const std::filesystem::path& out, DirectionSpec directions = {}) {
+                            const std::filesystem::path& out, DirectionSpec directions = {},
+                            bool infer = true) {
   pipelines::PlanRequest request;
+  request.infer = infer;
   request.removability.directions = directions;
   request.load.input = input;
   request.load.tessellation.linear_deflection_mm = deflection_mm;
@@ -40,11 +42,11 @@ pipelines::PlanOutcome Plan(const std::filesystem::path& input, double deflectio
 // Plans the case at each deflection (0: the default) and checks every entry.
 void ExpectExactRelation(const datasets::GeneratedAssembly& generated,
                          const std::vector<double>& deflections, const ExactRelation& exact,
-                         DirectionSpec directions = {}) {
+                         DirectionSpec directions = {}, bool infer = true) {
   testing::ScratchDir out;
   for (const double deflection : deflections) {
     const pipelines::PlanOutcome outcome =
-        Plan(generated.entry, deflection, out / fmt::format("t{}", deflection), directions);
+        Plan(generated.entry, deflection, out / fmt::format("t{}", deflection), directions, infer);
     const RemovabilityResult& r = outcome.removability;
     ASSERT_EQ(outcome.assembly.parts.size(), 2u);
     EXPECT_EQ(outcome.assembly.parts[0].name, generated.part_names[0]);
@@ -197,12 +199,37 @@ TEST(RealCad, SpigotInBlindBoreLeavesUpOnly) {
 
 // Interference beyond the tolerance with no fit declared: stuck both ways in every direction
 // (up to deflection 0.2 mm, whose tolerance 0.4 mm stays under the 0.5 mm interference).
+// Without inference (plan --no-infer) an undeclared press fit is two solids through each other.
 TEST(RealCad, UndeclaredPressFitBlocksEveryDirection) {
   testing::ScratchDir dir;
-  ExpectExactRelation(datasets::GeneratePressFit(dir.path()), {0.0, 0.01, 0.05, 0.1, 0.2},
-                      [](const Vec3&) {
-                        return std::pair{true, true};
-                      });
+  ExpectExactRelation(
+      datasets::GeneratePressFit(dir.path()), {0.0, 0.01, 0.05, 0.1, 0.2},
+      [](const Vec3&) { return std::pair{true, true}; }, {}, false);
+}
+
+// With inference (the default) it is the press fit a designer declares: the pin goes down its
+// axis into the block (it stands out of both faces as far), so it leaves along +z only and the
+// block leaves it along -z only; inferred.anf has the line with its evidence, and no warning.
+TEST(RealCad, UndeclaredPressFitIsInferred) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePressFit(dir.path());
+  ExpectExactRelation(generated, {0.0, 0.01, 0.05, 0.1, 0.2}, [](const Vec3& d) {
+    const double within = std::cos(RemovabilityOptions{}.direction_angle);
+    return std::pair{!(d.z() >= within), !(-d.z() >= within)};
+  });
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  EXPECT_TRUE(outcome.sequences.feasible);
+  EXPECT_TRUE(outcome.diagnostics.warnings().empty());
+  EXPECT_TRUE(outcome.validation.interpenetrations.empty());
+  ASSERT_EQ(outcome.inferred.size(), 1u);
+  EXPECT_EQ(outcome.inferred[0].kind, FitKind::kPressfit);
+  EXPECT_NEAR(outcome.inferred[0].interference, 0.5, 0.02);
+  const std::string text = testing::ReadFile(dir / "plan" / "inferred.anf");
+  EXPECT_NE(text.find("\npressfit pin_01 block_02 0 0 -1  # press fit: interference 0.5"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(testing::ReadStrings(dir / "plan" / "result.h5", "/declarations/inferred/kind"),
+            std::vector<std::string>{"pressfit"});
 }
 
 // A 3 mm nut on a 20 m plate: the model's tolerance (2.8 mm at the default, far more when
@@ -310,7 +337,7 @@ TEST(RealCad, CollisionSmallerThanAPixelIsFound) {
 TEST(RealCad, UndeclaredPressFitProofSaysWhy) {
   testing::ScratchDir dir;
   const auto generated = datasets::GeneratePressFit(dir.path());
-  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan", {}, false);
   ASSERT_FALSE(outcome.sequences.feasible);
   const std::string text = testing::ReadFile(outcome.plan_path);
   EXPECT_NE(text.find("# no assembly plan exists: the subassembly {pin_01 block_02}"),
@@ -323,13 +350,13 @@ TEST(RealCad, UndeclaredPressFitProofSaysWhy) {
       << text;
 }
 
-// The run suggests the fit, with its direction, as a line the .anf reader takes; accepted
+// Without inference, the run suggests the fit, with its direction, as a line the .anf reader takes; accepted
 // into the STEP file's sibling .anf, the next run plans (pin down its axis into the block)
 // and the stale suggestion goes.
 TEST(RealCad, UndeclaredPressFitSuggestionIsAcceptedAsWritten) {
   testing::ScratchDir dir;
   const auto generated = datasets::GeneratePressFit(dir.path());
-  pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan", {}, false);
   ASSERT_FALSE(outcome.sequences.feasible);
   ASSERT_EQ(outcome.suggestions, 1);
   const std::string suggested = testing::ReadFile(outcome.suggested_path);
@@ -341,7 +368,7 @@ TEST(RealCad, UndeclaredPressFitSuggestionIsAcceptedAsWritten) {
             std::string::npos)
       << warnings[0].message;
   testing::WriteFile(generated.entry.parent_path() / "press_fit.anf", suggested);
-  outcome = Plan(generated.entry, 0.0, dir / "plan");
+  outcome = Plan(generated.entry, 0.0, dir / "plan", {}, false);
   EXPECT_TRUE(outcome.sequences.feasible);
   EXPECT_EQ(outcome.suggestions, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "plan" / "suggested.anf"));

@@ -217,6 +217,44 @@ TEST(Enumeration, CountsEqualBruteForceOnRandomRelations) {
   }
 }
 
+// Threads make the relation one-sided: a nut leaves its bolt along one direction, and the bolt
+// never leaves the nut (it is in place first). Returns how many pairs were threaded.
+int AddThreadedPairs(SequenceProblem& p, std::mt19937& rng, int pairs) {
+  std::uniform_int_distribution<int> part(0, p.parts - 1), direction(0, p.blocking.directions() - 1);
+  int added = 0;
+  for (int k = 0; k < pairs; ++k) {
+    const int nut = part(rng), bolt = part(rng), off = direction(rng);
+    if (nut == bolt) continue;
+    for (int d = 0; d < p.blocking.directions(); ++d) {
+      p.blocking.Set(d, bolt, nut);
+      p.blocking.Set(d, nut, bolt, d != off);
+    }
+    Touch(p, nut, bolt);
+    ++added;
+  }
+  return added;
+}
+
+TEST(Enumeration, CountsEqualBruteForceWithThreadedPairs) {
+  std::mt19937 rng(2027);
+  int one_sided = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    SequenceProblem p = RandomProblem(rng, 2 + trial % 6, 0.1 * (trial % 4));
+    one_sided += AddThreadedPairs(p, rng, 1 + trial % 2);
+    const SeparationOracle oracle(p);
+    for (bool connected : {true, false}) {
+      const ExactCount linear = CountLinear(oracle, p.AllParts(), Request(connected));
+      const ExactCount trees = CountTrees(oracle, p.AllParts(), Request(connected));
+      ASSERT_TRUE(linear.exact && trees.exact);
+      EXPECT_EQ(linear.decimal, std::to_string(BruteLinear(p, connected)))
+          << "trial " << trial << " connected " << connected;
+      EXPECT_EQ(trees.decimal, std::to_string(BruteTrees(p, connected)))
+          << "trial " << trial << " connected " << connected;
+    }
+  }
+  EXPECT_GT(one_sided, 100);
+}
+
 // A tower of k blocks along z, each blocked by every block above it when moving up and by
 // every block below when moving down, touching its neighbours.
 SequenceProblem Tower(int k) {
@@ -552,6 +590,7 @@ TEST(Optimizer, CheapestAndTopKEqualBruteForce) {
   for (int trial = 0; trial < 40; ++trial) {
     const int n = 2 + trial % 5;
     SequenceProblem p = RandomProblem(rng, n, 0.25);
+    if (trial % 3 == 1) AddThreadedPairs(p, rng, 1);
     p.grippers = {"parallel_jaw", "vacuum", "magnet"};
     for (int i = 0; i < n; ++i) p.gripper[i] = gripper(rng);
     CostWeights w;

@@ -406,9 +406,12 @@ TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
   EXPECT_NE(r.output.find("no sequence meets the workcell's rules"), std::string::npos) << r.output;
   r = plan("positioner.workcell", dir / "positioner");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  // Cheapest: the bolts under the rod go in before it, so the nuts on them either go under the
-  // plate before it (a second tool change) or wait for an inversion: one way or the other, 4.
-  EXPECT_NE(r.output.find("best plan  cost 4 ("), std::string::npos) << r.output;
+  // Cheapest, with the eight inferred threads (each nut after its bolt or rod): plate by
+  // vacuum, then one tool change for the rest; the bolts go down, the six nuts on them up (the
+  // product inverted), the rod along x and its two nuts from opposite ends (x up, then x
+  // down), and the product upright again: 1 tool change and 4 turns.
+  EXPECT_NE(r.output.find("best plan  cost 5 (tool_changes 1, inversions 4,"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find(", optimizer, optimal"), std::string::npos) << r.output;
   const std::vector<PlanOperation> ops = ParsePlanText(testing::ReadFile(dir / "positioner" / "plan.txt"), "plan.txt");
   const std::vector<int> orientations = PlanOrientations(ops, "plan.txt");

@@ -11,6 +11,7 @@
 #include "archimedes/checks/validate.h"
 #include "archimedes/core/parallel.h"
 #include "archimedes/core/diagnostics.h"
+#include "archimedes/inference/fit_inference.h"
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/model/assembly.h"
 #include "archimedes/outputs/result_file.h"
@@ -23,6 +24,10 @@ struct PlanRequest {
   ValidationOptions validation;
   RemovabilityOptions removability;  // contact_tolerance is taken from validation
   planning::SequenceOptions sequences;
+  // Infer the press fits and threads the geometry shows (DIR/inferred.anf); the .anf's
+  // declarations win. `plan --no-infer` clears it.
+  bool infer = true;
+  InferenceOptions inference;
   std::filesystem::path out_dir;
   bool write_report = true;  // DIR/report.html
   // Workcell mode: insert a part only while a grasp of its gripper is free (plan --grasps auto).
@@ -46,6 +51,10 @@ struct PlanOutcome {
   std::filesystem::path result_path;
   std::filesystem::path plan_path;
   std::filesystem::path report_path;
+  // The fits inferred from the geometry (also in assembly.declarations.fits, after the
+  // declared ones) and DIR/inferred.anf when there are any.
+  std::vector<InferredFit> inferred;
+  std::filesystem::path inferred_path;
   // When no plan exists: DIR/suggested.anf and how many declarations it suggests.
   std::filesystem::path suggested_path;
   int suggestions = 0;

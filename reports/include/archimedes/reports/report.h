@@ -4,12 +4,14 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
 #include "archimedes/core/diagnostics.h"
+#include "archimedes/inference/fit_inference.h"
 #include "archimedes/model/assembly.h"
 #include "archimedes/outputs/result_file.h"
 #include "archimedes/planning/sequence_planner.h"
@@ -24,6 +26,7 @@ struct ReportInput {
   const planning::SequenceResult& sequences;
   const std::vector<StageTiming>& timings;
   std::string tool_version;
+  std::span<const InferredFit> inferred = {};  // declarations inferred from the geometry
 };
 
 struct ReportOptions {

@@ -3,6 +3,7 @@
 // sweeps, combined with the contacts' infinitesimal constraints and the declared fits.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,11 @@ struct BlockingWitness {
 BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOptions& options,
                                 const RemovabilityResult& result, const PartScenes& scenes,
                                 int d, int a, int b);
+
+// Fits added after the relation was computed (inferred ones, explicit instances): each pair's
+// entries become what the fit allows, as if it had been declared.
+void ApplyAddedFits(std::span<const ResolvedFit> added, const RemovabilityOptions& options,
+                    RemovabilityResult& result);
 
 // The raster pixel side for an assembly, and the erosion margin in pixels.
 double RasterPixel(const Assembly& assembly, const RemovabilityOptions& options);

@@ -22,6 +22,9 @@ struct ValidationOptions {
   // bounding-box diagonal; a pair is judged at the smaller of its parts' tolerances.
   double part_relative_tolerance = 0.01;
   bool check_interference = true;
+  // > 0: a cylindrical interference at most this fraction of its radius deep gets no warning,
+  // for inference makes it a fit (plan without --no-infer; InferenceOptions::max_depth_fraction).
+  double inferred_depth_fraction = 0.0;
 };
 
 struct PartMeshReport {
@@ -44,10 +47,16 @@ struct Interpenetration {
   int fit_part = -1, fit_onto = -1;
   Vec3 fit_direction = Vec3::Zero();
   double fit_radius = 0.0;
+  Vec3 fit_axis_point = Vec3::Zero();  // a point on the cylinder's axis
 };
 
-// The .anf line `pressfit P Q dx dy dz` for parts P and Q, names quoted where they need it.
-std::string FitLine(const Assembly& assembly, int part, int onto, const Vec3& direction);
+// A cylindrical interference at most `depth_fraction` of its radius deep (what inference
+// takes for a fit).
+bool InferableInterference(const Interpenetration& i, double depth_fraction);
+
+// The .anf line `pressfit|threaded|snapfit P Q dx dy dz` for parts P and Q, names quoted where
+// they need it, the direction to 4 digits (rounding noise shown as 0).
+std::string FitLine(const Assembly& assembly, FitKind kind, int part, int onto, const Vec3& direction);
 
 struct ValidationReport {
   double contact_tolerance = 0.0;  // run units: the model's (the largest a pair gets)

@@ -13,6 +13,7 @@ struct BatchRow {
   std::string id, input;
   std::string error;  // empty when the plan ran
   int parts = 0;
+  int inferred_fits = 0;  // fits and threads inferred from the geometry (DIR/inferred.anf)
   bool feasible = false;
   std::string count_linear = "0", count_trees = "0";  // decimal; lower bounds unless exact
   double log10_count_linear = 0, log10_count_trees = 0;

@@ -10,6 +10,7 @@
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
 #include "archimedes/core/diagnostics.h"
+#include "archimedes/inference/fit_inference.h"
 #include "archimedes/model/assembly.h"
 #include "archimedes/planning/sequence_planner.h"
 
@@ -55,6 +56,8 @@ class ResultFileWriter {
 
   void WriteHeader(const ResultHeader& header);
   void WriteParts(const Assembly& assembly);
+  // /declarations/inferred (after WriteParts): the fits inferred from the geometry.
+  void WriteInferredFits(std::span<const InferredFit> fits);
   void WriteValidation(const ValidationReport& report, const Diagnostics& diagnostics);
   // /contacts, /directions and /blocking.
   void WriteRemovability(const RemovabilityResult& removability);
