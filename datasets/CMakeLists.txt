@@ -2,6 +2,7 @@
 add_library(archimedes_datasets STATIC
   src/enclosure.cc
   src/families.cc
+  src/fasteners.cc
   src/pattern_wheel.cc
   src/primitives.cc
   src/real_cad.cc

@@ -141,7 +141,10 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"press-fit", "a pin 0.5 mm over its hole's radius, no fit declared (STEP, mm)"},
           {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"},
           {"tiny-on-huge", "a 3 mm nut on a 20 m plate (STEP, mm)"},
-          {"tiny-pair-on-huge", "a 3 mm nut and a 2 mm cap above it on a 200 m plate (STEP, mm)"}};
+          {"tiny-pair-on-huge", "a 3 mm nut and a 2 mm cap above it on a 200 m plate (STEP, mm)"},
+          {"bolted-plates", "plates held by a hex bolt and nut (with a washer), a threaded rod with two nuts, a screw in a tapped hole (STEP, mm, no .anf)"},
+          {"pins-in-hubs", "a pin pressed 0.1 mm into a hub, another sliding in one with 0.2 mm clearance (STEP, mm)"},
+          {"bearing-pump", "a rotor shaft pressed into a flange, on a ball bearing (18 balls, 0.1 mm clearance), a gland pressed into a cover (STEP, mm)"}};
 }
 
 GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
@@ -160,6 +163,9 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "sub-pixel") return GenerateSubPixelCollision(dir);
   if (name == "tiny-on-huge") return GenerateTinyOnHuge(dir);
   if (name == "tiny-pair-on-huge") return GenerateTinyPairOnHuge(dir);
+  if (name == "bolted-plates") return GenerateBoltedPlates(dir);
+  if (name == "pins-in-hubs") return GeneratePinsInHubs(dir);
+  if (name == "bearing-pump") return GenerateBearingPump(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

@@ -2,8 +2,10 @@
 // description: two toothed wheels joined by five press-fitted pins, spacers, a lock ring and
 // a gear ring on a shaft. Pin positions follow the weld sites of figure 2.
 #include <BRepAlgoAPI_Cut.hxx>
+#include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <IFSelect_ReturnStatus.hxx>
@@ -195,6 +197,16 @@ void PrepareStepTranslator() {
 
 TopoDS_Shape CylinderMm(double x, double y, double z0, double radius, double height) {
   return BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(x, y, z0), gp::DZ()), radius, height).Shape();
+}
+
+TopoDS_Shape BoxMm(double x0, double y0, double z0, double x1, double y1, double z1) {
+  return BRepPrimAPI_MakeBox(gp_Pnt(x0, y0, z0), gp_Pnt(x1, y1, z1)).Shape();
+}
+
+TopoDS_Shape Fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) {
+  BRepAlgoAPI_Fuse fuse(a, b);
+  if (!fuse.IsDone()) throw std::runtime_error("OpenCASCADE boolean fuse failed");
+  return fuse.Shape();
 }
 
 TopoDS_Shape Cut(const TopoDS_Shape& body, const std::vector<TopoDS_Shape>& tools) {

@@ -3,9 +3,7 @@
 // collision smaller than a raster pixel. Each case's exact relation is stated with it.
 #include <fmt/format.h>
 
-#include <BRepAlgoAPI_Fuse.hxx>
 #include <BRepBuilderAPI_Transform.hxx>
-#include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <TDataStd_Name.hxx>
@@ -30,12 +28,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using NamedShape = std::pair<std::string, TopoDS_Shape>;
-
-TopoDS_Shape Box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  return BRepPrimAPI_MakeBox(gp_Pnt(x0, y0, z0), gp_Pnt(x1, y1, z1)).Shape();
-}
-
 // A frustum along +z from z0 (radius r0) to z1 (radius r1).
 TopoDS_Shape Frustum(double z0, double r0, double z1, double r1) {
   return BRepPrimAPI_MakeCone(gp_Ax2(gp_Pnt(0, 0, z0), gp::DZ()), r0, r1, z1 - z0).Shape();
@@ -52,15 +44,15 @@ TopoDS_Shape TurnedAboutZ(const TopoDS_Shape& shape, double degrees) {
 // Seam offset of the inner parts of the nested cases: not a multiple of any facet angle.
 constexpr double kSeamTurnDegrees = 7.3;
 
-TopoDS_Shape Fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) {
-  BRepAlgoAPI_Fuse fuse(a, b);
-  if (!fuse.IsDone()) throw std::runtime_error("OpenCASCADE boolean fuse failed");
-  return fuse.Shape();
-}
+}  // namespace
 
-// One STEP file holding a product of the given parts, each in place (identity placement).
-void WriteProduct(const fs::path& path, const std::string& product,
-                  const std::vector<NamedShape>& parts) {
+GeneratedAssembly WriteStepProduct(const fs::path& dir, const std::string& product,
+                                   const std::vector<NamedShape>& parts) {
+  fs::create_directories(dir);
+  GeneratedAssembly out{dir / (product + ".stp"), static_cast<int>(parts.size()), {}};
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    out.part_names.push_back(fmt::format("{}_{:02d}", parts[i].first, i + 1));
+  }
   std::lock_guard<std::mutex> lock(StepWriterMutex());
   PrepareStepTranslator();
   Handle(TDocStd_Document) doc;
@@ -74,21 +66,9 @@ void WriteProduct(const fs::path& path, const std::string& product,
     shapes->AddComponent(root, label, TopLoc_Location());
   }
   shapes->UpdateAssemblies();
-  WriteStepDocument(doc, path, "MM");
-}
-
-GeneratedAssembly Write(const fs::path& dir, const std::string& product,
-                        const std::vector<NamedShape>& parts) {
-  fs::create_directories(dir);
-  GeneratedAssembly out{dir / (product + ".stp"), static_cast<int>(parts.size()), {}};
-  WriteProduct(out.entry, product, parts);
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    out.part_names.push_back(fmt::format("{}_{:02d}", parts[i].first, i + 1));
-  }
+  WriteStepDocument(doc, out.entry, "MM");
   return out;
 }
-
-}  // namespace
 
 GeneratedAssembly GenerateConeSleeves(const fs::path& dir) {
   const double slope = std::tan(kConeSleeveHalfAngleDegrees * std::numbers::pi / 180.0);
@@ -99,26 +79,26 @@ GeneratedAssembly GenerateConeSleeves(const fs::path& dir) {
   const TopoDS_Shape inner =
       Cut(Fuse(Frustum(0, radius(0), 40, radius(40)), CylinderMm(0, 0, 40, 30, 5)),
           {CylinderMm(0, 0, -1, 5, 47)});
-  return Write(dir, "cone_sleeves",
+  return WriteStepProduct(dir, "cone_sleeves",
                {{"inner_sleeve", TurnedAboutZ(inner, kSeamTurnDegrees)}, {"outer_sleeve", outer}});
 }
 
 GeneratedAssembly GenerateShaftInBore(const fs::path& dir) {
-  const TopoDS_Shape block = Cut(Box(-30, -30, 0, 30, 30, 40), {CylinderMm(0, 0, -1, 10, 42)});
-  return Write(
+  const TopoDS_Shape block = Cut(BoxMm(-30, -30, 0, 30, 30, 40), {CylinderMm(0, 0, -1, 10, 42)});
+  return WriteStepProduct(
       dir, "shaft_bore",
       {{"shaft", TurnedAboutZ(CylinderMm(0, 0, -20, 10, 80), kSeamTurnDegrees)}, {"block", block}});
 }
 
 GeneratedAssembly GenerateSpigotInBore(const fs::path& dir) {
-  const TopoDS_Shape base = Cut(Box(-30, -30, 0, 30, 30, 30), {CylinderMm(0, 0, 20, 5, 11)});
-  const TopoDS_Shape cap = Fuse(Box(-20, -20, 30, 20, 20, 35), CylinderMm(0, 0, 20, 5, 10));
-  return Write(dir, "spigot_bore", {{"cap", TurnedAboutZ(cap, kSeamTurnDegrees)}, {"base", base}});
+  const TopoDS_Shape base = Cut(BoxMm(-30, -30, 0, 30, 30, 30), {CylinderMm(0, 0, 20, 5, 11)});
+  const TopoDS_Shape cap = Fuse(BoxMm(-20, -20, 30, 20, 20, 35), CylinderMm(0, 0, 20, 5, 10));
+  return WriteStepProduct(dir, "spigot_bore", {{"cap", TurnedAboutZ(cap, kSeamTurnDegrees)}, {"base", base}});
 }
 
 GeneratedAssembly GeneratePressFit(const fs::path& dir) {
-  const TopoDS_Shape block = Cut(Box(-30, -30, 0, 30, 30, 20), {CylinderMm(0, 0, -1, 10, 22)});
-  return Write(dir, "press_fit", {{"pin", CylinderMm(0, 0, -10, 10.5, 40)}, {"block", block}});
+  const TopoDS_Shape block = Cut(BoxMm(-30, -30, 0, 30, 30, 20), {CylinderMm(0, 0, -1, 10, 22)});
+  return WriteStepProduct(dir, "press_fit", {{"pin", CylinderMm(0, 0, -10, 10.5, 40)}, {"block", block}});
 }
 
 GeneratedAssembly GenerateSubPixelCollision(const fs::path& dir) {
@@ -128,9 +108,9 @@ GeneratedAssembly GenerateSubPixelCollision(const fs::path& dir) {
   const double u_min = 100.0 * root2 - 1.0;  // obstacle's least (x + y) / sqrt(2)
   const double ahead = 22.0;                 // obstacle's least (y - x) / sqrt(2)
   const double x0 = (u_min - ahead) / root2, y0 = (u_min + ahead) / root2;
-  return Write(dir, "sub_pixel",
-               {{"mover", Box(0, 0, 0, 100, 100, 100)},
-                {"obstacle", Box(x0, y0, 98.8, x0 + 100, y0 + 100, 198.8)}});
+  return WriteStepProduct(dir, "sub_pixel",
+               {{"mover", BoxMm(0, 0, 0, 100, 100, 100)},
+                {"obstacle", BoxMm(x0, y0, 98.8, x0 + 100, y0 + 100, 198.8)}});
 }
 
 namespace {
@@ -138,19 +118,19 @@ namespace {
 // A ring nut (3 mm across, 2 mm high) and a square plate 100 mm thick under it.
 TopoDS_Shape RingNut() { return Cut(CylinderMm(0, 0, 0, 1.5, 2), {CylinderMm(0, 0, -1, 0.8, 4)}); }
 TopoDS_Shape HugePlate(double side_mm) {
-  return Box(-side_mm / 2, -side_mm / 2, -100, side_mm / 2, side_mm / 2, 0);
+  return BoxMm(-side_mm / 2, -side_mm / 2, -100, side_mm / 2, side_mm / 2, 0);
 }
 
 }  // namespace
 
 GeneratedAssembly GenerateTinyOnHuge(const fs::path& dir) {
-  return Write(dir, "tiny_on_huge", {{"plate", HugePlate(20000)}, {"nut", RingNut()}});
+  return WriteStepProduct(dir, "tiny_on_huge", {{"plate", HugePlate(20000)}, {"nut", RingNut()}});
 }
 
 GeneratedAssembly GenerateTinyPairOnHuge(const fs::path& dir) {
   // A 2 mm cap 1 mm above the nut, over one side of it only; the plate 200 m across.
-  return Write(dir, "tiny_pair_on_huge",
-               {{"plate", HugePlate(200000)}, {"nut", RingNut()}, {"cap", Box(0.5, -1, 3, 2.5, 1, 4)}});
+  return WriteStepProduct(dir, "tiny_pair_on_huge",
+               {{"plate", HugePlate(200000)}, {"nut", RingNut()}, {"cap", BoxMm(0.5, -1, 3, 2.5, 1, 4)}});
 }
 
 }  // namespace archimedes::datasets

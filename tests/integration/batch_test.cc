@@ -124,6 +124,32 @@ TEST(Batch, GoodCorruptAndMissingInputsGiveTheirRows) {
   EXPECT_TRUE(fs::exists(dir / "out" / "batch.html"));
 }
 
+// Each assembly's inferred fits are counted in the table and kept in its group (a file name
+// with a space gives the id with '_'; its parts keep their spaces). --no-infer: none.
+TEST(Batch, InferredFitsAreCountedPerAssembly) {
+  ScratchDir dir;
+  datasets::GenerateBoltedPlates(dir / "bolted");
+  const fs::path manifest = WriteManifest(dir, 2, {"bolted/bolted plates.stp"});
+  CommandResult r = RunCli({"batch", "--manifest", manifest.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<TableRow> rows = ReadTable(dir / "out" / "batch.h5");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2].id, "bolted_plates");
+  EXPECT_EQ(rows[2].error, "");
+  EXPECT_EQ(rows[2].inferred_fits, 4);
+  EXPECT_EQ(rows[2].feasible, 1);
+  EXPECT_EQ(rows[0].inferred_fits, 0);
+  EXPECT_EQ(testing::ReadStrings(dir / "out" / "batch.h5", "/bolted_plates/declarations/inferred/kind"),
+            std::vector<std::string>(4, "threaded"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "assemblies" / "bolted_plates" / "inferred.anf"));
+  EXPECT_NE(testing::ReadFile(dir / "out" / "batch.html").find("\"inferred_fits\":4"), std::string::npos);
+  r = RunCli({"batch", "--manifest", manifest.string(), "--no-infer", "--out", (dir / "off").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  rows = ReadTable(dir / "off" / "batch.h5");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2].inferred_fits, 0);
+}
+
 TEST(Batch, ACrashingInputIsRecordedAndTheBatchGoesOn) {
   ScratchDir dir;
   datasets::GeneratePinsOnPlate(dir / "pins", 2);

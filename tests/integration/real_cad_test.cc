@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -16,6 +17,7 @@
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/ray_sweep.h"
 #include "archimedes/pipelines/plan.h"
+#include "archimedes/planning/plan.h"
 #include "test_support.h"
 
 namespace archimedes {
@@ -374,6 +376,122 @@ TEST(RealCad, UndeclaredPressFitSuggestionIsAcceptedAsWritten) {
   EXPECT_FALSE(std::filesystem::exists(dir / "plan" / "suggested.anf"));
   ASSERT_EQ(outcome.assembly.declarations.fits.size(), 1u);
   EXPECT_TRUE(outcome.assembly.declarations.fits[0].direction.isApprox(-Vec3::UnitZ()));
+}
+
+// --- inferred declarations ---------------------------------------------------------------
+
+struct InferredLine {
+  std::string kind, part, onto;
+  Vec3 direction;
+};
+
+// The run's inferred fits are exactly these (any order; directions within 1e-6).
+void ExpectInferred(const pipelines::PlanOutcome& outcome, const std::vector<InferredLine>& expected) {
+  const Assembly& a = outcome.assembly;
+  std::vector<std::string> found;
+  for (const InferredFit& f : outcome.inferred) {
+    found.push_back(fmt::format("{} {} {}", FitKindName(f.kind), a.parts[f.part].name, a.parts[f.onto].name));
+    const auto it = std::find_if(expected.begin(), expected.end(), [&](const InferredLine& e) {
+      return e.kind == FitKindName(f.kind) && e.part == a.parts[f.part].name && e.onto == a.parts[f.onto].name;
+    });
+    if (it != expected.end()) {
+      EXPECT_GT(f.direction.dot(it->direction), 1 - 1e-6) << found.back() << ": " << f.direction.transpose();
+    }
+  }
+  std::vector<std::string> wanted;
+  for (const InferredLine& e : expected) wanted.push_back(fmt::format("{} {} {}", e.kind, e.part, e.onto));
+  std::sort(found.begin(), found.end());
+  std::sort(wanted.begin(), wanted.end());
+  EXPECT_EQ(found, wanted);
+}
+
+// In the best plan every inferred thread's nut (or screw) goes in after its bolt (or block).
+void ExpectThreadsAfterTheirBolts(const pipelines::PlanOutcome& outcome) {
+  ASSERT_FALSE(outcome.sequences.ranked.empty());
+  const std::vector<int> order = planning::AssemblyOrder(outcome.sequences.ranked.front());
+  const auto position = [&](int p) { return std::find(order.begin(), order.end(), p) - order.begin(); };
+  for (const InferredFit& f : outcome.inferred) {
+    if (f.kind != FitKind::kThreaded) continue;
+    EXPECT_GT(position(f.part), position(f.onto))
+        << outcome.assembly.parts[f.part].name << " before " << outcome.assembly.parts[f.onto].name;
+  }
+}
+
+// Plates held by a hex bolt and nut (a round washer under the nut), a threaded rod with a nut
+// at each end, and a cap screw in a tapped blind hole, with no .anf: the four threads a
+// designer declares and nothing else (not the washer, nor the shanks in the plates' holes),
+// from the STEP at two tessellations and from its meshes (fitted cylinders).
+TEST(RealCad, BoltsNutsAndATappedHoleInferTheirThreads) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateBoltedPlates(dir / "in");
+  const std::vector<InferredLine> expected = {
+      {"threaded", "hex nut_05", "hex bolt_03", Vec3(0, 0, 1)},
+      {"threaded", "rod nut top_07", "threaded rod_06", Vec3(0, 0, -1)},
+      {"threaded", "rod nut bottom_08", "threaded rod_06", Vec3(0, 0, 1)},
+      {"threaded", "cap screw_10", "tapped block_09", Vec3(0, 0, -1)}};
+  for (const double deflection : {0.0, 0.5}) {
+    SCOPED_TRACE(fmt::format("deflection {}", deflection));
+    const pipelines::PlanOutcome step = Plan(generated.entry, deflection, dir / "plan");
+    ASSERT_EQ(step.assembly.parts.size(), 10u);
+    ExpectInferred(step, expected);
+    EXPECT_TRUE(step.sequences.feasible);
+    ExpectThreadsAfterTheirBolts(step);
+    const std::string text = testing::ReadFile(dir / "plan" / "inferred.anf");
+    EXPECT_NE(text.find("\nthreaded \"hex nut_05\" \"hex bolt_03\" 0 0 1  # nut: a 6-sided prism 16 mm across flats"),
+              std::string::npos)
+        << text;
+    const std::filesystem::path meshes = dir / fmt::format("meshes-{}", deflection);
+    for (const Part& part : step.assembly.parts) {
+      datasets::WriteMesh(part.mesh, meshes / (part.name + ".obj"), datasets::MeshFormat::kObj);
+    }
+    const pipelines::PlanOutcome mesh = Plan(meshes, 0.0, dir / "mesh-plan");
+    ExpectInferred(mesh, expected);
+    ExpectThreadsAfterTheirBolts(mesh);
+  }
+  // Off, the nuts slide on and off as if unthreaded, and no file is left.
+  const pipelines::PlanOutcome off = Plan(generated.entry, 0.0, dir / "plan", {}, false);
+  EXPECT_TRUE(off.inferred.empty());
+  EXPECT_FALSE(std::filesystem::exists(dir / "plan" / "inferred.anf"));
+}
+
+// A pin 0.1 mm over its hub's bore is pressed in (from the side it stands out of); one 0.2 mm
+// under its hub's bore slides: no fit is taken for a clearance.
+TEST(RealCad, APressedPinIsInferredAndASlidingOneIsNot) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePinsInHubs(dir / "in");
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  ExpectInferred(outcome, {{"pressfit", "press pin_03", "press hub_02", Vec3(0, 0, -1)}});
+  EXPECT_NEAR(outcome.inferred.at(0).interference, 0.1, 0.02);
+  EXPECT_NEAR(outcome.inferred.at(0).radius, 6.0, 0.1);
+  EXPECT_TRUE(outcome.diagnostics.warnings().empty());
+  EXPECT_TRUE(outcome.sequences.feasible);
+}
+
+// A pump-like rotor: its shaft pressed into a flange, a gland pressed into a cover, and a ball
+// bearing (18 balls in grooves of the shaft and an outer ring, 0.1 mm clearance) that no
+// translation splits. The run infers the two press fits and suggests the bearing as a unit;
+// accepted as written (the file becomes the STEP's sibling .anf), the next run plans.
+TEST(RealCad, BearingPumpPlansAfterItsSuggestionIsAccepted) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateBearingPump(dir / "in");
+  pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  ASSERT_EQ(outcome.assembly.parts.size(), 24u);
+  ExpectInferred(outcome, {{"pressfit", "Rotor.Assembly 1.2.2_02", "Product 1.1.3.1_01", Vec3(0, 0, -1)},
+                           {"pressfit", "gland_06", "cover_05", Vec3(0, 0, -1)}});
+  ASSERT_FALSE(outcome.sequences.feasible);
+  ASSERT_EQ(outcome.suggestions, 1);
+  const std::string suggested = testing::ReadFile(outcome.suggested_path);
+  std::string bearing = "unit \"stuck group 1\" \"Rotor.Assembly 1.2.2_02\" \"outer ring_03\"";
+  for (int ball = 7; ball <= 24; ++ball) bearing += fmt::format(" \"ball 1.1_{:02d}\"", ball);
+  EXPECT_NE(suggested.find("\n" + bearing + "  # no translation"), std::string::npos) << suggested;
+  testing::WriteFile(generated.entry.parent_path() / "bearing pump.anf", suggested);
+  outcome = Plan(generated.entry, 0.0, dir / "plan");
+  EXPECT_TRUE(outcome.sequences.feasible);
+  EXPECT_EQ(outcome.assembly.parts.size(), 5u);  // flange, bearing, housing, cover, gland
+  EXPECT_FALSE(std::filesystem::exists(dir / "plan" / "suggested.anf"));
+  // The bearing, one part now, is pressed into the flange from its ring's side.
+  ExpectInferred(outcome, {{"pressfit", "stuck group 1", "Product 1.1.3.1_01", Vec3(0, 0, -1)},
+                           {"pressfit", "gland_06", "cover_05", Vec3(0, 0, -1)}});
 }
 
 }  // namespace

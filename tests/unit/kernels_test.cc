@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <numbers>
 #include <random>
 
 #include "archimedes/datasets/primitives.h"
 #include "archimedes/kernels/closest_point.h"
+#include "archimedes/kernels/coaxial.h"
 #include "archimedes/kernels/contacts.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
@@ -358,6 +360,55 @@ double AngleDegrees(const Vec3& a, const Vec3& b) {
 // Tessellations of a cylinder, a cone and a sphere (partial arcs, coarse, in a skew pose) fit
 // the primitive they approximate, within the chordal deflection; a bend of two planes and a
 // surface held to less than its deflection fit nothing.
+// About a skew axis: a solid hexagonal prism (a 6-sided faceted cylinder) shows its six flats
+// and their distance; a finely faceted round cylinder shows none (no facet strip holds 2% of
+// its side) and is a shank on its own radius, a bore turned inside out; the axis crosses each
+// end once however many facets meet there.
+TEST(Coaxial, FlatsShankOrBoreAndAxisCrossings) {
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vec3 shift(3, -4, 5);
+  const auto placed = [&](TriangleMesh mesh) {
+    for (Vec3& v : mesh.vertices) v = turn * v + shift;
+    return mesh;
+  };
+  kernels::CoaxialRequest request;
+  request.origin = shift;
+  request.axis = turn * Vec3::UnitZ();
+  request.tolerance = 0.01;
+
+  const TriangleMesh hex = placed(datasets::CylinderMesh(Vec3::Zero(), 5.0, 8.0, 6));
+  request.radius = 2.0;
+  const kernels::CoaxialProfile h = kernels::ProfileAboutAxis(hex.vertices, hex.triangles, request);
+  EXPECT_EQ(h.side_planes, 6);
+  EXPECT_NEAR(h.side_plane_share, 1.0, 1e-12);
+  EXPECT_NEAR(h.side_plane_distance, 5.0 * std::cos(std::numbers::pi / 6), 1e-9);
+  EXPECT_NEAR(h.radial_max, 5.0, 1e-9);
+  EXPECT_NEAR(h.axial_min, 0.0, 1e-9);
+  EXPECT_NEAR(h.axial_max, 8.0, 1e-9);
+  EXPECT_TRUE(h.HasWide());
+  ASSERT_EQ(h.axis_crossings.size(), 2u);
+  EXPECT_NEAR(h.axis_crossings[0], 0.0, 1e-9);
+  EXPECT_NEAR(h.axis_crossings[1], 8.0, 1e-9);
+  EXPECT_EQ(h.outward_area + h.inward_area, 0.0);  // nothing on a cylinder of radius 2
+
+  TriangleMesh round = placed(datasets::CylinderMesh(Vec3::Zero(), 5.0, 8.0, 64));
+  const kernels::CoaxialProfile flats = kernels::ProfileAboutAxis(round.vertices, round.triangles, request);
+  EXPECT_EQ(flats.side_planes, 0);
+  EXPECT_EQ(flats.side_plane_share, 0.0);
+  request.radius = 5.0;
+  const kernels::CoaxialProfile shank = kernels::ProfileAboutAxis(round.vertices, round.triangles, request);
+  EXPECT_TRUE(shank.Shank());
+  EXPECT_FALSE(shank.Bore());
+  EXPECT_NEAR(shank.outward_area, 64 * 8.0 * 2 * 5.0 * std::sin(std::numbers::pi / 64), 1e-9);
+  EXPECT_NEAR(shank.cylinder_min, 0.0, 1e-9);
+  EXPECT_NEAR(shank.cylinder_max, 8.0, 1e-9);
+  EXPECT_FALSE(shank.HasWide());
+  for (Triangle& t : round.triangles) std::swap(t[1], t[2]);
+  const kernels::CoaxialProfile bore = kernels::ProfileAboutAxis(round.vertices, round.triangles, request);
+  EXPECT_TRUE(bore.Bore());
+  EXPECT_FALSE(bore.Shank());
+}
+
 TEST(SurfaceFit, TessellatedPrimitivesFitTheirSurfaces) {
   const double pi = std::acos(-1.0);
   const Eigen::Isometry3d pose =

@@ -7,7 +7,11 @@
 #include <filesystem>
 
 #include <mutex>
+#include <string>
+#include <utility>
 #include <vector>
+
+#include "archimedes/datasets/generators.h"
 
 namespace archimedes::datasets {
 
@@ -26,6 +30,18 @@ TopoDS_Shape CylinderMm(double x, double y, double z0, double radius, double hei
 // and has called PrepareStepTranslator(). Throws std::runtime_error if writing fails.
 void WriteStepDocument(const Handle(TDocStd_Document)& doc, const std::filesystem::path& path,
                        const char* unit);
+
+// DIR/PRODUCT.stp (millimetres): one XDE product named PRODUCT of the named parts, each in
+// place (identity placements), with the instance names the loader gives them.
+using NamedShape = std::pair<std::string, TopoDS_Shape>;
+GeneratedAssembly WriteStepProduct(const std::filesystem::path& dir, const std::string& product,
+                                   const std::vector<NamedShape>& parts);
+
+// The box between two corners, in millimetres.
+TopoDS_Shape BoxMm(double x0, double y0, double z0, double x1, double y1, double z1);
+
+// a and b as one solid; throws std::runtime_error if the boolean fails.
+TopoDS_Shape Fuse(const TopoDS_Shape& a, const TopoDS_Shape& b);
 
 // body minus every tool; throws std::runtime_error if the boolean fails.
 TopoDS_Shape Cut(const TopoDS_Shape& body, const std::vector<TopoDS_Shape>& tools);

@@ -83,6 +83,22 @@ GeneratedAssembly GenerateTinyOnHuge(const std::filesystem::path& dir);
 // side of it: both far below the model's raster pixel (69 mm), the nut rising meets it.
 GeneratedAssembly GenerateTinyPairOnHuge(const std::filesystem::path& dir);
 
+// Fastened joints as real CAD models them (one STEP product each, millimetres, no .anf; names
+// with spaces). What a designer would declare:
+// - "bolted plates": `threaded "hex nut_05" "hex bolt_03" 0 0 1` (the bolt's head on top),
+//   `threaded "rod nut top_07" "threaded rod_06" 0 0 -1`, `threaded "rod nut bottom_08"
+//   "threaded rod_06" 0 0 1`, `threaded "cap screw_10" "tapped block_09" 0 0 -1`; the round
+//   washer_04 on the bolt and the shanks in the plates' holes are plain (flush) fits.
+GeneratedAssembly GenerateBoltedPlates(const std::filesystem::path& dir);
+// - "pins in hubs": `pressfit "press pin_03" "press hub_02" 0 0 -1` (0.1 mm interference; the
+//   pin stands out of the hub's top only); "loose pin_05" slides in its hub with clearance.
+GeneratedAssembly GeneratePinsInHubs(const std::filesystem::path& dir);
+// - "bearing pump": `pressfit "Rotor.Assembly 1.2.2_02" "Product 1.1.3.1_01" 0 0 -1` and
+//   `pressfit gland_06 cover_05 0 0 -1` (0.49 mm each); the rotor, its outer ring and the 18
+//   balls between them (in grooves, 0.1 mm clearance) are a bearing no translation splits: a
+//   unit.
+GeneratedAssembly GenerateBearingPump(const std::filesystem::path& dir);
+
 // Names accepted by GenerateByName, with one line of description each.
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
 GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,
