@@ -119,8 +119,8 @@ fs::path EditedVariant(const json& v, const fs::path& base, const fs::path& fami
       }
       for (const json& x : pose) line.pose.push_back(fmt::format("{:.17g}", x.get<double>()));
       if (a.contains("gripper")) {
-        grippers.push_back(fmt::format("gripper {} {}", a.at("gripper").get<std::string>(),
-                                       fs::path(line.file).stem().string()));
+        grippers.push_back(fmt::format("gripper {} {}", QuoteName(a.at("gripper").get<std::string>()),
+                                       QuoteName(fs::path(line.file).stem().string())));
       }
       lines.push_back(std::move(line));
       keep.push_back(true);

@@ -431,7 +431,7 @@ int main(int argc, char** argv) {
       request.plan = family_plan;
       const pl::FamilyOutcome outcome = pl::RunFamily(request);
       fmt::print("archimedes family: {} ({} variants, the base first)\n", outcome.name, outcome.rows.size());
-      fmt::print("  platform   {} shared steps: {}\n", outcome.platform.size(), fmt::join(outcome.platform, " "));
+      fmt::print("  platform   {} shared steps: {}\n", outcome.platform.size(), archimedes::JoinNames(outcome.platform));
       const auto& base = outcome.rows.front();
       for (std::size_t i = 0; i < outcome.rows.size(); ++i) {
         const auto& r = outcome.rows[i];
@@ -441,8 +441,8 @@ int main(int argc, char** argv) {
         const int d = outcome.divergence[i];
         if (i > 0 && d >= 0) {
           what += fmt::format("; leaves the base at step {}: {} instead of {}", d + 1,
-                              d < static_cast<int>(r.sequence.size()) ? r.sequence[d] : "(ends)",
-                              d < static_cast<int>(base.sequence.size()) ? base.sequence[d] : "(the end)");
+                              d < static_cast<int>(r.sequence.size()) ? archimedes::QuoteName(r.sequence[d]) : "(ends)",
+                              d < static_cast<int>(base.sequence.size()) ? archimedes::QuoteName(base.sequence[d]) : "(the end)");
         }
         fmt::print("  {:<18} {}\n", r.id, what);
       }

@@ -28,6 +28,12 @@ bool NameNeedsQuotes(std::string_view name) {
   return false;
 }
 
+std::string JoinNames(std::span<const std::string> names) {
+  std::string out;
+  for (const std::string& name : names) out += (out.empty() ? "" : " ") + QuoteName(name);
+  return out;
+}
+
 std::string QuoteName(std::string_view name) {
   if (!NameNeedsQuotes(name)) return std::string(name);
   std::string out = "\"";

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/names.h"
 #include "archimedes/outputs/batch_file.h"
 #include "archimedes/planning/plan_text.h"
 
@@ -521,9 +522,7 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
         std::vector<std::string> ids, sequences;
         for (const BatchRow& r : rows) {
           ids.push_back(r.id);
-          std::string joined;
-          for (const std::string& name : r.sequence) joined += (joined.empty() ? "" : " ") + name;
-          sequences.push_back(joined);
+          sequences.push_back(JoinNames(r.sequence));
         }
         Strings(group, "variant", ids);
         Strings(group, "sequence", sequences);

@@ -273,6 +273,37 @@ TEST(Family, EnclosurePlatformLineAndDivergences) {
   EXPECT_TRUE(fs::exists(dir / "out" / "family.html"));
 }
 
+// Files and parts whose names hold spaces: a variant adds "cooling fan.obj" with its gripper
+// and replaces the board by "main board.obj" (the same board); the variant's .asm and .anf quote them, it
+// plans, and its sequence names them.
+TEST(Family, NamesWithSpacesInVariants) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateEnclosureFamily(dir / "family");
+  fs::copy_file(dir / "family" / "options" / "fan.obj", dir / "family" / "options" / "cooling fan.obj");
+  fs::copy_file(dir / "family" / "base" / "board.obj", dir / "family" / "options" / "main board.obj");
+  testing::WriteFile(dir / "family" / "spaces.json", R"({
+  "base": "base/enclosure.asm",
+  "variants": [
+    {"name": "cooled", "add": [{"file": "options/cooling fan.obj", "gripper": "vacuum",
+                                "pose": [1, 0, 0, 40, 0, 1, 0, 20, 0, 0, 1, 17, 0, 0, 0, 1]}],
+     "replace": {"board_06": "options/main board.obj"}}
+  ]
+}
+)");
+  const CommandResult r = RunCli({"family", (dir / "family" / "spaces.json").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<TableRow> rows = ReadTable(dir / "out" / "family.h5");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].error, "");
+  EXPECT_EQ(rows[1].feasible, 1);
+  EXPECT_EQ(rows[1].parts, 10);
+  const std::string sequence = testing::ReadStrings(dir / "out" / "family.h5", "/family/sequence")[1];
+  EXPECT_NE(sequence.find("\"cooling fan_10\""), std::string::npos) << sequence;
+  EXPECT_NE(sequence.find("\"main board_06\""), std::string::npos) << sequence;
+  const std::vector<std::string> names = testing::ReadStrings(dir / "out" / "family.h5", "/cooled/parts/name");
+  EXPECT_NE(std::find(names.begin(), names.end(), "cooling fan_10"), names.end());
+}
+
 TEST(Family, BadFamilyFilesNameTheLine) {
   ScratchDir dir;
   const auto g = datasets::GenerateEnclosureFamily(dir / "family");

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,9 @@ bool NameNeedsQuotes(std::string_view name);
 
 // The name as written: bare when it can be, else quoted and escaped.
 std::string QuoteName(std::string_view name);
+
+// Names separated by single spaces, each quoted where it needs it (reads back with SplitWords).
+std::string JoinNames(std::span<const std::string> names);
 
 // The words of one line: bare words (whitespace separated) and quoted names (their escapes
 // undone); a '#' outside quotes starts a comment, and each character of `punctuation`
