@@ -83,7 +83,8 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
   InsideSamples a_samples;
   const std::size_t a_outside = SampleInto(a, b, box, spacing, request, out, &a_samples);
   const std::size_t a_inside = out.samples_inside;
-  const std::size_t b_outside = SampleInto(b, a, box, spacing, request, out, nullptr);
+  InsideSamples b_samples;
+  const std::size_t b_outside = SampleInto(b, a, box, spacing, request, out, &b_samples);
   const std::size_t b_inside = out.samples_inside - a_inside;
   out.interferes = out.samples_inside > 0;
   // Only a part whose whole surface lay in the sampled box can be wholly inside.
@@ -93,19 +94,25 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
   };
   out.a_inside_b = a_inside > 0 && a_outside == 0 && within(bounds_a, bounds_b);
   out.b_inside_a = b_inside > 0 && b_outside == 0 && within(bounds_b, bounds_a);
-  const SurfaceFit fit = FitSurface(a_samples.points, a_samples.normals, a_samples.areas,
-                                    {.max_distance = 2 * request.tolerance});
-  if (fit.found) {
+  // The overlap lies on the shaft's surface inside the bore, or on the bore's inside the
+  // shaft; either side's samples may hold more (a bore's rim inside an oversized pin, a
+  // shaft's end in a blind bore): a's first, then b's.
+  for (const bool from_a : {true, false}) {
+    const InsideSamples& samples = from_a ? a_samples : b_samples;
+    const SurfaceFit fit = FitSurface(samples.points, samples.normals, samples.areas,
+                                      {.max_distance = 2 * request.tolerance});
+    if (!fit.found) continue;
     out.overlap_surface = fit.surface;
     double outward = 0, total = 0;
     Vec3 centroid = Vec3::Zero();
-    for (std::size_t i = 0; i < a_samples.points.size(); ++i) {
-      outward += a_samples.areas[i] * a_samples.normals[i].dot(fit.surface.NormalAt(a_samples.points[i]));
-      centroid += a_samples.areas[i] * a_samples.points[i];
-      total += a_samples.areas[i];
+    for (std::size_t i = 0; i < samples.points.size(); ++i) {
+      outward += samples.areas[i] * samples.normals[i].dot(fit.surface.NormalAt(samples.points[i]));
+      centroid += samples.areas[i] * samples.points[i];
+      total += samples.areas[i];
     }
-    out.a_is_inner = outward > 0;
+    out.a_is_inner = (outward > 0) == from_a;
     out.overlap_centroid = centroid / total;
+    break;
   }
   return out;
 }

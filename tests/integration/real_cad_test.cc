@@ -496,3 +496,40 @@ TEST(RealCad, BearingPumpPlansAfterItsSuggestionIsAccepted) {
 
 }  // namespace
 }  // namespace archimedes
+
+namespace archimedes {
+namespace {
+
+// The seed's pattern wheel without figure 2's fits (wheels.anf removed): the run infers them
+// exactly, each pin pressed into a3 along +z and into a2 along -z (the pins are modelled
+// 0.002 in over their holes), with no warning, and the relation is the declared run's.
+TEST(RealCad, PatternWheelInfersFigureTwosFits) {
+  testing::ScratchDir dir;
+  const auto declared_input = datasets::GeneratePatternWheel(dir / "declared");
+  const pipelines::PlanOutcome declared = Plan(declared_input.entry, 0.0, dir / "declared-plan");
+  EXPECT_TRUE(declared.inferred.empty());  // every interfering pair is declared
+  const auto input = datasets::GeneratePatternWheel(dir / "undeclared");
+  std::filesystem::remove(input.entry.parent_path() / "wheels.anf");
+  const pipelines::PlanOutcome inferred = Plan(input.entry, 0.0, dir / "inferred-plan");
+  std::vector<InferredLine> figure_two;
+  for (const std::string pin : {"alpin_02", "alpin_03", "alpin_04", "unpin_05", "hipin_06"}) {
+    figure_two.push_back({"pressfit", pin, "a3_07", Vec3(0, 0, 1)});
+    figure_two.push_back({"pressfit", pin, "a2_01", Vec3(0, 0, -1)});
+  }
+  ExpectInferred(inferred, figure_two);
+  EXPECT_TRUE(inferred.diagnostics.warnings().empty());
+  const RemovabilityResult &a = declared.removability, &b = inferred.removability;
+  ASSERT_EQ(a.directions.size(), b.directions.size());
+  int differing = 0;
+  for (int d = 0; d < a.blocking.directions(); ++d) {
+    EXPECT_TRUE(a.directions[d].isApprox(b.directions[d], 1e-12));
+    for (int p = 0; p < a.blocking.parts(); ++p) {
+      for (int q = 0; q < a.blocking.parts(); ++q) differing += a.blocking.Get(d, p, q) != b.blocking.Get(d, p, q);
+    }
+  }
+  EXPECT_EQ(differing, 0);
+  EXPECT_EQ(inferred.sequences.counts.linear.decimal, declared.sequences.counts.linear.decimal);
+}
+
+}  // namespace
+}  // namespace archimedes

@@ -26,12 +26,12 @@ struct InterferenceResult {
   // One part lies wholly inside the other: no sample of its surface lies outside the other by
   // more than twice the tolerance, and some lie deeper inside than the tolerance.
   bool a_inside_b = false, b_inside_a = false;
-  // The primitive a's samples inside b lie on (SurfaceFit within twice the tolerance; a press
-  // fit's shaft or bore: a cylinder), or kind kOther. `a_is_inner`: a's normals there point
-  // away from the cylinder's axis (a is the shaft).
+  // The primitive a's samples inside b lie on, else b's inside a (SurfaceFit within twice the
+  // tolerance; a press fit's shaft or bore: a cylinder), or kind kOther. `a_is_inner`: a is
+  // the shaft (the fitted side's normals point away from the axis when it is the shaft).
   AnalyticSurface overlap_surface;
   bool a_is_inner = false;
-  Vec3 overlap_centroid = Vec3::Zero();  // of a's samples inside b
+  Vec3 overlap_centroid = Vec3::Zero();  // of the fitted side's samples
 };
 
 // a and b must be scenes of closed, outward-oriented meshes in one frame.
