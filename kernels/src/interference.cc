@@ -1,5 +1,6 @@
 #include "archimedes/kernels/interference.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -113,6 +114,25 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
     out.a_is_inner = (outward > 0) == from_a;
     out.overlap_centroid = centroid / total;
     break;
+  }
+  if (out.overlap_surface.kind == AnalyticSurface::Kind::kOther && out.interferes) {
+    Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+    Vec3 centroid = Vec3::Zero();
+    double total = 0;
+    for (const InsideSamples* samples : {&a_samples, &b_samples}) {
+      for (std::size_t i = 0; i < samples->points.size(); ++i) {
+        spread += samples->areas[i] * samples->normals[i] * samples->normals[i].transpose();
+        centroid += samples->areas[i] * samples->points[i];
+        total += samples->areas[i];
+      }
+    }
+    if (total > 0) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(spread / total);
+      // Normals within about 13 degrees of square to the axis on average.
+      constexpr double kSquare = 0.05;
+      if (eig.eigenvalues()(0) <= kSquare) out.overlap_axis = eig.eigenvectors().col(0).normalized();
+      out.overlap_centroid = centroid / total;
+    }
   }
   return out;
 }

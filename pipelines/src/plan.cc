@@ -112,9 +112,12 @@ Suggestions SuggestedAnf(const PlanOutcome& outcome) {
     for (const Interpenetration& i : outcome.validation.interpenetrations) {
       if (i.fit_part < 0 || !group.parts.Test(i.part_a) || !group.parts.Test(i.part_b)) continue;
       ++out.count;
-      fits += fmt::format("{}  # interference {:.4g} {} deep over a cylinder of radius {:.4g} {}\n",
+      const std::string over = i.fit_radius > 0
+                                   ? fmt::format("over a cylinder of radius {:.4g} {}", i.fit_radius, assembly.units.name)
+                                   : std::string("over faces parallel to the direction");
+      fits += fmt::format("{}  # interference {:.4g} {} deep {}\n",
                           FitLine(assembly, FitKind::kPressfit, i.fit_part, i.fit_onto, i.fit_direction), i.max_depth,
-                          assembly.units.name, i.fit_radius, assembly.units.name);
+                          assembly.units.name, over);
     }
     if (fits.empty()) {
       ++out.count;

@@ -133,7 +133,16 @@ std::vector<double> PartTolerances(const Assembly& assembly, double model_tolera
 }
 
 bool InferableInterference(const Interpenetration& i, double depth_fraction) {
-  return i.fit_part >= 0 && i.max_depth <= depth_fraction * i.fit_radius;
+  return i.fit_radius > 0 && i.max_depth <= depth_fraction * i.fit_radius;
+}
+
+std::string UnitLine(const Assembly& assembly, const std::vector<int>& parts) {
+  std::string name, names;
+  for (int p : parts) {
+    name += (name.empty() ? "" : "+") + assembly.parts[p].name;
+    names += " " + QuoteName(assembly.parts[p].name);
+  }
+  return "unit " + QuoteName(name) + names;
 }
 
 std::string FitLine(const Assembly& assembly, FitKind kind, int part, int onto, const Vec3& direction) {
@@ -213,17 +222,27 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     Interpenetration found{pairs[i].a, pairs[i].b, results[i].max_depth, results[i].area_inside,
                            results[i].deepest_point, inside};
     const kernels::InterferenceResult& r = results[i];
+    // The shaft stands out of its bore on the side it came in from; standing out as far on
+    // both, it comes down the axis (whose largest component is positive).
+    const auto approach = [&](int shaft, const Vec3& axis) {
+      const Bounds& b = assembly.parts[shaft].bounds;
+      const double out = 0.5 * (b.min + b.max - 2 * r.overlap_centroid).dot(axis);
+      return out >= -1e-3 * b.diagonal() ? Vec3(-axis) : axis;
+    };
     if (inside < 0 && r.overlap_surface.kind == AnalyticSurface::Kind::kCylinder) {
       found.fit_part = r.a_is_inner ? pairs[i].a : pairs[i].b;
       found.fit_onto = r.a_is_inner ? pairs[i].b : pairs[i].a;
-      const Vec3& axis = r.overlap_surface.axis;
-      // The shaft stands out of its bore on the side it came in from; standing out as far on
-      // both, it comes down the axis (whose largest component is positive).
-      const Bounds& shaft = assembly.parts[found.fit_part].bounds;
-      const double out = 0.5 * (shaft.min + shaft.max - 2 * r.overlap_centroid).dot(axis);
-      found.fit_direction = out >= -1e-3 * shaft.diagonal() ? Vec3(-axis) : axis;
+      found.fit_direction = approach(found.fit_part, r.overlap_surface.axis);
       found.fit_radius = r.overlap_surface.radius;
       found.fit_axis_point = r.overlap_surface.origin;
+    } else if (inside < 0 && !r.overlap_axis.isZero()) {
+      // A prismatic pin: the smaller part goes into the other along the overlap's axis.
+      const bool a_smaller = a.bounds.diagonal() <= b.bounds.diagonal();
+      found.fit_part = a_smaller ? pairs[i].a : pairs[i].b;
+      found.fit_onto = a_smaller ? pairs[i].b : pairs[i].a;
+      int k = 0;
+      r.overlap_axis.cwiseAbs().maxCoeff(&k);
+      found.fit_direction = approach(found.fit_part, r.overlap_axis[k] < 0 ? Vec3(-r.overlap_axis) : r.overlap_axis);
     }
     report.interpenetrations.push_back(found);
     const Vec3& p = results[i].deepest_point;
@@ -243,15 +262,20 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
         InferableInterference(found, options.inferred_depth_fraction)) {
       continue;  // inference declares it, and the run says so
     }
-    const std::string advice =
-        found.fit_part >= 0
-            ? fmt::format("if this is a press fit (the overlap is a cylinder of radius {:.4g} {}), "
-                          "declare it in the .anf: '{}'",
-                          found.fit_radius, assembly.units.name,
-                          FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto,
-                                  found.fit_direction))
-            : std::string("if this is a press fit, thread or snap fit, declare it in the .anf "
-                          "('pressfit|threaded|snapfit P Q dx dy dz', P approaching Q along d)");
+    std::string advice;
+    if (found.fit_radius > 0) {
+      advice = fmt::format("if this is a press fit (the overlap is a cylinder of radius {:.4g} {}), declare it in "
+                           "the .anf: '{}'",
+                           found.fit_radius, assembly.units.name,
+                           FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto, found.fit_direction));
+    } else if (found.fit_part >= 0) {
+      advice = fmt::format("if this is a press or snap fit (the overlap's faces are parallel to one axis), declare "
+                           "it in the .anf: '{}'",
+                           FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto, found.fit_direction));
+    } else {
+      advice = fmt::format("if they are one piece, declare them a unit in the .anf: '{}'",
+                           UnitLine(assembly, {pairs[i].a, pairs[i].b}));
+    }
     diagnostics.Warn(
         "interpenetration",
         fmt::format("parts '{}' and '{}' interpenetrate by up to {:.4g} {} (over about {:.4g} "

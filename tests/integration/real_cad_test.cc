@@ -533,3 +533,58 @@ TEST(RealCad, PatternWheelInfersFigureTwosFits) {
 
 }  // namespace
 }  // namespace archimedes
+
+namespace archimedes {
+namespace {
+
+// Square pins pressed into a plate with no .anf (the overlap is no cylinder, so nothing is
+// inferred): every warning names a complete line, the pin going down its axis into the plate,
+// and accepting suggested.anf as written makes the plan; a mesh through another with no axis
+// gets a unit line instead.
+TEST(RealCad, EveryInterferenceWarningNamesALineTheReaderTakes) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GeneratePinsInPlate(dir / "in", 3, false);
+  pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  EXPECT_TRUE(outcome.inferred.empty());
+  ASSERT_FALSE(outcome.sequences.feasible);
+  ASSERT_EQ(outcome.diagnostics.CountOf("interpenetration"), 3);
+  for (const Warning& w : outcome.diagnostics.warnings()) {
+    EXPECT_NE(w.message.find("declare it in the .anf: 'pressfit pin_0"), std::string::npos) << w.message;
+    EXPECT_NE(w.message.find(" plate_01 0 0 -1'"), std::string::npos) << w.message;
+  }
+  testing::WriteFile(generated.entry.parent_path() / (generated.entry.stem().string() + ".anf"),
+                     testing::ReadFile(outcome.suggested_path));
+  outcome = Plan(generated.entry, 0.0, dir / "plan");
+  EXPECT_TRUE(outcome.sequences.feasible);
+  EXPECT_EQ(outcome.assembly.declarations.fits.size(), 3u);
+  EXPECT_EQ(outcome.diagnostics.CountOf("interpenetration"), 0);
+
+  // A sphere through a cube: no axis, so the warning's line is a unit of the two.
+  datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "blob" / "cube one.obj",
+                      datasets::MeshFormat::kObj);
+  TriangleMesh ball;
+  const int rings = 12, segments = 24;
+  for (int i = 0; i <= rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      const double t = std::numbers::pi * i / rings, p = 2 * std::numbers::pi * j / segments;
+      ball.vertices.push_back(Vec3(1, 1, 1) + 0.4 * Vec3(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)));
+    }
+  }
+  for (int i = 0; i < rings; ++i) {
+    for (int j = 0; j < segments; ++j) {
+      const auto v = [&](int a, int b) { return static_cast<std::uint32_t>(a * segments + (b % segments)); };
+      ball.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      ball.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  }
+  datasets::WriteMesh(ball, dir / "blob" / "ball.obj", datasets::MeshFormat::kObj);
+  outcome = Plan(dir / "blob", 0.0, dir / "blob-plan");
+  ASSERT_EQ(outcome.diagnostics.CountOf("interpenetration"), 1);
+  const std::string message = outcome.diagnostics.warnings().back().message;
+  EXPECT_NE(message.find("declare them a unit in the .anf: 'unit \"ball+cube one\" ball \"cube one\"'"),
+            std::string::npos)
+      << message;
+}
+
+}  // namespace
+}  // namespace archimedes

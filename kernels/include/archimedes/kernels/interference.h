@@ -31,7 +31,11 @@ struct InterferenceResult {
   // the shaft (the fitted side's normals point away from the axis when it is the shaft).
   AnalyticSurface overlap_surface;
   bool a_is_inner = false;
-  Vec3 overlap_centroid = Vec3::Zero();  // of the fitted side's samples
+  Vec3 overlap_centroid = Vec3::Zero();  // of the fitted side's samples (else of all inside)
+  // When no primitive fits: the axis the overlap's normals are all nearly square to (a
+  // prismatic pin's sides: the way it goes in), unit and of either sign; zero when the
+  // normals spread every way (two blobs through each other).
+  Vec3 overlap_axis = Vec3::Zero();
 };
 
 // a and b must be scenes of closed, outward-oriented meshes in one frame.

@@ -41,18 +41,22 @@ struct Interpenetration {
   double area = 0.0;             // surface area inside the other part, run units squared
   Vec3 deepest_point = Vec3::Zero();
   int inside = -1;  // the part that lies wholly inside the other, or -1
-  // Where the overlap is a cylinder (a press fit's shaft in its bore): the declaration that
-  // would make it one, `pressfit P Q d` with P the shaft approaching Q along d (along the axis,
-  // from the side the shaft stands out of). `fit_part` is -1 otherwise.
+  // Where the overlap has an axis, the declaration that would make it a fit, `pressfit P Q d`
+  // with P approaching Q along d (along the axis, from the side P stands out of): a cylinder
+  // (a press fit's shaft P in its bore; fit_radius > 0, fit_axis_point on its axis), or faces
+  // all along one direction (a prismatic pin, P the smaller part). `fit_part` is -1 otherwise.
   int fit_part = -1, fit_onto = -1;
   Vec3 fit_direction = Vec3::Zero();
   double fit_radius = 0.0;
-  Vec3 fit_axis_point = Vec3::Zero();  // a point on the cylinder's axis
+  Vec3 fit_axis_point = Vec3::Zero();
 };
 
 // A cylindrical interference at most `depth_fraction` of its radius deep (what inference
 // takes for a fit).
 bool InferableInterference(const Interpenetration& i, double depth_fraction);
+
+// The .anf line `unit "P+Q+..." P Q ...` for these parts.
+std::string UnitLine(const Assembly& assembly, const std::vector<int>& parts);
 
 // The .anf line `pressfit|threaded|snapfit P Q dx dy dz` for parts P and Q, names quoted where
 // they need it, the direction to 4 digits (rounding noise shown as 0).
