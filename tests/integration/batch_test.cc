@@ -150,6 +150,31 @@ TEST(Batch, InferredFitsAreCountedPerAssembly) {
   EXPECT_EQ(rows[2].inferred_fits, 0);
 }
 
+// AS1 in a batch: its eight inferred threads are counted, and its best sequence (in the
+// batch file's copy of its result) places every nut after its bolt or rod.
+TEST(Batch, As1InfersItsThreadsInABatch) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  ScratchDir dir;
+  const CommandResult r = RunCli({"batch", (shared / "step" / "as1-oc-214.stp").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path h5 = dir / "out" / "batch.h5";
+  const std::vector<TableRow> rows = ReadTable(h5);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].inferred_fits, 8);
+  EXPECT_EQ(rows[0].count_linear, "17975333376");
+  const std::vector<std::string> names = testing::ReadStrings(h5, "/as1-oc-214/parts/name");
+  std::vector<unsigned long long> shape;
+  const std::vector<double> joints = testing::ReadDoubles(h5, "/as1-oc-214/declarations/inferred/parts", &shape);
+  const std::vector<double> order = testing::ReadDoubles(h5, "/as1-oc-214/sequences/ranked/order", &shape);
+  std::vector<std::size_t> position(names.size());
+  for (std::size_t step = 0; step < shape[1]; ++step) position[static_cast<std::size_t>(order[step])] = step;
+  ASSERT_EQ(joints.size(), 16u);
+  for (std::size_t k = 0; k < joints.size(); k += 2) {
+    const auto nut = static_cast<std::size_t>(joints[k]), bolt = static_cast<std::size_t>(joints[k + 1]);
+    EXPECT_GT(position[nut], position[bolt]) << names[nut] << " before " << names[bolt];
+  }
+}
+
 TEST(Batch, ACrashingInputIsRecordedAndTheBatchGoesOn) {
   ScratchDir dir;
   datasets::GeneratePinsOnPlate(dir / "pins", 2);
