@@ -198,22 +198,27 @@ TEST(Separation, CutPartsAreThoseWhoseRemovalDisconnects) {
   }
 }
 
+// Both counts, with and without the connectivity rule, against brute force.
+void ExpectCountsEqualBruteForce(const SequenceProblem& p, int trial) {
+  const SeparationOracle oracle(p);
+  for (bool connected : {true, false}) {
+    const ExactCount linear = CountLinear(oracle, p.AllParts(), Request(connected));
+    const ExactCount trees = CountTrees(oracle, p.AllParts(), Request(connected));
+    ASSERT_TRUE(linear.exact && trees.exact);
+    EXPECT_EQ(linear.decimal, std::to_string(BruteLinear(p, connected)))
+        << "trial " << trial << " connected " << connected;
+    EXPECT_EQ(trees.decimal, std::to_string(BruteTrees(p, connected)))
+        << "trial " << trial << " connected " << connected;
+  }
+}
+
 TEST(Enumeration, CountsEqualBruteForceOnRandomRelations) {
   std::mt19937 rng(2026);
   for (int trial = 0; trial < 150; ++trial) {
     const int n = 1 + trial % 7;
     const double density = 0.1 + 0.1 * (trial % 5);
     const SequenceProblem p = RandomProblem(rng, n, density);
-    const SeparationOracle oracle(p);
-    for (bool connected : {true, false}) {
-      const ExactCount linear = CountLinear(oracle, p.AllParts(), Request(connected));
-      const ExactCount trees = CountTrees(oracle, p.AllParts(), Request(connected));
-      ASSERT_TRUE(linear.exact && trees.exact);
-      EXPECT_EQ(linear.decimal, std::to_string(BruteLinear(p, connected)))
-          << "trial " << trial << " connected " << connected;
-      EXPECT_EQ(trees.decimal, std::to_string(BruteTrees(p, connected)))
-          << "trial " << trial << " connected " << connected;
-    }
+    ExpectCountsEqualBruteForce(p, trial);
   }
 }
 
@@ -241,16 +246,7 @@ TEST(Enumeration, CountsEqualBruteForceWithThreadedPairs) {
   for (int trial = 0; trial < 120; ++trial) {
     SequenceProblem p = RandomProblem(rng, 2 + trial % 6, 0.1 * (trial % 4));
     one_sided += AddThreadedPairs(p, rng, 1 + trial % 2);
-    const SeparationOracle oracle(p);
-    for (bool connected : {true, false}) {
-      const ExactCount linear = CountLinear(oracle, p.AllParts(), Request(connected));
-      const ExactCount trees = CountTrees(oracle, p.AllParts(), Request(connected));
-      ASSERT_TRUE(linear.exact && trees.exact);
-      EXPECT_EQ(linear.decimal, std::to_string(BruteLinear(p, connected)))
-          << "trial " << trial << " connected " << connected;
-      EXPECT_EQ(trees.decimal, std::to_string(BruteTrees(p, connected)))
-          << "trial " << trial << " connected " << connected;
-    }
+    ExpectCountsEqualBruteForce(p, trial);
   }
   EXPECT_GT(one_sided, 100);
 }
