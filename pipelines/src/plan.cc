@@ -199,7 +199,7 @@ planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityO
     if (++*entries > kMaxEntryNotes) return {};
     const BlockingWitness w = ExplainBlocking(assembly, options, result, scenes, d, a, b);
     switch (w.reason) {
-      case BlockingWitness::Reason::kDeclaredFit: return "the declared fit";
+      case BlockingWitness::Reason::kDeclaredFit: return "their fit (declared or inferred)";
       case BlockingWitness::Reason::kContact:
         return fmt::format("contact at {}, normal {}", Point(w.point), Point(w.normal));
       case BlockingWitness::Reason::kCollision:
