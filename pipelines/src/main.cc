@@ -47,10 +47,12 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
         fmt::print("             group {}: {{{}}}\n", g + 1, names);
       }
     }
-    if (s.proof.size() > 1) {
-      fmt::print("             (what blocks each part and where, direction by direction: {} lines in "
+    if (s.geometric.proof.connectivity_only) {
+      for (std::size_t k = 1; k < s.proof.size(); ++k) fmt::print("             {}\n", s.proof[k]);
+    } else if (s.proof.size() > 1) {
+      fmt::print("             (what blocks each part and where, direction by direction: {} line{} in "
                  "plan.txt)\n",
-                 s.proof.size() - 1);
+                 s.proof.size() - 1, s.proof.size() == 2 ? "" : "s");
     }
     return;
   }

@@ -281,18 +281,42 @@ std::vector<std::string> DescribeProof(const SequenceProblem& problem,
                                        const InfeasibilityProof& proof,
                                        const BlockingNotes& notes) {
   std::vector<std::string> lines;
-  if (proof.connectivity_only) {
-    lines.push_back(
-        "no plan keeps every intermediate subassembly connected through contacts; plans exist "
-        "without that rule (--no-connected)");
-    return lines;
-  }
-  if (proof.groups.empty()) return lines;
   const auto names_of = [&](const PartSet& set, const char* separator) {
     std::string names;
     set.ForEach([&](int p) { names += (names.empty() ? "" : separator) + QuoteName(problem.names[p]); });
     return names;
   };
+  if (proof.connectivity_only) {
+    lines.push_back(
+        "no plan keeps every intermediate subassembly connected through contacts; plans exist "
+        "without that rule (--no-connected)");
+    // The contact graph's components, when the whole product does not hang together: a part
+    // modelled apart from the rest (a gap wider than the contact tolerance) is the usual cause.
+    std::vector<PartSet> components;
+    PartSet left = problem.AllParts();
+    while (!left.Empty()) {
+      PartSet reached(problem.words()), frontier(problem.words());
+      reached.Set(left.First());
+      frontier.Set(left.First());
+      while (!frontier.Empty()) {
+        PartSet next(problem.words());
+        frontier.ForEach([&](int p) { next |= problem.neighbours[p]; });
+        frontier = next.Minus(reached);
+        reached |= frontier;
+      }
+      left = left.Minus(reached);
+      components.push_back(std::move(reached));
+    }
+    if (components.size() > 1) {
+      std::string groups;
+      for (const PartSet& c : components) groups += " {" + names_of(c, " ") + "}";
+      lines.push_back(fmt::format("the parts touch in {} separate groups, which no connected plan can join "
+                                  "(a part modelled apart from the rest, beyond the contact tolerance?):{}",
+                                  components.size(), groups));
+    }
+    return lines;
+  }
+  if (proof.groups.empty()) return lines;
   const std::size_t count = proof.groups.size();
   lines.push_back(fmt::format(
       "no assembly plan exists: {} cannot be separated into two groups by one translation "

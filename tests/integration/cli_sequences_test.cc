@@ -186,6 +186,25 @@ TEST(CliSequences, As1InfersItsEightThreadedJoints) {
   EXPECT_NE(report.find("threaded nut_17 bolt_16 0 0 1"), std::string::npos);
 }
 
+// Two stacks of cubes a gap apart (wider than the contact tolerance): no connected plan; the
+// proof says so and names the two groups that touch, on the console and in plan.txt.
+TEST(CliSequences, DisconnectedPartsAreNamedInTheProof) {
+  ScratchDir dir;
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), dir / "in" / "a.obj", datasets::MeshFormat::kObj);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(0, 0, 1), Vec3(1, 1, 2)), dir / "in" / "b.obj", datasets::MeshFormat::kObj);
+  datasets::WriteMesh(datasets::BoxMesh(Vec3(3, 0, 0), Vec3(4, 1, 1)), dir / "in" / "far off.obj", datasets::MeshFormat::kObj);
+  const CommandResult r = RunCli({"plan", (dir / "in").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string groups = "the parts touch in 2 separate groups, which no connected plan can join "
+                             "(a part modelled apart from the rest, beyond the contact tolerance?): {a b} {\"far off\"}";
+  EXPECT_NE(r.output.find("             " + groups + "\n"), std::string::npos) << r.output;
+  const std::vector<std::string> lines = Lines(testing::ReadFile(dir / "out" / "plan.txt"));
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[1], "# " + groups);
+  const CommandResult free = RunCli({"plan", (dir / "in").string(), "--no-connected", "--out", (dir / "free").string()});
+  EXPECT_NE(free.output.find("sequences  feasible"), std::string::npos) << free.output;
+}
+
 TEST(CliSequences, PuzzleIsAResultWithAProofNotAnError) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   ScratchDir dir;
