@@ -149,11 +149,8 @@ std::vector<std::size_t> PendingItems(const BatchRequest& request) {
 
 std::size_t PrepareBatch(const BatchRequest& request) {
   std::error_code ec;
-  fs::create_directories(request.out_dir / "assemblies", ec);
-  if (ec) {
-    throw InputError(request.out_dir.string(), 0,
-                     fmt::format("cannot create the output directory: {}", ec.message()));
-  }
+  EnsureWritableDirectory(request.out_dir);
+  EnsureWritableDirectory(request.out_dir / "assemblies");
   std::size_t complete = 0;
   for (const BatchItem& item : request.items) {
     if (!request.resume) {

@@ -206,16 +206,18 @@ FamilyOutcome RunFamily(const FamilyRequest& request) {
   if (!doc.is_object() || !doc.contains("variants") || !doc.at("variants").is_array()) {
     throw InputError(family.string(), 1, "a family file is a JSON object with \"base\" and \"variants\"");
   }
+  if (!doc.contains("base") || !doc.at("base").is_string()) {
+    throw InputError(family.string(), 1,
+                     "the family file names no \"base\" (the product its variants change, a path)");
+  }
+  EnsureWritableDirectory(request.out_dir);
   FamilyOutcome outcome;
   outcome.name = doc.value("name", family.stem().string());
   std::vector<BatchItem> items;
   std::set<std::string> names;
-  std::optional<fs::path> base;
-  if (doc.contains("base")) {
-    base = family.parent_path() / doc.at("base").get<std::string>();
-    items.push_back({"base", *base});
-    names.insert("base");
-  }
+  const fs::path base = family.parent_path() / doc.at("base").get<std::string>();
+  items.push_back({"base", base});
+  names.insert("base");
   const fs::path variants_dir = request.out_dir / "variants";
   for (const json& v : doc.at("variants")) {
     if (!v.is_object() || !v.contains("name") || !v.at("name").is_string()) {
@@ -237,8 +239,7 @@ FamilyOutcome RunFamily(const FamilyRequest& request) {
       } else if (v.contains("input")) {
         input = family.parent_path() / v.at("input").get<std::string>();
       } else {
-        if (!base) throw InputError(family.string(), line, fmt::format("variant '{}' edits a base, and there is none", name));
-        input = EditedVariant(v, *base, family, variants_dir / name);
+        input = EditedVariant(v, base, family, variants_dir / name);
       }
     } catch (const json::exception& e) {
       throw InputError(family.string(), line, fmt::format("variant '{}': {}", name, e.what()));

@@ -223,6 +223,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   std::optional<ParallelContext> own;
   ParallelContext& parallel = request.parallel ? *request.parallel : own.emplace(request.threads);
   StageClock clock(request, outcome.timings);
+  EnsureWritableDirectory(request.out_dir);  // before the work, not after it
 
   io::LoadResult loaded =
       clock.Run("load", [&] { return io::LoadAssembly(request.load, parallel); });
@@ -290,11 +291,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
 
   clock.Run("write", [&] {
     std::error_code ec;
-    std::filesystem::create_directories(request.out_dir, ec);
-    if (ec || !std::filesystem::is_directory(request.out_dir)) {
-      throw InputError(request.out_dir.string(), 0,
-                       fmt::format("cannot create the output directory: {}", ec.message()));
-    }
+    EnsureWritableDirectory(request.out_dir);
     outcome.result_path = request.out_dir / "result.h5";
     ResultFileWriter writer(outcome.result_path);
     writer.WriteHeader(ResultHeader{ToolVersion(), outcome.assembly.input,

@@ -145,6 +145,19 @@ std::string UnitLine(const Assembly& assembly, const std::vector<int>& parts) {
   return "unit " + QuoteName(name) + names;
 }
 
+namespace {
+
+// The same triangles on the same vertices, each within `tolerance` (a part listed twice).
+bool Coincident(const TriangleMesh& a, const TriangleMesh& b, double tolerance) {
+  if (a.vertices.size() != b.vertices.size() || a.triangles != b.triangles) return false;
+  for (std::size_t i = 0; i < a.vertices.size(); ++i) {
+    if ((a.vertices[i] - b.vertices[i]).norm() > tolerance) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::string FitLine(const Assembly& assembly, FitKind kind, int part, int onto, const Vec3& direction) {
   const Vec3 d = direction.normalized();
   const auto c = [](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; };
@@ -191,6 +204,17 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
       const Bounds overlap = assembly.parts[a].bounds.Intersection(assembly.parts[b].bounds);
       if (overlap.empty() || (overlap.size().array() <= tol).any()) continue;
       if (assembly.declarations.HasFit(static_cast<int>(a), static_cast<int>(b))) continue;
+      if (Coincident(assembly.parts[a].mesh, assembly.parts[b].mesh, tol)) {
+        // Surfaces on surfaces never sample as inside each other: say so here.
+        const Part &pa = assembly.parts[a], &pb = assembly.parts[b];
+        report.interpenetrations.push_back(Interpenetration{static_cast<int>(a), static_cast<int>(b), tol, 0.0,
+                                                            pa.bounds.min, static_cast<int>(b)});
+        diagnostics.Warn("duplicate-part",
+                         fmt::format("parts '{}' ({}) and '{}' ({}) are the same mesh in the same place: one "
+                                     "of them is a duplicate; they block each other in every direction",
+                                     pa.name, pa.source, pb.name, pb.source));
+        continue;
+      }
       pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
     }
   }

@@ -52,7 +52,8 @@ LineWords SplitWords(std::string_view line, std::string_view punctuation) {
     out.error_column = static_cast<int>(at) + 1;
     return out;
   };
-  std::size_t i = 0;
+  // A UTF-8 byte-order mark at the start of a file's first line is not a character of it.
+  std::size_t i = line.starts_with("\xEF\xBB\xBF") ? 3 : 0;
   while (i < line.size()) {
     while (i < line.size() && IsSpace(line[i])) ++i;
     if (i >= line.size() || line[i] == '#') break;

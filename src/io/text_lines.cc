@@ -68,7 +68,8 @@ namespace {
 template <typename Visit>
 void ForEachLine(std::string_view text, Visit visit) {
   int number = 0;
-  std::size_t pos = 0;
+  // A UTF-8 byte-order mark (editors on Windows write one) is not part of the first line.
+  std::size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
   while (pos <= text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();

@@ -116,7 +116,10 @@ void ResultFileWriter::WriteHeader(const ResultHeader& header) {
     StringAttribute(root, "format", "archimedes-result");
     IntAttribute(root, "format_version", kResultFormatVersion);
     StringAttribute(root, "tool_version", header.tool_version);
-    StringAttribute(root, "input", header.input);
+    std::error_code ec;
+    const std::filesystem::path absolute = std::filesystem::absolute(header.input, ec);
+    StringAttribute(root, "input", ec ? header.input : absolute.lexically_normal().string());
+    StringAttribute(root, "input_as_given", header.input);
     StringAttribute(root, "units", header.units);
     StringAttribute(root, "parameters", header.parameters_json);
   });

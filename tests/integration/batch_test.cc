@@ -342,6 +342,10 @@ TEST(Family, BadFamilyFilesNameTheLine) {
   r = RunCli({"family", (dir / "family" / "typo.json").string(), "--out", (dir / "out2").string()});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("typo.json:4: variant 'y': unknown key 'ad'"), std::string::npos) << r.output;
+  testing::WriteFile(dir / "family" / "baseless.json", "{\n  \"variants\": [{\"name\": \"z\", \"input\": \"x.stp\"}]\n}\n");
+  r = RunCli({"family", (dir / "family" / "baseless.json").string(), "--out", (dir / "out4").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("baseless.json:1: the family file names no \"base\""), std::string::npos) << r.output;
   testing::WriteFile(dir / "family" / "broken.json", "{\n  \"variants\": [\n");
   r = RunCli({"family", (dir / "family" / "broken.json").string(), "--out", (dir / "out3").string()});
   EXPECT_EQ(r.exit_code, 1) << r.output;

@@ -1,5 +1,6 @@
 // The command line as a user runs it: exit codes, messages, and what is (not) written.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -128,6 +129,62 @@ TEST(CliBadInput, GarbageStepLeavesNoResult) {
   const CommandResult r = RunCli({"plan", (dir / "garbage.stp").string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(fs::file_size(dir / "out" / "result.h5"), 14u);
+}
+
+// An --out that cannot be written is exit 1 before any work: a file where the directory
+// should be (as root, permissions would not stop a write).
+TEST(CliBadInput, UnwritableOutputFailsBeforePlanning) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateBlockStack(dir / "in", 2);
+  WriteFile(dir / "taken", "a file, not a directory\n");
+  for (const fs::path out : {dir / "taken", dir / "taken" / "out"}) {
+    const CommandResult r = RunCli({"plan", g.entry.string(), "--out", out.string()});
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("archimedes: error: " + out.string() + ": cannot create the output directory"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("archimedes plan:"), std::string::npos) << r.output;  // no summary: nothing ran
+  }
+  const CommandResult batch = RunCli({"batch", g.entry.string(), "--out", (dir / "taken").string()});
+  EXPECT_EQ(batch.exit_code, 1) << batch.output;
+  if (getuid() != 0) {
+    fs::create_directories(dir / "read-only");
+    fs::permissions(dir / "read-only", fs::perms::owner_read | fs::perms::owner_exec);
+    const CommandResult r = RunCli({"plan", g.entry.string(), "--out", (dir / "read-only").string()});
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("cannot write into the output directory"), std::string::npos) << r.output;
+    fs::permissions(dir / "read-only", fs::perms::owner_all);
+  }
+}
+
+// A .anf saved with a UTF-8 byte-order mark reads as without; a part listed twice in one
+// place is a warning that says so, and the proof names the pair; result.h5 keeps the input
+// both as given and absolute.
+TEST(CliWarnings, ByteOrderMarkDuplicatePartAndAbsoluteInput) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateBlockStack(dir / "in", 2);
+  WriteFile(dir / "in" / "stack.anf", "\xEF\xBB\xBFgripper vacuum block\n");
+  CommandResult r = RunCli({"plan", g.entry.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warnings   0"), std::string::npos) << r.output;
+  WriteFile(dir / "in" / "stack.asm", testing::ReadFile(g.entry) + "block.stl  1 0 0 0  0 1 0 0  0 0 1 1  0 0 0 1\n");
+  r = RunCli({"plan", g.entry.string(), "--out", (dir / "dup").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: parts 'block_02' (" + (dir / "in" / "block.stl").string() +
+                          ") and 'block_03' (" + (dir / "in" / "block.stl").string() +
+                          ") are the same mesh in the same place: one of them is a duplicate"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("sequences  NOT feasible"), std::string::npos) << r.output;
+  EXPECT_NE(testing::ReadFile(dir / "dup" / "plan.txt").find("# block_02 and block_03: block_03 lies wholly inside block_02"),
+            std::string::npos);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir.path());
+  r = RunCli({"plan", "in/stack.asm", "--out", "relative"});
+  fs::current_path(cwd);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(testing::ReadStringAttribute(dir / "relative" / "result.h5", "input"), (dir / "in" / "stack.asm").string());
+  EXPECT_EQ(testing::ReadStringAttribute(dir / "relative" / "result.h5", "input_as_given"), "in/stack.asm");
 }
 
 TEST(CliBadInput, UsageErrorsExitOne) {

@@ -23,7 +23,7 @@ struct StageTiming {
 
 struct ResultHeader {
   std::string tool_version;
-  std::string input;
+  std::string input;  // as typed; the file also gets it absolute ("input"), for programs run elsewhere
   std::string units;
   std::string parameters_json;
 };
