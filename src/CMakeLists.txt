@@ -38,6 +38,9 @@ target_link_libraries(archimedes_io
           TKXDESTEP TKXCAF TKSTEP TKXSBase TKLCAF TKCAF TKMesh TKTopAlgo TKBRep TKG3d
           TKMath TKernel)
 target_include_directories(archimedes_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+# As Debian's OpenCASCADE is built: OCC_CATCH_SIGNALS turns a fault inside the STEP reader
+# into a Standard_Failure (io/step_file.cc).
+target_compile_definitions(archimedes_io PRIVATE OCC_CONVERT_SIGNALS)
 archimedes_target_defaults(archimedes_io)
 
 add_library(archimedes_checks STATIC checks/validate.cc)

@@ -6,13 +6,18 @@
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <Interface_Check.hxx>
+#include <Interface_CheckIterator.hxx>
+#include <XSControl_WorkSession.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_PrinterOStream.hxx>
+#include <OSD.hxx>
 #include <Poly_Triangulation.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
+#include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
 #include <TDF_Label.hxx>
@@ -31,7 +36,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <csignal>
 #include <map>
 #include <mutex>
 
@@ -288,6 +295,53 @@ std::string FileLengthUnit(STEPCAFControl_Reader& reader) {
   return CanonicalUnitName(name);
 }
 
+// OpenCASCADE's reader can crash on a damaged file (an entity deleted, a reference left
+// dangling). With its signal handlers installed (OSD::SetSignal; the library and this file are
+// built with OCC_CONVERT_SIGNALS), a fault inside OCC_CATCH_SIGNALS's scope jumps back to it as
+// a Standard_Failure. The process's own handlers come back when the read is over.
+class OpenCascadeSignals {
+ public:
+  OpenCascadeSignals() {
+    for (int s = 1; s < NSIG; ++s) sigaction(s, nullptr, &saved_[s]);
+    OSD::SetSignal(Standard_False);
+  }
+  ~OpenCascadeSignals() {
+    for (int s = 1; s < NSIG; ++s) {
+      if (s != SIGKILL && s != SIGSTOP) sigaction(s, &saved_[s], nullptr);
+    }
+  }
+  OpenCascadeSignals(const OpenCascadeSignals&) = delete;
+  OpenCascadeSignals& operator=(const OpenCascadeSignals&) = delete;
+
+ private:
+  std::array<struct sigaction, NSIG> saved_{};
+};
+
+// A file that refers to entities it never defines (lines deleted, or cut short and closed
+// again) or does not parse reads as a smaller product: an input error, never a silent loss.
+// Other load messages (an optional parameter left out) are not damage.
+void RequireIntactModel(STEPCAFControl_Reader& reader, const std::string& name) {
+  const Interface_CheckIterator checks = reader.ChangeReader().WS()->ModelCheckList();
+  int damaged = 0;
+  std::string first;
+  for (checks.Start(); checks.More(); checks.Next()) {
+    const Handle(Interface_Check)& check = checks.Value();
+    for (int i = 1; i <= check->NbFails(); ++i) {
+      const std::string message = check->CFail(i);
+      if (!message.starts_with("Unresolved Reference") && !message.starts_with("Undefined Parsing")) continue;
+      if (first.empty()) first = message;
+      ++damaged;
+    }
+  }
+  if (damaged > 0) {
+    throw InputError(name, 0,
+                     fmt::format("the STEP file is damaged or cut short: {} {} to entities it does not "
+                                 "define or {} not parse (the first: '{}'); its parts would be lost",
+                                 damaged, damaged == 1 ? "entity refers" : "entities refer",
+                                 damaged == 1 ? "does" : "do", first));
+  }
+}
+
 }  // namespace
 
 bool IsStepFile(const std::filesystem::path& path) {
@@ -304,7 +358,9 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
   SilenceOpenCascade();
   std::lock_guard<std::mutex> lock(StepMutex());
   StepContent content;
+  const OpenCascadeSignals signals;  // under the lock: one reader at a time
   try {
+    OCC_CATCH_SIGNALS
     STEPCAFControl_Reader reader;
     reader.SetNameMode(true);
     reader.SetColorMode(false);
@@ -313,6 +369,7 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
     if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone) {
       throw InputError(name, 0, "not a readable STEP file (OpenCASCADE could not parse it)");
     }
+    RequireIntactModel(reader, name);
     content.file_unit = FileLengthUnit(reader);
     Handle(TDocStd_Document) doc;
     XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
@@ -357,8 +414,10 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
       content.deflection_mm = std::max(content.deflection_mm, leaf.deflection_mm);
     }
   } catch (const Standard_Failure& failure) {
-    throw InputError(name, 0, fmt::format("OpenCASCADE failed reading the STEP file: {}",
-                                          failure.GetMessageString()));
+    throw InputError(name, 0,
+                     fmt::format("OpenCASCADE failed reading the STEP file ({}: {}): the file is "
+                                 "damaged or cut short",
+                                 failure.DynamicType()->Name(), failure.GetMessageString()));
   }
   if (std::all_of(content.leaves.begin(), content.leaves.end(),
                   [](const StepLeaf& l) { return l.mesh.empty(); })) {

@@ -1,4 +1,5 @@
 // The command line as a user runs it: exit codes, messages, and what is (not) written.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -185,6 +186,61 @@ TEST(CliWarnings, ByteOrderMarkDuplicatePartAndAbsoluteInput) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(testing::ReadStringAttribute(dir / "relative" / "result.h5", "input"), (dir / "in" / "stack.asm").string());
   EXPECT_EQ(testing::ReadStringAttribute(dir / "relative" / "result.h5", "input_as_given"), "in/stack.asm");
+}
+
+// A STEP file with lines deleted anywhere (references left dangling, entities cut in two),
+// or cut short and closed again, is exit 1 naming the file, never a signal and never a
+// smaller product planned as if whole.
+TEST(CliBadInput, DamagedStepIsAnInputError) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateBoltedPlates(dir / "in");
+  const std::string text = testing::ReadFile(g.entry);
+  std::vector<std::string> lines;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = text.find('\n', at);
+    lines.push_back(text.substr(at, end - at));
+    at = end == std::string::npos ? text.size() : end + 1;
+  }
+  const std::size_t n = lines.size();
+  int cases = 0;
+  for (const int fraction : {2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 15, 20}) {
+    std::string damaged;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + 1 < n / fraction || i + 1 > n / fraction + 5) damaged += lines[i] + "\n";
+    }
+    const fs::path file = dir / fmt::format("deleted-{}.stp", fraction);
+    WriteFile(file, damaged);
+    ExpectBadInput(file, dir, file.string() + ": ");
+    ++cases;
+  }
+  for (const int percent : {30, 60, 90}) {
+    std::string cut;
+    for (std::size_t i = 0; i < n * percent / 100; ++i) cut += lines[i] + "\n";
+    const fs::path file = dir / fmt::format("cut-{}.stp", percent);
+    WriteFile(file, cut + "ENDSEC;\nEND-ISO-10303-21;\n");
+    ExpectBadInput(file, dir, file.string() + ": the STEP file is damaged or cut short: ");
+    ++cases;
+  }
+  EXPECT_EQ(cases, 15);
+}
+
+// AS1 with six lines deleted at a fifth of the file crashed inside OpenCASCADE's reader
+// (SIGSEGV in StepGeom_CartesianPoint::NbCoordinates): now exit 1 with a message.
+TEST(CliBadInput, As1WithLinesDeletedIsAnInputErrorNotACrash) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  ScratchDir dir;
+  const std::string text = testing::ReadFile(shared / "step" / "as1-oc-214.stp");
+  const auto n = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  std::string damaged;
+  std::size_t line = 0;
+  for (std::size_t at = 0; at < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    if (line + 1 < n / 5 || line + 1 > n / 5 + 5) damaged += text.substr(at, end - at) + "\n";
+    at = end + 1;
+  }
+  WriteFile(dir / "as1-damaged.stp", damaged);
+  ExpectBadInput(dir / "as1-damaged.stp", dir,
+                 (dir / "as1-damaged.stp").string() + ": the STEP file is damaged or cut short: ");
 }
 
 TEST(CliBadInput, UsageErrorsExitOne) {
