@@ -174,4 +174,99 @@ void WriteMesh(const TriangleMesh& mesh, const std::filesystem::path& path, Mesh
   if (!out) throw std::runtime_error(fmt::format("error writing '{}'", path.string()));
 }
 
+namespace {
+
+std::string Base64(const std::string& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) | static_cast<unsigned char>(bytes[i + 2]);
+    for (int k = 3; k >= 0; --k) out += kAlphabet[(v >> (6 * k)) & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+template <typename T>
+void AppendBytes(std::string& buffer, const T& value) {
+  buffer.append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+}  // namespace
+
+void WriteGltfScene(const std::vector<GltfNode>& nodes, const std::filesystem::path& path) {
+  std::string buffer, views, accessors, meshes, node_text;
+  int view = 0, accessor = 0, mesh_index = 0;
+  std::vector<bool> listed(nodes.size(), false);
+  for (const GltfNode& n : nodes) {
+    for (int c : n.children) listed[c] = true;
+  }
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const GltfNode& n = nodes[i];
+    std::string primitives;
+    for (const TriangleMesh& m : n.primitives) {
+      const std::size_t position_offset = buffer.size();
+      Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+      for (const Vec3& v : m.vertices) {
+        for (int k = 0; k < 3; ++k) AppendBytes(buffer, static_cast<float>(v[k]));
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      const std::size_t index_offset = buffer.size();
+      for (const Triangle& t : m.triangles) {
+        for (std::uint32_t k : t) AppendBytes(buffer, k);
+      }
+      views += fmt::format("{}{{\"buffer\":0,\"byteOffset\":{},\"byteLength\":{}}},"
+                           "{{\"buffer\":0,\"byteOffset\":{},\"byteLength\":{}}}",
+                           view ? "," : "", position_offset, index_offset - position_offset, index_offset,
+                           buffer.size() - index_offset);
+      accessors += fmt::format(
+          "{}{{\"bufferView\":{},\"componentType\":5126,\"count\":{},\"type\":\"VEC3\","
+          "\"min\":[{},{},{}],\"max\":[{},{},{}]}},"
+          "{{\"bufferView\":{},\"componentType\":5125,\"count\":{},\"type\":\"SCALAR\"}}",
+          accessor ? "," : "", view, m.vertices.size(), static_cast<float>(lo.x()), static_cast<float>(lo.y()),
+          static_cast<float>(lo.z()), static_cast<float>(hi.x()), static_cast<float>(hi.y()),
+          static_cast<float>(hi.z()), view + 1, 3 * m.triangles.size());
+      primitives += fmt::format("{}{{\"attributes\":{{\"POSITION\":{}}},\"indices\":{}}}",
+                                primitives.empty() ? "" : ",", accessor, accessor + 1);
+      view += 2;
+      accessor += 2;
+    }
+    std::string fields = fmt::format("\"name\":\"{}\",\"translation\":[{},{},{}]", n.name, n.translation.x(),
+                                     n.translation.y(), n.translation.z());
+    if (!primitives.empty()) {
+      meshes += fmt::format("{}{{\"primitives\":[{}]}}", mesh_index ? "," : "", primitives);
+      fields += fmt::format(",\"mesh\":{}", mesh_index++);
+    }
+    if (!n.children.empty()) {
+      std::string children;
+      for (int c : n.children) children += fmt::format("{}{}", children.empty() ? "" : ",", c);
+      fields += ",\"children\":[" + children + "]";
+    }
+    node_text += fmt::format("{}{{{}}}", i ? "," : "", fields);
+  }
+  std::string roots;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (!listed[i]) roots += fmt::format("{}{}", roots.empty() ? "" : ",", i);
+  }
+  const std::string text = fmt::format(
+      "{{\"asset\":{{\"version\":\"2.0\"}},\"scene\":0,\"scenes\":[{{\"nodes\":[{}]}}],"
+      "\"nodes\":[{}],\"meshes\":[{}],\"accessors\":[{}],\"bufferViews\":[{}],"
+      "\"buffers\":[{{\"byteLength\":{},\"uri\":\"data:application/octet-stream;base64,{}\"}}]}}\n",
+      roots, node_text, meshes, accessors, views, buffer.size(), Base64(buffer));
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
+}
+
 }  // namespace archimedes::datasets

@@ -91,6 +91,7 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("archimedes plan: {} ({}, units {})\n", a.input, archimedes::InputFormatName(a.format),
              a.units.name);
   fmt::print("  parts      {} ({} triangles)\n", a.parts.size(), triangles);
+  for (const std::string& note : outcome.load_notes) fmt::print("  split      {}\n", note);
   if (a.tessellation_tolerance() > 0) {
     const bool measured = std::any_of(outcome.validation.meshes.begin(), outcome.validation.meshes.end(),
                                       [](const auto& m) { return m.estimated_deflection; });

@@ -229,6 +229,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
       clock.Run("load", [&] { return io::LoadAssembly(request.load, parallel); });
   outcome.assembly = std::move(loaded.assembly);
   outcome.diagnostics = std::move(loaded.diagnostics);
+  outcome.load_notes = std::move(loaded.notes);
 
   kernels::EmbreeDevice device;
   PartScenes scenes;  // built once for validation, reused by removability

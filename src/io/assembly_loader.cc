@@ -9,6 +9,7 @@
 
 #include "archimedes/core/error.h"
 #include "archimedes/core/json_input.h"
+#include "archimedes/core/names.h"
 #include "archimedes/io/asm_file.h"
 #include "archimedes/io/declaration_files.h"
 #include "archimedes/io/mesh_file.h"
@@ -26,7 +27,9 @@ constexpr const char* kSupported =
 
 // A geometry file in its own frame and in run units, loaded once however often it is used.
 struct SourceGeometry {
-  TriangleMesh mesh;
+  // One for a STEP file or a mesh file of one object; a mesh file of several objects (an OBJ
+  // with `o` objects, a glTF scene) has one each, every one a part of its own.
+  std::vector<MeshObject> objects;
   Diagnostics diagnostics;
   double deflection = 0.0;  // run units: the largest of its STEP solids'; 0 for a mesh
 };
@@ -48,12 +51,15 @@ SourceGeometry LoadSourceGeometry(const fs::path& file, const Units& units,
   if (IsStepFile(file)) {
     StepContent step = ReadStepFile(file, tessellation, geometry.diagnostics);
     const double factor = MillimetresToRun(units, DisplayPath(file), "STEP geometry");
-    for (const StepLeaf& leaf : step.leaves) geometry.mesh.Append(leaf.mesh);
-    geometry.mesh.Scale(factor);
+    geometry.objects.resize(1);
+    for (const StepLeaf& leaf : step.leaves) geometry.objects[0].mesh.Append(leaf.mesh);
+    geometry.objects[0].mesh.Scale(factor);
     geometry.deflection = step.deflection_mm * factor;
   } else if (IsMeshFile(file)) {
-    geometry.mesh = ReadMeshFile(file, geometry.diagnostics);
-    if (units.unitless_scale != 1.0) geometry.mesh.Scale(units.unitless_scale);
+    geometry.objects = ReadMeshObjects(file, geometry.diagnostics);
+    if (units.unitless_scale != 1.0) {
+      for (MeshObject& object : geometry.objects) object.mesh.Scale(units.unitless_scale);
+    }
   } else {
     throw InputError(DisplayPath(file), 0,
                      fmt::format("unsupported part file format '{}' (expected a mesh such as "
@@ -125,6 +131,7 @@ std::vector<int> AllParts(std::size_t n) {
 
 struct Loaded {
   std::vector<Part> parts;
+  std::vector<std::string> notes;  // how files of several objects were split
   std::vector<ScopedDeclarations> declarations;
   std::string file_unit;  // for STEP input
 };
@@ -151,10 +158,9 @@ std::map<fs::path, SourceGeometry> LoadSources(const std::vector<fs::path>& file
 }
 
 Part MakePart(std::string name, std::string base, const fs::path& source, const Pose& pose,
-              const SourceGeometry& geometry) {
-  const TriangleMesh& local_mesh = geometry.mesh;
+              const TriangleMesh& local_mesh, double deflection) {
   Part part;
-  part.deflection = geometry.deflection;
+  part.deflection = deflection;
   part.name = std::move(name);
   part.base_name = std::move(base);
   part.source = DisplayPath(source);
@@ -163,6 +169,31 @@ Part MakePart(std::string name, std::string base, const fs::path& source, const 
   part.mesh.Transform(pose);
   part.bounds = part.mesh.bounds();
   return part;
+}
+
+// The parts one placed file gives: one named `name` (base name `base`), or for a file of
+// several objects one per object, named after it with `number` (object k of a file placed
+// once, k itself), its base name the object's; objects without a name, or named as an
+// earlier one of the file, get the file's stem or a "-2", "-3" ... after it.
+void AddParts(std::vector<Part>& parts, std::vector<std::string>& notes, const std::string& name,
+              const std::string& base, int number, const fs::path& source, const Pose& pose,
+              const SourceGeometry& geometry) {
+  if (geometry.objects.size() == 1) {
+    parts.push_back(MakePart(name, base, source, pose, geometry.objects[0].mesh, geometry.deflection));
+    return;
+  }
+  std::map<std::string, int> seen;
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < geometry.objects.size(); ++k) {
+    std::string object = geometry.objects[k].name.empty() ? source.stem().string() : geometry.objects[k].name;
+    if (const int n = ++seen[object]; n > 1) object += fmt::format("-{}", n);
+    const std::string part_name = InstanceName(object, number > 0 ? number : static_cast<int>(k) + 1);
+    parts.push_back(MakePart(part_name, object, source, pose, geometry.objects[k].mesh, geometry.deflection));
+    names.push_back(part_name);
+  }
+  std::string listed;
+  for (const std::string& n : names) listed += " " + QuoteName(n);
+  notes.push_back(fmt::format("{}: {} objects, one part each:{}", DisplayPath(source), names.size(), listed));
 }
 
 Loaded LoadAsm(const fs::path& input, const std::optional<Declarations>& top_anf,
@@ -175,12 +206,14 @@ Loaded LoadAsm(const fs::path& input, const std::optional<Declarations>& top_anf
   Loaded loaded;
   auto geometry = LoadSources(sources, units, tessellation, parallel);
   for (auto& [path, source] : geometry) diagnostics.Merge(source.diagnostics);
+  std::vector<std::vector<int>> parts_of_instance(tree.instances.size());
   for (std::size_t i = 0; i < tree.instances.size(); ++i) {
     const AsmInstance& instance = tree.instances[i];
     const std::string base = instance.source.stem().string();
-    loaded.parts.push_back(MakePart(InstanceName(base, static_cast<int>(i) + 1), base,
-                                    instance.source, instance.pose,
-                                    geometry.at(instance.source)));
+    const std::size_t first = loaded.parts.size();
+    AddParts(loaded.parts, loaded.notes, InstanceName(base, static_cast<int>(i) + 1), base,
+             static_cast<int>(i) + 1, instance.source, instance.pose, geometry.at(instance.source));
+    for (std::size_t p = first; p < loaded.parts.size(); ++p) parts_of_instance[i].push_back(static_cast<int>(p));
   }
   for (std::size_t f = 0; f < tree.files.size(); ++f) {
     std::optional<Declarations> anf;
@@ -191,7 +224,12 @@ Loaded LoadAsm(const fs::path& input, const std::optional<Declarations>& top_anf
     }
     if (!anf) continue;
     const double scale = f == 0 ? 1.0 : DeclarationScale(*anf, units);
-    loaded.declarations.push_back(ScopedDeclarations{std::move(*anf), tree.instances_of[f], scale});
+    std::vector<int> scope;
+    for (int i : tree.instances_of[f]) {
+      scope.insert(scope.end(), parts_of_instance[i].begin(), parts_of_instance[i].end());
+    }
+    std::sort(scope.begin(), scope.end());
+    loaded.declarations.push_back(ScopedDeclarations{std::move(*anf), std::move(scope), scale});
   }
   return loaded;
 }
@@ -264,7 +302,7 @@ Loaded LoadMeshDirectory(const fs::path& input, const std::optional<Declarations
   for (const fs::path& file : files) {
     diagnostics.Merge(geometry.at(file).diagnostics);
     const std::string stem = file.stem().string();
-    loaded.parts.push_back(MakePart(stem, stem, file, Pose::Identity(), geometry.at(file)));
+    AddParts(loaded.parts, loaded.notes, stem, stem, 0, file, Pose::Identity(), geometry.at(file));
   }
   if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
   return loaded;
@@ -317,7 +355,7 @@ Loaded LoadAsap(const fs::path& input, const std::optional<Declarations>& top_an
   auto geometry = LoadSources(files, units, tessellation, parallel);
   for (const Entry& e : entries) {
     diagnostics.Merge(geometry.at(e.file).diagnostics);
-    loaded.parts.push_back(MakePart(e.name, e.name, e.file, e.pose, geometry.at(e.file)));
+    AddParts(loaded.parts, loaded.notes, e.name, e.name, 0, e.file, e.pose, geometry.at(e.file));
   }
   if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
   return loaded;
@@ -379,12 +417,13 @@ LoadResult LoadAssembly(const LoadRequest& request, ParallelContext& parallel) {
       auto& source = geometry.begin()->second;
       result.diagnostics.Merge(source.diagnostics);
       const std::string stem = request.input.stem().string();
-      loaded.parts.push_back(MakePart(stem, stem, request.input, Pose::Identity(), source));
-      if (top_anf) loaded.declarations.push_back({*top_anf, {0}, 1.0});
+      AddParts(loaded.parts, loaded.notes, stem, stem, 0, request.input, Pose::Identity(), source);
+      if (top_anf) loaded.declarations.push_back({*top_anf, AllParts(loaded.parts.size()), 1.0});
       break;
     }
   }
   assembly.units = units;
+  result.notes = std::move(loaded.notes);
   MergePurchasedUnits(loaded.declarations, loaded.parts);
   assembly.parts = std::move(loaded.parts);
   assembly.declarations = ResolveDeclarations(loaded.declarations, assembly.parts);

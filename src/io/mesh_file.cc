@@ -242,30 +242,42 @@ void CheckPly(const std::string& name, const std::string& text) {
   }
 }
 
+// One object per node that holds meshes (all of them: a glTF mesh's primitives, an OBJ
+// object's materials), its vertices through the node's composed transform.
 void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
-             std::vector<Vec3>& vertices, std::vector<Triangle>& triangles,
-             long long& non_triangles) {
+             std::vector<MeshObject>& objects, long long& non_triangles) {
   const aiMatrix4x4 transform = parent * node->mTransformation;
-  for (unsigned m = 0; m < node->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
-    const auto base = static_cast<std::uint32_t>(vertices.size());
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D p = transform * mesh->mVertices[v];
-      vertices.emplace_back(p.x, p.y, p.z);
-    }
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) {
-        ++non_triangles;
-        continue;
+  if (node->mNumMeshes > 0) {
+    MeshObject object;
+    object.name = node->mName.C_Str();
+    std::vector<Vec3>& vertices = object.mesh.vertices;
+    for (unsigned m = 0; m < node->mNumMeshes; ++m) {
+      const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
+      const auto base = static_cast<std::uint32_t>(vertices.size());
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const aiVector3D p = transform * mesh->mVertices[v];
+        vertices.emplace_back(p.x, p.y, p.z);
       }
-      triangles.push_back(
-          {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const aiFace& face = mesh->mFaces[f];
+        if (face.mNumIndices != 3) {
+          ++non_triangles;
+          continue;
+        }
+        object.mesh.triangles.push_back(
+            {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
+      }
     }
+    if (!object.mesh.triangles.empty()) objects.push_back(std::move(object));
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) {
-    Collect(scene, node->mChildren[c], transform, vertices, triangles, non_triangles);
+    Collect(scene, node->mChildren[c], transform, objects, non_triangles);
   }
+}
+
+TriangleMesh Welded(const TriangleMesh& mesh) {
+  kernels::WeldResult welded = kernels::WeldExactVertices(mesh.vertices, mesh.triangles);
+  return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles), {}, {}};
 }
 
 }  // namespace
@@ -280,7 +292,7 @@ bool IsMeshFile(const std::filesystem::path& path) {
   return importer.IsExtensionSupported(ext);
 }
 
-TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagnostics) {
+std::vector<MeshObject> ReadMeshObjects(const std::filesystem::path& path, Diagnostics& diagnostics) {
   RequireReadableFile(path);
   const std::string name = DisplayPath(path);
   // The text formats are read and split once, for the checks and the plain OBJ reader.
@@ -293,7 +305,9 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
     if (ext == ".obj") {
       if (std::optional<CornerMesh> plain = ReadPlainObj(lines)) {
         kernels::WeldResult welded = kernels::WeldExactVertices(plain->vertices, plain->triangles);
-        return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles), {}, {}};
+        std::vector<MeshObject> one(1);
+        one[0].mesh = TriangleMesh{std::move(welded.vertices), std::move(welded.triangles), {}, {}};
+        return one;
       }
     }
   }
@@ -340,23 +354,34 @@ TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagno
   // Then only triangulation: no step that changes geometry silently (no degenerate removal,
   // no normal fixing); our own validation reports those.
   if (polygons) scene = fail_unless_read(importer.ApplyPostProcessing(aiProcess_Triangulate));
-  std::vector<Vec3> vertices;
-  std::vector<Triangle> triangles;
+  std::vector<MeshObject> objects;
   long long non_triangles = 0;
-  Collect(scene, scene->mRootNode, aiMatrix4x4(), vertices, triangles, non_triangles);
-  for (std::size_t i = 0; i < vertices.size(); ++i) {
-    if (!vertices[i].allFinite()) {
-      throw InputError(name, 0, fmt::format("vertex {} has a NaN or infinite coordinate", i));
+  Collect(scene, scene->mRootNode, aiMatrix4x4(), objects, non_triangles);
+  std::size_t index = 0;
+  for (const MeshObject& object : objects) {
+    for (const Vec3& v : object.mesh.vertices) {
+      if (!v.allFinite()) {
+        throw InputError(name, 0, fmt::format("vertex {} has a NaN or infinite coordinate", index));
+      }
+      ++index;
     }
   }
-  if (triangles.empty()) throw InputError(name, 0, "the mesh has no triangles");
+  if (objects.empty()) throw InputError(name, 0, "the mesh has no triangles");
   if (non_triangles > 0) {
     diagnostics.Warn("non-triangle-primitives",
                      fmt::format("{}: {} point or line primitives ignored", name, non_triangles),
                      non_triangles);
   }
-  kernels::WeldResult welded = kernels::WeldExactVertices(vertices, triangles);
-  return TriangleMesh{std::move(welded.vertices), std::move(welded.triangles), {}, {}};
+  for (MeshObject& object : objects) object.mesh = Welded(object.mesh);
+  return objects;
+}
+
+TriangleMesh ReadMeshFile(const std::filesystem::path& path, Diagnostics& diagnostics) {
+  std::vector<MeshObject> objects = ReadMeshObjects(path, diagnostics);
+  if (objects.size() == 1) return std::move(objects[0].mesh);
+  TriangleMesh all;
+  for (const MeshObject& object : objects) all.Append(object.mesh);
+  return Welded(all);
 }
 
 }  // namespace archimedes::io

@@ -1,5 +1,6 @@
 // The readers and validation, in process, on files the tests write or datasets/ generates,
 // and on ../shared where present.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -274,6 +275,107 @@ TEST(MeshDirectory, PartsAreNamedByStemInSortedOrder) {
   EXPECT_EQ(Names(l.assembly), (std::vector<std::string>{"a_base", "b_top"}));
   ExpectBounds(l.assembly.parts[1].bounds, Vec3(0, 0, 1), Vec3(1, 1, 2), 1e-6);
   EXPECT_TRUE(l.validation.interpenetrations.empty());  // stacked, touching
+}
+
+// --- files of several objects --------------------------------------------------------
+
+std::string ObjObjects(const std::vector<std::pair<std::string, TriangleMesh>>& objects) {
+  std::string text;
+  std::size_t base = 1;
+  for (const auto& [name, mesh] : objects) {
+    text += (name.empty() ? std::string("g") : "o " + name) + "\n";
+    for (const Vec3& v : mesh.vertices) text += fmt::format("v {:.9g} {:.9g} {:.9g}\n", v.x(), v.y(), v.z());
+    for (const Triangle& t : mesh.triangles) {
+      text += fmt::format("f {} {} {}\n", base + t[0], base + t[1], base + t[2]);
+    }
+    base += mesh.vertices.size();
+  }
+  return text;
+}
+
+std::string StlSolids(const std::vector<std::pair<std::string, TriangleMesh>>& objects) {
+  std::string text;
+  for (const auto& [name, mesh] : objects) {
+    text += "solid " + name + "\n";
+    for (const Triangle& t : mesh.triangles) {
+      const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+      const Vec3 n = (b - a).cross(c - a).normalized();
+      text += fmt::format("facet normal {} {} {}\nouter loop\n", n.x(), n.y(), n.z());
+      for (const Vec3* v : {&a, &b, &c}) text += fmt::format("vertex {:.9g} {:.9g} {:.9g}\n", v->x(), v->y(), v->z());
+      text += "endloop\nendfacet\n";
+    }
+    text += "endsolid " + name + "\n";
+  }
+  return text;
+}
+
+// The Owl puzzle's three pieces as one OBJ of three objects, and as one ASCII STL of three
+// solids: three parts named after their objects (interlocked: no plan), as from three files.
+TEST(MultiObject, ThePuzzleInOneFileIsItsThreePieces) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  ScratchDir dir;
+  const std::filesystem::path owl = shared / "puzzles" / "fig_13_results_smooth" / "Owl_5x5x5_K3_L7";
+  Diagnostics d;
+  std::vector<std::pair<std::string, TriangleMesh>> pieces;
+  for (int k = 1; k <= 3; ++k) {
+    pieces.emplace_back(fmt::format("piece{}", k), io::ReadMeshFile(owl / fmt::format("piece{}.obj", k), d));
+  }
+  WriteFile(dir / "owl.obj", ObjObjects(pieces));
+  WriteFile(dir / "owl_solids.stl", StlSolids(pieces));
+  const Loaded separate = LoadAndValidate(owl);
+  for (const char* file : {"owl.obj", "owl_solids.stl"}) {
+    SCOPED_TRACE(file);
+    const Loaded one = LoadAndValidate(dir / file);
+    EXPECT_EQ(one.assembly.format, InputFormat::kSingleMesh);
+    EXPECT_EQ(Names(one.assembly), (std::vector<std::string>{"piece1_01", "piece2_02", "piece3_03"}));
+    EXPECT_EQ(one.assembly.parts[1].base_name, "piece2");
+    ASSERT_EQ(separate.assembly.parts.size(), 3u);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(one.assembly.parts[k].mesh.triangles.size(), separate.assembly.parts[k].mesh.triangles.size());
+      ExpectBounds(one.assembly.parts[k].bounds, separate.assembly.parts[k].bounds.min,
+                   separate.assembly.parts[k].bounds.max, 1e-5);
+    }
+  }
+  const testing::CommandResult r = testing::RunCli({"plan", (dir / "owl.obj").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  parts      3 ("), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("  split      " + (dir / "owl.obj").string() +
+                          ": 3 objects, one part each: piece1_01 piece2_02 piece3_03"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("sequences  NOT feasible"), std::string::npos) << r.output;
+}
+
+// A glTF scene: a grouping node moved by (10, 0, 0) holding two cube nodes (their own
+// translations composed with it), and a node whose mesh has two primitives (one part); names
+// are the nodes'. Placed twice by an .asm, each placement numbers its parts, and the .anf of
+// the scene's file scopes to them.
+TEST(MultiObject, GltfNodesArePartsWithComposedTransforms) {
+  ScratchDir dir;
+  const TriangleMesh cube = datasets::BoxMesh(Vec3::Zero(), Vec3::Ones());
+  datasets::WriteGltfScene(
+      {{"frame", Vec3(10, 0, 0), {}, {1, 2}},
+       {"left block", Vec3(0, 0, 0), {cube}, {}},
+       {"right block", Vec3(1, 0, 0), {cube}, {}},
+       {"stand", Vec3(10, 0, -1), {datasets::BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                                   datasets::BoxMesh(Vec3(1, 0, 0), Vec3(2, 1, 1))}, {}}},
+      dir / "scene.gltf");
+  const Loaded l = LoadAndValidate(dir / "scene.gltf");
+  ASSERT_EQ(Names(l.assembly), (std::vector<std::string>{"left block_01", "right block_02", "stand_03"}));
+  ExpectBounds(l.assembly.parts[0].bounds, Vec3(10, 0, 0), Vec3(11, 1, 1), 1e-6);
+  ExpectBounds(l.assembly.parts[1].bounds, Vec3(11, 0, 0), Vec3(12, 1, 1), 1e-6);
+  ExpectBounds(l.assembly.parts[2].bounds, Vec3(10, 0, -1), Vec3(12, 1, 0), 1e-6);
+  EXPECT_EQ(l.assembly.parts[2].mesh.triangles.size(), 24u);
+
+  WriteFile(dir / "twice.asm", "scene.gltf  1 0 0 0  0 1 0 0  0 0 1 0  0 0 0 1\n"
+                               "scene.gltf  1 0 0 0  0 1 0 0  0 0 1 5  0 0 0 1\n");
+  WriteFile(dir / "twice.anf", "gripper vacuum stand\n");
+  const Loaded placed = LoadAndValidate(dir / "twice.asm");
+  EXPECT_EQ(Names(placed.assembly), (std::vector<std::string>{"left block_01", "right block_01", "stand_01",
+                                                               "left block_02", "right block_02", "stand_02"}));
+  ExpectBounds(placed.assembly.parts[5].bounds, Vec3(10, 0, 4), Vec3(12, 1, 5), 1e-6);
+  EXPECT_EQ(placed.assembly.declarations.gripper_of_part,
+            (std::vector<std::string>{"", "", "vacuum", "", "", "vacuum"}));
 }
 
 TEST(MeshDirectory, DuplicateStemsAreAnError) {

@@ -5,6 +5,8 @@
 #include <array>
 #include <filesystem>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "archimedes/model/mesh.h"
 
@@ -26,5 +28,16 @@ const char* MeshFormatExtension(MeshFormat format);
 
 // Writes the mesh (creating parent directories); throws std::runtime_error on I/O failure.
 void WriteMesh(const TriangleMesh& mesh, const std::filesystem::path& path, MeshFormat format);
+
+// A glTF 2.0 scene (.gltf, its buffer embedded as base64): nodes with a name, a translation,
+// their meshes' primitives (each a mesh of its own here, so a node's primitives are the
+// meshes it lists) and children (indices into `nodes`; the roots are those no node lists).
+struct GltfNode {
+  std::string name;
+  Vec3 translation = Vec3::Zero();
+  std::vector<TriangleMesh> primitives;  // empty: a grouping node
+  std::vector<int> children;
+};
+void WriteGltfScene(const std::vector<GltfNode>& nodes, const std::filesystem::path& path);
 
 }  // namespace archimedes::datasets

@@ -46,6 +46,7 @@ struct PlanOutcome {
   RemovabilityResult removability;
   planning::SequenceResult sequences;
   Diagnostics diagnostics;
+  std::vector<std::string> load_notes;  // how files of several objects were split into parts
   std::vector<StageTiming> timings;
   std::string parameters_json;
   std::filesystem::path result_path;

@@ -22,6 +22,7 @@ struct LoadRequest {
 struct LoadResult {
   Assembly assembly;  // parts named and posed, declarations resolved; not yet validated
   Diagnostics diagnostics;
+  std::vector<std::string> notes;  // how each file of several objects was split into parts
 };
 
 // Which reader an input goes to; InputError for a missing input or an unsupported format.
