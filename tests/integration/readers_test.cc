@@ -378,6 +378,21 @@ TEST(MultiObject, GltfNodesArePartsWithComposedTransforms) {
             (std::vector<std::string>{"", "", "vacuum", "", "", "vacuum"}));
 }
 
+// Debian's assimp-testmodels (scripts/setup installs it): the two-cylinder engine's 67 mesh
+// nodes are 67 parts, and the run gives a real result (here a proof, with its witnesses).
+TEST(MultiObject, TheTwoCylinderEngineIsSixtySevenParts) {
+  const std::filesystem::path engine =
+      "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+  if (!std::filesystem::exists(engine)) GTEST_SKIP() << engine << " is absent (apt-get install assimp-testmodels)";
+  ScratchDir dir;
+  const testing::CommandResult r = testing::RunCli({"plan", engine.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  parts      67 (110336 triangles)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(": 67 objects, one part each: "), std::string::npos) << r.output;
+  EXPECT_EQ(testing::ReadStrings(dir / "out" / "result.h5", "/parts/name").size(), 67u);
+  EXPECT_NE(r.output.find("sequences  "), std::string::npos) << r.output;
+}
+
 TEST(MeshDirectory, DuplicateStemsAreAnError) {
   ScratchDir dir;
   datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "a.stl",
