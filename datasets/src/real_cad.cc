@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <BRepBuilderAPI_Transform.hxx>
+#include <BRep_Builder.hxx>
+#include <TopoDS_Compound.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
 #include <TDataStd_Name.hxx>
@@ -81,6 +83,14 @@ GeneratedAssembly GenerateConeSleeves(const fs::path& dir) {
           {CylinderMm(0, 0, -1, 5, 47)});
   return WriteStepProduct(dir, "cone_sleeves",
                {{"inner_sleeve", TurnedAboutZ(inner, kSeamTurnDegrees)}, {"outer_sleeve", outer}});
+}
+
+GeneratedAssembly GenerateMultiBodyProduct(const fs::path& dir) {
+  BRep_Builder builder;
+  TopoDS_Compound bars;
+  builder.MakeCompound(bars);
+  for (int k = 0; k < 3; ++k) builder.Add(bars, BoxMm(10 + 30 * k, 10, 10, 30 + 30 * k, 30, 20));
+  return WriteStepProduct(dir, "multi body", {{"base plate", BoxMm(0, 0, 0, 100, 40, 10)}, {"bars", bars}});
 }
 
 GeneratedAssembly GenerateShaftInBore(const fs::path& dir) {

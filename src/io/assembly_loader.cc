@@ -240,6 +240,7 @@ Loaded LoadStepAssembly(const fs::path& input, const std::optional<Declarations>
   StepContent step = ReadStepFile(input, tessellation, diagnostics);
   Loaded loaded;
   loaded.file_unit = step.file_unit;
+  for (const std::string& note : step.notes) loaded.notes.push_back(DisplayPath(input) + ": " + note);
   if (!(top_anf && top_anf->units)) units.name = step.file_unit;
   const double factor = MillimetresToRun(units, DisplayPath(input), "STEP geometry");
   for (std::size_t i = 0; i < step.leaves.size(); ++i) {

@@ -201,11 +201,13 @@ Bounds BoxBounds(const Bnd_Box& box) {
 struct Walker {
   struct Occurrence {
     TDF_Label label;
-    std::string key;  // the label's entry: one prototype per product definition
+    std::string key;  // the label's entry (and solid): one prototype per product definition
     Bounds world;     // the B-rep's box where this occurrence is
+    int solid = -1;   // of a product holding several solids: which (TopExp order), else -1
   };
   std::vector<StepLeaf> leaves;
   std::vector<Occurrence> occurrences;  // one per leaf
+  std::vector<std::string> notes;       // products split into their solids
 
   void Visit(const TDF_Label& label, const TopLoc_Location& location, const std::string& path) {
     if (XCAFDoc_ShapeTool::IsAssembly(label)) {
@@ -231,10 +233,29 @@ struct Walker {
     if (leaf.product.empty()) leaf.product = "part";
     leaf.path = path;
     leaf.pose = ToPose(full.Transformation());
+    // A product of several solids (a multi-body part file) is one part per solid.
+    const std::vector<TopoDS_Shape> solids = Solids(shape);
+    if (solids.size() > 1) {
+      for (std::size_t k = 0; k < solids.size(); ++k) {
+        Bnd_Box box;
+        BRepBndLib::Add(solids[k].Moved(location), box);
+        occurrences.push_back({label, fmt::format("{}#{}", LabelKey(label), k), BoxBounds(box), static_cast<int>(k)});
+        leaves.push_back(leaf);
+        leaves.back().path += fmt::format("#solid{}", k + 1);
+      }
+      notes.push_back(fmt::format("product '{}' holds {} solids: one part each", leaf.product, solids.size()));
+      return;
+    }
     Bnd_Box box;
     BRepBndLib::Add(shape.Located(full), box);
     occurrences.push_back({label, LabelKey(label), BoxBounds(box)});
     leaves.push_back(std::move(leaf));
+  }
+
+  static std::vector<TopoDS_Shape> Solids(const TopoDS_Shape& shape) {
+    std::vector<TopoDS_Shape> solids;
+    for (TopExp_Explorer e(shape, TopAbs_SOLID); e.More(); e.Next()) solids.push_back(e.Current());
+    return solids;
   }
 
   // Each part's deflection: the file's, but never more than `part_relative` of the part's own
@@ -273,6 +294,7 @@ struct Walker {
       if (it == prototypes.end()) {
         TopoDS_Shape shape = XCAFDoc_ShapeTool::GetShape(occurrences[i].label);
         shape.Location(TopLoc_Location());  // mesh in the product's own frame
+        if (occurrences[i].solid >= 0) shape = Solids(shape)[occurrences[i].solid];
         const double used = wanted.at(key);
         BRepMesh_IncrementalMesh mesher(shape, used, Standard_False, angular, Standard_True);
         it = prototypes.emplace(key, Prototype{TessellatedFaces(shape, untessellated_faces), used}).first;
@@ -410,6 +432,7 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
                        untessellated_faces);
     }
     content.leaves = std::move(walker.leaves);
+    content.notes = std::move(walker.notes);
     for (const StepLeaf& leaf : content.leaves) {
       content.deflection_mm = std::max(content.deflection_mm, leaf.deflection_mm);
     }

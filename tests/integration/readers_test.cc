@@ -393,6 +393,25 @@ TEST(MultiObject, TheTwoCylinderEngineIsSixtySevenParts) {
   EXPECT_NE(r.output.find("sequences  "), std::string::npos) << r.output;
 }
 
+// A STEP product whose shape is three solids is three parts, named after the product and
+// numbered, with a note that says so.
+TEST(MultiObject, AStepProductOfThreeSolidsIsThreeParts) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateMultiBodyProduct(dir.path());
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = g.entry;
+  const io::LoadResult loaded = io::LoadAssembly(request, parallel);
+  EXPECT_EQ(Names(loaded.assembly), (std::vector<std::string>{"base plate_01", "bars_02", "bars_03", "bars_04"}));
+  for (int k = 0; k < 3; ++k) {
+    ExpectBounds(loaded.assembly.parts[1 + k].bounds, Vec3(10 + 30 * k, 10, 10), Vec3(30 + 30 * k, 30, 20), 1e-6);
+    EXPECT_EQ(loaded.assembly.parts[1 + k].base_name, "bars");
+  }
+  ASSERT_EQ(loaded.notes.size(), 1u);
+  EXPECT_NE(loaded.notes[0].find("multi body.stp: product 'bars' holds 3 solids: one part each"), std::string::npos)
+      << loaded.notes[0];
+}
+
 TEST(MeshDirectory, DuplicateStemsAreAnError) {
   ScratchDir dir;
   datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "a.stl",

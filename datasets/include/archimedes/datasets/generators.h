@@ -62,6 +62,9 @@ GeneratedAssembly GenerateEnclosureFamily(const std::filesystem::path& dir);
 // +z (the cone's opening side), the outer sleeve the same about -z.
 constexpr double kConeSleeveHalfAngleDegrees = 10.0;
 GeneratedAssembly GenerateConeSleeves(const std::filesystem::path& dir);
+// A plate and a product "bars" whose shape is three separate box solids on it (a multi-body
+// part file): base plate_01 and bars_02, bars_03, bars_04, each bar free upwards.
+GeneratedAssembly GenerateMultiBodyProduct(const std::filesystem::path& dir);
 // shaft_01 (radius 10) through a bore of its radius in block_02: each leaves along +z or -z.
 GeneratedAssembly GenerateShaftInBore(const std::filesystem::path& dir);
 // cap_01, a plate with a spigot (radius 5) in a blind bore of its radius in base_02, sitting

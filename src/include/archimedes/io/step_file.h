@@ -35,6 +35,7 @@ struct StepContent {
   std::vector<StepLeaf> leaves;  // in product-structure order
   std::string file_unit;         // canonical name of the file's length unit ("mm", "inch", ...)
   double deflection_mm = 0.0;    // the largest chordal deflection used (leaves may use less)
+  std::vector<std::string> notes;  // products of several solids, split one part per solid
 };
 
 // Reads every leaf product occurrence. A file OpenCASCADE cannot read, or one with no solids,
