@@ -280,7 +280,9 @@ BatchOutcome RunBatch(const BatchRequest& request) {
       const pid_t child = fork();
       if (child < 0) throw std::runtime_error("fork failed: cannot supervise the batch");
       if (child == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the supervisor
+        // Never outlive the supervisor; SIGTERM, so the worker's handler removes its
+        // temporaries first.
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
         if (getppid() == 1) _exit(4);
         try {
           RunBatchItems(request);

@@ -12,6 +12,7 @@
 #include "archimedes/core/error.h"
 #include "archimedes/core/memory.h"
 #include "archimedes/core/names.h"
+#include "archimedes/outputs/atomic_file.h"
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/pipelines/family.h"
 #include "archimedes/pipelines/plan.h"
@@ -144,6 +145,7 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
 
 int main(int argc, char** argv) {
   archimedes::KeepFreedMemoryForReuse();
+  archimedes::InstallInterruptCleanup();
   CLI::App app{"Archimedes: assembly sequence planning from CAD models."};
   app.require_subcommand(1);
   app.set_version_flag("--version", archimedes::pipelines::ToolVersion());

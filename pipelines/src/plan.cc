@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <thread>
 #include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
@@ -293,10 +295,19 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   clock.Run("write", [&] {
     std::error_code ec;
     EnsureWritableDirectory(request.out_dir);
+    // An earlier run's outputs go first, its result.h5 (the mark of a complete set) before
+    // the rest: a run stopped part-way leaves none of them beside its own.
+    for (const char* earlier : {"result.h5", "plan.txt", "report.html", "inferred.anf", "suggested.anf"}) {
+      std::filesystem::remove(request.out_dir / earlier, ec);
+    }
     outcome.result_path = request.out_dir / "result.h5";
     ResultFileWriter writer(outcome.result_path);
     writer.WriteHeader(ResultHeader{ToolVersion(), outcome.assembly.input,
                                     outcome.assembly.units.name, outcome.parameters_json});
+    // A test aid: hold the write stage open, its temporary in place, to interrupt it there.
+    if (const char* pause = std::getenv("ARCHIMEDES_TEST_PAUSE_IN_WRITE")) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(pause)));
+    }
     writer.WriteParts(outcome.assembly);
     writer.WriteInferredFits(outcome.inferred);
     writer.WriteValidation(outcome.validation, outcome.diagnostics);

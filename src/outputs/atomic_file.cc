@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -11,6 +13,55 @@
 #include "archimedes/core/error.h"
 
 namespace archimedes {
+
+namespace {
+
+// Fixed storage the signal handler can read without allocating: a path per slot, live while
+// its flag is set.
+constexpr int kSlots = 64;
+constexpr std::size_t kPathBytes = 4096;
+char slot_paths[kSlots][kPathBytes];
+std::atomic<bool> slot_live[kSlots];
+std::atomic<bool> slot_taken[kSlots];
+
+extern "C" void RemoveTemporariesAndExit(int signal) {
+  for (int i = 0; i < kSlots; ++i) {
+    if (slot_live[i].load()) unlink(slot_paths[i]);
+  }
+  const char* message = signal == SIGINT ? "archimedes: interrupted (SIGINT); temporary files removed\n"
+                                         : "archimedes: terminated (SIGTERM); temporary files removed\n";
+  [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, message, std::strlen(message));
+  _exit(128 + signal);
+}
+
+}  // namespace
+
+ScopedTemporary::ScopedTemporary(const std::filesystem::path& path) {
+  const std::string text = path.string();
+  if (text.size() >= kPathBytes) return;
+  for (int i = 0; i < kSlots; ++i) {
+    bool expected = false;
+    if (!slot_taken[i].compare_exchange_strong(expected, true)) continue;
+    std::memcpy(slot_paths[i], text.c_str(), text.size() + 1);
+    slot_live[i].store(true);
+    slot_ = i;
+    return;
+  }
+}
+
+ScopedTemporary::~ScopedTemporary() {
+  if (slot_ < 0) return;
+  slot_live[slot_].store(false);
+  slot_taken[slot_].store(false);
+}
+
+void InstallInterruptCleanup() {
+  struct sigaction action {};
+  action.sa_handler = RemoveTemporariesAndExit;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
 
 void EnsureWritableDirectory(const std::filesystem::path& dir) {
   std::error_code ec;
@@ -34,6 +85,7 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& t
   const std::filesystem::path temporary =
       path.parent_path() /
       fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
+  const ScopedTemporary interruptible(temporary);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << text;

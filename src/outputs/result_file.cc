@@ -95,6 +95,7 @@ ResultFileWriter::ResultFileWriter(std::filesystem::path path) : path_(std::move
   H5::Exception::dontPrint();
   temporary_ = path_.parent_path() /
                fmt::format(".{}.{}.tmp", path_.filename().string(), static_cast<long>(getpid()));
+  interruptible_ = std::make_unique<ScopedTemporary>(temporary_);
   try {
     file_ = std::make_unique<File>(File{H5::H5File(temporary_.string(), H5F_ACC_TRUNC)});
   } catch (const H5::Exception& e) {
@@ -500,6 +501,7 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
   H5::Exception::dontPrint();
   const std::filesystem::path temporary =
       path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
+  const ScopedTemporary interruptible(temporary);
   try {
     {
       H5::H5File file(temporary.string(), H5F_ACC_TRUNC);

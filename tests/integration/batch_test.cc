@@ -1,6 +1,7 @@
 // `archimedes batch` as a user runs it: rows for good and bad inputs, a crashing input
 // recorded while the batch goes on, and --resume after the batch is killed.
 #include <gtest/gtest.h>
+#include <csignal>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -172,6 +173,49 @@ TEST(Batch, As1InfersItsThreadsInABatch) {
   for (std::size_t k = 0; k < joints.size(); k += 2) {
     const auto nut = static_cast<std::size_t>(joints[k]), bolt = static_cast<std::size_t>(joints[k + 1]);
     EXPECT_GT(position[nut], position[bolt]) << names[nut] << " before " << names[bolt];
+  }
+}
+
+// SIGTERM or SIGINT while result.h5 is being written (held open by a test aid): exit 143 or
+// 130 with a message, the temporary removed, and of the earlier run in the folder nothing
+// left to mix with this one's.
+TEST(Interruption, TemporariesGoAndTheExitSaysWhich) {
+  ScratchDir dir;
+  const auto g = datasets::GeneratePinsOnPlate(dir / "in", 2);
+  const fs::path out = dir / "out";
+  ASSERT_EQ(RunCli({"plan", g.entry.string(), "--out", out.string()}).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out / "result.h5"));
+  for (const int signal : {SIGTERM, SIGINT}) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      setenv("ARCHIMEDES_TEST_PAUSE_IN_WRITE", "30", 1);
+      const std::string log = (dir / "interrupted.log").string();
+      freopen(log.c_str(), "w", stderr);
+      freopen("/dev/null", "w", stdout);
+      execl(ARCHIMEDES_CLI_PATH, ARCHIMEDES_CLI_PATH, "plan", g.entry.c_str(), "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // Wait for the temporary result file to appear.
+    fs::path temporary;
+    for (int tries = 0; tries < 600 && temporary.empty(); ++tries) {
+      for (const auto& entry : fs::directory_iterator(out)) {
+        if (entry.path().filename().string().starts_with(".result.h5.")) temporary = entry.path();
+      }
+      if (temporary.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ASSERT_FALSE(temporary.empty()) << "the run never reached its write stage";
+    kill(child, signal);
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + signal);
+    EXPECT_NE(testing::ReadFile(dir / "interrupted.log").find(signal == SIGTERM ? "terminated (SIGTERM)" : "interrupted (SIGINT)"),
+              std::string::npos);
+    std::vector<std::string> left;
+    for (const auto& entry : fs::directory_iterator(out)) left.push_back(entry.path().filename().string());
+    EXPECT_TRUE(left.empty()) << left.size() << " files left, the first " << left.front();
   }
 }
 

@@ -10,6 +10,23 @@ namespace archimedes {
 // `path`. Throws std::runtime_error, leaving nothing behind, when the write fails.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
+// While it lives, a temporary output file that an interruption (InstallInterruptCleanup)
+// removes before the process exits.
+class ScopedTemporary {
+ public:
+  explicit ScopedTemporary(const std::filesystem::path& path);
+  ~ScopedTemporary();
+  ScopedTemporary(const ScopedTemporary&) = delete;
+  ScopedTemporary& operator=(const ScopedTemporary&) = delete;
+
+ private:
+  int slot_ = -1;  // -1: too many at once, or the path too long to keep
+};
+
+// SIGINT and SIGTERM remove the live temporaries, say so on stderr and end the process with
+// 130 or 143 (128 + the signal), as a shell reports an interrupted command.
+void InstallInterruptCleanup();
+
 // Creates `dir` if needed and checks that a file can be written in it (before any work is
 // done); otherwise raises InputError naming the directory and why.
 void EnsureWritableDirectory(const std::filesystem::path& dir);

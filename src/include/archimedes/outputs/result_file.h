@@ -9,6 +9,7 @@
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
+#include "archimedes/outputs/atomic_file.h"
 #include "archimedes/core/diagnostics.h"
 #include "archimedes/inference/fit_inference.h"
 #include "archimedes/model/assembly.h"
@@ -74,6 +75,7 @@ class ResultFileWriter {
   struct File;
   std::filesystem::path path_;
   std::filesystem::path temporary_;
+  std::unique_ptr<ScopedTemporary> interruptible_;  // an interruption removes the temporary
   std::unique_ptr<File> file_;
   bool committed_ = false;
 };
