@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -14,8 +15,9 @@ namespace archimedes::kernels {
 EmbreeDevice::EmbreeDevice() {
   device_ = rtcNewDevice("verbose=0");
   if (!device_) {
-    throw std::runtime_error("Embree could not create a device (error " +
-                             std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    const RTCError error = rtcGetDeviceError(nullptr);
+    if (error == RTC_ERROR_OUT_OF_MEMORY) throw std::bad_alloc();  // a memory bound reached
+    throw std::runtime_error("Embree could not create a device (error " + std::to_string(error) + ")");
   }
 }
 

@@ -337,6 +337,8 @@ int main(int argc, char** argv) {
       plan.removability.directions = archimedes::DirectionSpec::Parse(directions);
       if (!cost_file.empty()) plan.sequences.weights = archimedes::planning::CostWeights::Load(cost_file);
       plan.sequences.budget.max_memory_bytes = max_memory_mib << 20;
+      // Loading and the geometry stages are bounded too, not only the counts.
+      plan.memory_bound = archimedes::BoundProcessMemory(4 * plan.sequences.budget.max_memory_bytes);
       std::filesystem::path in(input);
       if (out_dir.empty()) {
         const std::string stem = in.has_stem() ? in.stem().string() : in.filename().string();
@@ -455,6 +457,12 @@ int main(int argc, char** argv) {
     }
   } catch (const archimedes::InputError& e) {
     fmt::print(stderr, "archimedes: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "archimedes: error: {}: out of memory{}\n", input,
+               plan.memory_bound > 0 ? fmt::format(": the process is bounded to {} MiB (4 x --max-memory); raise --max-memory for a model this large",
+                                                   plan.memory_bound >> 20)
+                                     : std::string());
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "archimedes: internal error: {}\n", e.what());

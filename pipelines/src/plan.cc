@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <thread>
 #include <memory>
+#include <new>
 #include <optional>
 #include <nlohmann/json.hpp>
 
@@ -41,7 +42,16 @@ class StageClock {
             name, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
       }
     } record{this, name, start};
-    return fn();
+    try {
+      return fn();
+    } catch (const std::bad_alloc&) {
+      throw InputError(request_.load.input.string(), 0,
+                       request_.memory_bound > 0
+                           ? fmt::format("ran out of memory in the {} stage: the process is bounded to {} "
+                                         "MiB (4 x --max-memory); raise --max-memory for a model this large",
+                                         name, request_.memory_bound >> 20)
+                           : fmt::format("ran out of memory in the {} stage", name));
+    }
   }
 
  private:

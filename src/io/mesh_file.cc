@@ -71,6 +71,36 @@ void ScanForNonFiniteCoordinates(const std::string& name, const std::string& ext
 
 // Assimp 5.2's PLY reader loops without end, corrupts its heap or allocates gigabytes on
 // files it does not expect (found by fuzzing: a garbled end_header, junk after "ply", a list
+// An OFF header's counts against the lines that follow (a vertex or a face a line): a count
+// past the data is an error here, not the gigabytes Assimp reserves for it.
+void CheckOff(const std::string& name, const std::vector<TextLine>& lines) {
+  if (lines.empty()) return;
+  std::size_t first = 0;
+  std::vector<std::string_view> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
+  if (!lines[0].tokens[0].ends_with("OFF")) return;  // Assimp's own error says what it is
+  if (counts.empty()) {
+    if (lines.size() < 2) throw InputError(name, lines[0].number, "the OFF header has no counts line");
+    first = 1;
+    counts.assign(lines[1].tokens.begin(), lines[1].tokens.end());
+  }
+  const int line = lines[first].number;
+  if (counts.size() < 2) throw InputError(name, line, "an OFF counts line holds vertices, faces and edges");
+  unsigned long long declared[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const std::string_view token = counts[k];
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), declared[k]);
+    if (error != std::errc() || end != token.data() + token.size()) {
+      throw InputError(name, line, fmt::format("'{}' is not a count of {}", token, k == 0 ? "vertices" : "faces"));
+    }
+  }
+  const unsigned long long after = lines.size() - first - 1;
+  if (declared[0] > after || declared[1] > after - declared[0]) {
+    throw InputError(name, line,
+                     fmt::format("the header declares {} vertices and {} faces, but only {} lines follow it",
+                                 declared[0], declared[1], after));
+  }
+}
+
 // whose counts run past the data), so a PLY file is checked first against the format: "ply",
 // a format line, comment, obj_info, element and property lines up to end_header, then a body
 // holding exactly what the header declares (numbers in ascii, enough bytes in binary).
@@ -302,6 +332,7 @@ std::vector<MeshObject> ReadMeshObjects(const std::filesystem::path& path, Diagn
     const std::string text = ReadTextFile(path);
     const std::vector<TextLine> lines = SplitLines(text);
     ScanForNonFiniteCoordinates(name, ext, lines);
+    if (ext == ".off") CheckOff(name, lines);
     if (ext == ".obj") {
       if (std::optional<CornerMesh> plain = ReadPlainObj(lines)) {
         kernels::WeldResult welded = kernels::WeldExactVertices(plain->vertices, plain->triangles);

@@ -243,6 +243,24 @@ TEST(CliBadInput, As1WithLinesDeletedIsAnInputErrorNotACrash) {
                  (dir / "as1-damaged.stp").string() + ": the STEP file is damaged or cut short: ");
 }
 
+// A mesh whose header promises more than the file holds is an error at once (Assimp would
+// reserve for 353535235358 vertices: assimp-testmodels' invalid/OutOfMemory.off), and a run
+// past its memory bound (4 x --max-memory, the whole process) is exit 1 with a message.
+TEST(CliBadInput, RunawayMeshesAndTheMemoryBound) {
+  ScratchDir dir;
+  WriteFile(dir / "runaway.off", "OFF\n353535235358 6 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  ExpectBadInput(dir / "runaway.off", dir,
+                 (dir / "runaway.off").string() +
+                     ":2: the header declares 353535235358 vertices and 6 faces, but only 4 lines follow it");
+  const auto g = datasets::GenerateBlockStack(dir / "in", 3);
+  const CommandResult r = RunCli({"plan", g.entry.string(), "--max-memory", "1", "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("archimedes: error: " + g.entry.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("out of memory"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bounded to 4 MiB (4 x --max-memory)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "result.h5"));
+}
+
 TEST(CliBadInput, UsageErrorsExitOne) {
   EXPECT_EQ(RunCli({"plan"}).exit_code, 1);
   EXPECT_EQ(RunCli({"plan", "x.asm", "--no-such-option"}).exit_code, 1);

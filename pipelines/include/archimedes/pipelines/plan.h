@@ -33,6 +33,9 @@ struct PlanRequest {
   // Workcell mode: insert a part only while a grasp of its gripper is free (plan --grasps auto).
   bool check_grasps = false;
   int threads = 0;  // 0: all hardware threads
+  // The process's memory bound (BoundProcessMemory), for the message when a stage reaches it;
+  // 0 when none is set.
+  unsigned long long memory_bound = 0;
   // When set, the run uses this context's threads (a batch shares one pool between its
   // assemblies and their stages) and `threads` is ignored.
   ParallelContext* parallel = nullptr;

@@ -8,4 +8,9 @@ namespace archimedes {
 // faulting it in again. Called once, first thing in main.
 void KeepFreedMemoryForReuse();
 
+// Bounds the process's data (heap and private writable mappings, RLIMIT_DATA) to `bytes`, or
+// leaves a lower limit already set; past it allocations fail (std::bad_alloc) instead of the
+// machine swapping. Returns the bound in force (0: none could be set).
+unsigned long long BoundProcessMemory(unsigned long long bytes);
+
 }  // namespace archimedes
