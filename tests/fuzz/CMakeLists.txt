@@ -1,7 +1,7 @@
 # libFuzzer targets for the text readers (ARCHIMEDES_FUZZ=ON, clang). Every Archimedes target
 # of such a build is instrumented (archimedes_target_defaults); these link libFuzzer's main.
 set(ARCHIMEDES_FUZZ_READERS anf workcell plan_text costs_json costs_toml asm locations grasps manifest
-                             mesh_obj mesh_stl mesh_ply)
+                             mesh_obj mesh_stl mesh_ply mesh_gltf mesh_off)
 set(reader_number 1)
 foreach(reader IN LISTS ARCHIMEDES_FUZZ_READERS)
   add_executable(fuzz_${reader} parsers_fuzz.cc)

@@ -61,13 +61,19 @@ void Read(std::string_view text) {
   pipelines::ReadManifest(WriteInput(text, ".txt"));
 #elif ARCHIMEDES_FUZZ_READER == 10
   Diagnostics diagnostics;
-  io::ReadMeshFile(WriteInput(text, ".obj"), diagnostics);
+  io::ReadMeshObjects(WriteInput(text, ".obj"), diagnostics);  // o/g objects: parts
 #elif ARCHIMEDES_FUZZ_READER == 11
   Diagnostics diagnostics;
-  io::ReadMeshFile(WriteInput(text, ".stl"), diagnostics);
+  io::ReadMeshObjects(WriteInput(text, ".stl"), diagnostics);  // solid blocks: parts
 #elif ARCHIMEDES_FUZZ_READER == 12
   Diagnostics diagnostics;
   io::ReadMeshFile(WriteInput(text, ".ply"), diagnostics);
+#elif ARCHIMEDES_FUZZ_READER == 13
+  Diagnostics diagnostics;
+  io::ReadMeshObjects(WriteInput(text, ".gltf"), diagnostics);  // a scene's mesh nodes: parts
+#elif ARCHIMEDES_FUZZ_READER == 14
+  Diagnostics diagnostics;
+  io::ReadMeshObjects(WriteInput(text, ".off"), diagnostics);  // its header's counts
 #else
 #error "ARCHIMEDES_FUZZ_READER must name a reader"
 #endif
