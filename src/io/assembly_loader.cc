@@ -37,6 +37,13 @@ struct SourceGeometry {
 double MillimetresToRun(const Units& units, const std::string& file, const char* what) {
   const auto mm = MillimetresPerUnit(units.name);
   if (!mm) {
+    // The line that named the unit is what to change, when there is one.
+    if (!units.where.file.empty()) {
+      throw InputError(units.where,
+                       fmt::format("'{}' is not a length unit Archimedes knows (mm, cm, m, inch, ft, "
+                                   "um, ...), and the {} of {} is in millimetres",
+                                   units.name, what, file));
+    }
     throw InputError(file, 0, fmt::format("{} is in millimetres but the run's unit '{}' is not "
                                           "a length unit Archimedes knows (mm, cm, m, inch, ft, "
                                           "um, ...)",
@@ -99,6 +106,7 @@ Units RunUnits(const std::optional<Declarations>& top, const std::string& fallba
   if (top && top->units) {
     units.name = CanonicalUnitName(top->units->name);
     units.unitless_scale = top->units->scale;
+    units.where = top->units->where;
   }
   return units;
 }

@@ -261,6 +261,20 @@ TEST(CliBadInput, RunawayMeshesAndTheMemoryBound) {
   EXPECT_FALSE(fs::exists(dir / "out" / "result.h5"));
 }
 
+// A run unit that cannot take STEP's millimetres is an error at the .anf line that named it.
+TEST(CliBadInput, UnknownUnitIsReportedAtItsAnfLine) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateShaftInBore(dir / "in");
+  WriteFile(dir / "units.anf", "# the unit\nunits furlong 1.0\n");
+  const CommandResult r = RunCli({"plan", g.entry.string(), "--anf", (dir / "units.anf").string(), "--out",
+                                  (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("archimedes: error: " + (dir / "units.anf").string() +
+                          ":2: 'furlong' is not a length unit Archimedes knows"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CliBadInput, UsageErrorsExitOne) {
   EXPECT_EQ(RunCli({"plan"}).exit_code, 1);
   EXPECT_EQ(RunCli({"plan", "x.asm", "--no-such-option"}).exit_code, 1);

@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "archimedes/core/error.h"
+
 namespace archimedes {
 
 // Millimetres per unit for the names we know (mm, cm, m, um, inch/in, ft/foot, ...),
@@ -18,6 +20,8 @@ struct Units {
   // Lengths in geometry files that carry no unit of their own (STL, OBJ, ...) are multiplied by
   // this to give lengths in `name` (the SCALE of the .anf `units NAME SCALE` line).
   double unitless_scale = 1.0;
+  // The .anf `units` line that set them (file empty: the default or the STEP file's own).
+  SourceLocation where;
 };
 
 }  // namespace archimedes
