@@ -2,6 +2,7 @@
 set(ARCHIMEDES_PUBLIC_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 add_library(archimedes_model STATIC
+  core/base64.cc
   core/diagnostics.cc
   core/error.cc
   core/memory.cc

@@ -161,11 +161,7 @@ SurfaceKind Classify(const std::vector<Vec3>& normals, const std::vector<double>
   double off_axis = 0;
   for (const Vec3& n : normals) off_axis = std::max(off_axis, std::abs(n.dot(eig.eigenvectors().col(0))));
   if (off_axis <= std::sin(kFlat)) {
-    axis = eig.eigenvectors().col(0).normalized();
-    // Deterministic sign: largest component positive.
-    int k = 0;
-    axis.cwiseAbs().maxCoeff(&k);
-    if (axis[k] < 0) axis = -axis;
+    axis = CanonicalAxis(eig.eigenvectors().col(0).normalized());
     return SurfaceKind::kCylinder;
   }
   // Normal lines through a common centre: a sphere. Least-squares point nearest every line.
@@ -279,10 +275,7 @@ void TakeSurface(const std::vector<Sample>& samples, const std::vector<int>& ind
     case AnalyticSurface::Kind::kPlane: break;
     case AnalyticSurface::Kind::kCylinder:
     case AnalyticSurface::Kind::kTorus: {
-      patch.axis = surface.axis;
-      int k = 0;  // deterministic sign, as for a fitted axis: largest component positive
-      patch.axis.cwiseAbs().maxCoeff(&k);
-      if (patch.axis[k] < 0) patch.axis = -patch.axis;
+      patch.axis = CanonicalAxis(surface.axis);  // as for a fitted axis
       break;
     }
     case AnalyticSurface::Kind::kCone: patch.axis = surface.axis; break;  // the opening side

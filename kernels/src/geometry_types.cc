@@ -4,6 +4,12 @@
 
 namespace archimedes {
 
+Vec3 CanonicalAxis(const Vec3& axis) {
+  int k = 0;
+  axis.cwiseAbs().maxCoeff(&k);
+  return axis[k] < 0 ? Vec3(-axis) : axis;
+}
+
 Bounds Bounds::Of(std::span<const Vec3> points) {
   Bounds b;
   for (const Vec3& p : points) b.Extend(p);

@@ -45,13 +45,6 @@ std::optional<Vec3> NearestToNormalLines(const Samples& s, const Vec3& axis) {
   return Vec3((a + along).ldlt().solve(rhs));
 }
 
-// Largest component positive: a deterministic sign for an axis with no preferred side.
-Vec3 Canonical(Vec3 axis) {
-  int k = 0;
-  axis.cwiseAbs().maxCoeff(&k);
-  return axis[k] < 0 ? Vec3(-axis) : axis;
-}
-
 std::optional<AnalyticSurface> FitPlane(const Samples& s, double angle) {
   Vec3 mean = Vec3::Zero(), centroid = Vec3::Zero();
   for (std::size_t i = 0; i < s.points.size(); ++i) {
@@ -120,7 +113,7 @@ std::optional<AnalyticSurface> FitCylinder(const Samples& s, double angle) {
     scatter += s.weights[i] * s.normals[i] * s.normals[i].transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter / s.total);
-  const Vec3 axis = Canonical(eig.eigenvectors().col(0).normalized());
+  const Vec3 axis = CanonicalAxis(eig.eigenvectors().col(0).normalized());
   for (const Vec3& n : s.normals) {
     if (std::abs(n.dot(axis)) > std::sin(angle)) return std::nullopt;
   }

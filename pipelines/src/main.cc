@@ -459,10 +459,8 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "archimedes: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "archimedes: error: {}: out of memory{}\n", input,
-               plan.memory_bound > 0 ? fmt::format(": the process is bounded to {} MiB (4 x --max-memory); raise --max-memory for a model this large",
-                                                   plan.memory_bound >> 20)
-                                     : std::string());
+    // plan's stages name their input and stage; this is what is left (batch, family, program).
+    fmt::print(stderr, "archimedes: error: out of memory\n");
     return kExitBadInput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "archimedes: internal error: {}\n", e.what());

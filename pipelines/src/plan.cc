@@ -159,17 +159,13 @@ void InferredFitsBecomeDeclarations(PlanOutcome& outcome, RemovabilityOptions& o
     added.push_back(ToResolvedFit(outcome.inferred[k], "inferred.anf", static_cast<int>(k) + 3));
   }
   ApplyAddedFits(added, options, result);
-  auto& fits = outcome.assembly.declarations.fits;
-  fits.insert(fits.end(), added.begin(), added.end());
-  const auto fitted = [&](int a, int b) {
-    return std::any_of(added.begin(), added.end(), [&](const ResolvedFit& f) {
-      return (f.part_a == a && f.part_b == b) || (f.part_a == b && f.part_b == a);
-    });
-  };
+  ResolvedDeclarations& declarations = outcome.assembly.declarations;
+  declarations.fits.insert(declarations.fits.end(), added.begin(), added.end());
+  // Declared pairs were never listed: only the inferred ones leave.
   std::erase_if(outcome.validation.interpenetrations,
-                [&](const Interpenetration& i) { return fitted(i.part_a, i.part_b); });
+                [&](const Interpenetration& i) { return declarations.HasFit(i.part_a, i.part_b); });
   std::erase_if(options.interpenetrating, [&](const RemovabilityOptions::Interpenetrating& i) {
-    return fitted(i.part_a, i.part_b);
+    return declarations.HasFit(i.part_a, i.part_b);
   });
 }
 
@@ -243,12 +239,13 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   outcome.diagnostics = std::move(loaded.diagnostics);
   outcome.load_notes = std::move(loaded.notes);
 
-  kernels::EmbreeDevice device;
+  std::optional<kernels::EmbreeDevice> device;  // made in a stage: it can meet the memory bound
   PartScenes scenes;  // built once for validation, reused by removability
   ValidationOptions validation = request.validation;
   if (request.infer) validation.inferred_depth_fraction = request.inference.max_depth_fraction;
   outcome.validation = clock.Run("validate", [&] {
-    return ValidateAssembly(outcome.assembly, validation, device, parallel, outcome.diagnostics,
+    device.emplace();
+    return ValidateAssembly(outcome.assembly, validation, *device, parallel, outcome.diagnostics,
                             &scenes);
   });
   RemovabilityOptions removability = request.removability;
@@ -282,7 +279,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
       problem.grasps.candidates.resize(problem.orientations);
       problem.grasps.labels.resize(problem.orientations);
       for (int o = 0; o < problem.orientations; ++o) {
-        for (const auto& candidates : robot::ComputeGraspCandidates(grasp_input, device, o)) {
+        for (const auto& candidates : robot::ComputeGraspCandidates(grasp_input, *device, o)) {
           std::vector<planning::PartSet> sets;
           std::vector<std::string> labels;
           for (const robot::GraspCandidate& c : candidates) {
@@ -304,7 +301,6 @@ PlanOutcome RunPlan(const PlanRequest& request) {
 
   clock.Run("write", [&] {
     std::error_code ec;
-    EnsureWritableDirectory(request.out_dir);
     // An earlier run's outputs go first, its result.h5 (the mark of a complete set) before
     // the rest: a run stopped part-way leaves none of them beside its own.
     for (const char* earlier : {"result.h5", "plan.txt", "report.html", "inferred.anf", "suggested.anf"}) {
@@ -329,20 +325,16 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     // there.
     outcome.plan_path = request.out_dir / "plan.txt";
     WriteFileAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
-    const std::filesystem::path inferred_path = request.out_dir / "inferred.anf";
-    if (outcome.inferred.empty()) {
-      std::filesystem::remove(inferred_path, ec);  // an earlier run's
-    } else {
-      WriteFileAtomically(inferred_path, InferredAnfText(outcome.assembly, outcome.inferred));
-      outcome.inferred_path = inferred_path;
+    // inferred.anf and suggested.anf only when there is something to say (an earlier run's
+    // went above).
+    if (!outcome.inferred.empty()) {
+      outcome.inferred_path = request.out_dir / "inferred.anf";
+      WriteFileAtomically(outcome.inferred_path, InferredAnfText(outcome.assembly, outcome.inferred));
     }
     const Suggestions suggested = SuggestedAnf(outcome);
-    const std::filesystem::path suggested_path = request.out_dir / "suggested.anf";
-    if (suggested.count == 0) {
-      std::filesystem::remove(suggested_path, ec);  // an earlier run's, no longer true
-    } else {
-      WriteFileAtomically(suggested_path, suggested.text);
-      outcome.suggested_path = suggested_path;
+    if (suggested.count > 0) {
+      outcome.suggested_path = request.out_dir / "suggested.anf";
+      WriteFileAtomically(outcome.suggested_path, suggested.text);
       outcome.suggestions = suggested.count;
     }
     if (request.write_report) {

@@ -149,11 +149,12 @@ namespace {
 
 // The same triangles on the same vertices, each within `tolerance` (a part listed twice).
 bool Coincident(const TriangleMesh& a, const TriangleMesh& b, double tolerance) {
-  if (a.vertices.size() != b.vertices.size() || a.triangles != b.triangles) return false;
+  // Vertices first: copies of one mesh placed apart differ at the first of them.
+  if (a.vertices.size() != b.vertices.size() || a.triangles.size() != b.triangles.size()) return false;
   for (std::size_t i = 0; i < a.vertices.size(); ++i) {
     if ((a.vertices[i] - b.vertices[i]).norm() > tolerance) return false;
   }
-  return true;
+  return a.triangles == b.triangles;
 }
 
 }  // namespace
@@ -264,9 +265,7 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
       const bool a_smaller = a.bounds.diagonal() <= b.bounds.diagonal();
       found.fit_part = a_smaller ? pairs[i].a : pairs[i].b;
       found.fit_onto = a_smaller ? pairs[i].b : pairs[i].a;
-      int k = 0;
-      r.overlap_axis.cwiseAbs().maxCoeff(&k);
-      found.fit_direction = approach(found.fit_part, r.overlap_axis[k] < 0 ? Vec3(-r.overlap_axis) : r.overlap_axis);
+      found.fit_direction = approach(found.fit_part, CanonicalAxis(r.overlap_axis));
     }
     report.interpenetrations.push_back(found);
     const Vec3& p = results[i].deepest_point;

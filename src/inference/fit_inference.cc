@@ -19,6 +19,7 @@ struct Candidate {
   Vec3 origin = Vec3::Zero(), axis = Vec3::UnitZ();
   double radius = 0.0, interference = 0.0, tolerance = 0.0;
   Vec3 stands_out_direction = Vec3::Zero();  // an interference's: the side the shaft stands out of
+  kernels::CoaxialProfile shaft_profile, hole_profile;  // each part about the shared axis
 };
 
 kernels::CoaxialProfile Profile(const Part& part, const Candidate& c) {
@@ -30,11 +31,9 @@ kernels::CoaxialProfile Profile(const Part& part, const Candidate& c) {
   return kernels::ProfileAboutAxis(part.mesh.vertices, part.mesh.triangles, request);
 }
 
-// Largest component positive: a deterministic sign for an axis with no preferred side.
-Vec3 Canonical(const Vec3& axis) {
-  int k = 0;
-  axis.cwiseAbs().maxCoeff(&k);
-  return axis[k] < 0 ? Vec3(-axis) : axis;
+void ProfileBoth(const Assembly& assembly, Candidate& c) {
+  c.shaft_profile = Profile(assembly.parts[c.shaft], c);
+  c.hole_profile = Profile(assembly.parts[c.hole], c);
 }
 
 std::string Length(double value, const Assembly& assembly) {
@@ -52,7 +51,7 @@ class Inference {
   std::optional<InferredFit> Infer(const Candidate& c) const {
     const Part& shaft = assembly_.parts[c.shaft];
     const Part& hole = assembly_.parts[c.hole];
-    const kernels::CoaxialProfile s = Profile(shaft, c), h = Profile(hole, c);
+    const kernels::CoaxialProfile &s = c.shaft_profile, &h = c.hole_profile;
     const double tol = c.tolerance + c.interference;
     // Where the shank is in the bore.
     double low = std::max(s.cylinder_min, h.cylinder_min), high = std::min(s.cylinder_max, h.cylinder_max);
@@ -86,7 +85,7 @@ class Inference {
           leave = rest_above < rest_below ? c.axis : Vec3(-c.axis);
           side = "the shank's nearer end";
         } else {
-          leave = Canonical(c.axis);
+          leave = CanonicalAxis(c.axis);
           side = "either end (the same length of shank stands out of each)";
         }
       }
@@ -200,7 +199,8 @@ std::vector<InferredFit> InferFits(const InferenceInput& input, const InferenceO
     c.interference = i.max_depth;
     c.tolerance = removal.PairTolerance(i.part_a, i.part_b);
     c.stands_out_direction = i.fit_direction;
-    candidates.emplace(Key(i.part_a, i.part_b), c);
+    ProfileBoth(assembly, c);
+    candidates.emplace(Key(i.part_a, i.part_b), std::move(c));
   }
   for (const Contact& contact : input.removability->contacts) {
     const kernels::ContactPatch& patch = contact.patch;
@@ -217,11 +217,14 @@ std::vector<InferredFit> InferFits(const InferenceInput& input, const InferenceO
     c.tolerance = removal.PairTolerance(key.first, key.second);
     c.shaft = contact.part_a;
     c.hole = contact.part_b;
-    const kernels::CoaxialProfile pa = Profile(assembly.parts[c.shaft], c);
-    const kernels::CoaxialProfile pb = Profile(assembly.parts[c.hole], c);
-    if (pb.Shank() && pa.Bore()) std::swap(c.shaft, c.hole);
-    else if (!(pa.Shank() && pb.Bore())) continue;  // not a shank in a bore
-    candidates.emplace(key, c);
+    ProfileBoth(assembly, c);
+    if (c.hole_profile.Shank() && c.shaft_profile.Bore()) {
+      std::swap(c.shaft, c.hole);
+      std::swap(c.shaft_profile, c.hole_profile);
+    } else if (!(c.shaft_profile.Shank() && c.hole_profile.Bore())) {
+      continue;  // not a shank in a bore
+    }
+    candidates.emplace(key, std::move(c));
   }
   std::vector<InferredFit> out;
   const Inference inference(input, options);

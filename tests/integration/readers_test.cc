@@ -390,7 +390,10 @@ TEST(MultiObject, TheTwoCylinderEngineIsSixtySevenParts) {
   EXPECT_NE(r.output.find("  parts      67 (110336 triangles)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(": 67 objects, one part each: "), std::string::npos) << r.output;
   EXPECT_EQ(testing::ReadStrings(dir / "out" / "result.h5", "/parts/name").size(), 67u);
-  EXPECT_NE(r.output.find("sequences  "), std::string::npos) << r.output;
+  // A plan, or the proof that none exists: never an error.
+  EXPECT_TRUE(r.output.find("  best plan  ") != std::string::npos ||
+              r.output.find("  proof      no assembly plan exists") != std::string::npos)
+      << r.output;
 }
 
 // A STEP product whose shape is three solids is three parts, named after the product and

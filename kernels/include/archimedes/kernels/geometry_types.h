@@ -30,6 +30,10 @@ struct Bounds {
   bool Contains(const Vec3& p, double margin = 0.0) const;
 };
 
+// The axis with its largest component positive: a deterministic sign for an axis (a
+// cylinder's, a fitted one) that has no preferred side.
+Vec3 CanonicalAxis(const Vec3& axis);
+
 // The exact surface a CAD face lies on (BRepAdaptor_Surface's analytic types), in the same
 // frame and units as the mesh tessellating it.
 struct AnalyticSurface {
