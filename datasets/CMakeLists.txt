@@ -7,6 +7,7 @@ add_library(archimedes_datasets STATIC
   src/primitives.cc
   src/real_cad.cc
   src/step_assembly.cc
+  src/tessellated_step.cc
 )
 add_library(archimedes::datasets ALIAS archimedes_datasets)
 target_include_directories(archimedes_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -14,7 +15,7 @@ target_include_directories(archimedes_datasets PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_include_directories(archimedes_datasets SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(archimedes_datasets
   PUBLIC archimedes::model
-  PRIVATE fmt::fmt TKXDESTEP TKXCAF TKLCAF TKCAF TKSTEP TKXSBase TKBO TKPrim TKTopAlgo TKBRep TKG3d TKMath TKernel)
+  PRIVATE fmt::fmt TKXDESTEP TKXCAF TKLCAF TKCAF TKSTEP TKXSBase TKMesh TKBO TKPrim TKTopAlgo TKBRep TKG3d TKMath TKernel)
 archimedes_target_defaults(archimedes_datasets)
 
 add_executable(archimedes-datasets src/main.cc)

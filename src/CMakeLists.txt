@@ -29,6 +29,8 @@ add_library(archimedes_io STATIC
   io/mesh_file.cc
   io/obj_file.cc
   io/step_file.cc
+  io/step_part21.cc
+  io/step_tessellated.cc
   io/text_lines.cc
 )
 add_library(archimedes::io ALIAS archimedes_io)

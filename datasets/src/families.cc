@@ -144,6 +144,7 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"tiny-pair-on-huge", "a 3 mm nut and a 2 mm cap above it on a 200 m plate (STEP, mm)"},
           {"bolted-plates", "plates held by a hex bolt and nut (with a washer), a threaded rod with two nuts, a screw in a tapped hole (STEP, mm, no .anf)"},
           {"pins-in-hubs", "a pin pressed 0.1 mm into a hub, another sliding in one with 0.2 mm clearance (STEP, mm)"},
+          {"tessellated-step", "a block, two pegs in pockets and a bar, as AP242 tessellated geometry only (inches, nested placements); brep/ holds the same as B-rep"},
           {"bearing-pump", "a rotor shaft pressed into a flange, on a ball bearing (18 balls, 0.1 mm clearance), a gland pressed into a cover (STEP, mm)"}};
 }
 
@@ -165,6 +166,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "tiny-pair-on-huge") return GenerateTinyPairOnHuge(dir);
   if (name == "bolted-plates") return GenerateBoltedPlates(dir);
   if (name == "pins-in-hubs") return GeneratePinsInHubs(dir);
+  if (name == "tessellated-step") return GenerateTessellatedStep(dir);
   if (name == "bearing-pump") return GenerateBearingPump(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));

@@ -1,5 +1,7 @@
 #include "archimedes/io/step_file.h"
 
+#include <fmt/format.h>
+
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
@@ -8,7 +10,6 @@
 #include <IFSelect_ReturnStatus.hxx>
 #include <Interface_Check.hxx>
 #include <Interface_CheckIterator.hxx>
-#include <XSControl_WorkSession.hxx>
 #include <Interface_Static.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
@@ -33,18 +34,19 @@
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <fmt/format.h>
-
+#include <XSControl_WorkSession.hxx>
 #include <algorithm>
 #include <array>
 #include <cctype>
 #include <csignal>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "archimedes/core/error.h"
 #include "archimedes/kernels/mesh_topology.h"
 #include "archimedes/model/units.h"
+#include "io/step_tessellated.h"
 #include "io/text_lines.h"
 
 namespace archimedes::io {
@@ -141,7 +143,8 @@ AnalyticSurface SurfaceOf(const TopoDS_Face& face) {
       s.minor_radius = torus.MinorRadius();
       break;
     }
-    default: break;
+    default:
+      break;
   }
   return s;
 }
@@ -219,8 +222,7 @@ struct Walker {
         if (!XCAFDoc_ShapeTool::GetReferredShape(component, referred)) continue;
         std::string name = LabelName(component);
         if (name.empty()) name = LabelName(referred);
-        Visit(referred, location * XCAFDoc_ShapeTool::GetLocation(component),
-              path + "/" + name);
+        Visit(referred, location * XCAFDoc_ShapeTool::GetLocation(component), path + "/" + name);
       }
       return;
     }
@@ -239,11 +241,13 @@ struct Walker {
       for (std::size_t k = 0; k < solids.size(); ++k) {
         Bnd_Box box;
         BRepBndLib::Add(solids[k].Moved(location), box);
-        occurrences.push_back({label, fmt::format("{}#{}", LabelKey(label), k), BoxBounds(box), static_cast<int>(k)});
+        occurrences.push_back(
+            {label, fmt::format("{}#{}", LabelKey(label), k), BoxBounds(box), static_cast<int>(k)});
         leaves.push_back(leaf);
         leaves.back().path += fmt::format("#solid{}", k + 1);
       }
-      notes.push_back(fmt::format("product '{}' holds {} solids: one part each", leaf.product, solids.size()));
+      notes.push_back(
+          fmt::format("product '{}' holds {} solids: one part each", leaf.product, solids.size()));
       return;
     }
     Bnd_Box box;
@@ -283,7 +287,8 @@ struct Walker {
     }
     std::map<std::string, double> wanted;  // by prototype
     for (std::size_t i = 0; i < n; ++i) {
-      const double own = smallest[i] > 0 ? std::min(deflection, part_relative * smallest[i]) : deflection;
+      const double own =
+          smallest[i] > 0 ? std::min(deflection, part_relative * smallest[i]) : deflection;
       auto [it, inserted] = wanted.try_emplace(occurrences[i].key, own);
       if (!inserted) it->second = std::min(it->second, own);
     }
@@ -297,7 +302,8 @@ struct Walker {
         if (occurrences[i].solid >= 0) shape = Solids(shape)[occurrences[i].solid];
         const double used = wanted.at(key);
         BRepMesh_IncrementalMesh mesher(shape, used, Standard_False, angular, Standard_True);
-        it = prototypes.emplace(key, Prototype{TessellatedFaces(shape, untessellated_faces), used}).first;
+        it = prototypes.emplace(key, Prototype{TessellatedFaces(shape, untessellated_faces), used})
+                 .first;
       }
       leaves[i].mesh = it->second.mesh;
       leaves[i].deflection_mm = it->second.deflection;
@@ -350,18 +356,92 @@ void RequireIntactModel(STEPCAFControl_Reader& reader, const std::string& name) 
     const Handle(Interface_Check)& check = checks.Value();
     for (int i = 1; i <= check->NbFails(); ++i) {
       const std::string message = check->CFail(i);
-      if (!message.starts_with("Unresolved Reference") && !message.starts_with("Undefined Parsing")) continue;
+      if (!message.starts_with("Unresolved Reference") && !message.starts_with("Undefined Parsing"))
+        continue;
       if (first.empty()) first = message;
       ++damaged;
     }
   }
   if (damaged > 0) {
-    throw InputError(name, 0,
-                     fmt::format("the STEP file is damaged or cut short: {} {} to entities it does not "
-                                 "define or {} not parse (the first: '{}'); its parts would be lost",
-                                 damaged, damaged == 1 ? "entity refers" : "entities refer",
-                                 damaged == 1 ? "does" : "do", first));
+    throw InputError(
+        name, 0,
+        fmt::format("the STEP file is damaged or cut short: {} {} to entities it does not "
+                    "define or {} not parse (the first: '{}'); its parts would be lost",
+                    damaged, damaged == 1 ? "entity refers" : "entities refer",
+                    damaged == 1 ? "does" : "do", first));
   }
+}
+
+StepContent ReadBrepLeaves(const TDF_LabelSequence& roots, const Bnd_Box& box,
+                           const TessellationOptions& options, Diagnostics& diagnostics,
+                           const std::string& name) {
+  StepContent content;
+  double xmin, ymin, zmin, xmax, ymax, zmax;
+  box.Get(xmin, ymin, zmin, xmax, ymax, zmax);
+  const double diagonal = Vec3(xmax - xmin, ymax - ymin, zmax - zmin).norm();
+  const double deflection = options.linear_deflection_mm > 0
+                                ? options.linear_deflection_mm
+                                : options.relative_deflection * diagonal;
+  Walker walker;
+  for (int i = 1; i <= roots.Length(); ++i) {
+    const TDF_Label& root = roots.Value(i);
+    walker.Visit(root, TopLoc_Location(), LabelName(root));
+  }
+  // Parts this close may touch: about the contact tolerance the run will use.
+  const double reach = 2 * deflection + 1e-4 * diagonal;
+  long long untessellated_faces = 0;
+  walker.Tessellate(deflection, options.part_relative_deflection, options.angular_deflection, reach,
+                    untessellated_faces);
+  if (untessellated_faces > 0) {
+    diagnostics.Warn("untessellated-faces",
+                     fmt::format("{}: {} faces could not be tessellated and are missing from "
+                                 "the meshes",
+                                 name, untessellated_faces),
+                     untessellated_faces);
+  }
+  content.leaves = std::move(walker.leaves);
+  content.notes = std::move(walker.notes);
+  for (const StepLeaf& leaf : content.leaves) {
+    content.deflection_mm = std::max(content.deflection_mm, leaf.deflection_mm);
+  }
+  return content;
+}
+
+// AP242 tessellated bodies (OpenCASCADE 7.6 does not translate them) of the products that have
+// no B-rep; a product with both keeps its exact B-rep.
+void AddTessellatedBodies(const std::filesystem::path& path, const std::string& name,
+                          StepContent& content) {
+  std::string text = ReadTextFile(path);
+  if (!HasTessellatedGeometry(text)) return;
+  const double mm_per_unit = MillimetresPerUnit(content.file_unit).value_or(1.0);
+  TessellatedContent tessellated = ReadTessellatedBodies(std::move(text), name, mm_per_unit);
+  std::set<std::string> with_brep;
+  for (const StepLeaf& leaf : content.leaves) with_brep.insert(leaf.product);
+  int added = 0, left = 0;
+  for (TessellatedBody& body : tessellated.bodies) {
+    if (with_brep.contains(body.product)) {
+      ++left;
+      continue;
+    }
+    StepLeaf leaf;
+    leaf.product = std::move(body.product);
+    leaf.path = std::move(body.path);
+    leaf.pose = body.pose;
+    leaf.mesh = std::move(body.mesh);
+    content.leaves.push_back(std::move(leaf));
+    ++added;
+  }
+  if (added > 0) {
+    content.notes.push_back(
+        fmt::format("{} {} from AP242 tessellated geometry (as the file's triangles)", added,
+                    added == 1 ? "part" : "parts"));
+  }
+  if (left > 0) {
+    content.notes.push_back(
+        fmt::format("{} tessellated {} of products that also have a B-rep: the B-rep is used", left,
+                    left == 1 ? "body" : "bodies"));
+  }
+  content.notes.insert(content.notes.end(), tessellated.notes.begin(), tessellated.notes.end());
 }
 
 }  // namespace
@@ -392,59 +472,32 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
       throw InputError(name, 0, "not a readable STEP file (OpenCASCADE could not parse it)");
     }
     RequireIntactModel(reader, name);
-    content.file_unit = FileLengthUnit(reader);
     Handle(TDocStd_Document) doc;
     XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
     XCAFDoc_DocumentTool::SetLengthUnit(doc, 1.0, UnitsMethods_LengthUnit_Millimeter);
-    if (!reader.Transfer(doc)) {
-      throw InputError(name, 0, "the STEP file has no transferable product (no shapes)");
-    }
+    // Tessellated products are not OpenCASCADE 7.6's to transfer: the file may have no others.
+    const bool transferred = reader.Transfer(doc);
     const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
     TDF_LabelSequence roots;
-    shapes->GetFreeShapes(roots);
+    if (transferred) shapes->GetFreeShapes(roots);
     Bnd_Box box;
     for (int i = 1; i <= roots.Length(); ++i) {
       BRepBndLib::Add(XCAFDoc_ShapeTool::GetShape(roots.Value(i)), box);
     }
-    if (box.IsVoid()) throw InputError(name, 0, "the STEP file contains no geometry");
-    double xmin, ymin, zmin, xmax, ymax, zmax;
-    box.Get(xmin, ymin, zmin, xmax, ymax, zmax);
-    const double diagonal = Vec3(xmax - xmin, ymax - ymin, zmax - zmin).norm();
-    const double deflection = options.linear_deflection_mm > 0
-                                  ? options.linear_deflection_mm
-                                  : options.relative_deflection * diagonal;
-    Walker walker;
-    for (int i = 1; i <= roots.Length(); ++i) {
-      const TDF_Label& root = roots.Value(i);
-      walker.Visit(root, TopLoc_Location(), LabelName(root));
-    }
-    // Parts this close may touch: about the contact tolerance the run will use.
-    const double reach = 2 * deflection + 1e-4 * diagonal;
-    long long untessellated_faces = 0;
-    walker.Tessellate(deflection, options.part_relative_deflection, options.angular_deflection,
-                      reach, untessellated_faces);
+    // A file of tessellated geometry only has no B-rep for OpenCASCADE 7.6 to bound.
+    if (!box.IsVoid()) content = ReadBrepLeaves(roots, box, options, diagnostics, name);
+    content.file_unit = FileLengthUnit(reader);
     XCAFApp_Application::GetApplication()->Close(doc);
-    if (untessellated_faces > 0) {
-      diagnostics.Warn("untessellated-faces",
-                       fmt::format("{}: {} faces could not be tessellated and are missing from "
-                                   "the meshes",
-                                   name, untessellated_faces),
-                       untessellated_faces);
-    }
-    content.leaves = std::move(walker.leaves);
-    content.notes = std::move(walker.notes);
-    for (const StepLeaf& leaf : content.leaves) {
-      content.deflection_mm = std::max(content.deflection_mm, leaf.deflection_mm);
-    }
   } catch (const Standard_Failure& failure) {
     throw InputError(name, 0,
                      fmt::format("OpenCASCADE failed reading the STEP file ({}: {}): the file is "
                                  "damaged or cut short",
                                  failure.DynamicType()->Name(), failure.GetMessageString()));
   }
+  AddTessellatedBodies(path, name, content);
   if (std::all_of(content.leaves.begin(), content.leaves.end(),
                   [](const StepLeaf& l) { return l.mesh.empty(); })) {
-    throw InputError(name, 0, "the STEP file contains no solids");
+    throw InputError(name, 0, "the STEP file contains no solids (neither B-rep nor tessellated)");
   }
   return content;
 }

@@ -415,6 +415,82 @@ TEST(MultiObject, AStepProductOfThreeSolidsIsThreeParts) {
       << loaded.notes[0];
 }
 
+// AP242 tessellated geometry only (OpenCASCADE 7.6 reads none of it): the product structure's
+// nested placements (one turned), the file's inches, faces with and without point index lists and
+// of strips and fans, all closed and consistently oriented outwards.
+TEST(TessellatedStep, ProductStructurePlacementsAndInches) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateTessellatedStep(dir.path());
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = g.entry;
+  io::LoadResult loaded = io::LoadAssembly(request, parallel);
+  EXPECT_EQ(Names(loaded.assembly), g.part_names);
+  EXPECT_EQ(loaded.assembly.units.name, "inch");
+  const double in = 1 / 25.4;
+  ExpectBounds(loaded.assembly.parts[0].bounds, Vec3(0, 0, 0), Vec3(60, 20, 20) * in, 1e-9);
+  ExpectBounds(loaded.assembly.parts[1].bounds, Vec3(10, 5, 10) * in, Vec3(20, 15, 25) * in, 1e-9);
+  ExpectBounds(loaded.assembly.parts[2].bounds, Vec3(40, 5, 10) * in, Vec3(50, 15, 25) * in, 1e-9);
+  ExpectBounds(loaded.assembly.parts[3].bounds, Vec3(5, 0, 25) * in, Vec3(55, 20, 30) * in, 1e-9);
+  EXPECT_EQ(loaded.assembly.parts[1].base_name, "peg");
+  ASSERT_EQ(loaded.notes.size(), 1u);
+  EXPECT_NE(loaded.notes[0].find("pegged_block.stp: 4 parts from AP242 tessellated geometry"), std::string::npos)
+      << loaded.notes[0];
+  // The B-rep twin meshes to the same triangle counts; every tessellated part is closed and
+  // encloses a positive volume (its triangles wind outwards).
+  const Loaded brep = LoadAndValidate(dir / "brep" / "pegged_block.stp");
+  for (std::size_t i = 0; i < 4; ++i) {
+    const TriangleMesh& mesh = loaded.assembly.parts[i].mesh;
+    EXPECT_EQ(mesh.triangles.size(), brep.assembly.parts[i].mesh.triangles.size()) << i;
+    double volume = 0;
+    for (const Triangle& t : mesh.triangles) {
+      volume += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]])) / 6;
+    }
+    EXPECT_GT(volume, 0) << i;
+  }
+  const Loaded validated = LoadAndValidate(g.entry);
+  for (const Warning& w : validated.diagnostics.warnings()) ADD_FAILURE() << w.message;
+}
+
+// The same solids as tessellated inches and as B-rep millimetres give the same relation, and
+// each peg leaves its pocket along +z only.
+TEST(TessellatedStep, BlockingEqualsTheBrepTwins) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateTessellatedStep(dir.path());
+  const auto tessellated = testing::RunCli({"plan", g.entry.string(), "--out", (dir / "t").string()});
+  ASSERT_EQ(tessellated.exit_code, 0) << tessellated.output;
+  const auto brep = testing::RunCli({"plan", (dir / "brep" / "pegged_block.stp").string(), "--out", (dir / "b").string()});
+  ASSERT_EQ(brep.exit_code, 0) << brep.output;
+  std::vector<unsigned long long> shape;
+  const std::vector<double> blocking = testing::ReadDoubles(dir / "t" / "result.h5", "/blocking", &shape);
+  EXPECT_EQ(blocking, testing::ReadDoubles(dir / "b" / "result.h5", "/blocking"));
+  const std::vector<double> directions = testing::ReadDoubles(dir / "t" / "result.h5", "/directions");
+  ASSERT_EQ(shape.size(), 3u);
+  ASSERT_EQ(shape[1], 4u);
+  for (unsigned long long d = 0; d < shape[0]; ++d) {
+    const bool up = directions[3 * d + 2] == 1.0;
+    for (int peg : {1, 2}) {
+      EXPECT_EQ(blocking[(d * 4 + peg) * 4 + 0] != 0, !up) << "direction " << d << " peg " << peg;
+    }
+  }
+}
+
+// Damage in the tessellated entities is an error at the entity's line.
+TEST(TessellatedStep, AnIndexPastItsPointsIsAnErrorAtTheLine) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateTessellatedStep(dir.path());
+  std::string text = testing::ReadFile(g.entry);
+  const std::size_t face = text.find("=TRIANGULATED_FACE(");
+  ASSERT_NE(face, std::string::npos);
+  const std::size_t first_index = text.rfind(",((", text.find(";", face)) + 3;
+  text.replace(first_index, text.find(',', first_index) - first_index, "999");
+  WriteFile(g.entry, text);
+  const int line = static_cast<int>(std::count(text.begin(), text.begin() + face, '\n')) + 1;
+  const std::string error = InputErrorOf([&] { LoadAndValidate(g.entry); });
+  EXPECT_NE(error.find(fmt::format("pegged_block.stp:{}: STEP entity #", line)), std::string::npos) << error;
+  EXPECT_NE(error.find("(TRIANGULATED_FACE): a triangle refers to point 999 of "), std::string::npos) << error;
+}
+
 TEST(MeshDirectory, DuplicateStemsAreAnError) {
   ScratchDir dir;
   datasets::WriteMesh(datasets::BoxMesh(Vec3::Zero(), Vec3::Ones()), dir / "a.stl",

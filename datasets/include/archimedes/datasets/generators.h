@@ -103,6 +103,13 @@ GeneratedAssembly GeneratePinsInHubs(const std::filesystem::path& dir);
 GeneratedAssembly GenerateBearingPump(const std::filesystem::path& dir);
 
 // Names accepted by GenerateByName, with one line of description each.
+// DIR/pegged_block.stp: AP242 tessellated geometry only (no B-rep), in inches: block_01 with
+// two square pockets, peg_02 and peg_03 (one product, the second placed turned a quarter about
+// z, both through a subassembly "peg pair") standing in them, bar_04 across their tops. Each
+// peg leaves its pocket only along +z, the bar is free upwards. DIR/brep/pegged_block.stp holds
+// the same solids as B-rep in mm.
+GeneratedAssembly GenerateTessellatedStep(const std::filesystem::path& dir);
+
 std::vector<std::pair<std::string, std::string>> GeneratorNames();
 GeneratedAssembly GenerateByName(const std::string& name, const std::filesystem::path& dir,
                                  int count);
