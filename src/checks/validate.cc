@@ -32,6 +32,21 @@ void CheckNamesAndPoses(const Assembly& assembly) {
       throw InputError(part.source, 0,
                        fmt::format("the pose of part '{}' is not rigid: {}", part.name, *why));
     }
+    // Embree and the depth rasters work in single precision: past this, rays are invalid and
+    // squared distances overflow (contacts vanish at 1e19, Embree aborts at 1.8e18).
+    constexpr double kLargestCoordinate = 1e15;
+    for (std::size_t i = 0; i < part.mesh.vertices.size(); ++i) {
+      if (!part.mesh.vertices[i].allFinite()) continue;  // said by the mesh check
+      const double largest = part.mesh.vertices[i].cwiseAbs().maxCoeff();
+      if (largest <= kLargestCoordinate) continue;
+      throw InputError(
+          part.source, 0,
+          fmt::format("part '{}': vertex {} has a coordinate of {:.3g} {}, beyond the +-{:.0e} "
+                      "the geometry kernels (single precision) can place; give the .anf a "
+                      "'units NAME SCALE' line that brings the model into range (e.g. "
+                      "'units km 1e-6' for a mesh in mm, or 'units km' for STEP)",
+                      part.name, i, largest, assembly.units.name, kLargestCoordinate));
+    }
   }
 }
 
@@ -39,9 +54,9 @@ void CheckAndCleanMesh(Part& part, double model_diagonal, PartMeshReport& report
                        Diagnostics& diagnostics) {
   for (std::size_t i = 0; i < part.mesh.vertices.size(); ++i) {
     if (!part.mesh.vertices[i].allFinite()) {
-      throw InputError(part.source, 0,
-                       fmt::format("part '{}': vertex {} has a NaN or infinite coordinate",
-                                   part.name, i));
+      throw InputError(
+          part.source, 0,
+          fmt::format("part '{}': vertex {} has a NaN or infinite coordinate", part.name, i));
     }
   }
   if (part.mesh.triangles.empty()) {
@@ -50,22 +65,22 @@ void CheckAndCleanMesh(Part& part, double model_diagonal, PartMeshReport& report
   const double length_scale = std::max(part.bounds.diagonal(), 1e-12 * model_diagonal);
   const double min_area = 1e-14 * length_scale * length_scale;
   std::vector<bool> degenerate;
-  report.degenerate_triangles_dropped =
-      kernels::FindDegenerateTriangles(part.mesh.vertices, part.mesh.triangles, min_area, degenerate);
+  report.degenerate_triangles_dropped = kernels::FindDegenerateTriangles(
+      part.mesh.vertices, part.mesh.triangles, min_area, degenerate);
   if (report.degenerate_triangles_dropped > 0) {
     const std::size_t before = part.mesh.triangles.size();
     std::vector<bool> keep(degenerate.size());
     for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = !degenerate[i];
     diagnostics.Warn("degenerate-triangles",
-                     fmt::format("part '{}' ({}): dropped {} degenerate triangles of {}",
-                                 part.name, part.source, report.degenerate_triangles_dropped,
-                                 before),
+                     fmt::format("part '{}' ({}): dropped {} degenerate triangles of {}", part.name,
+                                 part.source, report.degenerate_triangles_dropped, before),
                      static_cast<long long>(report.degenerate_triangles_dropped));
     part.mesh.KeepTriangles(keep);
     if (part.mesh.triangles.empty()) {
-      throw InputError(part.source, 0, fmt::format("part '{}' has only degenerate triangles: "
-                                                   "its mesh is empty",
-                                                   part.name));
+      throw InputError(part.source, 0,
+                       fmt::format("part '{}' has only degenerate triangles: "
+                                   "its mesh is empty",
+                                   part.name));
     }
   }
   const kernels::EdgeTopology topo =
@@ -150,7 +165,8 @@ namespace {
 // The same triangles on the same vertices, each within `tolerance` (a part listed twice).
 bool Coincident(const TriangleMesh& a, const TriangleMesh& b, double tolerance) {
   // Vertices first: copies of one mesh placed apart differ at the first of them.
-  if (a.vertices.size() != b.vertices.size() || a.triangles.size() != b.triangles.size()) return false;
+  if (a.vertices.size() != b.vertices.size() || a.triangles.size() != b.triangles.size())
+    return false;
   for (std::size_t i = 0; i < a.vertices.size(); ++i) {
     if ((a.vertices[i] - b.vertices[i]).norm() > tolerance) return false;
   }
@@ -159,11 +175,13 @@ bool Coincident(const TriangleMesh& a, const TriangleMesh& b, double tolerance) 
 
 }  // namespace
 
-std::string FitLine(const Assembly& assembly, FitKind kind, int part, int onto, const Vec3& direction) {
+std::string FitLine(const Assembly& assembly, FitKind kind, int part, int onto,
+                    const Vec3& direction) {
   const Vec3 d = direction.normalized();
   const auto c = [](double v) { return std::abs(v) < 5e-5 ? 0.0 : v; };
-  return fmt::format("{} {} {} {:.4g} {:.4g} {:.4g}", FitKindName(kind), QuoteName(assembly.parts[part].name),
-                     QuoteName(assembly.parts[onto].name), c(d.x()), c(d.y()), c(d.z()));
+  return fmt::format("{} {} {} {:.4g} {:.4g} {:.4g}", FitKindName(kind),
+                     QuoteName(assembly.parts[part].name), QuoteName(assembly.parts[onto].name),
+                     c(d.x()), c(d.y()), c(d.z()));
 }
 
 ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& options,
@@ -208,12 +226,14 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
       if (Coincident(assembly.parts[a].mesh, assembly.parts[b].mesh, tol)) {
         // Surfaces on surfaces never sample as inside each other: say so here.
         const Part &pa = assembly.parts[a], &pb = assembly.parts[b];
-        report.interpenetrations.push_back(Interpenetration{static_cast<int>(a), static_cast<int>(b), tol, 0.0,
+        report.interpenetrations.push_back(Interpenetration{static_cast<int>(a),
+                                                            static_cast<int>(b), tol, 0.0,
                                                             pa.bounds.min, static_cast<int>(b)});
-        diagnostics.Warn("duplicate-part",
-                         fmt::format("parts '{}' ({}) and '{}' ({}) are the same mesh in the same place: one "
-                                     "of them is a duplicate; they block each other in every direction",
-                                     pa.name, pa.source, pb.name, pb.source));
+        diagnostics.Warn(
+            "duplicate-part",
+            fmt::format("parts '{}' ({}) and '{}' ({}) are the same mesh in the same place: one "
+                        "of them is a duplicate; they block each other in every direction",
+                        pa.name, pa.source, pb.name, pb.source));
         continue;
       }
       pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
@@ -232,8 +252,8 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
   parallel.ParallelFor(pairs.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       kernels::InterferenceRequest request;
-      request.tolerance = PairTolerance(report.part_tolerances, report.contact_tolerance,
-                                        pairs[i].a, pairs[i].b);
+      request.tolerance =
+          PairTolerance(report.part_tolerances, report.contact_tolerance, pairs[i].a, pairs[i].b);
       results[i] = kernels::MeasureInterference(*built[pairs[i].a], *built[pairs[i].b], request);
     }
   });
@@ -241,11 +261,13 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     if (!results[i].interferes) continue;
     const Part& a = assembly.parts[pairs[i].a];
     const Part& b = assembly.parts[pairs[i].b];
-    const int inside = results[i].a_inside_b   ? pairs[i].a
-                       : results[i].b_inside_a ? pairs[i].b
-                                               : -1;
-    Interpenetration found{pairs[i].a, pairs[i].b, results[i].max_depth, results[i].area_inside,
-                           results[i].deepest_point, inside};
+    const int inside = results[i].a_inside_b ? pairs[i].a : results[i].b_inside_a ? pairs[i].b : -1;
+    Interpenetration found{pairs[i].a,
+                           pairs[i].b,
+                           results[i].max_depth,
+                           results[i].area_inside,
+                           results[i].deepest_point,
+                           inside};
     const kernels::InterferenceResult& r = results[i];
     // The shaft stands out of its bore on the side it came in from; standing out as far on
     // both, it comes down the axis (whose largest component is positive).
@@ -287,14 +309,18 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     }
     std::string advice;
     if (found.fit_radius > 0) {
-      advice = fmt::format("if this is a press fit (the overlap is a cylinder of radius {:.4g} {}), declare it in "
-                           "the .anf: '{}'",
-                           found.fit_radius, assembly.units.name,
-                           FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto, found.fit_direction));
+      advice = fmt::format(
+          "if this is a press fit (the overlap is a cylinder of radius {:.4g} {}), declare it in "
+          "the .anf: '{}'",
+          found.fit_radius, assembly.units.name,
+          FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto,
+                  found.fit_direction));
     } else if (found.fit_part >= 0) {
-      advice = fmt::format("if this is a press or snap fit (the overlap's faces are parallel to one axis), declare "
-                           "it in the .anf: '{}'",
-                           FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto, found.fit_direction));
+      advice = fmt::format(
+          "if this is a press or snap fit (the overlap's faces are parallel to one axis), declare "
+          "it in the .anf: '{}'",
+          FitLine(assembly, FitKind::kPressfit, found.fit_part, found.fit_onto,
+                  found.fit_direction));
     } else {
       advice = fmt::format("if they are one piece, declare them a unit in the .anf: '{}'",
                            UnitLine(assembly, {pairs[i].a, pairs[i].b}));
@@ -304,8 +330,8 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
         fmt::format("parts '{}' and '{}' interpenetrate by up to {:.4g} {} (over about {:.4g} "
                     "{}^2 of surface; deepest near ({:.4g}, {:.4g}, {:.4g})) and no fit is "
                     "declared, so they block each other in every direction: {}",
-                    a.name, b.name, results[i].max_depth, assembly.units.name, results[i].area_inside,
-                    assembly.units.name, p.x(), p.y(), p.z(), advice));
+                    a.name, b.name, results[i].max_depth, assembly.units.name,
+                    results[i].area_inside, assembly.units.name, p.x(), p.y(), p.z(), advice));
   }
   return report;
 }

@@ -20,6 +20,7 @@
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/planning/plan.h"
 #include "archimedes/robot/program.h"
+#include "io/step_tessellated.h"
 
 namespace fs = std::filesystem;
 using namespace archimedes;
@@ -74,6 +75,8 @@ void Read(std::string_view text) {
 #elif ARCHIMEDES_FUZZ_READER == 14
   Diagnostics diagnostics;
   io::ReadMeshObjects(WriteInput(text, ".off"), diagnostics);  // its header's counts
+#elif ARCHIMEDES_FUZZ_READER == 15
+  io::ReadTessellatedBodies(std::string(text), "fuzz.stp", 1.0);  // Part 21, AP242 tessellated
 #else
 #error "ARCHIMEDES_FUZZ_READER must name a reader"
 #endif

@@ -40,6 +40,27 @@ fs::path WriteCube(const ScratchDir& dir, const std::string& name = "cube.stl") 
   return dir / name;
 }
 
+// Three unit cubes stacked at 1e20 (a mesh in the wrong unit): single precision cannot place
+// them (contacts vanished at 1e19, Embree aborted at 1.8e18), so it is an error naming the part,
+// and the .anf units line it suggests plans the stack.
+TEST(CliBadInput, CoordinatesBeyondSinglePrecisionAreAnErrorWithTheRemedy) {
+  ScratchDir dir;
+  fs::create_directories(dir / "stack");
+  for (int k = 0; k < 3; ++k) {
+    datasets::WriteMesh(datasets::BoxMesh(Vec3(0, 0, k) * 1e20, Vec3(1, 1, k + 1) * 1e20),
+                        dir / "stack" / fmt::format("cube{}.obj", k), datasets::MeshFormat::kObj);
+  }
+  ExpectBadInput(dir / "stack", dir,
+                 (dir / "stack" / "cube0.obj").string() + ": part 'cube0': vertex ");
+  const CommandResult r = RunCli({"plan", (dir / "stack").string(), "--out", (dir / "out").string()});
+  EXPECT_NE(r.output.find("has a coordinate of 1e+20 mm, beyond the +-1e+15 the geometry kernels"), std::string::npos) << r.output;
+  WriteFile(dir / "stack" / "stack.anf", "units km 1e-6\n");
+  const CommandResult fixed = RunCli({"plan", (dir / "stack").string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.output;
+  EXPECT_NE(fixed.output.find("  contacts   2 patches between 2 liaison pairs"), std::string::npos) << fixed.output;
+  EXPECT_NE(fixed.output.find("  sequences  feasible; linear 4, trees 2"), std::string::npos) << fixed.output;
+}
+
 TEST(CliBadInput, MissingFile) {
   ScratchDir dir;
   ExpectBadInput(dir / "nothing.stp", dir, (dir / "nothing.stp").string() + ": no such file or directory");
