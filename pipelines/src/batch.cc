@@ -27,20 +27,36 @@ namespace {
 
 using nlohmann::json;
 
-
-fs::path ItemDir(const BatchRequest& r, const BatchItem& item) { return r.out_dir / "assemblies" / item.id; }
-fs::path RowFile(const BatchRequest& r, const BatchItem& item) { return ItemDir(r, item) / "row.json"; }
+fs::path ItemDir(const BatchRequest& r, const BatchItem& item) {
+  return r.out_dir / "assemblies" / item.id;
+}
+fs::path RowFile(const BatchRequest& r, const BatchItem& item) {
+  return ItemDir(r, item) / "row.json";
+}
 // Present while an assembly is being planned ("running"), or after a crash that it may have
 // caused ("suspect": it will be planned again, alone).
-fs::path RunningMarker(const BatchRequest& r, const BatchItem& item) { return ItemDir(r, item) / ".running"; }
+fs::path RunningMarker(const BatchRequest& r, const BatchItem& item) {
+  return ItemDir(r, item) / ".running";
+}
 
 json RowJson(const BatchRow& r) {
-  return {{"id", r.id}, {"input", r.input}, {"error", r.error}, {"parts", r.parts}, {"inferred_fits", r.inferred_fits},
-          {"feasible", r.feasible}, {"count_linear", r.count_linear}, {"count_trees", r.count_trees},
-          {"log10_count_linear", std::isfinite(r.log10_count_linear) ? json(r.log10_count_linear) : json(nullptr)},
-          {"log10_count_trees", std::isfinite(r.log10_count_trees) ? json(r.log10_count_trees) : json(nullptr)},
-          {"counts_exact", r.counts_exact}, {"best_cost", r.best_cost ? json(*r.best_cost) : json(nullptr)},
-          {"score", r.score}, {"seconds", r.seconds}, {"sequence", r.sequence}};
+  return {{"id", r.id},
+          {"input", r.input},
+          {"error", r.error},
+          {"parts", r.parts},
+          {"inferred_fits", r.inferred_fits},
+          {"feasible", r.feasible},
+          {"count_linear", r.count_linear},
+          {"count_trees", r.count_trees},
+          {"log10_count_linear",
+           std::isfinite(r.log10_count_linear) ? json(r.log10_count_linear) : json(nullptr)},
+          {"log10_count_trees",
+           std::isfinite(r.log10_count_trees) ? json(r.log10_count_trees) : json(nullptr)},
+          {"counts_exact", r.counts_exact},
+          {"best_cost", r.best_cost ? json(*r.best_cost) : json(nullptr)},
+          {"score", r.score},
+          {"seconds", r.seconds},
+          {"sequence", r.sequence}};
 }
 
 BatchRow RowFromJson(const json& j) {
@@ -54,8 +70,10 @@ BatchRow RowFromJson(const json& j) {
   r.count_linear = j.at("count_linear");
   r.count_trees = j.at("count_trees");
   const double minus_inf = -std::numeric_limits<double>::infinity();
-  r.log10_count_linear = j.at("log10_count_linear").is_null() ? minus_inf : j.at("log10_count_linear").get<double>();
-  r.log10_count_trees = j.at("log10_count_trees").is_null() ? minus_inf : j.at("log10_count_trees").get<double>();
+  r.log10_count_linear =
+      j.at("log10_count_linear").is_null() ? minus_inf : j.at("log10_count_linear").get<double>();
+  r.log10_count_trees =
+      j.at("log10_count_trees").is_null() ? minus_inf : j.at("log10_count_trees").get<double>();
   r.counts_exact = j.at("counts_exact");
   if (!j.at("best_cost").is_null()) r.best_cost = j.at("best_cost").get<double>();
   r.score = j.at("score");
@@ -105,7 +123,8 @@ BatchRow PlanOne(const BatchRequest& request, const BatchItem& item, ParallelCon
     row.counts_exact = s.counts.linear.exact && s.counts.trees.exact;
     if (!s.ranked.empty()) {
       row.best_cost = s.ranked.front().cost;
-      for (int p : planning::AssemblyOrder(s.ranked.front())) row.sequence.push_back(outcome.assembly.parts[p].name);
+      for (int p : planning::AssemblyOrder(s.ranked.front()))
+        row.sequence.push_back(outcome.assembly.parts[p].name);
     }
     row.score = s.score.score;
   } catch (const InputError& e) {
@@ -126,7 +145,8 @@ bool InFlight(const fs::path& marker) {
 
 }  // namespace
 
-BatchRow PlanAndRecord(const BatchRequest& request, const BatchItem& item, ParallelContext& parallel) {
+BatchRow PlanAndRecord(const BatchRequest& request, const BatchItem& item,
+                       ParallelContext& parallel) {
   std::error_code ec;
   fs::create_directories(ItemDir(request, item), ec);
   WriteFileAtomically(RunningMarker(request, item), "running\n");
@@ -165,7 +185,8 @@ std::size_t PrepareBatch(const BatchRequest& request) {
 
 std::string BatchItemId(const std::string& name) {
   std::string id;
-  for (char c : name) id += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  for (char c : name)
+    id += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
   if (id.empty() || id == "assemblies" || id[0] == '.') id = "a_" + id;
   return id;
 }
@@ -174,7 +195,8 @@ std::vector<BatchItem> ItemsFor(const std::vector<fs::path>& inputs) {
   std::vector<BatchItem> items;
   std::set<std::string> used;
   for (const fs::path& input : inputs) {
-    const fs::path name = input.filename().empty() ? input.parent_path().filename() : input.filename();
+    const fs::path name =
+        input.filename().empty() ? input.parent_path().filename() : input.filename();
     const std::string base = BatchItemId(name.stem().string());
     std::string id = base;
     for (int k = 2; used.count(id); ++k) id = fmt::format("{}_{}", base, k);
@@ -226,8 +248,9 @@ void RunBatchItems(const BatchRequest& request) {
     ++done;
     failed += !row.ok();
     if (request.on_progress) {
-      request.on_progress(BatchProgress{done, request.items.size(), failed,
-                                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+      request.on_progress(BatchProgress{
+          done, request.items.size(), failed,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
     }
   };
   // Inputs that were being planned when a run crashed go first and one at a time, so that a
@@ -261,17 +284,37 @@ BatchOutcome FinishBatch(const BatchRequest& request) {
   std::vector<reports::BatchReportRow> report_rows;
   for (std::size_t i = 0; i < outcome.rows.size(); ++i) {
     const fs::path report = ItemDir(request, request.items[i]) / "report.html";
-    report_rows.push_back({outcome.rows[i], fs::exists(report) ? fs::relative(report, request.out_dir).string() : ""});
+    report_rows.push_back({outcome.rows[i], fs::exists(report)
+                                                ? fs::relative(report, request.out_dir).string()
+                                                : ""});
   }
   WriteFileAtomically(outcome.batch_html, reports::RenderBatchReport(report_rows));
   return outcome;
 }
 
+// The bound is reached outside every assembly's stages (where it would be that assembly's
+// failure): the batch itself cannot run within it.
+[[noreturn]] void ThrowBatchOutOfMemory(const BatchRequest& request) {
+  throw InputError(
+      "batch", 0,
+      request.plan.memory_bound > 0
+          ? fmt::format("ran out of memory outside the assemblies' stages: the process is "
+                        "bounded to {} MiB ({}); raise --max-memory",
+                        request.plan.memory_bound >> 20, request.plan.memory_bound_rule)
+          : std::string("ran out of memory outside the assemblies' stages"));
+}
+
+constexpr int kWorkerOutOfMemory = 5;
+
 BatchOutcome RunBatch(const BatchRequest& request) {
   std::error_code ec;
   const std::size_t complete = PrepareBatch(request);
   if (request.in_process) {
-    RunBatchItems(request);
+    try {
+      RunBatchItems(request);
+    } catch (const std::bad_alloc&) {
+      ThrowBatchOutOfMemory(request);
+    }
   } else {
     // A supervising process: the assemblies are planned in a child; if it dies, the inputs it
     // was planning are the suspects, and one that is planned alone when a child dies is
@@ -286,6 +329,8 @@ BatchOutcome RunBatch(const BatchRequest& request) {
         if (getppid() == 1) _exit(4);
         try {
           RunBatchItems(request);
+        } catch (const std::bad_alloc&) {
+          _exit(kWorkerOutOfMemory);
         } catch (const std::exception& e) {
           fmt::print(stderr, "archimedes: batch worker: {}\n", e.what());
           _exit(3);
@@ -296,19 +341,23 @@ BatchOutcome RunBatch(const BatchRequest& request) {
       while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
       }
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;
+      if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerOutOfMemory)
+        ThrowBatchOutOfMemory(request);
       if (WIFEXITED(status)) throw std::runtime_error("the batch worker failed (see above)");
       const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
       std::vector<const BatchItem*> running;
       for (const BatchItem& item : request.items) {
         const fs::path marker = RunningMarker(request, item);
-        if (fs::exists(marker) && InFlight(marker) && !ReadRow(RowFile(request, item))) running.push_back(&item);
+        if (fs::exists(marker) && InFlight(marker) && !ReadRow(RowFile(request, item)))
+          running.push_back(&item);
       }
       for (const BatchItem* item : running) {
         if (running.size() == 1) {
           BatchRow row;
           row.id = item->id;
           row.input = item->input.string();
-          row.error = fmt::format("internal error: the planner crashed on this input ({})", strsignal(signal));
+          row.error = fmt::format("internal error: the planner crashed on this input ({})",
+                                  strsignal(signal));
           WriteRow(request, *item, row);
           fs::remove(RunningMarker(request, *item), ec);
         } else {

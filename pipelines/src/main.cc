@@ -1,9 +1,9 @@
 // archimedes: the command line (DESIGN.md section 5). Exit codes: 0 done, 1 bad input,
 // 2 internal error.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include "archimedes/core/error.h"
 #include "archimedes/core/memory.h"
 #include "archimedes/core/names.h"
+#include "archimedes/core/parallel.h"
 #include "archimedes/outputs/atomic_file.h"
 #include "archimedes/pipelines/batch.h"
 #include "archimedes/pipelines/family.h"
@@ -25,7 +26,8 @@ constexpr int kExitInternal = 2;
 
 std::string CountText(const archimedes::planning::ExactCount& c) {
   std::string text = c.decimal.size() <= 24 ? c.decimal : fmt::format("~10^{:.2f}", c.log10);
-  if (!c.exact) text = fmt::format(">= {} (lower bound: the {} budget ran out)", text, c.stopped_by);
+  if (!c.exact)
+    text = fmt::format(">= {} (lower bound: the {} budget ran out)", text, c.stopped_by);
   return text;
 }
 
@@ -35,8 +37,10 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
              CountText(s.counts.linear), CountText(s.counts.trees),
              s.problem.workcell ? " (workcell mode)" : "");
   for (const std::string& note : s.notes) fmt::print("  note       {}\n", note);
-  fmt::print("  score      {:.1f} of 100 (cost {:.2f}, directions {:.2f}, freedom {:.2f}, free parts {:.2f})\n",
-             s.score.score, s.score.cost, s.score.directions, s.score.freedom, s.score.free_parts);
+  fmt::print(
+      "  score      {:.1f} of 100 (cost {:.2f}, directions {:.2f}, freedom {:.2f}, free parts "
+      "{:.2f})\n",
+      s.score.score, s.score.cost, s.score.directions, s.score.freedom, s.score.free_parts);
   if (s.ranked.empty()) {
     if (!s.proof.empty()) fmt::print("  proof      {}\n", s.proof.front());
     // Every stuck group on the console; the witnesses are in plan.txt.
@@ -44,16 +48,19 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
     if (groups.size() > 1) {
       for (std::size_t g = 0; g < groups.size(); ++g) {
         std::string names;
-        groups[g].parts.ForEach([&](int p) { names += (names.empty() ? "" : " ") + archimedes::QuoteName(s.problem.names[p]); });
+        groups[g].parts.ForEach([&](int p) {
+          names += (names.empty() ? "" : " ") + archimedes::QuoteName(s.problem.names[p]);
+        });
         fmt::print("             group {}: {{{}}}\n", g + 1, names);
       }
     }
     if (s.geometric.proof.connectivity_only) {
       for (std::size_t k = 1; k < s.proof.size(); ++k) fmt::print("             {}\n", s.proof[k]);
     } else if (s.proof.size() > 1) {
-      fmt::print("             (what blocks each part and where, direction by direction: {} line{} in "
-                 "plan.txt)\n",
-                 s.proof.size() - 1, s.proof.size() == 2 ? "" : "s");
+      fmt::print(
+          "             (what blocks each part and where, direction by direction: {} line{} in "
+          "plan.txt)\n",
+          s.proof.size() - 1, s.proof.size() == 2 ? "" : "s");
     }
     return;
   }
@@ -67,7 +74,8 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
              best.origin, best.optimal ? ", optimal" : "");
   if (s.ranked.size() > 1) {
     std::string costs;
-    for (const auto& plan : s.ranked) costs += fmt::format("{}{:g}", costs.empty() ? "" : " ", plan.cost);
+    for (const auto& plan : s.ranked)
+      costs += fmt::format("{}{:g}", costs.empty() ? "" : " ", plan.cost);
     fmt::print("  top {}      costs {}\n", s.ranked.size(), costs);
   }
   // One screen: the first steps of the plan.
@@ -85,6 +93,15 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
   }
 }
 
+// As plan's bound, for every assembly a batch's (or family's) threads may plan at once; the
+// supervising process and its worker share it.
+void BoundBatchMemory(archimedes::pipelines::PlanRequest& plan, int threads) {
+  const int workers = archimedes::ParallelContext(threads).threads();
+  plan.memory_bound =
+      archimedes::BoundProcessMemory(4ULL * workers * plan.sequences.budget.max_memory_bytes);
+  plan.memory_bound_rule = fmt::format("4 x --max-memory x {} threads", workers);
+}
+
 void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   const archimedes::Assembly& a = outcome.assembly;
   long long triangles = 0;
@@ -94,8 +111,9 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("  parts      {} ({} triangles)\n", a.parts.size(), triangles);
   for (const std::string& note : outcome.load_notes) fmt::print("  split      {}\n", note);
   if (a.tessellation_tolerance() > 0) {
-    const bool measured = std::any_of(outcome.validation.meshes.begin(), outcome.validation.meshes.end(),
-                                      [](const auto& m) { return m.estimated_deflection; });
+    const bool measured =
+        std::any_of(outcome.validation.meshes.begin(), outcome.validation.meshes.end(),
+                    [](const auto& m) { return m.estimated_deflection; });
     fmt::print("  tessellation deflection {:.4g} {}{}\n", a.tessellation_tolerance(), a.units.name,
                measured ? " (measured on the meshes' smooth edges)" : "");
   }
@@ -103,13 +121,15 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("  declarations {} fits, {} tool operations, {} subassemblies ({})\n",
              a.declarations.fits.size() - outcome.inferred.size(), a.declarations.tools.size(),
              a.declarations.subassemblies.size(),
-             a.declarations.sources.empty() ? std::string("no .anf")
-                                            : fmt::format("{}", fmt::join(a.declarations.sources, ", ")));
+             a.declarations.sources.empty()
+                 ? std::string("no .anf")
+                 : fmt::format("{}", fmt::join(a.declarations.sources, ", ")));
   if (!outcome.inferred.empty()) {
     std::map<std::string, int> by_kind;
     for (const auto& f : outcome.inferred) ++by_kind[archimedes::FitKindName(f.kind)];
     std::string kinds;
-    for (const auto& [kind, count] : by_kind) kinds += fmt::format("{}{} {}", kinds.empty() ? "" : ", ", count, kind);
+    for (const auto& [kind, count] : by_kind)
+      kinds += fmt::format("{}{} {}", kinds.empty() ? "" : ", ", count, kind);
     fmt::print("  inferred   {} fits from the geometry ({}): {}\n", outcome.inferred.size(), kinds,
                outcome.inferred_path.string());
   }
@@ -121,13 +141,16 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("  interpenetrating pairs without a declared fit: {}\n",
              outcome.validation.interpenetrations.size());
   const auto& r = outcome.removability;
-  fmt::print("  contacts   {} patches between {} liaison pairs\n", r.contacts.size(), r.liaisons.size());
-  fmt::print("  blocking   {} directions, {} blocked (direction, part, part) triples; raster "
-             "pixel {:.4g} {}, {} pair tests, {} settled by rays\n",
-             r.directions.size(), r.blocking.Count(), r.stats.pixel, a.units.name,
-             r.stats.pair_tests, r.stats.ambiguous);
-  fmt::print("             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",
-             r.stats.contacts_seconds, r.stats.render_seconds, r.stats.compare_seconds);
+  fmt::print("  contacts   {} patches between {} liaison pairs\n", r.contacts.size(),
+             r.liaisons.size());
+  fmt::print(
+      "  blocking   {} directions, {} blocked (direction, part, part) triples; raster "
+      "pixel {:.4g} {}, {} pair tests, {} settled by rays\n",
+      r.directions.size(), r.blocking.Count(), r.stats.pixel, a.units.name, r.stats.pair_tests,
+      r.stats.ambiguous);
+  fmt::print(
+      "             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",
+      r.stats.contacts_seconds, r.stats.render_seconds, r.stats.compare_seconds);
   PrintSequences(outcome.sequences);
   double total = 0;
   for (const auto& t : outcome.timings) total += t.seconds;
@@ -135,9 +158,10 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   fmt::print("  wrote      {}, {}, {}\n", outcome.result_path.string(), outcome.plan_path.string(),
              outcome.report_path.string());
   if (outcome.suggestions > 0) {
-    fmt::print("  suggested  {} declaration{} that would remove the proof's obstacles: {} (add them "
-               "to the .anf and plan again)\n",
-               outcome.suggestions, outcome.suggestions == 1 ? "" : "s", outcome.suggested_path.string());
+    fmt::print(
+        "  suggested  {} declaration{} that would remove the proof's obstacles: {} (add them "
+        "to the .anf and plan again)\n",
+        outcome.suggestions, outcome.suggestions == 1 ? "" : "s", outcome.suggested_path.string());
   }
 }
 
@@ -154,11 +178,13 @@ int main(int argc, char** argv) {
   std::string input, out_dir, anf, workcell;
   bool no_interference = false;
   CLI::App* plan_cmd = app.add_subcommand(
-      "plan", "Plan one assembly: contacts, blocking, counts of all sequences, the cheapest plan; writes "
+      "plan",
+      "Plan one assembly: contacts, blocking, counts of all sequences, the cheapest plan; writes "
       "DIR/result.h5, DIR/plan.txt and DIR/report.html.");
-  plan_cmd->add_option("INPUT", input,
-                       "an .asm file, a STEP file (.stp/.step), a directory of meshes in "
-                       "assembled pose, or an ASAP directory with config.json")
+  plan_cmd
+      ->add_option("INPUT", input,
+                   "an .asm file, a STEP file (.stp/.step), a directory of meshes in "
+                   "assembled pose, or an ASAP directory with config.json")
       ->required();
   plan_cmd->add_option("--out", out_dir, "output directory (default: INPUT's stem + '-plan')");
   plan_cmd->add_option("--threads", plan.threads, "worker threads (default: all cores)")
@@ -166,34 +192,41 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--anf", anf, "declarations file (default: the input's sibling .anf)");
   plan_cmd->add_option("--workcell", workcell,
                        "workcell file (default: the input's sibling .workcell)");
-  plan_cmd->add_option("--tessellation-tolerance", plan.load.tessellation.linear_deflection_mm,
-                       "STEP chordal deflection in mm (default: relative, see below)")
+  plan_cmd
+      ->add_option("--tessellation-tolerance", plan.load.tessellation.linear_deflection_mm,
+                   "STEP chordal deflection in mm (default: relative, see below)")
       ->check(CLI::PositiveNumber);
-  plan_cmd->add_option("--tessellation-relative", plan.load.tessellation.relative_deflection,
-                       "STEP chordal deflection as a fraction of the model's diagonal")
+  plan_cmd
+      ->add_option("--tessellation-relative", plan.load.tessellation.relative_deflection,
+                   "STEP chordal deflection as a fraction of the model's diagonal")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  plan_cmd->add_option("--tessellation-angle", plan.load.tessellation.angular_deflection,
-                       "STEP angular deflection in radians")
+  plan_cmd
+      ->add_option("--tessellation-angle", plan.load.tessellation.angular_deflection,
+                   "STEP angular deflection in radians")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  plan_cmd->add_option("--contact-tolerance", plan.validation.absolute_tolerance,
-                       "contact tolerance in the run's unit (default: relative, see below)")
+  plan_cmd
+      ->add_option("--contact-tolerance", plan.validation.absolute_tolerance,
+                   "contact tolerance in the run's unit (default: relative, see below)")
       ->check(CLI::PositiveNumber);
-  plan_cmd->add_option("--contact-relative", plan.validation.relative_tolerance,
-                       "contact tolerance as a fraction of the model's diagonal (at least twice "
-                       "the tessellation deflection)")
+  plan_cmd
+      ->add_option("--contact-relative", plan.validation.relative_tolerance,
+                   "contact tolerance as a fraction of the model's diagonal (at least twice "
+                   "the tessellation deflection)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   std::string directions = "default";
-  plan_cmd->add_option("--directions", directions,
-                       "direction set: axes (the 6 axes), default (26-neighbourhood, contact "
-                       "normals and axes, declared directions), or N (default plus N evenly "
-                       "spread directions)")
+  plan_cmd
+      ->add_option("--directions", directions,
+                   "direction set: axes (the 6 axes), default (26-neighbourhood, contact "
+                   "normals and axes, declared directions), or N (default plus N evenly "
+                   "spread directions)")
       ->capture_default_str();
-  plan_cmd->add_option("--raster-resolution", plan.removability.part_resolution,
-                       "depth-raster pixels across a part of median size (pixels never go below "
-                       "half the contact tolerance; images never beyond 4096 pixels)")
+  plan_cmd
+      ->add_option("--raster-resolution", plan.removability.part_resolution,
+                   "depth-raster pixels across a part of median size (pixels never go below "
+                   "half the contact tolerance; images never beyond 4096 pixels)")
       ->capture_default_str()
       ->check(CLI::Range(4, 4096));
   plan_cmd->add_flag("--no-interference-check", no_interference,
@@ -203,33 +236,38 @@ int main(int argc, char** argv) {
                      "infer no press fits or threads from the geometry (default: infer them, "
                      "write DIR/inferred.anf; the .anf's declarations win)");
   std::string plan_grasps;
-  plan_cmd->add_option("--grasps", plan_grasps,
-                       "auto: in workcell mode, insert a part only while its gripper can take hold "
-                       "of it (grasps found from the geometry, against the parts present)")
+  plan_cmd
+      ->add_option("--grasps", plan_grasps,
+                   "auto: in workcell mode, insert a part only while its gripper can take hold "
+                   "of it (grasps found from the geometry, against the parts present)")
       ->check(CLI::IsMember({"auto"}));
-  plan_cmd->add_flag("--connected,!--no-connected", plan.sequences.connected,
-                     "require every intermediate subassembly to be connected through contacts "
-                     "(default; in workcell mode the planner lets parts stand on the fixture)")
+  plan_cmd
+      ->add_flag("--connected,!--no-connected", plan.sequences.connected,
+                 "require every intermediate subassembly to be connected through contacts "
+                 "(default; in workcell mode the planner lets parts stand on the fixture)")
       ->capture_default_str();
   std::string cost_file;
-  plan_cmd->add_option("--cost", cost_file,
-                       "cost weights, JSON or TOML: tool_change, inversion, direction_change, "
-                       "subassembly_operation, distinct_direction, tree_depth (default: "
-                       "tool_change = inversion = 1, the rest 0)")
+  plan_cmd
+      ->add_option("--cost", cost_file,
+                   "cost weights, JSON or TOML: tool_change, inversion, direction_change, "
+                   "subassembly_operation, distinct_direction, tree_depth (default: "
+                   "tool_change = inversion = 1, the rest 0)")
       ->check(CLI::ExistingFile);
   plan_cmd->add_option("--top", plan.sequences.top_k, "rank the K cheapest sequences")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  plan_cmd->add_option("--max-states", plan.sequences.budget.max_states,
-                       "search budget: states per search (past it counts are lower bounds)")
+  plan_cmd
+      ->add_option("--max-states", plan.sequences.budget.max_states,
+                   "search budget: states per search (past it counts are lower bounds)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   std::size_t max_memory_mib = plan.sequences.budget.max_memory_bytes >> 20;
   plan_cmd->add_option("--max-memory", max_memory_mib, "search budget: memory per search, MiB")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  plan_cmd->add_option("--time-limit", plan.sequences.budget.max_seconds,
-                       "search budget: seconds per search")
+  plan_cmd
+      ->add_option("--time-limit", plan.sequences.budget.max_seconds,
+                   "search budget: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
@@ -240,34 +278,47 @@ int main(int argc, char** argv) {
   bool resume = false, in_process = false, batch_no_interference = false;
   std::size_t batch_memory_mib = batch_plan.sequences.budget.max_memory_bytes >> 20;
   CLI::App* batch_cmd = app.add_subcommand(
-      "batch", "Plan many assemblies in parallel; writes DIR/batch.h5, DIR/batch.html and each "
-               "assembly's outputs in DIR/assemblies/ID.");
+      "batch",
+      "Plan many assemblies in parallel; writes DIR/batch.h5, DIR/batch.html and each "
+      "assembly's outputs in DIR/assemblies/ID.");
   batch_cmd->add_option("INPUT", batch_inputs, "assemblies to plan (as for plan)");
-  batch_cmd->add_option("--manifest", manifest,
-                        "a text file listing inputs, one per line ('#' comments; paths relative "
-                        "to the manifest)")
+  batch_cmd
+      ->add_option("--manifest", manifest,
+                   "a text file listing inputs, one per line ('#' comments; paths relative "
+                   "to the manifest)")
       ->check(CLI::ExistingFile);
   batch_cmd->add_option("--out", batch_out, "output directory")->capture_default_str();
-  batch_cmd->add_option("--threads", batch_threads, "worker threads shared by all assemblies (default: all cores)")
+  batch_cmd
+      ->add_option("--threads", batch_threads,
+                   "worker threads shared by all assemblies (default: all cores)")
       ->check(CLI::NonNegativeNumber);
-  batch_cmd->add_flag("--resume", resume, "keep the assemblies already complete in DIR; plan the rest");
-  batch_cmd->add_option("--directions", batch_directions, "direction set (as for plan)")->capture_default_str();
-  batch_cmd->add_flag("--connected,!--no-connected", batch_plan.sequences.connected,
-                      "connectivity rule (as for plan)")
+  batch_cmd->add_flag("--resume", resume,
+                      "keep the assemblies already complete in DIR; plan the rest");
+  batch_cmd->add_option("--directions", batch_directions, "direction set (as for plan)")
       ->capture_default_str();
-  batch_cmd->add_option("--cost", batch_cost, "cost weights, JSON or TOML (as for plan)")->check(CLI::ExistingFile);
+  batch_cmd
+      ->add_flag("--connected,!--no-connected", batch_plan.sequences.connected,
+                 "connectivity rule (as for plan)")
+      ->capture_default_str();
+  batch_cmd->add_option("--cost", batch_cost, "cost weights, JSON or TOML (as for plan)")
+      ->check(CLI::ExistingFile);
   batch_cmd->add_option("--top", batch_plan.sequences.top_k, "rank the K cheapest sequences")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  batch_cmd->add_option("--max-states", batch_plan.sequences.budget.max_states,
-                        "per-assembly limit: states per search")
+  batch_cmd
+      ->add_option("--max-states", batch_plan.sequences.budget.max_states,
+                   "per-assembly limit: states per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  batch_cmd->add_option("--max-memory", batch_memory_mib, "per-assembly limit: memory per count, MiB")
+  batch_cmd
+      ->add_option("--max-memory", batch_memory_mib,
+                   "per-assembly limit: memory per count, MiB; the process is bounded to 4 x this "
+                   "x --threads")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  batch_cmd->add_option("--time-limit", batch_plan.sequences.budget.max_seconds,
-                        "per-assembly limit: seconds per search")
+  batch_cmd
+      ->add_option("--time-limit", batch_plan.sequences.budget.max_seconds,
+                   "per-assembly limit: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   batch_cmd->add_flag("--no-interference-check", batch_no_interference,
@@ -275,10 +326,12 @@ int main(int argc, char** argv) {
   bool batch_no_infer = false;
   batch_cmd->add_flag("--no-infer", batch_no_infer, "infer no fits or threads (as for plan)");
   bool no_reports = false;
-  batch_cmd->add_flag("--no-reports", no_reports, "write no report.html per assembly (batch.html still)");
+  batch_cmd->add_flag("--no-reports", no_reports,
+                      "write no report.html per assembly (batch.html still)");
   bool use_mpi = false;
-  batch_cmd->add_flag("--mpi", use_mpi,
-                      "run under mpirun: the ranks share the inputs, rank 0 writes the batch files");
+  batch_cmd->add_flag(
+      "--mpi", use_mpi,
+      "run under mpirun: the ranks share the inputs, rank 0 writes the batch files");
   batch_cmd->add_flag("--in-process", in_process,
                       "plan in this process only (no supervising process: a crash ends the batch, "
                       "and --resume continues it)");
@@ -288,35 +341,57 @@ int main(int argc, char** argv) {
   bool family_in_process = false;
   archimedes::pipelines::PlanRequest family_plan;
   CLI::App* family_cmd = app.add_subcommand(
-      "family", "Plan a product family (a base and its variants, from a JSON family file) and "
-                "compare them; writes DIR/family.h5 and DIR/family.html.");
-  family_cmd->add_option("FAMILY_FILE", family_file, "the family file (JSON)")->required()->check(CLI::ExistingFile);
+      "family",
+      "Plan a product family (a base and its variants, from a JSON family file) and "
+      "compare them; writes DIR/family.h5 and DIR/family.html.");
+  family_cmd->add_option("FAMILY_FILE", family_file, "the family file (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
   family_cmd->add_option("--out", family_out, "output directory")->capture_default_str();
-  family_cmd->add_option("--threads", family_threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
-  family_cmd->add_option("--time-limit", family_plan.sequences.budget.max_seconds, "per-variant limit: seconds per search")
+  family_cmd->add_option("--threads", family_threads, "worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  family_cmd
+      ->add_option("--time-limit", family_plan.sequences.budget.max_seconds,
+                   "per-variant limit: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  family_cmd->add_flag("--in-process", family_in_process, "plan in this process only (as for batch)");
+  std::size_t family_memory_mib = family_plan.sequences.budget.max_memory_bytes >> 20;
+  family_cmd->add_option("--max-memory", family_memory_mib, "per-variant limit (as for batch)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  family_cmd->add_flag("--in-process", family_in_process,
+                       "plan in this process only (as for batch)");
   bool family_no_infer = false;
   family_cmd->add_flag("--no-infer", family_no_infer, "infer no fits or threads (as for plan)");
 
-  std::string program_dir, program_workcell, program_locations, program_grasps, program_target = "vplus",
-      program_out;
+  std::string program_dir, program_workcell, program_locations, program_grasps,
+      program_target = "vplus", program_out;
   CLI::App* program_cmd = app.add_subcommand(
-      "program", "Translate DIR's plan (from plan) into a robot program: calls of the task library, "
-                 "as V+ source or a JSON task list.");
-  program_cmd->add_option("DIR", program_dir, "an output directory of archimedes plan")->required()->check(CLI::ExistingDirectory);
-  program_cmd->add_option("--workcell", program_workcell, "the workcell file (grippers and their ranges)")
-      ->required()->check(CLI::ExistingFile);
-  program_cmd->add_option("--locations", program_locations, "named cell locations: NAME x y z [theta]")
-      ->required()->check(CLI::ExistingFile);
-  program_cmd->add_option("--grasps", program_grasps,
-                          "grasps: a file of PART parallel_jaw WIDTH | PART vacuum [DX DY] lines, or auto "
-                          "(found from the geometry at each step; written to DIR/grasps.auto)")
+      "program",
+      "Translate DIR's plan (from plan) into a robot program: calls of the task library, "
+      "as V+ source or a JSON task list.");
+  program_cmd->add_option("DIR", program_dir, "an output directory of archimedes plan")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  program_cmd
+      ->add_option("--workcell", program_workcell, "the workcell file (grippers and their ranges)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  program_cmd
+      ->add_option("--locations", program_locations, "named cell locations: NAME x y z [theta]")
+      ->required()
+      ->check(CLI::ExistingFile);
+  program_cmd
+      ->add_option("--grasps", program_grasps,
+                   "grasps: a file of PART parallel_jaw WIDTH | PART vacuum [DX DY] lines, or auto "
+                   "(found from the geometry at each step; written to DIR/grasps.auto)")
       ->required()
       ->check(CLI::ExistingFile | CLI::IsMember({"auto"}));
-  program_cmd->add_option("--target", program_target, "vplus or json")->capture_default_str()->check(CLI::IsMember({"vplus", "json"}));
-  program_cmd->add_option("--out", program_out, "output file (default: DIR/program.v2 or DIR/program.json)");
+  program_cmd->add_option("--target", program_target, "vplus or json")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"vplus", "json"}));
+  program_cmd->add_option("--out", program_out,
+                          "output file (default: DIR/program.v2 or DIR/program.json)");
 
   try {
     app.parse(argc, argv);
@@ -335,10 +410,13 @@ int main(int argc, char** argv) {
       plan.infer = !no_infer;
       plan.check_grasps = plan_grasps == "auto";
       plan.removability.directions = archimedes::DirectionSpec::Parse(directions);
-      if (!cost_file.empty()) plan.sequences.weights = archimedes::planning::CostWeights::Load(cost_file);
+      if (!cost_file.empty())
+        plan.sequences.weights = archimedes::planning::CostWeights::Load(cost_file);
       plan.sequences.budget.max_memory_bytes = max_memory_mib << 20;
       // Loading and the geometry stages are bounded too, not only the counts.
-      plan.memory_bound = archimedes::BoundProcessMemory(4 * plan.sequences.budget.max_memory_bytes);
+      plan.memory_bound =
+          archimedes::BoundProcessMemory(4 * plan.sequences.budget.max_memory_bytes);
+      plan.memory_bound_rule = "4 x --max-memory";
       std::filesystem::path in(input);
       if (out_dir.empty()) {
         const std::string stem = in.has_stem() ? in.stem().string() : in.filename().string();
@@ -348,7 +426,8 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       if (terminal) {
         plan.on_stage = [start](const std::string& stage) {
-          const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const double t =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           fmt::print(stderr, "archimedes: [{:6.2f} s] {}\n", t, stage);
         };
       }
@@ -382,15 +461,17 @@ int main(int argc, char** argv) {
       batch_plan.infer = !batch_no_infer;
       batch_plan.write_report = !no_reports;
       batch_plan.removability.directions = archimedes::DirectionSpec::Parse(batch_directions);
-      if (!batch_cost.empty()) batch_plan.sequences.weights = archimedes::planning::CostWeights::Load(batch_cost);
+      if (!batch_cost.empty())
+        batch_plan.sequences.weights = archimedes::planning::CostWeights::Load(batch_cost);
       batch_plan.sequences.budget.max_memory_bytes = batch_memory_mib << 20;
+      BoundBatchMemory(batch_plan, batch_threads);
       request.plan = batch_plan;
       const std::size_t step = std::max<std::size_t>(1, request.items.size() / 10);
       request.on_progress = [terminal, step](const pl::BatchProgress& p) {
         const double rate = p.seconds > 0 ? p.done / p.seconds : 0;
-        const std::string line = fmt::format(
-            "batch: {}/{} done, {} failed, {:.2f}/s, ETA {:.0f} s", p.done, p.total, p.failed, rate,
-            rate > 0 ? (p.total - p.done) / rate : 0.0);
+        const std::string line =
+            fmt::format("batch: {}/{} done, {} failed, {:.2f}/s, ETA {:.0f} s", p.done, p.total,
+                        p.failed, rate, rate > 0 ? (p.total - p.done) / rate : 0.0);
         if (terminal) {
           fmt::print(stderr, "\r{:<70}{}", line, p.done == p.total ? "\n" : "");
         } else if (p.done % step == 0 || p.done == p.total) {
@@ -399,15 +480,18 @@ int main(int argc, char** argv) {
       };
       int rank = 0;
       if (use_mpi) request.on_progress = nullptr;  // ranks print no interleaved progress lines
-      const pl::BatchOutcome outcome = use_mpi ? pl::RunBatchMpi(request, rank) : pl::RunBatch(request);
+      const pl::BatchOutcome outcome =
+          use_mpi ? pl::RunBatchMpi(request, rank) : pl::RunBatch(request);
       if (rank != 0) return 0;
       std::size_t failed = 0, feasible = 0;
       for (const auto& row : outcome.rows) {
         failed += !row.ok();
         feasible += row.ok() && row.feasible;
       }
-      fmt::print("archimedes batch: {} assemblies ({} already complete), {} planned, {} failed, {} feasible\n",
-                 outcome.rows.size(), outcome.skipped, outcome.rows.size() - failed, failed, feasible);
+      fmt::print(
+          "archimedes batch: {} assemblies ({} already complete), {} planned, {} failed, {} "
+          "feasible\n",
+          outcome.rows.size(), outcome.skipped, outcome.rows.size() - failed, failed, feasible);
       for (const auto& row : outcome.rows) {
         if (!row.ok()) fmt::print("  failed     {}: {}\n", row.id, row.error);
       }
@@ -421,11 +505,12 @@ int main(int argc, char** argv) {
       request.grasps = program_grasps;
       request.target = program_target;
       request.out = program_out;
-      const archimedes::pipelines::ProgramOutcome outcome = archimedes::pipelines::RunProgram(request);
+      const archimedes::pipelines::ProgramOutcome outcome =
+          archimedes::pipelines::RunProgram(request);
       std::string counts;
       for (const auto& [r, n] : outcome.calls_by_routine) counts += fmt::format(" {} x{}", r, n);
-      fmt::print("archimedes program: {} plan steps -> {} calls:{}\n  wrote      {}\n", outcome.steps, outcome.calls,
-                 counts, outcome.program_path.string());
+      fmt::print("archimedes program: {} plan steps -> {} calls:{}\n  wrote      {}\n",
+                 outcome.steps, outcome.calls, counts, outcome.program_path.string());
     }
     if (family_cmd->parsed()) {
       namespace pl = archimedes::pipelines;
@@ -435,21 +520,31 @@ int main(int argc, char** argv) {
       request.threads = family_threads;
       request.in_process = family_in_process;
       family_plan.infer = !family_no_infer;
+      family_plan.sequences.budget.max_memory_bytes = family_memory_mib << 20;
+      BoundBatchMemory(family_plan, family_threads);
       request.plan = family_plan;
       const pl::FamilyOutcome outcome = pl::RunFamily(request);
-      fmt::print("archimedes family: {} ({} variants, the base first)\n", outcome.name, outcome.rows.size());
-      fmt::print("  platform   {} shared steps: {}\n", outcome.platform.size(), archimedes::JoinNames(outcome.platform));
+      fmt::print("archimedes family: {} ({} variants, the base first)\n", outcome.name,
+                 outcome.rows.size());
+      fmt::print("  platform   {} shared steps: {}\n", outcome.platform.size(),
+                 archimedes::JoinNames(outcome.platform));
       const auto& base = outcome.rows.front();
       for (std::size_t i = 0; i < outcome.rows.size(); ++i) {
         const auto& r = outcome.rows[i];
-        std::string what = !r.ok() ? "error: " + r.error : r.feasible ? "assemblable" : "NOT assemblable";
+        std::string what = !r.ok()      ? "error: " + r.error
+                           : r.feasible ? "assemblable"
+                                        : "NOT assemblable";
         if (r.best_cost) what += fmt::format(", cost {:g}", *r.best_cost);
-        if (std::isfinite(outcome.cost_change[i]) && i > 0) what += fmt::format(" ({:+g})", outcome.cost_change[i]);
+        if (std::isfinite(outcome.cost_change[i]) && i > 0)
+          what += fmt::format(" ({:+g})", outcome.cost_change[i]);
         const int d = outcome.divergence[i];
         if (i > 0 && d >= 0) {
-          what += fmt::format("; leaves the base at step {}: {} instead of {}", d + 1,
-                              d < static_cast<int>(r.sequence.size()) ? archimedes::QuoteName(r.sequence[d]) : "(ends)",
-                              d < static_cast<int>(base.sequence.size()) ? archimedes::QuoteName(base.sequence[d]) : "(the end)");
+          what += fmt::format(
+              "; leaves the base at step {}: {} instead of {}", d + 1,
+              d < static_cast<int>(r.sequence.size()) ? archimedes::QuoteName(r.sequence[d])
+                                                      : "(ends)",
+              d < static_cast<int>(base.sequence.size()) ? archimedes::QuoteName(base.sequence[d])
+                                                         : "(the end)");
         }
         fmt::print("  {:<18} {}\n", r.id, what);
       }

@@ -48,8 +48,8 @@ class StageClock {
       throw InputError(request_.load.input.string(), 0,
                        request_.memory_bound > 0
                            ? fmt::format("ran out of memory in the {} stage: the process is bounded to {} "
-                                         "MiB (4 x --max-memory); raise --max-memory for a model this large",
-                                         name, request_.memory_bound >> 20)
+                                         "MiB ({}); raise --max-memory for a model this large",
+                                         name, request_.memory_bound >> 20, request_.memory_bound_rule)
                            : fmt::format("ran out of memory in the {} stage", name));
     }
   }

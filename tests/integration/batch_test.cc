@@ -234,6 +234,30 @@ TEST(Batch, ACrashingInputIsRecordedAndTheBatchGoesOn) {
   EXPECT_NE(rows[4].error.find("the planner crashed on this input"), std::string::npos) << rows[4].error;
 }
 
+// The whole process is bounded (4 x --max-memory x threads): an assembly that reaches the bound
+// in a stage is its row's failure, naming the stage; a bound the batch cannot start in is exit 1.
+TEST(Batch, TheMemoryBoundFailsTheAssemblyThatReachesIt) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateBlockStack(dir / "in", 3);
+  const CommandResult r = RunCli({"batch", g.entry.string(), "--max-memory", "16", "--threads", "1", "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<TableRow> rows = ReadTable(dir / "out" / "batch.h5");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_NE(rows[0].error.find(g.entry.string() + ": ran out of memory in the "), std::string::npos) << rows[0].error;
+  EXPECT_NE(rows[0].error.find(" stage: the process is bounded to 64 MiB (4 x --max-memory x 1 threads)"),
+            std::string::npos)
+      << rows[0].error;
+  const CommandResult tiny = RunCli({"batch", g.entry.string(), "--max-memory", "1", "--threads", "1", "--out", (dir / "out").string()});
+  EXPECT_EQ(tiny.exit_code, 1) << tiny.output;
+  EXPECT_NE(tiny.output.find("archimedes: error: batch: ran out of memory outside the assemblies' stages: the "
+                             "process is bounded to 4 MiB"),
+            std::string::npos)
+      << tiny.output;
+  const CommandResult enough = RunCli({"batch", g.entry.string(), "--threads", "1", "--out", (dir / "out").string()});
+  ASSERT_EQ(enough.exit_code, 0) << enough.output;
+  EXPECT_EQ(ReadTable(dir / "out" / "batch.h5")[0].error, "");
+}
+
 TEST(Batch, ResumeAfterAKillLosesAndDuplicatesNothing) {
   ScratchDir dir;
   const int count = 30;

@@ -36,6 +36,7 @@ struct PlanRequest {
   // The process's memory bound (BoundProcessMemory), for the message when a stage reaches it;
   // 0 when none is set.
   unsigned long long memory_bound = 0;
+  std::string memory_bound_rule;  // how the bound follows from the options, for that message
   // When set, the run uses this context's threads (a batch shares one pool between its
   // assemblies and their stages) and `threads` is ignored.
   ParallelContext* parallel = nullptr;
