@@ -416,7 +416,9 @@ void AddTessellatedBodies(const std::filesystem::path& path, const std::string& 
   const double mm_per_unit = MillimetresPerUnit(content.file_unit).value_or(1.0);
   TessellatedContent tessellated = ReadTessellatedBodies(std::move(text), name, mm_per_unit);
   std::set<std::string> with_brep;
-  for (const StepLeaf& leaf : content.leaves) with_brep.insert(leaf.product);
+  for (const StepLeaf& leaf : content.leaves) {
+    if (!leaf.mesh.empty()) with_brep.insert(leaf.product);
+  }
   int added = 0, left = 0;
   for (TessellatedBody& body : tessellated.bodies) {
     if (with_brep.contains(body.product)) {
@@ -442,6 +444,29 @@ void AddTessellatedBodies(const std::filesystem::path& path, const std::string& 
                     left == 1 ? "body" : "bodies"));
   }
   content.notes.insert(content.notes.end(), tessellated.notes.begin(), tessellated.notes.end());
+}
+
+// Occurrences of products with no solid (a skeleton or layout product, or a shape the file
+// lost) are not parts; a warning names them and counts what was left out.
+void DropShapelessLeaves(const std::string& name, StepContent& content, Diagnostics& diagnostics) {
+  std::map<std::string, int> dropped;
+  std::erase_if(content.leaves, [&](const StepLeaf& leaf) {
+    if (!leaf.mesh.empty()) return false;
+    ++dropped[leaf.product];
+    return true;
+  });
+  if (dropped.empty() || content.leaves.empty()) return;
+  int count = 0;
+  std::string list;
+  for (const auto& [product, n] : dropped) {
+    count += n;
+    list += fmt::format("{}'{}'{}", list.empty() ? "" : ", ", product, n > 1 ? fmt::format(" x{}", n) : "");
+  }
+  diagnostics.Warn("missing-shape",
+                   fmt::format("{}: {} product {} no solid and {}: {}", name, count,
+                               count == 1 ? "occurrence has" : "occurrences have", count == 1 ? "is not a part" : "are not parts",
+                               list),
+                   count);
 }
 
 }  // namespace
@@ -495,8 +520,8 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
                                  failure.DynamicType()->Name(), failure.GetMessageString()));
   }
   AddTessellatedBodies(path, name, content);
-  if (std::all_of(content.leaves.begin(), content.leaves.end(),
-                  [](const StepLeaf& l) { return l.mesh.empty(); })) {
+  DropShapelessLeaves(name, content, diagnostics);
+  if (content.leaves.empty()) {
     throw InputError(name, 0, "the STEP file contains no solids (neither B-rep nor tessellated)");
   }
   return content;

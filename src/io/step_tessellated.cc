@@ -48,6 +48,7 @@ class Reader {
     for (const Instance* pd : file_.OfType("PRODUCT_DEFINITION")) {
       if (!related_.contains(pd->id)) Walk(*pd, Pose::Identity(), ProductName(*pd), 0);
     }
+    ReadUnusedRepresentations();
     return std::move(content_);
   }
 
@@ -188,7 +189,9 @@ class Reader {
     const Record* r =
         rep.records.size() == 1 ? &rep.main() : part21::FindRecord(rep.records, "REPRESENTATION");
     if (!r) return fallback_mm_;
-    const Parsed context = Get(Ref(rep, Param(rep, *r, 2), "context of items"), *rep.instance);
+    const Value& context_ref = Param(rep, *r, 2);
+    if (context_ref.kind != Value::Kind::kRef) return fallback_mm_;  // no context: the file's unit
+    const Parsed context = Get(context_ref.ref, *rep.instance);
     const Record* units = part21::FindRecord(context.records, "GLOBAL_UNIT_ASSIGNED_CONTEXT");
     if (!units) return fallback_mm_;
     for (const Value& u : List(context, Param(context, *units, 0), "units")) {
@@ -282,16 +285,30 @@ class Reader {
       }
       return;
     }
-    // Strips alternate their orientation, starting as (1, 3, 2), as OpenCASCADE 7.7 reads them;
-    // fans turn about their first point.
+    // Strips alternate their orientation. Readers differ on how the first triangle turns; where
+    // the face gives normals, each triangle turns to agree with them, else it starts as
+    // (1, 3, 2), as OpenCASCADE 7.7 reads strips.
+    std::vector<Vec3> normals;
+    for (const Value& n : List(face, Param(face, 3), "normals"))
+      normals.push_back(Triple(face, n, "normal"));
     for (const Value& s : List(face, Param(face, pnindex_at + 1), "triangle strips")) {
+      const std::vector<Value>& points_of_strip = List(face, s, "triangle strip");
       std::vector<std::uint32_t> strip;
-      for (const Value& v : List(face, s, "triangle strip")) strip.push_back(vertex(v));
+      for (const Value& v : points_of_strip) strip.push_back(vertex(v));
+      const auto normal_at = [&](std::size_t k) {
+        if (normals.size() == 1) return normals[0];
+        const auto i = static_cast<std::size_t>(Number(face, points_of_strip[k], "point index"));
+        return i <= normals.size() ? normals[i - 1] : Vec3(Vec3::Zero());
+      };
       for (std::size_t k = 2; k < strip.size(); ++k) {
-        if (k % 2 == 0)
-          add(strip[k - 2], strip[k], strip[k - 1]);
-        else
-          add(strip[k - 2], strip[k - 1], strip[k]);
+        std::uint32_t a = strip[k - 2], b = strip[k], c = strip[k - 1];
+        if (k % 2 == 1) std::swap(b, c);
+        if (!normals.empty()) {
+          const Vec3 given = normal_at(k - 2) + normal_at(k - 1) + normal_at(k);
+          const Vec3& pa = mesh.vertices[a];
+          if ((mesh.vertices[b] - pa).cross(mesh.vertices[c] - pa).dot(given) < 0) std::swap(b, c);
+        }
+        add(a, b, c);
       }
     }
     for (const Value& f : List(face, Param(face, pnindex_at + 2), "triangle fans")) {
@@ -307,39 +324,66 @@ class Reader {
     if (const auto it = bodies_.find(pd.id); it != bodies_.end()) return it->second;
     std::vector<TriangleMesh> bodies;
     for (std::int64_t rep_id : RepresentationsOf(pd.id)) {
-      const Parsed rep = Get(rep_id, pd);
-      const Record* r =
-          rep.records.size() == 1 ? &rep.main() : part21::FindRecord(rep.records, "REPRESENTATION");
-      if (!r || r->params.size() < 3 || r->params[1].kind != Value::Kind::kList) continue;
-      std::vector<TriangleMesh> found;
-      TriangleMesh loose;
-      for (const Value& item_ref : r->params[1].items) {
-        if (item_ref.kind != Value::Kind::kRef) continue;
-        const Parsed item = Get(item_ref.ref, *rep.instance);
-        const std::string& type = item.main().type;
-        if (IsTessellatedFace(type)) {
-          AddFace(item, loose);
-        } else if (type == "TESSELLATED_SOLID" || type == "TESSELLATED_SHELL") {
-          TriangleMesh body;
-          for (const Value& f : List(item, Param(item, 1), "items")) {
-            const Parsed face = Get(Ref(item, f, "item"), *item.instance);
-            if (IsTessellatedFace(face.main().type)) AddFace(face, body);
-          }
-          if (!body.triangles.empty()) found.push_back(std::move(body));
-        }
-      }
-      if (!loose.triangles.empty()) found.push_back(std::move(loose));
-      if (found.empty()) continue;
-      const double mm = RepresentationUnit(rep);
-      for (TriangleMesh& body : found) {
-        kernels::WeldResult welded = kernels::WeldExactVertices(body.vertices, body.triangles);
-        body.vertices = std::move(welded.vertices);
-        body.triangles = std::move(welded.triangles);
-        body.Scale(mm);
+      for (TriangleMesh& body : BodiesOfRepresentation(Get(rep_id, pd)))
         bodies.push_back(std::move(body));
-      }
     }
     return bodies_.emplace(pd.id, std::move(bodies)).first->second;
+  }
+
+  std::vector<TriangleMesh> BodiesOfRepresentation(const Parsed& rep) {
+    used_representations_.insert(rep.instance->id);
+    const Record* r =
+        rep.records.size() == 1 ? &rep.main() : part21::FindRecord(rep.records, "REPRESENTATION");
+    if (!r || r->params.size() < 3 || r->params[1].kind != Value::Kind::kList) return {};
+    std::vector<TriangleMesh> found;
+    TriangleMesh loose;
+    for (const Value& item_ref : r->params[1].items) {
+      if (item_ref.kind != Value::Kind::kRef) continue;
+      const Parsed item = Get(item_ref.ref, *rep.instance);
+      const std::string& type = item.main().type;
+      if (IsTessellatedFace(type)) {
+        AddFace(item, loose);
+      } else if (type == "TESSELLATED_SOLID" || type == "TESSELLATED_SHELL") {
+        TriangleMesh body;
+        for (const Value& f : List(item, Param(item, 1), "items")) {
+          const Parsed face = Get(Ref(item, f, "item"), *item.instance);
+          if (IsTessellatedFace(face.main().type)) AddFace(face, body);
+        }
+        if (!body.triangles.empty()) found.push_back(std::move(body));
+      }
+    }
+    if (!loose.triangles.empty()) found.push_back(std::move(loose));
+    if (found.empty()) return found;
+    const double mm = RepresentationUnit(rep);
+    for (TriangleMesh& body : found) {
+      kernels::WeldResult welded = kernels::WeldExactVertices(body.vertices, body.triangles);
+      body.vertices = std::move(welded.vertices);
+      body.triangles = std::move(welded.triangles);
+      body.Scale(mm);
+    }
+    return found;
+  }
+
+  // Tessellated shape representations no product refers to (a file of geometry without a
+  // product structure): each is a product of its own, named after it.
+  void ReadUnusedRepresentations() {
+    for (const Instance* i : file_.OfType("TESSELLATED_SHAPE_REPRESENTATION")) {
+      if (used_representations_.contains(i->id)) continue;
+      const Parsed rep{i, file_.Records(*i)};
+      std::vector<TriangleMesh> bodies = BodiesOfRepresentation(rep);
+      if (bodies.empty()) continue;
+      const Value& name = rep.main().params.empty() ? Value{} : rep.main().params[0];
+      const std::string product =
+          name.kind == Value::Kind::kString && !name.text.empty() ? name.text : "part";
+      for (std::size_t k = 0; k < bodies.size(); ++k) {
+        content_.bodies.push_back(
+            {product, bodies.size() > 1 ? fmt::format("{}#solid{}", product, k + 1) : product,
+             Pose::Identity(), std::move(bodies[k])});
+      }
+      content_.notes.push_back(
+          fmt::format("tessellated shape #{} belongs to no product: {} {} named '{}'", i->id,
+                      bodies.size(), bodies.size() == 1 ? "part" : "parts", product));
+    }
   }
 
   Pose Axis(const Parsed& placement, double mm) const {
@@ -464,6 +508,7 @@ class Reader {
   std::unordered_map<std::int64_t, std::vector<Vec3>> coordinates_;
   std::unordered_map<std::int64_t, std::vector<TriangleMesh>> bodies_;
   std::set<std::int64_t> noted_;
+  std::set<std::int64_t> used_representations_;
   TessellatedContent content_;
 };
 

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <numbers>
+#include <regex>
 
 #include "archimedes/checks/validate.h"
 #include "archimedes/core/error.h"
@@ -475,6 +476,42 @@ TEST(TessellatedStep, BlockingEqualsTheBrepTwins) {
   }
 }
 
+// A tessellated shape no product refers to is a part of its own. Its faces are strips that start
+// the other way round than OpenCASCADE reads them: the faces' normals decide, and the cube
+// encloses a positive volume.
+TEST(TessellatedStep, StripsFollowTheFacesNormalsAndAShapeWithoutProductIsAPart) {
+  ScratchDir dir;
+  std::string data = "#1=(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.));\n"
+                     "#2=(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNIT_ASSIGNED_CONTEXT((#1))"
+                     "REPRESENTATION_CONTEXT('',''));\n#3=COORDINATES_LIST('',8,(";
+  for (int k = 0; k < 8; ++k) data += fmt::format("{}({}.,{}.,{}.)", k ? "," : "", k & 1, (k >> 1) & 1, (k >> 2) & 1);
+  data += "));\n";
+  // Each face's corners counter-clockwise from outside (corner index 1 + x + 2y + 4z), written as
+  // the strip (p1, p2, p4, p3) whose first triangle is (p1, p2, p4).
+  const int faces[6][4] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 2, 6, 5}, {3, 7, 8, 4}, {1, 5, 7, 3}, {2, 4, 8, 6}};
+  const char* normals[6] = {"(0.,0.,-1.)", "(0.,0.,1.)", "(0.,-1.,0.)", "(0.,1.,0.)", "(-1.,0.,0.)", "(1.,0.,0.)"};
+  std::string refs;
+  for (int f = 0; f < 6; ++f) {
+    data += fmt::format("#{}=COMPLEX_TRIANGULATED_FACE('',#3,8,({}),$,(),(({},{},{},{})),());\n", 10 + f, normals[f],
+                        faces[f][0], faces[f][1], faces[f][3], faces[f][2]);
+    refs += fmt::format("{}#{}", f ? "," : "", 10 + f);
+  }
+  data += "#20=TESSELLATED_SOLID('',(" + refs + "),$);\n#21=TESSELLATED_SHAPE_REPRESENTATION('cube',(#20),#2);\n";
+  WriteFile(dir / "cube.stp", "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION((''),'2;1');\nFILE_NAME('','',(''),(''),'','','');\n"
+                              "FILE_SCHEMA(('AP242_MANAGED_MODEL_BASED_3D_ENGINEERING_MIM_LF'));\nENDSEC;\nDATA;\n" +
+                                  data + "ENDSEC;\nEND-ISO-10303-21;\n");
+  const Loaded l = LoadAndValidate(dir / "cube.stp");
+  ASSERT_EQ(Names(l.assembly), (std::vector<std::string>{"cube_01"}));
+  const TriangleMesh& mesh = l.assembly.parts[0].mesh;
+  EXPECT_EQ(mesh.triangles.size(), 12u);
+  double volume = 0;
+  for (const Triangle& t : mesh.triangles) {
+    volume += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]])) / 6;
+  }
+  EXPECT_NEAR(volume, 1.0, 1e-12);
+  for (const Warning& w : l.diagnostics.warnings()) ADD_FAILURE() << w.message;
+}
+
 // Damage in the tessellated entities is an error at the entity's line.
 TEST(TessellatedStep, AnIndexPastItsPointsIsAnErrorAtTheLine) {
   ScratchDir dir;
@@ -489,6 +526,31 @@ TEST(TessellatedStep, AnIndexPastItsPointsIsAnErrorAtTheLine) {
   const std::string error = InputErrorOf([&] { LoadAndValidate(g.entry); });
   EXPECT_NE(error.find(fmt::format("pegged_block.stp:{}: STEP entity #", line)), std::string::npos) << error;
   EXPECT_NE(error.find("(TRIANGULATED_FACE): a triangle refers to point 999 of "), std::string::npos) << error;
+}
+
+// A product whose shape representation holds no solid (a skeleton product, or a shape the file
+// lost) is not a part, and a warning names it; a tessellated body fills a product whose B-rep is
+// empty.
+TEST(StepAssembly, ProductsWithoutSolidsAreWarnedAndLeftOut) {
+  ScratchDir dir;
+  datasets::GenerateTessellatedStep(dir.path());
+  std::string text = testing::ReadFile(dir / "brep" / "pegged_block.stp");
+  const std::size_t last = text.rfind("ADVANCED_BREP_SHAPE_REPRESENTATION(");  // the bar's
+  ASSERT_NE(last, std::string::npos);
+  const std::size_t end = text.find(';', last);
+  std::smatch m;
+  const std::string entity = text.substr(last, end - last);
+  ASSERT_TRUE(std::regex_match(entity, m, std::regex(R"(ADVANCED_BREP_SHAPE_REPRESENTATION\('',\((#\d+),#\d+\),(#\d+)\))")))
+      << entity;
+  text.replace(last, end - last, "SHAPE_REPRESENTATION('',(" + m[1].str() + ")," + m[2].str() + ")");
+  WriteFile(dir / "no bar.stp", text);
+  const Loaded l = LoadAndValidate(dir / "no bar.stp");
+  EXPECT_EQ(Names(l.assembly), (std::vector<std::string>{"block_01", "peg_02", "peg_03"}));
+  EXPECT_EQ(l.diagnostics.CountOf("missing-shape"), 1);
+  ASSERT_FALSE(l.diagnostics.warnings().empty());
+  EXPECT_NE(l.diagnostics.warnings()[0].message.find("no bar.stp: 1 product occurrence has no solid and is not a part: 'bar'"),
+            std::string::npos)
+      << l.diagnostics.warnings()[0].message;
 }
 
 TEST(MeshDirectory, DuplicateStemsAreAnError) {
