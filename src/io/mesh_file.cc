@@ -77,27 +77,67 @@ void CheckOff(const std::string& name, const std::vector<TextLine>& lines) {
   if (lines.empty()) return;
   std::size_t first = 0;
   std::vector<std::string_view> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
-  if (!lines[0].tokens[0].ends_with("OFF")) return;  // Assimp's own error says what it is
+  // Assimp takes any first line as a header and its numbers as counts ("OFF3\n 1111..." asks
+  // for gigabytes): the keyword must be one of OFF's, alone.
+  if (!lines[0].tokens[0].ends_with("OFF")) {
+    throw InputError(name, lines[0].number,
+                     fmt::format("'{}' is not an OFF header (OFF, COFF, NOFF, STOFF, 4OFF, ...)", lines[0].tokens[0]));
+  }
   if (counts.empty()) {
-    if (lines.size() < 2) throw InputError(name, lines[0].number, "the OFF header has no counts line");
+    if (lines.size() < 2)
+      throw InputError(name, lines[0].number, "the OFF header has no counts line");
     first = 1;
     counts.assign(lines[1].tokens.begin(), lines[1].tokens.end());
   }
   const int line = lines[first].number;
-  if (counts.size() < 2) throw InputError(name, line, "an OFF counts line holds vertices, faces and edges");
+  if (counts.size() < 2)
+    throw InputError(name, line, "an OFF counts line holds vertices, faces and edges");
   unsigned long long declared[2] = {0, 0};
   for (int k = 0; k < 2; ++k) {
     const std::string_view token = counts[k];
-    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), declared[k]);
+    const auto [end, error] =
+        std::from_chars(token.data(), token.data() + token.size(), declared[k]);
     if (error != std::errc() || end != token.data() + token.size()) {
-      throw InputError(name, line, fmt::format("'{}' is not a count of {}", token, k == 0 ? "vertices" : "faces"));
+      throw InputError(
+          name, line,
+          fmt::format("'{}' is not a count of {}", token, k == 0 ? "vertices" : "faces"));
     }
   }
   const unsigned long long after = lines.size() - first - 1;
   if (declared[0] > after || declared[1] > after - declared[0]) {
-    throw InputError(name, line,
-                     fmt::format("the header declares {} vertices and {} faces, but only {} lines follow it",
-                                 declared[0], declared[1], after));
+    throw InputError(
+        name, line,
+        fmt::format("the header declares {} vertices and {} faces, but only {} lines follow it",
+                    declared[0], declared[1], after));
+  }
+  // Assimp reads past its arrays on a face that names a vertex the file does not have.
+  for (unsigned long long v = 0; v < declared[0]; ++v) {
+    const TextLine& l = lines[first + 1 + v];
+    if (l.tokens.size() < 3 || !ParseNumber(l.tokens[0]) || !ParseNumber(l.tokens[1]) ||
+        !ParseNumber(l.tokens[2])) {
+      throw InputError(name, l.number, fmt::format("OFF vertex {} is not three numbers", v));
+    }
+  }
+  for (unsigned long long f = 0; f < declared[1]; ++f) {
+    const TextLine& l = lines[first + 1 + declared[0] + f];
+    unsigned long long corners = 0;
+    const std::string_view count = l.tokens[0];
+    const auto [end, error] = std::from_chars(count.data(), count.data() + count.size(), corners);
+    if (error != std::errc() || end != count.data() + count.size() || corners < 3 ||
+        corners + 1 > l.tokens.size()) {
+      throw InputError(
+          name, l.number,
+          fmt::format("OFF face {} is not a count of three or more vertices and their indices", f));
+    }
+    for (unsigned long long c = 1; c <= corners; ++c) {
+      unsigned long long index = 0;
+      const std::string_view token = l.tokens[c];
+      const auto [at, bad] = std::from_chars(token.data(), token.data() + token.size(), index);
+      if (bad != std::errc() || at != token.data() + token.size() || index >= declared[0]) {
+        throw InputError(name, l.number,
+                         fmt::format("OFF face {} names vertex '{}' of {}", f, token, declared[0]));
+      }
+    }
   }
 }
 
@@ -322,7 +362,8 @@ bool IsMeshFile(const std::filesystem::path& path) {
   return importer.IsExtensionSupported(ext);
 }
 
-std::vector<MeshObject> ReadMeshObjects(const std::filesystem::path& path, Diagnostics& diagnostics) {
+std::vector<MeshObject> ReadMeshObjects(const std::filesystem::path& path,
+                                        Diagnostics& diagnostics) {
   RequireReadableFile(path);
   const std::string name = DisplayPath(path);
   // The text formats are read and split once, for the checks and the plain OBJ reader.

@@ -204,8 +204,13 @@ class Cursor {
 File::File(std::string text, std::string name) : text_(std::move(text)), name_(std::move(name)) {
   Cursor cursor(text_, 0, 1);
   while (!cursor.AtEnd()) {
-    if (cursor.Peek() != '#') {
-      cursor.SkipStatement();
+    if (cursor.Peek() != '#') {  // the header's statements, section keywords
+      const int line = cursor.line();
+      try {
+        cursor.SkipStatement();
+      } catch (const std::invalid_argument& e) {
+        throw InputError(name_, line, fmt::format("STEP statement: {}", e.what()));
+      }
       continue;
     }
     Instance instance;

@@ -126,6 +126,26 @@ TEST(MeshFile, PolygonsAreTriangulated) {
 
 // Found by fuzzing: Assimp loops without end on a PLY header it cannot finish (the header is
 // checked first), and passes faces as written (they are checked before use).
+// Found by fuzzing: Assimp reads past its arrays on a face naming a vertex the file lacks, and
+// takes any first line's numbers as counts.
+TEST(MeshFile, BrokenOffFilesAreErrorsWithTheLine) {
+  ScratchDir dir;
+  Diagnostics d;
+  const auto error_of = [&](const std::string& text) {
+    WriteFile(dir / "m.off", text);
+    return InputErrorOf([&] { io::ReadMeshObjects(dir / "m.off", d); });
+  };
+  const std::string vertices = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_EQ(error_of(vertices + "3 0 1 24\n"), (dir / "m.off").string() + ":6: OFF face 0 names vertex '24' of 3");
+  EXPECT_EQ(error_of(vertices + "2 0 1\n"),
+            (dir / "m.off").string() + ":6: OFF face 0 is not a count of three or more vertices and their indices");
+  EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n"), (dir / "m.off").string() + ":4: OFF vertex 1 is not three numbers");
+  EXPECT_EQ(error_of("OFF3\n 11111111111111111 0.2\n"),
+            (dir / "m.off").string() + ":1: 'OFF3' is not an OFF header (OFF, COFF, NOFF, STOFF, 4OFF, ...)");
+  WriteFile(dir / "m.off", vertices + "3 0 1 2\n");
+  EXPECT_EQ(io::ReadMeshObjects(dir / "m.off", d).at(0).mesh.triangles.size(), 1u);
+}
+
 TEST(MeshFile, BrokenPlyFilesAreErrorsWithTheLine) {
   ScratchDir dir;
   const std::string header =
