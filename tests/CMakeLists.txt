@@ -76,3 +76,9 @@ add_dependencies(robot_test archimedes)
 
 archimedes_test(real_cad_test integration/real_cad_test.cc)
 target_link_libraries(real_cad_test PRIVATE archimedes::pipelines archimedes::datasets)
+
+# The console examples of README.md and docs/*.md, run and compared.
+archimedes_test(docs_test integration/docs_test.cc)
+target_compile_definitions(docs_test PRIVATE ARCHIMEDES_CLI="$<TARGET_FILE:archimedes>"
+                                             ARCHIMEDES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(docs_test archimedes archimedes-datasets)

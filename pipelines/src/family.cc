@@ -210,7 +210,7 @@ FamilyOutcome RunFamily(const FamilyRequest& request) {
     throw InputError(family.string(), 1,
                      "the family file names no \"base\" (the product its variants change, a path)");
   }
-  EnsureWritableDirectory(request.out_dir);
+  const OutputDirectory out_dir(request.out_dir);
   FamilyOutcome outcome;
   outcome.name = doc.value("name", family.stem().string());
   std::vector<BatchItem> items;

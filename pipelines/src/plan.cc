@@ -231,7 +231,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   std::optional<ParallelContext> own;
   ParallelContext& parallel = request.parallel ? *request.parallel : own.emplace(request.threads);
   StageClock clock(request, outcome.timings);
-  EnsureWritableDirectory(request.out_dir);  // before the work, not after it
+  const OutputDirectory out_dir(request.out_dir);  // before the work, not after it
 
   io::LoadResult loaded =
       clock.Run("load", [&] { return io::LoadAssembly(request.load, parallel); });

@@ -81,6 +81,25 @@ void EnsureWritableDirectory(const std::filesystem::path& dir) {
   std::filesystem::remove(probe, ec);
 }
 
+OutputDirectory::OutputDirectory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (std::filesystem::path p = std::filesystem::absolute(dir, ec).lexically_normal();
+       !p.empty() && !std::filesystem::exists(p, ec); p = p.parent_path()) {
+    created_ = p;
+    if (p == p.parent_path()) break;
+  }
+  EnsureWritableDirectory(dir);
+}
+
+OutputDirectory::~OutputDirectory() {
+  if (created_.empty()) return;
+  std::error_code ec;
+  for (std::filesystem::recursive_directory_iterator it(created_, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_directory(ec)) return;  // the run wrote something: keep it all
+  }
+  std::filesystem::remove_all(created_, ec);
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path temporary =
       path.parent_path() /

@@ -31,4 +31,17 @@ void InstallInterruptCleanup();
 // done); otherwise raises InputError naming the directory and why.
 void EnsureWritableDirectory(const std::filesystem::path& dir);
 
+// EnsureWritableDirectory for a run's output directory; the folders it had to create are
+// removed again when this goes out of scope holding no file (a run that failed leaves nothing).
+class OutputDirectory {
+ public:
+  explicit OutputDirectory(const std::filesystem::path& dir);
+  ~OutputDirectory();
+  OutputDirectory(const OutputDirectory&) = delete;
+  OutputDirectory& operator=(const OutputDirectory&) = delete;
+
+ private:
+  std::filesystem::path created_;  // the outermost folder this made; empty if none
+};
+
 }  // namespace archimedes
