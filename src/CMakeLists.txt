@@ -52,7 +52,8 @@ target_link_libraries(archimedes_checks PUBLIC archimedes::model
                                         PRIVATE archimedes::kernels fmt::fmt)
 archimedes_target_defaults(archimedes_checks)
 
-add_library(archimedes_outputs STATIC outputs/atomic_file.cc outputs/result_file.cc)
+add_library(archimedes_outputs STATIC outputs/atomic_file.cc outputs/result_file.cc
+                                      outputs/result_layout.cc)
 add_library(archimedes::outputs ALIAS archimedes_outputs)
 target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::inference archimedes::blocking archimedes::planning archimedes::model
                                          PRIVATE hdf5::hdf5_cpp hdf5::hdf5 fmt::fmt)

@@ -227,6 +227,7 @@ planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityO
 const char* ToolVersion() { return ARCHIMEDES_VERSION; }
 
 PlanOutcome RunPlan(const PlanRequest& request) {
+  const auto run_start = std::chrono::steady_clock::now();
   PlanOutcome outcome;
   std::optional<ParallelContext> own;
   ParallelContext& parallel = request.parallel ? *request.parallel : own.emplace(request.threads);
@@ -300,6 +301,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   outcome.parameters_json = ParametersJson(request, outcome);
 
   clock.Run("write", [&] {
+    const auto write_start = std::chrono::steady_clock::now();
     std::error_code ec;
     // An earlier run's outputs go first, its result.h5 (the mark of a complete set) before
     // the rest: a run stopped part-way leaves none of them beside its own.
@@ -319,8 +321,13 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     writer.WriteValidation(outcome.validation, outcome.diagnostics);
     writer.WriteRemovability(outcome.removability);
     writer.WriteSequences(outcome.sequences);
-    // The write stage's own time is not known until it ends; timings hold the stages before.
-    writer.WriteTimings(outcome.timings);
+    // The write stage's own time is not known until it ends: /timings holds it up to here, and
+    // the total since the run began.
+    std::vector<StageTiming> timings = outcome.timings;
+    const auto now = std::chrono::steady_clock::now();
+    timings.push_back({"write", std::chrono::duration<double>(now - write_start).count()});
+    timings.push_back({"total", std::chrono::duration<double>(now - run_start).count()});
+    writer.WriteTimings(timings);
     // plan.txt and report.html go first: a result.h5 on disk means the run's outputs are all
     // there.
     outcome.plan_path = request.out_dir / "plan.txt";

@@ -4,11 +4,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "archimedes/core/error.h"
 #include "archimedes/core/names.h"
 #include "archimedes/outputs/batch_file.h"
+#include "archimedes/outputs/result_layout.h"
 #include "archimedes/planning/plan_text.h"
 
 namespace archimedes {
@@ -43,12 +45,44 @@ void Strings(H5::Group& group, const std::string& name, const std::vector<std::s
   if (!values.empty()) set.write(pointers.data(), type);
 }
 
+// Arrays of more than this many values are stored in deflate-compressed chunks (the sequence
+// graphs are most of a result's bytes).
+constexpr std::size_t kCompressFrom = 4096;
+
 template <typename T>
 void Array(H5::Group& group, const std::string& name, const std::vector<hsize_t>& dims,
            const std::vector<T>& values, const H5::PredType& type) {
-  H5::DataSet set = group.createDataSet(name, type, H5::DataSpace(static_cast<int>(dims.size()),
-                                                                  dims.data()));
+  H5::DSetCreatPropList properties;
+  if (values.size() > kCompressFrom && !dims.empty() && dims[0] > 0) {
+    std::vector<hsize_t> chunk = dims;
+    const hsize_t row = values.size() / dims[0];
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], (1 << 16) / std::max<hsize_t>(1, row)));
+    properties.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    properties.setDeflate(4);
+  }
+  H5::DataSet set = group.createDataSet(
+      name, type, H5::DataSpace(static_cast<int>(dims.size()), dims.data()), properties);
   if (!values.empty()) set.write(values.data(), type);
+}
+
+herr_t CollectDataset(hid_t, const char* name, const H5O_info_t* info, void* paths) {
+  if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(paths)->push_back(std::string("/") + name);
+  return 0;
+}
+
+// Every dataset's description and units, from the layout (ResultDatasets).
+void Describe(H5::H5File& file, const std::string& unit) {
+  std::vector<std::string> paths;
+  if (H5Ovisit2(file.getId(), H5_INDEX_NAME, H5_ITER_INC, CollectDataset, &paths, H5O_INFO_BASIC) < 0) {
+    throw std::runtime_error("cannot list the datasets written");
+  }
+  for (const std::string& path : paths) {
+    const DatasetInfo* info = FindResultDataset(path);
+    if (!info) throw std::logic_error(fmt::format("result.h5: {} is not in the layout (result_layout.cc)", path));
+    H5::DataSet set = file.openDataSet(path);
+    StringAttribute(set, "description", info->description);
+    if (const std::string units = UnitsOf(info->quantity, unit); !units.empty()) StringAttribute(set, "units", units);
+  }
 }
 
 void StringArrayAttribute(H5::H5Object& object, const std::string& name,
@@ -122,6 +156,7 @@ void ResultFileWriter::WriteHeader(const ResultHeader& header) {
     StringAttribute(root, "input", ec ? header.input : absolute.lexically_normal().string());
     StringAttribute(root, "input_as_given", header.input);
     StringAttribute(root, "units", header.units);
+    units_ = header.units;
     StringAttribute(root, "parameters", header.parameters_json);
   });
 }
@@ -319,9 +354,9 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     const std::vector<std::uint8_t> dense = r.blocking.Dense();
     if (!dense.empty()) blocking.write(dense.data(), H5::PredType::NATIVE_UINT8);
     DoubleAttribute(blocking, "raster_pixel", r.stats.pixel);
-    DoubleAttribute(blocking, "renders", static_cast<double>(r.stats.renders));
-    DoubleAttribute(blocking, "pair_tests", static_cast<double>(r.stats.pair_tests));
-    DoubleAttribute(blocking, "ambiguous_settled_by_rays", static_cast<double>(r.stats.ambiguous));
+    IntAttribute(blocking, "renders", static_cast<long long>(r.stats.renders));
+    IntAttribute(blocking, "pair_tests", static_cast<long long>(r.stats.pair_tests));
+    IntAttribute(blocking, "ambiguous_settled_by_rays", static_cast<long long>(r.stats.ambiguous));
   });
 }
 
@@ -448,6 +483,7 @@ void ResultFileWriter::WriteTimings(const std::vector<StageTiming>& timings) {
 }
 
 void ResultFileWriter::Commit() {
+  Guarded(temporary_, "descriptions", [&] { Describe(file_->h5, units_); });
   file_->h5.close();
   file_.reset();
   std::filesystem::rename(temporary_, path_);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "archimedes/datasets/generators.h"
 #include "archimedes/datasets/primitives.h"
@@ -354,12 +355,52 @@ TEST(CliPlan, PatternWheelWritesPartsAndHeader) {
   EXPECT_NEAR(transforms[16 * 1 + 3], 0.305, 1e-12);  // alpin_02 at x = 0.305 in
   EXPECT_EQ(testing::ReadDoubles(h5, "/parts/bounds", &shape).size(), 13u * 6u);
   EXPECT_EQ(testing::ReadStrings(h5, "/timings/name"),
-            (std::vector<std::string>{"load", "validate", "removability", "sequences"}));
+            (std::vector<std::string>{"load", "validate", "removability", "sequences", "write", "total"}));
+  EXPECT_EQ(testing::ReadNumberAttribute(h5, "format_version"), 2);
   // Nothing else (no temporary file) is left in the output directory.
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(dir / "out")) files.push_back(e.path().filename().string());
   std::sort(files.begin(), files.end());
   EXPECT_EQ(files, (std::vector<std::string>{"plan.txt", "report.html", "result.h5"}));
+}
+
+// result.h5 describes itself: every dataset says what it holds (axes in order), and every
+// dataset of a physical quantity its units (the run's unit, its square, s, or 1 for unit
+// vectors); the layout and docs/result-h5.md name the same paths.
+TEST(CliPlan, EveryDatasetHasADescriptionAndEveryQuantityItsUnits) {
+  ScratchDir dir;
+  const auto wheel = datasets::GeneratePatternWheel(dir / "pw");
+  const auto pins = datasets::GeneratePinsInPlate(dir / "pins", 2, false);  // interpenetrations
+  const auto bolted = datasets::GenerateBoltedPlates(dir / "bolted");       // inferred fits
+  const std::string docs = testing::ReadFile(testing::SourceDir() / "docs" / "result-h5.md");
+  std::set<std::string> seen;
+  for (const fs::path& input : {wheel.entry, pins.entry, bolted.entry}) {
+    const fs::path out = dir / ("out-" + input.stem().string());
+    const CommandResult r = RunCli({"plan", input.string(), "--out", out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const fs::path h5 = out / "result.h5";
+    const std::string unit = testing::ReadStringAttribute(h5, "units");
+    for (const std::string& path : testing::DatasetPaths(h5)) {
+      seen.insert(path);
+      EXPECT_FALSE(testing::ReadStringAttribute(h5, path + "/description").empty()) << path;
+      EXPECT_NE(docs.find("| `" + path + "` |"), std::string::npos) << path << " is not in docs/result-h5.md";
+      const std::string leaf = path.substr(path.rfind('/') + 1);
+      static const std::set<std::string> lengths = {"bounds", "deflection", "part_tolerance", "interpenetration_depth",
+                                                   "radius", "centroid", "point", "axis_point", "interference"};
+      if (lengths.contains(leaf)) EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), unit) << path;
+      if (leaf.ends_with("area")) EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), unit + "^2") << path;
+      if (leaf == "seconds") EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), "s") << path;
+      if (leaf == "normal" || leaf == "normals" || leaf == "direction" || path == "/directions") {
+        EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), "1") << path;
+      }
+      if (leaf == "name" || leaf == "pairs" || path == "/blocking") EXPECT_FALSE(testing::HasAttribute(h5, path, "units")) << path;
+    }
+  }
+  // The three runs between them write the datasets that carry units.
+  for (const char* path : {"/validation/interpenetration_area", "/declarations/inferred/interference",
+                           "/declarations/tool_operations/point", "/contacts/normal_area", "/timings/seconds"}) {
+    EXPECT_TRUE(seen.contains(path)) << path;
+  }
 }
 
 TEST(CliPlan, As1StepWritesEighteenNamedParts) {

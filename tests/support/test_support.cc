@@ -62,6 +62,8 @@ CommandResult RunCli(const std::vector<std::string>& args) {
   return result;
 }
 
+fs::path SourceDir() { return fs::path(ARCHIMEDES_SOURCE_DIR); }
+
 fs::path SharedDatasets() {
   const fs::path dir = fs::path(ARCHIMEDES_SOURCE_DIR) / ".." / "shared" / "datasets";
   return fs::is_directory(dir) ? dir.lexically_normal() : fs::path();
@@ -139,6 +141,27 @@ double ReadNumberAttribute(const fs::path& file, const std::string& name) {
   double value = 0;
   attribute.read(H5::PredType::NATIVE_DOUBLE, &value);
   return value;
+}
+
+namespace {
+
+herr_t CollectDataset(hid_t, const char* name, const H5O_info_t* info, void* paths) {
+  if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(paths)->push_back(std::string("/") + name);
+  return 0;
+}
+
+}  // namespace
+
+std::vector<std::string> DatasetPaths(const fs::path& file) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  std::vector<std::string> paths;
+  H5Ovisit2(h5.getId(), H5_INDEX_NAME, H5_ITER_INC, CollectDataset, &paths, H5O_INFO_BASIC);
+  return paths;
+}
+
+bool HasAttribute(const fs::path& file, const std::string& path, const std::string& name) {
+  H5::H5File h5(file.string(), H5F_ACC_RDONLY);
+  return H5Aexists_by_name(h5.getId(), path.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
 std::string ReadScalarString(const fs::path& file, const std::string& name) {

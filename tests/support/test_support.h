@@ -32,6 +32,9 @@ struct CommandResult {
 // Runs the archimedes CLI with these arguments (each shell-quoted).
 CommandResult RunCli(const std::vector<std::string>& args);
 
+// The source tree's root (README.md, docs/).
+std::filesystem::path SourceDir();
+
 // ../shared/datasets, or empty when ../shared is absent (tests then skip).
 std::filesystem::path SharedDatasets();
 
@@ -43,6 +46,10 @@ std::vector<double> ReadDoubles(const std::filesystem::path& file, const std::st
 // Attributes by "/object/name" (or "name" on the root group).
 std::string ReadStringAttribute(const std::filesystem::path& file, const std::string& name);
 double ReadNumberAttribute(const std::filesystem::path& file, const std::string& name);
+// Every dataset's path in the file, e.g. "/contacts/area", in name order.
+std::vector<std::string> DatasetPaths(const std::filesystem::path& file);
+// Whether the object at `path` has an attribute `name`.
+bool HasAttribute(const std::filesystem::path& file, const std::string& path, const std::string& name);
 // A scalar string dataset, e.g. "/plan/text".
 std::string ReadScalarString(const std::filesystem::path& file, const std::string& name);
 

@@ -29,7 +29,7 @@ struct ResultHeader {
   std::string parameters_json;
 };
 
-inline constexpr int kResultFormatVersion = 1;
+inline constexpr int kResultFormatVersion = 2;  // docs/result-h5.md has the changes
 
 // What a robot program needs back from a result.h5: the parts and the run's unit.
 struct ResultSummary {
@@ -75,6 +75,7 @@ class ResultFileWriter {
   struct File;
   std::filesystem::path path_;
   std::filesystem::path temporary_;
+  std::string units_;  // the run's length unit, for the datasets' units
   std::unique_ptr<ScopedTemporary> interruptible_;  // an interruption removes the temporary
   std::unique_ptr<File> file_;
   bool committed_ = false;
