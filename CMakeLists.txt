@@ -9,6 +9,11 @@ endif()
 option(ARCHIMEDES_WERROR "Treat compiler warnings as errors" OFF)
 option(ARCHIMEDES_BUILD_TESTS "Build the test suite" ON)
 option(ARCHIMEDES_NATIVE "Compile with -march=native (not portable)" OFF)
+# x86-64-v2 (2009 on: POPCNT, SSE4.2): part sets count their bits with one instruction, not
+# libgcc's software popcount.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  option(ARCHIMEDES_X86_64_V2 "Compile for the x86-64-v2 baseline (POPCNT, SSE4.2)" ON)
+endif()
 option(ARCHIMEDES_BUILD_BENCHMARKS "Build the benchmark executables (need FCL)" ON)
 option(ARCHIMEDES_FUZZ "Instrument every target for libFuzzer and AddressSanitizer and build the readers' fuzz targets (clang)" OFF)
 

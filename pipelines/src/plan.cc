@@ -294,7 +294,9 @@ PlanOutcome RunPlan(const PlanRequest& request) {
         }
       }
     }
-    return planning::PlanSequences(std::move(problem), request.sequences,
+    planning::SequenceOptions sequences = request.sequences;
+    sequences.parallel = &parallel;
+    return planning::PlanSequences(std::move(problem), sequences,
                                    ProofNotes(outcome.assembly, removability, outcome.removability,
                                               scenes));
   });

@@ -125,6 +125,15 @@ class LevelSearch {
     for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
       units_[u].parts.ForEach([&](int p) { unit_of_part_[p] = u; });
     }
+    // The heuristic asks this of every part of every state pushed: once here, not per push.
+    gripper_bit_of_part_.assign(problem_.parts, 0);
+    if (use_heuristic_) {
+      for (const Unit& unit : units_) {
+        if (unit.parts.Count() == 1 && unit.gripper >= 0) {
+          gripper_bit_of_part_[unit.parts.First()] = std::uint64_t{1} << unit.gripper;
+        }
+      }
+    }
   }
 
   std::vector<LevelPlan> Run(const LevelOptions& options, bool& exhausted, std::size_t& expanded) {
@@ -233,10 +242,7 @@ class LevelSearch {
   double Heuristic(const PartSet& set, int gripper) const {
     if (!use_heuristic_ || request_.weights.tool_change <= 0) return 0.0;
     std::uint64_t mask = 0;
-    set.ForEach([&](int p) {
-      const int u = unit_of_part_[p];
-      if (units_[u].parts.Count() == 1 && units_[u].gripper >= 0) mask |= std::uint64_t{1} << units_[u].gripper;
-    });
+    set.ForEach([&](int p) { mask |= gripper_bit_of_part_[p]; });
     int needed = std::popcount(mask);
     if (gripper >= 0) {
       if (mask & (std::uint64_t{1} << gripper)) --needed;
@@ -510,6 +516,7 @@ class LevelSearch {
   LevelOptions options_;
   std::vector<int> preferred_;
   std::vector<int> unit_of_part_;
+  std::vector<std::uint64_t> gripper_bit_of_part_;  // a single-part unit's gripper, as a bit
   int removal_up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
   bool track_direction_ = false, track_used_ = false, track_depth_ = false;
   bool use_heuristic_ = true;

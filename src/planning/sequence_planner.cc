@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <functional>
 #include <map>
 
 #include "archimedes/planning/plan_text.h"
@@ -73,20 +74,35 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   counting.connected = options.connected;
   counting.budget = options.budget;
   counting.graph_limit = options.graph_limit;
-  result.counts = Enumerate(oracle, counting);
-
-  result.geometric = FindAssemblyTree(oracle, options.connected, options.budget);
-  result.feasible = result.geometric.feasible;
-
   OptimizeRequest optimize;
   optimize.weights = options.weights;
   optimize.top_k = options.top_k;
   optimize.connected = options.connected;
   optimize.budget = options.budget;
-  // A linear plan needs a linear sequence; skip the search when the counts prove there is none.
+  // The two counts and the plan search (the geometric engine, then the optimizer) side by side.
+  const PartSet all = p.AllParts();
+  const std::function<void()> searches[] = {
+      [&] { result.counts.linear = CountLinear(oracle, all, counting, &result.counts.linear_graph); },
+      [&] { result.counts.trees = CountTrees(oracle, all, counting, &result.counts.and_or_graph); },
+      [&] {
+        result.geometric = FindAssemblyTree(oracle, options.connected, options.budget);
+        if (result.geometric.feasible) result.optimized = OptimizePlans(oracle, optimize);
+      }};
+  constexpr std::size_t kSearches = std::size(searches);
+  const auto run = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) searches[i]();
+  };
+  if (options.parallel) {
+    options.parallel->ParallelFor(kSearches, 1, run);
+  } else {
+    run(0, kSearches);
+  }
+  result.feasible = result.geometric.feasible;
+  // A linear plan needs a linear sequence: where the counts prove there is none, the
+  // optimizer's answer (it found none) is not the plan.
   const bool no_linear = result.counts.linear.exact && result.counts.linear.decimal == "0" &&
                          !p.workcell;
-  if (result.feasible && !no_linear) result.optimized = OptimizePlans(oracle, optimize);
+  if (no_linear) result.optimized = OptimizeResult{};
   result.notes = result.optimized.notes;
 
   result.ranked = result.optimized.ranked;

@@ -2,6 +2,8 @@
 // counts, and the K cheapest sequences (DESIGN.md sections 4 to 6).
 #pragma once
 
+#include "archimedes/core/parallel.h"
+
 #include <string>
 #include <vector>
 
@@ -21,6 +23,9 @@ struct SequenceOptions {
   int top_k = 1;
   SearchBudget budget;
   std::size_t graph_limit = 200'000;
+  // When set, the counts run beside the geometric engine and the optimizer on its threads
+  // (each search is deterministic on its own, so the result does not depend on them).
+  ParallelContext* parallel = nullptr;
 };
 
 struct SequenceResult {
