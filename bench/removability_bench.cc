@@ -34,6 +34,7 @@ namespace {
 struct FclBaseline {
   double queries_per_second = 0;
   double agreement = 0;  // fraction of sampled queries where FCL and Archimedes agree
+  double culled = 0;     // fraction answered by the broad phase alone
   std::size_t samples = 0;
   double step = 0;
   std::size_t mean_steps = 0;
@@ -68,13 +69,17 @@ FclModels BuildFclModels(const Assembly& a) {
 // mesh, DESIGN.md section 7). `step` is the distance between checks (0: half the thinnest
 // part). `threads` threads sample independently (their own random streams) until `samples`
 // queries in all, or `budget` seconds.
+// With `broad_phase`, a query whose swept bounds (the mover's box over the whole translation)
+// miss the obstacle's box grown by the tolerance is answered free without FCL, as any user
+// would cull. FCL's naive CCD makes min(num_max_iterations, ceil(1 / toc_err)) checks (10,000
+// at the default toc_err): toc_err is set so that every step asked for is checked.
 FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const RemovabilityResult& ours, double tol,
-                   double step, std::size_t samples, double budget, int threads) {
+                   double step, std::size_t samples, double budget, int threads, bool broad_phase = false) {
   FclBaseline out;
   out.step = step > 0 ? step : std::max(0.5 * fcl_models.thinnest, tol);
   const int n = static_cast<int>(a.parts.size());
   struct Tally {
-    std::size_t queries = 0, agree = 0, steps = 0;
+    std::size_t queries = 0, agree = 0, steps = 0, culled = 0;
   };
   std::vector<Tally> tallies(threads);
   const auto start = std::chrono::steady_clock::now();
@@ -101,10 +106,23 @@ FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const Removab
         from = std::min(from, pi.dot(dir));
       }
       const double length = std::max(tol, reach - from + tol);
+      if (broad_phase) {
+        Bounds swept;
+        swept.Extend(bi.min + tol * dir);
+        swept.Extend(bi.max + tol * dir);
+        swept.Extend(bi.min + (tol + length) * dir);
+        swept.Extend(bi.max + (tol + length) * dir);
+        if (!swept.Overlaps(bj, tol)) {
+          ++tally.culled;
+          tally.agree += !ours.blocking.Get(d, i, j);
+          continue;
+        }
+      }
       fcl::ContinuousCollisionRequestd request;
       request.ccd_solver_type = fcl::CCDC_NAIVE;
       request.ccd_motion_type = fcl::CCDM_TRANS;
       request.num_max_iterations = static_cast<std::size_t>(std::ceil(length / out.step)) + 1;
+      request.toc_err = 1.0 / static_cast<double>(request.num_max_iterations);
       tally.steps += request.num_max_iterations;
       fcl::ContinuousCollisionResultd result;
       fcl::Transform3d begin = fcl::Transform3d::Identity(), end = fcl::Transform3d::Identity();
@@ -125,11 +143,13 @@ FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const Removab
     all.queries += t.queries;
     all.agree += t.agree;
     all.steps += t.steps;
+    all.culled += t.culled;
   }
+  out.culled = static_cast<double>(all.culled) / std::max<std::size_t>(1, all.queries);
   out.samples = all.queries;
   out.queries_per_second = all.queries / seconds;
   out.agreement = static_cast<double>(all.agree) / std::max<std::size_t>(1, all.queries);
-  out.mean_steps = all.steps / std::max<std::size_t>(1, all.queries);
+  out.mean_steps = all.steps / std::max<std::size_t>(1, all.queries - all.culled);
   return out;
 }
 
@@ -180,13 +200,16 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   const FclBaseline fine1 = RunFcl(assembly, fcl_models, result, tol, tol, fcl_samples, 3.0, 1);
   const FclBaseline fine2 = RunFcl(assembly, fcl_models, result, tol, tol, fcl_samples, 3.0, 2);
   const FclBaseline coarse = RunFcl(assembly, fcl_models, result, tol, 0, fcl_samples, 3.0, 2);
+  const FclBaseline culled1 = RunFcl(assembly, fcl_models, result, tol, tol, fcl_samples, 3.0, 1, true);
+  const FclBaseline culled2 = RunFcl(assembly, fcl_models, result, tol, tol, fcl_samples, 3.0, 2, true);
   const double ours1 = queries / seconds[1], ours2 = queries / seconds[2];
   fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g} {:>10.3g} {:>10.3g} {:>7.1f}x {:>7.1f}x "
-             "{:>10.3g} {:>7.1f}x {:>8.0f}\n",
+             "{:>10.3g} {:>10.3g} {:>7.1f}x {:>7.1f}x {:>10.3g} {:>7.1f}x {:>8.0f}\n",
              label, n, result.directions.size(), seconds[1], seconds[2], ours1, ours2,
              fine1.queries_per_second, fine2.queries_per_second, ours1 / fine1.queries_per_second,
-             ours2 / fine2.queries_per_second, coarse.queries_per_second, ours2 / coarse.queries_per_second,
-             PeakRssMiB());
+             ours2 / fine2.queries_per_second, culled1.queries_per_second, culled2.queries_per_second,
+             ours1 / culled1.queries_per_second, ours2 / culled2.queries_per_second,
+             coarse.queries_per_second, ours2 / coarse.queries_per_second, PeakRssMiB());
   const auto ms = [](double s) { return 1000 * s; };
   fmt::print("{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, contacts {:.3g} / {:.3g} ms, rasters "
              "{:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; {} renders, {} pair tests, {} settled by rays\n",
@@ -194,9 +217,11 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
              ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
              ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),
              ms(phases[2].compare_seconds), result.stats.renders, result.stats.pair_tests, result.stats.ambiguous);
-  fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, {} steps a query, agrees {:.1f}%;"
-             " at part steps: {} samples, step {:.3g}, {} steps, agrees {:.1f}%\n",
-             "", fine2.samples, fine2.step, fine2.mean_steps, 100 * fine2.agreement, coarse.samples,
+  fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, at most {} checks a query, agrees {:.1f}%;"
+             " with the broad phase: {} samples, {:.1f}% culled, at most {} checks a query run, agrees {:.1f}%;"
+             " at part steps: {} samples, step {:.3g}, {} checks, agrees {:.1f}%\n",
+             "", fine2.samples, fine2.step, fine2.mean_steps, 100 * fine2.agreement, culled2.samples,
+             100 * culled2.culled, culled2.mean_steps, 100 * culled2.agreement, coarse.samples,
              coarse.step, coarse.mean_steps, 100 * coarse.agreement);
   // Every query of the relation at FCL's sampled rate, plus its BVHs: the time FCL would need
   // to answer what the stage answers, at one thread.
@@ -236,12 +261,16 @@ int main(int argc, char** argv) {
              "misses translations into a mesh), the mover starting one contact tolerance away and\n"
              "moving until its bounds clear the other part's, on randomly sampled queries of the\n"
              "same relation (at most 3 s of them), sampled by 1 and by 2 threads. 'FCL tol': a\n"
-             "check every contact tolerance, as the issue asks; 'FCL part': a check every half of\n"
-             "the thinnest part (fewest checks that cannot step over a part), 2 threads. Ratios\n"
+             "check every contact tolerance, with no broad phase (the old baseline, kept for\n"
+             "reference); 'FCL+bp': the same behind a swept-bounding-box broad phase, as a user\n"
+             "would run it (the honest baseline: 'ratio bp'); 'FCL part': a check every half of\n"
+             "the thinnest part (fewest checks that cannot step over a part), 2 threads. FCL's\n"
+             "check cap (ceil(1 / toc_err)) is lifted so every step asked for is checked. Ratios\n"
              "compare equal thread counts: Archimedes q/s / FCL q/s at 1 and at 2 threads.\n\n");
-  fmt::print("{:<34} {:>5} {:>4} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>8} {:>8}\n",
+  fmt::print("{:<34} {:>5} {:>4} {:>8} {:>8} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>10} {:>8} {:>8} {:>10} {:>8} {:>8}\n",
              "input", "parts", "dirs", "1 thr s", "2 thr s", "q/s 1 thr", "q/s 2 thr", "FCL tol 1",
-             "FCL tol 2", "ratio 1", "ratio 2", "FCL part", "ratio", "peak MiB");
+             "FCL tol 2", "ratio 1", "ratio 2", "FCL+bp 1", "FCL+bp 2", "ratio bp1", "ratio bp2",
+             "FCL part", "ratio", "peak MiB");
   const auto bench = [&](const std::string& label, const fs::path& input) {
     if (label.find(only) != std::string::npos) Bench(label, input, fcl_samples);
   };
@@ -260,6 +289,15 @@ int main(int argc, char** argv) {
       fmt::print("({} has no step/ and puzzles/: AS1 and the puzzles are skipped)\n", shared.string());
     }
     bench(fmt::format("grid {}x{}x{} blocks with pins", grid[0], grid[1], grid[2]), generated.entry);
+    // Real CAD the project can ship: the generated STEP cases (curved contacts, fits, threads)
+    // and the other shared STEP models.
+    for (const char* name : {"cone-sleeves", "shaft-bore", "bolted-plates", "bearing-pump"}) {
+      const std::string label = fmt::format("{} (generated STEP)", name);
+      if (label.find(only) != std::string::npos) bench(label, datasets::GenerateByName(name, scratch / name, 1).entry);
+    }
+    for (const char* file : {"dm1-oc-214.stp", "trj3_s1-ct-214.stp"}) {
+      if (fs::exists(shared / "step" / file)) bench(file, shared / "step" / file);
+    }
   } catch (const std::exception& e) {
     fmt::print(stderr, "removability_bench: {}\n", e.what());
     fs::remove_all(scratch);

@@ -160,7 +160,7 @@ TEST(CliBadInput, UnwritableOutputFailsBeforePlanning) {
   ScratchDir dir;
   const auto g = datasets::GenerateBlockStack(dir / "in", 2);
   WriteFile(dir / "taken", "a file, not a directory\n");
-  for (const fs::path out : {dir / "taken", dir / "taken" / "out"}) {
+  for (const fs::path& out : {dir / "taken", dir / "taken" / "out"}) {
     const CommandResult r = RunCli({"plan", g.entry.string(), "--out", out.string()});
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("archimedes: error: " + out.string() + ": cannot create the output directory"),
@@ -387,13 +387,17 @@ TEST(CliPlan, EveryDatasetHasADescriptionAndEveryQuantityItsUnits) {
       const std::string leaf = path.substr(path.rfind('/') + 1);
       static const std::set<std::string> lengths = {"bounds", "deflection", "part_tolerance", "interpenetration_depth",
                                                    "radius", "centroid", "point", "axis_point", "interference"};
-      if (lengths.contains(leaf)) EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), unit) << path;
-      if (leaf.ends_with("area")) EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), unit + "^2") << path;
-      if (leaf == "seconds") EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), "s") << path;
-      if (leaf == "normal" || leaf == "normals" || leaf == "direction" || path == "/directions") {
-        EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), "1") << path;
+      std::string expected_units;  // what the dataset's name says it must carry
+      if (lengths.contains(leaf)) expected_units = unit;
+      if (leaf.ends_with("area")) expected_units = unit + "^2";
+      if (leaf == "seconds") expected_units = "s";
+      if (leaf == "normal" || leaf == "normals" || leaf == "direction" || path == "/directions") expected_units = "1";
+      if (!expected_units.empty()) {
+        EXPECT_EQ(testing::ReadStringAttribute(h5, path + "/units"), expected_units) << path;
       }
-      if (leaf == "name" || leaf == "pairs" || path == "/blocking") EXPECT_FALSE(testing::HasAttribute(h5, path, "units")) << path;
+      if (leaf == "name" || leaf == "pairs" || path == "/blocking") {
+        EXPECT_FALSE(testing::HasAttribute(h5, path, "units")) << path;
+      }
     }
   }
   // The three runs between them write the datasets that carry units.

@@ -165,8 +165,8 @@ TEST_P(ConsoleExamples, PrintWhatTheyShow) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Docs, ConsoleExamples, ::testing::ValuesIn(DocumentedFiles()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param;
+                         [](const ::testing::TestParamInfo<std::string>& file) {
+                           std::string name = file.param;
                            for (char& ch : name) {
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            }
