@@ -69,9 +69,9 @@ FclModels BuildFclModels(const Assembly& a) {
 // mesh, DESIGN.md section 7). `step` is the distance between checks (0: half the thinnest
 // part). `threads` threads sample independently (their own random streams) until `samples`
 // queries in all, or `budget` seconds.
-// With `broad_phase`, a query whose swept bounds (the mover's box over the whole translation)
-// miss the obstacle's box grown by the tolerance is answered free without FCL, as any user
-// would cull. FCL's naive CCD makes min(num_max_iterations, ceil(1 / toc_err)) checks (10,000
+// With `broad_phase`, only the part of the translation where the mover's box overlaps the
+// obstacle's (grown by the tolerance) is checked, and a query where they never overlap is
+// answered free without FCL, as any user would cull. FCL's naive CCD makes min(num_max_iterations, ceil(1 / toc_err)) checks (10,000
 // at the default toc_err): toc_err is set so that every step asked for is checked.
 FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const RemovabilityResult& ours, double tol,
                    double step, std::size_t samples, double budget, int threads, bool broad_phase = false) {
@@ -106,13 +106,21 @@ FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const Removab
         from = std::min(from, pi.dot(dir));
       }
       const double length = std::max(tol, reach - from + tol);
+      double t0 = tol, t1 = tol + length;  // the mover's offsets along dir to check
       if (broad_phase) {
-        Bounds swept;
-        swept.Extend(bi.min + tol * dir);
-        swept.Extend(bi.max + tol * dir);
-        swept.Extend(bi.min + (tol + length) * dir);
-        swept.Extend(bi.max + (tol + length) * dir);
-        if (!swept.Overlaps(bj, tol)) {
+        // The offsets at which the mover's box overlaps the obstacle's (grown by tol), axis by
+        // axis: only there can they collide.
+        for (int k = 0; k < 3 && t0 <= t1; ++k) {
+          const double lo = bj.min[k] - tol - bi.max[k], hi = bj.max[k] + tol - bi.min[k];
+          if (std::abs(dir[k]) < 1e-12) {
+            if (lo > 0 || hi < 0) t1 = t0 - 1;
+            continue;
+          }
+          const double enter = lo / dir[k], leave = hi / dir[k];
+          t0 = std::max(t0, std::min(enter, leave));
+          t1 = std::min(t1, std::max(enter, leave));
+        }
+        if (t0 > t1) {
           ++tally.culled;
           tally.agree += !ours.blocking.Get(d, i, j);
           continue;
@@ -121,13 +129,13 @@ FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const Removab
       fcl::ContinuousCollisionRequestd request;
       request.ccd_solver_type = fcl::CCDC_NAIVE;
       request.ccd_motion_type = fcl::CCDM_TRANS;
-      request.num_max_iterations = static_cast<std::size_t>(std::ceil(length / out.step)) + 1;
+      request.num_max_iterations = static_cast<std::size_t>(std::ceil((t1 - t0) / out.step)) + 2;
       request.toc_err = 1.0 / static_cast<double>(request.num_max_iterations);
       tally.steps += request.num_max_iterations;
       fcl::ContinuousCollisionResultd result;
       fcl::Transform3d begin = fcl::Transform3d::Identity(), end = fcl::Transform3d::Identity();
-      begin.translation() = tol * dir;
-      end.translation() = (tol + length) * dir;
+      begin.translation() = t0 * dir;
+      end.translation() = t1 * dir;
       fcl::continuousCollide(fcl_models.models[i].get(), begin, end, fcl_models.models[j].get(),
                              fcl::Transform3d::Identity(), fcl::Transform3d::Identity(), request, result);
       tally.agree += result.is_collide == ours.blocking.Get(d, i, j);
@@ -262,8 +270,9 @@ int main(int argc, char** argv) {
              "moving until its bounds clear the other part's, on randomly sampled queries of the\n"
              "same relation (at most 3 s of them), sampled by 1 and by 2 threads. 'FCL tol': a\n"
              "check every contact tolerance, with no broad phase (the old baseline, kept for\n"
-             "reference); 'FCL+bp': the same behind a swept-bounding-box broad phase, as a user\n"
-             "would run it (the honest baseline: 'ratio bp'); 'FCL part': a check every half of\n"
+             "reference); 'FCL+bp': the same behind a swept-bounding-box broad phase that checks\n"
+             "only where the boxes overlap, as a user would run it (the honest baseline: 'ratio\n"
+             "bp'); 'FCL part': a check every half of\n"
              "the thinnest part (fewest checks that cannot step over a part), 2 threads. FCL's\n"
              "check cap (ceil(1 / toc_err)) is lifted so every step asked for is checked. Ratios\n"
              "compare equal thread counts: Archimedes q/s / FCL q/s at 1 and at 2 threads.\n\n");
