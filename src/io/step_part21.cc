@@ -82,33 +82,36 @@ class Cursor {
     throw std::invalid_argument("a string is not closed");
   }
 
-  // Past the parameter list whose '(' is under the cursor.
-  void SkipBalanced() {
-    int depth = 0;
+  // Past the first character outside strings and comments that `done` accepts (it sees
+  // every such character); false at the end of the text.
+  template <typename Done>
+  bool SkipPast(Done done) {
     while (pos_ < text_.size()) {
       const char c = Peek();
       if (c == '\'' || c == '"') {
         QuotedString();
         continue;
       }
+      if (pos_ >= text_.size()) return false;  // only comments and space were left
       Step();
-      if (c == '(') ++depth;
-      if (c == ')' && --depth == 0) return;
+      if (done(c)) return true;
     }
-    throw std::invalid_argument("a parameter list is not closed");
+    return false;
+  }
+
+  // Past the parameter list whose '(' is under the cursor.
+  void SkipBalanced() {
+    int depth = 0;
+    const bool closed = SkipPast([&](char c) {
+      if (c == '(') ++depth;
+      return c == ')' && --depth == 0;
+    });
+    if (!closed) throw std::invalid_argument("a parameter list is not closed");
   }
 
   // Up to and past the next ';' outside strings and comments.
   void SkipStatement() {
-    while (pos_ < text_.size()) {
-      const char c = Peek();
-      if (c == '\'' || c == '"') {
-        QuotedString();
-        continue;
-      }
-      Step();
-      if (c == ';') return;
-    }
+    SkipPast([](char c) { return c == ';'; });
   }
 
   Value ParseValue() {

@@ -38,6 +38,13 @@ Loaded LoadAndValidate(const std::filesystem::path& input, int threads = 2) {
   return out;
 }
 
+io::LoadResult Load(const std::filesystem::path& input) {
+  ParallelContext parallel(2);
+  io::LoadRequest request;
+  request.input = input;
+  return io::LoadAssembly(request, parallel);
+}
+
 std::vector<std::string> Names(const Assembly& a) {
   std::vector<std::string> names;
   for (const Part& p : a.parts) names.push_back(p.name);
@@ -422,10 +429,7 @@ TEST(MultiObject, TheTwoCylinderEngineIsSixtySevenParts) {
 TEST(MultiObject, AStepProductOfThreeSolidsIsThreeParts) {
   ScratchDir dir;
   const auto g = datasets::GenerateMultiBodyProduct(dir.path());
-  ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = g.entry;
-  const io::LoadResult loaded = io::LoadAssembly(request, parallel);
+  const io::LoadResult loaded = Load(g.entry);
   EXPECT_EQ(Names(loaded.assembly), (std::vector<std::string>{"base plate_01", "bars_02", "bars_03", "bars_04"}));
   for (int k = 0; k < 3; ++k) {
     ExpectBounds(loaded.assembly.parts[1 + k].bounds, Vec3(10 + 30 * k, 10, 10), Vec3(30 + 30 * k, 30, 20), 1e-6);
@@ -442,10 +446,7 @@ TEST(MultiObject, AStepProductOfThreeSolidsIsThreeParts) {
 TEST(TessellatedStep, ProductStructurePlacementsAndInches) {
   ScratchDir dir;
   const auto g = datasets::GenerateTessellatedStep(dir.path());
-  ParallelContext parallel(2);
-  io::LoadRequest request;
-  request.input = g.entry;
-  io::LoadResult loaded = io::LoadAssembly(request, parallel);
+  const io::LoadResult loaded = Load(g.entry);
   EXPECT_EQ(Names(loaded.assembly), g.part_names);
   EXPECT_EQ(loaded.assembly.units.name, "inch");
   const double in = 1 / 25.4;
