@@ -372,6 +372,8 @@ void RequireIntactModel(STEPCAFControl_Reader& reader, const std::string& name) 
   }
 }
 
+// Every leaf occurrence of the transferred B-rep products, tessellated at the deflections the
+// options and the parts' sizes allow (the file's bounding box is `box`).
 StepContent ReadBrepLeaves(const TDF_LabelSequence& roots, const Bnd_Box& box,
                            const TessellationOptions& options, Diagnostics& diagnostics,
                            const std::string& name) {

@@ -1,5 +1,6 @@
-// STEP (AP203/AP214) through OpenCASCADE XDE: product structure, names, placements, the
-// file's length unit, and tessellation of every solid.
+// STEP (AP203/AP214/AP242) through OpenCASCADE XDE: product structure, names, placements, the
+// file's length unit, and tessellation of every solid; AP242 tessellated shapes (which
+// OpenCASCADE 7.6 does not translate) through io/step_tessellated.h.
 #pragma once
 
 #include <filesystem>
@@ -38,8 +39,9 @@ struct StepContent {
   std::vector<std::string> notes;  // products of several solids, split one part per solid
 };
 
-// Reads every leaf product occurrence. A file OpenCASCADE cannot read, or one with no solids,
-// raises InputError naming it.
+// Reads every leaf product occurrence; occurrences of products without a solid are a
+// "missing-shape" warning. A file OpenCASCADE cannot read, or one with no solids (B-rep or
+// tessellated), raises InputError naming it.
 StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOptions& options,
                          Diagnostics& diagnostics);
 
