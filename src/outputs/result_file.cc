@@ -556,6 +556,12 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
       const H5::CompType type = RowType();
       H5::DataSet table = file.createDataSet("/assemblies", type, H5::DataSpace(1, dims));
       if (!packed.empty()) table.write(packed.data(), type);
+      StringAttribute(table, "description",
+                      "per input, in order: id, input, parts, inferred_fits, feasible, count_linear, "
+                      "count_trees (decimal strings, lower bounds unless counts_exact), log10 of both, "
+                      "counts_exact, best_cost (NaN without a plan), score (0 to 100), seconds, error "
+                      "(empty when planned); each planned input's result.h5 is the group /ID");
+      StringAttribute(table, "seconds_units", "s");
       if (family) {
         H5::Group group = file.createGroup("/family");
         StringAttribute(group, "format", "archimedes-family");
@@ -569,6 +575,16 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
         Strings(group, "sequence", sequences);
         Array(group, "divergence", {family->divergence.size()}, family->divergence, H5::PredType::NATIVE_INT);
         Array(group, "cost_change", {family->cost_change.size()}, family->cost_change, H5::PredType::NATIVE_DOUBLE);
+        const std::pair<const char*, const char*> described[] = {
+            {"platform", "the assembly-order prefix every feasible variant's best plan shares, by part name"},
+            {"variant", "per variant, the base first: its id"},
+            {"sequence", "per variant: its best plan's parts in assembly order"},
+            {"divergence", "per variant: the first step where its plan differs from the base's (-1: the same plan, or no plan)"},
+            {"cost_change", "per variant: its best cost minus the base's (NaN when either has no plan)"}};
+        for (const auto& [name, description] : described) {
+          H5::DataSet set = group.openDataSet(name);
+          StringAttribute(set, "description", description);
+        }
       }
       for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
         if (results[i].empty()) continue;

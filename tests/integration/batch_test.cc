@@ -358,6 +358,11 @@ TEST(Family, EnclosurePlatformLineAndDivergences) {
   EXPECT_EQ(testing::ReadStrings(h5, "/family/variant"),
             (std::vector<std::string>{"base", "fan", "battery", "open", "connector", "fan-and-battery"}));
   EXPECT_EQ(testing::ReadDoubles(h5, "/family/divergence"), (std::vector<double>{-1, 8, 7, 8, 7, 7}));
+  // The family file describes its datasets as result.h5 does.
+  for (const char* path : {"/assemblies", "/family/platform", "/family/variant", "/family/sequence",
+                           "/family/divergence", "/family/cost_change"}) {
+    EXPECT_FALSE(testing::ReadStringAttribute(h5, std::string(path) + "/description").empty()) << path;
+  }
   EXPECT_EQ(testing::ReadStrings(h5, "/family/sequence")[0],
             "base_01 standoff_02 standoff_03 standoff_04 standoff_05 wall_07 wall_08 board_06 lid_09");
   EXPECT_EQ(ReadTable(h5).size(), 6u);
