@@ -18,6 +18,8 @@
 #include <Poly_Triangulation.hxx>
 #include <STEPCAFControl_Reader.hxx>
 #include <STEPControl_Reader.hxx>
+#include <StepData_StepModel.hxx>
+#include <StepData_UndefinedEntity.hxx>
 #include <Standard_ErrorHandler.hxx>
 #include <Standard_Failure.hxx>
 #include <TColStd_SequenceOfAsciiString.hxx>
@@ -409,12 +411,25 @@ StepContent ReadBrepLeaves(const TDF_LabelSequence& roots, const Bnd_Box& box,
   return content;
 }
 
+// Whether OpenCASCADE's model holds a triangulated face or surface set: 7.6 recognises none of
+// them, so they are its undefined entities (of a complex instance, any of its parts).
+bool HoldsTessellatedFaces(STEPCAFControl_Reader& reader) {
+  const Handle(StepData_StepModel) model = reader.ChangeReader().StepModel();
+  for (int i = 1; i <= model->NbEntities(); ++i) {
+    for (Handle(StepData_UndefinedEntity) e = Handle(StepData_UndefinedEntity)::DownCast(model->Value(i));
+         !e.IsNull(); e = e->Next()) {
+      if (IsTessellatedFaceType(e->StepType())) return true;
+    }
+  }
+  return false;
+}
+
 // AP242 tessellated bodies (OpenCASCADE 7.6 does not translate them) of the products that have
-// no B-rep; a product with both keeps its exact B-rep.
+// no B-rep; a product with both keeps its exact B-rep. The file is read again, as text, only
+// when OpenCASCADE's model holds such faces.
 void AddTessellatedBodies(const std::filesystem::path& path, const std::string& name,
                           StepContent& content) {
   std::string text = ReadTextFile(path);
-  if (!HasTessellatedGeometry(text)) return;
   const double mm_per_unit = MillimetresPerUnit(content.file_unit).value_or(1.0);
   TessellatedContent tessellated = ReadTessellatedBodies(std::move(text), name, mm_per_unit);
   std::set<std::string> with_brep;
@@ -487,6 +502,7 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
   SilenceOpenCascade();
   std::lock_guard<std::mutex> lock(StepMutex());
   StepContent content;
+  bool tessellated = false;
   const OpenCascadeSignals signals;  // under the lock: one reader at a time
   try {
     OCC_CATCH_SIGNALS
@@ -499,6 +515,7 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
       throw InputError(name, 0, "not a readable STEP file (OpenCASCADE could not parse it)");
     }
     RequireIntactModel(reader, name);
+    tessellated = HoldsTessellatedFaces(reader);
     Handle(TDocStd_Document) doc;
     XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
     XCAFDoc_DocumentTool::SetLengthUnit(doc, 1.0, UnitsMethods_LengthUnit_Millimeter);
@@ -521,7 +538,7 @@ StepContent ReadStepFile(const std::filesystem::path& path, const TessellationOp
                                  "damaged or cut short",
                                  failure.DynamicType()->Name(), failure.GetMessageString()));
   }
-  AddTessellatedBodies(path, name, content);
+  if (tessellated) AddTessellatedBodies(path, name, content);
   DropShapelessLeaves(name, content, diagnostics);
   if (content.leaves.empty()) {
     throw InputError(name, 0, "the STEP file contains no solids (neither B-rep nor tessellated)");

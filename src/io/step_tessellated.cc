@@ -22,11 +22,6 @@ using part21::Value;
 
 constexpr int kMaxAssemblyDepth = 64;
 
-bool IsTessellatedFace(const std::string& type) {
-  return type == "TRIANGULATED_FACE" || type == "COMPLEX_TRIANGULATED_FACE" ||
-         type == "TRIANGULATED_SURFACE_SET" || type == "COMPLEX_TRIANGULATED_SURFACE_SET";
-}
-
 double SiPrefix(const std::string& prefix) {
   static const std::map<std::string, double> prefixes = {
       {"EXA", 1e18},  {"PETA", 1e15},  {"TERA", 1e12},   {"GIGA", 1e9},
@@ -341,13 +336,13 @@ class Reader {
       if (item_ref.kind != Value::Kind::kRef) continue;
       const Parsed item = Get(item_ref.ref, *rep.instance);
       const std::string& type = item.main().type;
-      if (IsTessellatedFace(type)) {
+      if (IsTessellatedFaceType(type)) {
         AddFace(item, loose);
       } else if (type == "TESSELLATED_SOLID" || type == "TESSELLATED_SHELL") {
         TriangleMesh body;
         for (const Value& f : List(item, Param(item, 1), "items")) {
           const Parsed face = Get(Ref(item, f, "item"), *item.instance);
-          if (IsTessellatedFace(face.main().type)) AddFace(face, body);
+          if (IsTessellatedFaceType(face.main().type)) AddFace(face, body);
         }
         if (!body.triangles.empty()) found.push_back(std::move(body));
       }
@@ -514,10 +509,9 @@ class Reader {
 
 }  // namespace
 
-bool HasTessellatedGeometry(std::string_view text) {
-  // Case-insensitive enough: writers spell entity types in upper case.
-  return text.find("TRIANGULATED_FACE") != std::string_view::npos ||
-         text.find("TRIANGULATED_SURFACE_SET") != std::string_view::npos;
+bool IsTessellatedFaceType(std::string_view type) {
+  return type == "TRIANGULATED_FACE" || type == "COMPLEX_TRIANGULATED_FACE" ||
+         type == "TRIANGULATED_SURFACE_SET" || type == "COMPLEX_TRIANGULATED_SURFACE_SET";
 }
 
 TessellatedContent ReadTessellatedBodies(std::string text, const std::string& file_name,

@@ -24,8 +24,8 @@ struct TessellatedContent {
   std::vector<std::string> notes;       // products of several tessellated bodies
 };
 
-// Whether the text holds triangulated geometry at all (cheap; before parsing).
-bool HasTessellatedGeometry(std::string_view text);
+// Whether a STEP entity type is one of the triangulated faces or surface sets this reads.
+bool IsTessellatedFaceType(std::string_view type);
 
 // Every tessellated body of every product occurrence. Coordinates in a unit other than mm are
 // converted by their representation's context (`fallback_mm_per_unit` where it names none).

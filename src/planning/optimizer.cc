@@ -121,10 +121,6 @@ class LevelSearch {
     track_used_ = w.distinct_direction > 0;
     track_depth_ = w.tree_depth > 0;
     use_heuristic_ = problem_.grippers.size() <= 64;
-    unit_of_part_.assign(problem_.parts, -1);
-    for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
-      units_[u].parts.ForEach([&](int p) { unit_of_part_[p] = u; });
-    }
     // The heuristic asks this of every part of every state pushed: once here, not per push.
     gripper_bit_of_part_.assign(problem_.parts, 0);
     if (use_heuristic_) {
@@ -515,7 +511,6 @@ class LevelSearch {
   Clock::time_point start_;
   LevelOptions options_;
   std::vector<int> preferred_;
-  std::vector<int> unit_of_part_;
   std::vector<std::uint64_t> gripper_bit_of_part_;  // a single-part unit's gripper, as a bit
   int removal_up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
   bool track_direction_ = false, track_used_ = false, track_depth_ = false;

@@ -25,6 +25,7 @@ struct Loaded {
   Assembly assembly;
   Diagnostics diagnostics;
   ValidationReport validation;
+  std::vector<std::string> notes;  // the loader's (how files were split)
 };
 
 Loaded LoadAndValidate(const std::filesystem::path& input, int threads = 2) {
@@ -32,7 +33,7 @@ Loaded LoadAndValidate(const std::filesystem::path& input, int threads = 2) {
   io::LoadRequest request;
   request.input = input;
   io::LoadResult result = io::LoadAssembly(request, parallel);
-  Loaded out{std::move(result.assembly), std::move(result.diagnostics), {}};
+  Loaded out{std::move(result.assembly), std::move(result.diagnostics), {}, std::move(result.notes)};
   kernels::EmbreeDevice device;
   out.validation = ValidateAssembly(out.assembly, ValidationOptions{}, device, parallel, out.diagnostics);
   return out;
@@ -446,7 +447,7 @@ TEST(MultiObject, AStepProductOfThreeSolidsIsThreeParts) {
 TEST(TessellatedStep, ProductStructurePlacementsAndInches) {
   ScratchDir dir;
   const auto g = datasets::GenerateTessellatedStep(dir.path());
-  const io::LoadResult loaded = Load(g.entry);
+  const Loaded loaded = LoadAndValidate(g.entry);
   EXPECT_EQ(Names(loaded.assembly), g.part_names);
   EXPECT_EQ(loaded.assembly.units.name, "inch");
   const double in = 1 / 25.4;
@@ -470,8 +471,7 @@ TEST(TessellatedStep, ProductStructurePlacementsAndInches) {
     }
     EXPECT_GT(volume, 0) << i;
   }
-  const Loaded validated = LoadAndValidate(g.entry);
-  for (const Warning& w : validated.diagnostics.warnings()) ADD_FAILURE() << w.message;
+  for (const Warning& w : loaded.diagnostics.warnings()) ADD_FAILURE() << w.message;
 }
 
 // The same solids as tessellated inches and as B-rep millimetres give the same relation, and
