@@ -140,6 +140,7 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"spigot-bore", "a cap with a spigot in a blind bore of its radius (STEP, mm)"},
           {"press-fit", "a pin 0.5 mm over its hole's radius, no fit declared (STEP, mm)"},
           {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"},
+          {"sub-pixel-strip", "a collision 22 mm ahead over a strip 1 mm wide and 20 mm long (STEP, mm)"},
           {"tiny-on-huge", "a 3 mm nut on a 20 m plate (STEP, mm)"},
           {"tiny-pair-on-huge", "a 3 mm nut and a 2 mm cap above it on a 200 m plate (STEP, mm)"},
           {"bolted-plates", "plates held by a hex bolt and nut (with a washer), a threaded rod with two nuts, a screw in a tapped hole (STEP, mm, no .anf)"},
@@ -162,6 +163,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "spigot-bore") return GenerateSpigotInBore(dir);
   if (name == "press-fit") return GeneratePressFit(dir);
   if (name == "sub-pixel") return GenerateSubPixelCollision(dir);
+  if (name == "sub-pixel-strip") return GenerateSubPixelCollision(dir, 20.0);
   if (name == "tiny-on-huge") return GenerateTinyOnHuge(dir);
   if (name == "tiny-pair-on-huge") return GenerateTinyPairOnHuge(dir);
   if (name == "bolted-plates") return GenerateBoltedPlates(dir);

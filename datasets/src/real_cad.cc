@@ -111,16 +111,17 @@ GeneratedAssembly GeneratePressFit(const fs::path& dir) {
   return WriteStepProduct(dir, "press_fit", {{"pin", CylinderMm(0, 0, -10, 10.5, 40)}, {"block", block}});
 }
 
-GeneratedAssembly GenerateSubPixelCollision(const fs::path& dir) {
+GeneratedAssembly GenerateSubPixelCollision(const fs::path& dir, double overlap_z_mm) {
   // d = (-1, 1, 0)/sqrt(2); across it u = (1, 1, 0)/sqrt(2) and z. The obstacle's corner
-  // overlaps the mover's projection by 1 mm in u and 1.2 mm in z, 22 mm ahead along d.
+  // overlaps the mover's projection by 1 mm in u and `overlap_z_mm` in z, 22 mm ahead along d.
   const double root2 = std::sqrt(2.0);
   const double u_min = 100.0 * root2 - 1.0;  // obstacle's least (x + y) / sqrt(2)
   const double ahead = 22.0;                 // obstacle's least (y - x) / sqrt(2)
   const double x0 = (u_min - ahead) / root2, y0 = (u_min + ahead) / root2;
-  return WriteStepProduct(dir, "sub_pixel",
+  const double z0 = 100.0 - overlap_z_mm;
+  return WriteStepProduct(dir, overlap_z_mm > 2 ? "sub_pixel_strip" : "sub_pixel",
                {{"mover", BoxMm(0, 0, 0, 100, 100, 100)},
-                {"obstacle", BoxMm(x0, y0, 98.8, x0 + 100, y0 + 100, 198.8)}});
+                {"obstacle", BoxMm(x0, y0, z0, x0 + 100, y0 + 100, z0 + 100)}});
 }
 
 namespace {

@@ -95,21 +95,27 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     b = incentre + keep * (b - incentre);
     c = incentre + keep * (c - incentre);
     const bool small = keep == 0.0;
+    // The slot in `dense` of a point at window pixel coordinates (px, py), or -1 off the mask.
+    const auto slot_at = [&](double px, double py) {
+      const auto& w = *request.window;
+      const int x = static_cast<int>(std::floor(px)), y = static_cast<int>(std::floor(py));
+      if (x < 0 || y < 0 || x >= w.mask.cols || y >= w.mask.rows || !w.mask(y, x)) return -1;
+      int index = first_slot[static_cast<std::size_t>(y) * w.mask.cols + x];
+      if (w.mask(y, x) == 2) {
+        const int cx = std::clamp(static_cast<int>((px - x) * split), 0, split - 1);
+        const int cy = std::clamp(static_cast<int>((py - y) * split), 0, split - 1);
+        index += cy * split + cx;
+      }
+      return index;
+    };
     const auto add = [&](const Vec3& on_triangle) {
       const Vec3 p = on_triangle + request.inset * inward;
       const double depth = p.dot(direction);
       if (request.window) {
         const auto& w = *request.window;
-        const double px = (p.dot(w.u) - w.u_origin) / w.pixel - w.x0;
-        const double py = (p.dot(w.v) - w.v_origin) / w.pixel - w.y0;
-        const int x = static_cast<int>(std::floor(px)), y = static_cast<int>(std::floor(py));
-        if (x < 0 || y < 0 || x >= w.mask.cols || y >= w.mask.rows || !w.mask(y, x)) return;
-        int index = first_slot[static_cast<std::size_t>(y) * w.mask.cols + x];
-        if (w.mask(y, x) == 2) {
-          const int cx = std::clamp(static_cast<int>((px - x) * split), 0, split - 1);
-          const int cy = std::clamp(static_cast<int>((py - y) * split), 0, split - 1);
-          index += cy * split + cx;
-        }
+        const int index = slot_at((p.dot(w.u) - w.u_origin) / w.pixel - w.x0,
+                                  (p.dot(w.v) - w.v_origin) / w.pixel - w.y0);
+        if (index < 0) return;
         Candidate& slot = dense[index];
         if (depth < slot.depth) slot = Candidate{depth, p, inward, small};
         return;
@@ -140,24 +146,71 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const int px1 = std::min(w.mask.cols - 1, static_cast<int>(std::floor(std::max({A.x(), B.x(), C.x()}))));
         const int py0 = std::max(0, static_cast<int>(std::floor(std::min({A.y(), B.y(), C.y()}))));
         const int py1 = std::min(w.mask.rows - 1, static_cast<int>(std::floor(std::max({A.y(), B.y(), C.y()}))));
+        // Where add() would bin a sample and its depth, both affine over the triangle.
+        const Eigen::Vector2d shift(request.inset * inward.dot(w.u) / w.pixel,
+                                    request.inset * inward.dot(w.v) / w.pixel);
+        const double depth_a = (a + request.inset * inward).dot(direction);
+        const double depth_ab = (b - a).dot(direction), depth_ac = (c - a).dot(direction);
+        const Eigen::Vector2d g1((C - A).y() / det, -(C - A).x() / det);
+        const Eigen::Vector2d g2(-(B - A).y() / det, (B - A).x() / det);
+        const Eigen::Vector2d g3 = -g1 - g2;
+        // The barycentric coordinates are affine in q too: their greatest values over a pixel's
+        // sample points tell a pixel wholly outside the triangle without testing each point.
         for (int y = py0; y <= py1; ++y) {
           for (int x = px0; x <= px1; ++x) {
             if (!w.mask(y, x)) continue;
             const int side = w.mask(y, x) == 2 ? split : 2;  // samples across the pixel
-            for (int k = 0; k < side * side; ++k) {
-              const Eigen::Vector2d q(x + (k % side + 0.5) / side, y + (k / side + 0.5) / side);
-              const double l1 = ((q - A).x() * (C - A).y() - (C - A).x() * (q - A).y()) / det;
-              const double l2 = ((B - A).x() * (q - A).y() - (q - A).x() * (B - A).y()) / det;
-              if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-              add(a + l1 * (b - a) + l2 * (c - a));
+            const Eigen::Vector2d centre(x + 0.5, y + 0.5);
+            const double reach = 0.5 - 0.5 / side;  // from the centre to the outermost samples
+            const double l1c = (centre - A).dot(g1), l2c = (centre - A).dot(g2);
+            const auto most = [&](double at_centre, const Eigen::Vector2d& g) {
+              return at_centre + reach * (std::abs(g.x()) + std::abs(g.y()));
+            };
+            constexpr double kSlack = 1e-9;  // rounding: never skip a pixel a sample may be in
+            if (most(l1c, g1) < -kSlack || most(l2c, g2) < -kSlack ||
+                most(1 - l1c - l2c, g3) < -kSlack) {
+              continue;
+            }
+            // Row by row, only the samples between the row's crossings of the three edges.
+            for (int row = 0; row < side; ++row) {
+              const double dy = (row + 0.5) / side - 0.5;
+              const double base[3] = {l1c + dy * g1.y(), l2c + dy * g2.y(), 1 - l1c - l2c + dy * g3.y()};
+              const double slope[3] = {g1.x(), g2.x(), g3.x()};
+              double lo = -0.5, hi = 0.5;  // offsets from the centre's column
+              for (int e = 0; e < 3; ++e) {
+                if (slope[e] > 0) lo = std::max(lo, -base[e] / slope[e]);
+                else if (slope[e] < 0) hi = std::min(hi, -base[e] / slope[e]);
+                else if (base[e] < 0) hi = -1;
+              }
+              if (hi < lo) continue;
+              const int k0 = std::max(0, static_cast<int>(std::floor((lo + 0.5) * side - 0.5)));
+              const int k1 = std::min(side - 1, static_cast<int>(std::ceil((hi + 0.5) * side - 0.5)));
+              for (int k = k0; k <= k1; ++k) {
+                const double dx = (k + 0.5) / side - 0.5;
+                const double l1 = base[0] + dx * slope[0], l2 = base[1] + dx * slope[1];
+                if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+                // As add() would bin it, without forming the point unless it is farther back.
+                const int index = slot_at(x + 0.5 + dx + shift.x(), y + 0.5 + dy + shift.y());
+                if (index < 0) continue;
+                const double depth = depth_a + l1 * depth_ab + l2 * depth_ac;
+                Candidate& slot = dense[index];
+                if (depth < slot.depth) {
+                  slot = Candidate{depth, a + l1 * (b - a) + l2 * (c - a) + request.inset * inward,
+                                   inward, small};
+                }
+              }
             }
           }
         }
         continue;
       }
       for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+        // Spaced by their projection: the points of an edge along the direction share a line,
+        // of which only the farthest back (an end) counts.
         const double step = 0.5 * request.spacing / split;
-        const int steps = std::clamp(static_cast<int>(std::ceil((to - from).norm() / step)), 1,
+        const Vec3 along = to - from;
+        const double projected = (along - along.dot(direction) * direction).norm();
+        const int steps = std::clamp(static_cast<int>(std::ceil(projected / step)), 1,
                                      4 * split * request.max_subdivisions);
         for (int i = 0; i <= steps; ++i) add(from + (to - from) * (static_cast<double>(i) / steps));
       }
@@ -186,6 +239,10 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     for (const auto& [key, c] : keyed) ordered.push_back(c);
   }
   for (const Candidate& candidate : ordered) {
+    const RayHit hit = obstacle.FirstHit(candidate.point, direction);
+    if (!hit.hit) continue;
+    // Only a candidate that meets the obstacle is checked for lying truly inside its part
+    // (most meet nothing, and these checks cost a ray or a query each).
     // Where the part is thinner than the inset, the offset point would lie outside it (a ray
     // from the surface point inward meets the part's surface again within the inset).
     if (request.inset > 0 &&
@@ -199,8 +256,6 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     if (candidate.from_small_triangle && surface.Closest(candidate.point, 0.9 * request.inset).found) {
       continue;
     }
-    const RayHit hit = obstacle.FirstHit(candidate.point, direction);
-    if (!hit.hit) continue;
     SweepHit out;
     out.point = candidate.point + hit.distance * direction;
     out.distance = hit.distance;

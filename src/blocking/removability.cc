@@ -326,8 +326,9 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
       for (int y = 0; y < mask.rows; ++y) {
         for (int x = 0; x < mask.cols; ++x) {
           const int fx = sweep.window->x0 + x, fy = sweep.window->y0 + y;
-          // Only the split pixels are swept again: the rest found nothing already.
-          const bool partial = mask(y, x) && !(CoversPixel(ia, fx, fy) && CoversPixel(ib, fx, fy));
+          // Only the split pixels are swept again: the rest found nothing already. The ring the
+          // dilation added is left out: the raster bounds every line there clear.
+          const bool partial = padded(y, x) && !(CoversPixel(ia, fx, fy) && CoversPixel(ib, fx, fy));
           mask(y, x) = partial ? 2 : 0;
           split += partial;
         }

@@ -335,6 +335,39 @@ TEST(RealCad, CollisionSmallerThanAPixelIsFound) {
   EXPECT_TRUE(BoxSweepHits(mover, obstacle, ahead));
 }
 
+// Shared S1 model: the rear body sweeping diagonally meets the front feet. The exact solids
+// (OpenCASCADE's Boolean common of the rear body moved along (0, -1, -1)/sqrt(2) with
+// FOOT_FRONT_000_08) overlap by 0.04 mm^3 after 6.5 mm, 1.36 mm^3 after 7 mm and 6.1 mm^3
+// after 8 mm; likewise for the other foot and the other diagonals. The raster leaves it to
+// a handful of partly covered pixels; counted with the one-pixel ring a sweep grows around
+// them they passed the split limit, and all four were missed.
+TEST(RealCad, SharedS1DiagonalCollisionsWithTheFeetAreFound) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  testing::ScratchDir dir;
+  const pipelines::PlanOutcome outcome = Plan(shared / "step" / "trj3_s1-ct-214.stp", 0.0, dir / "plan");
+  const RemovabilityResult& r = outcome.removability;
+  const auto part = [&](const std::string& name) {
+    for (std::size_t i = 0; i < outcome.assembly.parts.size(); ++i) {
+      if (outcome.assembly.parts[i].name == name) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no part " << name;
+    return 0;
+  };
+  const auto direction = [&](const Vec3& d) {
+    for (int i = 0; i < static_cast<int>(r.directions.size()); ++i) {
+      if (r.directions[i].dot(d.normalized()) > 1 - 1e-9) return i;
+    }
+    ADD_FAILURE() << "no direction " << d.transpose();
+    return 0;
+  };
+  const int body = part("MAINBODY_BACK_07"), foot_a = part("FOOT_FRONT_000_08"),
+            foot_b = part("FOOT_FRONT_000_10");
+  EXPECT_TRUE(r.blocking.Get(direction({0, -1, -1}), body, foot_a));
+  EXPECT_TRUE(r.blocking.Get(direction({0, 1, -1}), body, foot_b));
+  EXPECT_TRUE(r.blocking.Get(direction({0, 1, 1}), foot_a, body));
+  EXPECT_TRUE(r.blocking.Get(direction({0, -1, 1}), foot_b, body));
+}
+
 // The proof names the pair and why: an interference with no fit declared.
 TEST(RealCad, UndeclaredPressFitProofSaysWhy) {
   testing::ScratchDir dir;

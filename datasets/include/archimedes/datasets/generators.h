@@ -74,10 +74,11 @@ GeneratedAssembly GenerateSpigotInBore(const std::filesystem::path& dir);
 // 0.5 mm radial interference, so neither leaves the other in any direction.
 GeneratedAssembly GeneratePressFit(const std::filesystem::path& dir);
 // Two 100 mm cubes apart: obstacle_02 lies 22 mm ahead of mover_01 along (-1, 1, 0)/sqrt(2),
-// their projections across it overlapping by 1 x 1.2 mm (far below the raster pixel): the
-// mover is blocked along that direction and free along the rest of the neighbourhood set
-// that leads away from the obstacle.
-GeneratedAssembly GenerateSubPixelCollision(const std::filesystem::path& dir);
+// their projections across it overlapping by 1 mm (far below the raster pixel) by
+// `overlap_z_mm` (1.2 mm: a speck; 20 mm: a strip across several pixels): the mover is
+// blocked along that direction and free along the rest of the neighbourhood set that leads
+// away from the obstacle.
+GeneratedAssembly GenerateSubPixelCollision(const std::filesystem::path& dir, double overlap_z_mm = 1.2);
 
 // A 3 mm ring nut_02 on a 20 m square plate_01: the nut leaves along every direction with
 // d.z >= 0 (it slides on the plate), the plate along d.z <= 0.
