@@ -312,19 +312,20 @@ bool BoxSweepHits(const Bounds& p, const Bounds& q, const Vec3& d) {
   return t0 < t1 - 1e-9;
 }
 
-// A collision 22 mm ahead whose projected overlap (1 x 1.2 mm) is far below the raster pixel
-// (3.6 mm): found at every deflection whose tolerance leaves the overlap wider than twice it
-// (up to 0.2 mm deflection: tolerance 0.4 mm), and nothing else is blocked.
-TEST(RealCad, CollisionSmallerThanAPixelIsFound) {
+// A collision 22 mm ahead whose projected overlap (1 mm across, 1.2 mm or 20 mm along z) is
+// narrower than the raster pixel (3.6 mm): found at every deflection whose tolerance leaves
+// the overlap wider than twice it (up to 0.2 mm deflection: tolerance 0.4 mm), and nothing
+// else is blocked.
+void ExpectSubPixelCollisionFound(double overlap_z_mm) {
   testing::ScratchDir dir;
-  const auto generated = datasets::GenerateSubPixelCollision(dir.path());
+  const auto generated = datasets::GenerateSubPixelCollision(dir.path(), overlap_z_mm);
   const double root2 = std::sqrt(2.0), u = 100.0 * root2 - 1.0;
-  const double x0 = (u - 22.0) / root2, y0 = (u + 22.0) / root2;
+  const double x0 = (u - 22.0) / root2, y0 = (u + 22.0) / root2, z0 = 100.0 - overlap_z_mm;
   Bounds mover, obstacle;
   mover.Extend(Vec3::Zero());
   mover.Extend(Vec3::Constant(100));
-  obstacle.Extend(Vec3(x0, y0, 98.8));
-  obstacle.Extend(Vec3(x0 + 100, y0 + 100, 198.8));
+  obstacle.Extend(Vec3(x0, y0, z0));
+  obstacle.Extend(Vec3(x0 + 100, y0 + 100, z0 + 100));
   const Vec3 ahead = Vec3(-1, 1, 0).normalized();
   bool checked_the_diagonal = false;
   ExpectExactRelation(generated, {0.0, 0.01, 0.05, 0.1, 0.2}, [&](const Vec3& d) {
@@ -334,6 +335,10 @@ TEST(RealCad, CollisionSmallerThanAPixelIsFound) {
   EXPECT_TRUE(checked_the_diagonal);
   EXPECT_TRUE(BoxSweepHits(mover, obstacle, ahead));
 }
+
+TEST(RealCad, CollisionSmallerThanAPixelIsFound) { ExpectSubPixelCollisionFound(1.2); }
+
+TEST(RealCad, CollisionNarrowerThanAPixelAlongAStripIsFound) { ExpectSubPixelCollisionFound(20.0); }
 
 // Shared S1 model: the rear body sweeping diagonally meets the front feet. The exact solids
 // (OpenCASCADE's Boolean common of the rear body moved along (0, -1, -1)/sqrt(2) with
