@@ -2,9 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -267,7 +269,319 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
   return std::nullopt;
 }
 
+// The split-pixel filter's pieces, in window pixel coordinates with depths along the
+// direction: an obstacle's triangle as it is, and a mover's samples, which lie on its
+// triangles shrunk and moved inward by the inset (as AnySampleHits forms them): an area
+// (affine depth), an edge-on triangle's three edges, or a tiny triangle's incentre.
+struct Affine2 {
+  double c = 0, gx = 0, gy = 0;
+  double operator()(const Eigen::Vector2d& q) const { return c + gx * q.x() + gy * q.y(); }
+};
+
+struct FilterPiece {
+  enum class Kind { kArea, kSegments, kPoint } kind = Kind::kPoint;
+  Eigen::Vector2d corner[3];
+  double depth[3];  // at the corners
+  Eigen::Vector2d lo, hi;
+  double depth_lo = 0, depth_hi = 0;
+  Affine2 plane;  // kArea (and an obstacle's triangle): the depth over the projection
+  int corners() const { return kind == Kind::kPoint ? 1 : 3; }
+};
+
+// A convex polygon of at most a few vertices (a triangle clipped by a triangle and a plane).
+struct SmallPolygon {
+  static constexpr int kMost = 12;
+  Eigen::Vector2d vertex[kMost];
+  int size = 0;
+};
+
+// Keeps the part of `polygon` where f >= 0 (f affine).
+void ClipPolygon(SmallPolygon& polygon, const Affine2& f) {
+  SmallPolygon out;
+  for (int i = 0; i < polygon.size; ++i) {
+    const Eigen::Vector2d& p = polygon.vertex[i];
+    const Eigen::Vector2d& q = polygon.vertex[(i + 1) % polygon.size];
+    const double fp = f(p), fq = f(q);
+    if (fp >= 0 && out.size < SmallPolygon::kMost) out.vertex[out.size++] = p;
+    if ((fp >= 0) != (fq >= 0) && out.size < SmallPolygon::kMost) {
+      out.vertex[out.size++] = p + (q - p) * (fp / (fp - fq));
+    }
+  }
+  polygon = out;
+}
+
+double Area(const SmallPolygon& polygon) {
+  double twice = 0;
+  for (int i = 0; i < polygon.size; ++i) {
+    const Eigen::Vector2d& p = polygon.vertex[i];
+    const Eigen::Vector2d& q = polygon.vertex[(i + 1) % polygon.size];
+    twice += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * std::abs(twice);
+}
+
+// The inner sides of a projected triangle (either orientation), as affine functions.
+std::array<Affine2, 3> InnerSides(const Eigen::Vector2d* corner) {
+  const double turn = (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
+                      (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
+  const double sign = turn > 0 ? 1.0 : -1.0;
+  std::array<Affine2, 3> sides;
+  for (int e = 0; e < 3; ++e) {
+    const Eigen::Vector2d edge = corner[(e + 1) % 3] - corner[e];
+    const Eigen::Vector2d n(-sign * edge.y(), sign * edge.x());
+    sides[e] = {-n.dot(corner[e]), n.x(), n.y()};
+  }
+  return sides;
+}
+
+Affine2 DepthPlane(const Eigen::Vector2d* corner, const double* depth) {
+  const Eigen::Vector2d e1 = corner[1] - corner[0], e2 = corner[2] - corner[0];
+  const double det = e1.x() * e2.y() - e2.x() * e1.y();
+  const Eigen::Vector2d g1(e2.y() / det, -e2.x() / det), g2(-e1.y() / det, e1.x() / det);
+  const Eigen::Vector2d grad = (depth[1] - depth[0]) * g1 + (depth[2] - depth[0]) * g2;
+  return {depth[0] - grad.dot(corner[0]), grad.x(), grad.y()};
+}
+
+void Bound(FilterPiece& piece) {
+  piece.lo = piece.hi = piece.corner[0];
+  piece.depth_lo = piece.depth_hi = piece.depth[0];
+  for (int i = 1; i < piece.corners(); ++i) {
+    piece.lo = piece.lo.cwiseMin(piece.corner[i]);
+    piece.hi = piece.hi.cwiseMax(piece.corner[i]);
+    piece.depth_lo = std::min(piece.depth_lo, piece.depth[i]);
+    piece.depth_hi = std::max(piece.depth_hi, piece.depth[i]);
+  }
+}
+
+// Where samples of `piece` (moving with `sign` along the direction) have `fixed` ahead on
+// their line: the bounding box of that region, or none.
+std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> RegionAhead(const FilterPiece& piece,
+                                                                      const FilterPiece& fixed,
+                                                                      double sign) {
+  const std::array<Affine2, 3> sides = InnerSides(fixed.corner);
+  const auto lead = [&](const Eigen::Vector2d& q, double sample_depth) {
+    return sign * (fixed.plane(q) - sample_depth);
+  };
+  switch (piece.kind) {
+    case FilterPiece::Kind::kPoint: {
+      const Eigen::Vector2d& q = piece.corner[0];
+      for (const Affine2& side : sides) {
+        if (side(q) < 0) return std::nullopt;
+      }
+      if (!(lead(q, piece.depth[0]) > 0)) return std::nullopt;
+      return std::pair{q, q};
+    }
+    case FilterPiece::Kind::kSegments: {
+      std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> box;
+      for (int e = 0; e < 3; ++e) {
+        const Eigen::Vector2d& p = piece.corner[e];
+        const Eigen::Vector2d& q = piece.corner[(e + 1) % 3];
+        const double dp = piece.depth[e], dq = piece.depth[(e + 1) % 3];
+        double t0 = 0, t1 = 1;
+        const auto clip = [&](double f0, double f1) {  // keep f >= 0, f linear in t
+          if (f0 < 0 && f1 < 0) t1 = -1;
+          else if (f0 < 0) t0 = std::max(t0, f0 / (f0 - f1));
+          else if (f1 < 0) t1 = std::min(t1, f0 / (f0 - f1));
+        };
+        for (const Affine2& side : sides) clip(side(p), side(q));
+        clip(lead(p, dp), lead(q, dq));
+        if (t0 > t1) continue;
+        const Eigen::Vector2d a = p + t0 * (q - p), b = p + t1 * (q - p);
+        if (!(std::max(lead(a, dp + t0 * (dq - dp)), lead(b, dp + t1 * (dq - dp))) > 0)) continue;
+        const Eigen::Vector2d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+        box = box ? std::pair{box->first.cwiseMin(lo), box->second.cwiseMax(hi)} : std::pair{lo, hi};
+      }
+      return box;
+    }
+    case FilterPiece::Kind::kArea: {
+      SmallPolygon polygon;
+      for (int i = 0; i < 3; ++i) polygon.vertex[i] = piece.corner[i];
+      polygon.size = 3;
+      for (const Affine2& side : sides) ClipPolygon(polygon, side);
+      const Affine2 ahead{sign * (fixed.plane.c - piece.plane.c), sign * (fixed.plane.gx - piece.plane.gx),
+                          sign * (fixed.plane.gy - piece.plane.gy)};
+      if (polygon.size >= 3) ClipPolygon(polygon, ahead);
+      if (polygon.size < 3 || !(Area(polygon) > 1e-12)) return std::nullopt;
+      Eigen::Vector2d lo = polygon.vertex[0], hi = lo;
+      for (int i = 1; i < polygon.size; ++i) {
+        lo = lo.cwiseMin(polygon.vertex[i]);
+        hi = hi.cwiseMax(polygon.vertex[i]);
+      }
+      return std::pair{lo, hi};
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
+                              const SweepRequest& request, cv::Mat1b& mask) {
+  const SweepRequest::Window& w = *request.window;
+  const Vec3& d = request.direction;
+  std::vector<int> index_of(static_cast<std::size_t>(mask.rows) * mask.cols, -1);
+  // Summed counts of split pixels, (rows + 1) x (cols + 1).
+  const int stride = mask.cols + 1;
+  std::vector<int> sums(static_cast<std::size_t>(mask.rows + 1) * stride, 0);
+  int split = 0;
+  for (int y = 0; y < mask.rows; ++y) {
+    int row = 0;
+    for (int x = 0; x < mask.cols; ++x) {
+      if (mask(y, x) == 2) {
+        index_of[static_cast<std::size_t>(y) * mask.cols + x] = split++;
+        ++row;
+      }
+      sums[static_cast<std::size_t>(y + 1) * stride + x + 1] = sums[static_cast<std::size_t>(y) * stride + x + 1] + row;
+    }
+  }
+  if (split == 0) return 0;
+  const auto marked = [&](int y, int x) { return sums[static_cast<std::size_t>(y) * stride + x]; };
+  const auto to_pixel = [&](const Vec3& q) {
+    return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0,
+                           (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
+  };
+  // The split pixels a box (grown by `margin` pixels) touches: whether any, and `visit(k)`
+  // for each when asked.
+  const auto split_pixels_in = [&](Eigen::Vector2d lo, Eigen::Vector2d hi, double margin, auto&& visit) {
+    lo.array() -= margin;
+    hi.array() += margin;
+    if (hi.x() < 0 || hi.y() < 0 || lo.x() >= mask.cols || lo.y() >= mask.rows) return false;
+    const int x0 = std::max(0, static_cast<int>(std::floor(lo.x())));
+    // A box ending on a pixel's edge does not reach into it.
+    const int x1 = std::min(mask.cols - 1, std::max(x0, static_cast<int>(std::ceil(hi.x())) - 1));
+    const int y0 = std::max(0, static_cast<int>(std::floor(lo.y())));
+    const int y1 = std::min(mask.rows - 1, std::max(y0, static_cast<int>(std::ceil(hi.y())) - 1));
+    if (marked(y1 + 1, x1 + 1) - marked(y0, x1 + 1) - marked(y1 + 1, x0) + marked(y0, x0) == 0) return false;
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const int k = index_of[static_cast<std::size_t>(y) * mask.cols + x];
+        if (k >= 0) visit(k);
+      }
+    }
+    return true;
+  };
+  // Each part as an obstacle (its triangles, listed per split pixel) and as a mover (the
+  // pieces its samples lie on).
+  struct Part {
+    std::vector<FilterPiece> fixed, pieces;
+    std::vector<std::pair<int, int>> listing;  // (split pixel, fixed triangle)
+    std::vector<int> start, fixed_in;          // per split pixel, its triangles (CSR)
+    std::span<const int> FixedIn(int k) const {
+      return {fixed_in.data() + start[k], static_cast<std::size_t>(start[k + 1] - start[k])};
+    }
+  };
+  const auto prepare = [&](const TriangleScene& scene, Part& part) {
+    const auto vertices = scene.vertices();
+    for (const Triangle& t : scene.triangles()) {
+      const Vec3 p[3] = {vertices[t[0]], vertices[t[1]], vertices[t[2]]};
+      const Vec3 cross = (p[1] - p[0]).cross(p[2] - p[0]);
+      const double doubled_area = cross.norm();
+      if (!(doubled_area > 0)) continue;
+      FilterPiece f;
+      f.kind = FilterPiece::Kind::kArea;
+      for (int i = 0; i < 3; ++i) {
+        f.corner[i] = to_pixel(p[i]);
+        f.depth[i] = p[i].dot(d);
+      }
+      Bound(f);
+      // Samples lie within the inset of their triangle: farther from every split pixel,
+      // neither role touches one.
+      if (!split_pixels_in(f.lo, f.hi, request.inset / w.pixel + 1e-9, [](int) {})) continue;
+      const Eigen::Vector2d e1 = f.corner[1] - f.corner[0], e2 = f.corner[2] - f.corner[0];
+      const double det = e1.x() * e2.y() - e2.x() * e1.y();
+      const double longest = std::max({e1.norm(), e2.norm(), (f.corner[2] - f.corner[1]).norm()});
+      // Seen edge-on, an obstacle's triangle hides nothing: a line meeting it crosses the
+      // part's other faces too, which answer for it.
+      if (std::abs(det) > 1e-9 * longest * longest) {
+        f.plane = DepthPlane(f.corner, f.depth);
+        bool listed = false;
+        split_pixels_in(f.lo, f.hi, 0.0, [&](int k) {
+          if (!listed) part.fixed.push_back(f);
+          listed = true;
+          part.listing.emplace_back(k, static_cast<int>(part.fixed.size()) - 1);
+        });
+      }
+      const Vec3 inward = -cross / doubled_area;
+      const double la = (p[1] - p[2]).norm(), lb = (p[2] - p[0]).norm(), lc = (p[0] - p[1]).norm();
+      const double perimeter = la + lb + lc;
+      const Vec3 incentre = (la * p[0] + lb * p[1] + lc * p[2]) / perimeter;
+      const double inradius = doubled_area / perimeter;
+      const double keep = inradius > request.inset ? 1.0 - request.inset / inradius : 0.0;
+      const Vec3 lift = request.inset * inward;
+      FilterPiece piece;
+      if (keep == 0.0) {
+        piece.kind = FilterPiece::Kind::kPoint;
+        piece.corner[0] = to_pixel(incentre + lift);
+        piece.depth[0] = (incentre + lift).dot(d);
+      } else {
+        for (int i = 0; i < 3; ++i) {
+          const Vec3 q = incentre + keep * (p[i] - incentre) + lift;
+          piece.corner[i] = to_pixel(q);
+          piece.depth[i] = q.dot(d);
+        }
+        const Eigen::Vector2d s1 = piece.corner[1] - piece.corner[0], s2 = piece.corner[2] - piece.corner[0];
+        const double sdet = s1.x() * s2.y() - s2.x() * s1.y();
+        const double slongest = std::max({s1.norm(), s2.norm(), (piece.corner[2] - piece.corner[1]).norm()});
+        // The sweep's own rule: a triangle this thin in projection is sampled on its edges.
+        if (std::abs(sdet) >= 0.5 * slongest) {
+          piece.kind = FilterPiece::Kind::kArea;
+          piece.plane = DepthPlane(piece.corner, piece.depth);
+        } else {
+          piece.kind = FilterPiece::Kind::kSegments;
+        }
+      }
+      Bound(piece);
+      if (split_pixels_in(piece.lo, piece.hi, 0.0, [](int) {})) part.pieces.push_back(piece);
+    }
+    part.start.assign(split + 1, 0);
+    for (const auto& [k, j] : part.listing) ++part.start[k + 1];
+    for (int k = 0; k < split; ++k) part.start[k + 1] += part.start[k];
+    part.fixed_in.resize(part.listing.size());
+    std::vector<int> next(part.start.begin(), part.start.end() - 1);
+    for (const auto& [k, j] : part.listing) part.fixed_in[next[k]++] = j;
+  };
+  Part pa, pb;
+  prepare(a, pa);
+  prepare(b, pb);
+  std::vector<char> keep(split, 0);
+  std::vector<int> seen;
+  const auto pass = [&](const Part& mover, const Part& obstacle, double sign) {
+    seen.assign(obstacle.fixed.size(), -1);
+    for (int i = 0; i < static_cast<int>(mover.pieces.size()); ++i) {
+      const FilterPiece& piece = mover.pieces[i];
+      split_pixels_in(piece.lo, piece.hi, 0.0, [&](int k) {
+        for (int j : obstacle.FixedIn(k)) {
+          if (seen[j] == i) continue;
+          seen[j] = i;
+          const FilterPiece& f = obstacle.fixed[j];
+          // Apart across the direction, or the obstacle wholly behind: nothing to clip.
+          if (piece.lo.x() > f.hi.x() || piece.hi.x() < f.lo.x() || piece.lo.y() > f.hi.y() ||
+              piece.hi.y() < f.lo.y()) {
+            continue;
+          }
+          if ((sign > 0 ? f.depth_hi - piece.depth_lo : piece.depth_hi - f.depth_lo) <= 0) continue;
+          const auto region = RegionAhead(piece, f, sign);
+          if (region) split_pixels_in(region->first, region->second, 0.0, [&](int r) { keep[r] = 1; });
+        }
+      });
+    }
+  };
+  pass(pa, pb, 1.0);
+  pass(pb, pa, -1.0);
+  int kept = 0;
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      const int k = index_of[static_cast<std::size_t>(y) * mask.cols + x];
+      if (k < 0) continue;
+      if (keep[k]) {
+        ++kept;
+      } else {
+        mask(y, x) = 0;
+      }
+    }
+  }
+  return kept;
+}
 
 std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,
                                       const SweepRequest& request) {

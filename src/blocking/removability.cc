@@ -271,19 +271,19 @@ bool CoversPixel(const kernels::DepthImage& image, int x, int y) {
 
 // Sub-pixel cells per pixel side for a settling sweep: cells of at most sqrt(2) tolerances,
 // so that a collision wider than twice the tolerance (it holds a disc of that diameter) holds
-// a cell's centre however large the pixel.
+// a cell's centre, for pixels up to 22 tolerances (the raster's are rarely larger; the cells
+// are kept per split pixel, so their number is bounded).
 int CellsPerPixel(double pixel, double tol) {
-  constexpr int kMostCells = 8;
+  constexpr int kMostCells = 16;
   return std::clamp(static_cast<int>(std::ceil(pixel / (std::numbers::sqrt2 * tol))), 1, kMostCells);
 }
 
 // One pair in one direction's frame: the raster's verdicts, the ambiguous ones settled by
 // Embree sweeps from their suspect pixels (a ray per pixel). Only the movers flagged are
-// tested. Where that finds nothing and a few suspect pixels are only partly covered by either
-// part (two corners overlapping, say), the collision may be smaller than a pixel: those are
-// split into cells, each casting its own ray. Many such pixels are the seam of a sliding fit,
-// whose slivers are narrower than the tolerance: they are not split (it would cost a ray per
-// cell along every seam).
+// tested. Where that finds nothing and suspect pixels are only partly covered by either part
+// (two corners overlapping, say), the collision may be smaller than a pixel: those where some
+// sample can meet the other part at all (clipped exactly) are split into cells, each casting
+// its own ray. Most such pixels are the seams of sliding faces, where none can.
 PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthImage& ia,
                           const kernels::DepthImage& ib, const kernels::TriangleScene& sa,
                           const kernels::TriangleScene& sb, bool test_a, bool test_b, double tol,
@@ -320,7 +320,6 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
     sweep.window = std::move(window);
     std::optional<kernels::SweepHit> hit = kernels::FirstSweepHit(mover, fixed, sweep);
     if (!hit && cells > 1) {
-      constexpr int kMostSplitPixels = 16;
       cv::Mat1b& mask = sweep.window->mask;
       int split = 0;
       for (int y = 0; y < mask.rows; ++y) {
@@ -333,7 +332,10 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
           split += partial;
         }
       }
-      if (split > 0 && split <= kMostSplitPixels) {
+      // Only the pixels where a sample can meet the other part at all are split, found by
+      // exact clipping: a seam of sliding faces has many partly covered pixels and none such.
+      if (split > 0) split = kernels::KeepSplitPixelsThatCanHit(mover, fixed, sweep, mask);
+      if (split > 0) {
         sweep.window->cells = cells;
         hit = kernels::FirstSweepHit(mover, fixed, sweep);
       }

@@ -4,10 +4,13 @@
 #include <numbers>
 #include <random>
 
+#include <opencv2/core.hpp>
+
 #include "archimedes/datasets/primitives.h"
 #include "archimedes/kernels/closest_point.h"
 #include "archimedes/kernels/coaxial.h"
 #include "archimedes/kernels/contacts.h"
+#include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
 #include "archimedes/kernels/mesh_topology.h"
@@ -465,5 +468,129 @@ TEST(SurfaceFit, TessellatedPrimitivesFitTheirSurfaces) {
   EXPECT_LT(AngleDegrees(fit.surface.axis, axis), 1e-9);
 }
 
+
+// A window of split pixels (all marked 2) over the projections of both scenes along d.
+kernels::SweepRequest SplitWindow(const Vec3& d, const std::vector<Vec3>& points, double pixel, int cells) {
+  kernels::SweepRequest request;
+  request.direction = d;
+  request.inset = 0.05;
+  request.spacing = 2 * pixel;
+  kernels::SweepRequest::Window w;
+  kernels::OrthonormalFrame(d, w.u, w.v);
+  if (d == Vec3::UnitZ()) {
+    w.u = Vec3::UnitX();
+    w.v = Vec3::UnitY();
+  }
+  w.pixel = pixel;
+  double lo_u = 1e300, hi_u = -1e300, lo_v = 1e300, hi_v = -1e300;
+  for (const Vec3& p : points) {
+    lo_u = std::min(lo_u, p.dot(w.u));
+    hi_u = std::max(hi_u, p.dot(w.u));
+    lo_v = std::min(lo_v, p.dot(w.v));
+    hi_v = std::max(hi_v, p.dot(w.v));
+  }
+  w.x0 = static_cast<int>(std::floor(lo_u / pixel)) - 2;
+  w.y0 = static_cast<int>(std::floor(lo_v / pixel)) - 2;
+  const int cols = static_cast<int>(std::ceil(hi_u / pixel)) + 2 - w.x0;
+  const int rows = static_cast<int>(std::ceil(hi_v / pixel)) + 2 - w.y0;
+  w.mask = cv::Mat1b(rows, cols, static_cast<unsigned char>(2));
+  w.cells = cells;
+  request.window = std::move(w);
+  return request;
+}
+
+std::vector<Vec3> Joined(const TriangleMesh& a, const TriangleMesh& b) {
+  std::vector<Vec3> points = a.vertices;
+  points.insert(points.end(), b.vertices.begin(), b.vertices.end());
+  return points;
+}
+
+// A box above another, overlapping half of it across z: moving up, only the pixels over the
+// overlap (x in [0.5, 1]) can hit; side by side (a seam of sliding faces), none can.
+TEST_F(EmbreeSceneTest, SplitPixelFilterKeepsOnlyWhereAPartIsAhead) {
+  const TriangleMesh below = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  const TriangleMesh above = BoxMesh(Vec3(0.5, 0, 2), Vec3(1.5, 1, 3));
+  const TriangleMesh beside = BoxMesh(Vec3(1, 0, 0), Vec3(2, 1, 1));
+  const kernels::TriangleScene a(device_, below.vertices, below.triangles);
+  const kernels::TriangleScene b(device_, above.vertices, above.triangles);
+  const kernels::TriangleScene c(device_, beside.vertices, beside.triangles);
+  kernels::SweepRequest request = SplitWindow(Vec3::UnitZ(), Joined(below, above), 0.25, 4);
+  cv::Mat1b& mask = request.window->mask;
+  EXPECT_EQ(kernels::KeepSplitPixelsThatCanHit(a, b, request, mask), 8);
+  for (int y = 0; y < mask.rows; ++y) {
+    for (int x = 0; x < mask.cols; ++x) {
+      const double u = (request.window->x0 + x) * 0.25, v = (request.window->y0 + y) * 0.25;
+      const bool over_overlap = u >= 0.5 - 1e-9 && u + 0.25 <= 1 + 1e-9 && v >= -1e-9 && v + 0.25 <= 1 + 1e-9;
+      EXPECT_EQ(mask(y, x), over_overlap ? 2 : 0) << "pixel at u " << u << ", v " << v;
+    }
+  }
+  // Moving down, nothing of the other lies ahead of either.
+  request = SplitWindow(-Vec3::UnitZ(), Joined(below, above), 0.25, 4);
+  EXPECT_EQ(kernels::KeepSplitPixelsThatCanHit(a, b, request, request.window->mask), 0);
+  request = SplitWindow(Vec3::UnitZ(), Joined(below, beside), 0.25, 4);
+  EXPECT_EQ(kernels::KeepSplitPixelsThatCanHit(a, c, request, request.window->mask), 0);
+  request = SplitWindow(Vec3::UnitY(), Joined(below, beside), 0.25, 4);
+  EXPECT_EQ(kernels::KeepSplitPixelsThatCanHit(a, c, request, request.window->mask), 0);
+}
+
+// Each triangle split in four, `times` times (a finer mesh of the same surface).
+TriangleMesh Subdivided(TriangleMesh mesh, int times) {
+  for (int round = 0; round < times; ++round) {
+    std::vector<Triangle> finer;
+    for (const Triangle& t : mesh.triangles) {
+      unsigned mid[3];
+      for (int e = 0; e < 3; ++e) {
+        mid[e] = static_cast<unsigned>(mesh.vertices.size());
+        mesh.vertices.push_back(0.5 * (mesh.vertices[t[e]] + mesh.vertices[t[(e + 1) % 3]]));
+      }
+      finer.push_back({t[0], mid[0], mid[2]});
+      finer.push_back({mid[0], t[1], mid[1]});
+      finer.push_back({mid[2], mid[1], t[2]});
+      finer.push_back({mid[0], mid[1], mid[2]});
+    }
+    mesh.triangles = std::move(finer);
+  }
+  return mesh;
+}
+
+// The filter only drops pixels where the split sweep finds nothing: over random pairs of
+// boxes (one of them, every other trial, of triangles too small to sample but at their
+// incentres) and directions, every pixel where the sweep over that pixel alone hits (the
+// brute force) is kept.
+TEST_F(EmbreeSceneTest, SplitPixelFilterKeepsEveryPixelWhereTheSweepHits) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int hit_pixels = 0, dropped = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Vec3 corner(unit(random), unit(random), unit(random));
+    const Vec3 size = Vec3(1.2, 1.2, 1.2) + 0.6 * Vec3(unit(random), unit(random), unit(random));
+    const TriangleMesh first = Subdivided(BoxMesh(Vec3::Zero(), Vec3::Ones()), trial % 2 ? 3 : 0);
+    TriangleMesh second = BoxMesh(2 * corner, 2 * corner + size);
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(0.5 * unit(random), Vec3(unit(random), unit(random), 1).normalized()).toRotationMatrix();
+    for (Vec3& p : second.vertices) p = turn * p;
+    const kernels::TriangleScene a(device_, first.vertices, first.triangles);
+    const kernels::TriangleScene b(device_, second.vertices, second.triangles);
+    const Vec3 d = Vec3(unit(random), unit(random), unit(random)).normalized();
+    const kernels::SweepRequest all = SplitWindow(d, Joined(first, second), 0.4, 4);
+    cv::Mat1b kept = all.window->mask.clone();
+    kernels::KeepSplitPixelsThatCanHit(a, b, all, kept);
+    for (int y = 0; y < kept.rows; ++y) {
+      for (int x = 0; x < kept.cols; ++x) {
+        kernels::SweepRequest one = all;
+        one.window->mask = cv::Mat1b(kept.rows, kept.cols, static_cast<unsigned char>(0));
+        one.window->mask(y, x) = 2;
+        const bool hits = kernels::FirstSweepHit(a, b, one).has_value();
+        hit_pixels += hits;
+        dropped += kept(y, x) == 0;
+        EXPECT_TRUE(!hits || kept(y, x) == 2) << "trial " << trial << ": direction " << d.transpose()
+                                               << ", pixel (" << x << ", " << y << ") dropped";
+      }
+    }
+  }
+  // Both occur: pixels that hit, and pixels dropped.
+  EXPECT_GT(hit_pixels, 100);
+  EXPECT_GT(dropped, 1000);
+}
 }  // namespace
 }  // namespace archimedes

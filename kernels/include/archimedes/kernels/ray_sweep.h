@@ -45,6 +45,15 @@ struct SweepHit {
 std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,
                                       const SweepRequest& request);
 
+// Before a sweep splits pixels into cells: clears the split marks (2) in `mask` (laid out as
+// request.window's mask) of the pixels where no sample of either sweep can meet the other
+// part. For each sample piece of a (its triangles shrunk and moved inward by the inset, as
+// the sweep forms its samples) and each triangle of b whose projections overlap, the region
+// where b lies ahead is clipped exactly; likewise b's pieces against a's triangles behind.
+// Pixels no region touches are cleared. Returns how many marks are kept.
+int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
+                              const SweepRequest& request, cv::Mat1b& mask);
+
 // True iff a moving along request.direction hits b.
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request);
 
