@@ -373,6 +373,54 @@ TEST(RealCad, SharedS1DiagonalCollisionsWithTheFeetAreFound) {
   EXPECT_TRUE(r.blocking.Get(direction({0, -1, 1}), foot_b, body));
 }
 
+// The generated bearing's 18 balls (3 mm radius, 0.27 mm apart) against each other, in every
+// direction: exactly, ball a moving along d meets ball b when b's centre is ahead and the
+// line of a's centre passes within 6 mm of it (neighbours overlap 0.126 mm deep along the
+// axes, 0.133 mm along body diagonals). At a fine tessellation (0.01 mm) the clear cases
+// must agree: deeper than the sweeps' inset plus both balls' deflection, or no overlap.
+TEST(RealCad, BearingBallsBlockEachOtherExactlyAsSpheres) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateBearingPump(dir.path());
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.01, dir / "plan");
+  const RemovabilityResult& r = outcome.removability;
+  const double tol = outcome.validation.contact_tolerance;
+  std::vector<int> balls;
+  for (std::size_t i = 0; i < outcome.assembly.parts.size(); ++i) {
+    if (outcome.assembly.parts[i].name.starts_with("ball")) balls.push_back(static_cast<int>(i));
+  }
+  ASSERT_EQ(balls.size(), 18u);
+  constexpr double kRadius = 3.0;
+  int clear_blocks = 0, checked = 0;
+  for (int d = 0; d < static_cast<int>(r.directions.size()); ++d) {
+    const Vec3& dir_d = r.directions[d];
+    for (int a : balls) {
+      for (int b : balls) {
+        if (a == b) continue;
+        const Bounds& ba = outcome.assembly.parts[a].bounds;
+        const Bounds& bb = outcome.assembly.parts[b].bounds;
+        const Vec3 between = 0.5 * (bb.min + bb.max) - 0.5 * (ba.min + ba.max);
+        const double along = between.dot(dir_d);
+        const double apart = (between - along * dir_d).norm();
+        const double overlap = along > 0 ? 2 * kRadius - apart : -1.0;
+        if (overlap > 1.75 * tol) {  // inset 0.75 tolerances, deflection at most half of one
+          ++clear_blocks;
+          ++checked;
+          EXPECT_TRUE(r.blocking.Get(d, a, b)) << outcome.assembly.parts[a].name << " by "
+                                                << outcome.assembly.parts[b].name << " along "
+                                                << dir_d.transpose() << ": overlap " << overlap;
+        } else if (overlap < 0) {
+          ++checked;
+          EXPECT_FALSE(r.blocking.Get(d, a, b)) << outcome.assembly.parts[a].name << " by "
+                                                 << outcome.assembly.parts[b].name << " along "
+                                                 << dir_d.transpose();
+        }
+      }
+    }
+  }
+  EXPECT_GE(clear_blocks, 6);
+  EXPECT_GT(checked, 7000);
+}
+
 // The proof names the pair and why: an interference with no fit declared.
 TEST(RealCad, UndeclaredPressFitProofSaysWhy) {
   testing::ScratchDir dir;
