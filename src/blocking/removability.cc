@@ -271,10 +271,9 @@ bool CoversPixel(const kernels::DepthImage& image, int x, int y) {
 
 // Sub-pixel cells per pixel side for a settling sweep: cells of at most sqrt(2) tolerances,
 // so that a collision wider than twice the tolerance (it holds a disc of that diameter) holds
-// a cell's centre, for pixels up to 22 tolerances (the raster's are rarely larger; the cells
-// are kept per split pixel, so their number is bounded).
+// a cell's centre, for pixels up to 90 tolerances (the raster's are rarely larger).
 int CellsPerPixel(double pixel, double tol) {
-  constexpr int kMostCells = 16;
+  constexpr int kMostCells = 64;
   return std::clamp(static_cast<int>(std::ceil(pixel / (std::numbers::sqrt2 * tol))), 1, kMostCells);
 }
 
@@ -335,9 +334,24 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
       // Only the pixels where a sample can meet the other part at all are split, found by
       // exact clipping: a seam of sliding faces has many partly covered pixels and none such.
       if (split > 0) split = kernels::KeepSplitPixelsThatCanHit(mover, fixed, sweep, mask);
-      if (split > 0) {
-        sweep.window->cells = cells;
-        hit = kernels::FirstSweepHit(mover, fixed, sweep);
+      // The sweep keeps a candidate per cell: split pixels go a batch at a time, so that a
+      // batch holds at most about a million cells.
+      sweep.window->cells = cells;
+      const int per_batch = std::max(1, (1 << 20) / (cells * cells));
+      if (split > 0 && split <= per_batch) hit = kernels::FirstSweepHit(mover, fixed, sweep);
+      if (split > per_batch) {
+        const cv::Mat1b kept = mask.clone();
+        for (int first = 0; first < split && !hit; first += per_batch) {
+          int index = 0;
+          for (int y = 0; y < mask.rows; ++y) {
+            for (int x = 0; x < mask.cols; ++x) {
+              const bool in_batch = kept(y, x) == 2 && index >= first && index < first + per_batch;
+              index += kept(y, x) == 2;
+              mask(y, x) = in_batch ? 2 : 0;
+            }
+          }
+          hit = kernels::FirstSweepHit(mover, fixed, sweep);
+        }
       }
     }
     if (hit && witnesses) {
