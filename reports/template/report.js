@@ -538,6 +538,13 @@
     }
   });
   document.getElementById('graph').appendChild(svg);
+  // Frame the drawing by what it holds, labels included, so none is cut at the edges.
+  try {
+    var box = svg.getBBox();
+    if (box.width > 0 && box.height > 0) {
+      svg.setAttribute('viewBox', [box.x - 0.04, box.y - 0.04, box.width + 0.08, box.height + 0.08].join(' '));
+    }
+  } catch (e) { /* not laid out (hidden): keep the default frame */ }
   var legend = document.getElementById('graph-legend');
   Object.keys(typeColors).forEach(function (t) {
     var sw = el('span', null, 'legend-swatch');
@@ -554,10 +561,26 @@
     option.value = String(i);
     directionSelect.appendChild(option);
   });
+  // Rows are movers, columns obstacles, each named when a row is tall enough to read; the
+  // diagonal (a part against itself) is shaded and has no entry.
   var cell = Math.max(1, Math.floor(480 / Math.max(N, 1)));
-  heatmap.width = heatmap.height = Math.max(cell * N, 1);
+  var labelled = cell >= 9;
+  var labelFont = Math.min(12, cell - 1) + 'px system-ui, sans-serif';
+  var margin = 0;
+  if (labelled) {
+    var measure = heatmap.getContext('2d');
+    measure.font = labelFont;
+    names.forEach(function (n) { margin = Math.max(margin, measure.measureText(n).width); });
+    margin = Math.ceil(Math.min(margin, 180)) + 6;
+  }
+  heatmap.width = heatmap.height = Math.max(margin + cell * N, 1);
   var relation = null;
   function blocked(a, b) { var bit = a * N + b; return (relation[bit >> 3] >> (bit & 7)) & 1; }
+  function fitLabel(ctx, text) {
+    if (ctx.measureText(text).width <= margin - 6) return text;
+    while (text.length > 1 && ctx.measureText(text + '\u2026').width > margin - 6) text = text.slice(0, -1);
+    return text + '\u2026';
+  }
   function drawHeatmap() {
     var d = parseInt(directionSelect.value || '0', 10);
     relation = data.blocking.length ? bytesOf(data.blocking[d]) : new Uint8Array(0);
@@ -565,23 +588,70 @@
     ctx.fillStyle = '#ffffff';
     ctx.fillRect(0, 0, heatmap.width, heatmap.height);
     var count = 0;
-    ctx.fillStyle = '#1f3a5f';
     for (var a = 0; a < N; a++) {
       for (var b = 0; b < N; b++) {
-        if (relation.length && blocked(a, b)) { ctx.fillRect(b * cell, a * cell, cell, cell); count++; }
+        var x = margin + b * cell, y = margin + a * cell;
+        if (a === b) {
+          ctx.fillStyle = '#d8dde3';
+          ctx.fillRect(x, y, cell, cell);
+        } else if (relation.length && blocked(a, b)) {
+          ctx.fillStyle = '#1f3a5f';
+          ctx.fillRect(x, y, cell, cell);
+          count++;
+        }
+      }
+    }
+    var labels = 0;
+    if (labelled) {
+      ctx.fillStyle = '#1d2329';
+      ctx.font = labelFont;
+      ctx.textBaseline = 'middle';
+      ctx.textAlign = 'right';
+      for (var i = 0; i < N; i++) {
+        var label = fitLabel(ctx, names[i]);
+        ctx.fillText(label, margin - 4, margin + (i + 0.5) * cell);
+        ctx.save();
+        ctx.translate(margin + (i + 0.5) * cell, margin - 4);
+        ctx.rotate(-Math.PI / 2);
+        ctx.textAlign = 'left';
+        ctx.fillText(label, 0, 0);
+        ctx.restore();
+        labels += 2;
       }
     }
     document.getElementById('heatmap-count').textContent = count + ' blocked pairs along ' + fmtVec(data.directions[d] || [0, 0, 0]);
     report.heatmapDirection = d;
     report.heatmapCount = count;
+    report.heatmapLabels = labels;
+    report.heatmapGeometry = { margin: margin, cell: cell, parts: N };
   }
   directionSelect.addEventListener('change', drawHeatmap);
-  heatmap.addEventListener('click', function (e) {
+  var heatmapCell = document.getElementById('heatmap-cell');
+  var heatmapHint = heatmapCell.textContent, heatmapChosen = heatmapHint;
+  // The pair under a pointer event (the canvas may be drawn smaller than its pixels), or null
+  // off the cells and on the diagonal.
+  function pairAt(e) {
     var r = heatmap.getBoundingClientRect();
-    var b = Math.floor((e.clientX - r.left) / r.width * N), a = Math.floor((e.clientY - r.top) / r.height * N);
-    if (a < 0 || b < 0 || a >= N || b >= N || !relation) return;
+    var px = (e.clientX - r.left) * heatmap.width / r.width, py = (e.clientY - r.top) * heatmap.height / r.height;
+    var b = Math.floor((px - margin) / cell), a = Math.floor((py - margin) / cell);
+    if (a < 0 || b < 0 || a >= N || b >= N || a === b || !relation) return null;
+    return { a: a, b: b };
+  }
+  function describe(p) {
     var d = data.directions[parseInt(directionSelect.value, 10)];
-    document.getElementById('heatmap-cell').textContent = names[a] + (blocked(a, b) ? ' is blocked by ' : ' is not blocked by ') + names[b] + ' along ' + fmtVec(d);
+    return names[p.a] + (relation.length && blocked(p.a, p.b) ? ' is blocked by ' : ' is not blocked by ') + names[p.b] + ' along ' + fmtVec(d);
+  }
+  heatmap.addEventListener('mousemove', function (e) {
+    var p = pairAt(e);
+    heatmapCell.textContent = p ? describe(p) : heatmapChosen;
+    heatmap.style.cursor = p ? 'pointer' : 'default';
+  });
+  heatmap.addEventListener('mouseleave', function () { heatmapCell.textContent = heatmapChosen; });
+  heatmap.addEventListener('click', function (e) {
+    var p = pairAt(e);
+    if (!p) return;
+    heatmapChosen = describe(p);
+    heatmapCell.textContent = heatmapChosen;
   });
 
   // ---- start ---------------------------------------------------------------------------

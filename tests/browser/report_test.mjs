@@ -197,9 +197,40 @@ for (const r of reports) {
   const after = await page.evaluate(() => ({ d: window.__report.heatmapDirection, text: document.getElementById('heatmap-count').textContent }));
   check(after.d === Math.min(4, directions - 1) && after.text !== before,
         `${r.name}: the heatmap follows the direction selector (${before} -> ${after.text})`);
-  await page.click('#heatmap', { position: { x: 2, y: 2 } });
-  const cell = await page.textContent('#heatmap-cell');
-  check(/ is (not )?blocked by /.test(cell), `${r.name}: a heatmap cell names its pair ('${cell}')`);
+  const clipped = await page.evaluate(() => {
+    const s = document.querySelector('#graph svg').getBoundingClientRect();
+    return [...document.querySelectorAll('#graph svg text')].filter((t) => {
+      const b = t.getBoundingClientRect();
+      return b.left < s.left - 0.5 || b.right > s.right + 0.5 || b.top < s.top - 0.5 || b.bottom > s.bottom + 0.5;
+    }).map((t) => t.textContent);
+  });
+  check(clipped.length === 0, `${r.name}: every liaison graph label lies inside the graph (cut: ${clipped.join(', ')})`);
+  // Cells by their row and column: the canvas may be drawn smaller than its pixels.
+  const heat = await page.evaluate(() => {
+    const c = document.getElementById('heatmap'), box = c.getBoundingClientRect();
+    const section = document.getElementById('heatmap-section').getBoundingClientRect();
+    return { g: window.__report.heatmapGeometry, labels: window.__report.heatmapLabels, scale: box.width / c.width,
+             inside: box.left >= section.left - 0.5 && box.right <= section.right + 0.5 };
+  });
+  const at = (row, column) => ({ x: (heat.g.margin + (column + 0.5) * heat.g.cell) * heat.scale,
+                                 y: (heat.g.margin + (row + 0.5) * heat.g.cell) * heat.scale });
+  check(heat.inside, `${r.name}: the heatmap fits inside its card`);
+  if (heat.g.parts <= 48) {
+    check(heat.labels === 2 * heat.g.parts, `${r.name}: the heatmap names every row and column (${heat.labels} labels, ${heat.g.parts} parts)`);
+  }
+  if (heat.g.parts >= 2) {
+    const hint = await page.textContent('#heatmap-cell');
+    await page.click('#heatmap', { position: at(0, 0) });
+    check(await page.textContent('#heatmap-cell') === hint, `${r.name}: the heatmap's diagonal has no entry to click`);
+    await page.hover('#heatmap', { position: at(1, 0) });
+    const hovered = await page.textContent('#heatmap-cell');
+    check(/ is (not )?blocked by /.test(hovered), `${r.name}: pointing at a heatmap cell names its pair ('${hovered}')`);
+    await page.click('#heatmap', { position: at(0, 1) });
+    const cell = await page.textContent('#heatmap-cell');
+    check(/ is (not )?blocked by /.test(cell) && cell !== hovered, `${r.name}: a clicked heatmap cell names its pair ('${cell}')`);
+    await page.mouse.move(0, 0);
+    check(await page.textContent('#heatmap-cell') === cell, `${r.name}: the clicked cell stays named after the pointer leaves`);
+  }
   if (r.evil) {
     const shown = await page.evaluate(() => document.body.innerText);
     const images = await page.evaluate(() => document.querySelectorAll('img').length);
