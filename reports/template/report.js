@@ -464,6 +464,12 @@
     var none = el('option', 'none');
     none.value = '0';
     select.appendChild(none);
+    // Nothing to play: the controls say so rather than do nothing.
+    ['sequence-select', 'play', 'step-back', 'step-forward', 'slider'].forEach(function (id) {
+      var control = document.getElementById(id);
+      control.disabled = true;
+      control.title = 'No sequence to play: no assembly plan exists';
+    });
   }
   select.addEventListener('change', function () { selectSequence(parseInt(select.value, 10)); });
   function setMode(m) {

@@ -239,9 +239,14 @@ for (const r of reports) {
     const title = await page.title();
     check(title.includes('Archimedes'), `${r.name}: the title is text ('${title}')`);
   }
+  const disabled = await page.evaluate(() => ['sequence-select', 'play', 'step-back', 'step-forward', 'slider']
+      .filter((id) => document.getElementById(id).disabled));
   if (!r.sequences && !r.dense) {
     const verdict = await page.textContent('#verdict');
     check(verdict.includes('Not feasible'), `${r.name}: the page says there is no plan`);
+    check(disabled.length === 5, `${r.name}: with no sequence the player's controls are disabled (${disabled.join(', ')})`);
+  } else if (r.sequences) {
+    check(disabled.length === 0, `${r.name}: with a sequence the player's controls are enabled (disabled: ${disabled.join(', ')})`);
   }
   if (r.groups) {
     // Every stuck group of the proof in its own colour: red for the first, blue for the second.
