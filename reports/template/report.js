@@ -460,7 +460,10 @@
     });
     ranked.appendChild(body);
   } else {
-    ranked.appendChild(el('caption', 'No sequence: ' + (data.proof[0] || 'no plan exists.')));
+    // A paragraph across the card (a caption would be as narrow as the empty table).
+    var noSequence = el('p', 'No sequence: ' + (data.proof[0] || 'no plan exists.'));
+    noSequence.id = 'no-sequence';
+    ranked.parentNode.insertBefore(noSequence, ranked);
     var none = el('option', 'none');
     none.value = '0';
     select.appendChild(none);

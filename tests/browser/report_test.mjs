@@ -89,7 +89,8 @@ if (fs.existsSync(shared)) {
 }
 // A part whose name is markup: it must show as text.
 const evilName = '<img src=x onerror=alert(1)>';
-const evilDir = path.join(scratch, 'evil');
+// In a folder with a long name: the summary must wrap it inside its card.
+const evilDir = path.join(scratch, 'evil-' + 'in_a_folder_with_a_long_name_'.repeat(6));
 fs.mkdirSync(evilDir);
 fs.writeFileSync(path.join(evilDir, `${evilName}.obj`), cubeObj(0));
 fs.writeFileSync(path.join(evilDir, 'plain.obj'), cubeObj(1));
@@ -205,6 +206,14 @@ for (const r of reports) {
     }).map((t) => t.textContent);
   });
   check(clipped.length === 0, `${r.name}: every liaison graph label lies inside the graph (cut: ${clipped.join(', ')})`);
+  const overflowing = await page.evaluate(() => {
+    const card = document.getElementById('summary').getBoundingClientRect();
+    return [...document.querySelectorAll('#summary *')].filter((e) => {
+      const b = e.getBoundingClientRect();
+      return b.width > 0 && (b.right > card.right + 0.5 || b.left < card.left - 0.5);
+    }).map((e) => e.tagName + (e.id ? '#' + e.id : '') + ' ' + (e.textContent || '').slice(0, 40));
+  });
+  check(overflowing.length === 0, `${r.name}: everything in the summary lies inside its card (${overflowing.join('; ')})`);
   // Cells by their row and column: the canvas may be drawn smaller than its pixels.
   const heat = await page.evaluate(() => {
     const c = document.getElementById('heatmap'), box = c.getBoundingClientRect();
@@ -245,6 +254,9 @@ for (const r of reports) {
     const verdict = await page.textContent('#verdict');
     check(verdict.includes('Not feasible'), `${r.name}: the page says there is no plan`);
     check(disabled.length === 5, `${r.name}: with no sequence the player's controls are disabled (${disabled.join(', ')})`);
+    const widths = await page.evaluate(() => ({ text: document.getElementById('no-sequence').getBoundingClientRect().width,
+                                                card: document.getElementById('ranked-section').getBoundingClientRect().width }));
+    check(widths.text > 0.5 * widths.card, `${r.name}: 'No sequence' reads across its card (${widths.text.toFixed(0)} of ${widths.card.toFixed(0)} px)`);
   } else if (r.sequences) {
     check(disabled.length === 0, `${r.name}: with a sequence the player's controls are enabled (disabled: ${disabled.join(', ')})`);
   }
