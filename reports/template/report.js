@@ -107,14 +107,53 @@
   var product = new THREE.Group();
   scene.add(product);
 
+  // A mesh with normals per triangle corner: the area-weighted normals of the triangles at
+  // the corner's vertex that turn less than the crease angle from the corner's own, so flat
+  // faces meeting at an edge stay flat (no streaks) and curved ones stay smooth.
+  var creaseCosine = Math.cos(30 * Math.PI / 180);
+  function creasedGeometry(positions, indices) {
+    var triangles = indices.length / 3, vertexCount = positions.length / 3;
+    var faceNormals = new Float32Array(triangles * 3), unit = new Float32Array(triangles * 3);
+    var start = new Uint32Array(vertexCount + 1);
+    for (var i = 0; i < indices.length; i++) start[indices[i] + 1]++;
+    for (var v = 0; v < vertexCount; v++) start[v + 1] += start[v];
+    var fill = start.slice(0, vertexCount), incident = new Uint32Array(indices.length);
+    for (var t = 0; t < triangles; t++) {
+      var a = 3 * indices[3 * t], b = 3 * indices[3 * t + 1], c = 3 * indices[3 * t + 2];
+      var ux = positions[b] - positions[a], uy = positions[b + 1] - positions[a + 1], uz = positions[b + 2] - positions[a + 2];
+      var vx = positions[c] - positions[a], vy = positions[c + 1] - positions[a + 1], vz = positions[c + 2] - positions[a + 2];
+      var nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+      var length = Math.sqrt(nx * nx + ny * ny + nz * nz) || 1;
+      faceNormals[3 * t] = nx; faceNormals[3 * t + 1] = ny; faceNormals[3 * t + 2] = nz;
+      unit[3 * t] = nx / length; unit[3 * t + 1] = ny / length; unit[3 * t + 2] = nz / length;
+      for (var k = 0; k < 3; k++) incident[fill[indices[3 * t + k]]++] = t;
+    }
+    var outPositions = new Float32Array(triangles * 9), outNormals = new Float32Array(triangles * 9);
+    for (var t2 = 0; t2 < triangles; t2++) {
+      for (var k2 = 0; k2 < 3; k2++) {
+        var w = indices[3 * t2 + k2], o = 9 * t2 + 3 * k2;
+        outPositions[o] = positions[3 * w]; outPositions[o + 1] = positions[3 * w + 1]; outPositions[o + 2] = positions[3 * w + 2];
+        var sx = 0, sy = 0, sz = 0;
+        for (var j = start[w]; j < start[w + 1]; j++) {
+          var u = incident[j];
+          if (unit[3 * u] * unit[3 * t2] + unit[3 * u + 1] * unit[3 * t2 + 1] + unit[3 * u + 2] * unit[3 * t2 + 2] < creaseCosine) continue;
+          sx += faceNormals[3 * u]; sy += faceNormals[3 * u + 1]; sz += faceNormals[3 * u + 2];
+        }
+        var sl = Math.sqrt(sx * sx + sy * sy + sz * sz) || 1;
+        outNormals[o] = sx / sl; outNormals[o + 1] = sy / sl; outNormals[o + 2] = sz / sl;
+      }
+    }
+    var geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(outPositions, 3));
+    geometry.setAttribute('normal', new THREE.BufferAttribute(outNormals, 3));
+    return geometry;
+  }
+
   var box = new THREE.Box3();
   var partObjects = data.parts.map(function (p, i) {
     var positions = new Float32Array(bytesOf(p.positions).buffer);
     var indices = new Uint32Array(bytesOf(p.indices).buffer);
-    var geometry = new THREE.BufferGeometry();
-    geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-    geometry.setIndex(new THREE.BufferAttribute(indices, 1));
-    geometry.computeVertexNormals();
+    var geometry = creasedGeometry(positions, indices);
     geometry.computeBoundingBox();
     if (positions.length) box.union(geometry.boundingBox);
     var material = new THREE.MeshPhongMaterial({ color: color(i), side: THREE.DoubleSide, transparent: true });
@@ -664,6 +703,23 @@
   });
 
   // ---- start ---------------------------------------------------------------------------
+  // For the browser test: how far a part's corner normals are from the nearest axis, and the
+  // share of corners whose normal differs from their triangle's (smooth shading).
+  report.normalStats = function (i) {
+    var normals = partObjects[i].mesh.geometry.attributes.normal.array;
+    var positions = partObjects[i].mesh.geometry.attributes.position.array;
+    var offAxis = 0, smooth = 0, corners = normals.length / 3;
+    for (var c = 0; c < corners; c++) {
+      var n = [normals[3 * c], normals[3 * c + 1], normals[3 * c + 2]];
+      offAxis = Math.max(offAxis, 1 - Math.max(Math.abs(n[0]), Math.abs(n[1]), Math.abs(n[2])));
+      var t = Math.floor(c / 3) * 9, p = function (k, j) { return positions[t + 3 * k + j]; };
+      var ux = p(1, 0) - p(0, 0), uy = p(1, 1) - p(0, 1), uz = p(1, 2) - p(0, 2);
+      var vx = p(2, 0) - p(0, 0), vy = p(2, 1) - p(0, 1), vz = p(2, 2) - p(0, 2);
+      var fx = uy * vz - uz * vy, fy = uz * vx - ux * vz, fz = ux * vy - uy * vx, fl = Math.sqrt(fx * fx + fy * fy + fz * fz) || 1;
+      if ((n[0] * fx + n[1] * fy + n[2] * fz) / fl < Math.cos(Math.PI / 180)) smooth++;
+    }
+    return { offAxis: offAxis, smooth: corners ? smooth / corners : 0 };
+  };
   report.setTime = setTime;
   report.setMode = setMode;
   report.selectSequence = selectSequence;

@@ -241,6 +241,15 @@ for (const r of reports) {
     check(await page.textContent('#heatmap-cell') === cell, `${r.name}: the clicked cell stays named after the pointer leaves`);
   }
   if (r.evil) {
+    // Two cubes: every corner normal is its face's (no streaks across the cube's edges).
+    const cube = await page.evaluate(() => window.__report.normalStats(0));
+    check(cube.offAxis < 1e-6 && cube.smooth === 0, `${r.name}: a cube's faces are flat (normals off the axes by ${cube.offAxis})`);
+  }
+  if (r.dense) {
+    const sphere = await page.evaluate(() => window.__report.normalStats(0));
+    check(sphere.smooth > 0.9, `${r.name}: a sphere stays smooth (${(100 * sphere.smooth).toFixed(0)}% of corners off their triangle's normal)`);
+  }
+  if (r.evil) {
     const shown = await page.evaluate(() => document.body.innerText);
     const images = await page.evaluate(() => document.querySelectorAll('img').length);
     check(dialogs.length === 0 && images === 0 && shown.includes(evilName),
