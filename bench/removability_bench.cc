@@ -220,11 +220,13 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
              coarse.queries_per_second, ours2 / coarse.queries_per_second, PeakRssMiB());
   const auto ms = [](double s) { return 1000 * s; };
   fmt::print("{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, contacts {:.3g} / {:.3g} ms, rasters "
-             "{:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; {} renders, {} pair tests, {} settled by rays\n",
+             "{:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; {} renders, {} pair tests, {} settled by rays, "
+             "{} of {} partly covered pixels split into cells\n",
              "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
              ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
              ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),
-             ms(phases[2].compare_seconds), result.stats.renders, result.stats.pair_tests, result.stats.ambiguous);
+             ms(phases[2].compare_seconds), result.stats.renders, result.stats.pair_tests, result.stats.ambiguous,
+             result.stats.split_pixels, result.stats.partial_pixels);
   fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, at most {} checks a query, agrees {:.1f}%;"
              " with the broad phase: {} samples, {:.1f}% culled, at most {} checks a query run, agrees {:.1f}%;"
              " at part steps: {} samples, step {:.3g}, {} checks, agrees {:.1f}%\n",

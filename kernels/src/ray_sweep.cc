@@ -17,6 +17,58 @@ namespace archimedes::kernels {
 
 namespace {
 
+// The triangle a sweep samples: shrunk about its incentre so that samples keep `inset` from
+// its edges too (the inward offset alone leaves points next to the silhouette of faces seen
+// head-on), with its unit inward normal. A triangle narrower than that (`small`) is sampled
+// at its incentre only (its three corners). None for a degenerate triangle.
+struct SampledTriangle {
+  Vec3 corner[3];
+  Vec3 inward;
+  bool small;
+};
+
+std::optional<SampledTriangle> SampledTriangleOf(const Vec3& a, const Vec3& b, const Vec3& c,
+                                                 double inset) {
+  const Vec3 cross = (b - a).cross(c - a);
+  const double doubled_area = cross.norm();
+  if (!(doubled_area > 0)) return std::nullopt;
+  const double la = (b - c).norm(), lb = (c - a).norm(), lc = (a - b).norm();
+  const double perimeter = la + lb + lc;
+  const Vec3 incentre = (la * a + lb * b + lc * c) / perimeter;
+  const double inradius = doubled_area / perimeter;
+  const double keep = inradius > inset ? 1.0 - inset / inradius : 0.0;
+  return SampledTriangle{{incentre + keep * (a - incentre), incentre + keep * (b - incentre),
+                          incentre + keep * (c - incentre)},
+                         -cross / doubled_area,
+                         keep == 0.0};
+}
+
+// A point in window pixel coordinates.
+Eigen::Vector2d WindowPixel(const SweepRequest::Window& w, const Vec3& q) {
+  return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0, (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
+}
+
+// Twice the signed area of a projected triangle, and its longest side.
+double Turn(const Eigen::Vector2d* p) {
+  return (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[2] - p[0]).x() * (p[1] - p[0]).y();
+}
+double LongestSide(const Eigen::Vector2d* p) {
+  return std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
+}
+
+// The sweep's rule for a triangle seen edge-on in a window (narrower than half a pixel across
+// its longest side): it is sampled on its edges, the farthest-back point of each of its lines.
+bool SampledOnEdges(const Eigen::Vector2d* p) { return std::abs(Turn(p)) < 0.5 * LongestSide(p); }
+
+// The gradients of the barycentric coordinates of corners 1 and 2 over a projected triangle.
+void BarycentricGradients(const Eigen::Vector2d* p, Eigen::Vector2d& g1, Eigen::Vector2d& g2) {
+  const double det = Turn(p);
+  const Eigen::Vector2d e1 = p[1] - p[0], e2 = p[2] - p[0];
+  g1 = Eigen::Vector2d(e2.y() / det, -e2.x() / det);
+  g2 = Eigen::Vector2d(-e1.y() / det, e1.x() / det);
+}
+
+
 
 // Casts rays from inset samples of `surface` along `direction` against `obstacle`. Rays from
 // points on one line parallel to the direction are nested (the one starting farthest back
@@ -58,18 +110,16 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
   if (request.window) cv::integral(request.window->mask, marked, CV_32S);
   const auto vertices = surface.vertices();
   for (const Triangle& t : surface.triangles()) {
-    Vec3 a = vertices[t[0]], b = vertices[t[1]], c = vertices[t[2]];
-    const Vec3 cross = (b - a).cross(c - a);
-    const double doubled_area = cross.norm();
-    if (!(doubled_area > 0)) continue;
-    const Vec3 inward = -cross / doubled_area;
+    const Vec3& a0 = vertices[t[0]];
+    const Vec3& b0 = vertices[t[1]];
+    const Vec3& c0 = vertices[t[2]];
     if (request.window) {
       // Skip triangles whose projection misses the window entirely.
       const auto& w = *request.window;
       const double u0 = w.u_origin + w.x0 * w.pixel, u1 = u0 + w.mask.cols * w.pixel;
       const double v0 = w.v_origin + w.y0 * w.pixel, v1 = v0 + w.mask.rows * w.pixel;
-      const double us[3] = {a.dot(w.u), b.dot(w.u), c.dot(w.u)};
-      const double vs[3] = {a.dot(w.v), b.dot(w.v), c.dot(w.v)};
+      const double us[3] = {a0.dot(w.u), b0.dot(w.u), c0.dot(w.u)};
+      const double vs[3] = {a0.dot(w.v), b0.dot(w.v), c0.dot(w.v)};
       if (*std::max_element(us, us + 3) < u0 || *std::min_element(us, us + 3) > u1 ||
           *std::max_element(vs, vs + 3) < v0 || *std::min_element(vs, vs + 3) > v1) {
         continue;
@@ -86,17 +136,11 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         continue;
       }
     }
-    // Shrink the triangle about its incentre so samples keep `inset` from its edges too (the
-    // inward offset alone leaves points next to the silhouette of faces seen head-on).
-    const double la = (b - c).norm(), lb = (c - a).norm(), lc = (a - b).norm();
-    const double perimeter = la + lb + lc;
-    const Vec3 incentre = (la * a + lb * b + lc * c) / perimeter;
-    const double inradius = doubled_area / perimeter;
-    const double keep = inradius > request.inset ? 1.0 - request.inset / inradius : 0.0;
-    a = incentre + keep * (a - incentre);
-    b = incentre + keep * (b - incentre);
-    c = incentre + keep * (c - incentre);
-    const bool small = keep == 0.0;
+    const std::optional<SampledTriangle> sampled = SampledTriangleOf(a0, b0, c0, request.inset);
+    if (!sampled) continue;
+    const Vec3 &a = sampled->corner[0], &b = sampled->corner[1], &c = sampled->corner[2];
+    const Vec3& inward = sampled->inward;
+    const bool small = sampled->small;
     // The slot in `dense` of a point at window pixel coordinates (px, py), or -1 off the mask.
     const auto slot_at = [&](double px, double py) {
       const auto& w = *request.window;
@@ -136,14 +180,9 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
       // A triangle seen edge-on projects to a segment; the farthest-back point of each of its
       // lines lies on its boundary, so its edges are sampled instead.
       const auto& w = *request.window;
-      const auto to_pixel = [&](const Vec3& q) {
-        return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0,
-                               (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
-      };
-      const Eigen::Vector2d A = to_pixel(a), B = to_pixel(b), C = to_pixel(c);
-      const double det = (B - A).x() * (C - A).y() - (C - A).x() * (B - A).y();
-      const double longest_px = std::max({(B - A).norm(), (C - B).norm(), (A - C).norm()});
-      if (std::abs(det) >= 0.5 * longest_px) {
+      const Eigen::Vector2d projected[3] = {WindowPixel(w, a), WindowPixel(w, b), WindowPixel(w, c)};
+      const Eigen::Vector2d &A = projected[0], &B = projected[1], &C = projected[2];
+      if (!SampledOnEdges(projected)) {
         const int px0 = std::max(0, static_cast<int>(std::floor(std::min({A.x(), B.x(), C.x()}))));
         const int px1 = std::min(w.mask.cols - 1, static_cast<int>(std::floor(std::max({A.x(), B.x(), C.x()}))));
         const int py0 = std::max(0, static_cast<int>(std::floor(std::min({A.y(), B.y(), C.y()}))));
@@ -153,8 +192,8 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
                                     request.inset * inward.dot(w.v) / w.pixel);
         const double depth_a = (a + request.inset * inward).dot(direction);
         const double depth_ab = (b - a).dot(direction), depth_ac = (c - a).dot(direction);
-        const Eigen::Vector2d g1((C - A).y() / det, -(C - A).x() / det);
-        const Eigen::Vector2d g2(-(B - A).y() / det, (B - A).x() / det);
+        Eigen::Vector2d g1, g2;
+        BarycentricGradients(projected, g1, g2);
         const Eigen::Vector2d g3 = -g1 - g2;
         // The barycentric coordinates are affine in q too: their greatest values over a pixel's
         // sample points tell a pixel wholly outside the triangle without testing each point.
@@ -211,14 +250,14 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         // of which only the farthest back (an end) counts.
         const double step = 0.5 * request.spacing / split;
         const Vec3 along = to - from;
-        const double projected = (along - along.dot(direction) * direction).norm();
-        const int steps = std::clamp(static_cast<int>(std::ceil(projected / step)), 1,
+        const double across = (along - along.dot(direction) * direction).norm();
+        const int steps = std::clamp(static_cast<int>(std::ceil(across / step)), 1,
                                      4 * split * request.max_subdivisions);
         for (int i = 0; i <= steps; ++i) add(from + (to - from) * (static_cast<double>(i) / steps));
       }
       continue;
     }
-    const double longest = std::max({la, lb, lc}) * keep;
+    const double longest = std::max({(b - c).norm(), (c - a).norm(), (a - b).norm()});
     const int n = !small ? std::clamp(static_cast<int>(std::ceil(longest / request.spacing)), 1,
                                       request.max_subdivisions)
                          : 0;
@@ -335,9 +374,8 @@ std::array<Affine2, 3> InnerSides(const Eigen::Vector2d* corner) {
 }
 
 Affine2 DepthPlane(const Eigen::Vector2d* corner, const double* depth) {
-  const Eigen::Vector2d e1 = corner[1] - corner[0], e2 = corner[2] - corner[0];
-  const double det = e1.x() * e2.y() - e2.x() * e1.y();
-  const Eigen::Vector2d g1(e2.y() / det, -e2.x() / det), g2(-e1.y() / det, e1.x() / det);
+  Eigen::Vector2d g1, g2;
+  BarycentricGradients(corner, g1, g2);
   const Eigen::Vector2d grad = (depth[1] - depth[0]) * g1 + (depth[2] - depth[0]) * g2;
   return {depth[0] - grad.dot(corner[0]), grad.x(), grad.y()};
 }
@@ -436,10 +474,6 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
   }
   if (split == 0) return 0;
   const auto marked = [&](int y, int x) { return sums[static_cast<std::size_t>(y) * stride + x]; };
-  const auto to_pixel = [&](const Vec3& q) {
-    return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0,
-                           (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
-  };
   // The split pixels a box (grown by `margin` pixels) touches: whether any, and `visit(k)`
   // for each when asked.
   const auto split_pixels_in = [&](Eigen::Vector2d lo, Eigen::Vector2d hi, double margin, auto&& visit) {
@@ -474,25 +508,22 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
     const auto vertices = scene.vertices();
     for (const Triangle& t : scene.triangles()) {
       const Vec3 p[3] = {vertices[t[0]], vertices[t[1]], vertices[t[2]]};
-      const Vec3 cross = (p[1] - p[0]).cross(p[2] - p[0]);
-      const double doubled_area = cross.norm();
-      if (!(doubled_area > 0)) continue;
+      const std::optional<SampledTriangle> sampled = SampledTriangleOf(p[0], p[1], p[2], request.inset);
+      if (!sampled) continue;
       FilterPiece f;
       f.kind = FilterPiece::Kind::kArea;
       for (int i = 0; i < 3; ++i) {
-        f.corner[i] = to_pixel(p[i]);
+        f.corner[i] = WindowPixel(w, p[i]);
         f.depth[i] = p[i].dot(d);
       }
       Bound(f);
       // Samples lie within the inset of their triangle: farther from every split pixel,
       // neither role touches one.
       if (!split_pixels_in(f.lo, f.hi, request.inset / w.pixel + 1e-9, [](int) {})) continue;
-      const Eigen::Vector2d e1 = f.corner[1] - f.corner[0], e2 = f.corner[2] - f.corner[0];
-      const double det = e1.x() * e2.y() - e2.x() * e1.y();
-      const double longest = std::max({e1.norm(), e2.norm(), (f.corner[2] - f.corner[1]).norm()});
       // Seen edge-on, an obstacle's triangle hides nothing: a line meeting it crosses the
       // part's other faces too, which answer for it.
-      if (std::abs(det) > 1e-9 * longest * longest) {
+      const double longest = LongestSide(f.corner);
+      if (std::abs(Turn(f.corner)) > 1e-9 * longest * longest) {
         f.plane = DepthPlane(f.corner, f.depth);
         bool listed = false;
         split_pixels_in(f.lo, f.hi, 0.0, [&](int k) {
@@ -501,34 +532,20 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
           part.listing.emplace_back(k, static_cast<int>(part.fixed.size()) - 1);
         });
       }
-      const Vec3 inward = -cross / doubled_area;
-      const double la = (p[1] - p[2]).norm(), lb = (p[2] - p[0]).norm(), lc = (p[0] - p[1]).norm();
-      const double perimeter = la + lb + lc;
-      const Vec3 incentre = (la * p[0] + lb * p[1] + lc * p[2]) / perimeter;
-      const double inradius = doubled_area / perimeter;
-      const double keep = inradius > request.inset ? 1.0 - request.inset / inradius : 0.0;
-      const Vec3 lift = request.inset * inward;
+      // The samples, as AnySampleHits forms them: on the sampled triangle moved in by the inset.
       FilterPiece piece;
-      if (keep == 0.0) {
+      const Vec3 lift = request.inset * sampled->inward;
+      for (int i = 0; i < 3; ++i) {
+        piece.corner[i] = WindowPixel(w, sampled->corner[i] + lift);
+        piece.depth[i] = (sampled->corner[i] + lift).dot(d);
+      }
+      if (sampled->small) {
         piece.kind = FilterPiece::Kind::kPoint;
-        piece.corner[0] = to_pixel(incentre + lift);
-        piece.depth[0] = (incentre + lift).dot(d);
+      } else if (SampledOnEdges(piece.corner)) {
+        piece.kind = FilterPiece::Kind::kSegments;
       } else {
-        for (int i = 0; i < 3; ++i) {
-          const Vec3 q = incentre + keep * (p[i] - incentre) + lift;
-          piece.corner[i] = to_pixel(q);
-          piece.depth[i] = q.dot(d);
-        }
-        const Eigen::Vector2d s1 = piece.corner[1] - piece.corner[0], s2 = piece.corner[2] - piece.corner[0];
-        const double sdet = s1.x() * s2.y() - s2.x() * s1.y();
-        const double slongest = std::max({s1.norm(), s2.norm(), (piece.corner[2] - piece.corner[1]).norm()});
-        // The sweep's own rule: a triangle this thin in projection is sampled on its edges.
-        if (std::abs(sdet) >= 0.5 * slongest) {
-          piece.kind = FilterPiece::Kind::kArea;
-          piece.plane = DepthPlane(piece.corner, piece.depth);
-        } else {
-          piece.kind = FilterPiece::Kind::kSegments;
-        }
+        piece.kind = FilterPiece::Kind::kArea;
+        piece.plane = DepthPlane(piece.corner, piece.depth);
       }
       Bound(piece);
       if (split_pixels_in(piece.lo, piece.hi, 0.0, [](int) {})) part.pieces.push_back(piece);

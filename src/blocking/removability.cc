@@ -249,6 +249,7 @@ struct PairSettlement {
   bool a_blocked = false, b_blocked = false, ambiguous = false;
   BlockingWitness a_witness, b_witness;  // with a block, when asked for
   bool a_by_raster = false;  // a's witness is a raster pixel's (the mover's point on its line)
+  int partial_pixels = 0, split_pixels = 0;  // of the sub-pixel settling (RemovabilityStats)
 };
 
 BlockingWitness RasterWitnessAt(const kernels::RasterFrame& f, const kernels::RasterWitness& w) {
@@ -333,7 +334,9 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
       }
       // Only the pixels where a sample can meet the other part at all are split, found by
       // exact clipping: a seam of sliding faces has many partly covered pixels and none such.
+      o.partial_pixels += split;
       if (split > 0) split = kernels::KeepSplitPixelsThatCanHit(mover, fixed, sweep, mask);
+      o.split_pixels += split;
       // The sweep keeps a candidate per cell: split pixels go a batch at a time, so that a
       // batch holds at most about a million cells.
       sweep.window->cells = cells;
@@ -484,6 +487,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     phase = Clock::now();
     struct Outcome {
       bool a_blocked = false, b_blocked = false, ambiguous = false;
+      int partial_pixels = 0, split_pixels = 0;
     };
     std::vector<Outcome> outcomes(tasks.size());
     parallel.ParallelFor(tasks.size(), 16, [&](std::size_t begin, std::size_t end) {
@@ -497,7 +501,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
                                             images[static_cast<std::size_t>(t.k) * n + t.b],
                                             *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
                                             SettlingSweep(tol, pixel), false);
-        outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous};
+        outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous, o.partial_pixels, o.split_pixels};
       }
     });
     result.stats.pair_tests += tasks.size();
@@ -513,6 +517,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
         if (back >= 0) result.blocking.Set(back, tasks[i].a, tasks[i].b);
       }
       result.stats.ambiguous += outcomes[i].ambiguous;
+      result.stats.partial_pixels += outcomes[i].partial_pixels;
+      result.stats.split_pixels += outcomes[i].split_pixels;
     }
   }
 }

@@ -74,6 +74,9 @@ struct RemovabilityStats {
   std::size_t renders = 0;         // (direction, part) depth images (one of d and -d each)
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
   std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
+  // Partly covered suspect pixels the sweeps found nothing in, and of those the ones split
+  // into cells (the rest cleared by exact clipping).
+  std::size_t partial_pixels = 0, split_pixels = 0;
   std::size_t contact_pairs = 0;   // pairs examined for contacts
   // Wall time of the phases, seconds (scenes: the parts' Embree BVHs, when the stage builds them).
   double scenes_seconds = 0, contacts_seconds = 0, render_seconds = 0, compare_seconds = 0;
