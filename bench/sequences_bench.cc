@@ -2,7 +2,8 @@
 // time of count_linear on an assembly with about 2^20 states, and the time of the optimal plan
 // on 100-part generated assemblies.
 //
-//   build/sequences_bench [--pins K] [--grid NX NY NZ]
+//   build/sequences_bench [--pins K] [--grid NX NY NZ] [--input FILE]...
+// Each --input (an assembly the CLI reads) adds its two counts.
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/blocking/tool_access.h"
@@ -17,10 +19,10 @@
 #include "archimedes/datasets/generators.h"
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/kernels/embree_scene.h"
-#include "bench_util.h"
 #include "archimedes/planning/enumeration.h"
 #include "archimedes/planning/optimizer.h"
 #include "archimedes/planning/sequence_planner.h"
+#include "bench_util.h"
 
 namespace fs = std::filesystem;
 using namespace archimedes;
@@ -84,14 +86,17 @@ void Optimize(const std::string& label, const planning::SequenceProblem& problem
 int main(int argc, char** argv) {
   int pins = 20;
   int grid[3] = {5, 5, 2};
+  std::vector<fs::path> inputs;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--pins" && i + 1 < argc) {
       pins = std::stoi(argv[++i]);
     } else if (arg == "--grid" && i + 3 < argc) {
       for (int& g : grid) g = std::stoi(argv[++i]);
+    } else if (arg == "--input" && i + 1 < argc) {
+      inputs.emplace_back(argv[++i]);
     } else {
-      fmt::print(stderr, "usage: sequences_bench [--pins K] [--grid NX NY NZ]\n");
+      fmt::print(stderr, "usage: sequences_bench [--pins K] [--grid NX NY NZ] [--input FILE]...\n");
       return 1;
     }
   }
@@ -110,6 +115,13 @@ int main(int argc, char** argv) {
   const planning::SequenceProblem cap_problem = Problem(cap.entry);
   Count("10 pins through a plate and a cap", cap_problem, false);
   Count("10 pins through a plate and a cap", cap_problem, true);
+  for (const fs::path& input : inputs) {
+    const planning::SequenceProblem problem = Problem(input);
+    // As loaded: no fits inferred, so not the relation `plan` counts on threaded products.
+    const std::string label = input.filename().string() + " (no inference)";
+    Count(label, problem, false);
+    Count(label, problem, true);
+  }
 
   // 100-part assemblies with two grippers: the optimal plan has one tool change.
   const auto g = datasets::GenerateBlockGrid(scratch / "grid", grid[0], grid[1], grid[2]);

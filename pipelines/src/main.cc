@@ -26,8 +26,10 @@ constexpr int kExitInternal = 2;
 
 std::string CountText(const archimedes::planning::ExactCount& c) {
   std::string text = c.decimal.size() <= 24 ? c.decimal : fmt::format("~10^{:.2f}", c.log10);
-  if (!c.exact)
-    text = fmt::format(">= {} (lower bound: the {} budget ran out)", text, c.stopped_by);
+  if (!c.exact) {
+    text = fmt::format(">= {} (lower bound: the {} budget ran out{})", text, c.stopped_by,
+                       c.bound_from.empty() ? "" : "; " + c.bound_from);
+  }
   return text;
 }
 
@@ -270,6 +272,13 @@ int main(int argc, char** argv) {
                    "search budget: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  plan_cmd
+      ->add_option("--count-work", plan.sequences.count_work,
+                   "steps of work each exact count (linear, trees) may take before it is "
+                   "reported as a lower bound (states and the moves and splits examined; the "
+                   "same on every machine, unlike --time-limit)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   archimedes::pipelines::PlanRequest batch_plan;
   std::vector<std::string> batch_inputs;
@@ -321,6 +330,13 @@ int main(int argc, char** argv) {
                    "per-assembly limit: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  batch_cmd
+      ->add_option("--count-work", batch_plan.sequences.count_work,
+                   "steps of work each exact count (linear, trees) may take before it is "
+                   "reported as a lower bound (states and the moves and splits examined; the "
+                   "same on every machine, unlike --time-limit)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   batch_cmd->add_flag("--no-interference-check", batch_no_interference,
                       "skip the search for interpenetrating parts");
   bool batch_no_infer = false;
@@ -353,6 +369,13 @@ int main(int argc, char** argv) {
   family_cmd
       ->add_option("--time-limit", family_plan.sequences.budget.max_seconds,
                    "per-variant limit: seconds per search")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  family_cmd
+      ->add_option("--count-work", family_plan.sequences.count_work,
+                   "steps of work each exact count (linear, trees) may take before it is "
+                   "reported as a lower bound (states and the moves and splits examined; the "
+                   "same on every machine, unlike --time-limit)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   std::size_t family_memory_mib = family_plan.sequences.budget.max_memory_bytes >> 20;

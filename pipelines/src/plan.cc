@@ -89,7 +89,8 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
                        {"tree_depth", s.weights.tree_depth}};
   p["budget"] = {{"max_states", s.budget.max_states},
                  {"max_memory_bytes", s.budget.max_memory_bytes},
-                 {"max_seconds", s.budget.max_seconds}};
+                 {"max_seconds", s.budget.max_seconds},
+                 {"count_work", s.count_work}};
   p["workcell_mode"] = outcome.sequences.problem.workcell;
   p["grasps_checked"] = outcome.sequences.problem.grasps.enabled;
   p["declarations"] = outcome.assembly.declarations.sources;

@@ -367,8 +367,10 @@ void WriteCount(H5::Group& group, const std::string& name, const planning::Exact
   DoubleAttribute(group, "log10_" + name, count.log10);
   IntAttribute(group, name + "_exact", count.exact ? 1 : 0);
   IntAttribute(group, name + "_states", static_cast<long long>(count.states));
+  IntAttribute(group, name + "_work", static_cast<long long>(count.work));
   DoubleAttribute(group, name + "_seconds", count.seconds);
   if (!count.exact) StringAttribute(group, name + "_stopped_by", count.stopped_by);
+  if (!count.bound_from.empty()) StringAttribute(group, name + "_bound_from", count.bound_from);
 }
 
 // Membership matrix (states x parts) of a graph's states.

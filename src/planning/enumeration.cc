@@ -58,8 +58,12 @@ class CountingSearch {
   bool stopped() const { return stopped_; }
 
   // Work that is not a new state (candidate splits) still meets the time and memory limits.
-  void Tick(std::size_t extra_bytes = 0) {
-    if (!stopped_ && (++ticks_ & 1023) == 0) CheckBudget(extra_bytes);
+  // `work` steps of work (see SearchBudget::max_work).
+  void Tick(std::size_t extra_bytes = 0, int work = 1) {
+    if (stopped_) return;
+    const std::size_t before = ticks_;
+    ticks_ += work;
+    if ((before >> 10) != (ticks_ >> 10)) CheckBudget(extra_bytes, true);
   }
 
   bool Recording() const { return graph_ && recording_; }
@@ -79,6 +83,7 @@ class CountingSearch {
     out.exact = !stopped_;
     out.stopped_by = stopped_by_;
     out.states = table_.size();
+    out.work = ticks_ + table_.size();
     out.seconds = std::chrono::duration<double>(Clock::now() - start_).count();
     if (graph_) {
       graph_->complete = recording_ && !stopped_;
@@ -98,15 +103,17 @@ class CountingSearch {
  private:
   static constexpr std::uint8_t kDone = 1, kConnected = 2;
 
-  void CheckBudget(std::size_t extra_bytes = 0) {
+  void CheckBudget(std::size_t extra_bytes = 0, bool check_clock = false) {
     const SearchBudget& b = request_.budget;
     const std::size_t bytes = table_.bytes() + counts_.capacity() * sizeof(Count) +
                               flags_.capacity() + arena_.bytes() + extra_bytes;
     if (table_.size() >= b.max_states) {
       Stop("states");
+    } else if (ticks_ + table_.size() >= b.max_work) {
+      Stop("work");
     } else if (bytes >= b.max_memory_bytes) {
       Stop("memory");
-    } else if ((table_.size() & 1023) == 0 || (ticks_ & 1023) == 0) {
+    } else if (check_clock || (table_.size() & 1023) == 0) {
       if (std::chrono::duration<double>(Clock::now() - start_).count() > b.max_seconds) {
         Stop("time");
       }
@@ -150,6 +157,7 @@ class LinearCounter {
     // The set is connected; taking out an articulation point would disconnect it.
     const PartSet cut = search_.connected_rule() ? oracle_.CutParts(set) : PartSet(set.words());
     set.ForEach([&](int part) {
+      search_.Tick();
       if (cut.Test(part)) return;
       const PartSet rest = set.Without(part);
       if (!oracle_.Removable(part, rest)) return;
@@ -179,55 +187,19 @@ class TreeCounter {
 
   // Unordered binary trees over `set` whose every split is one translation.
   Count Visit(int id, const PartSet& set) {
-    struct Split {
-      PartSet moving;
-      int direction;
-    };
-    std::vector<Split> splits;
-    std::unordered_set<PartSet, PartSetHash> seen;
-    const int first = set.First();
-    // The closed sets of the directional graphs, unless they are far more than the splits the
-    // connectivity rule can keep (many mutually free parts): then the connected sides.
-    const std::size_t members = static_cast<std::size_t>(set.Count());
-    const std::size_t cap = search_.connected_rule() ? 64 + 8 * members * members
-                                                     : std::numeric_limits<std::size_t>::max();
-    std::size_t visited = 0;
-    bool capped = false;
-    for (int d : oracle_.DistinctSplitDirections(set)) {
-      if (search_.stopped() || capped) break;
-      oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
-        if (++visited > cap) {
-          capped = true;
-          return false;
-        }
-        // {S, R} is one split whichever side moves; keep the side holding the first part.
-        PartSet canonical = moving.Test(first) ? moving : set.Minus(moving);
-        if (seen.insert(std::move(canonical)).second) splits.push_back({moving, d});
-        search_.Tick(seen.size() * (sizeof(PartSet) * 2 + 16));
-        return !search_.stopped();
-      });
-    }
-    if (capped) {
-      splits.clear();
-      oracle_.ForEachConnectedSide(set, [&](const PartSet& side) {
-        search_.Tick();
-        const PartSet rest = set.Minus(side);
-        if (!oracle_.Connected(rest)) return !search_.stopped();
-        int d = oracle_.FirstFreeDirection(side, rest);
-        if (d >= 0) {
-          splits.push_back({side, d});
-        } else if ((d = oracle_.FirstFreeDirection(rest, side)) >= 0) {
-          splits.push_back({rest, d});
-        }
-        return !search_.stopped();
-      });
-    }
+    // Under the connectivity rule the connected splits (pruned as they grow), else the closed
+    // sets of the directional graphs.
+    const std::vector<Split> splits =
+        search_.connected_rule() ? ConnectedSplits(set) : ClosedSetSplits(set);
     Count total;
     for (const Split& split : splits) {
       const PartSet rest = set.Minus(split.moving);
-      const int moving_id = search_.Intern(split.moving);
+      // The connected splits' sides are known to be connected.
+      const std::optional<bool> connected =
+          search_.connected_rule() ? std::optional<bool>(true) : std::nullopt;
+      const int moving_id = search_.Intern(split.moving, connected);
       if (!search_.Usable(moving_id)) continue;
-      const int rest_id = search_.Intern(rest);
+      const int rest_id = search_.Intern(rest, connected);
       if (!search_.Usable(rest_id)) continue;
       const Count a = Solve(moving_id, split.moving);
       const Count b = Solve(rest_id, rest);
@@ -246,6 +218,52 @@ class TreeCounter {
   }
 
  private:
+  struct Split {
+    PartSet moving;
+    int direction;
+  };
+
+  // The splits {S, R} where S leaves along some direction: each direction's closed sets, one
+  // split per pair.
+  std::vector<Split> ClosedSetSplits(const PartSet& set) {
+    std::vector<Split> splits;
+    std::unordered_set<PartSet, PartSetHash> seen;
+    const int first = set.First();
+    for (int d : oracle_.DistinctSplitDirections(set)) {
+      if (search_.stopped()) break;
+      oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
+        // {S, R} is one split whichever side moves; keep the side holding the first part.
+        PartSet canonical = moving.Test(first) ? moving : set.Minus(moving);
+        if (seen.insert(std::move(canonical)).second) splits.push_back({moving, d});
+        search_.Tick(seen.size() * (sizeof(PartSet) * 2 + 16));
+        return !search_.stopped();
+      });
+    }
+    return splits;
+  }
+
+  // The splits with both sides connected, each with a direction one side leaves by.
+  std::vector<Split> ConnectedSplits(const PartSet& set) {
+    std::vector<Split> splits;
+    oracle_.ForEachConnectedSplit(
+        set,
+        [&](const PartSet& side) {
+          const PartSet rest = set.Minus(side);
+          int d = oracle_.FirstFreeDirection(side, rest);
+          if (d >= 0) {
+            splits.push_back({side, d});
+          } else {
+            splits.push_back({rest, oracle_.FirstFreeDirection(rest, side)});
+          }
+          return true;
+        },
+        [&](int work) {
+          search_.Tick(splits.size() * (sizeof(Split) + 16), work);
+          return !search_.stopped();
+        });
+    return splits;
+  }
+
   const SeparationOracle& oracle_;
   CountingSearch& search_;
 };
@@ -283,6 +301,25 @@ EnumerationResult Enumerate(const SeparationOracle& oracle, const EnumerationReq
   result.linear = CountLinear(oracle, all, request, &result.linear_graph);
   result.trees = CountTrees(oracle, all, request, &result.and_or_graph);
   return result;
+}
+
+namespace {
+
+// Raises a cut count to `bound` when that is more.
+void Raise(ExactCount& count, const mpz_class& bound, const char* from) {
+  if (count.exact || bound <= mpz_class(count.decimal)) return;
+  count.decimal = bound.get_str(10);
+  count.log10 = Log10(bound);
+  count.bound_from = from;
+}
+
+}  // namespace
+
+void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found) {
+  if (linear_found) Raise(counts.linear, 1, "the plan found");
+  if (tree_found || linear_found) Raise(counts.trees, 1, "the plan found");
+  const mpz_class linear(counts.linear.decimal);
+  Raise(counts.trees, (linear + 1) / 2, "half the linear count");
 }
 
 }  // namespace archimedes::planning

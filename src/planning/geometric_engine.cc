@@ -170,6 +170,23 @@ bool AssemblyTree::Linear() const {
   return true;
 }
 
+// Whether every split of the tree takes off one part that can leave the rest (so the tree is
+// also a linear sequence).
+bool IsLinearSequence(const SeparationOracle& oracle, const AssemblyTree& tree) {
+  for (const TreeNode& node : tree.nodes) {
+    if (node.moving < 0) continue;
+    bool single = false;
+    for (int child : {node.moving, node.rest}) {
+      const PartSet& side = tree.nodes[child].parts;
+      if (side.Count() == 1 && oracle.Removable(side.First(), node.parts.Minus(side))) {
+        single = true;
+      }
+    }
+    if (!single) return false;
+  }
+  return true;
+}
+
 GeometricResult FindAssemblyTree(const SeparationOracle& oracle, bool connected,
                                  const SearchBudget& budget) {
   GeometricResult result;

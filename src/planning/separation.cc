@@ -38,14 +38,21 @@ SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(pr
     }
   }
   const int directions = static_cast<int>(problem.directions.size());
+  std::vector<int> transpose(directions, -1);
   for (int d = 0; d < directions; ++d) {
     bool covered = false;
     for (int o = 0; o < d && !covered; ++o) {
       covered = problem.directions[o].dot(problem.directions[d]) <= -problem.direction_cosine &&
                 Mirrored(problem.blocking, d, o);
+      if (covered) {
+        transpose[d] = o;
+        if (transpose[o] < 0) transpose[o] = d;
+      }
     }
+    // A direction mirroring an earlier one gives the same splits.
     if (!covered) split_directions_.push_back(d);
   }
+  for (int d : split_directions_) split_transposes_.push_back(transpose[d]);
 }
 
 std::vector<int> SeparationOracle::DistinctSplitDirections(const PartSet& set) const {
@@ -96,22 +103,26 @@ int SeparationOracle::FirstFreeDirection(int part, const PartSet& rest) const {
   return -1;
 }
 
-bool SeparationOracle::Connected(const PartSet& set) const {
-  const int first = set.First();
-  if (first < 0) return true;
-  PartSet reached(set.words());
-  PartSet frontier(set.words());
-  reached.Set(first);
-  frontier.Set(first);
+PartSet SeparationOracle::Reach(const PartSet& within, int from) const {
+  PartSet reached(within.words());
+  if (from < 0) return reached;
+  PartSet frontier(within.words());
+  reached.Set(from);
+  frontier.Set(from);
   while (!frontier.Empty()) {
-    PartSet next(set.words());
+    PartSet next(within.words());
     frontier.ForEach([&](int p) { next |= problem_.neighbours[p]; });
-    next &= set;
+    next &= within;
     next = next.Minus(reached);
     reached |= next;
     frontier = std::move(next);
   }
-  return reached == set;
+  return reached;
+}
+
+bool SeparationOracle::Connected(const PartSet& set) const {
+  const int first = set.First();
+  return first < 0 || Reach(set, first) == set;
 }
 
 PartSet SeparationOracle::CutParts(const PartSet& set) const {
@@ -160,21 +171,69 @@ PartSet SeparationOracle::CutParts(const PartSet& set) const {
   return cut;
 }
 
-bool SeparationOracle::ForEachConnectedSide(
-    const PartSet& set, const std::function<bool(const PartSet&)>& visit) const {
+bool SeparationOracle::ForEachConnectedSplit(const PartSet& set,
+                                             const std::function<bool(const PartSet&)>& visit,
+                                             const std::function<bool(int)>& step) const {
   const int first = set.First();
   if (first < 0) return true;
   const int words = set.words();
-  // Each connected set holding `first` once: grow by one candidate at a time; candidates
-  // passed over are forbidden in that branch and the ones after it.
+  const int directions = static_cast<int>(split_directions_.size());
+  // Flags 2k and 2k+1: the side, or the rest, may still leave along split direction k.
+  auto side_flag = [](int k) { return 2 * k; };
+  auto rest_flag = [](int k) { return 2 * k + 1; };
+  auto row = [&](int k, int part) { return problem_.blocking.Row(split_directions_[k], part); };
+  // Whether `part` blocks some member of `parts` along split direction k.
+  auto blocks_any = [&](int k, int part, const PartSet& parts) {
+    if (split_transposes_[k] >= 0) {
+      return parts.Intersects(problem_.blocking.Row(split_transposes_[k], part));
+    }
+    bool blocks = false;
+    parts.ForEach([&](int a) { blocks = blocks || ((row(k, a)[part >> 6] >> (part & 63)) & 1u); });
+    return blocks;
+  };
+  // Each connected side holding `first` once: grow by one candidate at a time; candidates
+  // passed over are banned from the side in that branch and the ones after it, so they end in
+  // the rest. Pruned, with all below: a branch whose banned parts are already apart in what
+  // the side leaves (the rest cannot be connected; on a star this turns 2^k sides into k^2),
+  // and one where a part of the side is blocked by a banned part along every direction either
+  // way (neither side can leave).
   bool keep_going = true;
-  std::function<void(PartSet&, std::vector<int>, PartSet&)> grow =
-      [&](PartSet& current, std::vector<int> candidates, PartSet& forbidden) {
-        if (!keep_going) return;
-        if (current.Count() < set.Count()) keep_going = visit(current);
+  const int work = 1 + set.Count() / 8;  // about the cost of one step below, in bitset passes
+  std::function<void(PartSet&, std::vector<int>, const PartSet&, const PartSet&)> grow =
+      [&](PartSet& current, std::vector<int> candidates, const PartSet& forbidden,
+          const PartSet& live) {
+        if (!keep_going || live.Empty()) return;
+        if (step && !step(work)) {
+          keep_going = false;
+          return;
+        }
+        const PartSet outside = set.Minus(current);
+        const PartSet reached =
+            Reach(outside, forbidden.Empty() ? outside.First() : forbidden.First());
+        if (!reached.Contains(forbidden)) return;
+        if (!outside.Empty() && reached == outside) {
+          bool separable = false;
+          for (int k = 0; k < directions && !separable; ++k) {
+            const int d = split_directions_[k];
+            separable = (live.Test(side_flag(k)) && CanLeave(current, outside, d)) ||
+                        (live.Test(rest_flag(k)) && CanLeave(outside, current, d));
+          }
+          if (separable) keep_going = visit(current);
+        }
         PartSet banned = forbidden;
-        for (std::size_t i = 0; i < candidates.size() && keep_going; ++i) {
+        PartSet live_here = live;
+        for (std::size_t i = 0; i < candidates.size() && keep_going && !live_here.Empty(); ++i) {
           const int v = candidates[i];
+          // v joins the side: it must not be blocked by a banned part, nor block one.
+          PartSet live_with = live_here;
+          for (int k = 0; k < directions; ++k) {
+            if (live_with.Test(side_flag(k)) && banned.Intersects(row(k, v))) {
+              live_with.Reset(side_flag(k));
+            }
+            if (live_with.Test(rest_flag(k)) && blocks_any(k, v, banned)) {
+              live_with.Reset(rest_flag(k));
+            }
+          }
           current.Set(v);
           std::vector<int> next(candidates.begin() + i + 1, candidates.end());
           PartSet seen = current;
@@ -184,9 +243,18 @@ bool SeparationOracle::ForEachConnectedSide(
           fresh &= set;
           fresh = fresh.Minus(seen);
           fresh.ForEach([&](int u) { next.push_back(u); });
-          grow(current, std::move(next), banned);
+          grow(current, std::move(next), banned, live_with);
           current.Reset(v);
+          // v is banned for the siblings after it: the same rules the other way round.
           banned.Set(v);
+          for (int k = 0; k < directions; ++k) {
+            if (live_here.Test(rest_flag(k)) && current.Intersects(row(k, v))) {
+              live_here.Reset(rest_flag(k));
+            }
+            if (live_here.Test(side_flag(k)) && blocks_any(k, v, current)) {
+              live_here.Reset(side_flag(k));
+            }
+          }
         }
       };
   PartSet current(words);
@@ -196,8 +264,9 @@ bool SeparationOracle::ForEachConnectedSide(
   start &= set;
   start.Reset(first);
   start.ForEach([&](int u) { candidates.push_back(u); });
-  PartSet forbidden(words);
-  grow(current, candidates, forbidden);
+  PartSet live(WordsFor(2 * directions));
+  for (int f = 0; f < 2 * directions; ++f) live.Set(f);
+  grow(current, candidates, PartSet(words), live);
   return keep_going;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <functional>
 #include <map>
 
@@ -73,6 +74,7 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   EnumerationRequest counting;
   counting.connected = options.connected;
   counting.budget = options.budget;
+  counting.budget.max_work = std::min(options.budget.max_work, options.count_work);
   counting.graph_limit = options.graph_limit;
   OptimizeRequest optimize;
   optimize.weights = options.weights;
@@ -98,6 +100,9 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
     run(0, kSearches);
   }
   result.feasible = result.geometric.feasible;
+  RaiseLowerBounds(result.counts,
+                   result.feasible && IsLinearSequence(oracle, result.geometric.tree),
+                   result.feasible);
   // A linear plan needs a linear sequence: where the counts prove there is none, the
   // optimizer's answer (it found none) is not the plan.
   const bool no_linear = result.counts.linear.exact && result.counts.linear.decimal == "0" &&

@@ -248,7 +248,28 @@ TEST(CliSequences, TopKConnectedAndBudgetOptions) {
 
   r = RunCli({"plan", g.entry.string(), "--out", (dir / "budget").string(), "--max-states", "3"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("(lower bound: the states budget ran out)"), std::string::npos) << r.output;
+  // The search found nothing in 3 states; the plan found (a linear sequence) is the bound.
+  EXPECT_NE(r.output.find("linear >= 1 (lower bound: the states budget ran out; the plan found), "
+                          "trees >= 1 (lower bound: the states budget ran out; the plan found)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(testing::ReadStringAttribute(dir / "budget" / "result.h5",
+                                         "/sequences/count_trees_bound_from"),
+            "the plan found");
+
+  // A work budget stops the counts at the same bound every run; the trees are then at least
+  // half the linear sequences.
+  for (const char* name : {"work1", "work2"}) {
+    r = RunCli({"plan", g.entry.string(), "--out", (dir / name).string(), "--count-work", "20"});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("(lower bound: the work budget ran out"), std::string::npos)
+        << r.output;
+  }
+  EXPECT_EQ(testing::ReadStringAttribute(dir / "work1" / "result.h5", "/sequences/count_linear"),
+            testing::ReadStringAttribute(dir / "work2" / "result.h5", "/sequences/count_linear"));
+  EXPECT_EQ(testing::ReadStringAttribute(dir / "work1" / "result.h5",
+                                         "/sequences/count_linear_stopped_by"),
+            "work");
   EXPECT_EQ(testing::ReadNumberAttribute(dir / "budget" / "result.h5", "/sequences/count_linear_exact"), 0.0);
   EXPECT_EQ(testing::ReadStringAttribute(dir / "budget" / "result.h5", "/sequences/count_linear_stopped_by"),
             "states");

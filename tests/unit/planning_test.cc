@@ -179,6 +179,62 @@ TEST(Separation, LeavingSubsetsAreExactlyTheClosedSets) {
   }
 }
 
+// Forward declaration: the threaded pairs below make the relation one-sided (no transpose).
+int AddThreadedPairs(SequenceProblem& p, std::mt19937& rng, int pairs);
+
+TEST(Separation, ConnectedSplitsAreExactlyTheSeparableConnectedBipartitions) {
+  std::mt19937 rng(13);
+  int splits_seen = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const int n = 2 + trial % 9;
+    SequenceProblem p = RandomProblem(rng, n, 0.05 * (trial % 6));
+    if (trial % 3 == 1) AddThreadedPairs(p, rng, 1 + trial % 3);
+    if (trial % 3 == 2) {  // a star: many mutually free parts on one (the pruned case)
+      for (int a = 1; a < n; ++a) Touch(p, 0, a);
+    }
+    const SeparationOracle oracle(p);
+    // The whole set and a subset without its first part.
+    for (int drop : {-1, 0}) {
+      PartSet set = p.AllParts();
+      std::vector<int> members;
+      for (int i = 0; i < n; ++i) {
+        if (i == drop) {
+          set.Reset(i);
+        } else {
+          members.push_back(i);
+        }
+      }
+      std::vector<PartSet> found;
+      oracle.ForEachConnectedSplit(set, [&](const PartSet& side) {
+        found.push_back(side);
+        return true;
+      });
+      std::vector<PartSet> expected;
+      const int m = static_cast<int>(members.size());
+      for (int mask = 0; m > 1 && mask < (1 << (m - 1)); ++mask) {
+        std::vector<int> side = {members[0]}, rest;
+        PartSet side_set(p.words());
+        side_set.Set(members[0]);
+        for (int i = 1; i < m; ++i) {
+          if ((mask >> (i - 1)) & 1) {
+            side.push_back(members[i]);
+            side_set.Set(members[i]);
+          } else {
+            rest.push_back(members[i]);
+          }
+        }
+        if (rest.empty() || !BruteConnected(p, side) || !BruteConnected(p, rest)) continue;
+        if (BruteSeparable(p, side, rest)) expected.push_back(side_set);
+      }
+      std::sort(found.begin(), found.end());
+      std::sort(expected.begin(), expected.end());
+      ASSERT_EQ(found, expected) << "trial " << trial << " drop " << drop;
+      splits_seen += static_cast<int>(found.size());
+    }
+  }
+  EXPECT_GT(splits_seen, 1000);
+}
+
 TEST(Separation, CutPartsAreThoseWhoseRemovalDisconnects) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 200; ++trial) {
@@ -322,6 +378,62 @@ TEST(Enumeration, BudgetGivesMarkedLowerBounds) {
   EXPECT_TRUE(exact.exact);
   EXPECT_EQ(exact.decimal, "20922789888000");
   EXPECT_EQ(exact.states, (1u << 16) - 1);  // every non-empty subset
+}
+
+TEST(Enumeration, WorkBudgetStopsAtTheSameBoundEveryRun) {
+  const SequenceProblem p = EmptyProblem(14, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  const SeparationOracle oracle(p);
+  EnumerationRequest r = Request(false);
+  r.budget.max_work = 5000;
+  const ExactCount first = CountLinear(oracle, p.AllParts(), r);
+  EXPECT_FALSE(first.exact);
+  EXPECT_EQ(first.stopped_by, "work");
+  EXPECT_GE(first.work, 5000u);
+  EXPECT_LT(first.work, 5000u + 1024u);  // checked once per 1024 steps at most
+  for (int run = 0; run < 3; ++run) {
+    const ExactCount again = CountLinear(oracle, p.AllParts(), r);
+    EXPECT_EQ(again.decimal, first.decimal);
+    EXPECT_EQ(again.states, first.states);
+  }
+}
+
+// Half the linear count is a lower bound of the tree count (a linear sequence is a tree that
+// splits off one part at a time; only the order of the last two parts is lost): checked on the
+// exact counts, and the raised bounds of cut counts never pass the exact ones (brute force).
+TEST(Enumeration, RaisedLowerBoundsStayBelowTheExactCounts) {
+  std::mt19937 rng(2029);
+  int raised_from_linear = 0, raised_from_plan = 0;
+  for (int trial = 0; trial < 90; ++trial) {
+    SequenceProblem p = RandomProblem(rng, 2 + trial % 6, 0.1 * (trial % 4));
+    if (trial % 2) AddThreadedPairs(p, rng, 1);
+    const SeparationOracle oracle(p);
+    for (bool connected : {true, false}) {
+      const long long linear = BruteLinear(p, connected), trees = BruteTrees(p, connected);
+      EXPECT_GE(2 * trees, linear) << "trial " << trial;
+      const GeometricResult tree = FindAssemblyTree(oracle, connected, SearchBudget{});
+      EXPECT_EQ(tree.feasible, trees > 0) << "trial " << trial;
+      for (std::size_t work : {1, 8, 40, 200}) {
+        EnumerationRequest r = Request(connected);
+        r.budget.max_work = work;
+        EnumerationResult counts;
+        counts.linear = CountLinear(oracle, p.AllParts(), r);
+        counts.trees = CountTrees(oracle, p.AllParts(), r);
+        RaiseLowerBounds(counts, tree.feasible && IsLinearSequence(oracle, tree.tree),
+                         tree.feasible);
+        const long long linear_bound = std::stoll(counts.linear.decimal);
+        const long long trees_bound = std::stoll(counts.trees.decimal);
+        EXPECT_LE(linear_bound, linear) << "trial " << trial << " work " << work;
+        EXPECT_LE(trees_bound, trees) << "trial " << trial << " work " << work;
+        if (counts.linear.exact) EXPECT_EQ(linear_bound, linear);
+        if (counts.trees.exact) EXPECT_EQ(trees_bound, trees);
+        if (!counts.trees.exact && trees > 0) EXPECT_GE(trees_bound, 1);
+        raised_from_linear += counts.trees.bound_from == "half the linear count";
+        raised_from_plan += counts.trees.bound_from == "the plan found";
+      }
+    }
+  }
+  EXPECT_GT(raised_from_linear, 10);
+  EXPECT_GT(raised_from_plan, 10);
 }
 
 TEST(Enumeration, GraphsListEveryStateAndEdge) {

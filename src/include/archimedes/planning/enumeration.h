@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct SearchBudget {
   std::size_t max_states = 4'000'000;
   std::size_t max_memory_bytes = std::size_t{1} << 30;
   double max_seconds = 10.0;
+  // Steps of work (states, candidate moves and splits examined): a bound that, unlike time,
+  // gives the same answer on every machine and under any load.
+  std::size_t max_work = std::numeric_limits<std::size_t>::max();
 };
 
 struct EnumerationRequest {
@@ -31,8 +35,12 @@ struct ExactCount {
   double log10 = 0.0;         // -inf for zero
   bool exact = true;
   std::size_t states = 0;     // memoized states
+  std::size_t work = 0;       // steps of work (see SearchBudget::max_work)
   double seconds = 0.0;
-  std::string stopped_by;     // "states", "memory" or "time" when !exact
+  std::string stopped_by;  // "states", "work", "memory" or "time" when !exact
+  // When !exact, where the bound comes from if not from the search itself: "half the linear
+  // count" (trees) or "the plan found".
+  std::string bound_from;
 };
 
 // Edges of the linear state graph: removing `part` from state `from` along `direction` gives
@@ -57,6 +65,12 @@ struct EnumerationResult {
 };
 
 EnumerationResult Enumerate(const SeparationOracle& oracle, const EnumerationRequest& request);
+
+// Raises counts a budget cut to what else is known: one linear sequence or one tree found (by
+// the plan searches, under the same rules), and for the trees half the linear count (a linear
+// sequence is a tree that splits off one part at a time, and two sequences give the same tree
+// only when they differ in the order of their last two parts).
+void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found);
 
 // The counts alone, on a subset of the parts (used by tests and the benchmark).
 ExactCount CountLinear(const SeparationOracle& oracle, const PartSet& parts,

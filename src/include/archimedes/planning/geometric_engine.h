@@ -67,6 +67,10 @@ struct GeometricResult {
 GeometricResult FindAssemblyTree(const SeparationOracle& oracle, bool connected,
                                  const SearchBudget& budget);
 
+// Whether every split of the tree takes off one part that can leave the rest (so the tree is
+// also a linear sequence).
+bool IsLinearSequence(const SeparationOracle& oracle, const AssemblyTree& tree);
+
 // The operations that build the tree, subassemblies first; welds follow the mate that brings
 // their two parts together (their visibility is not checked here).
 Plan TreeToPlan(const SeparationOracle& oracle, const AssemblyTree& tree);

@@ -31,6 +31,8 @@ class SeparationOracle {
 
   // Connected through contacts (single parts and the empty set are connected).
   bool Connected(const PartSet& set) const;
+  // The parts of `within` reached from `from` through contacts inside `within`.
+  PartSet Reach(const PartSet& within, int from) const;
   // The parts of a connected set whose removal disconnects it (articulation points).
   PartSet CutParts(const PartSet& set) const;
 
@@ -42,10 +44,13 @@ class SeparationOracle {
   // (equal graphs have equal leaving subsets).
   std::vector<int> DistinctSplitDirections(const PartSet& set) const;
 
-  // Calls visit(S) for every connected proper subset S of `set` that holds the set's first
-  // part (each split {S, R} with S connected once); stops early when visit returns false.
-  bool ForEachConnectedSide(const PartSet& set,
-                            const std::function<bool(const PartSet&)>& visit) const;
+  // Calls visit(S) once for every split {S, R} of `set` with S and R both connected (and
+  // non-empty) and one of them able to leave the other along a split direction, S the side
+  // holding the set's first part; stops early when visit returns false. `step`, when given, is
+  // called at every step of the search (a side grown by one part) with a measure of its work
+  // (1 + the set's parts / 8), and stops it by returning false.
+  bool ForEachConnectedSplit(const PartSet& set, const std::function<bool(const PartSet&)>& visit,
+                             const std::function<bool(int)>& step = {}) const;
 
   // Calls visit(S) for every non-empty proper subset S of `set` that can leave set \ S along
   // d; stops early when visit returns false. Returns false if stopped.
@@ -56,6 +61,9 @@ class SeparationOracle {
   const SequenceProblem& problem_;
   std::vector<std::vector<PartSet>> distinct_rows_;  // per part
   std::vector<int> split_directions_;
+  // Per split direction: the direction whose blocking rows are its columns (a blocked by b
+  // along one is b blocked by a along the other), or -1.
+  std::vector<int> split_transposes_;
 };
 
 }  // namespace archimedes::planning

@@ -22,6 +22,10 @@ struct SequenceOptions {
   CostWeights weights;
   int top_k = 1;
   SearchBudget budget;
+  // The two exact counts stop sooner than the plan searches: past this much work (see
+  // SearchBudget::max_work) they are lower bounds, so that large products get their plan
+  // without waiting, and the same bounds on every machine.
+  std::size_t count_work = 3'000'000;
   std::size_t graph_limit = 200'000;
   // When set, the counts run beside the geometric engine and the optimizer on its threads
   // (each search is deterministic on its own, so the result does not depend on them).
