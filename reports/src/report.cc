@@ -173,6 +173,11 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   json groups = json::array();  // each stuck group of the proof, shown in its own colour
   for (const planning::StuckGroup& g : s.geometric.proof.groups) groups.push_back(Members(g.parts));
   d["stuck_groups"] = std::move(groups);
+  json subassemblies = json::array();  // declared, in the .anf's order (the heatmap groups them)
+  for (const ResolvedSubassembly& sub : a.declarations.subassemblies) {
+    subassemblies.push_back({{"name", sub.name}, {"parts", sub.parts}});
+  }
+  d["subassemblies"] = std::move(subassemblies);
   json ranked = json::array();
   for (const planning::Plan& plan : s.ranked) {
     json terms;

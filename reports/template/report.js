@@ -33,8 +33,17 @@
     return new THREE.Color().setHSL((i * 0.618034) % 1, 0.75, 0.45);
   }
 
+  // Parts: a qualitative palette (Tableau 10), then its hues turned a little each round, lighter
+  // and darker in turn (the turn keeps them apart where the lightness reaches its bounds).
+  var partPalette = [0x4e79a7, 0xf28e2b, 0xe15759, 0x76b7b2, 0x59a14f, 0xedc948, 0xb07aa1, 0xff9da7, 0x9c755f, 0xbab0ac];
   function color(i) {
-    return new THREE.Color().setHSL((i * 0.618034) % 1, 0.55, 0.55);
+    var c = new THREE.Color(partPalette[i % partPalette.length]);
+    var round = Math.floor(i / partPalette.length);
+    if (round === 0) return c;
+    var hsl = {};
+    c.getHSL(hsl);
+    var shift = 0.12 * Math.ceil(round / 2) * (round % 2 ? 1 : -1);
+    return c.setHSL((hsl.h + 0.035 * round) % 1, hsl.s, Math.min(0.82, Math.max(0.22, hsl.l + shift)));
   }
 
   // ---- summary -------------------------------------------------------------------------
@@ -520,13 +529,11 @@
     document.getElementById('view-mode').value = m;
     if (m !== 'workcell') document.getElementById('cell-state').textContent = '';
     if (m === 'workcell') {
-      // Frame the tray, the fixture and the inverter together.
-      var trayFar = trayOrigin.y - trayPitch * (trayRows - 1);
-      var span = Math.max(trayPitch * trayColumns, inverterAt.x + diagonal - trayOrigin.x, diagonal - trayFar, diagonal * 3);
-      var cx = (trayOrigin.x + Math.max(trayOrigin.x + trayPitch * (trayColumns - 1), inverterAt.x)) / 2;
-      controls.target.set(cx, trayFar / 2, 0);
-      camera.position.set(cx + span * 0.2, trayFar / 2 - span * 1.1, span * 0.9);
-      camera.far = Math.max(camera.far, span * 20);
+      // Frame the product on its fixture, seen from the tray's side with the inverter beyond:
+      // the product is what the view is about (the tray may be far wider than it).
+      controls.target.set(0, 0, 0);
+      camera.position.set(diagonal * 0.7, -diagonal * 1.7, diagonal * 1.1);
+      camera.far = Math.max(camera.far, diagonal * 100);
       camera.updateProjectionMatrix();
     } else {
       camera.position.set(diagonal * 0.9, -diagonal * 1.2, diagonal * 0.8);
@@ -553,8 +560,52 @@
     if (!(key in pairArea) || c.area > pairArea[key]) { pairArea[key] = c.area; pairType[key] = c.type; }
   });
   function at(i) { var a = 2 * Math.PI * i / Math.max(N, 1) - Math.PI / 2; return [Math.cos(a), Math.sin(a)]; }
+  // Force-directed (Fruchterman-Reingold from the circle, so the same page every time):
+  // touching parts pull together, all parts push apart, and each declared subassembly's parts
+  // pull towards one another more strongly, so subassemblies stay together. Past 400 parts
+  // (quadratic work) the circle.
+  function layoutGraph() {
+    var pos = names.map(function (n, i) { return at(i); });
+    if (N < 3 || N > 400) return pos;
+    var springs = data.liaisons.map(function (l) { return [l[0], l[1], 1]; });
+    (data.subassemblies || []).forEach(function (sub) {
+      for (var m = 0; m < sub.parts.length; m++) {
+        for (var o = m + 1; o < sub.parts.length; o++) springs.push([sub.parts[m], sub.parts[o], 3 / sub.parts.length]);
+      }
+    });
+    var k = Math.sqrt(4 / N), heat = 0.25;
+    for (var step = 0; step < 300; step++) {
+      var push = pos.map(function (p) { return [-0.05 * p[0] / k, -0.05 * p[1] / k]; });  // a weak pull to the middle
+      for (var i = 0; i < N; i++) {
+        for (var j = i + 1; j < N; j++) {
+          var dx = pos[i][0] - pos[j][0], dy = pos[i][1] - pos[j][1], d2 = Math.max(dx * dx + dy * dy, 1e-6);
+          var f = k * k / d2;
+          push[i][0] += dx * f; push[i][1] += dy * f;
+          push[j][0] -= dx * f; push[j][1] -= dy * f;
+        }
+      }
+      springs.forEach(function (sp) {
+        var a = sp[0], b = sp[1], dx = pos[a][0] - pos[b][0], dy = pos[a][1] - pos[b][1];
+        var f = sp[2] * Math.sqrt(dx * dx + dy * dy) / k;
+        push[a][0] -= dx * f; push[a][1] -= dy * f;
+        push[b][0] += dx * f; push[b][1] += dy * f;
+      });
+      pos.forEach(function (p, i) {
+        var len = Math.sqrt(push[i][0] * push[i][0] + push[i][1] * push[i][1]) || 1, move = Math.min(len, heat);
+        p[0] += push[i][0] / len * move; p[1] += push[i][1] / len * move;
+      });
+      heat *= 0.985;
+    }
+    // Into [-1, 1] both ways, keeping the aspect.
+    var lo = [Infinity, Infinity], hi = [-Infinity, -Infinity];
+    pos.forEach(function (p) { for (var c = 0; c < 2; c++) { lo[c] = Math.min(lo[c], p[c]); hi[c] = Math.max(hi[c], p[c]); } });
+    var scale = 2 / Math.max(hi[0] - lo[0], hi[1] - lo[1], 1e-9);
+    return pos.map(function (p) { return [(p[0] - (lo[0] + hi[0]) / 2) * scale, (p[1] - (lo[1] + hi[1]) / 2) * scale]; });
+  }
+  var graphAt = layoutGraph();
+  report.graphPositions = graphAt;
   data.liaisons.forEach(function (l) {
-    var a = at(l[0]), b = at(l[1]);
+    var a = graphAt[l[0]], b = graphAt[l[1]];
     var line = document.createElementNS(svgNs, 'line');
     line.setAttribute('x1', a[0]); line.setAttribute('y1', a[1]);
     line.setAttribute('x2', b[0]); line.setAttribute('y2', b[1]);
@@ -568,7 +619,7 @@
     svg.appendChild(line);
   });
   names.forEach(function (name, i) {
-    var p = at(i);
+    var p = graphAt[i];
     var dot = document.createElementNS(svgNs, 'circle');
     dot.setAttribute('cx', p[0]); dot.setAttribute('cy', p[1]); dot.setAttribute('r', N > 60 ? 0.012 : 0.03);
     dot.setAttribute('fill', '#' + color(i).getHexString());
@@ -578,7 +629,9 @@
     svg.appendChild(dot);
     if (N <= 60) {
       var text = document.createElementNS(svgNs, 'text');
-      text.setAttribute('x', p[0] * 1.08); text.setAttribute('y', p[1] * 1.08 + 0.02);
+      // Beside the dot, away from the middle.
+      var r = Math.sqrt(p[0] * p[0] + p[1] * p[1]) || 1;
+      text.setAttribute('x', p[0] + 0.05 * p[0] / r); text.setAttribute('y', p[1] + 0.05 * p[1] / r + 0.02);
       text.setAttribute('font-size', '0.06');
       text.setAttribute('text-anchor', p[0] < -0.1 ? 'end' : p[0] > 0.1 ? 'start' : 'middle');
       text.textContent = name;
@@ -609,9 +662,30 @@
     option.value = String(i);
     directionSelect.appendChild(option);
   });
-  // Rows are movers, columns obstacles, each named when a row is tall enough to read; the
-  // diagonal (a part against itself) is shaded and has no entry.
-  var cell = Math.max(1, Math.floor(480 / Math.max(N, 1)));
+  // Rows are movers, columns obstacles, in the same order: each declared subassembly's parts
+  // together (in the .anf's order), then the others as the liaison graph reaches them from the
+  // first (touching parts side by side); blocks of a subassembly are framed. Up to 200 parts
+  // every row is named and the map scrolls in its card; beyond, the pointer names the pair.
+  // The diagonal (a part against itself) is shaded and has no entry.
+  var order = [], placed = names.map(function () { return false; }), blocks = [];
+  (data.subassemblies || []).forEach(function (sub) {
+    var start = order.length;
+    sub.parts.forEach(function (p) { if (!placed[p]) { placed[p] = true; order.push(p); } });
+    if (order.length > start) blocks.push({ name: sub.name, start: start, end: order.length });
+  });
+  var touching = names.map(function () { return []; });
+  data.liaisons.forEach(function (l) { touching[l[0]].push(l[1]); touching[l[1]].push(l[0]); });
+  for (var root = 0; root < N; root++) {
+    if (placed[root]) continue;
+    placed[root] = true;
+    for (var queue = [root], q = 0; q < queue.length; q++) {
+      order.push(queue[q]);
+      touching[queue[q]].slice().sort(function (x, y) { return x - y; }).forEach(function (u) {
+        if (!placed[u]) { placed[u] = true; queue.push(u); }
+      });
+    }
+  }
+  var cell = N <= 200 ? Math.max(10, Math.floor(480 / Math.max(N, 1))) : Math.max(1, Math.floor(480 / N));
   var labelled = cell >= 9;
   var labelFont = Math.min(12, cell - 1) + 'px system-ui, sans-serif';
   var margin = 0;
@@ -622,6 +696,8 @@
     margin = Math.ceil(Math.min(margin, 180)) + 6;
   }
   heatmap.width = heatmap.height = Math.max(margin + cell * N, 1);
+  // Past 48 parts the map is not shrunk to its card (its names would be unreadable): it scrolls.
+  if (N > 48 && labelled) heatmap.classList.add('full-size');
   var relation = null;
   function blocked(a, b) { var bit = a * N + b; return (relation[bit >> 3] >> (bit & 7)) & 1; }
   function fitLabel(ctx, text) {
@@ -636,9 +712,10 @@
     ctx.fillStyle = '#ffffff';
     ctx.fillRect(0, 0, heatmap.width, heatmap.height);
     var count = 0;
-    for (var a = 0; a < N; a++) {
-      for (var b = 0; b < N; b++) {
-        var x = margin + b * cell, y = margin + a * cell;
+    for (var row = 0; row < N; row++) {
+      for (var column = 0; column < N; column++) {
+        var a = order[row], b = order[column];
+        var x = margin + column * cell, y = margin + row * cell;
         if (a === b) {
           ctx.fillStyle = '#d8dde3';
           ctx.fillRect(x, y, cell, cell);
@@ -649,6 +726,11 @@
         }
       }
     }
+    ctx.strokeStyle = '#e07b1f';
+    ctx.lineWidth = Math.max(1, cell / 8);
+    blocks.forEach(function (k) {
+      ctx.strokeRect(margin + k.start * cell, margin + k.start * cell, (k.end - k.start) * cell, (k.end - k.start) * cell);
+    });
     var labels = 0;
     if (labelled) {
       ctx.fillStyle = '#1d2329';
@@ -656,7 +738,7 @@
       ctx.textBaseline = 'middle';
       ctx.textAlign = 'right';
       for (var i = 0; i < N; i++) {
-        var label = fitLabel(ctx, names[i]);
+        var label = fitLabel(ctx, names[order[i]]);
         ctx.fillText(label, margin - 4, margin + (i + 0.5) * cell);
         ctx.save();
         ctx.translate(margin + (i + 0.5) * cell, margin - 4);
@@ -671,7 +753,7 @@
     report.heatmapDirection = d;
     report.heatmapCount = count;
     report.heatmapLabels = labels;
-    report.heatmapGeometry = { margin: margin, cell: cell, parts: N };
+    report.heatmapGeometry = { margin: margin, cell: cell, parts: N, order: order, blocks: blocks };
   }
   directionSelect.addEventListener('change', drawHeatmap);
   var heatmapCell = document.getElementById('heatmap-cell');
@@ -681,9 +763,9 @@
   function pairAt(e) {
     var r = heatmap.getBoundingClientRect();
     var px = (e.clientX - r.left) * heatmap.width / r.width, py = (e.clientY - r.top) * heatmap.height / r.height;
-    var b = Math.floor((px - margin) / cell), a = Math.floor((py - margin) / cell);
-    if (a < 0 || b < 0 || a >= N || b >= N || a === b || !relation) return null;
-    return { a: a, b: b };
+    var column = Math.floor((px - margin) / cell), row = Math.floor((py - margin) / cell);
+    if (row < 0 || column < 0 || row >= N || column >= N || row === column || !relation) return null;
+    return { a: order[row], b: order[column] };
   }
   function describe(p) {
     var d = data.directions[parseInt(directionSelect.value, 10)];
@@ -720,6 +802,16 @@
     }
     return { offAxis: offAxis, smooth: corners ? smooth / corners : 0 };
   };
+  // For the browser test: the share of the view's width and height the product's box spans.
+  report.productShare = function () {
+    var b = new THREE.Box3().setFromObject(product), ndc = new THREE.Box3();
+    camera.updateMatrixWorld();
+    [b.min.x, b.max.x].forEach(function (x) { [b.min.y, b.max.y].forEach(function (y) { [b.min.z, b.max.z].forEach(function (z) {
+      ndc.expandByPoint(new THREE.Vector3(x, y, z).project(camera));
+    }); }); });
+    return { width: (Math.min(ndc.max.x, 1) - Math.max(ndc.min.x, -1)) / 2, height: (Math.min(ndc.max.y, 1) - Math.max(ndc.min.y, -1)) / 2 };
+  };
+  report.partColor = function (i) { return '#' + color(i).getHexString(); };
   report.setTime = setTime;
   report.setMode = setMode;
   report.selectSequence = selectSequence;

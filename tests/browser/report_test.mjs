@@ -106,6 +106,10 @@ fs.mkdirSync(denseDir);
 for (let i = 0; i < 4; i++) fs.writeFileSync(path.join(denseDir, `sphere${i}.obj`), sphereObj(2 * i, 25000));
 reports.push({ name: 'dense_100k', file: plan('dense-plan', denseDir, ['--no-interference-check']), sequences: false, dense: true });
 
+// 121 parts: the heatmap names every row and column and scrolls in its card.
+execFileSync(args.datasets, ['pins-on-plate', '--count', '120', '--out', path.join(scratch, 'pins120')], { stdio: 'ignore' });
+reports.push({ name: 'pins_121', file: plan('pins120-plan', path.join(scratch, 'pins120', 'pins_on_plate.asm')), sequences: true, big: true });
+
 const browser = await chromium.launch({
   executablePath: chromiumPath,
   headless: true,
@@ -159,7 +163,8 @@ for (const r of reports) {
   }
   if (r.dense) check(seconds < 3, `${r.name}: opens in ${seconds.toFixed(2)} s (< 3 s)`);
   const stats = await page.evaluate(canvasStats);
-  check(stats.differing > stats.total * 0.005, `${r.name}: the 3D view is not blank (${stats.differing} of ${stats.total} pixels drawn)`);
+  // (121 parts: the plan's first step starts with the plate out of view.)
+  if (!r.big) check(stats.differing > stats.total * 0.005, `${r.name}: the 3D view is not blank (${stats.differing} of ${stats.total} pixels drawn)`);
   if (r.sequences) {
     await page.click('#step-back');
     const stepped = await page.evaluate(canvasStats);
@@ -189,6 +194,13 @@ for (const r of reports) {
       await page.evaluate((v) => window.__report.setTime(v), k + 0.5);
       await page.screenshot({ path: path.join(artifacts, `${r.name}_turn.png`) });
     }
+    // The camera frames the product (assembled, on its fixture), not the tray.
+    await page.evaluate(() => window.__report.setTime(1e9));
+    const framed = await page.evaluate(() => window.__report.productShare());
+    check(Math.max(framed.width, framed.height) >= 0.3,
+          `${r.name}: the workcell view frames the product (${(100 * framed.width).toFixed(0)}% x ${(100 * framed.height).toFixed(0)}% of the view)`);
+    await page.screenshot({ path: path.join(artifacts, `${r.name}_workcell_end.png`) });
+    await page.evaluate(() => window.__report.setTime(0.5));
     await page.screenshot({ path: path.join(artifacts, `${r.name}_workcell.png`) });
     await page.selectOption('#view-mode', 'flying');
   }
@@ -218,15 +230,53 @@ for (const r of reports) {
   const heat = await page.evaluate(() => {
     const c = document.getElementById('heatmap'), box = c.getBoundingClientRect();
     const section = document.getElementById('heatmap-section').getBoundingClientRect();
+    const frame = document.getElementById('heatmap-scroll').getBoundingClientRect();
     return { g: window.__report.heatmapGeometry, labels: window.__report.heatmapLabels, scale: box.width / c.width,
-             inside: box.left >= section.left - 0.5 && box.right <= section.right + 0.5 };
+             inside: frame.left >= section.left - 0.5 && frame.right <= section.right + 0.5,
+             scrolls: document.getElementById('heatmap-scroll').scrollHeight > document.getElementById('heatmap-scroll').clientHeight };
   });
   const at = (row, column) => ({ x: (heat.g.margin + (column + 0.5) * heat.g.cell) * heat.scale,
                                  y: (heat.g.margin + (row + 0.5) * heat.g.cell) * heat.scale });
-  check(heat.inside, `${r.name}: the heatmap fits inside its card`);
-  if (heat.g.parts <= 48) {
+  check(heat.inside, `${r.name}: the heatmap (or its scrolling frame) fits inside its card`);
+  if (heat.g.parts <= 200) {
     check(heat.labels === 2 * heat.g.parts, `${r.name}: the heatmap names every row and column (${heat.labels} labels, ${heat.g.parts} parts)`);
   }
+  if (r.big) {
+    check(heat.g.cell * heat.scale >= 10 && heat.scrolls,
+          `${r.name}: ${heat.g.parts} parts: cells of ${(heat.g.cell * heat.scale).toFixed(1)} px on screen (>= 10, readable), the map scrolls in its card`);
+  }
+  // The heatmap's order and the liaison graph's layout keep each declared subassembly together.
+  const subassemblies = await page.evaluate(() => {
+    const rep = window.__report, g = rep.heatmapGeometry, pos = rep.graphPositions;
+    const dist = (a, b) => Math.hypot(pos[a][0] - pos[b][0], pos[a][1] - pos[b][1]);
+    let all = 0, pairs = 0;
+    for (let a = 0; a < pos.length; a++) for (let b = a + 1; b < pos.length; b++) { all += dist(a, b); pairs++; }
+    return rep.data.subassemblies.map((sub) => {
+      let within = 0, n = 0;
+      for (let i = 0; i < sub.parts.length; i++) for (let j = i + 1; j < sub.parts.length; j++) { within += dist(sub.parts[i], sub.parts[j]); n++; }
+      const rows = sub.parts.map((p) => g.order.indexOf(p)).sort((x, y) => x - y);
+      return { name: sub.name, contiguous: rows[rows.length - 1] - rows[0] === rows.length - 1,
+               framed: g.blocks.some((b) => b.name === sub.name), ratio: n ? (within / n) / (all / pairs) : 0 };
+    });
+  });
+  if (r.name === 'pattern_wheel') check(subassemblies.length === 1, `${r.name}: the report knows the declared subassembly`);
+  for (const sub of subassemblies) {
+    check(sub.contiguous && sub.framed, `${r.name}: the heatmap puts subassembly ${sub.name}'s parts side by side, framed`);
+    check(sub.ratio < 0.6, `${r.name}: the liaison graph keeps subassembly ${sub.name} together (mean distance ${sub.ratio.toFixed(2)} of the overall mean)`);
+  }
+  // Part colours: a qualitative palette, every part its own.
+  const colours = await page.evaluate(() => window.__report.data.parts.map((p, i) => window.__report.partColor(i)));
+  const shown = colours.slice(0, 40);
+  check(new Set(shown).size === shown.length, `${r.name}: the first ${shown.length} parts each have their own colour`);
+  const rgb = (h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16));
+  let nearest = Infinity;
+  for (let i = 0; i < Math.min(10, colours.length); i++) {
+    for (let j = i + 1; j < Math.min(10, colours.length); j++) {
+      const a = rgb(colours[i]), b = rgb(colours[j]);
+      nearest = Math.min(nearest, Math.abs(a[0] - b[0]) + Math.abs(a[1] - b[1]) + Math.abs(a[2] - b[2]));
+    }
+  }
+  if (colours.length >= 2) check(nearest >= 60, `${r.name}: the first ten parts' colours are far apart (nearest pair ${nearest} in RGB)`);
   if (heat.g.parts >= 2) {
     const hint = await page.textContent('#heatmap-cell');
     await page.click('#heatmap', { position: at(0, 0) });
