@@ -10,6 +10,7 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "archimedes/core/error.h"
@@ -223,6 +224,48 @@ planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityO
   return notes;
 }
 
+// Where each stuck group's blocking shows: for each part and what blocks it (one point a pair,
+// whatever the direction), in turn across the groups so that each gets its share of at most
+// kMaxWitnesses.
+std::vector<ProofWitness> ProofWitnesses(const PlanOutcome& outcome,
+                                                  const RemovabilityOptions& options,
+                                                  const PartScenes& scenes) {
+  constexpr std::size_t kMaxWitnesses = 64;
+  const std::vector<planning::StuckGroup>& groups = outcome.sequences.geometric.proof.groups;
+  std::vector<ProofWitness> out;
+  if (!outcome.sequences.ranked.empty() || groups.empty()) return out;
+  std::vector<std::vector<ProofWitness>> candidates(groups.size());
+  std::set<std::pair<int, int>> seen;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    for (const planning::Blocker& blocker : groups[g].blockers) {
+      blocker.by.ForEach([&](int b) {
+        if (candidates[g].size() < kMaxWitnesses &&
+            seen.insert({std::min(blocker.part, b), std::max(blocker.part, b)}).second) {
+          candidates[g].push_back({static_cast<int>(g), blocker.part, b, blocker.direction, {}});
+        }
+      });
+    }
+  }
+  for (std::size_t round = 0; out.size() < kMaxWitnesses; ++round) {
+    bool any = false;
+    for (std::vector<ProofWitness>& c : candidates) {
+      if (round >= c.size() || out.size() >= kMaxWitnesses) continue;
+      any = true;
+      ProofWitness w = c[round];
+      const BlockingWitness why = ExplainBlocking(outcome.assembly, options, outcome.removability,
+                                                  scenes, w.direction, w.part, w.by);
+      if (why.reason == BlockingWitness::Reason::kNone ||
+          why.reason == BlockingWitness::Reason::kDeclaredFit) {
+        continue;  // no place to show
+      }
+      w.point = why.point;
+      out.push_back(w);
+    }
+    if (!any) break;
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* ToolVersion() { return ARCHIMEDES_VERSION; }
@@ -301,6 +344,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
                                    ProofNotes(outcome.assembly, removability, outcome.removability,
                                               scenes));
   });
+  outcome.witnesses = ProofWitnesses(outcome, removability, scenes);
   outcome.parameters_json = ParametersJson(request, outcome);
 
   clock.Run("write", [&] {
@@ -353,7 +397,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
                          reports::RenderReport(reports::ReportInput{
                              outcome.assembly, outcome.validation, outcome.diagnostics,
                              outcome.removability, outcome.sequences, outcome.timings,
-                             ToolVersion(), outcome.inferred}));
+                             ToolVersion(), outcome.inferred, outcome.witnesses}));
     }
     writer.Commit();
     return 0;

@@ -173,6 +173,15 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   json groups = json::array();  // each stuck group of the proof, shown in its own colour
   for (const planning::StuckGroup& g : s.geometric.proof.groups) groups.push_back(Members(g.parts));
   d["stuck_groups"] = std::move(groups);
+  json witnesses = json::array();
+  for (const ProofWitness& w : in.witnesses) {
+    witnesses.push_back({{"group", w.group},
+                         {"part", w.part},
+                         {"by", w.by},
+                         {"direction", w.direction},
+                         {"point", {w.point.x(), w.point.y(), w.point.z()}}});
+  }
+  d["witnesses"] = std::move(witnesses);
   json subassemblies = json::array();  // declared, in the .anf's order (the heatmap groups them)
   for (const ResolvedSubassembly& sub : a.declarations.subassemblies) {
     subassemblies.push_back({{"name", sub.name}, {"parts", sub.parts}});

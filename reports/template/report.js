@@ -193,6 +193,19 @@
       ? 'Display meshes simplified for the viewer: ' + data.display_triangles + ' of ' + data.triangles + ' triangles shown (the analysis used all of them).'
       : data.triangles + ' triangles.';
 
+  // The proof's witness points (no plan): where each stuck group's parts meet what blocks
+  // them, in the group's colour, drawn over the parts so that none hides inside one.
+  var witnessGeometry = new THREE.SphereBufferGeometry(diagonal * 0.01, 12, 8);
+  var witnessMarkers = (data.witnesses || []).map(function (w) {
+    var material = new THREE.MeshBasicMaterial({ color: groupColor(w.group), depthTest: false });
+    var m = new THREE.Mesh(witnessGeometry, material);
+    m.position.set(w.point[0], w.point[1], w.point[2]);
+    m.renderOrder = 10;
+    m.userData.witness = w;
+    product.add(m);
+    return m;
+  });
+
   // Weld markers, one per weld step of the selected sequence.
   var markerGeometry = new THREE.SphereBufferGeometry(diagonal * 0.012, 12, 8);
   var markerMaterial = new THREE.MeshBasicMaterial({ color: 0xff3b1f });
@@ -384,6 +397,7 @@
     if (k >= steps) { k = steps; frac = 0; }
     var groupOf = {};  // part -> its stuck group
     data.stuck_groups.forEach(function (g, i) { g.forEach(function (p) { groupOf[p] = i; }); });
+    witnessMarkers.forEach(function (m) { m.visible = !sequence; });
     partObjects.forEach(function (o, p) {
       if (!sequence) {
         o.holder.visible = true;
@@ -424,8 +438,9 @@
     } else {
       label.textContent = '';
       var n = data.stuck_groups.length;
-      current.textContent = n === 1 ? 'The stuck subassembly in red.'
-          : n > 1 ? n + ' stuck subassemblies, each in its own colour (the proof lists them in order: red, blue, green, ...).' : '';
+      current.textContent = (n === 1 ? 'The stuck subassembly in red.'
+          : n > 1 ? n + ' stuck subassemblies, each in its own colour (the proof lists them in order: red, blue, green, ...).' : '') +
+          (witnessMarkers.length ? ' Dots: where their parts meet what blocks them (' + witnessMarkers.length + ').' : '');
     }
     render();
   }
@@ -810,6 +825,17 @@
       ndc.expandByPoint(new THREE.Vector3(x, y, z).project(camera));
     }); }); });
     return { width: (Math.min(ndc.max.x, 1) - Math.max(ndc.min.x, -1)) / 2, height: (Math.min(ndc.max.y, 1) - Math.max(ndc.min.y, -1)) / 2 };
+  };
+  // For the browser test: the witness dots shown, each with its group and where it is on
+  // screen, and whether it lies within the product's box.
+  report.witnessesShown = function () {
+    var b = new THREE.Box3().setFromObject(product).expandByScalar(diagonal * 0.02);
+    camera.updateMatrixWorld();
+    return witnessMarkers.filter(function (m) { return m.visible; }).map(function (m) {
+      var world = m.getWorldPosition(new THREE.Vector3());
+      var ndc = world.clone().project(camera);
+      return { group: m.userData.witness.group, inside: b.containsPoint(world), x: ndc.x, y: ndc.y };
+    });
   };
   report.partColor = function (i) { return '#' + color(i).getHexString(); };
   report.setTime = setTime;

@@ -332,6 +332,18 @@ for (const r of reports) {
     check(edges.length === 2 && edges.every((t) => t.endsWith(': interference')),
           `${r.name}: the liaison graph calls both pairs interference (${edges.join('; ')})`);
   }
+  if (!r.sequences && !r.dense) {
+    // The proof's witness points: at least one per stuck group, in the product, and in view.
+    await page.evaluate(() => window.__report.setTime(0));
+    const groups = await page.evaluate(() => window.__report.data.stuck_groups);
+    const caption = await page.textContent('#current-step');
+    const dots = await page.evaluate(() => window.__report.witnessesShown());
+    const perGroup = groups.map((g, i) => dots.filter((d) => d.group === i).length);
+    check(groups.length > 0 && perGroup.every((n) => n > 0) &&
+          dots.every((d) => d.inside && Math.abs(d.x) <= 1 && Math.abs(d.y) <= 1) &&
+          caption.includes(`Dots: where their parts meet what blocks them (${dots.length})`),
+          `${r.name}: witness points drawn for every stuck group (${perGroup.join(', ')}), each in the product and in view`);
+  }
   check(errors.length === 0, `${r.name}: no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   check(requests.length === 0, `${r.name}: no network requests${requests.length ? ': ' + requests.join(' ') : ''}`);
   await page.screenshot({ path: path.join(artifacts, `${r.name}.png`), fullPage: false });

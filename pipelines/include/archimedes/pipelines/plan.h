@@ -63,6 +63,8 @@ struct PlanOutcome {
   // When no plan exists: DIR/suggested.anf and how many declarations it suggests.
   std::filesystem::path suggested_path;
   int suggestions = 0;
+  // When no plan exists: where the proof's blocking shows, for the report.
+  std::vector<ProofWitness> witnesses;
 };
 
 // Runs the pipeline. Bad input raises InputError before anything is written; the result file

@@ -27,6 +27,7 @@ struct ReportInput {
   const std::vector<StageTiming>& timings;
   std::string tool_version;
   std::span<const InferredFit> inferred = {};  // declarations inferred from the geometry
+  std::span<const ProofWitness> witnesses = {};  // of the proof, when there is no plan
 };
 
 struct ReportOptions {

@@ -104,6 +104,14 @@ struct BlockingWitness {
   double depth = 0.0;
 };
 
+// Where a proof's blocking shows: `part`, of stuck group `group`, meets `by` there (a
+// contact's centroid, where a collision starts, the deepest point of an interpenetration) when
+// moving along `direction`. The report marks each in its group's colour.
+struct ProofWitness {
+  int group = -1, part = -1, by = -1, direction = -1;
+  Vec3 point = Vec3::Zero();
+};
+
 // The witness of blocking[d][a][b] (reason kNone when it is not set): recomputed for this one
 // entry as the stage decided it, for the proofs. `result` is ComputeRemovability's.
 BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOptions& options,
