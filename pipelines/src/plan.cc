@@ -2,16 +2,15 @@
 
 #include <fmt/format.h>
 
-
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <thread>
 #include <memory>
 #include <new>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <nlohmann/json.hpp>
+#include <thread>
 
 #include "archimedes/core/error.h"
 #include "archimedes/core/names.h"
@@ -228,8 +227,8 @@ planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityO
 // whatever the direction), in turn across the groups so that each gets its share of at most
 // kMaxWitnesses.
 std::vector<ProofWitness> ProofWitnesses(const PlanOutcome& outcome,
-                                                  const RemovabilityOptions& options,
-                                                  const PartScenes& scenes) {
+                                         const RemovabilityOptions& options,
+                                         const PartScenes& scenes) {
   constexpr std::size_t kMaxWitnesses = 64;
   const std::vector<planning::StuckGroup>& groups = outcome.sequences.geometric.proof.groups;
   std::vector<ProofWitness> out;
@@ -394,10 +393,10 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     if (request.write_report) {
       outcome.report_path = request.out_dir / "report.html";
       reports::WriteReport(outcome.report_path,
-                         reports::RenderReport(reports::ReportInput{
-                             outcome.assembly, outcome.validation, outcome.diagnostics,
-                             outcome.removability, outcome.sequences, outcome.timings,
-                             ToolVersion(), outcome.inferred, outcome.witnesses}));
+                           reports::RenderReport(reports::ReportInput{
+                               outcome.assembly, outcome.validation, outcome.diagnostics,
+                               outcome.removability, outcome.sequences, outcome.timings,
+                               ToolVersion(), outcome.inferred, outcome.witnesses}));
     }
     writer.Commit();
     return 0;
