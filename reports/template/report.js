@@ -195,12 +195,23 @@
 
   // The proof's witness points (no plan): where each stuck group's parts meet what blocks
   // them, in the group's colour, drawn over the parts so that none hides inside one.
-  var witnessGeometry = new THREE.SphereBufferGeometry(diagonal * 0.01, 12, 8);
+  // Each a dot ringed in white and black, so it shows on parts of its own colour too; drawn
+  // in the parts' (transparent) pass, after them.
+  var witnessGeometry = new THREE.SphereBufferGeometry(diagonal * 0.008, 12, 8);
+  function overlay(color) {
+    return new THREE.MeshBasicMaterial({ color: color, depthTest: false, depthWrite: false, transparent: true });
+  }
+  var ringMaterials = [overlay(0x111111), overlay(0xffffff)];
   var witnessMarkers = (data.witnesses || []).map(function (w) {
-    var material = new THREE.MeshBasicMaterial({ color: groupColor(w.group), depthTest: false });
-    var m = new THREE.Mesh(witnessGeometry, material);
+    var m = new THREE.Group();
+    [[1.9, ringMaterials[0]], [1.45, ringMaterials[1]],
+     [1, overlay(groupColor(w.group))]].forEach(function (layer, k) {
+      var sphere = new THREE.Mesh(witnessGeometry, layer[1]);
+      sphere.scale.setScalar(layer[0]);
+      sphere.renderOrder = 10 + k;
+      m.add(sphere);
+    });
     m.position.set(w.point[0], w.point[1], w.point[2]);
-    m.renderOrder = 10;
     m.userData.witness = w;
     product.add(m);
     return m;
@@ -837,6 +848,7 @@
       return { group: m.userData.witness.group, inside: b.containsPoint(world), x: ndc.x, y: ndc.y };
     });
   };
+  report.hideWitnesses = function () { witnessMarkers.forEach(function (m) { m.visible = false; }); render(); };
   report.partColor = function (i) { return '#' + color(i).getHexString(); };
   report.setTime = setTime;
   report.setMode = setMode;

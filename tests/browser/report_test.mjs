@@ -106,6 +106,9 @@ fs.mkdirSync(denseDir);
 for (let i = 0; i < 4; i++) fs.writeFileSync(path.join(denseDir, `sphere${i}.obj`), sphereObj(2 * i, 25000));
 reports.push({ name: 'dense_100k', file: plan('dense-plan', denseDir, ['--no-interference-check']), sequences: false, dense: true });
 
+// A 24-part pump from STEP (curved contacts, a name with a space; no plan: its balls lock).
+execFileSync(args.datasets, ['bearing-pump', '--out', path.join(scratch, 'pump')], { stdio: 'ignore' });
+reports.push({ name: 'bearing_pump', file: plan('pump-plan', path.join(scratch, 'pump', 'bearing pump.stp')), sequences: false });
 // 121 parts: the heatmap names every row and column and scrolls in its card.
 execFileSync(args.datasets, ['pins-on-plate', '--count', '120', '--out', path.join(scratch, 'pins120')], { stdio: 'ignore' });
 reports.push({ name: 'pins_121', file: plan('pins120-plan', path.join(scratch, 'pins120', 'pins_on_plate.asm')), sequences: true, big: true });
@@ -343,6 +346,12 @@ for (const r of reports) {
           dots.every((d) => d.inside && Math.abs(d.x) <= 1 && Math.abs(d.y) <= 1) &&
           caption.includes(`Dots: where their parts meet what blocks them (${dots.length})`),
           `${r.name}: witness points drawn for every stuck group (${perGroup.join(', ')}), each in the product and in view`);
+    // And they show: hiding them changes the picture (they are not behind the parts).
+    const withDots = await page.evaluate(canvasStats);
+    await page.evaluate(() => window.__report.hideWitnesses());
+    const withoutDots = await page.evaluate(canvasStats);
+    check(withDots.hash !== withoutDots.hash, `${r.name}: the witness dots are visible over the parts`);
+    await page.evaluate(() => window.__report.setTime(0));
   }
   check(errors.length === 0, `${r.name}: no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   check(requests.length === 0, `${r.name}: no network requests${requests.length ? ': ' + requests.join(' ') : ''}`);
