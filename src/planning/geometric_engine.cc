@@ -97,7 +97,10 @@ class Decomposer {
   }
   bool OutOfBudget() {
     if (exhausted_) return true;
-    if (failed_.size() + tree_.nodes.size() > budget_.max_states ||
+    // Each failed set and tree node holds one part set.
+    const std::size_t sets = failed_.size() + tree_.nodes.size();
+    const std::size_t set_bytes = oracle_.problem().words() * sizeof(std::uint64_t) + 64;
+    if (sets > budget_.max_states || sets * set_bytes > budget_.max_memory_bytes ||
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >
             budget_.max_seconds) {
       exhausted_ = true;

@@ -228,7 +228,13 @@ class LevelSearch {
 
   bool OutOfBudget() const {
     if (labels_.size() > request_.budget.max_states) return true;
-    return (labels_.size() & 255) == 0 &&
+    if ((labels_.size() & 255) != 0) return false;
+    // What the search holds: its states, labels, settled keys and open entries (a key's and a
+    // label's direction sets are small).
+    const std::size_t bytes = table_.bytes() + labels_.capacity() * sizeof(Label) +
+                              settled_.size() * (sizeof(Key) + sizeof(int) + 32) +
+                              open_.size() * sizeof(Entry);
+    return bytes > request_.budget.max_memory_bytes ||
            std::chrono::duration<double>(Clock::now() - start_).count() >
                request_.budget.max_seconds;
   }

@@ -197,76 +197,100 @@ bool SeparationOracle::ForEachConnectedSplit(const PartSet& set,
   // the side leaves (the rest cannot be connected; on a star this turns 2^k sides into k^2),
   // and one where a part of the side is blocked by a banned part along every direction either
   // way (neither side can leave).
+  // The search keeps its own stack (a branch is as deep as the side is large: thousands of
+  // parts would overflow a thread's).
+  struct Branch {
+    std::vector<int> candidates;  // the parts the side may take next, in order
+    std::size_t next = 0;         // the one being tried
+    PartSet banned;               // in the rest for this branch and the ones after it
+    PartSet live;                 // the direction flags still possible
+  };
   bool keep_going = true;
   const int work = 1 + set.Count() / 8;  // about the cost of one step below, in bitset passes
-  std::function<void(PartSet&, std::vector<int>, const PartSet&, const PartSet&)> grow =
-      [&](PartSet& current, std::vector<int> candidates, const PartSet& forbidden,
-          const PartSet& live) {
-        if (!keep_going || live.Empty()) return;
-        if (step && !step(work)) {
-          keep_going = false;
-          return;
-        }
-        const PartSet outside = set.Minus(current);
-        const PartSet reached =
-            Reach(outside, forbidden.Empty() ? outside.First() : forbidden.First());
-        if (!reached.Contains(forbidden)) return;
-        if (!outside.Empty() && reached == outside) {
-          bool separable = false;
-          for (int k = 0; k < directions && !separable; ++k) {
-            const int d = split_directions_[k];
-            separable = (live.Test(side_flag(k)) && CanLeave(current, outside, d)) ||
-                        (live.Test(rest_flag(k)) && CanLeave(outside, current, d));
-          }
-          if (separable) keep_going = visit(current);
-        }
-        PartSet banned = forbidden;
-        PartSet live_here = live;
-        for (std::size_t i = 0; i < candidates.size() && keep_going && !live_here.Empty(); ++i) {
-          const int v = candidates[i];
-          // v joins the side: it must not be blocked by a banned part, nor block one.
-          PartSet live_with = live_here;
-          for (int k = 0; k < directions; ++k) {
-            if (live_with.Test(side_flag(k)) && banned.Intersects(row(k, v))) {
-              live_with.Reset(side_flag(k));
-            }
-            if (live_with.Test(rest_flag(k)) && blocks_any(k, v, banned)) {
-              live_with.Reset(rest_flag(k));
-            }
-          }
-          current.Set(v);
-          std::vector<int> next(candidates.begin() + i + 1, candidates.end());
-          PartSet seen = current;
-          seen |= banned;
-          for (int c : next) seen.Set(c);
-          PartSet fresh = problem_.neighbours[v];
-          fresh &= set;
-          fresh = fresh.Minus(seen);
-          fresh.ForEach([&](int u) { next.push_back(u); });
-          grow(current, std::move(next), banned, live_with);
-          current.Reset(v);
-          // v is banned for the siblings after it: the same rules the other way round.
-          banned.Set(v);
-          for (int k = 0; k < directions; ++k) {
-            if (live_here.Test(rest_flag(k)) && current.Intersects(row(k, v))) {
-              live_here.Reset(rest_flag(k));
-            }
-            if (live_here.Test(side_flag(k)) && blocks_any(k, v, current)) {
-              live_here.Reset(side_flag(k));
-            }
-          }
-        }
-      };
   PartSet current(words);
   current.Set(first);
-  std::vector<int> candidates;
-  PartSet start = problem_.neighbours[first];
-  start &= set;
-  start.Reset(first);
-  start.ForEach([&](int u) { candidates.push_back(u); });
-  PartSet live(WordsFor(2 * directions));
-  for (int f = 0; f < 2 * directions; ++f) live.Set(f);
-  grow(current, candidates, PartSet(words), live);
+  // Entering a branch: false when it is pruned (or the search stopped).
+  auto enter = [&](const Branch& b) {
+    if (b.live.Empty()) return false;
+    if (step && !step(work)) {
+      keep_going = false;
+      return false;
+    }
+    const PartSet outside = set.Minus(current);
+    const PartSet reached = Reach(outside, b.banned.Empty() ? outside.First() : b.banned.First());
+    if (!reached.Contains(b.banned)) return false;
+    if (!outside.Empty() && reached == outside) {
+      bool separable = false;
+      for (int k = 0; k < directions && !separable; ++k) {
+        const int d = split_directions_[k];
+        separable = (b.live.Test(side_flag(k)) && CanLeave(current, outside, d)) ||
+                    (b.live.Test(rest_flag(k)) && CanLeave(outside, current, d));
+      }
+      if (separable) keep_going = visit(current);
+    }
+    return keep_going;
+  };
+  // Passing over the candidate being tried: it is banned for the branches after it, which
+  // rules out what it would block or be blocked by.
+  auto pass_over = [&](Branch& b) {
+    const int v = b.candidates[b.next++];
+    b.banned.Set(v);
+    for (int k = 0; k < directions; ++k) {
+      if (b.live.Test(rest_flag(k)) && current.Intersects(row(k, v))) b.live.Reset(rest_flag(k));
+      if (b.live.Test(side_flag(k)) && blocks_any(k, v, current)) b.live.Reset(side_flag(k));
+    }
+  };
+  std::vector<Branch> stack;
+  {
+    Branch root;
+    PartSet start = problem_.neighbours[first];
+    start &= set;
+    start.Reset(first);
+    start.ForEach([&](int u) { root.candidates.push_back(u); });
+    root.banned = PartSet(words);
+    root.live = PartSet(WordsFor(2 * directions));
+    for (int f = 0; f < 2 * directions; ++f) root.live.Set(f);
+    if (enter(root)) stack.push_back(std::move(root));
+  }
+  while (!stack.empty() && keep_going) {
+    Branch& b = stack.back();
+    if (b.next >= b.candidates.size() || b.live.Empty()) {
+      stack.pop_back();
+      if (!stack.empty()) {
+        current.Reset(stack.back().candidates[stack.back().next]);
+        pass_over(stack.back());
+      }
+      continue;
+    }
+    // The candidate joins the side: it must not be blocked by a banned part, nor block one.
+    const int v = b.candidates[b.next];
+    Branch child;
+    child.live = b.live;
+    for (int k = 0; k < directions; ++k) {
+      if (child.live.Test(side_flag(k)) && b.banned.Intersects(row(k, v))) {
+        child.live.Reset(side_flag(k));
+      }
+      if (child.live.Test(rest_flag(k)) && blocks_any(k, v, b.banned)) {
+        child.live.Reset(rest_flag(k));
+      }
+    }
+    current.Set(v);
+    child.candidates.assign(b.candidates.begin() + b.next + 1, b.candidates.end());
+    PartSet seen = current;
+    seen |= b.banned;
+    for (int c : child.candidates) seen.Set(c);
+    PartSet fresh = problem_.neighbours[v];
+    fresh &= set;
+    fresh = fresh.Minus(seen);
+    fresh.ForEach([&](int u) { child.candidates.push_back(u); });
+    child.banned = b.banned;
+    if (enter(child)) {
+      stack.push_back(std::move(child));  // `b` is not used past here
+    } else {
+      current.Reset(v);
+      pass_over(b);
+    }
+  }
   return keep_going;
 }
 

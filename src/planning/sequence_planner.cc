@@ -75,19 +75,25 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   counting.connected = options.connected;
   counting.budget = options.budget;
   counting.budget.max_work = std::min(options.budget.max_work, options.count_work);
+  // The three searches run side by side and share the memory budget: a quarter for each count
+  // (they stop by their work first, as a rule), half for the plan search.
+  counting.budget.max_memory_bytes = options.budget.max_memory_bytes / 4;
   counting.graph_limit = options.graph_limit;
   OptimizeRequest optimize;
   optimize.weights = options.weights;
   optimize.top_k = options.top_k;
   optimize.connected = options.connected;
   optimize.budget = options.budget;
+  optimize.budget.max_memory_bytes = options.budget.max_memory_bytes / 2;
   // The two counts and the plan search (the geometric engine, then the optimizer) side by side.
   const PartSet all = p.AllParts();
   const std::function<void()> searches[] = {
-      [&] { result.counts.linear = CountLinear(oracle, all, counting, &result.counts.linear_graph); },
+      [&] {
+        result.counts.linear = CountLinear(oracle, all, counting, &result.counts.linear_graph);
+      },
       [&] { result.counts.trees = CountTrees(oracle, all, counting, &result.counts.and_or_graph); },
       [&] {
-        result.geometric = FindAssemblyTree(oracle, options.connected, options.budget);
+        result.geometric = FindAssemblyTree(oracle, options.connected, optimize.budget);
         if (result.geometric.feasible) result.optimized = OptimizePlans(oracle, optimize);
       }};
   constexpr std::size_t kSearches = std::size(searches);
