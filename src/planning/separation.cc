@@ -1,6 +1,7 @@
 #include "archimedes/planning/separation.h"
 
 #include <algorithm>
+#include <span>
 
 namespace archimedes::planning {
 
@@ -20,21 +21,28 @@ bool Mirrored(const BlockingRelation& blocking, int d, int o) {
 SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(problem) {
   problem_.CheckConsistent();
   distinct_rows_.resize(problem.parts);
+  // Whether row `outer` holds every part of row `inner`.
+  auto holds = [](std::span<const std::uint64_t> outer, std::span<const std::uint64_t> inner) {
+    for (std::size_t w = 0; w < inner.size(); ++w) {
+      if (inner[w] & ~outer[w]) return false;
+    }
+    return true;
+  };
   for (int a = 0; a < problem.parts; ++a) {
-    std::vector<PartSet>& rows = distinct_rows_[a];
+    std::vector<int>& kept = distinct_rows_[a];
     for (int d = 0; d < problem.blocking.directions(); ++d) {
-      PartSet row = PartSet::FromWords(problem.blocking.Row(d, a));
+      const auto row = problem.blocking.Row(d, a);
       // A row that contains another one is never the one that frees the part.
       bool dominated = false;
-      for (const PartSet& kept : rows) {
-        if (row.Contains(kept)) {
+      for (int k : kept) {
+        if (holds(row, problem.blocking.Row(k, a))) {
           dominated = true;
           break;
         }
       }
       if (dominated) continue;
-      std::erase_if(rows, [&](const PartSet& kept) { return kept.Contains(row); });
-      rows.push_back(std::move(row));
+      std::erase_if(kept, [&](int k) { return holds(problem.blocking.Row(k, a), row); });
+      kept.push_back(d);
     }
   }
   const int directions = static_cast<int>(problem.directions.size());
@@ -83,8 +91,8 @@ bool SeparationOracle::CanLeave(const PartSet& moving, const PartSet& rest, int 
 }
 
 bool SeparationOracle::Removable(int part, const PartSet& rest) const {
-  for (const PartSet& row : distinct_rows_[part]) {
-    if (!rest.Intersects(row)) return true;
+  for (int d : distinct_rows_[part]) {
+    if (!rest.Intersects(problem_.blocking.Row(d, part))) return true;
   }
   return false;
 }

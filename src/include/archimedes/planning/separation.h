@@ -59,7 +59,9 @@ class SeparationOracle {
 
  private:
   const SequenceProblem& problem_;
-  std::vector<std::vector<PartSet>> distinct_rows_;  // per part
+  // Per part: the directions of its blocking rows that hold no other of its rows (the only
+  // ones that can free it), as indices (copies would be parts x directions part sets).
+  std::vector<std::vector<int>> distinct_rows_;
   std::vector<int> split_directions_;
   // Per split direction: the direction whose blocking rows are its columns (a blocked by b
   // along one is b blocked by a along the other), or -1.
