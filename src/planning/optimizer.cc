@@ -228,9 +228,10 @@ class LevelSearch {
 
   bool OutOfBudget() const {
     if (labels_.size() > request_.budget.max_states) return true;
-    if ((labels_.size() & 255) != 0) return false;
-    // What the search holds: its states, labels, settled keys and open entries (a key's and a
-    // label's direction sets are small).
+    // Asked once an expansion (which pushes up to a label per part, each with its state): the
+    // clock and the sums are cheap beside that, and a sparser check let a 10,000-part search
+    // run past both limits. What the search holds: its states, labels, settled keys and open
+    // entries (a key's and a label's direction sets are small).
     const std::size_t bytes = table_.bytes() + labels_.capacity() * sizeof(Label) +
                               settled_.size() * (sizeof(Key) + sizeof(int) + 32) +
                               open_.size() * sizeof(Entry);
