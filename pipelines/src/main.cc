@@ -24,6 +24,12 @@ namespace {
 constexpr int kExitBadInput = 1;
 constexpr int kExitInternal = 2;
 
+// plan, batch and family take it alike.
+constexpr const char* kCountWorkHelp =
+    "steps of work each exact count (linear, trees) may take before it is reported as a lower "
+    "bound (states and the moves and splits examined; the same on every machine, unlike "
+    "--time-limit)";
+
 std::string CountText(const archimedes::planning::ExactCount& c) {
   std::string text = c.decimal.size() <= 24 ? c.decimal : fmt::format("~10^{:.2f}", c.log10);
   if (!c.exact) {
@@ -272,11 +278,7 @@ int main(int argc, char** argv) {
                    "search budget: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  plan_cmd
-      ->add_option("--count-work", plan.sequences.count_work,
-                   "steps of work each exact count (linear, trees) may take before it is "
-                   "reported as a lower bound (states and the moves and splits examined; the "
-                   "same on every machine, unlike --time-limit)")
+  plan_cmd->add_option("--count-work", plan.sequences.count_work, kCountWorkHelp)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
 
@@ -330,11 +332,7 @@ int main(int argc, char** argv) {
                    "per-assembly limit: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  batch_cmd
-      ->add_option("--count-work", batch_plan.sequences.count_work,
-                   "steps of work each exact count (linear, trees) may take before it is "
-                   "reported as a lower bound (states and the moves and splits examined; the "
-                   "same on every machine, unlike --time-limit)")
+  batch_cmd->add_option("--count-work", batch_plan.sequences.count_work, kCountWorkHelp)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   batch_cmd->add_flag("--no-interference-check", batch_no_interference,
@@ -371,11 +369,7 @@ int main(int argc, char** argv) {
                    "per-variant limit: seconds per search")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  family_cmd
-      ->add_option("--count-work", family_plan.sequences.count_work,
-                   "steps of work each exact count (linear, trees) may take before it is "
-                   "reported as a lower bound (states and the moves and splits examined; the "
-                   "same on every machine, unlike --time-limit)")
+  family_cmd->add_option("--count-work", family_plan.sequences.count_work, kCountWorkHelp)
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   std::size_t family_memory_mib = family_plan.sequences.budget.max_memory_bytes >> 20;

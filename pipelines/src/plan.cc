@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "archimedes/core/error.h"
 #include "archimedes/core/names.h"
@@ -178,10 +180,31 @@ std::string Point(const Vec3& p) {
   return fmt::format("({:.4g}, {:.4g}, {:.4g})", c(p.x()), c(p.y()), c(p.z()));
 }
 
+// ExplainBlocking, each entry recomputed once: the proof's notes and the report's witness
+// points ask for many of the same. Used from one thread at a time.
+class BlockingExplainer {
+ public:
+  BlockingExplainer(const Assembly& assembly, const RemovabilityOptions& options,
+                    const RemovabilityResult& result, const PartScenes& scenes)
+      : assembly_(assembly), options_(options), result_(result), scenes_(scenes) {}
+  const BlockingWitness& Explain(int d, int a, int b) {
+    const auto [it, inserted] = cache_.try_emplace({d, a, b});
+    if (inserted) it->second = ExplainBlocking(assembly_, options_, result_, scenes_, d, a, b);
+    return it->second;
+  }
+
+ private:
+  const Assembly& assembly_;
+  const RemovabilityOptions& options_;
+  const RemovabilityResult& result_;
+  const PartScenes& scenes_;
+  std::map<std::tuple<int, int, int>, BlockingWitness> cache_;
+};
+
 // The witnesses a proof of infeasibility gives for what it names, from the geometry. Entry
 // notes recompute one pair in one direction each, so a proof naming many stops giving them.
 planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityOptions& options,
-                                   const RemovabilityResult& result, const PartScenes& scenes) {
+                                   std::shared_ptr<BlockingExplainer> explainer) {
   constexpr int kMaxEntryNotes = 500;
   auto entries = std::make_shared<int>(0);
   planning::BlockingNotes notes;
@@ -204,11 +227,12 @@ planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityO
     }
     return {};
   };
-  notes.entry = [&, unit, entries](int d, int a, int b) -> std::string {
+  notes.entry = [explainer, unit, entries](int d, int a, int b) -> std::string {
     if (++*entries > kMaxEntryNotes) return {};
-    const BlockingWitness w = ExplainBlocking(assembly, options, result, scenes, d, a, b);
+    const BlockingWitness& w = explainer->Explain(d, a, b);
     switch (w.reason) {
-      case BlockingWitness::Reason::kDeclaredFit: return "their fit (declared or inferred)";
+      case BlockingWitness::Reason::kDeclaredFit:
+        return "their fit (declared or inferred)";
       case BlockingWitness::Reason::kContact:
         return fmt::format("contact at {}, normal {}", Point(w.point), Point(w.normal));
       case BlockingWitness::Reason::kCollision:
@@ -216,7 +240,8 @@ planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityO
         return fmt::format("meets it at {}, {:.4g} {} deep", Point(w.point), w.depth, unit);
       case BlockingWitness::Reason::kInterpenetration:
         return fmt::format("interpenetration, {:.4g} {} deep", w.depth, unit);
-      case BlockingWitness::Reason::kNone: break;
+      case BlockingWitness::Reason::kNone:
+        break;
     }
     return {};
   };
@@ -226,13 +251,12 @@ planning::BlockingNotes ProofNotes(const Assembly& assembly, const RemovabilityO
 // Where each stuck group's blocking shows: for each part and what blocks it (one point a pair,
 // whatever the direction), in turn across the groups so that each gets its share of at most
 // kMaxWitnesses.
-std::vector<ProofWitness> ProofWitnesses(const PlanOutcome& outcome,
-                                         const RemovabilityOptions& options,
-                                         const PartScenes& scenes) {
+std::vector<ProofWitness> ProofWitnesses(const planning::SequenceResult& sequences,
+                                         BlockingExplainer& explainer) {
   constexpr std::size_t kMaxWitnesses = 64;
-  const std::vector<planning::StuckGroup>& groups = outcome.sequences.geometric.proof.groups;
+  const std::vector<planning::StuckGroup>& groups = sequences.geometric.proof.groups;
   std::vector<ProofWitness> out;
-  if (!outcome.sequences.ranked.empty() || groups.empty()) return out;
+  if (!sequences.ranked.empty() || groups.empty()) return out;
   std::vector<std::vector<ProofWitness>> candidates(groups.size());
   std::set<std::pair<int, int>> seen;
   for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -251,8 +275,7 @@ std::vector<ProofWitness> ProofWitnesses(const PlanOutcome& outcome,
       if (round >= c.size() || out.size() >= kMaxWitnesses) continue;
       any = true;
       ProofWitness w = c[round];
-      const BlockingWitness why = ExplainBlocking(outcome.assembly, options, outcome.removability,
-                                                  scenes, w.direction, w.part, w.by);
+      const BlockingWitness& why = explainer.Explain(w.direction, w.part, w.by);
       if (why.reason == BlockingWitness::Reason::kNone ||
           why.reason == BlockingWitness::Reason::kDeclaredFit) {
         continue;  // no place to show
@@ -339,11 +362,13 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     }
     planning::SequenceOptions sequences = request.sequences;
     sequences.parallel = &parallel;
-    return planning::PlanSequences(std::move(problem), sequences,
-                                   ProofNotes(outcome.assembly, removability, outcome.removability,
-                                              scenes));
+    auto explainer = std::make_shared<BlockingExplainer>(outcome.assembly, removability,
+                                                         outcome.removability, scenes);
+    planning::SequenceResult result = planning::PlanSequences(
+        std::move(problem), sequences, ProofNotes(outcome.assembly, removability, explainer));
+    outcome.witnesses = ProofWitnesses(result, *explainer);
+    return result;
   });
-  outcome.witnesses = ProofWitnesses(outcome, removability, scenes);
   outcome.parameters_json = ParametersJson(request, outcome);
 
   clock.Run("write", [&] {

@@ -191,12 +191,12 @@ class TreeCounter {
     // sets of the directional graphs.
     const std::vector<Split> splits =
         search_.connected_rule() ? ConnectedSplits(set) : ClosedSetSplits(set);
+    // The connected splits' sides are known to be connected.
+    const std::optional<bool> connected =
+        search_.connected_rule() ? std::optional<bool>(true) : std::nullopt;
     Count total;
     for (const Split& split : splits) {
       const PartSet rest = set.Minus(split.moving);
-      // The connected splits' sides are known to be connected.
-      const std::optional<bool> connected =
-          search_.connected_rule() ? std::optional<bool>(true) : std::nullopt;
       const int moving_id = search_.Intern(split.moving, connected);
       if (!search_.Usable(moving_id)) continue;
       const int rest_id = search_.Intern(rest, connected);
@@ -242,19 +242,13 @@ class TreeCounter {
     return splits;
   }
 
-  // The splits with both sides connected, each with a direction one side leaves by.
+  // The splits with both sides connected, each with the side that leaves and its direction.
   std::vector<Split> ConnectedSplits(const PartSet& set) {
     std::vector<Split> splits;
     oracle_.ForEachConnectedSplit(
         set,
-        [&](const PartSet& side) {
-          const PartSet rest = set.Minus(side);
-          int d = oracle_.FirstFreeDirection(side, rest);
-          if (d >= 0) {
-            splits.push_back({side, d});
-          } else {
-            splits.push_back({rest, oracle_.FirstFreeDirection(rest, side)});
-          }
+        [&](const PartSet&, const PartSet& moving, int d) {
+          splits.push_back({moving, d});
           return true;
         },
         [&](int work) {

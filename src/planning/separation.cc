@@ -1,7 +1,6 @@
 #include "archimedes/planning/separation.h"
 
 #include <algorithm>
-#include <span>
 
 namespace archimedes::planning {
 
@@ -21,13 +20,6 @@ bool Mirrored(const BlockingRelation& blocking, int d, int o) {
 SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(problem) {
   problem_.CheckConsistent();
   distinct_rows_.resize(problem.parts);
-  // Whether row `outer` holds every part of row `inner`.
-  auto holds = [](std::span<const std::uint64_t> outer, std::span<const std::uint64_t> inner) {
-    for (std::size_t w = 0; w < inner.size(); ++w) {
-      if (inner[w] & ~outer[w]) return false;
-    }
-    return true;
-  };
   for (int a = 0; a < problem.parts; ++a) {
     std::vector<int>& kept = distinct_rows_[a];
     for (int d = 0; d < problem.blocking.directions(); ++d) {
@@ -35,13 +27,13 @@ SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(pr
       // A row that contains another one is never the one that frees the part.
       bool dominated = false;
       for (int k : kept) {
-        if (holds(row, problem.blocking.Row(k, a))) {
+        if (HoldsAll(row, problem.blocking.Row(k, a))) {
           dominated = true;
           break;
         }
       }
       if (dominated) continue;
-      std::erase_if(kept, [&](int k) { return holds(problem.blocking.Row(k, a), row); });
+      std::erase_if(kept, [&](int k) { return HoldsAll(problem.blocking.Row(k, a), row); });
       kept.push_back(d);
     }
   }
@@ -179,8 +171,7 @@ PartSet SeparationOracle::CutParts(const PartSet& set) const {
   return cut;
 }
 
-bool SeparationOracle::ForEachConnectedSplit(const PartSet& set,
-                                             const std::function<bool(const PartSet&)>& visit,
+bool SeparationOracle::ForEachConnectedSplit(const PartSet& set, const SplitVisitor& visit,
                                              const std::function<bool(int)>& step) const {
   const int first = set.First();
   if (first < 0) return true;
@@ -189,15 +180,28 @@ bool SeparationOracle::ForEachConnectedSplit(const PartSet& set,
   // Flags 2k and 2k+1: the side, or the rest, may still leave along split direction k.
   auto side_flag = [](int k) { return 2 * k; };
   auto rest_flag = [](int k) { return 2 * k + 1; };
-  auto row = [&](int k, int part) { return problem_.blocking.Row(split_directions_[k], part); };
-  // Whether `part` blocks some member of `parts` along split direction k.
+  // Whether `part` blocks some member of `parts` along split direction k (one row of the
+  // transpose where there is one).
   auto blocks_any = [&](int k, int part, const PartSet& parts) {
     if (split_transposes_[k] >= 0) {
       return parts.Intersects(problem_.blocking.Row(split_transposes_[k], part));
     }
     bool blocks = false;
-    parts.ForEach([&](int a) { blocks = blocks || ((row(k, a)[part >> 6] >> (part & 63)) & 1u); });
+    parts.ForEach(
+        [&](int a) { blocks = blocks || problem_.blocking.Get(split_directions_[k], a, part); });
     return blocks;
+  };
+  // `part` goes to one group, `others` being the other: the group may no longer leave along a
+  // direction where a member of `others` blocks `part`, nor `others` where `part` blocks one of
+  // them (`own` and `their` pick the flags of the group and of the others).
+  auto drop_blocked = [&](PartSet& live, int part, const PartSet& others, auto own, auto their) {
+    for (int k = 0; k < directions; ++k) {
+      if (live.Test(own(k)) &&
+          others.Intersects(problem_.blocking.Row(split_directions_[k], part))) {
+        live.Reset(own(k));
+      }
+      if (live.Test(their(k)) && blocks_any(k, part, others)) live.Reset(their(k));
+    }
   };
   // Each connected side holding `first` once: grow by one candidate at a time; candidates
   // passed over are banned from the side in that branch and the ones after it, so they end in
@@ -228,13 +232,17 @@ bool SeparationOracle::ForEachConnectedSplit(const PartSet& set,
     const PartSet reached = Reach(outside, b.banned.Empty() ? outside.First() : b.banned.First());
     if (!reached.Contains(b.banned)) return false;
     if (!outside.Empty() && reached == outside) {
-      bool separable = false;
-      for (int k = 0; k < directions && !separable; ++k) {
+      for (int k = 0; k < directions; ++k) {
         const int d = split_directions_[k];
-        separable = (b.live.Test(side_flag(k)) && CanLeave(current, outside, d)) ||
-                    (b.live.Test(rest_flag(k)) && CanLeave(outside, current, d));
+        if (b.live.Test(side_flag(k)) && CanLeave(current, outside, d)) {
+          keep_going = visit(current, current, d);
+          break;
+        }
+        if (b.live.Test(rest_flag(k)) && CanLeave(outside, current, d)) {
+          keep_going = visit(current, outside, d);
+          break;
+        }
       }
-      if (separable) keep_going = visit(current);
     }
     return keep_going;
   };
@@ -243,10 +251,7 @@ bool SeparationOracle::ForEachConnectedSplit(const PartSet& set,
   auto pass_over = [&](Branch& b) {
     const int v = b.candidates[b.next++];
     b.banned.Set(v);
-    for (int k = 0; k < directions; ++k) {
-      if (b.live.Test(rest_flag(k)) && current.Intersects(row(k, v))) b.live.Reset(rest_flag(k));
-      if (b.live.Test(side_flag(k)) && blocks_any(k, v, current)) b.live.Reset(side_flag(k));
-    }
+    drop_blocked(b.live, v, current, rest_flag, side_flag);
   };
   std::vector<Branch> stack;
   {
@@ -274,14 +279,7 @@ bool SeparationOracle::ForEachConnectedSplit(const PartSet& set,
     const int v = b.candidates[b.next];
     Branch child;
     child.live = b.live;
-    for (int k = 0; k < directions; ++k) {
-      if (child.live.Test(side_flag(k)) && b.banned.Intersects(row(k, v))) {
-        child.live.Reset(side_flag(k));
-      }
-      if (child.live.Test(rest_flag(k)) && blocks_any(k, v, b.banned)) {
-        child.live.Reset(rest_flag(k));
-      }
-    }
+    drop_blocked(child.live, v, b.banned, side_flag, rest_flag);
     current.Set(v);
     child.candidates.assign(b.candidates.begin() + b.next + 1, b.candidates.end());
     PartSet seen = current;

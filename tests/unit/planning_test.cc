@@ -205,10 +205,18 @@ TEST(Separation, ConnectedSplitsAreExactlyTheSeparableConnectedBipartitions) {
         }
       }
       std::vector<PartSet> found;
-      oracle.ForEachConnectedSplit(set, [&](const PartSet& side) {
+      bool directions_hold = true;  // the side said to move leaves the other along d
+      oracle.ForEachConnectedSplit(set, [&](const PartSet& side, const PartSet& moving, int d) {
         found.push_back(side);
+        const PartSet still = set.Minus(moving);
+        std::vector<int> m, r;
+        moving.ForEach([&](int x) { m.push_back(x); });
+        still.ForEach([&](int x) { r.push_back(x); });
+        directions_hold = directions_hold && (moving == side || moving == set.Minus(side)) &&
+                          BruteLeaves(p, m, r, d);
         return true;
       });
+      EXPECT_TRUE(directions_hold) << "trial " << trial << " drop " << drop;
       std::vector<PartSet> expected;
       const int m = static_cast<int>(members.size());
       for (int mask = 0; m > 1 && mask < (1 << (m - 1)); ++mask) {

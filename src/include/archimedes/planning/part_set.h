@@ -12,6 +12,13 @@ namespace archimedes::planning {
 
 inline int WordsFor(int parts) { return (parts + 63) / 64; }
 
+// Whether every bit of `inner` is in `outer` (two bitsets of the same width).
+inline bool HoldsAll(std::span<const std::uint64_t> outer, std::span<const std::uint64_t> inner) {
+  for (std::size_t w = 0; w < inner.size(); ++w)
+    if (inner[w] & ~outer[w]) return false;
+  return true;
+}
+
 // A fixed-width bitset over the parts of one problem. Up to 128 parts live inline (no heap),
 // which keeps the hot loops of the planner free of allocation on typical assemblies.
 class PartSet {
@@ -77,9 +84,7 @@ class PartSet {
   }
   bool Intersects(const PartSet& other) const { return Intersects(other.span()); }
   bool Contains(const PartSet& other) const {  // other is a subset of this
-    for (int w = 0; w < words_; ++w)
-      if (other.data()[w] & ~data()[w]) return false;
-    return true;
+    return HoldsAll(span(), other.span());
   }
   PartSet& operator|=(const PartSet& o) {
     for (int w = 0; w < words_; ++w) data()[w] |= o.data()[w];

@@ -44,12 +44,14 @@ class SeparationOracle {
   // (equal graphs have equal leaving subsets).
   std::vector<int> DistinctSplitDirections(const PartSet& set) const;
 
-  // Calls visit(S) once for every split {S, R} of `set` with S and R both connected (and
-  // non-empty) and one of them able to leave the other along a split direction, S the side
-  // holding the set's first part; stops early when visit returns false. `step`, when given, is
-  // called at every step of the search (a side grown by one part) with a measure of its work
-  // (1 + the set's parts / 8), and stops it by returning false.
-  bool ForEachConnectedSplit(const PartSet& set, const std::function<bool(const PartSet&)>& visit,
+  // Calls visit(S, moving, d) once for every split {S, R} of `set` with S and R both connected
+  // (and non-empty) and one of them able to leave the other along a split direction: S the side
+  // holding the set's first part, `moving` the one of S and R that leaves, along direction d;
+  // stops early when visit returns false. `step`, when given, is called at every step of the
+  // search (a side grown by one part) with a measure of its work (1 + the set's parts / 8), and
+  // stops it by returning false.
+  using SplitVisitor = std::function<bool(const PartSet& side, const PartSet& moving, int d)>;
+  bool ForEachConnectedSplit(const PartSet& set, const SplitVisitor& visit,
                              const std::function<bool(int)>& step = {}) const;
 
   // Calls visit(S) for every non-empty proper subset S of `set` that can leave set \ S along
