@@ -146,7 +146,8 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
           {"bolted-plates", "plates held by a hex bolt and nut (with a washer), a threaded rod with two nuts, a screw in a tapped hole (STEP, mm, no .anf)"},
           {"pins-in-hubs", "a pin pressed 0.1 mm into a hub, another sliding in one with 0.2 mm clearance (STEP, mm)"},
           {"tessellated-step", "a block, two pegs in pockets and a bar, as AP242 tessellated geometry only (inches, nested placements); brep/ holds the same as B-rep"},
-          {"bearing-pump", "a rotor shaft pressed into a flange, on a ball bearing (18 balls, 0.1 mm clearance), a gland pressed into a cover (STEP, mm)"}};
+          {"bearing-pump", "a rotor shaft pressed into a flange, on a ball bearing (18 balls, 0.1 mm clearance), a gland pressed into a cover (STEP, mm)"},
+          {"mixed-scale-motor", "34 parts from 520 mm to 1.2 mm: housing, stator, rotor, shaft, caps, 20 screws, a terminal box with 6 pins (STEP, mm)"}};
 }
 
 GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
@@ -170,6 +171,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "pins-in-hubs") return GeneratePinsInHubs(dir);
   if (name == "tessellated-step") return GenerateTessellatedStep(dir);
   if (name == "bearing-pump") return GenerateBearingPump(dir);
+  if (name == "mixed-scale-motor") return GenerateMixedScaleMotor(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

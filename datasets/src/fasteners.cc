@@ -4,6 +4,7 @@
 // real STEP names do. The fits a designer would declare are stated with each generator.
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepPrimAPI_MakeCylinder.hxx>
 #include <BRepPrimAPI_MakePrism.hxx>
 #include <BRepPrimAPI_MakeSphere.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
@@ -41,6 +42,11 @@ TopoDS_Shape HexNut(double x, double y, double z0, double bore, double height) {
 
 TopoDS_Shape Tube(double x, double y, double z0, double inner, double outer, double height) {
   return Cut(CylinderMm(x, y, z0, outer, height), {CylinderMm(x, y, z0 - 1, inner, height + 2)});
+}
+
+// A cylinder from `base` along the unit axis `axis` (mm).
+TopoDS_Shape CylinderAlong(const gp_Pnt& base, const gp_Dir& axis, double radius, double length) {
+  return BRepPrimAPI_MakeCylinder(gp_Ax2(base, axis), radius, length).Shape();
 }
 
 TopoDS_Shape Torus(double z, double major, double minor) {
@@ -102,6 +108,69 @@ GeneratedAssembly GenerateBearingPump(const fs::path& dir) {
                                      .Shape()});
   }
   return WriteStepProduct(dir, "bearing pump", parts);
+}
+
+GeneratedAssembly GenerateMixedScaleMotor(const fs::path& dir) {
+  // Along z: the housing's bore holds the stator; the shaft (through both caps' bores) carries
+  // the rotor core; 8 cap screws (M4, 2 mm short of their holes' bottoms) hold each cap. On
+  // the housing's +x face, a terminal box (5 mm walls, open towards +x) with 6 pins 1.2 mm
+  // across standing in blind holes of its floor, and a lid held by 4 M2 screws.
+  constexpr double kBore = 100, kHalf = 120, kLength = 400, kShaft = 20, kCapScrew = 2,
+                   kLidScrew = 1, kPin = 0.6;
+  constexpr int kCapScrews = 8;
+  std::vector<gp_Pnt> screws;  // (x, y) of the cap screws
+  for (int i = 0; i < kCapScrews; ++i) {
+    const double a = std::numbers::pi / 4 * i + std::numbers::pi / 8;
+    screws.emplace_back(110 * std::cos(a), 110 * std::sin(a), 0);
+  }
+  std::vector<TopoDS_Shape> housing_cuts = {CylinderMm(0, 0, -1, kBore, kLength + 2)};
+  std::vector<TopoDS_Shape> front_cap_cuts = {CylinderMm(0, 0, -21, kShaft, 22)};
+  std::vector<TopoDS_Shape> back_cap_cuts = {CylinderMm(0, 0, kLength - 1, kShaft, 22)};
+  for (const gp_Pnt& s : screws) {
+    housing_cuts.push_back(CylinderMm(s.X(), s.Y(), -1, kCapScrew, 13));            // to z = 12
+    housing_cuts.push_back(CylinderMm(s.X(), s.Y(), kLength - 12, kCapScrew, 13));  // from 388
+    front_cap_cuts.push_back(CylinderMm(s.X(), s.Y(), -21, kCapScrew, 22));
+    back_cap_cuts.push_back(CylinderMm(s.X(), s.Y(), kLength - 1, kCapScrew, 22));
+  }
+  // The lid screws at the box's corners (y = +-37.5, z = 152.5 and 247.5), along x.
+  const std::vector<std::pair<double, double>> lid_screws = {
+      {-37.5, 152.5}, {37.5, 152.5}, {-37.5, 247.5}, {37.5, 247.5}};
+  std::vector<TopoDS_Shape> box_cuts = {BoxMm(125, -35, 155, 181, 35, 245)};
+  std::vector<TopoDS_Shape> lid_cuts;
+  for (const auto& [y, z] : lid_screws) {
+    box_cuts.push_back(CylinderAlong(gp_Pnt(172, y, z), gp::DX(), kLidScrew, 9));  // to x = 181
+    lid_cuts.push_back(CylinderAlong(gp_Pnt(179, y, z), gp::DX(), kLidScrew, 8));
+  }
+  std::vector<std::pair<double, double>> pins;
+  for (int i = 0; i < 6; ++i) pins.emplace_back(-20.0 + 8.0 * i, 200.0);
+  for (const auto& [y, z] : pins)
+    box_cuts.push_back(CylinderAlong(gp_Pnt(122, y, z), gp::DX(), kPin, 4));
+  std::vector<NamedShape> parts = {
+      {"motor housing", Cut(BoxMm(-kHalf, -kHalf, 0, kHalf, kHalf, kLength), housing_cuts)},
+      {"stator", Tube(0, 0, 50, 60, kBore, 300)},
+      {"rotor core", Tube(0, 0, 60, kShaft, 58, 280)},
+      {"shaft", CylinderMm(0, 0, -60, kShaft, 520)},
+      {"front cap", Cut(BoxMm(-kHalf, -kHalf, -20, kHalf, kHalf, 0), front_cap_cuts)},
+      {"back cap", Cut(BoxMm(-kHalf, -kHalf, kLength, kHalf, kHalf, kLength + 20), back_cap_cuts)},
+      {"terminal box", Cut(BoxMm(kHalf, -40, 150, 180, 40, 250), box_cuts)},
+      {"box lid", Cut(BoxMm(180, -40, 150, 186, 40, 250), lid_cuts)}};
+  for (const gp_Pnt& s : screws) {
+    parts.push_back({"cap screw M4", Fuse(HexPrism(s.X(), s.Y(), -26, 7, 6),
+                                          CylinderMm(s.X(), s.Y(), -20, kCapScrew, 30))});
+  }
+  for (const gp_Pnt& s : screws) {
+    parts.push_back({"cap screw M4", Fuse(HexPrism(s.X(), s.Y(), kLength + 20, 7, 6),
+                                          CylinderMm(s.X(), s.Y(), kLength - 10, kCapScrew, 30))});
+  }
+  for (const auto& [y, z] : lid_screws) {
+    parts.push_back(
+        {"lid screw M2", Fuse(CylinderAlong(gp_Pnt(186, y, z), gp::DX(), 2, 2),
+                              CylinderAlong(gp_Pnt(174, y, z), gp::DX(), kLidScrew, 12))});
+  }
+  for (const auto& [y, z] : pins) {
+    parts.push_back({"terminal pin", CylinderAlong(gp_Pnt(122, y, z), gp::DX(), kPin, 15)});
+  }
+  return WriteStepProduct(dir, "mixed scale motor", parts);
 }
 
 }  // namespace archimedes::datasets

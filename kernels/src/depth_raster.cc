@@ -1,12 +1,13 @@
 #include "archimedes/kernels/depth_raster.h"
 
 #include <algorithm>
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
+#include <optional>
 #include <unordered_map>
 #include <vector>
-#include <opencv2/imgproc.hpp>
 
 #include "archimedes/kernels/directions.h"
 
@@ -144,16 +145,32 @@ RasterFrame MakeRasterFrame(const Vec3& direction, const Bounds& scene, double p
 }
 
 DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
-                       std::span<const Triangle> triangles, int margin_pixels) {
+                       std::span<const Triangle> triangles, int margin_pixels,
+                       const std::optional<PixelRect>& window) {
   DepthImage image;
   std::vector<Projected> projected(vertices.size());
-  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
-  double dmin = xmin, dmax = -xmin;
   for (std::size_t i = 0; i < vertices.size(); ++i) {
     const Vec3& p = vertices[i];
     projected[i] = {(p.dot(frame.u) - frame.u_origin) / frame.pixel,
                     (p.dot(frame.v) - frame.v_origin) / frame.pixel, p.dot(frame.direction)};
   }
+  // With a window, only the triangles whose pixel rectangles meet it.
+  std::vector<Triangle> kept;
+  if (window) {
+    for (const Triangle& t : triangles) {
+      const Projected &p = projected[t[0]], &q = projected[t[1]], &r = projected[t[2]];
+      const PixelRect own = RectAround(std::min({p.x, q.x, r.x}), std::max({p.x, q.x, r.x}),
+                                       std::min({p.y, q.y, r.y}), std::max({p.y, q.y, r.y}));
+      if (own.x0 < window->x1 && window->x0 < own.x1 && own.y0 < window->y1 &&
+          window->y0 < own.y1) {
+        kept.push_back(t);
+      }
+    }
+    triangles = kept;
+  }
+  if (triangles.empty()) return image;
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+  double dmin = xmin, dmax = -xmin;
   for (const Triangle& t : triangles) {
     for (std::uint32_t i : t) {
       xmin = std::min(xmin, projected[i].x);
@@ -164,7 +181,6 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       dmax = std::max(dmax, projected[i].depth);
     }
   }
-  if (triangles.empty()) return image;
   {
     // The hull of the vertices the triangles use, each once.
     std::vector<char> used(vertices.size(), 0);
@@ -179,7 +195,12 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     }
     image.hull = ConvexHull(std::move(points));
   }
-  const PixelRect rect = RectAround(xmin, xmax, ymin, ymax);
+  PixelRect rect = RectAround(xmin, xmax, ymin, ymax);
+  if (window) {
+    rect = {std::max(rect.x0, window->x0), std::max(rect.y0, window->y0),
+            std::min(rect.x1, window->x1), std::min(rect.y1, window->y1)};
+    if (rect.empty()) return DepthImage{};
+  }
   image.x0 = rect.x0;
   image.y0 = rect.y0;
   const int cols = rect.x1 - rect.x0;

@@ -153,9 +153,12 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
              r.liaisons.size());
   fmt::print(
       "  blocking   {} directions, {} blocked (direction, part, part) triples; raster "
-      "pixel {:.4g} {}, {} pair tests, {} settled by rays\n",
-      r.directions.size(), r.blocking.Count(), r.stats.pixel, a.units.name, r.stats.pair_tests,
-      r.stats.ambiguous);
+      "pixels {} {}, {} pair tests, {} settled by rays\n",
+      r.directions.size(), r.blocking.Count(),
+      r.stats.pixel_max > r.stats.pixel
+          ? fmt::format("{:.4g} to {:.4g}", r.stats.pixel, r.stats.pixel_max)
+          : fmt::format("{:.4g}", r.stats.pixel),
+      a.units.name, r.stats.pair_tests, r.stats.ambiguous);
   fmt::print(
       "             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",
       r.stats.contacts_seconds, r.stats.render_seconds, r.stats.compare_seconds);
@@ -233,8 +236,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan_cmd
       ->add_option("--raster-resolution", plan.removability.part_resolution,
-                   "depth-raster pixels across a part of median size (pixels never go below "
-                   "half the contact tolerance; images never beyond 4096 pixels)")
+                   "depth-raster pixels across each part (its pixel: the power-of-two step at or "
+                   "below its diagonal over this, never below half its contact tolerance; a "
+                   "pair is compared at its finer part's pixel)")
       ->capture_default_str()
       ->check(CLI::Range(4, 4096));
   plan_cmd->add_flag("--no-interference-check", no_interference,

@@ -78,6 +78,7 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   p["directions"] = request.removability.directions.ToString();
   p["raster_part_resolution"] = request.removability.part_resolution;
   p["raster_pixel"] = outcome.removability.stats.pixel;
+  p["raster_pixel_max"] = outcome.removability.stats.pixel_max;
   p["direction_angle"] = request.removability.direction_angle;
   p["tangent_slack"] = request.removability.tangent_slack;
   const planning::SequenceOptions& s = request.sequences;

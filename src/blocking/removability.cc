@@ -3,16 +3,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <limits>
 #include <map>
+#include <memory>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
 #include <set>
 #include <span>
-#include <memory>
-
-#include <opencv2/imgproc.hpp>
 
 #include "archimedes/core/error.h"
 #include "archimedes/kernels/depth_raster.h"
@@ -49,22 +49,28 @@ std::vector<std::pair<int, int>> NearPairs(const std::vector<Part>& parts, doubl
   return pairs;
 }
 
-// Pairs whose footprints' rectangles overlap in one direction's frame; sorted.
-std::vector<std::pair<int, int>> OverlappingFootprints(std::span<const kernels::PixelRect> rects) {
+// A footprint's rectangle in a direction's plane, world units (empty: no footprint).
+struct WorldRect {
+  double u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+  bool empty() const { return !(u1 > u0 && v1 > v0); }
+};
+
+// Pairs whose footprints' rectangles overlap in one direction's plane; sorted.
+std::vector<std::pair<int, int>> OverlappingFootprints(std::span<const WorldRect> rects) {
   std::vector<int> order;
   for (std::size_t i = 0; i < rects.size(); ++i) {
     if (!rects[i].empty()) order.push_back(static_cast<int>(i));
   }
   std::sort(order.begin(), order.end(), [&](int x, int y) {
-    return rects[x].x0 < rects[y].x0 || (rects[x].x0 == rects[y].x0 && x < y);
+    return rects[x].u0 < rects[y].u0 || (rects[x].u0 == rects[y].u0 && x < y);
   });
   std::vector<std::pair<int, int>> pairs;
   for (std::size_t i = 0; i < order.size(); ++i) {
-    const kernels::PixelRect& a = rects[order[i]];
+    const WorldRect& a = rects[order[i]];
     for (std::size_t j = i + 1; j < order.size(); ++j) {
-      const kernels::PixelRect& b = rects[order[j]];
-      if (b.x0 >= a.x1) break;
-      if (b.y0 < a.y1 && a.y0 < b.y1) {
+      const WorldRect& b = rects[order[j]];
+      if (b.u0 >= a.u1) break;
+      if (b.v0 < a.v1 && a.v0 < b.v1) {
         pairs.emplace_back(std::min(order[i], order[j]), std::max(order[i], order[j]));
       }
     }
@@ -118,14 +124,38 @@ const char* DirectionOriginName(DirectionOrigin origin) {
   return "?";
 }
 
-double RasterPixel(const Assembly& assembly, const RemovabilityOptions& options) {
-  std::vector<double> sizes;
-  for (const Part& p : assembly.parts) sizes.push_back(p.bounds.diagonal());
-  if (sizes.empty()) return 1.0;
-  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
-  const double median = sizes[sizes.size() / 2];
-  return std::max({median / std::max(4, options.part_resolution),
-                   assembly.bounds().diagonal() / 4096.0, 0.5 * options.contact_tolerance});
+RasterLevels MakeRasterLevels(const Assembly& assembly, const RemovabilityOptions& options) {
+  RasterLevels levels;
+  const int n = static_cast<int>(assembly.parts.size());
+  if (n == 0) return levels;
+  std::vector<double> own(n);
+  for (int p = 0; p < n; ++p) {
+    own[p] = std::max(assembly.parts[p].bounds.diagonal() / std::max(4, options.part_resolution),
+                      0.5 * options.PartTolerance(p));
+  }
+  // Levels step by 4 from the median part's pixel, each part on the nearest (its pixel within
+  // a factor 2 of its own): parts of like size share the median's pixel, as one pixel for
+  // the whole model would give them, and only much bigger or smaller ones leave it. Frames
+  // span the whole assembly: at most 2^24 pixels across it.
+  std::vector<double> sorted = own;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double median = sorted[n / 2] > 0 ? sorted[n / 2] : 1.0;
+  const double finest = assembly.bounds().diagonal() / (1 << 24);
+  std::vector<int> step(n);
+  for (int p = 0; p < n; ++p) {
+    step[p] =
+        static_cast<int>(std::lround(std::log(std::max(own[p], finest) / median) / std::log(4.0)));
+    while (median * std::pow(4.0, step[p]) < finest) ++step[p];
+  }
+  const int lowest = *std::min_element(step.begin(), step.end());
+  levels.base = median * std::pow(4.0, lowest);
+  levels.level.resize(n);
+  for (int p = 0; p < n; ++p) levels.level[p] = step[p] - lowest;
+  return levels;
+}
+
+int RasterLevels::Levels() const {
+  return level.empty() ? 0 : 1 + *std::max_element(level.begin(), level.end());
 }
 
 int RasterMargin(double tolerance, double pixel) {
@@ -367,44 +397,26 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   return o;
 }
 
-// A pair with a part this few pixels across is not rastered: the model's pixel cannot
-// resolve it (a 3 mm nut on a 20 m plate is a fraction of one).
-constexpr double kFinePairPixels = 12.0;
-
-bool BelowRasterResolution(const Part& a, const Part& b, double pixel) {
-  return std::min(a.bounds.diagonal(), b.bounds.diagonal()) < kFinePairPixels * pixel;
+// The images of a pair at its pixel in `frame`: each part's own where it is at that level,
+// else (the coarser part) rendered in a window around the other's footprint, wide enough for
+// its robust depths there to be those of the whole image.
+kernels::DepthImage RenderAtPairPixel(const kernels::RasterFrame& frame, const Part& part,
+                                      double tolerance, const kernels::PixelRect& other) {
+  const int margin = RasterMargin(tolerance, frame.pixel);
+  const kernels::PixelRect window{other.x0 - margin - 1, other.y0 - margin - 1,
+                                  other.x1 + margin + 1, other.y1 + margin + 1};
+  return kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles, margin, window);
 }
 
-// Such a pair is settled by Embree sweeps at its smaller part's own resolution: the lines
-// where the two can meet all cross that part's footprint, so the sweeps cast only there, a
-// ray per pixel of a frame about 48 pixels across it.
-PairSettlement SettleFinePair(const Vec3& direction, const Part& pa, const Part& pb,
-                              const kernels::TriangleScene& sa, const kernels::TriangleScene& sb,
-                              bool test_a, bool test_b, double tol, int part_resolution,
-                              bool witnesses) {
-  const Part& small = pa.bounds.diagonal() <= pb.bounds.diagonal() ? pa : pb;
-  const double pixel = std::max(small.bounds.diagonal() / std::max(4, part_resolution), 0.5 * tol);
-  const kernels::RasterFrame frame =
-      kernels::MakeRasterFrame(direction, small.bounds.Inflated(tol), pixel);
-  const kernels::PixelRect rect = kernels::FootprintRect(frame, small.mesh.vertices, small.mesh.triangles);
-  kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
-  sweep.direction = frame.direction;
-  sweep.window = kernels::SweepRequest::Window{
-      frame.u, frame.v, frame.u_origin, frame.v_origin, pixel, rect.x0, rect.y0,
-      cv::Mat1b(rect.y1 - rect.y0, rect.x1 - rect.x0, static_cast<unsigned char>(1))};
-  PairSettlement o;
-  o.ambiguous = true;
-  const auto settle = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
-                          BlockingWitness& witness) {
-    const std::optional<kernels::SweepHit> hit = kernels::FirstSweepHit(mover, fixed, sweep);
-    if (hit && witnesses) {
-      witness = {BlockingWitness::Reason::kCollision, hit->point, Vec3::Zero(), hit->depth};
-    }
-    return hit.has_value();
-  };
-  if (test_a) o.a_blocked = settle(sa, sb, o.a_witness);
-  if (test_b) o.b_blocked = settle(sb, sa, o.b_witness);
-  return o;
+// Bytes of depth images a batch of directions may hold (a pixel holds about 25 bytes).
+constexpr double kImageBytesPerBatch = 256.0 * (1 << 20);
+constexpr double kBytesPerPixel = 25.0;
+
+// A pixel rectangle in world (u, v) units: footprints of different levels compared.
+WorldRect WorldOf(const kernels::RasterFrame& f, const kernels::PixelRect& r) {
+  if (r.empty()) return {};
+  return {f.u_origin + r.x0 * f.pixel, f.v_origin + r.y0 * f.pixel, f.u_origin + r.x1 * f.pixel,
+          f.v_origin + r.y1 * f.pixel};
 }
 
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
@@ -418,8 +430,13 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   const int n = static_cast<int>(parts.size());
   const int num_directions = static_cast<int>(result.directions.size());
   const Bounds scene = assembly.bounds();
-  const double pixel = RasterPixel(assembly, options);
-  result.stats.pixel = pixel;
+  const RasterLevels levels = MakeRasterLevels(assembly, options);
+  const int num_levels = levels.Levels();
+  if (n == 0) return;
+  result.stats.pixel = levels.Pixel(static_cast<int>(
+      std::min_element(levels.level.begin(), levels.level.end()) - levels.level.begin()));
+  result.stats.pixel_max = levels.Pixel(static_cast<int>(
+      std::max_element(levels.level.begin(), levels.level.end()) - levels.level.begin()));
   // a moving along -d against b is b moving along +d against a: of each direction and its
   // exact opposite only the first is swept, and the answers are mirrored.
   std::vector<int> swept, opposite(num_directions, -1);
@@ -434,39 +451,59 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     }
   }
   const int num_swept = static_cast<int>(swept.size());
-  // Directions per batch, so that the depth images of a batch stay within a few thousand.
-  const int batch = std::clamp(4096 / std::max(1, n), 1, std::max(1, num_swept));
+  // Directions per batch, so that the images of a batch stay within a byte budget: a part's
+  // footprint is at most its diagonal across, in pixels of its level.
+  double bytes_per_direction = 0;
+  for (int p = 0; p < n; ++p) {
+    const double side = parts[p].bounds.diagonal() / levels.Pixel(p) + 4;
+    bytes_per_direction += kBytesPerPixel * side * side;
+  }
+  const int batch =
+      static_cast<int>(std::clamp(kImageBytesPerBatch / std::max(1.0, bytes_per_direction), 1.0,
+                                  static_cast<double>(std::max(1, num_swept))));
+  std::atomic<std::size_t> window_renders{0};
   for (int first = 0; first < num_swept; first += batch) {
     const int count = std::min(batch, num_swept - first);
-    std::vector<kernels::RasterFrame> frames(count);
+    // One frame per direction and level, all with the same axes.
+    std::vector<kernels::RasterFrame> frames(static_cast<std::size_t>(count) * num_levels);
     for (int k = 0; k < count; ++k) {
-      frames[k] = kernels::MakeRasterFrame(result.directions[swept[first + k]], scene, pixel);
+      for (int l = 0; l < num_levels; ++l) {
+        frames[static_cast<std::size_t>(k) * num_levels + l] = kernels::MakeRasterFrame(
+            result.directions[swept[first + k]], scene, levels.LevelPixel(l));
+      }
     }
+    const auto frame_of = [&](int k, int level) -> const kernels::RasterFrame& {
+      return frames[static_cast<std::size_t>(k) * num_levels + level];
+    };
     auto phase = Clock::now();
     std::vector<kernels::PixelRect> rects(static_cast<std::size_t>(count) * n);
+    std::vector<WorldRect> footprints(rects.size());
     parallel.ParallelFor(rects.size(), 64, [&](std::size_t begin, std::size_t end) {
       for (std::size_t i = begin; i < end; ++i) {
         const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
-        rects[i] = kernels::FootprintRect(frames[k], parts[p].mesh.vertices, parts[p].mesh.triangles);
+        const kernels::RasterFrame& f = frame_of(k, levels.level[p]);
+        rects[i] = kernels::FootprintRect(f, parts[p].mesh.vertices, parts[p].mesh.triangles);
+        footprints[i] = WorldOf(f, rects[i]);
       }
     });
     struct Task {
       int k, a, b;
       bool test_a, test_b;  // the movers still open
-      bool fine;            // below the raster's resolution: swept at its own
     };
     std::vector<Task> tasks;
     std::vector<char> needed(rects.size(), 0);
     for (int k = 0; k < count; ++k) {
       const int d = swept[first + k];
-      for (const auto& [a, b] : OverlappingFootprints(std::span(rects).subspan(static_cast<std::size_t>(k) * n, n))) {
+      const std::size_t row = static_cast<std::size_t>(k) * n;
+      for (const auto& [a, b] : OverlappingFootprints(std::span(footprints).subspan(row, n))) {
         if (fits.count({a, b})) continue;
-        const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a),
-                        BelowRasterResolution(parts[a], parts[b], pixel)};
+        const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a)};
         if (!task.test_a && !task.test_b) continue;
         tasks.push_back(task);
-        if (task.fine) continue;
-        needed[static_cast<std::size_t>(k) * n + a] = needed[static_cast<std::size_t>(k) * n + b] = 1;
+        // The finer part's own image; the coarser one is rendered around it with the pair.
+        const int level = std::min(levels.level[a], levels.level[b]);
+        if (levels.level[a] == level) needed[row + a] = 1;
+        if (levels.level[b] == level) needed[row + b] = 1;
       }
     }
     std::vector<std::size_t> renders;
@@ -478,8 +515,9 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       for (std::size_t r = begin; r < end; ++r) {
         const std::size_t i = renders[r];
         const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
-        images[i] = kernels::RenderDepth(frames[k], parts[p].mesh.vertices, parts[p].mesh.triangles,
-                                         RasterMargin(options.PartTolerance(p), pixel));
+        images[i] = kernels::RenderDepth(frame_of(k, levels.level[p]), parts[p].mesh.vertices,
+                                         parts[p].mesh.triangles,
+                                         RasterMargin(options.PartTolerance(p), levels.Pixel(p)));
       }
     });
     result.stats.renders += renders.size();
@@ -494,13 +532,20 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       for (std::size_t i = begin; i < end; ++i) {
         const Task& t = tasks[i];
         const double tol = options.PairTolerance(t.a, t.b);
-        const PairSettlement o =
-            t.fine ? SettleFinePair(frames[t.k].direction, parts[t.a], parts[t.b], *scenes[t.a],
-                                    *scenes[t.b], t.test_a, t.test_b, tol, options.part_resolution, false)
-                   : SettlePair(frames[t.k], images[static_cast<std::size_t>(t.k) * n + t.a],
-                                            images[static_cast<std::size_t>(t.k) * n + t.b],
-                                            *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
-                                            SettlingSweep(tol, pixel), false);
+        const int level = std::min(levels.level[t.a], levels.level[t.b]);
+        const kernels::RasterFrame& f = frame_of(t.k, level);
+        const std::size_t row = static_cast<std::size_t>(t.k) * n;
+        kernels::DepthImage window;
+        const auto image_of = [&](int p, int other) -> const kernels::DepthImage& {
+          if (levels.level[p] == level) return images[row + p];
+          window = RenderAtPairPixel(f, parts[p], options.PartTolerance(p), rects[row + other]);
+          window_renders.fetch_add(1, std::memory_order_relaxed);
+          return window;
+        };
+        const kernels::DepthImage& ia = image_of(t.a, t.b);
+        const kernels::DepthImage& ib = image_of(t.b, t.a);
+        const PairSettlement o = SettlePair(f, ia, ib, *scenes[t.a], *scenes[t.b], t.test_a,
+                                            t.test_b, tol, SettlingSweep(tol, f.pixel), false);
         outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous, o.partial_pixels, o.split_pixels};
       }
     });
@@ -521,6 +566,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       result.stats.split_pixels += outcomes[i].split_pixels;
     }
   }
+  result.stats.window_renders = window_renders.load();
 }
 
 // How far a motion may press into a contact normal's cluster before it is blocked: sliding
@@ -649,21 +695,27 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
   }
   // A collision further on: the pair tested again as the stage tests it.
   const double tol = options.PairTolerance(a, b);
-  const double pixel = result.stats.pixel > 0 ? result.stats.pixel : RasterPixel(assembly, options);
-  if (BelowRasterResolution(assembly.parts[a], assembly.parts[b], pixel)) {
-    out = SettleFinePair(direction, assembly.parts[a], assembly.parts[b], *scenes[a], *scenes[b], true,
-                         false, tol, options.part_resolution, true)
-              .a_witness;
-    out.reason = Reason::kCollision;
-    return out;
-  }
-  const kernels::RasterFrame frame = kernels::MakeRasterFrame(direction, assembly.bounds(), pixel);
-  const auto render = [&](int p) {
-    return kernels::RenderDepth(frame, assembly.parts[p].mesh.vertices, assembly.parts[p].mesh.triangles,
-                                RasterMargin(options.PartTolerance(p), pixel));
+  const RasterLevels levels = MakeRasterLevels(assembly, options);
+  const int level = std::min(levels.level[a], levels.level[b]);
+  const kernels::RasterFrame frame =
+      kernels::MakeRasterFrame(direction, assembly.bounds(), levels.LevelPixel(level));
+  const auto own = [&](int p) {
+    return kernels::RenderDepth(frame, assembly.parts[p].mesh.vertices,
+                                assembly.parts[p].mesh.triangles,
+                                RasterMargin(options.PartTolerance(p), frame.pixel));
   };
-  const PairSettlement settled = SettlePair(frame, render(a), render(b), *scenes[a], *scenes[b],
-                                            true, false, tol, SettlingSweep(tol, pixel), true);
+  const int finer = levels.level[a] == level ? a : b, coarser = finer == a ? b : a;
+  const kernels::DepthImage fine_image = own(finer);
+  const kernels::DepthImage coarse_image =
+      levels.level[coarser] == level
+          ? own(coarser)
+          : RenderAtPairPixel(frame, assembly.parts[coarser], options.PartTolerance(coarser),
+                              kernels::FootprintRect(frame, assembly.parts[finer].mesh.vertices,
+                                                     assembly.parts[finer].mesh.triangles));
+  const kernels::DepthImage& image_a = finer == a ? fine_image : coarse_image;
+  const kernels::DepthImage& image_b = finer == a ? coarse_image : fine_image;
+  const PairSettlement settled = SettlePair(frame, image_a, image_b, *scenes[a], *scenes[b], true,
+                                            false, tol, SettlingSweep(tol, frame.pixel), true);
   out = settled.a_witness;
   out.reason = Reason::kCollision;
   if (settled.a_by_raster) {

@@ -354,6 +354,7 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     const std::vector<std::uint8_t> dense = r.blocking.Dense();
     if (!dense.empty()) blocking.write(dense.data(), H5::PredType::NATIVE_UINT8);
     DoubleAttribute(blocking, "raster_pixel", r.stats.pixel);
+    DoubleAttribute(blocking, "raster_pixel_max", r.stats.pixel_max);
     IntAttribute(blocking, "renders", static_cast<long long>(r.stats.renders));
     IntAttribute(blocking, "pair_tests", static_cast<long long>(r.stats.pair_tests));
     IntAttribute(blocking, "ambiguous_settled_by_rays", static_cast<long long>(r.stats.ambiguous));

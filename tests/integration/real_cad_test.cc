@@ -250,18 +250,19 @@ TEST(RealCad, TinyPartOnAHugeOneKeepsItsContact) {
   EXPECT_LE(outcome.assembly.parts[1].deflection, 0.005 * 4.7);
 }
 
-// Two tiny parts on a huge one, far below the model's raster pixel: each pair with a tiny
-// part is swept at that part's own resolution, and agrees with a brute-force sweep (every
+// Two tiny parts on a huge one: each pair with a tiny part is rastered at that part's own
+// pixel (the plate only around its footprint), and agrees with a brute-force sweep (every
 // sample of both, 0.03 mm apart, up to 32 a triangle edge) in every direction; the nut rising meets
 // the cap, and the witness says where.
-TEST(RealCad, TinyPartsBelowTheRasterPixelAreSweptAtTheirOwnScale) {
+TEST(RealCad, TinyPartsOnAHugeOneAreRasteredAtTheirOwnPixel) {
   testing::ScratchDir dir;
   const auto generated = datasets::GenerateTinyPairOnHuge(dir.path());
   const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
   const Assembly& a = outcome.assembly;
   ASSERT_EQ(a.parts.size(), 3u);
   const RemovabilityResult& r = outcome.removability;
-  EXPECT_GT(r.stats.pixel, 40.0);  // mm: the nut and the cap are far under a pixel across
+  EXPECT_GT(r.stats.pixel_max, 40.0);  // mm: the plate's pixel, far more than the nut across
+  EXPECT_LT(r.stats.pixel, 0.1);       // the cap's: 2 mm across
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
   const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
@@ -419,6 +420,83 @@ TEST(RealCad, BearingBallsBlockEachOtherExactlyAsSpheres) {
   }
   EXPECT_GE(clear_blocks, 6);
   EXPECT_GT(checked, 7000);
+}
+
+// The mixed-scale motor: 1.2 mm pins and 4 mm screws beside a 520 mm housing, each pair
+// seen at its finer part's pixel. Exactly: each pin leaves the box's floor only along +x, the
+// lid stops it there; each screw leaves its hole only outwards along its axis; and the pins,
+// parallel cylinders 8 mm apart along y, meet a neighbour moving along d when some offset
+// t d overlaps both their lengths (15 mm along x) and their discs (1.2 mm across). Only clear
+// cases are compared (overlaps deeper than 0.3 mm, or apart by as much).
+TEST(RealCad, MixedScaleMotorSeesItsSmallPartsAtTheirOwnScale) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateMixedScaleMotor(dir.path());
+  const pipelines::PlanOutcome outcome = Plan(generated.entry, 0.0, dir / "plan");
+  const Assembly& a = outcome.assembly;
+  const RemovabilityResult& r = outcome.removability;
+  ASSERT_EQ(a.parts.size(), 34u);
+  EXPECT_TRUE(outcome.sequences.feasible);
+  EXPECT_LT(r.stats.pixel, 0.05 * r.stats.pixel_max);
+  std::vector<int> pins, front_screws, back_screws, lid_screws;
+  for (int i = 0; i < static_cast<int>(a.parts.size()); ++i) {
+    const Part& p = a.parts[i];
+    if (p.name.starts_with("terminal pin")) pins.push_back(i);
+    if (p.name.starts_with("cap screw"))
+      (p.bounds.min.z() < 0 ? front_screws : back_screws).push_back(i);
+    if (p.name.starts_with("lid screw")) lid_screws.push_back(i);
+  }
+  ASSERT_EQ(pins.size(), 6u);
+  ASSERT_EQ(front_screws.size(), 8u);
+  ASSERT_EQ(back_screws.size(), 8u);
+  ASSERT_EQ(lid_screws.size(), 4u);
+  const int housing = a.FindPart("motor housing_01"), box = a.FindPart("terminal box_07"),
+            lid = a.FindPart("box lid_08");
+  ASSERT_GE(housing, 0);
+  ASSERT_GE(box, 0);
+  ASSERT_GE(lid, 0);
+  const auto centre = [&](int p) { return 0.5 * (a.parts[p].bounds.min + a.parts[p].bounds.max); };
+  int clear_pin_pairs = 0, pin_blocks = 0;
+  for (int d = 0; d < static_cast<int>(r.directions.size()); ++d) {
+    const Vec3& dir_d = r.directions[d];
+    const auto only_along = [&](const Vec3& axis) { return dir_d.dot(axis) > 1 - 1e-9; };
+    const auto say = [&](int mover, int obstacle) {
+      return fmt::format("{} along ({:.3f}, {:.3f}, {:.3f}) against {}", a.parts[mover].name,
+                         dir_d.x(), dir_d.y(), dir_d.z(), a.parts[obstacle].name);
+    };
+    for (int pin : pins) {
+      EXPECT_EQ(r.blocking.Get(d, pin, box), !only_along(Vec3::UnitX())) << say(pin, box);
+      if (only_along(Vec3::UnitX())) EXPECT_TRUE(r.blocking.Get(d, pin, lid)) << say(pin, lid);
+      if (dir_d.x() < 1e-9) EXPECT_FALSE(r.blocking.Get(d, pin, lid)) << say(pin, lid);
+      for (int other : pins) {
+        if (other == pin) continue;
+        const Vec3 between = centre(other) - centre(pin);  // along y only
+        double deepest = -std::numeric_limits<double>::infinity();
+        for (double t = 0; t < 200; t += 0.002) {
+          const double along_x = 15.0 - std::abs(t * dir_d.x());
+          const double across = 1.2 - std::hypot(t * dir_d.y() - between.y(), t * dir_d.z());
+          deepest = std::max(deepest, std::min(along_x, across));
+        }
+        if (std::abs(deepest) < 0.3) continue;
+        ++clear_pin_pairs;
+        pin_blocks += deepest > 0;
+        EXPECT_EQ(r.blocking.Get(d, pin, other), deepest > 0)
+            << say(pin, other) << ": overlap " << deepest;
+      }
+    }
+    for (int screw : front_screws) {
+      EXPECT_EQ(r.blocking.Get(d, screw, housing), !only_along(-Vec3::UnitZ()))
+          << say(screw, housing);
+    }
+    for (int screw : back_screws) {
+      EXPECT_EQ(r.blocking.Get(d, screw, housing), !only_along(Vec3::UnitZ()))
+          << say(screw, housing);
+    }
+    for (int screw : lid_screws) {
+      EXPECT_EQ(r.blocking.Get(d, screw, box), !only_along(Vec3::UnitX())) << say(screw, box);
+    }
+  }
+  EXPECT_GT(clear_pin_pairs, 600);
+  EXPECT_GE(pin_blocks, 24);  // +-y and the xy diagonals, neighbours only
 }
 
 // The proof names the pair and why: an interference with no fit declared.

@@ -251,24 +251,29 @@ TEST(Removability, BlockingDoesNotDependOnTheThreadCount) {
 }
 
 // The exact sweeps settle what the raster cannot decide, so the relation must not depend on
-// the raster's resolution.
-void ExpectResolutionIndependent(const Assembly& a) {
+// the raster's resolution: coarser (12 pixels across a part) or finer (150) than the default.
+void ExpectResolutionIndependent(const Assembly& a,
+                                 std::initializer_list<int> resolutions = {12, 150}) {
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
-  RemovabilityOptions coarse;
-  coarse.contact_tolerance = ContactTolerance(a, ValidationOptions{});
-  RemovabilityOptions fine = coarse;
-  fine.part_resolution = 150;
-  const RemovabilityResult rc = ComputeRemovability(a, coarse, device, parallel);
-  const RemovabilityResult rf = ComputeRemovability(a, fine, device, parallel);
-  ASSERT_EQ(rc.directions, rf.directions);
-  EXPECT_LT(rf.stats.pixel, 0.5 * rc.stats.pixel);
-  for (int d = 0; d < rc.blocking.directions(); ++d) {
-    for (int i = 0; i < rc.blocking.parts(); ++i) {
-      for (int j = 0; j < rc.blocking.parts(); ++j) {
-        EXPECT_EQ(rc.blocking.Get(d, i, j), rf.blocking.Get(d, i, j))
-            << a.input << ": " << a.parts[i].name << " along (" << rc.directions[d].transpose()
-            << ") against " << a.parts[j].name;
+  RemovabilityOptions normal;
+  normal.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  const RemovabilityResult rn = ComputeRemovability(a, normal, device, parallel);
+  for (const int resolution : resolutions) {
+    RemovabilityOptions other = normal;
+    other.part_resolution = resolution;
+    const RemovabilityResult ro = ComputeRemovability(a, other, device, parallel);
+    ASSERT_EQ(rn.directions, ro.directions);
+    if (resolution > normal.part_resolution)
+      EXPECT_LT(ro.stats.pixel_max, 0.5 * rn.stats.pixel_max);
+    if (resolution < normal.part_resolution) EXPECT_GT(ro.stats.pixel_max, 2 * rn.stats.pixel_max);
+    for (int d = 0; d < rn.blocking.directions(); ++d) {
+      for (int i = 0; i < rn.blocking.parts(); ++i) {
+        for (int j = 0; j < rn.blocking.parts(); ++j) {
+          EXPECT_EQ(rn.blocking.Get(d, i, j), ro.blocking.Get(d, i, j))
+              << a.input << " at " << resolution << " pixels a part: " << a.parts[i].name
+              << " along (" << rn.directions[d].transpose() << ") against " << a.parts[j].name;
+        }
       }
     }
   }
@@ -278,6 +283,14 @@ TEST(Removability, PatternWheelDoesNotDependOnTheRasterResolution) {
   testing::ScratchDir dir;
   const auto generated = datasets::GeneratePatternWheel(dir.path());
   ExpectResolutionIndependent(Load(generated.entry));
+}
+
+TEST(Removability, MixedScaleMotorDoesNotDependOnTheRasterResolution) {
+  testing::ScratchDir dir;
+  const auto generated = datasets::GenerateMixedScaleMotor(dir.path());
+  // Not coarser: at 24 pixels a part the pins (1.2 mm across) are about 2 pixels across and
+  // the settling sweeps miss their neighbours along y (a known gap: see docs/real-cad.md).
+  ExpectResolutionIndependent(Load(generated.entry), {150});
 }
 
 TEST(Removability, As1DoesNotDependOnTheRasterResolution) {
@@ -538,29 +551,44 @@ Agreement CheckRasterAgainstRays(const Assembly& a) {
   options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
   const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
   const double tol = options.contact_tolerance;
-  const double pixel = RasterPixel(a, options);
+  const RasterLevels levels = MakeRasterLevels(a, options);
   const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
   const int n = static_cast<int>(a.parts.size());
+  // Each pair at its pixel, as the stage compares it, from whole images at that pixel.
+  std::vector<double> pair_pixel;
   for (const Vec3& d : r.directions) {
-    const auto frame = kernels::MakeRasterFrame(d, a.bounds(), pixel);
-    std::vector<kernels::DepthImage> images;
-    for (const Part& p : a.parts) {
-      images.push_back(kernels::RenderDepth(frame, p.mesh.vertices, p.mesh.triangles, RasterMargin(tol, pixel)));
-    }
+    std::map<int, std::vector<kernels::DepthImage>> images;  // by level
+    const auto images_at = [&](int level) -> const std::vector<kernels::DepthImage>& {
+      auto [it, inserted] = images.try_emplace(level);
+      if (inserted) {
+        const double pixel = levels.LevelPixel(level);
+        const auto frame = kernels::MakeRasterFrame(d, a.bounds(), pixel);
+        for (const Part& p : a.parts) {
+          it->second.push_back(kernels::RenderDepth(frame, p.mesh.vertices, p.mesh.triangles,
+                                                    RasterMargin(tol, pixel)));
+        }
+      }
+      return it->second;
+    };
     std::vector<std::array<int, 3>> work;  // (a, b, verdict of a moving)
+    pair_pixel.clear();
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
-        const auto cmp = kernels::CompareDepthImages(images[i], images[j], tol,
-                                                     0.99 * SettlingSweep(tol, pixel).inset);
+        const double pixel = levels.PairPixel(i, j);
+        const auto& at = images_at(std::min(levels.level[i], levels.level[j]));
+        const auto cmp =
+            kernels::CompareDepthImages(at[i], at[j], tol, 0.99 * SettlingSweep(tol, pixel).inset);
         work.push_back({i, j, static_cast<int>(cmp.a_moves)});
         work.push_back({j, i, static_cast<int>(cmp.b_moves)});
+        pair_pixel.push_back(pixel);
+        pair_pixel.push_back(pixel);
       }
     }
     std::vector<int> exact(work.size());
     parallel.ParallelFor(work.size(), 1, [&](std::size_t begin, std::size_t end) {
       for (std::size_t k = begin; k < end; ++k) {
         if (static_cast<kernels::RasterVerdict>(work[k][2]) == kernels::RasterVerdict::kAmbiguous) continue;
-        kernels::SweepRequest sweep = SettlingSweep(tol, pixel);
+        kernels::SweepRequest sweep = SettlingSweep(tol, pair_pixel[k]);
         sweep.direction = d;
         exact[k] = kernels::SweepBlocked(*scenes[work[k][0]], *scenes[work[k][1]], sweep);
       }

@@ -103,6 +103,14 @@ GeneratedAssembly GeneratePinsInHubs(const std::filesystem::path& dir);
 //   unit.
 GeneratedAssembly GenerateBearingPump(const std::filesystem::path& dir);
 
+// DIR/mixed scale motor.stp (mm), 34 parts from 520 mm to 1.2 mm across: a housing 240 mm
+// square and 400 mm long with a stator in its bore, a shaft through two end caps carrying a
+// rotor core, 16 M4 cap screws in tapped (blind) holes, and on the housing's +x face a terminal
+// box with 6 pins 1.2 mm across in blind holes of its floor, under a lid held by 4 M2 screws.
+// Every contact is flush (threads not modelled). Each pin leaves the box only along +x and
+// the lid blocks it there; each screw leaves its hole only outwards along its axis.
+GeneratedAssembly GenerateMixedScaleMotor(const std::filesystem::path& dir);
+
 // Names accepted by GenerateByName, with one line of description each.
 // DIR/pegged_block.stp: AP242 tessellated geometry only (no B-rep), in inches: block_01 with
 // two square pockets, peg_02 and peg_03 (one product, the second placed turned a quarter about

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <opencv2/core/mat.hpp>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -46,18 +47,22 @@ struct DepthImage {
   int rows() const { return front.rows; }
 };
 
-// Renders a closed mesh. margin_pixels >= 1 sizes the robust depths' neighbourhood, so that
-// parts touching along a face parallel to d (sliding contact), or on one curved surface
-// tessellated twice, never give a decisive lead.
-DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
-                       std::span<const Triangle> triangles, int margin_pixels);
-
-enum class RasterVerdict : unsigned char { kFree = 0, kBlocked = 1, kAmbiguous = 2 };
-
 struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open, frame pixels
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
+
+// Renders a closed mesh. margin_pixels >= 1 sizes the robust depths' neighbourhood, so that
+// parts touching along a face parallel to d (sliding contact), or on one curved surface
+// tessellated twice, never give a decisive lead. With a window, only the pixels inside it
+// are rendered, from the triangles that reach it (a big part seen at a small one's pixel): its
+// pixels more than margin_pixels inside it hold what the whole image would; the hull and the
+// depth range are those of the triangles kept. Empty when nothing reaches it.
+DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
+                       std::span<const Triangle> triangles, int margin_pixels,
+                       const std::optional<PixelRect>& window = std::nullopt);
+
+enum class RasterVerdict : unsigned char { kFree = 0, kBlocked = 1, kAmbiguous = 2 };
 
 // The pixel rectangle RenderDepth gives the part in this frame (empty without triangles),
 // from its vertices alone: the broad phase, before anything is rendered.

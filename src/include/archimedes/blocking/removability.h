@@ -3,6 +3,7 @@
 // sweeps, combined with the contacts' infinitesimal constraints and the declared fits.
 #pragma once
 
+#include <cmath>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,8 +41,7 @@ struct RemovabilityOptions {
     return part_tolerances.empty() ? contact_tolerance : part_tolerances[p];
   }
   double PairTolerance(int a, int b) const { return std::min(PartTolerance(a), PartTolerance(b)); }
-  // Raster pixels across a part of median size; the pixel never goes below half the contact
-  // tolerance, nor the image beyond 4096 pixels across the assembly.
+  // Raster pixels across each part (RasterLevels).
   int part_resolution = 48;
   double direction_angle = 0.0175;  // directions within 1 degree are one
   // Infinitesimal constraint: a is blocked along d by a contact normal n iff d.n exceeds the
@@ -70,8 +70,9 @@ enum class DirectionOrigin : unsigned char { kAxis, kNeighbourhood, kContact, kD
 const char* DirectionOriginName(DirectionOrigin origin);
 
 struct RemovabilityStats {
-  double pixel = 0.0;              // raster pixel side, run units
+  double pixel = 0.0, pixel_max = 0.0;  // the finest and coarsest parts' raster pixels, run units
   std::size_t renders = 0;         // (direction, part) depth images (one of d and -d each)
+  std::size_t window_renders = 0;  // a coarser part rendered around a finer one's footprint
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
   std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
   // Partly covered suspect pixels the sweeps found nothing in, and of those the ones split
@@ -123,8 +124,21 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
 void ApplyAddedFits(std::span<const ResolvedFit> added, const RemovabilityOptions& options,
                     RemovabilityResult& result);
 
-// The raster pixel side for an assembly, and the erosion margin in pixels.
-double RasterPixel(const Assembly& assembly, const RemovabilityOptions& options);
+// Each part's raster pixel: its diagonal over part_resolution (never below half its
+// tolerance), on levels a factor 4 apart from the median part's, the nearest level to its own:
+// parts of like size share a level (and their images). A pair is compared at the finer of its
+// two parts' pixels, the coarser part rendered there only around the finer one's footprint.
+struct RasterLevels {
+  double base = 1.0;       // the finest level's pixel, run units
+  std::vector<int> level;  // per part: its pixel is base * 4^level
+  double LevelPixel(int l) const { return std::ldexp(base, 2 * l); }
+  double Pixel(int part) const { return LevelPixel(level[part]); }
+  double PairPixel(int a, int b) const { return LevelPixel(std::min(level[a], level[b])); }
+  int Levels() const;  // 1 + the coarsest level
+};
+RasterLevels MakeRasterLevels(const Assembly& assembly, const RemovabilityOptions& options);
+
+// The erosion margin in pixels.
 int RasterMargin(double tolerance, double pixel);
 
 // The inset and sample spacing of the Embree sweeps that settle ambiguous raster results.
