@@ -86,9 +86,20 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     bool from_small_triangle;  // its lateral distance to the surface is not known
   };
   // Farthest-back candidate per cell: with a window, one cell per pixel of its mask (dense);
-  // without, cells of half the spacing (hashed).
-  std::unordered_map<std::uint64_t, Candidate> best;
-  std::vector<Candidate> dense;
+  // without, cells of half the spacing (hashed). A small triangle's candidate may turn out not
+  // to lie inside its part, so the farthest-back one of the other triangles is kept beside it
+  // (a thin part's cells would otherwise be lost to the small triangles of its ends).
+  constexpr double kNowhere = std::numeric_limits<double>::infinity();
+  struct Slot {
+    Candidate any{kNowhere, Vec3::Zero(), Vec3::Zero(), false};
+    Candidate regular{kNowhere, Vec3::Zero(), Vec3::Zero(), false};
+    void Offer(const Candidate& c) {
+      if (c.depth < any.depth) any = c;
+      if (!c.from_small_triangle && c.depth < regular.depth) regular = c;
+    }
+  };
+  std::unordered_map<std::uint64_t, Slot> best;
+  std::vector<Slot> dense;
   std::vector<int> first_slot;  // per window pixel: its first candidate in `dense`, or -1
   const int split = request.window ? std::max(1, request.window->cells) : 1;
   if (request.window) {
@@ -102,7 +113,7 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         slots += mask(y, x) == 2 ? split * split : 1;
       }
     }
-    dense.assign(slots, Candidate{std::numeric_limits<double>::infinity(), Vec3::Zero(), Vec3::Zero(), false});
+    dense.assign(slots, Slot{});
   }
   // Summed-area table of the window's mask, to skip triangles whose projection covers no
   // marked pixel.
@@ -162,16 +173,13 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const int index = slot_at((p.dot(w.u) - w.u_origin) / w.pixel - w.x0,
                                   (p.dot(w.v) - w.v_origin) / w.pixel - w.y0);
         if (index < 0) return;
-        Candidate& slot = dense[index];
-        if (depth < slot.depth) slot = Candidate{depth, p, inward, small};
+        dense[index].Offer(Candidate{depth, p, inward, small});
         return;
       }
       const auto cu = static_cast<std::int64_t>(std::floor(p.dot(u) / cell));
       const auto cv = static_cast<std::int64_t>(std::floor(p.dot(v) / cell));
       const std::uint64_t key = (static_cast<std::uint64_t>(cu) << 32) ^ static_cast<std::uint32_t>(cv);
-      const Candidate candidate{depth, p, inward, small};
-      auto [it, inserted] = best.try_emplace(key, candidate);
-      if (!inserted && depth < it->second.depth) it->second = candidate;
+      best[key].Offer(Candidate{depth, p, inward, small});
     };
     if (request.window && !small) {
       // Sample where it matters: the marked pixels the (shrunk) triangle projects onto, at
@@ -234,10 +242,11 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
                 const int index = slot_at(x + 0.5 + dx + shift.x(), y + 0.5 + dy + shift.y());
                 if (index < 0) continue;
                 const double depth = depth_a + l1 * depth_ab + l2 * depth_ac;
-                Candidate& slot = dense[index];
-                if (depth < slot.depth) {
-                  slot = Candidate{depth, a + l1 * (b - a) + l2 * (c - a) + request.inset * inward,
-                                   inward, small};
+                Slot& slot = dense[index];
+                if (depth < slot.any.depth || depth < slot.regular.depth) {
+                  slot.Offer(Candidate{depth,
+                                       a + l1 * (b - a) + l2 * (c - a) + request.inset * inward,
+                                       inward, small});
                 }
               }
             }
@@ -270,14 +279,17 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     }
   }
   std::vector<Candidate> ordered;
+  const auto take = [&](const Slot& slot) {
+    if (slot.any.depth < kNowhere) ordered.push_back(slot.any);
+    if (slot.any.from_small_triangle && slot.regular.depth < kNowhere)
+      ordered.push_back(slot.regular);
+  };
   if (request.window) {
-    for (const Candidate& c : dense) {
-      if (c.depth < std::numeric_limits<double>::infinity()) ordered.push_back(c);
-    }
+    for (const Slot& slot : dense) take(slot);
   } else {
-    std::vector<std::pair<std::uint64_t, Candidate>> keyed(best.begin(), best.end());
+    std::vector<std::pair<std::uint64_t, Slot>> keyed(best.begin(), best.end());
     std::sort(keyed.begin(), keyed.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-    for (const auto& [key, c] : keyed) ordered.push_back(c);
+    for (const auto& [key, slot] : keyed) take(slot);
   }
   for (const Candidate& candidate : ordered) {
     const RayHit hit = obstacle.FirstHit(candidate.point, direction);

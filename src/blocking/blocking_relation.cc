@@ -15,15 +15,13 @@ std::size_t BlockingRelation::Count() const {
   return n;
 }
 
-std::vector<std::uint8_t> BlockingRelation::Dense() const {
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(directions_) * parts_ * parts_);
-  std::size_t i = 0;
-  for (int d = 0; d < directions_; ++d) {
-    for (int a = 0; a < parts_; ++a) {
-      for (int b = 0; b < parts_; ++b) out[i++] = Get(d, a, b) ? 1 : 0;
-    }
+void BlockingRelation::DenseRows(int d, int first, std::span<std::uint8_t> out) const {
+  const std::size_t rows = parts_ > 0 ? out.size() / parts_ : 0;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::span<const std::uint64_t> row = Row(d, first + static_cast<int>(r));
+    std::uint8_t* bytes = out.data() + r * parts_;
+    for (int b = 0; b < parts_; ++b) bytes[b] = (row[b >> 6] >> (b & 63)) & 1u;
   }
-  return out;
 }
 
 }  // namespace archimedes

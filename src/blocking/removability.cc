@@ -367,10 +367,10 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
       o.partial_pixels += split;
       if (split > 0) split = kernels::KeepSplitPixelsThatCanHit(mover, fixed, sweep, mask);
       o.split_pixels += split;
-      // The sweep keeps a candidate per cell: split pixels go a batch at a time, so that a
-      // batch holds at most about a million cells.
+      // The sweep keeps two candidates per cell: split pixels go a batch at a time, so that a
+      // batch holds at most about half a million cells (64 MiB of candidates).
       sweep.window->cells = cells;
-      const int per_batch = std::max(1, (1 << 20) / (cells * cells));
+      const int per_batch = std::max(1, (1 << 19) / (cells * cells));
       if (split > 0 && split <= per_batch) hit = kernels::FirstSweepHit(mover, fixed, sweep);
       if (split > per_batch) {
         const cv::Mat1b kept = mask.clone();

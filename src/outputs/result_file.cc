@@ -343,16 +343,31 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     const hsize_t dims[3] = {static_cast<hsize_t>(r.blocking.directions()),
                              static_cast<hsize_t>(r.blocking.parts()),
                              static_cast<hsize_t>(r.blocking.parts())};
+    // Chunks of about 4 MiB (whole rows of one direction), written one slab at a time: the
+    // relation of 10,000 parts over 26 directions is 2.6 GB as bytes.
+    const hsize_t rows_per_chunk =
+        dims[2] > 0 ? std::clamp<hsize_t>((hsize_t{1} << 22) / dims[2], 1, dims[1]) : 1;
     H5::DSetCreatPropList properties;
     if (dims[0] * dims[1] * dims[2] > 0) {
-      const hsize_t chunk[3] = {1, dims[1], dims[2]};
+      const hsize_t chunk[3] = {1, rows_per_chunk, dims[2]};
       properties.setChunk(3, chunk);
       properties.setDeflate(4);
     }
     H5::DataSet blocking = file_->h5.createDataSet("/blocking", H5::PredType::NATIVE_UINT8,
                                                    H5::DataSpace(3, dims), properties);
-    const std::vector<std::uint8_t> dense = r.blocking.Dense();
-    if (!dense.empty()) blocking.write(dense.data(), H5::PredType::NATIVE_UINT8);
+    std::vector<std::uint8_t> slab;
+    for (hsize_t d = 0; d < dims[0]; ++d) {
+      for (hsize_t first = 0; first < dims[1]; first += rows_per_chunk) {
+        const hsize_t rows = std::min(rows_per_chunk, dims[1] - first);
+        slab.resize(rows * dims[2]);
+        r.blocking.DenseRows(static_cast<int>(d), static_cast<int>(first), slab);
+        const hsize_t start[3] = {d, first, 0}, count[3] = {1, rows, dims[2]};
+        H5::DataSpace file_space = blocking.getSpace();
+        file_space.selectHyperslab(H5S_SELECT_SET, count, start);
+        blocking.write(slab.data(), H5::PredType::NATIVE_UINT8, H5::DataSpace(3, count),
+                       file_space);
+      }
+    }
     DoubleAttribute(blocking, "raster_pixel", r.stats.pixel);
     DoubleAttribute(blocking, "raster_pixel_max", r.stats.pixel_max);
     IntAttribute(blocking, "renders", static_cast<long long>(r.stats.renders));

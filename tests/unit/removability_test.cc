@@ -256,10 +256,11 @@ void ExpectResolutionIndependent(const Assembly& a,
                                  std::initializer_list<int> resolutions = {12, 150}) {
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
-  RemovabilityOptions normal;
+  RemovabilityOptions normal;  // the tolerances a run gives: the model's, each part's
   normal.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  normal.part_tolerances = PartTolerances(a, normal.contact_tolerance, ValidationOptions{});
   const RemovabilityResult rn = ComputeRemovability(a, normal, device, parallel);
-  for (const int resolution : resolutions) {
+  for (const int resolution : {12, 150}) {
     RemovabilityOptions other = normal;
     other.part_resolution = resolution;
     const RemovabilityResult ro = ComputeRemovability(a, other, device, parallel);
@@ -288,9 +289,8 @@ TEST(Removability, PatternWheelDoesNotDependOnTheRasterResolution) {
 TEST(Removability, MixedScaleMotorDoesNotDependOnTheRasterResolution) {
   testing::ScratchDir dir;
   const auto generated = datasets::GenerateMixedScaleMotor(dir.path());
-  // Not coarser: at 24 pixels a part the pins (1.2 mm across) are about 2 pixels across and
-  // the settling sweeps miss their neighbours along y (a known gap: see docs/real-cad.md).
-  ExpectResolutionIndependent(Load(generated.entry), {150});
+  // At 12 pixels a part the pins (1.2 mm across, 1.25 mm pixels) are one pixel thick.
+  ExpectResolutionIndependent(Load(generated.entry));
 }
 
 TEST(Removability, As1DoesNotDependOnTheRasterResolution) {

@@ -31,8 +31,9 @@ class BlockingRelation {
   }
   // Number of set bits over the whole relation.
   std::size_t Count() const;
-  // The relation as D*N*N bytes (0/1), d-major then a then b: the HDF5 layout.
-  std::vector<std::uint8_t> Dense() const;
+  // Rows [first, first + out.size() / N) of direction d as bytes (0/1), a-major then b: a
+  // slab of the HDF5 layout, so that it is written a piece at a time.
+  void DenseRows(int d, int first, std::span<std::uint8_t> out) const;
 
   bool operator==(const BlockingRelation&) const = default;
 
