@@ -48,7 +48,8 @@ target_link_libraries(cli_sequences_test PRIVATE archimedes::datasets)
 add_dependencies(cli_sequences_test archimedes)
 
 archimedes_test(report_test unit/report_test.cc)
-target_link_libraries(report_test PRIVATE archimedes::reports archimedes::pipelines archimedes::datasets)
+target_link_libraries(report_test PRIVATE archimedes::reports archimedes::pipelines archimedes::datasets
+                                          nlohmann_json::nlohmann_json)
 target_include_directories(report_test PRIVATE ${PROJECT_SOURCE_DIR}/reports/src)
 
 # The report in a real browser: Debian's Chromium driven by playwright-core (npm, installed by

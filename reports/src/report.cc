@@ -1,8 +1,10 @@
 #include "archimedes/reports/report.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <stdexcept>
 
 #include "archimedes/core/base64.h"
@@ -141,20 +143,24 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   json directions = json::array();
   for (const Vec3& v : r.directions) directions.push_back(Vector(v));
   d["directions"] = std::move(directions);
-  // Per direction, the N x N relation as bits (bit a * N + b, little-endian within bytes).
+  // Per direction, the relation as compressed rows (it grows with the blocked pairs, not with
+  // N^2): N + 1 row starts, then each mover's blockers in increasing order, as little-endian
+  // 32-bit integers.
   const int n = r.blocking.parts();
   json blocking = json::array();
+  std::vector<std::uint32_t> rows;
   for (int dir = 0; dir < r.blocking.directions(); ++dir) {
-    std::vector<unsigned char> bits((static_cast<std::size_t>(n) * n + 7) / 8, 0);
+    rows.assign(static_cast<std::size_t>(n) + 1, 0);
     for (int x = 0; x < n; ++x) {
-      for (int y = 0; y < n; ++y) {
-        if (r.blocking.Get(dir, x, y)) {
-          const std::size_t bit = static_cast<std::size_t>(x) * n + y;
-          bits[bit >> 3] |= static_cast<unsigned char>(1u << (bit & 7));
+      const std::span<const std::uint64_t> row = r.blocking.Row(dir, x);
+      for (std::size_t w = 0; w < row.size(); ++w) {
+        for (std::uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+          rows.push_back(static_cast<std::uint32_t>(64 * w + std::countr_zero(bits)));
         }
       }
+      rows[x + 1] = static_cast<std::uint32_t>(rows.size() - (n + 1));
     }
-    blocking.push_back(Base64(bits.data(), bits.size()));
+    blocking.push_back(Base64(rows.data(), rows.size() * sizeof(std::uint32_t)));
   }
   d["blocking"] = std::move(blocking);
 

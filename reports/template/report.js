@@ -724,8 +724,19 @@
   heatmap.width = heatmap.height = Math.max(margin + cell * N, 1);
   // Past 48 parts the map is not shrunk to its card (its names would be unreadable): it scrolls.
   if (N > 48 && labelled) heatmap.classList.add('full-size');
+  // A direction's relation: N + 1 row starts, then each mover's blockers in increasing order.
   var relation = null;
-  function blocked(a, b) { var bit = a * N + b; return (relation[bit >> 3] >> (bit & 7)) & 1; }
+  function relationOf(d) {
+    if (!data.blocking.length) return new Uint32Array(0);
+    var bytes = bytesOf(data.blocking[d]);
+    return new Uint32Array(bytes.buffer, 0, bytes.length >> 2);
+  }
+  function blockers(a) { return relation.subarray(N + 1 + relation[a], N + 1 + relation[a + 1]); }
+  function blocked(a, b) {
+    var row = blockers(a), lo = 0, hi = row.length;
+    while (lo < hi) { var mid = (lo + hi) >> 1; if (row[mid] < b) lo = mid + 1; else hi = mid; }
+    return lo < row.length && row[lo] === b;
+  }
   function fitLabel(ctx, text) {
     if (ctx.measureText(text).width <= margin - 6) return text;
     while (text.length > 1 && ctx.measureText(text + '\u2026').width > margin - 6) text = text.slice(0, -1);
@@ -733,23 +744,23 @@
   }
   function drawHeatmap() {
     var d = parseInt(directionSelect.value || '0', 10);
-    relation = data.blocking.length ? bytesOf(data.blocking[d]) : new Uint8Array(0);
+    relation = relationOf(d);
     var ctx = heatmap.getContext('2d');
     ctx.fillStyle = '#ffffff';
     ctx.fillRect(0, 0, heatmap.width, heatmap.height);
+    var position = new Array(N);
+    order.forEach(function (p, i) { position[p] = i; });
+    ctx.fillStyle = '#d8dde3';
+    for (var i = 0; i < N; i++) ctx.fillRect(margin + i * cell, margin + i * cell, cell, cell);
+    // Only the blocked pairs are drawn: a map of 10,000 parts has 10^8 cells.
     var count = 0;
-    for (var row = 0; row < N; row++) {
-      for (var column = 0; column < N; column++) {
-        var a = order[row], b = order[column];
-        var x = margin + column * cell, y = margin + row * cell;
-        if (a === b) {
-          ctx.fillStyle = '#d8dde3';
-          ctx.fillRect(x, y, cell, cell);
-        } else if (relation.length && blocked(a, b)) {
-          ctx.fillStyle = '#1f3a5f';
-          ctx.fillRect(x, y, cell, cell);
-          count++;
-        }
+    ctx.fillStyle = '#1f3a5f';
+    for (var a = 0; relation.length && a < N; a++) {
+      var row = blockers(a);
+      for (var k = 0; k < row.length; k++) {
+        if (row[k] === a) continue;
+        ctx.fillRect(margin + position[row[k]] * cell, margin + position[a] * cell, cell, cell);
+        count++;
       }
     }
     ctx.strokeStyle = '#e07b1f';

@@ -1,13 +1,16 @@
 // The report's HTML as written: escaping, inlined assets, display simplification, and that
 // `plan` writes it.
+#include "archimedes/reports/report.h"
+
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "archimedes/datasets/generators.h"
 #include "archimedes/pipelines/plan.h"
-#include "archimedes/reports/report.h"
 #include "display_mesh.h"
 #include "test_support.h"
 
@@ -59,6 +62,72 @@ TEST(Report, PlanWritesASelfContainedPageWithEscapedNames) {
   EXPECT_EQ(json.find('<'), std::string::npos);
   EXPECT_NE(json.find("\"hipin_06\""), std::string::npos);
   EXPECT_NE(json.find("(invert SubAssemblySet: a2_01"), std::string::npos);
+}
+
+// RFC 4648 with padding, decoded independently of the writer's encoder.
+std::vector<std::uint8_t> FromBase64(const std::string& text) {
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<std::uint8_t> out;
+  std::uint32_t buffer = 0;
+  int bits = 0;
+  for (const char c : text) {
+    if (c == '=') break;
+    buffer = (buffer << 6) | static_cast<std::uint32_t>(alphabet.find(c));
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<std::uint8_t>((buffer >> bits) & 0xff));
+    }
+  }
+  return out;
+}
+
+// The report carries each direction's relation as compressed rows (row starts, then each
+// mover's blockers in order): decoded, it is exactly the run's relation, and it holds 4 bytes a
+// blocked pair, not N^2 bits (a 1,000-part relation is 26 x 125 kB as bits).
+TEST(Report, CarriesTheRelationAsCompressedRows) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateBlockGrid(dir / "in", 6, 6, 3);
+  pipelines::PlanRequest request;
+  request.load.input = g.entry;
+  request.out_dir = dir / "out";
+  const auto outcome = pipelines::RunPlan(request);
+  const std::string html = testing::ReadFile(outcome.report_path);
+  const std::size_t start = html.find('>', html.find("id=\"archimedes-data\"")) + 1;
+  const nlohmann::json data =
+      nlohmann::json::parse(html.substr(start, html.find("</script>", start) - start));
+  const BlockingRelation& relation = outcome.removability.blocking;
+  const int n = relation.parts();
+  ASSERT_EQ(n, 216);
+  ASSERT_EQ(data["blocking"].size(), static_cast<std::size_t>(relation.directions()));
+  std::size_t pairs = 0;
+  for (int d = 0; d < relation.directions(); ++d) {
+    const std::vector<std::uint8_t> bytes = FromBase64(data["blocking"][d].get<std::string>());
+    ASSERT_EQ(bytes.size() % 4, 0u);
+    std::vector<std::uint32_t> words(bytes.size() / 4);
+    for (std::size_t i = 0; i < words.size(); ++i) {
+      words[i] = bytes[4 * i] | bytes[4 * i + 1] << 8 | bytes[4 * i + 2] << 16 |
+                 static_cast<std::uint32_t>(bytes[4 * i + 3]) << 24;
+    }
+    ASSERT_GE(words.size(), static_cast<std::size_t>(n) + 1);
+    ASSERT_EQ(words[0], 0u);
+    ASSERT_EQ(words[n], words.size() - (n + 1));
+    for (int a = 0; a < n; ++a) {
+      std::vector<char> listed(n, 0);
+      for (std::uint32_t k = words[a]; k < words[a + 1]; ++k) {
+        ASSERT_LT(words[n + 1 + k], static_cast<std::uint32_t>(n));
+        if (k > words[a]) EXPECT_LT(words[n + k], words[n + 1 + k]);  // increasing
+        listed[words[n + 1 + k]] = 1;
+      }
+      for (int b = 0; b < n; ++b) {
+        EXPECT_EQ(listed[b] != 0, relation.Get(d, a, b))
+            << "direction " << d << ", " << a << " by " << b;
+      }
+    }
+    pairs += words[n];
+  }
+  EXPECT_EQ(pairs, relation.Count());
+  EXPECT_GT(pairs, 1000u);
 }
 
 }  // namespace
