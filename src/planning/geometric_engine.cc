@@ -27,8 +27,11 @@ class Decomposer {
     if (failed_.count(set) || OutOfBudget()) return -1;
     // Single parts first, so the plan stays linear where it can.
     int found = -1;
+    // Once the budget is spent every branch fails at once: stop looking (unwinding a
+    // 10,000-deep branch part by part, each trying every other part, took hours).
     set.ForEach([&](int part) {
-      if (found >= 0 || stop_branch_) return;
+      if (found >= 0 || stop_branch_ || exhausted_) return;
+      ++examined_;
       const PartSet rest = set.Without(part);
       const int d = oracle_.FirstFreeDirection(part, rest);
       if (d < 0) return;
@@ -50,9 +53,10 @@ class Decomposer {
     }
     if (found >= 0) return found;
     for (int d : oracle_.DistinctSplitDirections(set)) {
-      if (found >= 0 || stop_branch_) break;
+      if (found >= 0 || stop_branch_ || exhausted_) break;
       oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
         if (moving.Count() == 1) return true;  // tried above
+        ++examined_;
         const PartSet rest = set.Minus(moving);
         if (connected_ && (!oracle_.Connected(moving) || !oracle_.Connected(rest))) return true;
         const int a = Decompose(moving);
@@ -81,6 +85,7 @@ class Decomposer {
     return std::move(tree_);
   }
   bool exhausted() const { return exhausted_; }
+  std::size_t examined() const { return examined_; }
 
  private:
   int Leaf(const PartSet& set) {
@@ -116,6 +121,7 @@ class Decomposer {
   std::unordered_set<PartSet, PartSetHash> failed_;
   bool stop_branch_ = false;
   bool exhausted_ = false;
+  std::size_t examined_ = 0;
 };
 
 std::vector<Blocker> BlockersWithin(const SequenceProblem& p, const PartSet& group) {
@@ -197,6 +203,7 @@ GeometricResult FindAssemblyTree(const SeparationOracle& oracle, bool connected,
   Decomposer search(oracle, connected, budget);
   const int root = (!connected || oracle.Connected(all)) ? search.Decompose(all) : -1;
   result.exhausted = search.exhausted();
+  result.examined = search.examined();
   if (root >= 0) {
     result.feasible = true;
     result.tree = search.TakeTree(root);

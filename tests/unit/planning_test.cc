@@ -329,6 +329,33 @@ SequenceProblem Tower(int k) {
   return p;
 }
 
+// A spent budget ends the plan search at once: 300 free pins on a plate beside two parts
+// locked together, so that every branch (a pin at a time) fails at its bottom and the search
+// backtracks, with room for 10 states. It used to unwind its 300-deep branch trying every
+// other pin at each level (46,382 candidates here; hours at 10,000 parts).
+TEST(GeometricEngine, StopsAsSoonAsItsBudgetIsSpent) {
+  constexpr int kPins = 300;
+  const int x = kPins + 1, y = kPins + 2;
+  SequenceProblem p = EmptyProblem(kPins + 3, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  for (int pin = 1; pin <= kPins; ++pin) Touch(p, 0, pin);
+  Touch(p, 0, x);
+  Touch(p, 0, y);
+  Touch(p, x, y);
+  for (int d = 0; d < 2; ++d) {
+    p.blocking.Set(d, x, y);
+    p.blocking.Set(d, y, x);
+  }
+  const SeparationOracle oracle(p);
+  SearchBudget budget;
+  budget.max_states = 10;
+  const GeometricResult r = FindAssemblyTree(oracle, true, budget);
+  EXPECT_TRUE(r.exhausted);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_GE(r.examined, static_cast<std::size_t>(kPins));  // the first branch, to its bottom
+  EXPECT_LE(r.examined,
+            static_cast<std::size_t>(2 * kPins) + 50);  // the plate, then a pin, a level
+}
+
 TEST(Enumeration, MutuallyFreePartsCountedThroughConnectedSides) {
   // No part blocks another: every split is separable, and the connectivity rule alone decides;
   // with this many free parts the tree count walks connected sides instead of closed sets.

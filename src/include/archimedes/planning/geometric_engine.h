@@ -60,6 +60,7 @@ struct BlockingNotes {
 struct GeometricResult {
   bool feasible = false;
   bool exhausted = false;  // the budget ended the search before an answer
+  std::size_t examined = 0;  // parts and subsets tried as the side that leaves
   AssemblyTree tree;
   InfeasibilityProof proof;
 };
