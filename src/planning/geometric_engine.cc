@@ -52,6 +52,7 @@ class Decomposer {
       return Fail(set);
     }
     if (found >= 0) return found;
+    if (exhausted_) return -1;  // not a failure: unknown
     for (int d : oracle_.DistinctSplitDirections(set)) {
       if (found >= 0 || stop_branch_ || exhausted_) break;
       oracle_.ForEachLeavingSubset(set, d, [&](const PartSet& moving) {
