@@ -433,10 +433,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   const RasterLevels levels = MakeRasterLevels(assembly, options);
   const int num_levels = levels.Levels();
   if (n == 0) return;
-  result.stats.pixel = levels.Pixel(static_cast<int>(
-      std::min_element(levels.level.begin(), levels.level.end()) - levels.level.begin()));
-  result.stats.pixel_max = levels.Pixel(static_cast<int>(
-      std::max_element(levels.level.begin(), levels.level.end()) - levels.level.begin()));
+  result.stats.pixel = levels.LevelPixel(0);  // some part is on the finest level
+  result.stats.pixel_max = levels.LevelPixel(num_levels - 1);
   // a moving along -d against b is b moving along +d against a: of each direction and its
   // exact opposite only the first is swept, and the answers are mirrored.
   std::vector<int> swept, opposite(num_directions, -1);
