@@ -41,9 +41,12 @@ std::string CountText(const archimedes::planning::ExactCount& c) {
 
 void PrintSequences(const archimedes::planning::SequenceResult& s) {
   namespace planning = archimedes::planning;
-  fmt::print("  sequences  {}; linear {}, trees {}{}\n", s.feasible ? "feasible" : "NOT feasible",
-             CountText(s.counts.linear), CountText(s.counts.trees),
-             s.problem.workcell ? " (workcell mode)" : "");
+  // A search cut by its budget proves nothing: no plan found is not "no plan exists".
+  const char* verdict = s.feasible              ? "feasible"
+                        : s.geometric.exhausted ? "unknown (the search budget ran out)"
+                                                : "NOT feasible";
+  fmt::print("  sequences  {}; linear {}, trees {}{}\n", verdict, CountText(s.counts.linear),
+             CountText(s.counts.trees), s.problem.workcell ? " (workcell mode)" : "");
   for (const std::string& note : s.notes) fmt::print("  note       {}\n", note);
   fmt::print(
       "  score      {:.1f} of 100 (cost {:.2f}, directions {:.2f}, freedom {:.2f}, free parts "

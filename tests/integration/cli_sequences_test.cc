@@ -205,6 +205,26 @@ TEST(CliSequences, DisconnectedPartsAreNamedInTheProof) {
   EXPECT_NE(free.output.find("sequences  feasible"), std::string::npos) << free.output;
 }
 
+// Searches cut by their budget before a plan or a proof say so: the answer is unknown, not
+// "no plan exists" (a 100-part grid that plans in a second, given a nanosecond).
+TEST(CliSequences, BudgetSpentBeforeAnAnswerIsUnknownNotInfeasible) {
+  ScratchDir dir;
+  const auto g = datasets::GenerateBlockGrid(dir / "in", 5, 5, 2);
+  const CommandResult r =
+      RunCli({"plan", g.entry.string(), "--time-limit", "1e-9", "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("sequences  unknown (the search budget ran out); linear >= "),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("NOT feasible"), std::string::npos) << r.output;
+  EXPECT_NE(
+      r.output.find("proof      the search budget ran out before a plan or a proof was found"),
+      std::string::npos)
+      << r.output;
+  const CommandResult whole = RunCli({"plan", g.entry.string(), "--out", (dir / "whole").string()});
+  EXPECT_NE(whole.output.find("sequences  feasible"), std::string::npos) << whole.output;
+}
+
 TEST(CliSequences, PuzzleIsAResultWithAProofNotAnError) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   ScratchDir dir;
