@@ -157,6 +157,9 @@ class LinearCounter {
     // The set is connected; taking out an articulation point would disconnect it.
     const PartSet cut = search_.connected_rule() ? oracle_.CutParts(set) : PartSet(set.words());
     set.ForEach([&](int part) {
+      // Once stopped, no new state is counted: unwinding a 10,000-deep branch would still try
+      // every part at every level (the 10,648-part grid's count ran 38 s on a 10 s limit).
+      if (search_.stopped()) return;
       search_.Tick();
       if (cut.Test(part)) return;
       const PartSet rest = set.Without(part);
