@@ -118,19 +118,19 @@ GeneratedAssembly GenerateMixedScaleMotor(const fs::path& dir) {
   constexpr double kBore = 100, kHalf = 120, kLength = 400, kShaft = 20, kCapScrew = 2,
                    kLidScrew = 1, kPin = 0.6;
   constexpr int kCapScrews = 8;
-  std::vector<gp_Pnt> screws;  // (x, y) of the cap screws
+  std::vector<std::pair<double, double>> screws;  // (x, y) of the cap screws
   for (int i = 0; i < kCapScrews; ++i) {
     const double a = std::numbers::pi / 4 * i + std::numbers::pi / 8;
-    screws.emplace_back(110 * std::cos(a), 110 * std::sin(a), 0);
+    screws.emplace_back(110 * std::cos(a), 110 * std::sin(a));
   }
   std::vector<TopoDS_Shape> housing_cuts = {CylinderMm(0, 0, -1, kBore, kLength + 2)};
   std::vector<TopoDS_Shape> front_cap_cuts = {CylinderMm(0, 0, -21, kShaft, 22)};
   std::vector<TopoDS_Shape> back_cap_cuts = {CylinderMm(0, 0, kLength - 1, kShaft, 22)};
-  for (const gp_Pnt& s : screws) {
-    housing_cuts.push_back(CylinderMm(s.X(), s.Y(), -1, kCapScrew, 13));            // to z = 12
-    housing_cuts.push_back(CylinderMm(s.X(), s.Y(), kLength - 12, kCapScrew, 13));  // from 388
-    front_cap_cuts.push_back(CylinderMm(s.X(), s.Y(), -21, kCapScrew, 22));
-    back_cap_cuts.push_back(CylinderMm(s.X(), s.Y(), kLength - 1, kCapScrew, 22));
+  for (const auto& [x, y] : screws) {
+    housing_cuts.push_back(CylinderMm(x, y, -1, kCapScrew, 13));            // to z = 12
+    housing_cuts.push_back(CylinderMm(x, y, kLength - 12, kCapScrew, 13));  // from 388
+    front_cap_cuts.push_back(CylinderMm(x, y, -21, kCapScrew, 22));
+    back_cap_cuts.push_back(CylinderMm(x, y, kLength - 1, kCapScrew, 22));
   }
   // The lid screws at the box's corners (y = +-37.5, z = 152.5 and 247.5), along x.
   const std::vector<std::pair<double, double>> lid_screws = {
@@ -141,10 +141,11 @@ GeneratedAssembly GenerateMixedScaleMotor(const fs::path& dir) {
     box_cuts.push_back(CylinderAlong(gp_Pnt(172, y, z), gp::DX(), kLidScrew, 9));  // to x = 181
     lid_cuts.push_back(CylinderAlong(gp_Pnt(179, y, z), gp::DX(), kLidScrew, 8));
   }
-  std::vector<std::pair<double, double>> pins;
-  for (int i = 0; i < 6; ++i) pins.emplace_back(-20.0 + 8.0 * i, 200.0);
-  for (const auto& [y, z] : pins)
-    box_cuts.push_back(CylinderAlong(gp_Pnt(122, y, z), gp::DX(), kPin, 4));
+  std::vector<std::pair<double, double>> pins;  // (y, z)
+  for (int i = 0; i < 6; ++i) {
+    pins.emplace_back(-20.0 + 8.0 * i, 200.0);
+    box_cuts.push_back(CylinderAlong(gp_Pnt(122, pins.back().first, 200.0), gp::DX(), kPin, 4));
+  }
   std::vector<NamedShape> parts = {
       {"motor housing", Cut(BoxMm(-kHalf, -kHalf, 0, kHalf, kHalf, kLength), housing_cuts)},
       {"stator", Tube(0, 0, 50, 60, kBore, 300)},
@@ -154,13 +155,13 @@ GeneratedAssembly GenerateMixedScaleMotor(const fs::path& dir) {
       {"back cap", Cut(BoxMm(-kHalf, -kHalf, kLength, kHalf, kHalf, kLength + 20), back_cap_cuts)},
       {"terminal box", Cut(BoxMm(kHalf, -40, 150, 180, 40, 250), box_cuts)},
       {"box lid", Cut(BoxMm(180, -40, 150, 186, 40, 250), lid_cuts)}};
-  for (const gp_Pnt& s : screws) {
-    parts.push_back({"cap screw M4", Fuse(HexPrism(s.X(), s.Y(), -26, 7, 6),
-                                          CylinderMm(s.X(), s.Y(), -20, kCapScrew, 30))});
-  }
-  for (const gp_Pnt& s : screws) {
-    parts.push_back({"cap screw M4", Fuse(HexPrism(s.X(), s.Y(), kLength + 20, 7, 6),
-                                          CylinderMm(s.X(), s.Y(), kLength - 10, kCapScrew, 30))});
+  // The front cap's screws (heads below it), then the back cap's (heads above).
+  for (const double head_z : {-26.0, kLength + 20}) {
+    const double shank_z = head_z < 0 ? -20.0 : kLength - 10;
+    for (const auto& [x, y] : screws) {
+      parts.push_back({"cap screw M4", Fuse(HexPrism(x, y, head_z, 7, 6),
+                                            CylinderMm(x, y, shank_z, kCapScrew, 30))});
+    }
   }
   for (const auto& [y, z] : lid_screws) {
     parts.push_back(

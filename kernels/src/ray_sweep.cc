@@ -242,8 +242,10 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
                 const int index = slot_at(x + 0.5 + dx + shift.x(), y + 0.5 + dy + shift.y());
                 if (index < 0) continue;
                 const double depth = depth_a + l1 * depth_ab + l2 * depth_ac;
+                // Not a small triangle's: it can only replace the slot's regular candidate,
+                // which is never ahead of the slot's farthest back.
                 Slot& slot = dense[index];
-                if (depth < slot.any.depth || depth < slot.regular.depth) {
+                if (depth < slot.regular.depth) {
                   slot.Offer(Candidate{depth,
                                        a + l1 * (b - a) + l2 * (c - a) + request.inset * inward,
                                        inward, small});

@@ -158,9 +158,9 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
       "  blocking   {} directions, {} blocked (direction, part, part) triples; raster "
       "pixels {} {}, {} pair tests, {} settled by rays\n",
       r.directions.size(), r.blocking.Count(),
-      r.stats.pixel_max > r.stats.pixel
-          ? fmt::format("{:.4g} to {:.4g}", r.stats.pixel, r.stats.pixel_max)
-          : fmt::format("{:.4g}", r.stats.pixel),
+      r.raster.CoarsestPixel() > r.raster.FinestPixel()
+          ? fmt::format("{:.4g} to {:.4g}", r.raster.FinestPixel(), r.raster.CoarsestPixel())
+          : fmt::format("{:.4g}", r.raster.FinestPixel()),
       a.units.name, r.stats.pair_tests, r.stats.ambiguous);
   fmt::print(
       "             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",

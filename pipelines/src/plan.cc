@@ -77,8 +77,8 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   p["infer"] = request.infer;
   p["directions"] = request.removability.directions.ToString();
   p["raster_part_resolution"] = request.removability.part_resolution;
-  p["raster_pixel"] = outcome.removability.stats.pixel;
-  p["raster_pixel_max"] = outcome.removability.stats.pixel_max;
+  p["raster_pixel"] = outcome.removability.raster.FinestPixel();
+  p["raster_pixel_max"] = outcome.removability.raster.CoarsestPixel();
   p["direction_angle"] = request.removability.direction_angle;
   p["tangent_slack"] = request.removability.tangent_slack;
   const planning::SequenceOptions& s = request.sequences;

@@ -1,10 +1,8 @@
 #include "archimedes/reports/report.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <span>
 #include <stdexcept>
 
 #include "archimedes/core/base64.h"
@@ -152,12 +150,8 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   for (int dir = 0; dir < r.blocking.directions(); ++dir) {
     rows.assign(static_cast<std::size_t>(n) + 1, 0);
     for (int x = 0; x < n; ++x) {
-      const std::span<const std::uint64_t> row = r.blocking.Row(dir, x);
-      for (std::size_t w = 0; w < row.size(); ++w) {
-        for (std::uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
-          rows.push_back(static_cast<std::uint32_t>(64 * w + std::countr_zero(bits)));
-        }
-      }
+      r.blocking.ForEachBlocker(dir, x,
+                                [&](int b) { rows.push_back(static_cast<std::uint32_t>(b)); });
       rows[x + 1] = static_cast<std::uint32_t>(rows.size() - (n + 1));
     }
     blocking.push_back(Base64(rows.data(), rows.size() * sizeof(std::uint32_t)));

@@ -1,5 +1,6 @@
 #include "archimedes/blocking/blocking_relation.h"
 
+#include <algorithm>
 #include <bit>
 
 namespace archimedes {
@@ -16,11 +17,11 @@ std::size_t BlockingRelation::Count() const {
 }
 
 void BlockingRelation::DenseRows(int d, int first, std::span<std::uint8_t> out) const {
+  std::fill(out.begin(), out.end(), std::uint8_t{0});
   const std::size_t rows = parts_ > 0 ? out.size() / parts_ : 0;
   for (std::size_t r = 0; r < rows; ++r) {
-    const std::span<const std::uint64_t> row = Row(d, first + static_cast<int>(r));
     std::uint8_t* bytes = out.data() + r * parts_;
-    for (int b = 0; b < parts_; ++b) bytes[b] = (row[b >> 6] >> (b & 63)) & 1u;
+    ForEachBlocker(d, first + static_cast<int>(r), [&](int b) { bytes[b] = 1; });
   }
 }
 

@@ -430,11 +430,10 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   const int n = static_cast<int>(parts.size());
   const int num_directions = static_cast<int>(result.directions.size());
   const Bounds scene = assembly.bounds();
-  const RasterLevels levels = MakeRasterLevels(assembly, options);
-  const int num_levels = levels.Levels();
   if (n == 0) return;
-  result.stats.pixel = levels.LevelPixel(0);  // some part is on the finest level
-  result.stats.pixel_max = levels.LevelPixel(num_levels - 1);
+  result.raster = MakeRasterLevels(assembly, options);
+  const RasterLevels& levels = result.raster;
+  const int num_levels = levels.Levels();
   // a moving along -d against b is b moving along +d against a: of each direction and its
   // exact opposite only the first is swept, and the answers are mirrored.
   std::vector<int> swept, opposite(num_directions, -1);
@@ -693,7 +692,9 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
   }
   // A collision further on: the pair tested again as the stage tests it.
   const double tol = options.PairTolerance(a, b);
-  const RasterLevels levels = MakeRasterLevels(assembly, options);
+  const RasterLevels levels = result.raster.level.size() == assembly.parts.size()
+                                  ? result.raster
+                                  : MakeRasterLevels(assembly, options);
   const int level = std::min(levels.level[a], levels.level[b]);
   const kernels::RasterFrame frame =
       kernels::MakeRasterFrame(direction, assembly.bounds(), levels.LevelPixel(level));

@@ -356,20 +356,20 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     H5::DataSet blocking = file_->h5.createDataSet("/blocking", H5::PredType::NATIVE_UINT8,
                                                    H5::DataSpace(3, dims), properties);
     std::vector<std::uint8_t> slab;
+    H5::DataSpace file_space = blocking.getSpace();
     for (hsize_t d = 0; d < dims[0]; ++d) {
       for (hsize_t first = 0; first < dims[1]; first += rows_per_chunk) {
         const hsize_t rows = std::min(rows_per_chunk, dims[1] - first);
         slab.resize(rows * dims[2]);
         r.blocking.DenseRows(static_cast<int>(d), static_cast<int>(first), slab);
         const hsize_t start[3] = {d, first, 0}, count[3] = {1, rows, dims[2]};
-        H5::DataSpace file_space = blocking.getSpace();
         file_space.selectHyperslab(H5S_SELECT_SET, count, start);
         blocking.write(slab.data(), H5::PredType::NATIVE_UINT8, H5::DataSpace(3, count),
                        file_space);
       }
     }
-    DoubleAttribute(blocking, "raster_pixel", r.stats.pixel);
-    DoubleAttribute(blocking, "raster_pixel_max", r.stats.pixel_max);
+    DoubleAttribute(blocking, "raster_pixel", r.raster.FinestPixel());
+    DoubleAttribute(blocking, "raster_pixel_max", r.raster.CoarsestPixel());
     IntAttribute(blocking, "renders", static_cast<long long>(r.stats.renders));
     IntAttribute(blocking, "pair_tests", static_cast<long long>(r.stats.pair_tests));
     IntAttribute(blocking, "ambiguous_settled_by_rays", static_cast<long long>(r.stats.ambiguous));

@@ -261,8 +261,8 @@ TEST(RealCad, TinyPartsOnAHugeOneAreRasteredAtTheirOwnPixel) {
   const Assembly& a = outcome.assembly;
   ASSERT_EQ(a.parts.size(), 3u);
   const RemovabilityResult& r = outcome.removability;
-  EXPECT_GT(r.stats.pixel_max, 40.0);  // mm: the plate's pixel, far more than the nut across
-  EXPECT_LT(r.stats.pixel, 0.1);       // the cap's: 2 mm across
+  EXPECT_GT(r.raster.CoarsestPixel(), 40.0);  // mm: the plate's pixel, far more than the nut across
+  EXPECT_LT(r.raster.FinestPixel(), 0.1);     // the cap's: 2 mm across
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
   const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
@@ -436,7 +436,7 @@ TEST(RealCad, MixedScaleMotorSeesItsSmallPartsAtTheirOwnScale) {
   const RemovabilityResult& r = outcome.removability;
   ASSERT_EQ(a.parts.size(), 34u);
   EXPECT_TRUE(outcome.sequences.feasible);
-  EXPECT_LT(r.stats.pixel, 0.05 * r.stats.pixel_max);
+  EXPECT_LT(r.raster.FinestPixel(), 0.05 * r.raster.CoarsestPixel());
   std::vector<int> pins, front_screws, back_screws, lid_screws;
   for (int i = 0; i < static_cast<int>(a.parts.size()); ++i) {
     const Part& p = a.parts[i];

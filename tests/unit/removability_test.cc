@@ -252,8 +252,7 @@ TEST(Removability, BlockingDoesNotDependOnTheThreadCount) {
 
 // The exact sweeps settle what the raster cannot decide, so the relation must not depend on
 // the raster's resolution: coarser (12 pixels across a part) or finer (150) than the default.
-void ExpectResolutionIndependent(const Assembly& a,
-                                 std::initializer_list<int> resolutions = {12, 150}) {
+void ExpectResolutionIndependent(const Assembly& a) {
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
   RemovabilityOptions normal;  // the tolerances a run gives: the model's, each part's
@@ -265,9 +264,11 @@ void ExpectResolutionIndependent(const Assembly& a,
     other.part_resolution = resolution;
     const RemovabilityResult ro = ComputeRemovability(a, other, device, parallel);
     ASSERT_EQ(rn.directions, ro.directions);
-    if (resolution > normal.part_resolution)
-      EXPECT_LT(ro.stats.pixel_max, 0.5 * rn.stats.pixel_max);
-    if (resolution < normal.part_resolution) EXPECT_GT(ro.stats.pixel_max, 2 * rn.stats.pixel_max);
+    if (resolution > normal.part_resolution) {
+      EXPECT_LT(ro.raster.CoarsestPixel(), 0.5 * rn.raster.CoarsestPixel());
+    } else {
+      EXPECT_GT(ro.raster.CoarsestPixel(), 2 * rn.raster.CoarsestPixel());
+    }
     for (int d = 0; d < rn.blocking.directions(); ++d) {
       for (int i = 0; i < rn.blocking.parts(); ++i) {
         for (int j = 0; j < rn.blocking.parts(); ++j) {
@@ -551,7 +552,7 @@ Agreement CheckRasterAgainstRays(const Assembly& a) {
   options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
   const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
   const double tol = options.contact_tolerance;
-  const RasterLevels levels = MakeRasterLevels(a, options);
+  const RasterLevels& levels = r.raster;
   const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
   const int n = static_cast<int>(a.parts.size());
   // Each pair at its pixel, as the stage compares it, from whole images at that pixel.

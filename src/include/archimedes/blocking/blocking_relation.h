@@ -2,6 +2,7 @@
 // set iff part a, translated along direction d, is blocked by part b.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -28,6 +29,16 @@ class BlockingRelation {
   // The parts blocking a along d, as a bitset of words_per_row() words.
   std::span<const std::uint64_t> Row(int d, int a) const {
     return {bits_.data() + Offset(d, a), static_cast<std::size_t>(words_)};
+  }
+  // fn(b) for each part b blocking a along d, in increasing order.
+  template <typename Fn>
+  void ForEachBlocker(int d, int a, Fn&& fn) const {
+    const std::span<const std::uint64_t> row = Row(d, a);
+    for (std::size_t w = 0; w < row.size(); ++w) {
+      for (std::uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+        fn(static_cast<int>(64 * w + std::countr_zero(bits)));
+      }
+    }
   }
   // Number of set bits over the whole relation.
   std::size_t Count() const;

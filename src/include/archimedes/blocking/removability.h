@@ -69,8 +69,21 @@ struct Contact {
 enum class DirectionOrigin : unsigned char { kAxis, kNeighbourhood, kContact, kDeclared, kFibonacci };
 const char* DirectionOriginName(DirectionOrigin origin);
 
+// Each part's raster pixel: its diagonal over part_resolution (never below half its
+// tolerance), on levels a factor 4 apart from the median part's, the nearest level to its own:
+// parts of like size share a level (and their images). A pair is compared at the finer of its
+// two parts' pixels, the coarser part rendered there only around the finer one's footprint.
+struct RasterLevels {
+  double base = 1.0;       // the finest level's pixel, run units
+  std::vector<int> level;  // per part: its pixel is base * 4^level
+  double LevelPixel(int l) const { return std::ldexp(base, 2 * l); }
+  double Pixel(int part) const { return LevelPixel(level[part]); }
+  double PairPixel(int a, int b) const { return LevelPixel(std::min(level[a], level[b])); }
+  int Levels() const;                          // 1 + the coarsest level
+  double FinestPixel() const { return base; }  // some part is on level 0
+  double CoarsestPixel() const { return level.empty() ? base : LevelPixel(Levels() - 1); }
+};
 struct RemovabilityStats {
-  double pixel = 0.0, pixel_max = 0.0;  // the finest and coarsest parts' raster pixels, run units
   std::size_t renders = 0;         // (direction, part) depth images (one of d and -d each)
   std::size_t window_renders = 0;  // a coarser part rendered around a finer one's footprint
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
@@ -89,6 +102,7 @@ struct RemovabilityResult {
   std::vector<Contact> contacts;                // by pair, then largest patch first
   std::vector<std::pair<int, int>> liaisons;    // the contact graph: unique pairs, a < b
   BlockingRelation blocking;
+  RasterLevels raster;  // the pixels the sweeps used (ExplainBlocking renders at them again)
   RemovabilityStats stats;
 };
 
@@ -124,18 +138,6 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
 void ApplyAddedFits(std::span<const ResolvedFit> added, const RemovabilityOptions& options,
                     RemovabilityResult& result);
 
-// Each part's raster pixel: its diagonal over part_resolution (never below half its
-// tolerance), on levels a factor 4 apart from the median part's, the nearest level to its own:
-// parts of like size share a level (and their images). A pair is compared at the finer of its
-// two parts' pixels, the coarser part rendered there only around the finer one's footprint.
-struct RasterLevels {
-  double base = 1.0;       // the finest level's pixel, run units
-  std::vector<int> level;  // per part: its pixel is base * 4^level
-  double LevelPixel(int l) const { return std::ldexp(base, 2 * l); }
-  double Pixel(int part) const { return LevelPixel(level[part]); }
-  double PairPixel(int a, int b) const { return LevelPixel(std::min(level[a], level[b])); }
-  int Levels() const;  // 1 + the coarsest level
-};
 RasterLevels MakeRasterLevels(const Assembly& assembly, const RemovabilityOptions& options);
 
 // The erosion margin in pixels.
