@@ -24,6 +24,7 @@ std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid,
                        double spacing, const InterferenceRequest& request,
                        InterferenceResult& out, InsideSamples* inside) {
   std::size_t outside = 0;
+  const double near_reach = 2 * request.tolerance * (1 + 1e-6);
   const auto vertices = surface.vertices();
   const auto triangles = surface.triangles();
   for (std::size_t ti = 0; ti < triangles.size(); ++ti) {
@@ -48,12 +49,18 @@ std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid,
         const Vec3 p = a + u * (b - a) + v * (c - a);
         if (!box.Contains(p)) continue;
         ++out.samples;
-        const ClosestPoint nearest = solid.Closest(p);
-        if (!nearest.found || nearest.distance <= request.tolerance) continue;
+        // Most samples lie on a face the other part touches: a query within twice the
+        // tolerance (a hair more, for Embree's float radius) settles them, far cheaper than an
+        // unbounded one. Past it, the sample is outside by more than that or inside, and only
+        // then is the true distance needed.
+        ClosestPoint nearest = solid.Closest(p, near_reach);
+        if (nearest.found && nearest.distance <= request.tolerance) continue;
         if (!solid.Contains(p)) {
-          outside += nearest.distance > 2 * request.tolerance;
+          outside += !(nearest.found && nearest.distance <= 2 * request.tolerance);
           continue;
         }
+        if (!nearest.found) nearest = solid.Closest(p);
+        if (!nearest.found) continue;
         ++out.samples_inside;
         out.area_inside += area_per_sample;
         if (inside && !surface.normals()[ti].isZero()) {
