@@ -35,6 +35,15 @@ void IntAttribute(H5::H5Object& object, const std::string& name, long long value
   attribute.write(H5::PredType::NATIVE_LLONG, &value);
 }
 
+// A write that converts (variable-length strings) goes through a buffer HDF5 zero-fills
+// first, 1 MiB unless told: sized to the elements written instead (filling it was most of a
+// small result's write time).
+H5::DSetMemXferPropList ConversionBuffer(std::size_t elements, std::size_t element_bytes) {
+  H5::DSetMemXferPropList transfer;
+  transfer.setBuffer(std::max<std::size_t>(4096, elements * element_bytes), nullptr, nullptr);
+  return transfer;
+}
+
 void Strings(H5::Group& group, const std::string& name, const std::vector<std::string>& values) {
   const H5::StrType type = VariableString();
   const hsize_t dims[1] = {values.size()};
@@ -42,7 +51,10 @@ void Strings(H5::Group& group, const std::string& name, const std::vector<std::s
   std::vector<const char*> pointers;
   pointers.reserve(values.size());
   for (const std::string& v : values) pointers.push_back(v.c_str());
-  if (!values.empty()) set.write(pointers.data(), type);
+  if (!values.empty()) {
+    set.write(pointers.data(), type, H5::DataSpace::ALL, H5::DataSpace::ALL,
+              ConversionBuffer(values.size(), sizeof(hvl_t)));
+  }
 }
 
 // Arrays of more than this many values are stored in deflate-compressed chunks (the sequence
@@ -482,7 +494,8 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     H5::Group plan = file_->h5.createGroup("/plan");
     const H5::StrType type = VariableString();
     H5::DataSet text_set = plan.createDataSet("text", type, H5::DataSpace(H5S_SCALAR));
-    text_set.write(r.plan_text, type);
+    text_set.write(r.plan_text, type, H5::DataSpace::ALL, H5::DataSpace::ALL,
+                   ConversionBuffer(1, sizeof(hvl_t)));
   });
 }
 
@@ -573,7 +586,10 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
       const hsize_t dims[1] = {packed.size()};
       const H5::CompType type = RowType();
       H5::DataSet table = file.createDataSet("/assemblies", type, H5::DataSpace(1, dims));
-      if (!packed.empty()) table.write(packed.data(), type);
+      if (!packed.empty()) {
+        table.write(packed.data(), type, H5::DataSpace::ALL, H5::DataSpace::ALL,
+                    ConversionBuffer(packed.size(), 2 * type.getSize()));
+      }
       StringAttribute(table, "description",
                       "per input, in order: id, input, parts, inferred_fits, feasible, count_linear, "
                       "count_trees (decimal strings, lower bounds unless counts_exact), log10 of both, "
