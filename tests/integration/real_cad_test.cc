@@ -262,7 +262,7 @@ TEST(RealCad, TinyPartsOnAHugeOneAreRasteredAtTheirOwnPixel) {
   ASSERT_EQ(a.parts.size(), 3u);
   const RemovabilityResult& r = outcome.removability;
   EXPECT_GT(r.raster.CoarsestPixel(), 40.0);  // mm: the plate's pixel, far more than the nut across
-  EXPECT_LT(r.raster.FinestPixel(), 0.1);     // the cap's: 2 mm across
+  EXPECT_LT(r.raster.FinestPixel(), 0.25);    // the cap's: 2 mm across, 8 pixels or more
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
   const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);

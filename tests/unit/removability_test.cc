@@ -251,7 +251,8 @@ TEST(Removability, BlockingDoesNotDependOnTheThreadCount) {
 }
 
 // The exact sweeps settle what the raster cannot decide, so the relation must not depend on
-// the raster's resolution: coarser (12 pixels across a part) or finer (150) than the default.
+// the raster's resolution: coarser (6 pixels across a part, a level coarser) or finer (150)
+// than the default (24).
 void ExpectResolutionIndependent(const Assembly& a) {
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
@@ -259,7 +260,7 @@ void ExpectResolutionIndependent(const Assembly& a) {
   normal.contact_tolerance = ContactTolerance(a, ValidationOptions{});
   normal.part_tolerances = PartTolerances(a, normal.contact_tolerance, ValidationOptions{});
   const RemovabilityResult rn = ComputeRemovability(a, normal, device, parallel);
-  for (const int resolution : {12, 150}) {
+  for (const int resolution : {6, 150}) {
     RemovabilityOptions other = normal;
     other.part_resolution = resolution;
     const RemovabilityResult ro = ComputeRemovability(a, other, device, parallel);
@@ -290,7 +291,7 @@ TEST(Removability, PatternWheelDoesNotDependOnTheRasterResolution) {
 TEST(Removability, MixedScaleMotorDoesNotDependOnTheRasterResolution) {
   testing::ScratchDir dir;
   const auto generated = datasets::GenerateMixedScaleMotor(dir.path());
-  // At 12 pixels a part the pins (1.2 mm across, 1.25 mm pixels) are one pixel thick.
+  // At 6 pixels a part the pins (1.2 mm across) are thinner than a pixel.
   ExpectResolutionIndependent(Load(generated.entry));
 }
 

@@ -42,7 +42,7 @@ struct RemovabilityOptions {
   }
   double PairTolerance(int a, int b) const { return std::min(PartTolerance(a), PartTolerance(b)); }
   // Raster pixels across each part (RasterLevels).
-  int part_resolution = 48;
+  int part_resolution = 24;
   double direction_angle = 0.0175;  // directions within 1 degree are one
   // Infinitesimal constraint: a is blocked along d by a contact normal n iff d.n exceeds the
   // larger of this and tolerance / sqrt(area of the normal's cluster): sliding along facets
