@@ -6,14 +6,17 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "archimedes/core/error.h"
 #include "archimedes/outputs/atomic_file.h"
@@ -167,10 +170,42 @@ std::vector<std::size_t> PendingItems(const BatchRequest& request) {
   return suspects;
 }
 
+namespace {
+
+// Whether a process runs (a killed one may linger as a zombie until it is reaped).
+bool ProcessRuns(long pid) {
+  if (kill(static_cast<pid_t>(pid), 0) != 0) return errno != ESRCH;
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string line;
+  std::getline(stat, line);
+  const std::size_t paren = line.rfind(')');
+  return paren == std::string::npos || paren + 2 >= line.size() || line[paren + 2] != 'Z';
+}
+
+// Removes the temporaries (".NAME.PID.tmp") a killed run left in `dir`: those of processes
+// that no longer run.
+void RemoveStaleTemporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() < 6 || name[0] != '.' || !name.ends_with(".tmp")) continue;
+    const std::string stem = name.substr(0, name.size() - 4);
+    const std::size_t dot = stem.rfind('.');
+    if (dot == std::string::npos) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(stem.c_str() + dot + 1, &end, 10);
+    if (pid <= 0 || *end != '\0') continue;
+    if (!ProcessRuns(pid)) fs::remove(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
 std::size_t PrepareBatch(const BatchRequest& request) {
   std::error_code ec;
   EnsureWritableDirectory(request.out_dir);
   EnsureWritableDirectory(request.out_dir / "assemblies");
+  RemoveStaleTemporaries(request.out_dir);
   std::size_t complete = 0;
   for (const BatchItem& item : request.items) {
     if (!request.resume) {
@@ -178,6 +213,8 @@ std::size_t PrepareBatch(const BatchRequest& request) {
       fs::remove(RunningMarker(request, item), ec);
     } else if (ReadRow(RowFile(request, item))) {
       ++complete;
+    } else if (fs::exists(RunningMarker(request, item), ec)) {
+      RemoveStaleTemporaries(ItemDir(request, item));  // it was being planned when killed
     }
   }
   return complete;
@@ -261,7 +298,7 @@ void RunBatchItems(const BatchRequest& request) {
   });
 }
 
-BatchOutcome FinishBatch(const BatchRequest& request) {
+BatchOutcome FinishBatch(const BatchRequest& request, BatchFileWriter* writer) {
   BatchOutcome outcome;
   std::vector<fs::path> results;
   for (const BatchItem& item : request.items) {
@@ -279,7 +316,11 @@ BatchOutcome FinishBatch(const BatchRequest& request) {
   outcome.results = results;
   if (!request.write_batch_files) return outcome;
   outcome.batch_h5 = request.out_dir / "batch.h5";
-  WriteBatchFile(outcome.batch_h5, outcome.rows, results);
+  if (writer) {
+    writer->Finish(outcome.rows, results);
+  } else {
+    WriteBatchFile(outcome.batch_h5, outcome.rows, results);
+  }
   outcome.batch_html = request.out_dir / "batch.html";
   std::vector<reports::BatchReportRow> report_rows;
   for (std::size_t i = 0; i < outcome.rows.size(); ++i) {
@@ -306,9 +347,36 @@ BatchOutcome FinishBatch(const BatchRequest& request) {
 
 constexpr int kWorkerOutOfMemory = 5;
 
+// The supervisor's share of the work while its worker plans: copying the results complete so
+// far into the batch file (the copies were a serial quarter of a batch of small assemblies
+// when made at the end). Returns whether it copied any.
+bool GatherComplete(const BatchRequest& request, std::vector<const BatchItem*>& waiting,
+                    BatchFileWriter& writer) {
+  bool copied = false;
+  std::error_code ec;
+  for (auto it = waiting.begin(); it != waiting.end();) {
+    if (!fs::exists(RowFile(request, **it), ec)) {
+      ++it;
+      continue;
+    }
+    if (const std::optional<BatchRow> row = ReadRow(RowFile(request, **it))) {
+      const fs::path result = ItemDir(request, **it) / "result.h5";
+      if (row->ok() && fs::exists(result, ec)) {
+        writer.AddResult((*it)->id, result);
+        copied = true;
+      }
+      it = waiting.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return copied;
+}
+
 BatchOutcome RunBatch(const BatchRequest& request) {
   std::error_code ec;
   const std::size_t complete = PrepareBatch(request);
+  std::unique_ptr<BatchFileWriter> writer;
   if (request.in_process) {
     try {
       RunBatchItems(request);
@@ -318,8 +386,13 @@ BatchOutcome RunBatch(const BatchRequest& request) {
   } else {
     // A supervising process: the assemblies are planned in a child; if it dies, the inputs it
     // was planning are the suspects, and one that is planned alone when a child dies is
-    // recorded as the cause.
+    // recorded as the cause. Meanwhile the supervisor copies finished results into batch.h5.
+    if (request.write_batch_files)
+      writer = std::make_unique<BatchFileWriter>(request.out_dir / "batch.h5");
+    std::vector<const BatchItem*> waiting;
+    for (const BatchItem& item : request.items) waiting.push_back(&item);
     for (int attempt = 0; attempt <= static_cast<int>(request.items.size()) + 1; ++attempt) {
+      if (writer) writer->Suspend();
       const pid_t child = fork();
       if (child < 0) throw std::runtime_error("fork failed: cannot supervise the batch");
       if (child == 0) {
@@ -338,7 +411,17 @@ BatchOutcome RunBatch(const BatchRequest& request) {
         _exit(0);
       }
       int status = 0;
-      while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+      for (;;) {
+        const pid_t ended = waitpid(child, &status, writer ? WNOHANG : 0);
+        if (ended == child || (ended < 0 && errno != EINTR)) break;
+        if (ended < 0) continue;
+        bool copied = false;
+        try {
+          copied = writer && GatherComplete(request, waiting, *writer);
+        } catch (const std::exception&) {
+          writer.reset();  // FinishBatch writes the whole file, and reports what fails
+        }
+        if (!copied) std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;
       if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerOutOfMemory)
@@ -366,7 +449,7 @@ BatchOutcome RunBatch(const BatchRequest& request) {
       }
     }
   }
-  BatchOutcome outcome = FinishBatch(request);
+  BatchOutcome outcome = FinishBatch(request, writer.get());
   outcome.skipped = complete;
   return outcome;
 }

@@ -563,16 +563,77 @@ H5::CompType RowType() {
 
 }  // namespace
 
-void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRow>& rows,
-                    const std::vector<std::filesystem::path>& results, const FamilyTable* family) {
-  H5::Exception::dontPrint();
-  const std::filesystem::path temporary =
-      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
-  const ScopedTemporary interruptible(temporary);
+struct BatchFileWriter::File {
+  H5::H5File h5;
+};
+
+BatchFileWriter::BatchFileWriter(std::filesystem::path path) : path_(std::move(path)) {
+  temporary_ = path_.parent_path() /
+               fmt::format(".{}.{}.tmp", path_.filename().string(), static_cast<long>(getpid()));
+  interruptible_ = std::make_unique<ScopedTemporary>(temporary_);
+}
+
+BatchFileWriter::~BatchFileWriter() {
+  if (finished_) return;
   try {
+    file_.reset();
+  } catch (...) {
+  }
+  std::error_code ignored;
+  std::filesystem::remove(temporary_, ignored);
+}
+
+void BatchFileWriter::Open() {
+  if (file_) return;
+  H5::Exception::dontPrint();
+  try {
+    file_ = std::make_unique<File>(
+        File{H5::H5File(temporary_.string(), created_ ? H5F_ACC_RDWR : H5F_ACC_TRUNC)});
+    created_ = true;
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("cannot {} '{}': {}", created_ ? "open" : "create",
+                                         temporary_.string(), e.getDetailMsg()));
+  }
+}
+
+void BatchFileWriter::Suspend() { file_.reset(); }
+
+void BatchFileWriter::AddResult(const std::string& id, const std::filesystem::path& result) {
+  if (added_.count(id)) return;
+  Open();
+  try {
+    H5::H5File source(result.string(), H5F_ACC_RDONLY);
+    if (H5Ocopy(source.getId(), "/", file_->h5.getId(), id.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) {
+      throw std::runtime_error(
+          fmt::format("cannot copy '{}' into '{}'", result.string(), temporary_.string()));
+    }
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("copying '{}' into '{}' failed: {} ({})", result.string(),
+                                         temporary_.string(), e.getDetailMsg(), e.getFuncName()));
+  }
+  added_.insert(id);
+}
+
+void BatchFileWriter::Finish(const std::vector<BatchRow>& rows,
+                             const std::vector<std::filesystem::path>& results,
+                             const FamilyTable* family) {
+  for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
+    if (!results[i].empty()) AddResult(rows[i].id, results[i]);
+  }
+  Open();
+  try {
+    H5::H5File& h5 = file_->h5;
+    // A group copied in for a row that has no result now (it cannot happen within one run;
+    // the table is the truth).
+    std::set<std::string> kept;
+    for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
+      if (!results[i].empty()) kept.insert(rows[i].id);
+    }
+    for (const std::string& id : added_) {
+      if (!kept.count(id)) h5.unlink(id);
+    }
     {
-      H5::H5File file(temporary.string(), H5F_ACC_TRUNC);
-      H5::Group root = file.openGroup("/");
+      H5::Group root = h5.openGroup("/");
       StringAttribute(root, "format", family ? "archimedes-family" : "archimedes-batch");
       IntAttribute(root, "format_version", kResultFormatVersion);
       std::vector<PackedRow> packed;
@@ -585,7 +646,7 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
       }
       const hsize_t dims[1] = {packed.size()};
       const H5::CompType type = RowType();
-      H5::DataSet table = file.createDataSet("/assemblies", type, H5::DataSpace(1, dims));
+      H5::DataSet table = h5.createDataSet("/assemblies", type, H5::DataSpace(1, dims));
       if (!packed.empty()) {
         table.write(packed.data(), type, H5::DataSpace::ALL, H5::DataSpace::ALL,
                     ConversionBuffer(packed.size(), 2 * type.getSize()));
@@ -597,7 +658,7 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
                       "(empty when planned); each planned input's result.h5 is the group /ID");
       StringAttribute(table, "seconds_units", "s");
       if (family) {
-        H5::Group group = file.createGroup("/family");
+        H5::Group group = h5.createGroup("/family");
         StringAttribute(group, "format", "archimedes-family");
         Strings(group, "platform", family->platform);
         std::vector<std::string> ids, sequences;
@@ -620,24 +681,20 @@ void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRo
           StringAttribute(set, "description", description);
         }
       }
-      for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
-        if (results[i].empty()) continue;
-        H5::H5File source(results[i].string(), H5F_ACC_RDONLY);
-        if (H5Ocopy(source.getId(), "/", file.getId(), rows[i].id.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) {
-          throw std::runtime_error(fmt::format("cannot copy '{}' into '{}'", results[i].string(), temporary.string()));
-        }
-      }
     }
-    std::filesystem::rename(temporary, path);
+    file_.reset();
+    std::filesystem::rename(temporary_, path_);
+    finished_ = true;
   } catch (const H5::Exception& e) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error(fmt::format("writing '{}' failed: {} ({})", path.string(), e.getDetailMsg(), e.getFuncName()));
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw;
+    throw std::runtime_error(fmt::format("writing '{}' failed: {} ({})", path_.string(),
+                                         e.getDetailMsg(), e.getFuncName()));
   }
+}
+
+void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRow>& rows,
+                    const std::vector<std::filesystem::path>& results, const FamilyTable* family) {
+  BatchFileWriter writer(path);
+  writer.Finish(rows, results, family);
 }
 
 ResultSummary ReadResultSummary(const std::filesystem::path& path) {

@@ -1,18 +1,18 @@
 // `archimedes batch` as a user runs it: rows for good and bad inputs, a crashing input
 // recorded while the batch goes on, and --resume after the batch is killed.
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
-#include <csignal>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <H5Cpp.h>
-
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <iterator>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <thread>
 
@@ -289,6 +289,10 @@ TEST(Batch, ResumeAfterAKillLosesAndDuplicatesNothing) {
   ASSERT_GE(before, 2);
   ASSERT_LT(before, count) << "the batch finished before it could be killed";
   EXPECT_FALSE(fs::exists(out / "batch.h5"));
+  // A killed run's batch file under construction, left whatever the moment of the kill.
+  pid_t dead = 4000000;
+  while (kill(dead, 0) == 0 || errno != ESRCH) ++dead;
+  testing::WriteFile(out / (".batch.h5." + std::to_string(dead) + ".tmp"), "partial");
 
   const CommandResult r = RunCli({"batch", "--manifest", manifest.string(), "--out", out.string(), "--resume"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -308,6 +312,11 @@ TEST(Batch, ResumeAfterAKillLosesAndDuplicatesNothing) {
   EXPECT_EQ(Groups(out / "batch.h5").size(), static_cast<std::size_t>(count + 1));
   for (const auto& e : fs::directory_iterator(out / "assemblies")) {
     EXPECT_FALSE(fs::exists(e.path() / ".running")) << e.path();
+  }
+  // The killed runs' temporaries (batch files under construction, results being written) are
+  // gone.
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    EXPECT_FALSE(e.path().extension() == ".tmp") << e.path();
   }
 }
 

@@ -75,7 +75,8 @@ BatchRow PlanAndRecord(const BatchRequest& request, const BatchItem& item, Paral
 
 // Runs the assemblies not yet complete in request.out_dir (the worker side of RunBatch).
 void RunBatchItems(const BatchRequest& request);
-// Reads the rows the items left in out_dir and writes batch.h5 and batch.html.
-BatchOutcome FinishBatch(const BatchRequest& request);
+// Reads the rows the items left in out_dir and writes batch.h5 (finishing `writer`, which may
+// hold some results already) and batch.html.
+BatchOutcome FinishBatch(const BatchRequest& request, BatchFileWriter* writer = nullptr);
 
 }  // namespace archimedes::pipelines

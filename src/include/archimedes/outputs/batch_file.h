@@ -3,9 +3,13 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
+
+#include "archimedes/outputs/atomic_file.h"
 
 namespace archimedes {
 
@@ -32,8 +36,37 @@ struct FamilyTable {
   std::vector<double> cost_change;        // per row: best cost minus the base's (NaN if none)
 };
 
-// rows[i]'s group is a copy of results[i] (skipped when that path is empty). Written to a
-// temporary name and renamed. Throws std::runtime_error on I/O failure.
+// Builds a batch file under a temporary name, so that the assemblies' results can be copied in
+// as they complete (a supervising process copies while its worker plans the rest) and the
+// table added at the end. Destroyed unfinished, it removes the temporary. Throws
+// std::runtime_error on I/O failure.
+class BatchFileWriter {
+ public:
+  explicit BatchFileWriter(std::filesystem::path path);
+  ~BatchFileWriter();
+  BatchFileWriter(const BatchFileWriter&) = delete;
+  BatchFileWriter& operator=(const BatchFileWriter&) = delete;
+
+  // Copies a result.h5 in as the group /ID (once per ID).
+  void AddResult(const std::string& id, const std::filesystem::path& result);
+  // Closes the file (before a fork: a child must not inherit it open); the next call reopens.
+  void Suspend();
+  // rows[i]'s group is a copy of results[i], none when that path is empty (copied now unless
+  // added before); then the table (and the family), and the rename to the final path.
+  void Finish(const std::vector<BatchRow>& rows, const std::vector<std::filesystem::path>& results,
+              const FamilyTable* family = nullptr);
+
+ private:
+  struct File;
+  void Open();
+  std::filesystem::path path_, temporary_;
+  std::unique_ptr<File> file_;
+  std::unique_ptr<ScopedTemporary> interruptible_;
+  std::set<std::string> added_;
+  bool created_ = false, finished_ = false;
+};
+
+// A whole batch file at once (BatchFileWriter::Finish on a new writer).
 void WriteBatchFile(const std::filesystem::path& path, const std::vector<BatchRow>& rows,
                     const std::vector<std::filesystem::path>& results,
                     const FamilyTable* family = nullptr);
