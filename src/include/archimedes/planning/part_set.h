@@ -139,7 +139,9 @@ struct PartSetHash {
 
 // Interns part sets: each distinct set gets a dense id (0, 1, ...) in order of first insertion.
 // Keys live in one flat array and the index is open addressing, so a million states cost a
-// few tens of megabytes and no per-state allocation.
+// few tens of megabytes and no per-state allocation. Each slot keeps the high half of its
+// key's hash beside the id, so a probe loads a key (a cache miss in a big table) only when
+// the halves agree.
 class StateTable {
  public:
   explicit StateTable(int words) : words_(words) { Rehash(1024); }
@@ -147,28 +149,30 @@ class StateTable {
   int words() const { return words_; }
   std::size_t size() const { return size_; }
   std::size_t bytes() const {
-    return keys_.capacity() * sizeof(std::uint64_t) + slots_.capacity() * sizeof(std::int32_t);
+    return keys_.capacity() * sizeof(std::uint64_t) + slots_.capacity() * sizeof(std::uint64_t);
   }
 
   // Returns {id, inserted}.
   std::pair<int, bool> Insert(const PartSet& set) {
     if ((size_ + 1) * 4 > slots_.size() * 3) Rehash(slots_.size() * 2);
-    std::size_t slot = set.Hash() & (slots_.size() - 1);
+    const std::uint64_t hash = set.Hash();
+    std::size_t slot = hash & (slots_.size() - 1);
     while (true) {
-      const std::int32_t id = slots_[slot];
-      if (id < 0) break;
-      if (Equal(id, set)) return {id, false};
+      const std::uint64_t entry = slots_[slot];
+      if (entry == kEmpty) break;
+      if (Tag(entry) == Tag(hash) && Equal(Id(entry), set)) return {Id(entry), false};
       slot = (slot + 1) & (slots_.size() - 1);
     }
     const int id = static_cast<int>(size_++);
-    slots_[slot] = id;
+    slots_[slot] = Entry(hash, id);
     keys_.insert(keys_.end(), set.data(), set.data() + words_);
     return {id, true};
   }
   int Find(const PartSet& set) const {  // -1 if absent
-    std::size_t slot = set.Hash() & (slots_.size() - 1);
-    while (slots_[slot] >= 0) {
-      if (Equal(slots_[slot], set)) return slots_[slot];
+    const std::uint64_t hash = set.Hash();
+    std::size_t slot = hash & (slots_.size() - 1);
+    for (std::uint64_t entry; (entry = slots_[slot]) != kEmpty;) {
+      if (Tag(entry) == Tag(hash) && Equal(Id(entry), set)) return Id(entry);
       slot = (slot + 1) & (slots_.size() - 1);
     }
     return -1;
@@ -179,24 +183,35 @@ class StateTable {
   }
 
  private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  static std::uint64_t Tag(std::uint64_t hash_or_entry) { return hash_or_entry >> 32; }
+  static int Id(std::uint64_t entry) { return static_cast<int>(entry & 0xffffffffu); }
+  static std::uint64_t Entry(std::uint64_t hash, int id) {
+    return (Tag(hash) << 32) | static_cast<std::uint32_t>(id);
+  }
+  // A plain loop: sets are a word or two, where a call to memcmp cost more than the compare.
   bool Equal(int id, const PartSet& set) const {
-    return std::equal(set.data(), set.data() + words_,
-                      keys_.data() + static_cast<std::size_t>(id) * words_);
+    const std::uint64_t* key = keys_.data() + static_cast<std::size_t>(id) * words_;
+    const std::uint64_t* words = set.data();
+    for (int w = 0; w < words_; ++w) {
+      if (key[w] != words[w]) return false;
+    }
+    return true;
   }
   void Rehash(std::size_t capacity) {
-    slots_.assign(capacity, -1);
+    slots_.assign(capacity, kEmpty);
     for (std::size_t id = 0; id < size_; ++id) {
-      const std::uint64_t h =
+      const std::uint64_t hash =
           PartSet::HashWords({keys_.data() + id * words_, static_cast<std::size_t>(words_)});
-      std::size_t slot = h & (capacity - 1);
-      while (slots_[slot] >= 0) slot = (slot + 1) & (capacity - 1);
-      slots_[slot] = static_cast<std::int32_t>(id);
+      std::size_t slot = hash & (capacity - 1);
+      while (slots_[slot] != kEmpty) slot = (slot + 1) & (capacity - 1);
+      slots_[slot] = Entry(hash, static_cast<int>(id));
     }
   }
   int words_;
   std::size_t size_ = 0;
   std::vector<std::uint64_t> keys_;
-  std::vector<std::int32_t> slots_;
+  std::vector<std::uint64_t> slots_;
 };
 
 }  // namespace archimedes::planning
