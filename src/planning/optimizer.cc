@@ -430,7 +430,7 @@ class LevelSearch {
         return c.state >= 0 && c.g <= g + 1e-12 &&
                units_[c.move.unit].CarryGripper(c.move.build) == gripper;
       });
-      if (next == children.end()) break;
+      if (next == children.end() || OutOfBudget()) break;
       labels_.push_back(*next);
       current = static_cast<int>(labels_.size()) - 1;
       ++length;
@@ -487,10 +487,9 @@ class LevelSearch {
       labels_.push_back(children[best]);
       current = static_cast<int>(labels_.size()) - 1;
       if (labels_[current].state < 0) return current;
-      if (std::chrono::duration<double>(Clock::now() - start_).count() >
-          request_.budget.max_seconds) {
-        return -1;
-      }
+      // Every step interns its successors' states: a 10,000-part descent holds ten million
+      // of them, so memory is checked here as well as time (it ran out of a 4 GiB bound).
+      if (OutOfBudget()) return -1;
     }
   }
 
