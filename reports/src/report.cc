@@ -53,8 +53,9 @@ json Steps(const planning::SequenceProblem& problem, const planning::Plan& plan)
     switch (step.kind) {
       case planning::StepKind::kMate:
         s["kind"] = "mate";
+        // Only the moving parts: the page accumulates them, and listing each step's fixed
+        // ones grows as N^2 (350 MB at 10,648 parts: the write stage ran out of 4 GiB).
         s["moving"] = Members(step.moving);
-        s["fixed"] = Members(step.fixed);
         s["insertion"] = Vector(step.fixed.Empty() ? Vec3(0, 0, -1) : step.insertion);
         s["gripper"] = step.gripper >= 0 ? problem.grippers[step.gripper] : "";
         break;

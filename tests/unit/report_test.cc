@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -85,6 +87,13 @@ std::vector<std::uint8_t> FromBase64(const std::string& text) {
 // The report carries each direction's relation as compressed rows (row starts, then each
 // mover's blockers in order): decoded, it is exactly the run's relation, and it holds 4 bytes a
 // blocked pair, not N^2 bits (a 1,000-part relation is 26 x 125 kB as bits).
+// The data the page carries (its JSON script element).
+nlohmann::json PageData(const std::filesystem::path& report) {
+  const std::string html = testing::ReadFile(report);
+  const std::size_t start = html.find('>', html.find("id=\"archimedes-data\"")) + 1;
+  return nlohmann::json::parse(html.substr(start, html.find("</script>", start) - start));
+}
+
 TEST(Report, CarriesTheRelationAsCompressedRows) {
   testing::ScratchDir dir;
   const auto g = datasets::GenerateBlockGrid(dir / "in", 6, 6, 3);
@@ -92,10 +101,7 @@ TEST(Report, CarriesTheRelationAsCompressedRows) {
   request.load.input = g.entry;
   request.out_dir = dir / "out";
   const auto outcome = pipelines::RunPlan(request);
-  const std::string html = testing::ReadFile(outcome.report_path);
-  const std::size_t start = html.find('>', html.find("id=\"archimedes-data\"")) + 1;
-  const nlohmann::json data =
-      nlohmann::json::parse(html.substr(start, html.find("</script>", start) - start));
+  const nlohmann::json data = PageData(outcome.report_path);
   const BlockingRelation& relation = outcome.removability.blocking;
   const int n = relation.parts();
   ASSERT_EQ(n, 216);
@@ -128,6 +134,32 @@ TEST(Report, CarriesTheRelationAsCompressedRows) {
   }
   EXPECT_EQ(pairs, relation.Count());
   EXPECT_GT(pairs, 1000u);
+}
+
+// A plan's steps name the parts that move, not those already in place: their data grows with
+// the plan's length, not its square (a 10,648-part plan's page passed 350 MB and the write
+// stage ran out of memory).
+TEST(Report, StepsNameOnlyTheirMovingParts) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateBlockGrid(dir / "in", 6, 6, 3);
+  pipelines::PlanRequest request;
+  request.load.input = g.entry;
+  request.out_dir = dir / "out";
+  const auto outcome = pipelines::RunPlan(request);
+  ASSERT_FALSE(outcome.sequences.ranked.empty());
+  const nlohmann::json data = PageData(outcome.report_path);
+  const nlohmann::json& steps = data["ranked"][0]["steps"];
+  ASSERT_EQ(steps.size(), outcome.sequences.ranked.front().steps.size());
+  std::vector<int> placed;
+  for (const nlohmann::json& step : steps) {
+    ASSERT_EQ(step["kind"], "mate");
+    EXPECT_FALSE(step.contains("fixed"));
+    for (const nlohmann::json& p : step["moving"]) placed.push_back(p.get<int>());
+  }
+  // Each of the 216 parts is placed once.
+  std::sort(placed.begin(), placed.end());
+  ASSERT_EQ(placed.size(), 216u);
+  for (int p = 0; p < 216; ++p) EXPECT_EQ(placed[p], p);
 }
 
 }  // namespace
