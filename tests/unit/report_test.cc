@@ -84,9 +84,6 @@ std::vector<std::uint8_t> FromBase64(const std::string& text) {
   return out;
 }
 
-// The report carries each direction's relation as compressed rows (row starts, then each
-// mover's blockers in order): decoded, it is exactly the run's relation, and it holds 4 bytes a
-// blocked pair, not N^2 bits (a 1,000-part relation is 26 x 125 kB as bits).
 // The data the page carries (its JSON script element).
 nlohmann::json PageData(const std::filesystem::path& report) {
   const std::string html = testing::ReadFile(report);
@@ -94,13 +91,21 @@ nlohmann::json PageData(const std::filesystem::path& report) {
   return nlohmann::json::parse(html.substr(start, html.find("</script>", start) - start));
 }
 
-TEST(Report, CarriesTheRelationAsCompressedRows) {
-  testing::ScratchDir dir;
+// A 6 x 6 x 3 grid of blocks (216 parts), planned with its report.
+pipelines::PlanOutcome PlanBlockGrid(const testing::ScratchDir& dir) {
   const auto g = datasets::GenerateBlockGrid(dir / "in", 6, 6, 3);
   pipelines::PlanRequest request;
   request.load.input = g.entry;
   request.out_dir = dir / "out";
-  const auto outcome = pipelines::RunPlan(request);
+  return pipelines::RunPlan(request);
+}
+
+// The report carries each direction's relation as compressed rows (row starts, then each
+// mover's blockers in order): decoded, it is exactly the run's relation, and it holds 4 bytes a
+// blocked pair, not N^2 bits (a 1,000-part relation is 26 x 125 kB as bits).
+TEST(Report, CarriesTheRelationAsCompressedRows) {
+  testing::ScratchDir dir;
+  const pipelines::PlanOutcome outcome = PlanBlockGrid(dir);
   const nlohmann::json data = PageData(outcome.report_path);
   const BlockingRelation& relation = outcome.removability.blocking;
   const int n = relation.parts();
@@ -141,11 +146,7 @@ TEST(Report, CarriesTheRelationAsCompressedRows) {
 // stage ran out of memory).
 TEST(Report, StepsNameOnlyTheirMovingParts) {
   testing::ScratchDir dir;
-  const auto g = datasets::GenerateBlockGrid(dir / "in", 6, 6, 3);
-  pipelines::PlanRequest request;
-  request.load.input = g.entry;
-  request.out_dir = dir / "out";
-  const auto outcome = pipelines::RunPlan(request);
+  const pipelines::PlanOutcome outcome = PlanBlockGrid(dir);
   ASSERT_FALSE(outcome.sequences.ranked.empty());
   const nlohmann::json data = PageData(outcome.report_path);
   const nlohmann::json& steps = data["ranked"][0]["steps"];
