@@ -1,24 +1,23 @@
 // The sequence engine on blocking relations built by hand or at random, against brute-force
 // references that follow DESIGN.md section 4 literally (all orderings, all bipartitions).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-#include <cmath>
-#include <limits>
-
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "archimedes/core/error.h"
 #include "archimedes/planning/enumeration.h"
 #include "archimedes/planning/geometric_engine.h"
 #include "archimedes/planning/optimizer.h"
 #include "archimedes/planning/plan_text.h"
+#include "archimedes/planning/score.h"
 #include "test_support.h"
 
 namespace archimedes::planning {
@@ -765,6 +764,55 @@ TEST(Optimizer, CheapestAndTopKEqualBruteForce) {
       EXPECT_EQ(static_cast<int>(AssemblyOrder(plan).size()), n) << trial;
     }
   }
+}
+
+// The score's free-parts term against its definition, checked part by part: before each mate
+// is undone (from the plan's last), the share of the parts present that could leave alone
+// along some direction none of the others present blocks.
+TEST(Score, FreePartsEqualTheirDefinition) {
+  std::mt19937 rng(7);
+  int scored = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 2 + trial % 9;
+    SequenceResult result;
+    result.problem = RandomProblem(rng, n, 0.2);
+    const SequenceProblem& p = result.problem;
+    const SeparationOracle oracle(p);
+    OptimizeRequest request;
+    request.connected = trial % 2 == 0;
+    const OptimizeResult r = OptimizePlans(oracle, request);
+    if (r.ranked.empty()) continue;
+    result.feasible = true;
+    result.ranked = r.ranked;
+    std::vector<char> present(n, 1);
+    int count = n, steps = 0;
+    double sum = 0;
+    const Plan& plan = r.ranked.front();
+    for (auto it = plan.steps.rbegin(); it != plan.steps.rend(); ++it) {
+      if (it->kind != StepKind::kMate || count < 2) continue;
+      int free = 0;
+      for (int a = 0; a < n; ++a) {
+        if (!present[a]) continue;
+        bool leaves = false;
+        for (int d = 0; d < p.blocking.directions() && !leaves; ++d) {
+          bool blocked = false;
+          for (int b = 0; b < n; ++b) blocked |= b != a && present[b] && p.blocking.Get(d, a, b);
+          leaves = !blocked;
+        }
+        free += leaves;
+      }
+      sum += static_cast<double>(free) / count;
+      ++steps;
+      it->moving.ForEach([&](int q) {
+        count -= present[q];
+        present[q] = 0;
+      });
+    }
+    EXPECT_DOUBLE_EQ(ScoreAssemblability(result).free_parts, steps ? sum / steps : 1.0)
+        << "trial " << trial;
+    ++scored;
+  }
+  EXPECT_GT(scored, 30);
 }
 
 // Workcell mode, brute force: every ordering, and every orientation of the cell for each
