@@ -1,5 +1,7 @@
 #include "archimedes/planning/enumeration.h"
 
+#include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -23,6 +25,9 @@ class CountingSearch {
         request_(request),
         graph_(graph),
         table_(oracle.problem().words()),
+        clock_shift_(std::max(0, 10 - (static_cast<int>(std::bit_width(static_cast<unsigned>(
+                                           std::max(1, oracle.problem().words())))) -
+                                       1))),
         start_(Clock::now()) {
     if (graph_) *graph_ = StateGraph{};
   }
@@ -63,7 +68,7 @@ class CountingSearch {
     if (stopped_) return;
     const std::size_t before = ticks_;
     ticks_ += work;
-    if ((before >> 10) != (ticks_ >> 10)) CheckBudget(extra_bytes, true);
+    if ((before >> clock_shift_) != (ticks_ >> clock_shift_)) CheckBudget(extra_bytes, true);
   }
 
   bool Recording() const { return graph_ && recording_; }
@@ -113,7 +118,7 @@ class CountingSearch {
       Stop("work");
     } else if (bytes >= b.max_memory_bytes) {
       Stop("memory");
-    } else if (check_clock || (table_.size() & 1023) == 0) {
+    } else if (check_clock || (table_.size() & ((std::size_t{1} << clock_shift_) - 1)) == 0) {
       if (std::chrono::duration<double>(Clock::now() - start_).count() > b.max_seconds) {
         Stop("time");
       }
@@ -136,6 +141,10 @@ class CountingSearch {
   const EnumerationRequest& request_;
   StateGraph* graph_;
   StateTable table_;
+  // The clock is read every 2^clock_shift_ new states or steps: every 1024 on one-word sets,
+  // proportionally more often on bigger ones (a 10,000-part state costs a hundred times a
+  // 64-part one: reading it every 1024 let the linear count run 65% past its limit).
+  int clock_shift_;
   std::vector<Count> counts_;
   std::vector<std::uint8_t> flags_;
   CountArena arena_;
