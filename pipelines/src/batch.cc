@@ -95,6 +95,13 @@ std::optional<BatchRow> ReadRow(const fs::path& file) {
   }
 }
 
+// The result.h5 a recorded row's assembly has in batch.h5, or none (a failed row's).
+fs::path ResultOf(const BatchRequest& r, const BatchItem& item, const BatchRow& row) {
+  std::error_code ec;
+  const fs::path result = ItemDir(r, item) / "result.h5";
+  return row.ok() && fs::exists(result, ec) ? result : fs::path();
+}
+
 void WriteRow(const BatchRequest& r, const BatchItem& item, const BatchRow& row) {
   WriteFileAtomically(RowFile(r, item), RowJson(row).dump(2) + "\n");
 }
@@ -169,37 +176,6 @@ std::vector<std::size_t> PendingItems(const BatchRequest& request) {
   suspects.insert(suspects.end(), pending.begin(), pending.end());
   return suspects;
 }
-
-namespace {
-
-// Whether a process runs (a killed one may linger as a zombie until it is reaped).
-bool ProcessRuns(long pid) {
-  if (kill(static_cast<pid_t>(pid), 0) != 0) return errno != ESRCH;
-  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
-  std::string line;
-  std::getline(stat, line);
-  const std::size_t paren = line.rfind(')');
-  return paren == std::string::npos || paren + 2 >= line.size() || line[paren + 2] != 'Z';
-}
-
-// Removes the temporaries (".NAME.PID.tmp") a killed run left in `dir`: those of processes
-// that no longer run.
-void RemoveStaleTemporaries(const fs::path& dir) {
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() < 6 || name[0] != '.' || !name.ends_with(".tmp")) continue;
-    const std::string stem = name.substr(0, name.size() - 4);
-    const std::size_t dot = stem.rfind('.');
-    if (dot == std::string::npos) continue;
-    char* end = nullptr;
-    const long pid = std::strtol(stem.c_str() + dot + 1, &end, 10);
-    if (pid <= 0 || *end != '\0') continue;
-    if (!ProcessRuns(pid)) fs::remove(entry.path(), ec);
-  }
-}
-
-}  // namespace
 
 std::size_t PrepareBatch(const BatchRequest& request) {
   std::error_code ec;
@@ -309,8 +285,7 @@ BatchOutcome FinishBatch(const BatchRequest& request, BatchFileWriter* writer) {
       row->input = item.input.string();
       row->error = "internal error: the batch ended before this assembly was planned";
     }
-    const fs::path result = ItemDir(request, item) / "result.h5";
-    results.push_back(row->ok() && fs::exists(result) ? result : fs::path());
+    results.push_back(ResultOf(request, item, *row));
     outcome.rows.push_back(std::move(*row));
   }
   outcome.results = results;
@@ -353,23 +328,15 @@ constexpr int kWorkerOutOfMemory = 5;
 bool GatherComplete(const BatchRequest& request, std::vector<const BatchItem*>& waiting,
                     BatchFileWriter& writer) {
   bool copied = false;
-  std::error_code ec;
-  for (auto it = waiting.begin(); it != waiting.end();) {
-    if (!fs::exists(RowFile(request, **it), ec)) {
-      ++it;
-      continue;
+  std::erase_if(waiting, [&](const BatchItem* item) {
+    const std::optional<BatchRow> row = ReadRow(RowFile(request, *item));
+    if (!row) return false;  // not recorded yet
+    if (const fs::path result = ResultOf(request, *item, *row); !result.empty()) {
+      writer.AddResult(item->id, result);
+      copied = true;
     }
-    if (const std::optional<BatchRow> row = ReadRow(RowFile(request, **it))) {
-      const fs::path result = ItemDir(request, **it) / "result.h5";
-      if (row->ok() && fs::exists(result, ec)) {
-        writer.AddResult((*it)->id, result);
-        copied = true;
-      }
-      it = waiting.erase(it);
-    } else {
-      ++it;
-    }
-  }
+    return true;
+  });
   return copied;
 }
 

@@ -16,6 +16,13 @@ std::size_t BlockingRelation::Count() const {
   return n;
 }
 
+std::size_t BlockingRelation::Count(int d) const {
+  std::size_t n = 0;
+  const std::size_t begin = Offset(d, 0), end = begin + static_cast<std::size_t>(parts_) * words_;
+  for (std::size_t i = begin; i < end; ++i) n += static_cast<std::size_t>(std::popcount(bits_[i]));
+  return n;
+}
+
 void BlockingRelation::DenseRows(int d, int first, std::span<std::uint8_t> out) const {
   std::fill(out.begin(), out.end(), std::uint8_t{0});
   const std::size_t rows = parts_ > 0 ? out.size() / parts_ : 0;

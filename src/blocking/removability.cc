@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <span>
+#include <stdexcept>
 
 #include "archimedes/core/error.h"
 #include "archimedes/kernels/depth_raster.h"
@@ -692,9 +693,10 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
   }
   // A collision further on: the pair tested again as the stage tests it.
   const double tol = options.PairTolerance(a, b);
-  const RasterLevels levels = result.raster.level.size() == assembly.parts.size()
-                                  ? result.raster
-                                  : MakeRasterLevels(assembly, options);
+  const RasterLevels& levels = result.raster;
+  if (levels.level.size() != assembly.parts.size()) {
+    throw std::logic_error("ExplainBlocking: the result holds no raster levels for this assembly");
+  }
   const int level = std::min(levels.level[a], levels.level[b]);
   const kernels::RasterFrame frame =
       kernels::MakeRasterFrame(direction, assembly.bounds(), levels.LevelPixel(level));

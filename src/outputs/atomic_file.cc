@@ -6,9 +6,11 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string>
 
 #include "archimedes/core/error.h"
 
@@ -100,10 +102,42 @@ OutputDirectory::~OutputDirectory() {
   std::filesystem::remove_all(created_, ec);
 }
 
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) {
+  return path.parent_path() /
+         fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
+}
+
+namespace {
+
+// Whether a process runs (a killed one lingers as a zombie until it is reaped).
+bool ProcessRuns(long pid) {
+  if (kill(static_cast<pid_t>(pid), 0) != 0) return errno != ESRCH;
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string line;
+  std::getline(stat, line);
+  const std::size_t paren = line.rfind(')');
+  return paren == std::string::npos || paren + 2 >= line.size() || line[paren + 2] != 'Z';
+}
+
+}  // namespace
+
+void RemoveStaleTemporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() < 6 || name[0] != '.' || !name.ends_with(".tmp")) continue;
+    const std::string stem = name.substr(0, name.size() - 4);
+    const std::size_t dot = stem.rfind('.');
+    if (dot == std::string::npos) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(stem.c_str() + dot + 1, &end, 10);
+    if (pid <= 0 || *end != '\0') continue;
+    if (!ProcessRuns(pid)) std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temporary =
-      path.parent_path() /
-      fmt::format(".{}.{}.tmp", path.filename().string(), static_cast<long>(getpid()));
+  const std::filesystem::path temporary = TemporaryPathFor(path);
   const ScopedTemporary interruptible(temporary);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);

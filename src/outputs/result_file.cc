@@ -2,7 +2,6 @@
 
 #include <H5Cpp.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -139,8 +138,7 @@ struct ResultFileWriter::File {
 
 ResultFileWriter::ResultFileWriter(std::filesystem::path path) : path_(std::move(path)) {
   H5::Exception::dontPrint();
-  temporary_ = path_.parent_path() /
-               fmt::format(".{}.{}.tmp", path_.filename().string(), static_cast<long>(getpid()));
+  temporary_ = TemporaryPathFor(path_);
   interruptible_ = std::make_unique<ScopedTemporary>(temporary_);
   try {
     file_ = std::make_unique<File>(File{H5::H5File(temporary_.string(), H5F_ACC_TRUNC)});
@@ -567,11 +565,8 @@ struct BatchFileWriter::File {
   H5::H5File h5;
 };
 
-BatchFileWriter::BatchFileWriter(std::filesystem::path path) : path_(std::move(path)) {
-  temporary_ = path_.parent_path() /
-               fmt::format(".{}.{}.tmp", path_.filename().string(), static_cast<long>(getpid()));
-  interruptible_ = std::make_unique<ScopedTemporary>(temporary_);
-}
+BatchFileWriter::BatchFileWriter(std::filesystem::path path)
+    : path_(std::move(path)), temporary_(TemporaryPathFor(path_)), interruptible_(temporary_) {}
 
 BatchFileWriter::~BatchFileWriter() {
   if (finished_) return;
@@ -623,15 +618,6 @@ void BatchFileWriter::Finish(const std::vector<BatchRow>& rows,
   Open();
   try {
     H5::H5File& h5 = file_->h5;
-    // A group copied in for a row that has no result now (it cannot happen within one run;
-    // the table is the truth).
-    std::set<std::string> kept;
-    for (std::size_t i = 0; i < rows.size() && i < results.size(); ++i) {
-      if (!results[i].empty()) kept.insert(rows[i].id);
-    }
-    for (const std::string& id : added_) {
-      if (!kept.count(id)) h5.unlink(id);
-    }
     {
       H5::Group root = h5.openGroup("/");
       StringAttribute(root, "format", family ? "archimedes-family" : "archimedes-batch");

@@ -16,6 +16,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// How seldom the clock is read, as a power of two of new states or steps: every 1,024 on
+// one-word sets, proportionally more often on bigger ones (a 10,000-part state costs a
+// hundred times a 64-part one: reading it every 1,024 let the counts run far past their limit).
+int ClockShift(int words) {
+  return std::max(0,
+                  11 - static_cast<int>(std::bit_width(static_cast<unsigned>(std::max(1, words)))));
+}
+
 // Memoized counts over interned states, with the budget and the optional graph.
 class CountingSearch {
  public:
@@ -25,9 +33,7 @@ class CountingSearch {
         request_(request),
         graph_(graph),
         table_(oracle.problem().words()),
-        clock_shift_(std::max(0, 10 - (static_cast<int>(std::bit_width(static_cast<unsigned>(
-                                           std::max(1, oracle.problem().words())))) -
-                                       1))),
+        clock_shift_(ClockShift(oracle.problem().words())),
         start_(Clock::now()) {
     if (graph_) *graph_ = StateGraph{};
   }
@@ -141,10 +147,7 @@ class CountingSearch {
   const EnumerationRequest& request_;
   StateGraph* graph_;
   StateTable table_;
-  // The clock is read every 2^clock_shift_ new states or steps: every 1024 on one-word sets,
-  // proportionally more often on bigger ones (a 10,000-part state costs a hundred times a
-  // 64-part one: reading it every 1024 let the linear count run 65% past its limit).
-  int clock_shift_;
+  int clock_shift_;  // ClockShift
   std::vector<Count> counts_;
   std::vector<std::uint8_t> flags_;
   CountArena arena_;

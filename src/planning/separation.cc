@@ -1,8 +1,6 @@
 #include "archimedes/planning/separation.h"
 
 #include <algorithm>
-#include <bit>
-#include <cstdint>
 
 namespace archimedes::planning {
 
@@ -12,12 +10,7 @@ namespace {
 // entries are visited (a 10,648-part relation has 10^8 pairs a direction and 10^5 entries:
 // testing every pair took seconds).
 bool Mirrored(const BlockingRelation& blocking, int d, int o) {
-  std::size_t entries_d = 0, entries_o = 0;
-  for (int a = 0; a < blocking.parts(); ++a) {
-    for (const std::uint64_t w : blocking.Row(d, a)) entries_d += std::popcount(w);
-    for (const std::uint64_t w : blocking.Row(o, a)) entries_o += std::popcount(w);
-  }
-  if (entries_d != entries_o) return false;
+  if (blocking.Count(d) != blocking.Count(o)) return false;
   bool mirrored = true;
   for (int a = 0; a < blocking.parts() && mirrored; ++a) {
     blocking.ForEachBlocker(d, a, [&](int b) { mirrored = mirrored && blocking.Get(o, b, a); });

@@ -40,8 +40,9 @@ class BlockingRelation {
       }
     }
   }
-  // Number of set bits over the whole relation.
+  // Number of set bits over the whole relation, and in direction d.
   std::size_t Count() const;
+  std::size_t Count(int d) const;
   // Rows [first, first + out.size() / N) of direction d as bytes (0/1), a-major then b: a
   // slab of the HDF5 layout, so that it is written a piece at a time.
   void DenseRows(int d, int first, std::span<std::uint8_t> out) const;

@@ -6,8 +6,15 @@
 
 namespace archimedes {
 
-// Writes `text` to a temporary name next to `path` (".NAME.PID.tmp"), then renames it to
-// `path`. Throws std::runtime_error, leaving nothing behind, when the write fails.
+// The temporary name next to `path` that this process writes it under: ".NAME.PID.tmp".
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
+
+// Removes from `dir` the temporaries (named as TemporaryPathFor names them) of processes
+// that no longer run: a killed run's (a zombie's too).
+void RemoveStaleTemporaries(const std::filesystem::path& dir);
+
+// Writes `text` to TemporaryPathFor(path), then renames it to `path`. Throws
+// std::runtime_error, leaving nothing behind, when the write fails.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 // While it lives, a temporary output file that an interruption (InstallInterruptCleanup)

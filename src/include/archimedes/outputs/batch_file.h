@@ -52,7 +52,8 @@ class BatchFileWriter {
   // Closes the file (before a fork: a child must not inherit it open); the next call reopens.
   void Suspend();
   // rows[i]'s group is a copy of results[i], none when that path is empty (copied now unless
-  // added before); then the table (and the family), and the rename to the final path.
+  // added before: results once added are final); then the table (and the family), and the
+  // rename to the final path.
   void Finish(const std::vector<BatchRow>& rows, const std::vector<std::filesystem::path>& results,
               const FamilyTable* family = nullptr);
 
@@ -60,8 +61,8 @@ class BatchFileWriter {
   struct File;
   void Open();
   std::filesystem::path path_, temporary_;
+  ScopedTemporary interruptible_;  // an interruption removes the temporary
   std::unique_ptr<File> file_;
-  std::unique_ptr<ScopedTemporary> interruptible_;
   std::set<std::string> added_;
   bool created_ = false, finished_ = false;
 };
