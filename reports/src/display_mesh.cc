@@ -5,20 +5,53 @@
 #include <unordered_map>
 
 namespace archimedes::reports {
+namespace {
 
-DisplayMesh ToDisplayMesh(const TriangleMesh& mesh) {
+void AppendPosition(const Vec3& v, std::vector<float>& positions) {
+  positions.insert(positions.end(), {static_cast<float>(v.x()), static_cast<float>(v.y()),
+                                     static_cast<float>(v.z())});
+}
+
+// A mesh's vertices relative to its bounds' lowest corner, on a grid of about 2^-20 of the
+// bounds' longest side: equal for copies of one shape moved anywhere. The grid's step is a
+// power of two, so that a scaled copy does not land on the same grid values.
+std::vector<std::int64_t> RelativeGrid(const TriangleMesh& mesh, const Bounds& bounds) {
+  const double side = bounds.size().maxCoeff();
+  const double step = side > 0 ? std::ldexp(1.0, std::ilogb(side) - 20) : 1.0;
+  std::vector<std::int64_t> grid;
+  grid.reserve(mesh.vertices.size() * 3);
+  for (const Vec3& v : mesh.vertices) {
+    for (int k = 0; k < 3; ++k) grid.push_back(std::llround((v[k] - bounds.min[k]) / step));
+  }
+  return grid;
+}
+
+std::uint64_t Mix(std::uint64_t hash, std::uint64_t value) {
+  return (hash ^ value) * 0x100000001b3ull + (hash >> 29);
+}
+
+std::uint64_t ShapeHash(const std::vector<std::int64_t>& grid, const TriangleMesh& mesh) {
+  std::uint64_t hash = Mix(0xcbf29ce484222325ull, mesh.triangles.size());
+  for (const std::int64_t g : grid) hash = Mix(hash, static_cast<std::uint64_t>(g));
+  for (const Triangle& t : mesh.triangles) {
+    hash = Mix(hash, t[0] | static_cast<std::uint64_t>(t[1]) << 21 |
+                         static_cast<std::uint64_t>(t[2]) << 42);
+  }
+  return hash;
+}
+
+}  // namespace
+
+DisplayMesh ToDisplayMesh(const TriangleMesh& mesh, const Vec3& origin) {
   DisplayMesh out;
   out.positions.reserve(mesh.vertices.size() * 3);
-  for (const Vec3& v : mesh.vertices) {
-    out.positions.insert(out.positions.end(),
-                         {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())});
-  }
+  for (const Vec3& v : mesh.vertices) AppendPosition(v - origin, out.positions);
   out.indices.reserve(mesh.triangles.size() * 3);
   for (const Triangle& t : mesh.triangles) out.indices.insert(out.indices.end(), {t[0], t[1], t[2]});
   return out;
 }
 
-DisplayMesh Simplified(const TriangleMesh& mesh, int cells) {
+DisplayMesh Simplified(const TriangleMesh& mesh, int cells, const Vec3& origin) {
   const Bounds b = mesh.bounds();
   const double side = std::max(b.size().maxCoeff(), 1e-12);
   const double cell = side / std::max(cells, 1);
@@ -41,12 +74,8 @@ DisplayMesh Simplified(const TriangleMesh& mesh, int cells) {
     ++members[it->second];
   }
   DisplayMesh out;
-  for (std::size_t c = 0; c < sum.size(); ++c) {
-    const Vec3 mean = sum[c] / members[c];
-    out.positions.insert(out.positions.end(), {static_cast<float>(mean.x()),
-                                               static_cast<float>(mean.y()),
-                                               static_cast<float>(mean.z())});
-  }
+  for (std::size_t c = 0; c < sum.size(); ++c)
+    AppendPosition(sum[c] / members[c] - origin, out.positions);
   for (const Triangle& t : mesh.triangles) {
     const std::uint32_t a = cluster[t[0]], c1 = cluster[t[1]], c2 = cluster[t[2]];
     if (a == c1 || c1 == c2 || a == c2) continue;
@@ -55,26 +84,60 @@ DisplayMesh Simplified(const TriangleMesh& mesh, int cells) {
   return out;
 }
 
-std::vector<DisplayMesh> DisplayMeshes(const std::vector<const TriangleMesh*>& meshes,
-                                       std::size_t budget, bool& simplified) {
+DisplayShapes InstancedDisplayMeshes(const std::vector<const TriangleMesh*>& meshes,
+                                     std::size_t budget) {
+  DisplayShapes out;
+  out.shape_of.resize(meshes.size());
+  out.offset_of.resize(meshes.size(), Vec3::Zero());
+  // Per shape: its first mesh, that mesh's grid, and how many meshes it stands for.
+  std::vector<const TriangleMesh*> first;
+  std::vector<std::vector<std::int64_t>> first_grid;
+  std::vector<std::size_t> instances;
+  std::unordered_multimap<std::uint64_t, int> shape_of_hash;
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const TriangleMesh& mesh = *meshes[i];
+    const Bounds bounds = mesh.bounds();
+    if (!mesh.vertices.empty()) out.offset_of[i] = bounds.min;
+    std::vector<std::int64_t> grid = RelativeGrid(mesh, bounds);
+    const std::uint64_t hash = ShapeHash(grid, mesh);
+    int shape = -1;
+    for (auto [it, end] = shape_of_hash.equal_range(hash); it != end && shape < 0; ++it) {
+      if (first_grid[it->second] == grid && first[it->second]->triangles == mesh.triangles) {
+        shape = it->second;
+      }
+    }
+    if (shape < 0) {
+      shape = static_cast<int>(first.size());
+      shape_of_hash.emplace(hash, shape);
+      first.push_back(&mesh);
+      first_grid.push_back(std::move(grid));
+      instances.push_back(0);
+    }
+    ++instances[shape];
+    out.shape_of[i] = shape;
+  }
+
   std::size_t total = 0;
-  for (const TriangleMesh* m : meshes) total += m->triangles.size();
-  simplified = total > budget;
-  std::vector<DisplayMesh> out;
-  for (const TriangleMesh* m : meshes) {
-    if (!simplified) {
-      out.push_back(ToDisplayMesh(*m));
-      continue;
+  for (std::size_t s = 0; s < first.size(); ++s) total += first[s]->triangles.size() * instances[s];
+  out.simplified = total > budget;
+  for (std::size_t s = 0; s < first.size(); ++s) {
+    const TriangleMesh& mesh = *first[s];
+    const Vec3 origin = mesh.vertices.empty() ? Vec3::Zero() : mesh.bounds().min;
+    if (!out.simplified) {
+      out.shapes.push_back(ToDisplayMesh(mesh, origin));
+    } else {
+      const std::size_t share = std::max<std::size_t>(
+          12,
+          static_cast<std::size_t>(static_cast<double>(mesh.triangles.size()) * budget / total));
+      // The finest grid whose result fits the shape's share (grids from 256 cells down).
+      DisplayMesh best;
+      for (int cells = 256; cells >= 2; cells /= 2) {
+        best = Simplified(mesh, cells, origin);
+        if (best.indices.size() / 3 <= share) break;
+      }
+      out.shapes.push_back(std::move(best));
     }
-    const std::size_t share = std::max<std::size_t>(
-        12, static_cast<std::size_t>(static_cast<double>(m->triangles.size()) * budget / total));
-    // The finest grid whose result fits the part's share (grids from 256 cells down).
-    DisplayMesh best;
-    for (int cells = 256; cells >= 2; cells /= 2) {
-      best = Simplified(*m, cells);
-      if (best.indices.size() / 3 <= share) break;
-    }
-    out.push_back(std::move(best));
+    out.shown_triangles += out.shapes.back().indices.size() / 3 * instances[s];
   }
   return out;
 }

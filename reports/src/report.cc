@@ -92,25 +92,30 @@ json Data(const ReportInput& in, const ReportOptions& options) {
     meshes.push_back(&p.mesh);
     triangles += p.mesh.triangles.size();
   }
-  bool simplified = false;
-  const std::vector<DisplayMesh> display = DisplayMeshes(meshes, options.display_triangles, simplified);
-  std::size_t shown = 0;
+  // Parts that are copies of one shape carry it once: the page grows with the distinct
+  // shapes, not with the parts.
+  const DisplayShapes display = InstancedDisplayMeshes(meshes, options.display_triangles);
+  json shapes = json::array();
+  for (const DisplayMesh& m : display.shapes) {
+    shapes.push_back(
+        {{"positions", Base64(m.positions.data(), m.positions.size() * sizeof(float))},
+         {"indices", Base64(m.indices.data(), m.indices.size() * sizeof(std::uint32_t))}});
+  }
+  d["shapes"] = std::move(shapes);
   json parts = json::array();
   for (std::size_t i = 0; i < a.parts.size(); ++i) {
     const Part& p = a.parts[i];
-    const DisplayMesh& m = display[i];
-    shown += m.indices.size() / 3;
     parts.push_back({{"name", p.name},
                      {"source", p.source},
                      {"triangles", p.mesh.triangles.size()},
                      {"gripper", a.declarations.gripper_of_part[i]},
-                     {"positions", Base64(m.positions.data(), m.positions.size() * sizeof(float))},
-                     {"indices", Base64(m.indices.data(), m.indices.size() * sizeof(std::uint32_t))}});
+                     {"shape", display.shape_of[i]},
+                     {"offset", Vector(display.offset_of[i])}});
   }
   d["parts"] = std::move(parts);
   d["triangles"] = triangles;
-  d["display_triangles"] = shown;
-  d["display_simplified"] = simplified;
+  d["display_triangles"] = display.shown_triangles;
+  d["display_simplified"] = display.simplified;
 
   const RemovabilityResult& r = in.removability;
   json contacts = json::array();
@@ -143,19 +148,30 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   for (const Vec3& v : r.directions) directions.push_back(Vector(v));
   d["directions"] = std::move(directions);
   // Per direction, the relation as compressed rows (it grows with the blocked pairs, not with
-  // N^2): N + 1 row starts, then each mover's blockers in increasing order, as little-endian
-  // 32-bit integers.
+  // N^2): for each mover in order, the number of its blockers, then the blockers in increasing
+  // order as gaps (the first from -1), each an unsigned LEB128 varint (a byte for most).
   const int n = r.blocking.parts();
   json blocking = json::array();
-  std::vector<std::uint32_t> rows;
+  std::vector<std::uint8_t> rows;
+  std::vector<std::uint32_t> row;
+  const auto varint = [&rows](std::uint32_t value) {
+    for (; value >= 0x80; value >>= 7) rows.push_back(static_cast<std::uint8_t>(value | 0x80));
+    rows.push_back(static_cast<std::uint8_t>(value));
+  };
   for (int dir = 0; dir < r.blocking.directions(); ++dir) {
-    rows.assign(static_cast<std::size_t>(n) + 1, 0);
+    rows.clear();
     for (int x = 0; x < n; ++x) {
+      row.clear();
       r.blocking.ForEachBlocker(dir, x,
-                                [&](int b) { rows.push_back(static_cast<std::uint32_t>(b)); });
-      rows[x + 1] = static_cast<std::uint32_t>(rows.size() - (n + 1));
+                                [&](int b) { row.push_back(static_cast<std::uint32_t>(b)); });
+      varint(static_cast<std::uint32_t>(row.size()));
+      std::uint32_t previous = ~std::uint32_t{0};
+      for (const std::uint32_t b : row) {
+        varint(b - previous);
+        previous = b;
+      }
     }
-    blocking.push_back(Base64(rows.data(), rows.size() * sizeof(std::uint32_t)));
+    blocking.push_back(Base64(rows.data(), rows.size()));
   }
   d["blocking"] = std::move(blocking);
 

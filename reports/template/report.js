@@ -158,20 +158,28 @@
     return geometry;
   }
 
-  var box = new THREE.Box3();
-  var partObjects = data.parts.map(function (p, i) {
-    var positions = new Float32Array(bytesOf(p.positions).buffer);
-    var indices = new Uint32Array(bytesOf(p.indices).buffer);
-    var geometry = creasedGeometry(positions, indices);
+  // Parts that are copies of one shape share its geometry, each placed at its offset.
+  var shapeGeometries = data.shapes.map(function(shape) {
+    var geometry = creasedGeometry(
+        new Float32Array(bytesOf(shape.positions).buffer),
+        new Uint32Array(bytesOf(shape.indices).buffer));
     geometry.computeBoundingBox();
-    if (positions.length) box.union(geometry.boundingBox);
+    return geometry;
+  });
+  var box = new THREE.Box3();
+  var partObjects = data.parts.map(function(p, i) {
+    var geometry = shapeGeometries[p.shape];
+    var offset = new THREE.Vector3(p.offset[0], p.offset[1], p.offset[2]);
+    var bounds = geometry.boundingBox.clone().translate(offset);  // in the product's frame
+    if (geometry.attributes.position.count) box.union(bounds);
     var material = new THREE.MeshPhongMaterial({ color: color(i), side: THREE.DoubleSide, transparent: true });
     var mesh = new THREE.Mesh(geometry, material);
+    mesh.position.copy(offset);
     mesh.userData.part = i;
     var holder = new THREE.Group();
     holder.add(mesh);
     product.add(holder);
-    return { holder: holder, mesh: mesh, material: material };
+    return {holder: holder, mesh: mesh, material: material, bounds: bounds};
   });
   var center = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
   var diagonal = box.isEmpty() ? 1 : box.getSize(new THREE.Vector3()).length() || 1;
@@ -237,9 +245,10 @@
   cellGroup.add(fixture);
   var trayOrigin = new THREE.Vector3(-diagonal * 0.9, -diagonal * 1.6, floorZ);
   // One slot per part, as wide as the widest part.
-  var trayPitch = partObjects.reduce(function (w, o) {
-    var bb = o.mesh.geometry.boundingBox;
-    return bb ? Math.max(w, 1.15 * Math.max(bb.max.x - bb.min.x, bb.max.y - bb.min.y)) : w;
+  var trayPitch = partObjects.reduce(function(w, o) {
+    var bb = o.bounds;
+    return bb.isEmpty() ? w :
+                          Math.max(w, 1.15 * Math.max(bb.max.x - bb.min.x, bb.max.y - bb.min.y));
   }, diagonal * 0.05);
   // Slots in a square grid, row after row away from the fixture.
   var trayColumns = Math.max(1, Math.ceil(Math.sqrt(N))), trayRows = Math.max(1, Math.ceil(N / trayColumns));
@@ -271,9 +280,9 @@
     if (k < steps && s.kind === 'invert') return turnQuaternion(s.from).slerp(to, frac);
     return to;
   }
-  var partCentres = data.parts.map(function (p, i) {
-    var g = partObjects[i].mesh.geometry;
-    return g.boundingBox ? g.boundingBox.getCenter(new THREE.Vector3()) : new THREE.Vector3();
+  var partCentres = data.parts.map(function(p, i) {
+    var bb = partObjects[i].bounds;
+    return bb.isEmpty() ? new THREE.Vector3() : bb.getCenter(new THREE.Vector3());
   });
   function smooth(t) { return t * t * (3 - 2 * t); }
 
@@ -390,8 +399,8 @@
       var world = partObjects[p].holder.getWorldPosition(new THREE.Vector3())
           .add(partCentres[p].clone().applyQuaternion(pivot.quaternion));
       // Its height as the cell holds it (a turn may stand it on end).
-      var held = partObjects[p].mesh.geometry.boundingBox.clone()
-          .applyMatrix4(new THREE.Matrix4().makeRotationFromQuaternion(pivot.quaternion));
+      var held = partObjects[p].bounds.clone().applyMatrix4(
+          new THREE.Matrix4().makeRotationFromQuaternion(pivot.quaternion));
       var top = world.z + (held.max.z - held.min.z) / 2;
       gripper.position.set(world.x, world.y, top);
     } else {
@@ -724,12 +733,30 @@
   heatmap.width = heatmap.height = Math.max(margin + cell * N, 1);
   // Past 48 parts the map is not shrunk to its card (its names would be unreadable): it scrolls.
   if (N > 48 && labelled) heatmap.classList.add('full-size');
-  // A direction's relation: N + 1 row starts, then each mover's blockers in increasing order.
+  // A direction's relation as N + 1 row starts, then each mover's blockers in increasing order,
+  // decoded from the page's varints (per mover: its count, then the gaps between its blockers).
   var relation = null;
   function relationOf(d) {
     if (!data.blocking.length) return new Uint32Array(0);
-    var bytes = bytesOf(data.blocking[d]);
-    return new Uint32Array(bytes.buffer, 0, bytes.length >> 2);
+    var bytes = bytesOf(data.blocking[d]), at = 0;
+    function varint() {
+      var value = 0, shift = 0, b;
+      do {
+        b = bytes[at++];
+        value += (b & 0x7f) * Math.pow(2, shift);
+        shift += 7;
+      } while (b & 0x80);
+      return value;
+    }
+    var values = [], starts = new Uint32Array(N + 1);
+    for (var a = 0; a < N; a++) {
+      for (var count = varint(), b = -1, k = 0; k < count; k++) values.push(b += varint());
+      starts[a + 1] = values.length;
+    }
+    var out = new Uint32Array(N + 1 + values.length);
+    out.set(starts);
+    out.set(values, N + 1);
+    return out;
   }
   function blockers(a) { return relation.subarray(N + 1 + relation[a], N + 1 + relation[a + 1]); }
   function blocked(a, b) {

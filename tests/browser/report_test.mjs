@@ -213,6 +213,15 @@ for (const r of reports) {
   const after = await page.evaluate(() => ({ d: window.__report.heatmapDirection, text: document.getElementById('heatmap-count').textContent }));
   check(after.d === Math.min(4, directions - 1) && after.text !== before,
         `${r.name}: the heatmap follows the direction selector (${before} -> ${after.text})`);
+  // The pairs drawn are those of the page's data, decoded here on their own (per mover: its
+  // number of blockers, then the gaps between them, as LEB128 varints).
+  const encoded = await page.evaluate((d) => JSON.parse(document.getElementById('archimedes-data').textContent).blocking[d] || '', after.d);
+  const bytes = Buffer.from(encoded, 'base64');
+  let offset = 0, pairs = 0;
+  const varint = () => { let v = 0, shift = 0, b; do { b = bytes[offset++]; v += (b & 0x7f) * 2 ** shift; shift += 7; } while (b & 0x80); return v; };
+  while (offset < bytes.length) { const count = varint(); for (let k = 0; k < count; k++) varint(); pairs += count; }
+  const drawn = await page.evaluate(() => window.__report.heatmapCount);
+  check(drawn === pairs, `${r.name}: the heatmap draws the ${pairs} blocked pairs of the page's data (${drawn})`);
   const clipped = await page.evaluate(() => {
     const s = document.querySelector('#graph svg').getBoundingClientRect();
     return [...document.querySelectorAll('#graph svg text')].filter((t) => {

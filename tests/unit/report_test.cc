@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -29,14 +30,45 @@ TEST(ReportEscaping, HtmlAndScriptJson) {
 
 TEST(DisplayMeshes, SimplifiedOnlyBeyondTheBudget) {
   const TriangleMesh fine = datasets::CylinderMesh(Vec3::Zero(), 1.0, 2.0, 2000);
-  bool simplified = true;
-  const auto kept = DisplayMeshes({&fine}, fine.triangles.size(), simplified);
-  EXPECT_FALSE(simplified);
-  EXPECT_EQ(kept[0].indices.size(), fine.triangles.size() * 3);
-  const auto reduced = DisplayMeshes({&fine}, 1000, simplified);
-  EXPECT_TRUE(simplified);
-  EXPECT_LE(reduced[0].indices.size() / 3, 1000u);
-  EXPECT_GT(reduced[0].indices.size() / 3, 100u);
+  const DisplayShapes kept = InstancedDisplayMeshes({&fine}, fine.triangles.size());
+  EXPECT_FALSE(kept.simplified);
+  EXPECT_EQ(kept.shapes[0].indices.size(), fine.triangles.size() * 3);
+  EXPECT_EQ(kept.shown_triangles, fine.triangles.size());
+  const DisplayShapes reduced = InstancedDisplayMeshes({&fine}, 1000);
+  EXPECT_TRUE(reduced.simplified);
+  EXPECT_LE(reduced.shown_triangles, 1000u);
+  EXPECT_GT(reduced.shown_triangles, 100u);
+}
+
+// Copies of one mesh moved anywhere are one shape placed at their offsets; a mesh that differs
+// (turned, or scaled by a part in a million) is a shape of its own.
+TEST(DisplayMeshes, CopiesUpToATranslationShareOneShape) {
+  const TriangleMesh pin = datasets::CylinderMesh(Vec3(0.1, 0.2, 0.3), 1.0, 5.0, 24);
+  TriangleMesh moved = pin, far = pin, turned = pin, scaled = pin;
+  moved.Transform(
+      (Eigen::Matrix4d() << 1, 0, 0, 7.25, 0, 1, 0, -3, 0, 0, 1, 11, 0, 0, 0, 1).finished());
+  far.Transform(
+      (Eigen::Matrix4d() << 1, 0, 0, 1e4, 0, 1, 0, 0, 0, 0, 1, -2e4, 0, 0, 0, 1).finished());
+  turned.Transform(
+      (Eigen::Matrix4d() << 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1).finished());
+  scaled.Scale(1.000001);
+  const std::vector<const TriangleMesh*> meshes = {&pin, &moved, &turned, &far, &scaled};
+  const DisplayShapes shapes = InstancedDisplayMeshes(meshes, 1'000'000);
+  ASSERT_EQ(shapes.shapes.size(), 3u);
+  EXPECT_EQ(shapes.shape_of, (std::vector<int>{0, 0, 1, 0, 2}));
+  EXPECT_EQ(shapes.shown_triangles, 5 * pin.triangles.size());
+  // Each mesh is its shape at its offset, vertex for vertex.
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const DisplayMesh& shape = shapes.shapes[shapes.shape_of[i]];
+    ASSERT_EQ(shape.positions.size(), meshes[i]->vertices.size() * 3);
+    for (std::size_t v = 0; v < meshes[i]->vertices.size(); ++v) {
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(shape.positions[3 * v + k] + shapes.offset_of[i][k], meshes[i]->vertices[v][k],
+                    1e-5 * std::max(1.0, std::abs(meshes[i]->vertices[v][k])))
+            << "mesh " << i << " vertex " << v;
+      }
+    }
+  }
 }
 
 TEST(Report, PlanWritesASelfContainedPageWithEscapedNames) {
@@ -100,9 +132,10 @@ pipelines::PlanOutcome PlanBlockGrid(const testing::ScratchDir& dir) {
   return pipelines::RunPlan(request);
 }
 
-// The report carries each direction's relation as compressed rows (row starts, then each
-// mover's blockers in order): decoded, it is exactly the run's relation, and it holds 4 bytes a
-// blocked pair, not N^2 bits (a 1,000-part relation is 26 x 125 kB as bits).
+// The report carries each direction's relation as compressed rows (per mover, its number of
+// blockers, then the gaps between them, as LEB128 varints): decoded, it is exactly the run's
+// relation, and it holds about a byte a blocked pair, not N^2 bits (a 1,000-part relation is
+// 26 x 125 kB as bits).
 TEST(Report, CarriesTheRelationAsCompressedRows) {
   testing::ScratchDir dir;
   const pipelines::PlanOutcome outcome = PlanBlockGrid(dir);
@@ -111,34 +144,76 @@ TEST(Report, CarriesTheRelationAsCompressedRows) {
   const int n = relation.parts();
   ASSERT_EQ(n, 216);
   ASSERT_EQ(data["blocking"].size(), static_cast<std::size_t>(relation.directions()));
-  std::size_t pairs = 0;
+  std::size_t pairs = 0, bytes_total = 0;
   for (int d = 0; d < relation.directions(); ++d) {
     const std::vector<std::uint8_t> bytes = FromBase64(data["blocking"][d].get<std::string>());
-    ASSERT_EQ(bytes.size() % 4, 0u);
-    std::vector<std::uint32_t> words(bytes.size() / 4);
-    for (std::size_t i = 0; i < words.size(); ++i) {
-      words[i] = bytes[4 * i] | bytes[4 * i + 1] << 8 | bytes[4 * i + 2] << 16 |
-                 static_cast<std::uint32_t>(bytes[4 * i + 3]) << 24;
-    }
-    ASSERT_GE(words.size(), static_cast<std::size_t>(n) + 1);
-    ASSERT_EQ(words[0], 0u);
-    ASSERT_EQ(words[n], words.size() - (n + 1));
+    bytes_total += bytes.size();
+    std::size_t at = 0;
+    const auto varint = [&]() {
+      std::uint64_t value = 0;
+      for (int shift = 0;; shift += 7) {
+        EXPECT_LT(at, bytes.size());
+        if (at >= bytes.size()) return std::uint64_t{0};
+        const std::uint8_t b = bytes[at++];
+        value |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+        if (!(b & 0x80)) return value;
+      }
+    };
     for (int a = 0; a < n; ++a) {
       std::vector<char> listed(n, 0);
-      for (std::uint32_t k = words[a]; k < words[a + 1]; ++k) {
-        ASSERT_LT(words[n + 1 + k], static_cast<std::uint32_t>(n));
-        if (k > words[a]) EXPECT_LT(words[n + k], words[n + 1 + k]);  // increasing
-        listed[words[n + 1 + k]] = 1;
+      const std::uint64_t count = varint();
+      std::int64_t b = -1;
+      for (std::uint64_t k = 0; k < count; ++k) {
+        const std::uint64_t gap = varint();
+        EXPECT_GE(gap, 1u);  // increasing
+        b += static_cast<std::int64_t>(gap);
+        ASSERT_LT(b, n);
+        listed[b] = 1;
       }
-      for (int b = 0; b < n; ++b) {
-        EXPECT_EQ(listed[b] != 0, relation.Get(d, a, b))
-            << "direction " << d << ", " << a << " by " << b;
+      for (int other = 0; other < n; ++other) {
+        EXPECT_EQ(listed[other] != 0, relation.Get(d, a, other))
+            << "direction " << d << ", " << a << " by " << other;
       }
+      pairs += count;
     }
-    pairs += words[n];
+    EXPECT_EQ(at, bytes.size());  // nothing after the last row
   }
   EXPECT_EQ(pairs, relation.Count());
   EXPECT_GT(pairs, 1000u);
+  EXPECT_LT(bytes_total, 2 * pairs + relation.directions() * n);
+}
+
+// The page carries each distinct shape once and every part as a shape and an offset: the
+// grid's 108 blocks are one shape and its 108 pins another, and each part's shape at its offset
+// is its mesh.
+TEST(Report, CopiesOfAShapeCarryItOnce) {
+  testing::ScratchDir dir;
+  const pipelines::PlanOutcome outcome = PlanBlockGrid(dir);
+  const nlohmann::json data = PageData(outcome.report_path);
+  ASSERT_EQ(data["shapes"].size(), 2u);
+  ASSERT_EQ(data["parts"].size(), outcome.assembly.parts.size());
+  for (std::size_t i = 0; i < outcome.assembly.parts.size(); ++i) {
+    EXPECT_EQ(data["parts"][i]["shape"], i % 2) << i;  // block, pin, block, ...
+  }
+  std::vector<std::vector<float>> shapes;
+  for (const nlohmann::json& shape : data["shapes"]) {
+    const std::vector<std::uint8_t> bytes = FromBase64(shape["positions"].get<std::string>());
+    std::vector<float>& positions = shapes.emplace_back(bytes.size() / sizeof(float));
+    std::memcpy(positions.data(), bytes.data(), bytes.size());
+  }
+  for (std::size_t i = 0; i < outcome.assembly.parts.size(); ++i) {
+    const nlohmann::json& part = data["parts"][i];
+    const TriangleMesh& mesh = outcome.assembly.parts[i].mesh;
+    const std::vector<float>& positions = shapes.at(part["shape"].get<std::size_t>());
+    ASSERT_EQ(positions.size(), mesh.vertices.size() * 3) << i;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(positions[3 * v + k] + part["offset"][k].get<double>(), mesh.vertices[v][k],
+                    1e-5)
+            << "part " << i << " vertex " << v;
+      }
+    }
+  }
 }
 
 // A plan's steps name the parts that move, not those already in place: their data grows with
