@@ -282,7 +282,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   plan_cmd
       ->add_option("--time-limit", plan.sequences.budget.max_seconds,
-                   "search budget: seconds per search")
+                   "search budget: seconds of the sequence stage (its searches share them)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   plan_cmd->add_option("--count-work", plan.sequences.count_work, kCountWorkHelp)
@@ -336,7 +336,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   batch_cmd
       ->add_option("--time-limit", batch_plan.sequences.budget.max_seconds,
-                   "per-assembly limit: seconds per search")
+                   "per-assembly limit: seconds of the sequence stage (its searches share them)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   batch_cmd->add_option("--count-work", batch_plan.sequences.count_work, kCountWorkHelp)
@@ -373,7 +373,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   family_cmd
       ->add_option("--time-limit", family_plan.sequences.budget.max_seconds,
-                   "per-variant limit: seconds per search")
+                   "per-variant limit: seconds of the sequence stage (its searches share them)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   family_cmd->add_option("--count-work", family_plan.sequences.count_work, kCountWorkHelp)

@@ -14,7 +14,7 @@ namespace archimedes::planning {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = SearchClock;
 
 // How seldom the clock is read, as a power of two of new states or steps: every 1,024 on
 // one-word sets, proportionally more often on bigger ones (a 10,000-part state costs a
@@ -34,7 +34,8 @@ class CountingSearch {
         graph_(graph),
         table_(oracle.problem().words()),
         clock_shift_(ClockShift(oracle.problem().words())),
-        start_(Clock::now()) {
+        start_(Clock::now()),
+        end_(request.budget.EndFrom(start_)) {
     if (graph_) *graph_ = StateGraph{};
   }
 
@@ -125,7 +126,7 @@ class CountingSearch {
     } else if (bytes >= b.max_memory_bytes) {
       Stop("memory");
     } else if (check_clock || (table_.size() & ((std::size_t{1} << clock_shift_) - 1)) == 0) {
-      if (std::chrono::duration<double>(Clock::now() - start_).count() > b.max_seconds) {
+      if (Clock::now() > end_) {
         Stop("time");
       }
     }
@@ -151,7 +152,7 @@ class CountingSearch {
   std::vector<Count> counts_;
   std::vector<std::uint8_t> flags_;
   CountArena arena_;
-  Clock::time_point start_;
+  Clock::time_point start_, end_;
   std::size_t ticks_ = 0;
   bool stopped_ = false;
   bool recording_ = true;

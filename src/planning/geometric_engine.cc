@@ -19,7 +19,7 @@ class Decomposer {
       : oracle_(oracle),
         connected_(connected),
         budget_(budget),
-        start_(std::chrono::steady_clock::now()) {}
+        end_(budget.EndFrom(SearchClock::now())) {}
 
   // Builds a tree for `set` into tree_, returning its node index, or -1.
   int Decompose(const PartSet& set) {
@@ -107,8 +107,7 @@ class Decomposer {
     const std::size_t sets = failed_.size() + tree_.nodes.size();
     const std::size_t set_bytes = oracle_.problem().words() * sizeof(std::uint64_t) + 64;
     if (sets > budget_.max_states || sets * set_bytes > budget_.max_memory_bytes ||
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >
-            budget_.max_seconds) {
+        SearchClock::now() > end_) {
       exhausted_ = true;
     }
     return exhausted_;
@@ -117,7 +116,7 @@ class Decomposer {
   const SeparationOracle& oracle_;
   bool connected_;
   const SearchBudget& budget_;
-  std::chrono::steady_clock::time_point start_;
+  SearchClock::time_point end_;
   AssemblyTree tree_;
   std::unordered_set<PartSet, PartSetHash> failed_;
   bool stop_branch_ = false;

@@ -14,7 +14,7 @@ namespace archimedes::planning {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = SearchClock;
 
 // One way to build a recommended subassembly on its own.
 struct Build {
@@ -108,7 +108,7 @@ class LevelSearch {
         units_(units),
         parts_(parts),
         table_(problem_.words()),
-        start_(start) {
+        end_(request.budget.EndFrom(start)) {
     // In the cell a part leaves upward: along the product axis that points up.
     for (int o = 0; o < kOrientationCount; ++o) removal_up_[o] = problem_.FindDirection(UpAxis(o));
     const int up = removal_up_[kUpright];
@@ -235,9 +235,7 @@ class LevelSearch {
     const std::size_t bytes = table_.bytes() + labels_.capacity() * sizeof(Label) +
                               settled_.size() * (sizeof(Key) + sizeof(int) + 32) +
                               open_.size() * sizeof(Entry);
-    return bytes > request_.budget.max_memory_bytes ||
-           std::chrono::duration<double>(Clock::now() - start_).count() >
-               request_.budget.max_seconds;
+    return bytes > request_.budget.max_memory_bytes || Clock::now() > end_;
   }
 
   // Lower bound on tool changes still to come: every gripper of a single part left must be
@@ -514,7 +512,7 @@ class LevelSearch {
   std::vector<Unit> units_;
   PartSet parts_;
   StateTable table_;
-  Clock::time_point start_;
+  Clock::time_point end_;
   LevelOptions options_;
   std::vector<int> preferred_;
   std::vector<std::uint64_t> gripper_bit_of_part_;  // a single-part unit's gripper, as a bit

@@ -66,6 +66,10 @@ SequenceProblem BuildSequenceProblem(const Assembly& assembly,
 
 SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& options,
                              const BlockingNotes& notes) {
+  // The stage's searches share its time: the counts beside the plan search, and the optimizer
+  // after the geometric engine, all stop by one deadline (the oracle's build counts too).
+  SearchBudget budget = options.budget;
+  budget.deadline = budget.EndFrom(SearchClock::now());
   SequenceResult result;
   result.problem = std::move(problem);
   const SequenceProblem& p = result.problem;
@@ -73,18 +77,18 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
 
   EnumerationRequest counting;
   counting.connected = options.connected;
-  counting.budget = options.budget;
-  counting.budget.max_work = std::min(options.budget.max_work, options.count_work);
+  counting.budget = budget;
+  counting.budget.max_work = std::min(budget.max_work, options.count_work);
   // The three searches run side by side and share the memory budget: a quarter for each count
   // (they stop by their work first, as a rule), half for the plan search.
-  counting.budget.max_memory_bytes = options.budget.max_memory_bytes / 4;
+  counting.budget.max_memory_bytes = budget.max_memory_bytes / 4;
   counting.graph_limit = options.graph_limit;
   OptimizeRequest optimize;
   optimize.weights = options.weights;
   optimize.top_k = options.top_k;
   optimize.connected = options.connected;
-  optimize.budget = options.budget;
-  optimize.budget.max_memory_bytes = options.budget.max_memory_bytes / 2;
+  optimize.budget = budget;
+  optimize.budget.max_memory_bytes = budget.max_memory_bytes / 2;
   // The two counts and the plan search (the geometric engine, then the optimizer) side by side.
   const PartSet all = p.AllParts();
   const std::function<void()> searches[] = {

@@ -431,6 +431,40 @@ TEST(Enumeration, WorkBudgetStopsAtTheSameBoundEveryRun) {
   }
 }
 
+// A search stops by the stage's deadline whatever its own seconds: the searches of a stage
+// share one end (the optimizer after the geometric engine gets what the engine left).
+TEST(SearchBudget, TheStagesDeadlineEndsEverySearch) {
+  SearchBudget budget;
+  budget.max_seconds = 5;
+  const SearchClock::time_point now = SearchClock::now();
+  EXPECT_EQ(budget.EndFrom(now), now + std::chrono::seconds(5));  // no deadline
+  budget.deadline = now + std::chrono::seconds(2);
+  EXPECT_EQ(budget.EndFrom(now), budget.deadline);
+  EXPECT_EQ(budget.EndFrom(now - std::chrono::seconds(4)), now + std::chrono::seconds(1));
+  budget.max_seconds = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(budget.EndFrom(now), budget.deadline);
+
+  // A deadline already past: each search stops at its first look at the clock (16 free parts:
+  // 65,535 states to count, a plan of 16 steps to find).
+  const SequenceProblem p = EmptyProblem(16, {Vec3(0, 0, 1), Vec3(0, 0, -1)});
+  const SeparationOracle oracle(p);
+  EnumerationRequest r = Request(false);
+  r.budget.max_seconds = 1e6;
+  r.budget.deadline = SearchClock::now() - std::chrono::seconds(1);
+  for (const ExactCount& count :
+       {CountLinear(oracle, p.AllParts(), r), CountTrees(oracle, p.AllParts(), r)}) {
+    EXPECT_FALSE(count.exact);
+    EXPECT_EQ(count.stopped_by, "time");
+    EXPECT_LT(count.states, 65535u);
+  }
+  const GeometricResult tree = FindAssemblyTree(oracle, false, r.budget);
+  EXPECT_TRUE(tree.exhausted);
+  EXPECT_FALSE(tree.feasible);
+  r.budget.deadline = SearchClock::time_point::max();
+  EXPECT_TRUE(CountLinear(oracle, p.AllParts(), r).exact);
+  EXPECT_TRUE(FindAssemblyTree(oracle, false, r.budget).feasible);
+}
+
 // Half the linear count is a lower bound of the tree count (a linear sequence is a tree that
 // splits off one part at a time; only the order of the last two parts is lost): checked on the
 // exact counts, and the raised bounds of cut counts never pass the exact ones (brute force).

@@ -4,6 +4,7 @@
 // states, memory and time turns the counts into marked lower bounds instead of running away.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -14,13 +15,26 @@
 
 namespace archimedes::planning {
 
+using SearchClock = std::chrono::steady_clock;
+
 struct SearchBudget {
   std::size_t max_states = 4'000'000;
   std::size_t max_memory_bytes = std::size_t{1} << 30;
   double max_seconds = 10.0;
+  // The end of the stage the search is part of: searches side by side, or one after the other,
+  // share it, so the stage ends by then.
+  SearchClock::time_point deadline = SearchClock::time_point::max();
   // Steps of work (states, candidate moves and splits examined): a bound that, unlike time,
   // gives the same answer on every machine and under any load.
   std::size_t max_work = std::numeric_limits<std::size_t>::max();
+
+  // When a search that starts at `start` stops: max_seconds later, or at the deadline if that
+  // comes first.
+  SearchClock::time_point EndFrom(SearchClock::time_point start) const {
+    const std::chrono::duration<double> own(max_seconds);
+    if (!(own < deadline - start)) return deadline;
+    return start + std::chrono::duration_cast<SearchClock::duration>(own);
+  }
 };
 
 struct EnumerationRequest {
