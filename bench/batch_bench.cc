@@ -1,6 +1,7 @@
 // Benchmark of the batch pipeline (not a test): assemblies per second over a generated batch
-// of small assemblies (towers, pins on plates, pins through plates and caps), at 1 and 2
-// threads in one process, and with 2 MPI ranks of 1 thread each (mpirun on the CLI).
+// of small assemblies (towers, pins on plates, pins through plates and caps), with 1 and 2
+// worker processes (--threads 1 and 2), and with 2 MPI ranks of 1 thread each (mpirun on the
+// CLI).
 //
 //   build/batch_bench [--count N] [--cli build/archimedes]
 #include <fmt/format.h>
@@ -59,8 +60,10 @@ int main(int argc, char** argv) {
     const pipelines::BatchOutcome outcome = pipelines::RunBatch(request);
     const double s = Seconds(start);
     if (threads == 1) one_thread = s;
-    fmt::print("{:<34} {:>9.2f} {:>14.1f}{}\n", fmt::format("1 process, {} thread{}", threads, threads > 1 ? "s" : ""),
-               s, outcome.rows.size() / s, threads > 1 ? fmt::format("   ({:.2f}x 1 thread)", one_thread / s) : "");
+    fmt::print("{:<34} {:>9.2f} {:>14.1f}{}\n",
+               fmt::format("{} worker process{}", threads, threads > 1 ? "es" : ""), s,
+               outcome.rows.size() / s,
+               threads > 1 ? fmt::format("   ({:.2f}x 1 thread)", one_thread / s) : "");
   }
   if (std::system("command -v mpirun > /dev/null 2>&1") == 0) {
     const std::string command = fmt::format(

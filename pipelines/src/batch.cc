@@ -1,6 +1,9 @@
 #include "archimedes/pipelines/batch.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,9 +19,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "archimedes/core/error.h"
+#include "archimedes/core/memory.h"
 #include "archimedes/outputs/atomic_file.h"
 #include "archimedes/reports/batch_report.h"
 
@@ -36,8 +39,8 @@ fs::path ItemDir(const BatchRequest& r, const BatchItem& item) {
 fs::path RowFile(const BatchRequest& r, const BatchItem& item) {
   return ItemDir(r, item) / "row.json";
 }
-// Present while an assembly is being planned ("running"), or after a crash that it may have
-// caused ("suspect": it will be planned again, alone).
+// Present while an assembly is being planned; left by a batch that was killed, whose resumed
+// run plans the assembly first.
 fs::path RunningMarker(const BatchRequest& r, const BatchItem& item) {
   return ItemDir(r, item) / ".running";
 }
@@ -137,6 +140,9 @@ BatchRow PlanOne(const BatchRequest& request, const BatchItem& item, ParallelCon
         row.sequence.push_back(outcome.assembly.parts[p].name);
     }
     row.score = s.score.score;
+  } catch (const OutOfMemoryError& e) {
+    row.error = e.what();
+    row.out_of_memory = true;
   } catch (const InputError& e) {
     row.error = e.what();
   } catch (const std::exception& e) {
@@ -144,13 +150,6 @@ BatchRow PlanOne(const BatchRequest& request, const BatchItem& item, ParallelCon
   }
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return row;
-}
-
-bool InFlight(const fs::path& marker) {
-  std::ifstream in(marker);
-  std::string state;
-  in >> state;
-  return state == "running";
 }
 
 }  // namespace
@@ -321,27 +320,208 @@ BatchOutcome FinishBatch(const BatchRequest& request, BatchFileWriter* writer) {
 }
 
 constexpr int kWorkerOutOfMemory = 5;
+constexpr int kWorkerRenew = 6;  // ended after an assembly ran out of memory: start a fresh one
 
-// The supervisor's share of the work while its worker plans: copying the results complete so
-// far into the batch file (the copies were a serial quarter of a batch of small assemblies
-// when made at the end). Returns whether it copied any.
-bool GatherComplete(const BatchRequest& request, std::vector<const BatchItem*>& waiting,
-                    BatchFileWriter& writer) {
-  bool copied = false;
-  std::erase_if(waiting, [&](const BatchItem* item) {
-    const std::optional<BatchRow> row = ReadRow(RowFile(request, *item));
-    if (!row) return false;  // not recorded yet
-    if (const fs::path result = ResultOf(request, *item, *row); !result.empty()) {
-      writer.AddResult(item->id, result);
-      copied = true;
+// What the supervisor and its worker processes share (anonymous shared memory): the next entry
+// of the queue to take, and the entry each worker is planning (-1: none), so that when a worker
+// dies the input it was planning is known.
+class SharedQueue {
+ public:
+  explicit SharedQueue(int workers)
+      : bytes_(sizeof(std::atomic<std::size_t>) + workers * sizeof(std::atomic<long long>)) {
+    void* memory = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (memory == MAP_FAILED)
+      throw std::runtime_error("cannot share the batch's queue with its workers");
+    next_ = new (memory) std::atomic<std::size_t>(0);
+    current_ = reinterpret_cast<std::atomic<long long>*>(next_ + 1);
+    for (int w = 0; w < workers; ++w) new (&current_[w]) std::atomic<long long>(-1);
+  }
+  ~SharedQueue() { munmap(next_, bytes_); }
+  SharedQueue(const SharedQueue&) = delete;
+  SharedQueue& operator=(const SharedQueue&) = delete;
+
+  std::atomic<std::size_t>& next() { return *next_; }
+  std::atomic<long long>& current(int worker) { return current_[worker]; }
+
+ private:
+  std::size_t bytes_;
+  std::atomic<std::size_t>* next_;
+  std::atomic<long long>* current_;
+};
+
+// A worker process: takes the queue's entries one at a time until none is left, planning each
+// on one thread, and tells the supervisor each entry it recorded (4 bytes on the pipe: one
+// write, which a pipe never interleaves).
+[[noreturn]] void RunWorker(const BatchRequest& request, const std::vector<const BatchItem*>& queue,
+                            SharedQueue& shared, int slot, int notify) {
+  // Never outlive the supervisor; SIGTERM, so the worker's handler removes its temporaries
+  // first.
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() == 1) _exit(4);
+  try {
+    BatchRequest own = request;
+    own.on_progress = nullptr;
+    if (own.plan.memory_bound > 0)
+      own.plan.memory_bound = BoundProcessMemory(own.plan.memory_bound);
+    ParallelContext parallel(1);
+    for (;;) {
+      const std::size_t k = shared.next().fetch_add(1);
+      if (k >= queue.size()) break;
+      shared.current(slot).store(static_cast<long long>(k));
+      const BatchRow row = PlanAndRecord(own, *queue[k], parallel);
+      shared.current(slot).store(-1);
+      const std::uint32_t entry = static_cast<std::uint32_t>(k);
+      while (write(notify, &entry, sizeof entry) < 0 && errno == EINTR) {
+      }
+      if (row.out_of_memory) _exit(kWorkerRenew);
     }
-    return true;
-  });
-  return copied;
+  } catch (const std::bad_alloc&) {
+    _exit(kWorkerOutOfMemory);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "archimedes: batch worker: {}\n", e.what());
+    _exit(3);
+  }
+  _exit(0);
+}
+
+// The supervisor: one worker process per thread (processes, not threads: HDF5 serialises the
+// threads of one process, and a batch of small assemblies spends a third of its time in it).
+// It copies each result into batch.h5 as its worker reports it, and reports progress. A worker
+// that dies is replaced; the input it was planning is recorded as the cause.
+void SuperviseWorkers(const BatchRequest& request, std::unique_ptr<BatchFileWriter>& writer) {
+  std::vector<const BatchItem*> queue;
+  std::size_t done = 0, failed = 0;
+  {
+    // Inputs that were being planned when a run was killed go first.
+    std::vector<const BatchItem*> pending;
+    for (const BatchItem& item : request.items) {
+      if (const auto row = ReadRow(RowFile(request, item))) {
+        ++done;
+        failed += !row->ok();
+      } else {
+        (fs::exists(RunningMarker(request, item)) ? queue : pending).push_back(&item);
+      }
+    }
+    queue.insert(queue.end(), pending.begin(), pending.end());
+  }
+  if (queue.empty()) return;
+  const int workers = static_cast<int>(
+      std::min<std::size_t>(queue.size(), ParallelContext(request.threads).threads()));
+  SharedQueue shared(workers);
+  int notify[2];
+  if (pipe2(notify, O_CLOEXEC) != 0)
+    throw std::runtime_error("cannot open a pipe to the batch's workers");
+  fcntl(notify[0], F_SETFL, O_NONBLOCK);
+  std::vector<pid_t> pids(workers, -1);
+  const auto spawn = [&](int slot) {
+    if (writer) writer->Suspend();  // a child never inherits the batch file open
+    const pid_t child = fork();
+    if (child < 0) throw std::runtime_error("fork failed: cannot supervise the batch");
+    if (child == 0) {
+      close(notify[0]);
+      RunWorker(request, queue, shared, slot, notify[1]);
+    }
+    pids[slot] = child;
+  };
+  const auto stop_all = [&] {
+    for (pid_t& pid : pids) {
+      if (pid < 0) continue;
+      kill(pid, SIGTERM);
+      waitpid(pid, nullptr, 0);
+      pid = -1;
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const auto record = [&](std::size_t k) {
+    const BatchItem& item = *queue[k];
+    const std::optional<BatchRow> row = ReadRow(RowFile(request, item));
+    if (!row) return;
+    ++done;
+    failed += !row->ok();
+    if (writer) {
+      try {
+        if (const fs::path result = ResultOf(request, item, *row); !result.empty())
+          writer->AddResult(item.id, result);
+      } catch (const std::exception&) {
+        writer.reset();  // FinishBatch writes the whole file, and reports what fails
+      }
+    }
+    if (request.on_progress) {
+      request.on_progress(BatchProgress{
+          done, request.items.size(), failed,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+    }
+  };
+  const auto drain = [&] {
+    std::uint32_t entries[256];
+    for (;;) {
+      const ssize_t got = read(notify[0], entries, sizeof entries);
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) return;
+      for (ssize_t i = 0; i < got / static_cast<ssize_t>(sizeof entries[0]); ++i)
+        record(entries[i]);
+    }
+  };
+  try {
+    for (int slot = 0; slot < workers; ++slot) spawn(slot);
+    for (int alive = workers; alive > 0;) {
+      pollfd ready{notify[0], POLLIN, 0};
+      poll(&ready, 1, 50);
+      drain();
+      for (int slot = 0; slot < workers; ++slot) {
+        int status = 0;
+        if (pids[slot] < 0 || waitpid(pids[slot], &status, WNOHANG) != pids[slot]) continue;
+        pids[slot] = -1;
+        drain();  // what it reported before it ended
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+          --alive;
+          continue;
+        }
+        // A fresh worker takes the place of one that ended early, while entries are left.
+        const auto renew = [&] {
+          if (shared.next().load() < queue.size()) {
+            spawn(slot);
+          } else {
+            --alive;
+          }
+        };
+        if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerRenew) {
+          renew();
+          continue;
+        }
+        if (WIFEXITED(status)) {
+          stop_all();
+          if (WEXITSTATUS(status) == kWorkerOutOfMemory) ThrowBatchOutOfMemory(request);
+          throw std::runtime_error("the batch worker failed (see above)");
+        }
+        // Killed by a signal: the input it was planning is the cause, unless it was recorded.
+        const long long k = shared.current(slot).exchange(-1);
+        if (k >= 0 && !ReadRow(RowFile(request, *queue[k]))) {
+          const BatchItem& item = *queue[k];
+          BatchRow row;
+          row.id = item.id;
+          row.input = item.input.string();
+          row.error = fmt::format("internal error: the planner crashed on this input ({})",
+                                  strsignal(WIFSIGNALED(status) ? WTERMSIG(status) : 0));
+          WriteRow(request, item, row);
+          std::error_code ec;
+          fs::remove(RunningMarker(request, item), ec);
+          record(static_cast<std::size_t>(k));
+        }
+        renew();
+      }
+    }
+  } catch (...) {
+    stop_all();
+    close(notify[0]);
+    close(notify[1]);
+    throw;
+  }
+  close(notify[0]);
+  close(notify[1]);
 }
 
 BatchOutcome RunBatch(const BatchRequest& request) {
-  std::error_code ec;
   const std::size_t complete = PrepareBatch(request);
   std::unique_ptr<BatchFileWriter> writer;
   if (request.in_process) {
@@ -351,70 +531,9 @@ BatchOutcome RunBatch(const BatchRequest& request) {
       ThrowBatchOutOfMemory(request);
     }
   } else {
-    // A supervising process: the assemblies are planned in a child; if it dies, the inputs it
-    // was planning are the suspects, and one that is planned alone when a child dies is
-    // recorded as the cause. Meanwhile the supervisor copies finished results into batch.h5.
     if (request.write_batch_files)
       writer = std::make_unique<BatchFileWriter>(request.out_dir / "batch.h5");
-    std::vector<const BatchItem*> waiting;
-    for (const BatchItem& item : request.items) waiting.push_back(&item);
-    for (int attempt = 0; attempt <= static_cast<int>(request.items.size()) + 1; ++attempt) {
-      if (writer) writer->Suspend();
-      const pid_t child = fork();
-      if (child < 0) throw std::runtime_error("fork failed: cannot supervise the batch");
-      if (child == 0) {
-        // Never outlive the supervisor; SIGTERM, so the worker's handler removes its
-        // temporaries first.
-        prctl(PR_SET_PDEATHSIG, SIGTERM);
-        if (getppid() == 1) _exit(4);
-        try {
-          RunBatchItems(request);
-        } catch (const std::bad_alloc&) {
-          _exit(kWorkerOutOfMemory);
-        } catch (const std::exception& e) {
-          fmt::print(stderr, "archimedes: batch worker: {}\n", e.what());
-          _exit(3);
-        }
-        _exit(0);
-      }
-      int status = 0;
-      for (;;) {
-        const pid_t ended = waitpid(child, &status, writer ? WNOHANG : 0);
-        if (ended == child || (ended < 0 && errno != EINTR)) break;
-        if (ended < 0) continue;
-        bool copied = false;
-        try {
-          copied = writer && GatherComplete(request, waiting, *writer);
-        } catch (const std::exception&) {
-          writer.reset();  // FinishBatch writes the whole file, and reports what fails
-        }
-        if (!copied) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;
-      if (WIFEXITED(status) && WEXITSTATUS(status) == kWorkerOutOfMemory)
-        ThrowBatchOutOfMemory(request);
-      if (WIFEXITED(status)) throw std::runtime_error("the batch worker failed (see above)");
-      const int signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-      std::vector<const BatchItem*> running;
-      for (const BatchItem& item : request.items) {
-        const fs::path marker = RunningMarker(request, item);
-        if (fs::exists(marker) && InFlight(marker) && !ReadRow(RowFile(request, item)))
-          running.push_back(&item);
-      }
-      for (const BatchItem* item : running) {
-        if (running.size() == 1) {
-          BatchRow row;
-          row.id = item->id;
-          row.input = item->input.string();
-          row.error = fmt::format("internal error: the planner crashed on this input ({})",
-                                  strsignal(signal));
-          WriteRow(request, *item, row);
-          fs::remove(RunningMarker(request, *item), ec);
-        } else {
-          WriteFileAtomically(RunningMarker(request, *item), "suspect\n");
-        }
-      }
-    }
+    SuperviseWorkers(request, writer);
   }
   BatchOutcome outcome = FinishBatch(request, writer.get());
   outcome.skipped = complete;

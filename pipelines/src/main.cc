@@ -104,12 +104,18 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
   }
 }
 
-// As plan's bound, for every assembly a batch's (or family's) threads may plan at once; the
-// supervising process and its worker share it.
-void BoundBatchMemory(archimedes::pipelines::PlanRequest& plan, int threads) {
+// As plan's bound. Supervised (the default), a batch (or family) plans in worker processes, one
+// assembly at a time each: each worker bounds itself. In one process (--in-process, MPI
+// ranks), the process is bounded for every assembly its threads may plan at once.
+void BoundBatchMemory(archimedes::pipelines::PlanRequest& plan, int threads, bool supervised) {
+  const unsigned long long per_assembly = 4ULL * plan.sequences.budget.max_memory_bytes;
+  if (supervised) {
+    plan.memory_bound = per_assembly;
+    plan.memory_bound_rule = "4 x --max-memory, in each worker process";
+    return;
+  }
   const int workers = archimedes::ParallelContext(threads).threads();
-  plan.memory_bound =
-      archimedes::BoundProcessMemory(4ULL * workers * plan.sequences.budget.max_memory_bytes);
+  plan.memory_bound = archimedes::BoundProcessMemory(workers * per_assembly);
   plan.memory_bound_rule = fmt::format("4 x --max-memory x {} threads", workers);
 }
 
@@ -308,7 +314,8 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--out", batch_out, "output directory")->capture_default_str();
   batch_cmd
       ->add_option("--threads", batch_threads,
-                   "worker threads shared by all assemblies (default: all cores)")
+                   "worker processes, each planning one assembly at a time (default: all cores; "
+                   "with --in-process or --mpi, threads shared by the assemblies)")
       ->check(CLI::NonNegativeNumber);
   batch_cmd->add_flag("--resume", resume,
                       "keep the assemblies already complete in DIR; plan the rest");
@@ -369,7 +376,9 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   family_cmd->add_option("--out", family_out, "output directory")->capture_default_str();
-  family_cmd->add_option("--threads", family_threads, "worker threads (default: all cores)")
+  family_cmd
+      ->add_option("--threads", family_threads,
+                   "worker processes, as for batch (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   family_cmd
       ->add_option("--time-limit", family_plan.sequences.budget.max_seconds,
@@ -488,7 +497,7 @@ int main(int argc, char** argv) {
       if (!batch_cost.empty())
         batch_plan.sequences.weights = archimedes::planning::CostWeights::Load(batch_cost);
       batch_plan.sequences.budget.max_memory_bytes = batch_memory_mib << 20;
-      BoundBatchMemory(batch_plan, batch_threads);
+      BoundBatchMemory(batch_plan, batch_threads, !in_process && !use_mpi);
       request.plan = batch_plan;
       const std::size_t step = std::max<std::size_t>(1, request.items.size() / 10);
       request.on_progress = [terminal, step](const pl::BatchProgress& p) {
@@ -545,7 +554,7 @@ int main(int argc, char** argv) {
       request.in_process = family_in_process;
       family_plan.infer = !family_no_infer;
       family_plan.sequences.budget.max_memory_bytes = family_memory_mib << 20;
-      BoundBatchMemory(family_plan, family_threads);
+      BoundBatchMemory(family_plan, family_threads, !family_in_process);
       request.plan = family_plan;
       const pl::FamilyOutcome outcome = pl::RunFamily(request);
       fmt::print("archimedes family: {} ({} variants, the base first)\n", outcome.name,

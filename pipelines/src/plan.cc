@@ -47,12 +47,13 @@ class StageClock {
     try {
       return fn();
     } catch (const std::bad_alloc&) {
-      throw InputError(request_.load.input.string(), 0,
-                       request_.memory_bound > 0
-                           ? fmt::format("ran out of memory in the {} stage: the process is bounded to {} "
-                                         "MiB ({}); raise --max-memory for a model this large",
-                                         name, request_.memory_bound >> 20, request_.memory_bound_rule)
-                           : fmt::format("ran out of memory in the {} stage", name));
+      throw OutOfMemoryError(
+          request_.load.input.string(), 0,
+          request_.memory_bound > 0
+              ? fmt::format("ran out of memory in the {} stage: the process is bounded to {} "
+                            "MiB ({}); raise --max-memory for a model this large",
+                            name, request_.memory_bound >> 20, request_.memory_bound_rule)
+              : fmt::format("ran out of memory in the {} stage", name));
     }
   }
 

@@ -597,7 +597,10 @@ void BatchFileWriter::AddResult(const std::string& id, const std::filesystem::pa
   if (added_.count(id)) return;
   Open();
   try {
-    H5::H5File source(result.string(), H5F_ACC_RDONLY);
+    // Read whole into memory at open: the copy then reads no file piece by piece.
+    H5::FileAccPropList whole;
+    whole.setCore(1 << 16, /*backing_store=*/false);
+    H5::H5File source(result.string(), H5F_ACC_RDONLY, H5::FileCreatPropList::DEFAULT, whole);
     if (H5Ocopy(source.getId(), "/", file_->h5.getId(), id.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) {
       throw std::runtime_error(
           fmt::format("cannot copy '{}' into '{}'", result.string(), temporary_.string()));

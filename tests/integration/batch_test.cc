@@ -234,20 +234,36 @@ TEST(Batch, ACrashingInputIsRecordedAndTheBatchGoesOn) {
   EXPECT_NE(rows[4].error.find("the planner crashed on this input"), std::string::npos) << rows[4].error;
 }
 
-// The whole process is bounded (4 x --max-memory x threads): an assembly that reaches the bound
-// in a stage is its row's failure, naming the stage; a bound the batch cannot start in is exit 1.
+// Each worker process is bounded (4 x --max-memory; in one process, 4 x --max-memory x threads):
+// an assembly that reaches the bound in a stage is its row's failure, naming the stage; a bound
+// the batch cannot start in is exit 1.
 TEST(Batch, TheMemoryBoundFailsTheAssemblyThatReachesIt) {
   ScratchDir dir;
   const auto g = datasets::GenerateBlockStack(dir / "in", 3);
-  const CommandResult r = RunCli({"batch", g.entry.string(), "--max-memory", "16", "--threads", "1", "--out", (dir / "out").string()});
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::vector<TableRow> rows = ReadTable(dir / "out" / "batch.h5");
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_NE(rows[0].error.find(g.entry.string() + ": ran out of memory in the "), std::string::npos) << rows[0].error;
-  EXPECT_NE(rows[0].error.find(" stage: the process is bounded to 64 MiB (4 x --max-memory x 1 threads)"),
-            std::string::npos)
-      << rows[0].error;
-  const CommandResult tiny = RunCli({"batch", g.entry.string(), "--max-memory", "1", "--threads", "1", "--out", (dir / "out").string()});
+  for (const char* threads : {"1", "2"}) {
+    const CommandResult r = RunCli({"batch", g.entry.string(), g.entry.string(), "--max-memory",
+                                    "16", "--threads", threads, "--out", (dir / "out").string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::vector<TableRow> rows = ReadTable(dir / "out" / "batch.h5");
+    ASSERT_EQ(rows.size(), 2u);
+    for (const TableRow& row : rows) {
+      EXPECT_NE(row.error.find(g.entry.string() + ": ran out of memory in the "), std::string::npos)
+          << row.error;
+      EXPECT_NE(row.error.find(" stage: the process is bounded to 64 MiB (4 x --max-memory, in "
+                               "each worker process)"),
+                std::string::npos)
+          << row.error;
+    }
+  }
+  const CommandResult in_process =
+      RunCli({"batch", g.entry.string(), "--max-memory", "16", "--threads", "1", "--in-process",
+              "--out", (dir / "out").string()});
+  ASSERT_EQ(in_process.exit_code, 0) << in_process.output;
+  EXPECT_NE(ReadTable(dir / "out" / "batch.h5")[0].error.find(
+                " stage: the process is bounded to 64 MiB (4 x --max-memory x 1 threads)"),
+            std::string::npos);
+  const CommandResult tiny = RunCli({"batch", g.entry.string(), "--max-memory", "1", "--threads",
+                                     "1", "--in-process", "--out", (dir / "out").string()});
   EXPECT_EQ(tiny.exit_code, 1) << tiny.output;
   EXPECT_NE(tiny.output.find("archimedes: error: batch: ran out of memory outside the assemblies' stages: the "
                              "process is bounded to 4 MiB"),

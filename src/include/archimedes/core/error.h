@@ -29,4 +29,12 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+// A stage ran out of memory (the model is too large for the bound). The libraries may be left
+// unusable by the failed allocation (Embree's device then hangs on release), so a batch worker
+// that meets one hands its place to a fresh process.
+class OutOfMemoryError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 }  // namespace archimedes
