@@ -495,8 +495,15 @@ void SuperviseWorkers(const BatchRequest& request, std::unique_ptr<BatchFileWrit
           throw std::runtime_error("the batch worker failed (see above)");
         }
         // Killed by a signal: the input it was planning is the cause, unless it was recorded.
+        // (Each fresh worker follows an input that ended its predecessor, so they are bounded.)
         const long long k = shared.current(slot).exchange(-1);
-        if (k >= 0 && !ReadRow(RowFile(request, *queue[k]))) {
+        if (k < 0) {
+          stop_all();
+          throw std::runtime_error(
+              fmt::format("a batch worker was killed ({}) while it planned no assembly",
+                          strsignal(WIFSIGNALED(status) ? WTERMSIG(status) : 0)));
+        }
+        if (!ReadRow(RowFile(request, *queue[k]))) {
           const BatchItem& item = *queue[k];
           BatchRow row;
           row.id = item.id;
