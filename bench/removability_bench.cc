@@ -23,6 +23,7 @@
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "bench_util.h"
+#include "exact_clipping.h"
 
 namespace fs = std::filesystem;
 using namespace archimedes;
@@ -161,10 +162,12 @@ FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const Removab
   return out;
 }
 
-void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samples) {
+void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samples,
+           const io::TessellationOptions& tessellation = {}) {
   ParallelContext loader(2);
   io::LoadRequest load;
   load.input = input;
+  load.tessellation = tessellation;
   const Assembly assembly = io::LoadAssembly(load, loader).assembly;
   kernels::EmbreeDevice device;
   RemovabilityOptions options;
@@ -239,6 +242,43 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   fmt::print("{:<34} BVHs: FCL's {:.3g} ms (outside its rate), the stage's Embree {:.3g} ms (inside); the whole "
              "relation with FCL at 1 thread, BVHs included: {:.3g} s, {:.1f}x the stage's time\n",
              "", 1000 * fcl_build, 1000 * phases[1].scenes_seconds, fcl_relation, fcl_relation / seconds[1]);
+  // The exact check by projected-triangle clipping over the same meshes and directions, at
+  // equal threads; where it and the stage differ (declared fits and contacts aside, they
+  // should not).
+  double exact_seconds[3] = {0, 0, 0};
+  reference::ExactRelation exact;
+  for (int threads : {1, 2}) {
+    ParallelContext parallel(threads);
+    const auto start = std::chrono::steady_clock::now();
+    exact = reference::ExactClippingRelation(assembly, result.directions, tol, parallel);
+    exact_seconds[threads] = Seconds(start);
+  }
+  std::size_t stage_only = 0, exact_only = 0;
+  for (int d = 0; d < exact.directions; ++d) {
+    for (int a = 0; a < exact.parts; ++a) {
+      for (int b = 0; b < exact.parts; ++b) {
+        if (a == b) continue;
+        const bool ours = result.blocking.Get(d, a, b), theirs = exact.Get(d, a, b);
+        stage_only += ours && !theirs;
+        exact_only += theirs && !ours;
+        if (ours != theirs && std::getenv("ARCHIMEDES_BENCH_LIST_DIFFERENCES")) {
+          fmt::print("  differs: {} along ({:.3f}, {:.3f}, {:.3f}) by {}: stage {}, exact {}\n",
+                     assembly.parts[a].name, result.directions[d].x(), result.directions[d].y(),
+                     result.directions[d].z(), assembly.parts[b].name, ours, theirs);
+        }
+      }
+    }
+  }
+  std::size_t triangles = 0;
+  for (const Part& p : assembly.parts) triangles += p.mesh.triangles.size();
+  fmt::print(
+      "{:<34} exact clipping ({} triangles): {:.3g} / {:.3g} s at 1 / 2 threads, the stage {:.2f}x "
+      "/ {:.2f}x "
+      "faster; {} triangle pairs clipped; differs on {} triples set only by the stage (fits, "
+      "contacts "
+      "and interference held) and {} set only by the exact check, of {}\n",
+      "", triangles, exact_seconds[1], exact_seconds[2], exact_seconds[1] / seconds[1],
+      exact_seconds[2] / seconds[2], exact.clipped, stage_only, exact_only, queries);
   std::fflush(stdout);
 }
 
@@ -305,6 +345,16 @@ int main(int argc, char** argv) {
     for (const char* name : {"cone-sleeves", "shaft-bore", "bolted-plates", "bearing-pump"}) {
       const std::string label = fmt::format("{} (generated STEP)", name);
       if (label.find(only) != std::string::npos) bench(label, datasets::GenerateByName(name, scratch / name, 1).entry);
+    }
+    // The pump tessellated finer (about 80,000 triangles), as real CAD often comes.
+    {
+      const std::string label = "bearing-pump fine (generated STEP)";
+      io::TessellationOptions fine;
+      fine.angular_deflection = 0.12;
+      if (label.find(only) != std::string::npos)
+        Bench(label,
+              datasets::GenerateByName("bearing-pump", scratch / "bearing-pump-fine", 1).entry,
+              fcl_samples, fine);
     }
     for (const char* file : {"dm1-oc-214.stp", "trj3_s1-ct-214.stp"}) {
       if (fs::exists(shared / "step" / file)) bench(file, shared / "step" / file);

@@ -1,16 +1,16 @@
 // The removability stage on generated cases with exact expected relations, on the
 // interlocking puzzles against a voxel reference, and the raster against the Embree sweeps.
+#include "archimedes/blocking/removability.h"
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <fstream>
-#include <map>
 #include <functional>
+#include <map>
 #include <sstream>
 
-#include <fmt/format.h>
-
-#include "archimedes/blocking/removability.h"
 #include "archimedes/blocking/tool_access.h"
 #include "archimedes/checks/validate.h"
 #include "archimedes/datasets/generators.h"
@@ -20,6 +20,7 @@
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/ray_sweep.h"
+#include "exact_clipping.h"
 #include "test_support.h"
 
 namespace archimedes {
@@ -633,6 +634,75 @@ TEST(RasterAgainstRays, As1AndThePuzzles) {
     EXPECT_EQ(agreement.disagreements, 0) << input;
     RecordProperty(input.filename().string(), fmt::format("{} blocked, {} free, {} ambiguous",
                                                           agreement.blocked, agreement.free, agreement.ambiguous));
+  }
+}
+
+// ---- The relation against an exact check by projected-triangle clipping. ----
+
+// The triples (direction, mover, obstacle) where the stage and the exact check differ: those
+// only the stage sets (a declared or inferred fit, a contact or an interference it holds) and
+// those only the exact check sets (a collision the stage missed: each is a failure).
+struct ExactDifferences {
+  std::size_t stage_only = 0, exact_only = 0, blocked = 0;
+};
+
+ExactDifferences CompareWithExactClipping(const Assembly& a) {
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  RemovabilityOptions options;
+  options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
+  const reference::ExactRelation exact =
+      reference::ExactClippingRelation(a, r.directions, options.contact_tolerance, parallel);
+  ExactDifferences out;
+  const int n = static_cast<int>(a.parts.size());
+  for (int d = 0; d < static_cast<int>(r.directions.size()); ++d) {
+    for (int x = 0; x < n; ++x) {
+      for (int y = 0; y < n; ++y) {
+        if (x == y) continue;
+        const bool ours = r.blocking.Get(d, x, y), theirs = exact.Get(d, x, y);
+        out.blocked += theirs;
+        out.stage_only += ours && !theirs;
+        if (theirs && !ours) {
+          ++out.exact_only;
+          ADD_FAILURE() << a.input << ": " << a.parts[x].name << " moving along ("
+                        << r.directions[d].transpose() << ") hits " << a.parts[y].name
+                        << " by the exact check; the stage says free";
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// Flat faces, flush everywhere, and no fits: a grid of blocks and pins, plates bolted together
+// (generated STEP) and a shaft in its bore: the relation is exactly the exact check's. (Not on
+// curved flush contacts: two tessellations of one cone differ by more than the tolerance,
+// which the check on the meshes takes for an overlap and the stage, from the STEP surfaces,
+// does not; nor where fits are declared, which the stage holds blocked by rule.)
+TEST(ExactClipping, TheRelationIsTheExactChecksOnGeneratedCases) {
+  testing::ScratchDir dir;
+  for (const auto& input : {datasets::GenerateBlockGrid(dir / "grid", 3, 3, 2).entry,
+                            datasets::GenerateByName("bolted-plates", dir / "bolted", 1).entry,
+                            datasets::GenerateByName("shaft-bore", dir / "shaft", 1).entry}) {
+    const ExactDifferences differences = CompareWithExactClipping(Load(input));
+    EXPECT_EQ(differences.stage_only, 0u) << input;
+    EXPECT_EQ(differences.exact_only, 0u) << input;
+    EXPECT_GT(differences.blocked, 0u) << input;
+  }
+}
+
+// AS1 (bolts flush in their holes, no clearance) and the 16 interlocking puzzles: equal.
+TEST(ExactClipping, As1AndThePuzzlesAreTheExactChecks) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  std::vector<std::filesystem::path> inputs = {shared / "step" / "as1-oc-214.stp"};
+  for (const auto& dir : PuzzleDirs(shared)) inputs.push_back(dir);
+  ASSERT_EQ(inputs.size(), 17u);
+  for (const auto& input : inputs) {
+    const ExactDifferences differences = CompareWithExactClipping(Load(input));
+    EXPECT_EQ(differences.stage_only, 0u) << input;
+    EXPECT_EQ(differences.exact_only, 0u) << input;
+    EXPECT_GT(differences.blocked, 0u) << input;
   }
 }
 
