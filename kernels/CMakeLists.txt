@@ -11,6 +11,7 @@ add_library(archimedes_kernels STATIC
   src/mesh_topology.cc
   src/ray_sweep.cc
   src/surface_fit.cc
+  src/translation_gap.cc
 )
 add_library(archimedes::kernels ALIAS archimedes_kernels)
 target_include_directories(archimedes_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -66,6 +66,12 @@ target_link_libraries(archimedes_blocking PUBLIC archimedes::model archimedes::k
                                           PRIVATE fmt::fmt opencv_imgproc)
 archimedes_target_defaults(archimedes_blocking)
 
+# Multi-move disassembly: searches over configurations of translated groups, from the geometry.
+add_library(archimedes_motions STATIC motions/multi_move.cc)
+add_library(archimedes::motions ALIAS archimedes_motions)
+target_link_libraries(archimedes_motions PUBLIC archimedes::model PRIVATE archimedes::kernels)
+archimedes_target_defaults(archimedes_motions)
+
 # Declarations inferred from the geometry: over the validation's interferences and the
 # removability stage's contacts.
 add_library(archimedes_inference STATIC inference/fit_inference.cc)

@@ -35,7 +35,7 @@ add_dependencies(cli_test archimedes)
 
 archimedes_test(removability_test unit/removability_test.cc)
 target_link_libraries(removability_test PRIVATE archimedes::blocking archimedes::io archimedes::checks
-                                                archimedes::datasets archimedes::kernels)
+                                                archimedes::datasets archimedes::kernels archimedes::motions)
 
 archimedes_test(planning_test unit/planning_test.cc)
 target_link_libraries(planning_test PRIVATE archimedes::planning)

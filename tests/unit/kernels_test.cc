@@ -2,9 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <numbers>
-#include <random>
-
 #include <opencv2/core.hpp>
+#include <random>
 
 #include "archimedes/datasets/primitives.h"
 #include "archimedes/kernels/closest_point.h"
@@ -16,11 +15,61 @@
 #include "archimedes/kernels/mesh_topology.h"
 #include "archimedes/kernels/ray_sweep.h"
 #include "archimedes/kernels/surface_fit.h"
+#include "archimedes/kernels/translation_gap.h"
 
 namespace archimedes {
 namespace {
 
 using datasets::BoxMesh;
+
+// The distance to contact under translation, against what the geometry gives by hand: a gap,
+// touching ahead and behind, a box that passes beside, a tilted one meeting edge to edge, and
+// a surface wound inward.
+TEST(TranslationGap, DistanceToContactIsExact) {
+  const auto distance = [](const TriangleMesh& moving, const TriangleMesh& still, const Vec3& d,
+                           const Vec3& offset = Vec3::Zero()) {
+    Vec3 u, v;
+    const Vec3 n = d.normalized();
+    kernels::OrthonormalFrame(n, u, v);
+    const kernels::ProjectedSurface a =
+        kernels::ProjectSurface(moving.vertices, moving.triangles, n, u, v, 10);
+    const kernels::ProjectedSurface b =
+        kernels::ProjectSurface(still.vertices, still.triangles, n, u, v, 10);
+    return kernels::ContactDistance(a, Eigen::Vector3d(offset.dot(u), offset.dot(v), offset.dot(n)),
+                                    b, 1e-6);
+  };
+  const TriangleMesh low = datasets::BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const TriangleMesh high = datasets::BoxMesh(Vec3(0.5, 0.2, 3), Vec3(2, 1.5, 4));
+  EXPECT_NEAR(distance(low, high, Vec3(0, 0, 1)), 2.0, 1e-12);
+  EXPECT_EQ(distance(low, high, Vec3(0, 0, -1)), std::numeric_limits<double>::infinity());
+  EXPECT_NEAR(distance(high, low, Vec3(0, 0, -1)), 2.0, 1e-12);
+  // Displaced 1.5 up first, half a unit is left.
+  EXPECT_NEAR(distance(low, high, Vec3(0, 0, 1), Vec3(0, 0, 1.5)), 0.5, 1e-12);
+  // Touching ahead: no move; touching behind: free.
+  const TriangleMesh above = datasets::BoxMesh(Vec3(0, 0, 1), Vec3(1, 1, 2));
+  EXPECT_EQ(distance(low, above, Vec3(0, 0, 1)), 0.0);
+  EXPECT_EQ(distance(above, low, Vec3(0, 0, 1)), std::numeric_limits<double>::infinity());
+  // Side by side, flush: sliding up passes it.
+  const TriangleMesh beside = datasets::BoxMesh(Vec3(1, 0, 0), Vec3(2, 1, 5));
+  EXPECT_EQ(distance(low, beside, Vec3(0, 0, 1)), std::numeric_limits<double>::infinity());
+  // Diagonally: the unit cube moving along (1, 1, 0)/sqrt2 meets the box at x >= 2, y in [0, 1]
+  // once its corner (1, 1) reaches x = 2, after sqrt2.
+  const TriangleMesh wall = datasets::BoxMesh(Vec3(2, -5, 0), Vec3(3, 5, 1));
+  EXPECT_NEAR(distance(low, wall, Vec3(1, 1, 0)), std::sqrt(2.0), 1e-9);
+  // A wedge (its slanted face) meeting a box's edge: edge to edge, not at a vertex of either.
+  TriangleMesh wedge;
+  wedge.vertices = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 0, 1),
+                    Vec3(0, 1, 0), Vec3(2, 1, 0), Vec3(0, 1, 1)};
+  wedge.triangles = {{0, 2, 1}, {3, 4, 5}, {0, 1, 4}, {0, 4, 3},
+                     {0, 3, 5}, {0, 5, 2}, {1, 2, 5}, {1, 5, 4}};
+  const TriangleMesh bar = datasets::BoxMesh(Vec3(1, -1, 2), Vec3(1.5, 2, 3));
+  // The slanted face z = 1 - x/2 under the bar's bottom edge x = 1: its height there is 0.5.
+  EXPECT_NEAR(distance(wedge, bar, Vec3(0, 0, 1)), 1.5, 1e-9);
+  // The same box wound inward gives the same distances.
+  TriangleMesh inward = high;
+  for (Triangle& t : inward.triangles) std::swap(t[1], t[2]);
+  EXPECT_NEAR(distance(low, inward, Vec3(0, 0, 1)), 2.0, 1e-12);
+}
 
 TEST(MeshTopology, ClosedBoxHasNoBoundaryAndConsistentOrientation) {
   const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());

@@ -20,6 +20,7 @@
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/ray_sweep.h"
+#include "archimedes/motions/multi_move.h"
 #include "exact_clipping.h"
 #include "test_support.h"
 
@@ -635,6 +636,111 @@ TEST(RasterAgainstRays, As1AndThePuzzles) {
     RecordProperty(input.filename().string(), fmt::format("{} blocked, {} free, {} ambiguous",
                                                           agreement.blocked, agreement.free, agreement.ambiguous));
   }
+}
+
+// ---- Multi-move disassembly of the puzzles, replayed on their voxel grids. ----
+
+// Replays the motions on the puzzle's voxels, a voxel at a time: each move along an axis by a
+// whole number of voxels (to within the contact tolerance), into no voxel of another piece still in
+// its group; each removal clear of its group's other pieces (whose group it then leaves). Returns
+// the failures.
+std::vector<std::string> ReplayOnVoxels(const Puzzle& p, const Assembly& a,
+                                        const MultiMoveResult& r, const std::vector<Vec3>& axes,
+                                        double tol) {
+  std::vector<std::string> failures;
+  const int n = static_cast<int>(a.parts.size());
+  std::vector<int> label(n);
+  for (int i = 0; i < n; ++i) label[i] = std::stoi(a.parts[i].name.substr(5));
+  std::vector<std::array<int, 3>> offset(n, {0, 0, 0});
+  std::vector<int> group(n, 0);
+  int groups = 1;
+  // Occupancy of piece i's voxels at its offset plus `extra`, against every other piece of
+  // its group at theirs.
+  const auto collides = [&](const std::vector<int>& moving, std::array<int, 3> extra) {
+    std::map<std::array<int, 3>, int> at;
+    for (int z = 0; z < p.dims[2]; ++z) {
+      for (int y = 0; y < p.dims[1]; ++y) {
+        for (int x = 0; x < p.dims[0]; ++x) {
+          const int l = p.Label(x, y, z);
+          for (int i = 0; i < n; ++i) {
+            if (label[i] != l || group[i] != group[moving[0]]) continue;
+            const bool moves = std::find(moving.begin(), moving.end(), i) != moving.end();
+            std::array<int, 3> cell = {x + offset[i][0], y + offset[i][1], z + offset[i][2]};
+            if (moves) {
+              for (int c = 0; c < 3; ++c) cell[c] += extra[c];
+            }
+            const auto [it, fresh] = at.emplace(cell, i);
+            if (!fresh) return true;
+          }
+        }
+      }
+    }
+    return false;
+  };
+  const int span = std::max({p.dims[0], p.dims[1], p.dims[2]});
+  for (const Motion& m : r.motions) {
+    const Vec3& d = axes[m.direction];
+    int axis = 0;
+    d.cwiseAbs().maxCoeff(&axis);
+    const int sign = d[axis] > 0 ? 1 : -1;
+    const double voxels = m.distance / p.voxel[axis];
+    const int steps = m.removal ? 2 * span + 1 : static_cast<int>(std::lround(voxels));
+    // A move to contact stops within the contact tolerance of the voxel boundary (the pieces'
+    // meshes may stand a hair apart).
+    if (!m.removal && (steps < 1 || std::abs(voxels - steps) > tol / p.voxel[axis] + 1e-9)) {
+      failures.push_back(fmt::format("a move of {} voxels is not a whole number", voxels));
+    }
+    for (int s = 1; s <= steps; ++s) {
+      std::array<int, 3> extra = {0, 0, 0};
+      extra[axis] = sign * s;
+      if (collides(m.parts, extra)) {
+        failures.push_back(
+            fmt::format("piece {} moving {} voxels along axis {} passes through another",
+                        label[m.parts[0]], s * sign, axis));
+        break;
+      }
+    }
+    for (int i : m.parts) offset[i][axis] += sign * (m.removal ? 2 * span + 1 : steps);
+    if (m.removal) {
+      for (int i : m.parts) group[i] = groups;
+      ++groups;
+    }
+  }
+  if (groups != n) failures.push_back(fmt::format("{} groups at the end, not {}", groups, n));
+  return failures;
+}
+
+// Every shared puzzle comes apart completely along the axes, every move and removal valid on
+// its voxel grid, with the fewest moves to the first removal equal to the L in its name.
+TEST(MultiMove, ThePuzzlesComeApartAtTheirLevel) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  int solved = 0;
+  for (const auto& dir : PuzzleDirs(shared)) {
+    std::filesystem::path puz;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() == ".puz") puz = e.path();
+    }
+    const Puzzle p = ReadPuz(puz);
+    const Assembly a = Load(dir);
+    const std::string name = dir.filename().string();
+    const int level = std::stoi(name.substr(name.rfind("_L") + 2));
+    MultiMoveRequest request;
+    request.directions = kernels::AxisDirections();
+    request.tolerance = ContactTolerance(a, ValidationOptions{});
+    request.max_seconds = 120;
+    ParallelContext parallel(2);
+    const MultiMoveResult r = PlanMultiMove(a, request, parallel);
+    ASSERT_TRUE(r.found) << name << ": " << r.stopped_by << ", " << r.states << " states";
+    EXPECT_TRUE(r.optimal) << name;
+    EXPECT_EQ(r.first_removal_moves, level) << name;
+    for (const std::string& failure :
+         ReplayOnVoxels(p, a, r, request.directions, request.tolerance))
+      ADD_FAILURE() << name << ": " << failure;
+    RecordProperty(name, fmt::format("level {}, {} moves, {} states", r.first_removal_moves,
+                                     r.motions.size(), r.states));
+    ++solved;
+  }
+  EXPECT_EQ(solved, 16);
 }
 
 // ---- The relation against an exact check by projected-triangle clipping. ----
