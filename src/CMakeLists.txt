@@ -55,7 +55,7 @@ archimedes_target_defaults(archimedes_checks)
 add_library(archimedes_outputs STATIC outputs/atomic_file.cc outputs/result_file.cc
                                       outputs/result_layout.cc)
 add_library(archimedes::outputs ALIAS archimedes_outputs)
-target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::inference archimedes::blocking archimedes::planning archimedes::model
+target_link_libraries(archimedes_outputs PUBLIC archimedes::checks archimedes::inference archimedes::blocking archimedes::planning archimedes::motions archimedes::model
                                          PRIVATE hdf5::hdf5_cpp hdf5::hdf5 fmt::fmt)
 archimedes_target_defaults(archimedes_outputs)
 
@@ -69,7 +69,7 @@ archimedes_target_defaults(archimedes_blocking)
 # Multi-move disassembly: searches over configurations of translated groups, from the geometry.
 add_library(archimedes_motions STATIC motions/multi_move.cc)
 add_library(archimedes::motions ALIAS archimedes_motions)
-target_link_libraries(archimedes_motions PUBLIC archimedes::model PRIVATE archimedes::kernels)
+target_link_libraries(archimedes_motions PUBLIC archimedes::model PRIVATE archimedes::kernels fmt::fmt)
 archimedes_target_defaults(archimedes_motions)
 
 # Declarations inferred from the geometry: over the validation's interferences and the

@@ -126,28 +126,43 @@ GeneratedAssembly GenerateBlockGrid(const fs::path& dir, int nx, int ny, int nz)
 }
 
 std::vector<std::pair<std::string, std::string>> GeneratorNames() {
-  return {{"stack", "COUNT unit cubes stacked along +z (.asm of STL files)"},
-          {"pins", "a plate with COUNT press-fitted pins, fits declared in the .anf"},
-          {"pins-undeclared", "the same plate and pins without the .anf (interpenetration)"},
-          {"pins-on-plate", "COUNT pins standing on a plate (analytic sequence counts)"},
-          {"pins-plate-cap", "COUNT pins through a plate and a cap, flush (analytic counts)"},
-          {"enclosure-family", "an enclosure and its options, with the family file (archimedes family)"},
-          {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"},
-          {"grid", "COUNT x COUNT x COUNT/2 blocks each with a pin (COUNT=10: 1,000 parts)"},
-          {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"},
-          {"cone-sleeves", "two sleeves nested on a 10-degree cone with a flange (STEP, mm)"},
-          {"shaft-bore", "a shaft through a bore of its radius (STEP, mm)"},
-          {"spigot-bore", "a cap with a spigot in a blind bore of its radius (STEP, mm)"},
-          {"press-fit", "a pin 0.5 mm over its hole's radius, no fit declared (STEP, mm)"},
-          {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"},
-          {"sub-pixel-strip", "a collision 22 mm ahead over a strip 1 mm wide and 20 mm long (STEP, mm)"},
-          {"tiny-on-huge", "a 3 mm nut on a 20 m plate (STEP, mm)"},
-          {"tiny-pair-on-huge", "a 3 mm nut and a 2 mm cap above it on a 200 m plate (STEP, mm)"},
-          {"bolted-plates", "plates held by a hex bolt and nut (with a washer), a threaded rod with two nuts, a screw in a tapped hole (STEP, mm, no .anf)"},
-          {"pins-in-hubs", "a pin pressed 0.1 mm into a hub, another sliding in one with 0.2 mm clearance (STEP, mm)"},
-          {"tessellated-step", "a block, two pegs in pockets and a bar, as AP242 tessellated geometry only (inches, nested placements); brep/ holds the same as B-rep"},
-          {"bearing-pump", "a rotor shaft pressed into a flange, on a ball bearing (18 balls, 0.1 mm clearance), a gland pressed into a cover (STEP, mm)"},
-          {"mixed-scale-motor", "34 parts from 520 mm to 1.2 mm: housing, stator, rotor, shaft, caps, 20 screws, a terminal box with 6 pins (STEP, mm)"}};
+  return {
+      {"stack", "COUNT unit cubes stacked along +z (.asm of STL files)"},
+      {"pins", "a plate with COUNT press-fitted pins, fits declared in the .anf"},
+      {"pins-undeclared", "the same plate and pins without the .anf (interpenetration)"},
+      {"pins-on-plate", "COUNT pins standing on a plate (analytic sequence counts)"},
+      {"pins-plate-cap", "COUNT pins through a plate and a cap, flush (analytic counts)"},
+      {"enclosure-family",
+       "an enclosure and its options, with the family file (archimedes family)"},
+      {"pattern-wheel", "the seed's 13-part pattern wheel (STEP parts, .anf, workcell)"},
+      {"grid", "COUNT x COUNT x COUNT/2 blocks each with a pin (COUNT=10: 1,000 parts)"},
+      {"step-assembly", "a plate and two two-pin subassemblies as one STEP assembly (m)"},
+      {"cone-sleeves", "two sleeves nested on a 10-degree cone with a flange (STEP, mm)"},
+      {"shaft-bore", "a shaft through a bore of its radius (STEP, mm)"},
+      {"spigot-bore", "a cap with a spigot in a blind bore of its radius (STEP, mm)"},
+      {"press-fit", "a pin 0.5 mm over its hole's radius, no fit declared (STEP, mm)"},
+      {"sub-pixel", "a collision 22 mm ahead over 1.2 mm^2, below the raster pixel (STEP, mm)"},
+      {"sub-pixel-strip",
+       "a collision 22 mm ahead over a strip 1 mm wide and 20 mm long (STEP, mm)"},
+      {"tiny-on-huge", "a 3 mm nut on a 20 m plate (STEP, mm)"},
+      {"tiny-pair-on-huge", "a 3 mm nut and a 2 mm cap above it on a 200 m plate (STEP, mm)"},
+      {"bolted-plates",
+       "plates held by a hex bolt and nut (with a washer), a threaded rod with two nuts, a screw "
+       "in a tapped hole (STEP, mm, no .anf)"},
+      {"pins-in-hubs",
+       "a pin pressed 0.1 mm into a hub, another sliding in one with 0.2 mm clearance (STEP, mm)"},
+      {"tessellated-step",
+       "a block, two pegs in pockets and a bar, as AP242 tessellated geometry only (inches, nested "
+       "placements); brep/ holds the same as B-rep"},
+      {"bearing-pump",
+       "a rotor shaft pressed into a flange, on a ball bearing (18 balls, 0.1 mm clearance), a "
+       "gland pressed into a cover (STEP, mm)"},
+      {"latch",
+       "a slider reaching under a lip, with a stop behind it: two moves apart, slide then lift "
+       "(STEP, mm)"},
+      {"mixed-scale-motor",
+       "34 parts from 520 mm to 1.2 mm: housing, stator, rotor, shaft, caps, 20 screws, a terminal "
+       "box with 6 pins (STEP, mm)"}};
 }
 
 GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, int count) {
@@ -172,6 +187,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "tessellated-step") return GenerateTessellatedStep(dir);
   if (name == "bearing-pump") return GenerateBearingPump(dir);
   if (name == "mixed-scale-motor") return GenerateMixedScaleMotor(dir);
+  if (name == "latch") return GenerateLatch(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

@@ -100,6 +100,20 @@ GeneratedAssembly GenerateShaftInBore(const fs::path& dir) {
       {{"shaft", TurnedAboutZ(CylinderMm(0, 0, -20, 10, 80), kSeamTurnDegrees)}, {"block", block}});
 }
 
+GeneratedAssembly GenerateLatch(const fs::path& dir) {
+  // A channel between two walls on a plate, a stop at x 40-50 and a lip over x 70-100 (on a
+  // post at x 90-100). The slider, with a round knob on top, reaches 3.7 mm under the lip: it
+  // must slide back (3.7 mm to clear the lip, at most 6.3 mm to the stop) before it can lift.
+  TopoDS_Shape base = BoxMm(0, 0, 0, 100, 40, 10);
+  for (const TopoDS_Shape& piece :
+       {BoxMm(0, 0, 10, 100, 10, 20), BoxMm(0, 30, 10, 100, 40, 20), BoxMm(40, 10, 10, 50, 30, 20),
+        BoxMm(90, 10, 10, 100, 30, 20), BoxMm(70, 0, 20, 100, 40, 30)}) {
+    base = Fuse(base, piece);
+  }
+  const TopoDS_Shape slider = Fuse(BoxMm(56.3, 10, 10, 73.7, 30, 20), CylinderMm(62, 20, 20, 4, 6));
+  return WriteStepProduct(dir, "latch", {{"base", base}, {"slider", slider}});
+}
+
 GeneratedAssembly GenerateSpigotInBore(const fs::path& dir) {
   const TopoDS_Shape base = Cut(BoxMm(-30, -30, 0, 30, 30, 30), {CylinderMm(0, 0, 20, 5, 11)});
   const TopoDS_Shape cap = Fuse(BoxMm(-20, -20, 30, 20, 20, 35), CylinderMm(0, 0, 20, 5, 10));

@@ -172,6 +172,20 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
       "             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",
       r.stats.contacts_seconds, r.stats.render_seconds, r.stats.compare_seconds);
   PrintSequences(outcome.sequences);
+  if (const auto& m = outcome.motions) {
+    if (m->found) {
+      fmt::print(
+          "  motions    level {}{}: {} moves in all to take every part apart, {} configurations\n",
+          m->first_removal_moves, m->optimal ? " (the fewest moves to the first removal)" : "",
+          m->motions.size(), m->states);
+    } else {
+      fmt::print("  motions    {} ({} configurations)\n",
+                 m->stopped_by.empty()
+                     ? "no multi-move disassembly along these directions"
+                     : "unknown (the search budget ran out: " + m->stopped_by + ")",
+                 m->states);
+    }
+  }
   double total = 0;
   for (const auto& t : outcome.timings) total += t.seconds;
   fmt::print("  time       {:.2f} s\n", total);
@@ -256,6 +270,15 @@ int main(int argc, char** argv) {
   plan_cmd->add_flag("--no-infer", no_infer,
                      "infer no press fits or threads from the geometry (default: infer them, "
                      "write DIR/inferred.anf; the .anf's declarations win)");
+  std::string plan_motions = "monotone";
+  plan_cmd
+      ->add_option("--motions", plan_motions,
+                   "monotone: one translation a part or subassembly (with a proof when none "
+                   "exists); multi: also search disassembly by several partial moves of groups "
+                   "(interlocking puzzles, latches), the fewest moves to the first removal; auto: "
+                   "multi only when no monotone plan is found")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"monotone", "multi", "auto"}));
   std::string plan_grasps;
   plan_cmd
       ->add_option("--grasps", plan_grasps,
@@ -442,6 +465,10 @@ int main(int argc, char** argv) {
       plan.validation.check_interference = !no_interference;
       plan.infer = !no_infer;
       plan.check_grasps = plan_grasps == "auto";
+      plan.motions = plan_motions == "multi" ? archimedes::pipelines::PlanRequest::Motions::kMulti
+                     : plan_motions == "auto"
+                         ? archimedes::pipelines::PlanRequest::Motions::kAuto
+                         : archimedes::pipelines::PlanRequest::Motions::kMonotone;
       plan.removability.directions = archimedes::DirectionSpec::Parse(directions);
       if (!cost_file.empty())
         plan.sequences.weights = archimedes::planning::CostWeights::Load(cost_file);

@@ -103,11 +103,32 @@ std::string ParametersJson(const PlanRequest& request, const PlanOutcome& outcom
   return p.dump();
 }
 
-// plan.txt: the plan in the seed's format, or the proof that none exists as '#' lines.
-std::string PlanFileText(const planning::SequenceResult& r) {
-  if (!r.plan_text.empty()) return r.plan_text;
-  std::string text;
-  for (const std::string& line : r.proof) text += "# " + line + "\n";
+// plan.txt: the plan in the seed's format, or the proof that none exists as '#' lines; then,
+// when the multi-move search ran, its disassembly, a line a move (or why there is none).
+std::string PlanFileText(const PlanOutcome& outcome) {
+  const planning::SequenceResult& r = outcome.sequences;
+  std::string text = r.plan_text;
+  if (text.empty()) {
+    for (const std::string& line : r.proof) text += "# " + line + "\n";
+  }
+  if (const auto& m = outcome.motions) {
+    if (m->found) {
+      text +=
+          fmt::format("# multi-move disassembly: {} moves, the first removal at move {}{}\n",
+                      m->motions.size(), m->first_removal_moves, m->optimal ? " (the fewest)" : "");
+      std::vector<std::string> names;
+      for (const Part& p : outcome.assembly.parts) names.push_back(p.name);
+      text += FormatMotions(*m, names, outcome.removability.directions);
+    } else if (!m->stopped_by.empty()) {
+      text += fmt::format(
+          "# multi-move disassembly: the search budget ran out ({}) after {} configurations\n",
+          m->stopped_by, m->states);
+    } else {
+      text += fmt::format(
+          "# multi-move disassembly: none exists along these directions ({} configurations)\n",
+          m->states);
+    }
+  }
   return text;
 }
 
@@ -371,6 +392,19 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     outcome.witnesses = ProofWitnesses(result, *explainer);
     return result;
   });
+  const bool multi =
+      request.motions == PlanRequest::Motions::kMulti ||
+      (request.motions == PlanRequest::Motions::kAuto && !outcome.sequences.feasible);
+  if (multi) {
+    outcome.motions = clock.Run("motions", [&] {
+      MultiMoveRequest motions;
+      motions.directions = outcome.removability.directions;
+      motions.tolerance = outcome.validation.contact_tolerance;
+      motions.max_states = request.sequences.budget.max_states;
+      motions.max_seconds = request.sequences.budget.max_seconds;
+      return PlanMultiMove(outcome.assembly, motions, parallel);
+    });
+  }
   outcome.parameters_json = ParametersJson(request, outcome);
 
   clock.Run("write", [&] {
@@ -394,6 +428,10 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     writer.WriteValidation(outcome.validation, outcome.diagnostics);
     writer.WriteRemovability(outcome.removability);
     writer.WriteSequences(outcome.sequences);
+    if (outcome.motions) {
+      writer.WriteMotions(*outcome.motions, static_cast<int>(outcome.assembly.parts.size()),
+                          outcome.removability.directions);
+    }
     // The write stage's own time is not known until it ends: /timings holds it up to here, and
     // the total since the run began.
     std::vector<StageTiming> timings = outcome.timings;
@@ -404,7 +442,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     // plan.txt and report.html go first: a result.h5 on disk means the run's outputs are all
     // there.
     outcome.plan_path = request.out_dir / "plan.txt";
-    WriteFileAtomically(outcome.plan_path, PlanFileText(outcome.sequences));
+    WriteFileAtomically(outcome.plan_path, PlanFileText(outcome));
     // inferred.anf and suggested.anf only when there is something to say (an earlier run's
     // went above).
     if (!outcome.inferred.empty()) {

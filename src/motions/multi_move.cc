@@ -1,5 +1,7 @@
 #include "archimedes/motions/multi_move.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "archimedes/core/names.h"
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/translation_gap.h"
 
@@ -366,6 +369,21 @@ MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& 
   }
   if (!result.found) result.motions.clear();
   return result;
+}
+
+std::string FormatMotions(const MultiMoveResult& motions, const std::vector<std::string>& names,
+                          const std::vector<Vec3>& directions) {
+  std::string text;
+  for (const Motion& m : motions.motions) {
+    std::string parts;
+    for (int p : m.parts) parts += (parts.empty() ? "" : " ") + QuoteName(names[p]);
+    const Vec3 d = directions[m.direction].normalized();
+    const std::string by =
+        fmt::format("({:.4g}, {:.4g}, {:.4g})", d.x() + 0.0, d.y() + 0.0, d.z() + 0.0);
+    text += m.removal ? fmt::format("(remove {} by {})\n", parts, by)
+                      : fmt::format("(move {} by {} distance {:.6g})\n", parts, by, m.distance);
+  }
+  return text;
 }
 
 }  // namespace archimedes

@@ -497,6 +497,34 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
   });
 }
 
+void ResultFileWriter::WriteMotions(const MultiMoveResult& motions, int parts,
+                                    const std::vector<Vec3>& directions) {
+  Guarded(temporary_, "/motions", [&] {
+    H5::Group group = file_->h5.createGroup("/motions");
+    IntAttribute(group, "found", motions.found);
+    IntAttribute(group, "first_removal_moves", motions.first_removal_moves);
+    IntAttribute(group, "moves", static_cast<long long>(motions.motions.size()));
+    IntAttribute(group, "states", static_cast<long long>(motions.states));
+    IntAttribute(group, "optimal", motions.optimal);
+    StringAttribute(group, "stopped_by", motions.stopped_by);
+    const hsize_t m = motions.motions.size();
+    std::vector<std::uint8_t> moving(m * parts, 0), removal;
+    std::vector<Vec3> direction;
+    std::vector<double> distance;
+    for (hsize_t k = 0; k < m; ++k) {
+      const Motion& motion = motions.motions[k];
+      for (int p : motion.parts) moving[k * parts + p] = 1;
+      direction.push_back(directions[motion.direction].normalized());
+      distance.push_back(motion.distance);
+      removal.push_back(motion.removal);
+    }
+    Array(group, "parts", {m, static_cast<hsize_t>(parts)}, moving, H5::PredType::NATIVE_UINT8);
+    Vectors(group, "direction", direction);
+    Array(group, "distance", {m}, distance, H5::PredType::NATIVE_DOUBLE);
+    Array(group, "removal", {m}, removal, H5::PredType::NATIVE_UINT8);
+  });
+}
+
 void ResultFileWriter::WriteTimings(const std::vector<StageTiming>& timings) {
   Guarded(temporary_, "/timings", [&] {
     H5::Group group = file_->h5.createGroup("/timings");

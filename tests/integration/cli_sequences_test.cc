@@ -341,3 +341,85 @@ TEST(CliSequences, SequencesDoNotDependOnTheThreadCount) {
 
 }  // namespace
 }  // namespace archimedes
+
+namespace archimedes {
+namespace {
+
+// `plan --motions`: the generated STEP latch has no monotone plan and comes apart in two
+// moves (back 3.7 mm to clear the lip, then up), written to the console, plan.txt and
+// /motions; the default (monotone) runs no such search.
+TEST(CliMotions, TheLatchComesApartInTwoMoves) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateLatch(dir / "in");
+  for (const char* mode : {"auto", "multi"}) {
+    const std::filesystem::path out = dir / mode;
+    const testing::CommandResult r =
+        testing::RunCli({"plan", g.entry.string(), "--motions", mode, "--out", out.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find(
+                  "  motions    level 2 (the fewest moves to the first removal): 2 moves in all"),
+              std::string::npos)
+        << r.output;
+    const std::string plan = testing::ReadFile(out / "plan.txt");
+    EXPECT_TRUE(plan.ends_with(
+        "# multi-move disassembly: 2 moves, the first removal at move 2 (the fewest)\n"
+        "(move slider_02 by (-1, 0, 0) distance 3.7)\n"
+        "(remove slider_02 by (0, 0, 1))\n"))
+        << plan;
+    const std::filesystem::path result = out / "result.h5";
+    EXPECT_EQ(testing::ReadNumberAttribute(result, "/motions/found"), 1.0);
+    EXPECT_EQ(testing::ReadNumberAttribute(result, "/motions/first_removal_moves"), 2.0);
+    EXPECT_EQ(testing::ReadNumberAttribute(result, "/motions/moves"), 2.0);
+    EXPECT_EQ(testing::ReadNumberAttribute(result, "/motions/optimal"), 1.0);
+    std::vector<unsigned long long> shape;
+    EXPECT_EQ(testing::ReadDoubles(result, "/motions/parts", &shape),
+              (std::vector<double>{0, 1, 0, 1}));
+    EXPECT_EQ(shape, (std::vector<unsigned long long>{2, 2}));
+    EXPECT_EQ(testing::ReadDoubles(result, "/motions/direction"),
+              (std::vector<double>{-1, 0, 0, 0, 0, 1}));
+    const std::vector<double> distance = testing::ReadDoubles(result, "/motions/distance");
+    ASSERT_EQ(distance.size(), 2u);
+    EXPECT_NEAR(distance[0], 3.7, 1e-9);
+    EXPECT_GT(distance[1],
+              10.0);  // up until its bounds (the knob's top at 26) clear the base's (30)
+    EXPECT_EQ(testing::ReadDoubles(result, "/motions/removal"), (std::vector<double>{0, 1}));
+  }
+  const testing::CommandResult monotone =
+      testing::RunCli({"plan", g.entry.string(), "--out", (dir / "monotone").string()});
+  ASSERT_EQ(monotone.exit_code, 0) << monotone.output;
+  EXPECT_EQ(monotone.output.find("  motions"), std::string::npos);
+  const std::vector<std::string> paths = testing::DatasetPaths(dir / "monotone" / "result.h5");
+  EXPECT_EQ(std::count_if(paths.begin(), paths.end(),
+                          [](const std::string& p) { return p.starts_with("/motions"); }),
+            0);
+  const testing::CommandResult bad = testing::RunCli(
+      {"plan", g.entry.string(), "--motions", "sideways", "--out", (dir / "bad").string()});
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+}
+
+// A shared puzzle through the CLI: the Owl comes apart along the axes at level 7.
+TEST(CliMotions, TheOwlAtItsLevel) {
+  ARCHIMEDES_REQUIRE_SHARED(shared);
+  testing::ScratchDir dir;
+  const std::filesystem::path owl =
+      shared / "puzzles" / "fig_13_results_smooth" / "Owl_5x5x5_K3_L7";
+  const testing::CommandResult r =
+      testing::RunCli({"plan", owl.string(), "--directions", "axes", "--motions", "multi", "--out",
+                       (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  motions    level 7 (the fewest moves to the first removal)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(testing::ReadNumberAttribute(dir / "out" / "result.h5", "/motions/first_removal_moves"),
+            7.0);
+  const std::string plan = testing::ReadFile(dir / "out" / "plan.txt");
+  EXPECT_NE(plan.find("# no assembly plan exists"), std::string::npos);  // the monotone proof stays
+  std::size_t removals = 0;
+  for (std::size_t at = plan.find("(remove "); at != std::string::npos;
+       at = plan.find("(remove ", at + 1))
+    ++removals;
+  EXPECT_EQ(removals, 2u);  // three pieces apart
+}
+
+}  // namespace
+}  // namespace archimedes

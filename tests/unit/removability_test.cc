@@ -710,6 +710,121 @@ std::vector<std::string> ReplayOnVoxels(const Puzzle& p, const Assembly& a,
   return failures;
 }
 
+// Generated parts made of axis-aligned boxes, and a replay of motions on the boxes: a move's
+// swept boxes enter no box of another part still in its group (by more than `tol` on every
+// axis), and a removal's clears them all. An exact check for boxes moving along the axes,
+// independent of the planner's geometry.
+struct BoxPart {
+  std::string name;
+  std::vector<std::pair<Vec3, Vec3>> boxes;
+};
+
+Assembly BoxAssembly(const std::vector<BoxPart>& parts) {
+  std::vector<Part> out;
+  for (const BoxPart& b : parts) {
+    TriangleMesh mesh;
+    for (const auto& [lo, hi] : b.boxes) mesh.Append(datasets::BoxMesh(lo, hi));
+    out.push_back(MakePart(b.name, std::move(mesh)));
+  }
+  return MakeAssembly(std::move(out));
+}
+
+std::vector<std::string> ReplayOnBoxes(std::vector<BoxPart> parts, const MultiMoveResult& r,
+                                       const std::vector<Vec3>& axes, double tol) {
+  std::vector<std::string> failures;
+  const int n = static_cast<int>(parts.size());
+  std::vector<int> group(n, 0);
+  int groups = 1;
+  for (const Motion& m : r.motions) {
+    const Vec3 d = axes[m.direction].normalized();
+    const double t = m.removal ? 1e3 : m.distance;
+    for (int i : m.parts) {
+      for (int j = 0; j < n; ++j) {
+        if (group[j] != group[i] || std::find(m.parts.begin(), m.parts.end(), j) != m.parts.end())
+          continue;
+        for (const auto& [lo, hi] : parts[i].boxes) {
+          // The box swept over the move.
+          const Vec3 swept_lo = lo.cwiseMin(lo + t * d), swept_hi = hi.cwiseMax(hi + t * d);
+          for (const auto& [olo, ohi] : parts[j].boxes) {
+            const Vec3 overlap = swept_hi.cwiseMin(ohi) - swept_lo.cwiseMax(olo);
+            if ((overlap.array() > tol).all()) {
+              failures.push_back(fmt::format("{} moving {} along ({}, {}, {}) passes through {}",
+                                             parts[i].name, t, d.x(), d.y(), d.z(), parts[j].name));
+            }
+          }
+        }
+      }
+    }
+    for (int i : m.parts) {
+      for (auto& [lo, hi] : parts[i].boxes) {
+        lo += t * d;
+        hi += t * d;
+      }
+    }
+    if (m.removal) {
+      for (int i : m.parts) group[i] = groups;
+      ++groups;
+    }
+  }
+  if (groups != n) failures.push_back(fmt::format("{} groups at the end, not {}", groups, n));
+  return failures;
+}
+
+MultiMoveResult PlanBoxes(const std::vector<BoxPart>& parts) {
+  MultiMoveRequest request;
+  request.directions = kernels::AxisDirections();
+  request.tolerance = 1e-6;
+  ParallelContext parallel(2);
+  return PlanMultiMove(BoxAssembly(parts), request, parallel);
+}
+
+// A base with side walls, a stop and a lip: the slider under the lip's end must slide back
+// (to the stop, or just clear of the lip) before it can lift: two moves.
+std::vector<BoxPart> Latch() {
+  const BoxPart base{"base",
+                     {{Vec3(0, 0, 0), Vec3(10, 4, 1)},
+                      {Vec3(0, 0, 1), Vec3(10, 1, 2)},
+                      {Vec3(0, 3, 1), Vec3(10, 4, 2)},
+                      {Vec3(4, 1, 1), Vec3(5, 3, 2)},
+                      {Vec3(9, 1, 1), Vec3(10, 3, 2)},
+                      {Vec3(7, 0, 2), Vec3(10, 4, 3)}}};
+  return {base, BoxPart{"slider", {{Vec3(5.5, 1, 1), Vec3(7.4, 3, 2)}}}};
+}
+
+TEST(MultiMove, ALatchSlidesThenLifts) {
+  const std::vector<BoxPart> parts = Latch();
+  const MultiMoveResult r = PlanBoxes(parts);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.optimal);
+  EXPECT_EQ(r.first_removal_moves, 2);
+  ASSERT_EQ(r.motions.size(), 2u);
+  EXPECT_FALSE(r.motions[0].removal);
+  EXPECT_LT(r.motions[0].distance, 0.5 + 1e-9);  // back, at most to the stop
+  EXPECT_TRUE(r.motions[1].removal);
+  for (const std::string& failure : ReplayOnBoxes(parts, r, kernels::AxisDirections(), 1e-6))
+    ADD_FAILURE() << failure;
+}
+
+// The same latch with a two-piece slider, the upper piece in a notch of the lower: neither
+// moves alone, so the first move is of the two together.
+TEST(MultiMove, AGroupMovesTogetherFirst) {
+  std::vector<BoxPart> parts = Latch();
+  parts[1] = BoxPart{"carrier",
+                     {{Vec3(5.5, 1, 1), Vec3(7.4, 3, 1.5)},
+                      {Vec3(5.5, 1, 1.5), Vec3(5.8, 3, 2)},
+                      {Vec3(7.1, 1, 1.5), Vec3(7.4, 3, 2)}}};
+  parts.push_back(BoxPart{"block", {{Vec3(5.8, 1, 1.5), Vec3(7.1, 3, 2)}}});
+  const MultiMoveResult r = PlanBoxes(parts);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.optimal);
+  EXPECT_EQ(r.first_removal_moves, 2);
+  ASSERT_GE(r.motions.size(), 3u);
+  EXPECT_EQ(r.motions[0].parts, (std::vector<int>{1, 2}));
+  EXPECT_FALSE(r.motions[0].removal);
+  for (const std::string& failure : ReplayOnBoxes(parts, r, kernels::AxisDirections(), 1e-6))
+    ADD_FAILURE() << failure;
+}
+
 // Every shared puzzle comes apart completely along the axes, every move and removal valid on
 // its voxel grid, with the fewest moves to the first removal equal to the L in its name.
 TEST(MultiMove, ThePuzzlesComeApartAtTheirLevel) {

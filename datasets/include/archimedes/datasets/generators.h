@@ -103,6 +103,11 @@ GeneratedAssembly GeneratePinsInHubs(const std::filesystem::path& dir);
 //   unit.
 GeneratedAssembly GenerateBearingPump(const std::filesystem::path& dir);
 
+// A latch (STEP, mm): a slider reaching 3.7 mm under a lip between two walls, with a stop
+// behind it and a round knob on top. No part leaves by one translation; it comes apart in two
+// moves (slide back, then lift).
+GeneratedAssembly GenerateLatch(const std::filesystem::path& dir);
+
 // DIR/mixed scale motor.stp (mm), 34 parts from 520 mm to 1.2 mm across: a housing 240 mm
 // square and 400 mm long with a stator in its bore, a shaft through two end caps carrying a
 // rotor core, 16 M4 cap screws in tapped (blind) holes, and on the housing's +x face a terminal

@@ -4,16 +4,18 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
-#include "archimedes/core/parallel.h"
 #include "archimedes/core/diagnostics.h"
+#include "archimedes/core/parallel.h"
 #include "archimedes/inference/fit_inference.h"
 #include "archimedes/io/assembly_loader.h"
 #include "archimedes/model/assembly.h"
+#include "archimedes/motions/multi_move.h"
 #include "archimedes/outputs/result_file.h"
 #include "archimedes/planning/sequence_planner.h"
 
@@ -30,6 +32,10 @@ struct PlanRequest {
   InferenceOptions inference;
   std::filesystem::path out_dir;
   bool write_report = true;  // DIR/report.html
+  // Multi-move disassembly (DESIGN.md section 11; plan --motions): never, always, or only when
+  // no monotone plan is found.
+  enum class Motions { kMonotone, kMulti, kAuto };
+  Motions motions = Motions::kMonotone;
   // Workcell mode: insert a part only while a grasp of its gripper is free (plan --grasps auto).
   bool check_grasps = false;
   int threads = 0;  // 0: all hardware threads
@@ -65,6 +71,8 @@ struct PlanOutcome {
   int suggestions = 0;
   // When no plan exists: where the proof's blocking shows, for the report.
   std::vector<ProofWitness> witnesses;
+  // The multi-move disassembly, when the search ran (PlanRequest::motions).
+  std::optional<MultiMoveResult> motions;
 };
 
 // Runs the pipeline. Bad input raises InputError before anything is written; the result file

@@ -44,4 +44,9 @@ struct MultiMoveResult {
 MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& request,
                               ParallelContext& parallel);
 
+// plan.txt's lines for the motions, one a move: `(move P Q by (0, 0, 1) distance 0.2)` and
+// `(remove P Q by (1, 0, 0))` (disassembly order; assembly is the reverse).
+std::string FormatMotions(const MultiMoveResult& motions, const std::vector<std::string>& names,
+                          const std::vector<Vec3>& directions);
+
 }  // namespace archimedes

@@ -9,10 +9,11 @@
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/checks/validate.h"
-#include "archimedes/outputs/atomic_file.h"
 #include "archimedes/core/diagnostics.h"
 #include "archimedes/inference/fit_inference.h"
 #include "archimedes/model/assembly.h"
+#include "archimedes/motions/multi_move.h"
+#include "archimedes/outputs/atomic_file.h"
 #include "archimedes/planning/sequence_planner.h"
 
 namespace archimedes {
@@ -29,7 +30,7 @@ struct ResultHeader {
   std::string parameters_json;
 };
 
-inline constexpr int kResultFormatVersion = 3;  // docs/result-h5.md has the changes
+inline constexpr int kResultFormatVersion = 4;  // docs/result-h5.md has the changes
 
 // What a robot program needs back from a result.h5: the parts and the run's unit.
 struct ResultSummary {
@@ -64,6 +65,8 @@ class ResultFileWriter {
   void WriteRemovability(const RemovabilityResult& removability);
   // /sequences (counts, the ranked sequences, the state graphs when small) and /plan/text.
   void WriteSequences(const planning::SequenceResult& sequences);
+  // /motions (DESIGN.md section 11), when the multi-move search ran.
+  void WriteMotions(const MultiMoveResult& motions, int parts, const std::vector<Vec3>& directions);
   void WriteTimings(const std::vector<StageTiming>& timings);
 
   // Closes the file and renames it to its final name.
