@@ -25,12 +25,6 @@ int ClipByLine(const Point* in, int n, const Point& p, const Point& q, double si
   return m;
 }
 
-bool Apart(const Point& lo_a, const Point& hi_a, const Point& lo_b, const Point& hi_b,
-           double margin) {
-  return hi_a.x() <= lo_b.x() + margin || hi_b.x() <= lo_a.x() + margin ||
-         hi_a.y() <= lo_b.y() + margin || hi_b.y() <= lo_a.y() + margin;
-}
-
 }  // namespace
 
 ProjectedSurface ProjectSurface(std::span<const Vec3> vertices, std::span<const Triangle> triangles,
@@ -58,7 +52,7 @@ ProjectedSurface ProjectSurface(std::span<const Vec3> vertices, std::span<const 
     const Point e1 = p.corner[1] - p.corner[0], e2 = p.corner[2] - p.corner[0];
     const double twice = e1.x() * e2.y() - e1.y() * e2.x();
     if (std::abs(twice) <= 2 * min_area) continue;
-    // Only the mover's faces that face along d and the other's that face against it can meet.
+    // Whether its outward normal points along d.
     p.facing_d = outward * (b - a).cross(c - a).dot(d) > 0;
     const double dz1 = depth[1] - depth[0], dz2 = depth[2] - depth[0];
     p.depth_x = (dz1 * e2.y() - dz2 * e1.y()) / twice;
@@ -115,72 +109,68 @@ ProjectedSurface ProjectSurface(std::span<const Vec3> vertices, std::span<const 
   return s;
 }
 
+bool OverlapGaps(const ProjectedTriangle& a, const Eigen::Vector2d& shift, double lift,
+                 const ProjectedTriangle& b, double tol, double& least, double& most) {
+  // a's triangle, displaced, clipped by b's three sides.
+  Point buffer[2][12];
+  int n = 3, from = 0;
+  for (int k = 0; k < 3; ++k) buffer[0][k] = a.corner[k] + shift;
+  const Point e1 = b.corner[1] - b.corner[0], e2 = b.corner[2] - b.corner[0];
+  const double sign = e1.x() * e2.y() - e1.y() * e2.x() > 0 ? 1.0 : -1.0;
+  for (int k = 0; k < 3 && n >= 3; ++k) {
+    n = ClipByLine(buffer[from], n, b.corner[k], b.corner[(k + 1) % 3], sign, buffer[1 - from]);
+    from = 1 - from;
+  }
+  if (n < 3) return false;
+  // Twice the area (about the first vertex: from the origin, a point-sized polygon's terms
+  // cancel to rounding noise far larger than its area) and the perimeter.
+  double twice = 0, perimeter = 0;
+  const Point& origin = buffer[from][0];
+  for (int k = 0; k < n; ++k) {
+    const Point p = buffer[from][k] - origin;
+    const Point q = buffer[from][(k + 1) % n] - origin;
+    twice += p.x() * q.y() - q.x() * p.y();
+    perimeter += (q - p).norm();
+  }
+  if (!(std::abs(twice) > tol * perimeter) || perimeter <= 0) return false;
+  least = std::numeric_limits<double>::infinity();
+  most = -least;
+  for (int k = 0; k < n; ++k) {
+    const Point& p = buffer[from][k];
+    const double gap = b.Depth(p) - (a.Depth(p - shift) + lift);
+    least = std::min(least, gap);
+    most = std::max(most, gap);
+  }
+  return true;
+}
+
 double ContactDistance(const ProjectedSurface& moving, const Eigen::Vector3d& offset,
                        const ProjectedSurface& still, double tol) {
   constexpr double kNever = std::numeric_limits<double>::infinity();
   if (moving.empty() || still.empty()) return kNever;
   const Point shift(offset.x(), offset.y());
   const double lift = offset.z();
-  if (Apart(moving.lo + shift, moving.hi + shift, still.lo, still.hi, tol)) return kNever;
+  if (BoxesApart(moving.lo + shift, moving.hi + shift, still.lo, still.hi, tol)) return kNever;
   if (still.depth_hi < moving.depth_lo + lift - tol) return kNever;  // all of it behind
   double best = kNever;
   std::vector<std::uint32_t> seen(still.triangles.size(), 0);
   std::uint32_t stamp = 0;
-  Point buffer[2][12];
   for (const ProjectedTriangle& ta : moving.triangles) {
+    // Only the mover's faces that face along d and the other's that face against it can meet.
     if (!ta.facing_d) continue;
     const Point lo = ta.lo + shift, hi = ta.hi + shift;
-    if (Apart(lo, hi, still.lo, still.hi, tol)) continue;
-    ++stamp;
-    const int x0 =
-        std::clamp(static_cast<int>((lo.x() - still.lo.x()) / still.cell.x()), 0, still.cells - 1);
-    const int y0 =
-        std::clamp(static_cast<int>((lo.y() - still.lo.y()) / still.cell.y()), 0, still.cells - 1);
-    const int x1 =
-        std::clamp(static_cast<int>((hi.x() - still.lo.x()) / still.cell.x()), 0, still.cells - 1);
-    const int y1 =
-        std::clamp(static_cast<int>((hi.y() - still.lo.y()) / still.cell.y()), 0, still.cells - 1);
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
-        const std::size_t cell = static_cast<std::size_t>(y) * still.cells + x;
-        for (std::uint32_t m = still.start[cell]; m < still.start[cell + 1]; ++m) {
-          const std::uint32_t i = still.members[m];
-          if (seen[i] == stamp) continue;
-          seen[i] = stamp;
-          const ProjectedTriangle& tb = still.triangles[i];
-          if (tb.facing_d || Apart(lo, hi, tb.lo, tb.hi, tol)) continue;
-          // The mover's triangle, displaced, clipped by the other's three sides.
-          int n = 3, from = 0;
-          for (int k = 0; k < 3; ++k) buffer[0][k] = ta.corner[k] + shift;
-          const Point e1 = tb.corner[1] - tb.corner[0], e2 = tb.corner[2] - tb.corner[0];
-          const double sign = e1.x() * e2.y() - e1.y() * e2.x() > 0 ? 1.0 : -1.0;
-          for (int k = 0; k < 3 && n >= 3; ++k) {
-            n = ClipByLine(buffer[from], n, tb.corner[k], tb.corner[(k + 1) % 3], sign,
-                           buffer[1 - from]);
-            from = 1 - from;
-          }
-          if (n < 3) continue;
-          double twice = 0, perimeter = 0;
-          for (int k = 0; k < n; ++k) {
-            const Point& p = buffer[from][k];
-            const Point& q = buffer[from][(k + 1) % n];
-            twice += p.x() * q.y() - q.x() * p.y();
-            perimeter += (q - p).norm();
-          }
-          if (std::abs(twice) < tol * perimeter) continue;  // narrower than the tolerance
-          double least = kNever, most = -kNever;
-          for (int k = 0; k < n; ++k) {
-            const Point& p = buffer[from][k];
-            const double gap = tb.Depth(p) - (ta.Depth(p - shift) + lift);
-            least = std::min(least, gap);
-            most = std::max(most, gap);
-          }
-          if (most < -tol) continue;   // the other's face lies behind
-          if (least <= tol) return 0;  // touching ahead, or crossing
-          best = std::min(best, least);
-        }
+    if (BoxesApart(lo, hi, still.lo, still.hi, tol)) continue;
+    ForEachTriangleNear(still, lo, hi, seen, stamp, [&](std::uint32_t i) {
+      const ProjectedTriangle& tb = still.triangles[i];
+      double least, most;
+      if (best == 0 || tb.facing_d || BoxesApart(lo, hi, tb.lo, tb.hi, tol) ||
+          !OverlapGaps(ta, shift, lift, tb, tol, least, most)) {
+        return;
       }
-    }
+      if (most < -tol) return;                          // the other's face lies behind
+      best = least <= tol ? 0 : std::min(best, least);  // touching ahead, or crossing: no move
+    });
+    if (best == 0) return 0;
   }
   return best;
 }
