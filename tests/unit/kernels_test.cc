@@ -71,6 +71,31 @@ TEST(TranslationGap, DistanceToContactIsExact) {
   EXPECT_NEAR(distance(low, inward, Vec3(0, 0, 1)), 2.0, 1e-12);
 }
 
+// Two projected triangles that meet at one point only (from two blocks of a grid meeting at an
+// edge, seen along a cube diagonal): no overlap. Summed about the origin, the clipped
+// polygon's area was rounding noise ~1e-17, larger than its perimeter times the tolerance.
+TEST(TranslationGap, TrianglesMeetingAtAPointDoNotOverlap) {
+  const auto triangle = [](std::array<Eigen::Vector2d, 3> corners) {
+    kernels::ProjectedTriangle t;
+    for (int k = 0; k < 3; ++k) t.corner[k] = corners[k];
+    t.lo = corners[0].cwiseMin(corners[1]).cwiseMin(corners[2]);
+    t.hi = corners[0].cwiseMax(corners[1]).cwiseMax(corners[2]);
+    return t;
+  };
+  const kernels::ProjectedTriangle a =
+      triangle({Eigen::Vector2d(-0.23570224634656634, 0.95257933630451563),
+                Eigen::Vector2d(-0.94280902753311391, 0.54433104584065262),
+                Eigen::Vector2d(-0.70710678118654757, 0.40824829046386302)});
+  const kernels::ProjectedTriangle b =
+      triangle({Eigen::Vector2d(0, 0.54433107017414695),
+                Eigen::Vector2d(-0.70710678118654757, 0.40824829046386307),
+                Eigen::Vector2d(-0.70710678118654757, 0.13608277971028387)});
+  double least = 0, most = 0;
+  EXPECT_FALSE(kernels::OverlapGaps(a, Eigen::Vector2d::Zero(), 0, b, 1e-3, least, most));
+  // Moved onto b by a tenth, they overlap.
+  EXPECT_TRUE(kernels::OverlapGaps(a, Eigen::Vector2d(0.1, -0.1), 0, b, 1e-3, least, most));
+}
+
 TEST(MeshTopology, ClosedBoxHasNoBoundaryAndConsistentOrientation) {
   const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());
   const auto topo = kernels::AnalyzeEdges(box.vertices, box.triangles, 1e-9);
