@@ -62,7 +62,8 @@ json RowJson(const BatchRow& r) {
           {"best_cost", r.best_cost ? json(*r.best_cost) : json(nullptr)},
           {"score", r.score},
           {"seconds", r.seconds},
-          {"sequence", r.sequence}};
+          {"sequence", r.sequence},
+          {"first_removal_moves", r.first_removal_moves}};
 }
 
 BatchRow RowFromJson(const json& j) {
@@ -85,6 +86,7 @@ BatchRow RowFromJson(const json& j) {
   r.score = j.at("score");
   r.seconds = j.at("seconds");
   r.sequence = j.value("sequence", std::vector<std::string>{});
+  r.first_removal_moves = j.value("first_removal_moves", -1);
   return r;
 }
 
@@ -140,6 +142,8 @@ BatchRow PlanOne(const BatchRequest& request, const BatchItem& item, ParallelCon
         row.sequence.push_back(outcome.assembly.parts[p].name);
     }
     row.score = s.score.score;
+    if (outcome.motions && outcome.motions->found)
+      row.first_removal_moves = outcome.motions->first_removal_moves;
   } catch (const OutOfMemoryError& e) {
     row.error = e.what();
     row.out_of_memory = true;

@@ -119,6 +119,23 @@ void BoundBatchMemory(archimedes::pipelines::PlanRequest& plan, int threads, boo
   plan.memory_bound_rule = fmt::format("4 x --max-memory x {} threads", workers);
 }
 
+// plan, batch and family take --motions alike.
+void AddMotionsOption(CLI::App* command, std::string& value) {
+  command
+      ->add_option("--motions", value,
+                   "monotone: one translation a part or subassembly (with a proof when none "
+                   "exists); multi: also search disassembly by several partial moves of groups "
+                   "(interlocking puzzles, latches), the fewest moves to the first removal; auto: "
+                   "multi only when no monotone plan is found")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"monotone", "multi", "auto"}));
+}
+
+archimedes::pipelines::PlanRequest::Motions MotionsMode(const std::string& value) {
+  using Motions = archimedes::pipelines::PlanRequest::Motions;
+  return value == "multi" ? Motions::kMulti : value == "auto" ? Motions::kAuto : Motions::kMonotone;
+}
+
 void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
   const archimedes::Assembly& a = outcome.assembly;
   long long triangles = 0;
@@ -271,14 +288,7 @@ int main(int argc, char** argv) {
                      "infer no press fits or threads from the geometry (default: infer them, "
                      "write DIR/inferred.anf; the .anf's declarations win)");
   std::string plan_motions = "monotone";
-  plan_cmd
-      ->add_option("--motions", plan_motions,
-                   "monotone: one translation a part or subassembly (with a proof when none "
-                   "exists); multi: also search disassembly by several partial moves of groups "
-                   "(interlocking puzzles, latches), the fewest moves to the first removal; auto: "
-                   "multi only when no monotone plan is found")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"monotone", "multi", "auto"}));
+  AddMotionsOption(plan_cmd, plan_motions);
   std::string plan_grasps;
   plan_cmd
       ->add_option("--grasps", plan_grasps,
@@ -376,6 +386,8 @@ int main(int argc, char** argv) {
                       "skip the search for interpenetrating parts");
   bool batch_no_infer = false;
   batch_cmd->add_flag("--no-infer", batch_no_infer, "infer no fits or threads (as for plan)");
+  std::string batch_motions = "monotone";
+  AddMotionsOption(batch_cmd, batch_motions);
   bool no_reports = false;
   batch_cmd->add_flag("--no-reports", no_reports,
                       "write no report.html per assembly (batch.html still)");
@@ -419,6 +431,8 @@ int main(int argc, char** argv) {
                        "plan in this process only (as for batch)");
   bool family_no_infer = false;
   family_cmd->add_flag("--no-infer", family_no_infer, "infer no fits or threads (as for plan)");
+  std::string family_motions = "monotone";
+  AddMotionsOption(family_cmd, family_motions);
 
   std::string program_dir, program_workcell, program_locations, program_grasps,
       program_target = "vplus", program_out;
@@ -519,6 +533,7 @@ int main(int argc, char** argv) {
       request.in_process = in_process;
       batch_plan.validation.check_interference = !batch_no_interference;
       batch_plan.infer = !batch_no_infer;
+      batch_plan.motions = MotionsMode(batch_motions);
       batch_plan.write_report = !no_reports;
       batch_plan.removability.directions = archimedes::DirectionSpec::Parse(batch_directions);
       if (!batch_cost.empty())
@@ -580,6 +595,7 @@ int main(int argc, char** argv) {
       request.threads = family_threads;
       request.in_process = family_in_process;
       family_plan.infer = !family_no_infer;
+      family_plan.motions = MotionsMode(family_motions);
       family_plan.sequences.budget.max_memory_bytes = family_memory_mib << 20;
       BoundBatchMemory(family_plan, family_threads, !family_in_process);
       request.plan = family_plan;

@@ -12,8 +12,10 @@
 
   // ---- table ---------------------------------------------------------------------------
   var columns = [
-    ['id', 'id'], ['parts', 'parts'], ['inferred_fits', 'inferred fits'], ['feasible', 'feasible'], ['score', 'score'], ['best_cost', 'best cost'],
-    ['log10_count_linear', 'log10 linear'], ['log10_count_trees', 'log10 trees'], ['seconds', 'seconds'], ['error', 'error']
+    ['id', 'id'], ['parts', 'parts'], ['inferred_fits', 'inferred fits'], ['feasible', 'feasible'],
+    ['score', 'score'], ['best_cost', 'best cost'], ['log10_count_linear', 'log10 linear'],
+    ['log10_count_trees', 'log10 trees'], ['level', 'moves to first removal'],
+    ['seconds', 'seconds'], ['error', 'error']
   ];
   var sortKey = 'id', ascending = true;
   var table = document.getElementById('table');
@@ -46,6 +48,7 @@
       tr.appendChild(el('td', r.best_cost === null ? '' : r.best_cost, 'num'));
       tr.appendChild(el('td', r.log10_count_linear === null ? '' : r.log10_count_linear.toFixed(2) + (r.counts_exact ? '' : ' \u2265'), 'num'));
       tr.appendChild(el('td', r.log10_count_trees === null ? '' : r.log10_count_trees.toFixed(2), 'num'));
+      tr.appendChild(el('td', r.level === null || r.level === undefined ? '' : r.level, 'num'));
       tr.appendChild(el('td', r.seconds.toFixed(2), 'num'));
       tr.appendChild(el('td', r.error));
       tr.appendChild(archimedesReportCell(r.report));

@@ -565,6 +565,7 @@ struct PackedRow {
   double score;
   double seconds;
   const char* error;
+  int first_removal_moves;
 };
 
 H5::CompType RowType() {
@@ -584,6 +585,8 @@ H5::CompType RowType() {
   type.insertMember("score", HOFFSET(PackedRow, score), H5::PredType::NATIVE_DOUBLE);
   type.insertMember("seconds", HOFFSET(PackedRow, seconds), H5::PredType::NATIVE_DOUBLE);
   type.insertMember("error", HOFFSET(PackedRow, error), text);
+  type.insertMember("first_removal_moves", HOFFSET(PackedRow, first_removal_moves),
+                    H5::PredType::NATIVE_INT);
   return type;
 }
 
@@ -655,11 +658,11 @@ void BatchFileWriter::Finish(const std::vector<BatchRow>& rows,
       IntAttribute(root, "format_version", kResultFormatVersion);
       std::vector<PackedRow> packed;
       for (const BatchRow& r : rows) {
-        packed.push_back(PackedRow{r.id.c_str(), r.input.c_str(), r.parts, r.inferred_fits, r.feasible ? 1 : 0,
-                                   r.count_linear.c_str(), r.count_trees.c_str(),
-                                   r.log10_count_linear, r.log10_count_trees, r.counts_exact ? 1 : 0,
-                                   r.best_cost ? *r.best_cost : std::nan(""), r.score, r.seconds,
-                                   r.error.c_str()});
+        packed.push_back(PackedRow{
+            r.id.c_str(), r.input.c_str(), r.parts, r.inferred_fits, r.feasible ? 1 : 0,
+            r.count_linear.c_str(), r.count_trees.c_str(), r.log10_count_linear,
+            r.log10_count_trees, r.counts_exact ? 1 : 0, r.best_cost ? *r.best_cost : std::nan(""),
+            r.score, r.seconds, r.error.c_str(), r.first_removal_moves});
       }
       const hsize_t dims[1] = {packed.size()};
       const H5::CompType type = RowType();
@@ -668,11 +671,13 @@ void BatchFileWriter::Finish(const std::vector<BatchRow>& rows,
         table.write(packed.data(), type, H5::DataSpace::ALL, H5::DataSpace::ALL,
                     ConversionBuffer(packed.size(), 2 * type.getSize()));
       }
-      StringAttribute(table, "description",
-                      "per input, in order: id, input, parts, inferred_fits, feasible, count_linear, "
-                      "count_trees (decimal strings, lower bounds unless counts_exact), log10 of both, "
-                      "counts_exact, best_cost (NaN without a plan), score (0 to 100), seconds, error "
-                      "(empty when planned); each planned input's result.h5 is the group /ID");
+      StringAttribute(
+          table, "description",
+          "per input, in order: id, input, parts, inferred_fits, feasible, count_linear, "
+          "count_trees (decimal strings, lower bounds unless counts_exact), log10 of both, "
+          "counts_exact, best_cost (NaN without a plan), score (0 to 100), seconds, error "
+          "(empty when planned), first_removal_moves (the multi-move level with --motions, "
+          "else -1); each planned input's result.h5 is the group /ID");
       StringAttribute(table, "seconds_units", "s");
       if (family) {
         H5::Group group = h5.createGroup("/family");

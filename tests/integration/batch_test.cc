@@ -31,10 +31,13 @@ struct TableRow {
   std::string id, count_linear, count_trees, error;
   int parts = 0, feasible = 0, inferred_fits = 0;
   double best_cost = 0, score = 0;
+  int first_removal_moves = -1;
   bool operator==(const TableRow& o) const {
     return id == o.id && count_linear == o.count_linear && count_trees == o.count_trees &&
-           error == o.error && parts == o.parts && feasible == o.feasible && inferred_fits == o.inferred_fits &&
-           (best_cost == o.best_cost || (std::isnan(best_cost) && std::isnan(o.best_cost))) && score == o.score;
+           error == o.error && parts == o.parts && feasible == o.feasible &&
+           inferred_fits == o.inferred_fits && first_removal_moves == o.first_removal_moves &&
+           (best_cost == o.best_cost || (std::isnan(best_cost) && std::isnan(o.best_cost))) &&
+           score == o.score;
   }
 };
 
@@ -48,6 +51,7 @@ std::vector<TableRow> ReadTable(const fs::path& file) {
     char *id, *count_linear, *count_trees, *error;
     int parts, feasible, inferred_fits;
     double best_cost, score;
+    int first_removal_moves;
   };
   H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
   text.setCset(H5T_CSET_UTF8);
@@ -61,12 +65,14 @@ std::vector<TableRow> ReadTable(const fs::path& file) {
   type.insertMember("inferred_fits", HOFFSET(Raw, inferred_fits), H5::PredType::NATIVE_INT);
   type.insertMember("best_cost", HOFFSET(Raw, best_cost), H5::PredType::NATIVE_DOUBLE);
   type.insertMember("score", HOFFSET(Raw, score), H5::PredType::NATIVE_DOUBLE);
+  type.insertMember("first_removal_moves", HOFFSET(Raw, first_removal_moves),
+                    H5::PredType::NATIVE_INT);
   std::vector<Raw> raw(n);
   if (n) set.read(raw.data(), type);
   std::vector<TableRow> rows;
   for (Raw& r : raw) {
-    rows.push_back({r.id, r.count_linear, r.count_trees, r.error, r.parts, r.feasible, r.inferred_fits,
-                    r.best_cost, r.score});
+    rows.push_back({r.id, r.count_linear, r.count_trees, r.error, r.parts, r.feasible,
+                    r.inferred_fits, r.best_cost, r.score, r.first_removal_moves});
     for (char* p : {r.id, r.count_linear, r.count_trees, r.error}) free(p);
   }
   return rows;
@@ -217,6 +223,25 @@ TEST(Interruption, TemporariesGoAndTheExitSaysWhich) {
     for (const auto& entry : fs::directory_iterator(out)) left.push_back(entry.path().filename().string());
     EXPECT_TRUE(left.empty()) << left.size() << " files left, the first " << left.front();
   }
+}
+
+// batch --motions auto: the latch's row gets its level (2), a stack (planned monotone) -1.
+TEST(Batch, MotionsGiveTheLatchsLevelInItsRow) {
+  ScratchDir dir;
+  const auto latch = datasets::GenerateLatch(dir / "latch");
+  const auto stack = datasets::GenerateBlockStack(dir / "stack", 2);
+  const CommandResult r = RunCli({"batch", latch.entry.string(), stack.entry.string(), "--motions",
+                                  "auto", "--threads", "2", "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<TableRow> rows = ReadTable(dir / "out" / "batch.h5");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].id, "latch");
+  EXPECT_EQ(rows[0].feasible, 0);
+  EXPECT_EQ(rows[0].first_removal_moves, 2);
+  EXPECT_EQ(rows[1].first_removal_moves, -1);
+  EXPECT_EQ(rows[1].feasible, 1);
+  EXPECT_NE(testing::ReadFile(dir / "out" / "batch.html").find("moves to first removal"),
+            std::string::npos);
 }
 
 TEST(Batch, ACrashingInputIsRecordedAndTheBatchGoesOn) {

@@ -26,6 +26,9 @@ struct BatchRow {
   double score = 0;
   double seconds = 0;
   std::vector<std::string> sequence;  // the best plan's parts in assembly order
+  // The multi-move disassembly's level (moves to the first removal), when the search ran and
+  // found one (batch --motions); else -1.
+  int first_removal_moves = -1;
   // Not recorded: a stage ran out of memory, and the process that planned it is not to plan
   // another (see OutOfMemoryError).
   bool out_of_memory = false;
