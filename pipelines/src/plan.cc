@@ -457,11 +457,12 @@ PlanOutcome RunPlan(const PlanRequest& request) {
     }
     if (request.write_report) {
       outcome.report_path = request.out_dir / "report.html";
-      reports::WriteReport(outcome.report_path,
-                           reports::RenderReport(reports::ReportInput{
-                               outcome.assembly, outcome.validation, outcome.diagnostics,
-                               outcome.removability, outcome.sequences, outcome.timings,
-                               ToolVersion(), outcome.inferred, outcome.witnesses}));
+      reports::WriteReport(
+          outcome.report_path,
+          reports::RenderReport(reports::ReportInput{
+              outcome.assembly, outcome.validation, outcome.diagnostics, outcome.removability,
+              outcome.sequences, outcome.timings, ToolVersion(), outcome.inferred,
+              outcome.witnesses, outcome.motions ? &*outcome.motions : nullptr}));
     }
     writer.Commit();
     return 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "archimedes/core/base64.h"
@@ -218,6 +219,25 @@ json Data(const ReportInput& in, const ReportOptions& options) {
                       {"steps", Steps(s.problem, plan)}});
   }
   d["ranked"] = std::move(ranked);
+  // The multi-move disassembly, a move at a time, for the viewer to play.
+  if (in.motions && in.motions->found) {
+    std::vector<std::string> names;
+    for (const Part& p : a.parts) names.push_back(p.name);
+    std::istringstream lines(FormatMotions(*in.motions, names, r.directions));
+    json moves = json::array();
+    for (const Motion& m : in.motions->motions) {
+      std::string text;
+      std::getline(lines, text);
+      moves.push_back({{"parts", m.parts},
+                       {"direction", Vector(r.directions[m.direction].normalized())},
+                       {"distance", m.distance},
+                       {"removal", m.removal},
+                       {"text", text}});
+    }
+    d["motions"] = {{"level", in.motions->first_removal_moves},
+                    {"optimal", in.motions->optimal},
+                    {"moves", std::move(moves)}};
+  }
   json timings = json::array();
   for (const StageTiming& t : in.timings) timings.push_back({{"name", t.name}, {"seconds", t.seconds}});
   d["timings"] = std::move(timings);

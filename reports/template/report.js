@@ -274,7 +274,7 @@
   }
   // The product's orientation at time k + frac: an invert or turn step rotates it.
   function currentQuaternion(k, frac, steps) {
-    if (!sequence || !steps) return new THREE.Quaternion();
+    if (!sequence || !steps || sequence.kind === 'motions') return new THREE.Quaternion();
     var s = sequence.steps[Math.min(k, steps - 1)];
     var to = turnQuaternion(s.orientation);
     if (k < steps && s.kind === 'invert') return turnQuaternion(s.from).slerp(to, frac);
@@ -291,13 +291,42 @@
   var playing = false;
   var timeline = [];    // per part: the mate steps that move it, and its first step
 
+  // The multi-move disassembly as a sequence to play: each step moves its parts by its
+  // direction times its distance (a removal: until they clear the rest), from the assembled
+  // product (time 0) to every part apart.
+  var motionSequence = data.motions ? {
+    kind: 'motions',
+    text: data.motions.moves
+              .map(function(m) {
+                return m.text;
+              })
+              .join('\n'),
+    steps: data.motions.moves.map(function(m) {
+      return {
+        kind: 'motion',
+        text: m.text,
+        moving: m.parts,
+        by: new THREE.Vector3(m.direction[0], m.direction[1], m.direction[2])
+                .multiplyScalar(m.distance)
+      };
+    })
+  } :
+                                      null;
+  function motionOffset(p, k, frac) {  // part p's displacement at time k + frac
+    var offset = new THREE.Vector3();
+    motionSequence.steps.forEach(function(s, j) {
+      if (j > k || s.moving.indexOf(p) < 0) return;
+      offset.add(j < k ? s.by : s.by.clone().multiplyScalar(frac));
+    });
+    return offset;
+  }
   function selectSequence(index) {
     markers.forEach(function (m) { product.remove(m); });
     markers = [];
-    sequence = data.ranked[index] || null;
+    sequence = index === 'motions' ? motionSequence : data.ranked[index] || null;
     cellPlans = null;
     timeline = names.map(function () { return { first: Infinity, mates: [] }; });
-    if (sequence) {
+    if (sequence && sequence.kind !== 'motions') {
       sequence.steps.forEach(function (s, k) {
         if (s.kind === 'mate') {
           var away = new THREE.Vector3(s.insertion[0], s.insertion[1], s.insertion[2]).multiplyScalar(-flight);
@@ -321,7 +350,8 @@
       tr.className = i === index ? 'selected' : '';
     });
     document.getElementById('sequence-select').value = String(index);
-    setTime(sequence ? sequence.steps.length : 0);  // open on the assembled product
+    // Open on the assembled product: the end of an assembly, the start of a disassembly.
+    setTime(sequence && sequence.kind !== 'motions' ? sequence.steps.length : 0);
   }
 
   // Workcell view: parts wait in the tray in order of use, are carried up, over and down onto
@@ -429,6 +459,11 @@
       }
       o.material.color.copy(color(p));
       o.material.opacity = 1;
+      if (sequence.kind === 'motions') {
+        o.holder.visible = true;
+        o.holder.position.copy(motionOffset(p, k, frac));
+        return;
+      }
       var line = timeline[p];
       o.holder.visible = k >= line.first;
       var offset = new THREE.Vector3();
@@ -438,12 +473,13 @@
       });
       o.holder.position.copy(offset);
     });
-    if (mode === 'workcell' && sequence) positionCell(k, frac, steps);
+    var cell = mode === 'workcell' && sequence && sequence.kind !== 'motions';
+    if (cell) positionCell(k, frac, steps);
     // Orientation: the product is shown as the cell holds it at each step; an invert step
     // turns it over about x, a turn on the positioner about x or y.
     pivot.quaternion.copy(currentQuaternion(k, frac, steps));
     pivot.position.set(0, 0, 0);
-    if (mode === 'workcell' && sequence) placeCellObjects(k, frac, steps);
+    if (cell) placeCellObjects(k, frac, steps);
     markers.forEach(function (m) {
       m.visible = k > m.userData.step || (k === m.userData.step && frac > 0);
       var pulse = k === m.userData.step ? 1 + 1.5 * Math.sin(Math.PI * frac) : 1;
@@ -452,7 +488,10 @@
     document.getElementById('slider').value = String(time);
     var label = document.getElementById('step-label');
     var current = document.getElementById('current-step');
-    if (sequence) {
+    if (sequence && sequence.kind === 'motions') {
+      label.textContent = 'move ' + Math.min(k + 1, steps) + ' / ' + steps;
+      current.textContent = k < steps ? sequence.steps[k].text : 'every part apart';
+    } else if (sequence) {
       label.textContent = 'step ' + Math.min(k + 1, steps) + ' / ' + steps;
       current.textContent = k < steps ? sequence.steps[k].text : 'assembled';
     } else {
@@ -547,17 +586,29 @@
     var noSequence = el('p', 'No sequence: ' + (data.proof[0] || 'no plan exists.'));
     noSequence.id = 'no-sequence';
     ranked.parentNode.insertBefore(noSequence, ranked);
-    var none = el('option', 'none');
+    var none = el('option', data.motions ? 'none by single moves (the proof)' : 'none');
     none.value = '0';
     select.appendChild(none);
-    // Nothing to play: the controls say so rather than do nothing.
-    ['sequence-select', 'play', 'step-back', 'step-forward', 'slider'].forEach(function (id) {
-      var control = document.getElementById(id);
-      control.disabled = true;
-      control.title = 'No sequence to play: no assembly plan exists';
-    });
+    if (!data.motions) {
+      // Nothing to play: the controls say so rather than do nothing.
+      ['sequence-select', 'play', 'step-back', 'step-forward', 'slider'].forEach(function(id) {
+        var control = document.getElementById(id);
+        control.disabled = true;
+        control.title = 'No sequence to play: no assembly plan exists';
+      });
+    }
   }
-  select.addEventListener('change', function () { selectSequence(parseInt(select.value, 10)); });
+  if (data.motions) {
+    var disassembly =
+        el('option',
+           'disassembly by partial moves: level ' + data.motions.level + ', ' +
+               data.motions.moves.length + ' moves');
+    disassembly.value = 'motions';
+    select.appendChild(disassembly);
+  }
+  select.addEventListener('change', function() {
+    selectSequence(select.value === 'motions' ? 'motions' : parseInt(select.value, 10));
+  });
   function setMode(m) {
     mode = m;
     cellGroup.visible = m === 'workcell';
@@ -893,6 +944,10 @@
   report.selectSequence = selectSequence;
   report.render = render;
   report.time = function () { return time; };
+  report.partOffset = function(i) {
+    var v = partObjects[i].holder.position;
+    return [v.x, v.y, v.z];
+  };
   drawHeatmap();
   selectSequence(0);
   report.ready = true;

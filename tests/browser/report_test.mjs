@@ -109,6 +109,10 @@ reports.push({ name: 'dense_100k', file: plan('dense-plan', denseDir, ['--no-int
 // A 24-part pump from STEP (curved contacts, a name with a space; no plan: its balls lock).
 execFileSync(args.datasets, ['bearing-pump', '--out', path.join(scratch, 'pump')], { stdio: 'ignore' });
 reports.push({ name: 'bearing_pump', file: plan('pump-plan', path.join(scratch, 'pump', 'bearing pump.stp')), sequences: false });
+// A latch with no monotone plan, taken apart by partial moves (plan --motions auto): the page
+// plays the disassembly.
+execFileSync(args.datasets, ['latch', '--out', path.join(scratch, 'latch')], { stdio: 'ignore' });
+reports.push({ name: 'latch_motions', file: plan('latch-plan', path.join(scratch, 'latch', 'latch.stp'), ['--motions', 'auto']), sequences: false, motions: true });
 // 121 parts: the heatmap names every row and column and scrolls in its card.
 execFileSync(args.datasets, ['pins-on-plate', '--count', '120', '--out', path.join(scratch, 'pins120')], { stdio: 'ignore' });
 reports.push({ name: 'pins_121', file: plan('pins120-plan', path.join(scratch, 'pins120', 'pins_on_plate.asm')), sequences: true, big: true });
@@ -321,7 +325,32 @@ for (const r of reports) {
   }
   const disabled = await page.evaluate(() => ['sequence-select', 'play', 'step-back', 'step-forward', 'slider']
       .filter((id) => document.getElementById(id).disabled));
-  if (!r.sequences && !r.dense) {
+  if (r.motions) {
+    // The disassembly is selected and plays: the slider moves by its first move after one step,
+    // by all of its moves at the end.
+    check(disabled.length === 0, `${r.name}: with a disassembly to play the player's controls are enabled (disabled: ${disabled.join(', ')})`);
+    const played = await page.evaluate(() => {
+      const rep = window.__report, moves = rep.data.motions.moves;
+      rep.selectSequence('motions');
+      const selected = document.getElementById('sequence-select').value;
+      const start = rep.partOffset(1);
+      rep.setTime(1);
+      const afterFirst = rep.partOffset(1);
+      rep.setTime(moves.length);
+      return { level: rep.data.motions.level, moves, selected, start, afterFirst, end: rep.partOffset(1),
+               caption: document.getElementById('current-step').textContent, base: rep.partOffset(0) };
+    });
+    const by = (m) => m.direction.map((x) => x * m.distance);
+    const near = (a, b) => a.every((x, i) => Math.abs(x - b[i]) < 1e-6);
+    const total = played.moves.filter((m) => m.parts.includes(1)).map(by).reduce((a, b) => a.map((x, i) => x + b[i]), [0, 0, 0]);
+    check(played.level === 2 && played.selected === 'motions', `${r.name}: the disassembly (level ${played.level}) is selected (${played.selected})`);
+    check(near(played.start, [0, 0, 0]) && near(played.afterFirst, by(played.moves[0])) && near(played.end, total) && near(played.base, [0, 0, 0]),
+          `${r.name}: the slider moves by each move in turn (${played.afterFirst.map((x) => x.toFixed(2))} after the first, ${played.end.map((x) => x.toFixed(2))} at the end), the base stays`);
+    check(played.caption === 'every part apart', `${r.name}: the last step says every part is apart ('${played.caption}')`);
+    await page.evaluate(() => window.__report.setTime(1.5));
+    await page.screenshot({ path: path.join(artifacts, `${r.name}_moves.png`) });
+    await page.evaluate(() => window.__report.selectSequence(0));  // back to the proof's view
+  } else if (!r.sequences && !r.dense) {
     const verdict = await page.textContent('#verdict');
     check(verdict.includes('Not feasible'), `${r.name}: the page says there is no plan`);
     check(disabled.length === 5, `${r.name}: with no sequence the player's controls are disabled (${disabled.join(', ')})`);

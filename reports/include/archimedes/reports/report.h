@@ -28,6 +28,7 @@ struct ReportInput {
   std::string tool_version;
   std::span<const InferredFit> inferred = {};  // declarations inferred from the geometry
   std::span<const ProofWitness> witnesses = {};  // of the proof, when there is no plan
+  const MultiMoveResult* motions = nullptr;      // when the multi-move search ran
 };
 
 struct ReportOptions {
