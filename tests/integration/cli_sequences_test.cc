@@ -395,6 +395,19 @@ TEST(CliMotions, TheLatchComesApartInTwoMoves) {
   const testing::CommandResult bad = testing::RunCli(
       {"plan", g.entry.string(), "--motions", "sideways", "--out", (dir / "bad").string()});
   EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  // Past its budget the search says so, and finds nothing.
+  const testing::CommandResult cut =
+      testing::RunCli({"plan", g.entry.string(), "--motions", "multi", "--max-states", "1", "--out",
+                       (dir / "cut").string()});
+  ASSERT_EQ(cut.exit_code, 0) << cut.output;
+  EXPECT_NE(cut.output.find("  motions    unknown (the search budget ran out: states)"),
+            std::string::npos)
+      << cut.output;
+  EXPECT_NE(testing::ReadFile(dir / "cut" / "plan.txt")
+                .find("# multi-move disassembly: the search budget ran out (states)"),
+            std::string::npos);
+  EXPECT_EQ(testing::ReadNumberAttribute(dir / "cut" / "result.h5", "/motions/found"), 0.0);
+  EXPECT_EQ(testing::ReadNumberAttribute(dir / "cut" / "result.h5", "/motions/moves"), 0.0);
 }
 
 // A shared puzzle through the CLI: the Owl comes apart along the axes at level 7.

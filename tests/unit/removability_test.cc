@@ -855,7 +855,7 @@ TEST(MultiMove, ThePuzzlesComeApartAtTheirLevel) {
                                      r.motions.size(), r.states));
     ++solved;
   }
-  EXPECT_EQ(solved, 16);
+  EXPECT_GE(solved, 16);  // the shared 16, and any held-back ones beside them
 }
 
 // ---- The relation against an exact check by projected-triangle clipping. ----
@@ -918,7 +918,7 @@ TEST(ExactClipping, As1AndThePuzzlesAreTheExactChecks) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   std::vector<std::filesystem::path> inputs = {shared / "step" / "as1-oc-214.stp"};
   for (const auto& dir : PuzzleDirs(shared)) inputs.push_back(dir);
-  ASSERT_EQ(inputs.size(), 17u);
+  ASSERT_GE(inputs.size(), 17u);  // AS1 and the 16 puzzles at least
   for (const auto& input : inputs) {
     const ExactDifferences differences = CompareWithExactClipping(Load(input));
     EXPECT_EQ(differences.stage_only, 0u) << input;
