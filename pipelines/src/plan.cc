@@ -402,7 +402,7 @@ PlanOutcome RunPlan(const PlanRequest& request) {
       motions.tolerance = outcome.validation.contact_tolerance;
       motions.max_states = request.sequences.budget.max_states;
       motions.max_seconds = request.sequences.budget.max_seconds;
-      return PlanMultiMove(outcome.assembly, motions, parallel);
+      return PlanMultiMove(outcome.assembly, motions);
     });
   }
   outcome.parameters_json = ParametersJson(request, outcome);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -28,8 +29,8 @@ std::uint64_t Mix(std::uint64_t h, std::uint64_t v) {
 // relative offsets met so far (a configuration differs from its neighbours in few pairs).
 class MoveGeometry {
  public:
-  MoveGeometry(const Assembly& assembly, const MultiMoveRequest& request, ParallelContext& parallel)
-      : request_(request), parts_(static_cast<int>(assembly.parts.size())) {
+  MoveGeometry(const Assembly& assembly, const MultiMoveRequest& request)
+      : request_(request), parts_(static_cast<int>(assembly.parts.size())), assembly_(assembly) {
     Bounds all;
     for (const Part& p : assembly.parts) all.Extend(p.mesh.bounds());
     const double scale = std::max(all.size().maxCoeff(), 1e-300);
@@ -41,15 +42,10 @@ class MoveGeometry {
       f.d = request.directions[d].normalized();
       kernels::OrthonormalFrame(f.d, f.u, f.v);
     }
+    // Projected as the search first needs them: a large product's parts in every direction
+    // would not fit (a 400,000-triangle model in 26 directions is over a gigabyte).
     surfaces_.resize(static_cast<std::size_t>(directions) * parts_);
-    parallel.ParallelFor(surfaces_.size(), 1, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t k = begin; k < end; ++k) {
-        const int d = static_cast<int>(k / parts_), p = static_cast<int>(k % parts_);
-        const TriangleMesh& mesh = assembly.parts[p].mesh;
-        surfaces_[k] = kernels::ProjectSurface(mesh.vertices, mesh.triangles, frames_[d].d,
-                                               frames_[d].u, frames_[d].v, scale);
-      }
-    });
+    scale_ = scale;
     for (const Part& p : assembly.parts) bounds_.push_back(p.mesh.bounds());
   }
 
@@ -62,6 +58,7 @@ class MoveGeometry {
     const Vec3 relative = offset_a - offset_b;
     Key key{d, a, b, Quantize(relative.x()), Quantize(relative.y()), Quantize(relative.z())};
     if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
+    if (cache_.size() >= kCacheLimit) cache_.clear();  // bounded memory: start afresh
     const Frame& f = frames_[d];
     const double distance = kernels::ContactDistance(
         Surface(d, a), Eigen::Vector3d(relative.dot(f.u), relative.dot(f.v), relative.dot(f.d)),
@@ -84,6 +81,7 @@ class MoveGeometry {
   }
 
  private:
+  static constexpr std::size_t kCacheLimit = 4'000'000;  // about 300 MB of entries
   struct Frame {
     Vec3 d, u, v;
   };
@@ -99,14 +97,24 @@ class MoveGeometry {
     }
   };
   const kernels::ProjectedSurface& Surface(int d, int p) const {
-    return surfaces_[static_cast<std::size_t>(d) * parts_ + p];
+    std::unique_ptr<kernels::ProjectedSurface>& s =
+        surfaces_[static_cast<std::size_t>(d) * parts_ + p];
+    if (!s) {
+      const TriangleMesh& mesh = assembly_.parts[p].mesh;
+      const Frame& f = frames_[d];
+      s = std::make_unique<kernels::ProjectedSurface>(
+          kernels::ProjectSurface(mesh.vertices, mesh.triangles, f.d, f.u, f.v, scale_));
+    }
+    return *s;
   }
 
   const MultiMoveRequest& request_;
   int parts_;
   double quantum_ = 1;
   std::vector<Frame> frames_;
-  std::vector<kernels::ProjectedSurface> surfaces_;
+  const Assembly& assembly_;
+  double scale_ = 1;
+  mutable std::vector<std::unique_ptr<kernels::ProjectedSurface>> surfaces_;
   std::vector<Bounds> bounds_;
   std::unordered_map<Key, double, KeyHash> cache_;
 };
@@ -140,30 +148,33 @@ class FirstRemovalSearch {
     visited_.insert(KeyOf(start));
     const int k = static_cast<int>(group_.size());
     const int dirs = static_cast<int>(request_.directions.size());
-    std::vector<double> distance(static_cast<std::size_t>(dirs) * k * k);
+    // Each ordered pair's distance along each direction at the node's configuration, found as
+    // the groups ask for it (kept per node while the table stays small; the geometry's cache
+    // holds them across nodes).
+    const bool memo = static_cast<std::size_t>(dirs) * k * k <= (std::size_t{1} << 20);
+    std::vector<double> distance(memo ? static_cast<std::size_t>(dirs) * k * k : 0);
     std::vector<double> candidates;
     for (std::size_t q = 0; q < nodes_.size(); ++q) {
       if (Clock::now() > end_) return Cut(out, "time");
       const std::vector<Vec3> offsets = nodes_[q].offsets;
-      // Each ordered pair's distance along each direction, at this configuration.
-      for (int d = 0; d < dirs; ++d) {
-        for (int i = 0; i < k; ++i) {
-          for (int j = 0; j < k; ++j) {
-            distance[(static_cast<std::size_t>(d) * k + i) * k + j] =
-                i == j ? kNever
-                       : geometry_.Distance(d, group_[i], group_[j], offsets[i], offsets[j]);
-          }
-        }
-      }
+      std::fill(distance.begin(), distance.end(), std::numeric_limits<double>::quiet_NaN());
+      const auto pair_distance = [&](int d, int i, int j) {
+        if (!memo) return geometry_.Distance(d, group_[i], group_[j], offsets[i], offsets[j]);
+        double& slot = distance[(static_cast<std::size_t>(d) * k + i) * k + j];
+        if (std::isnan(slot))
+          slot = geometry_.Distance(d, group_[i], group_[j], offsets[i], offsets[j]);
+        return slot;
+      };
       for (const std::vector<int>& moving : Groups(k)) {
+        // A large group's node is long: the clock is read per group, not per node only.
+        if (Clock::now() > end_) return Cut(out, "time");
         std::vector<char> in(k, 0);
         for (int i : moving) in[i] = 1;
         for (int d = 0; d < dirs; ++d) {
           double free = kNever;
           for (int i : moving) {
             for (int j = 0; j < k && free > 0; ++j) {
-              if (!in[j])
-                free = std::min(free, distance[(static_cast<std::size_t>(d) * k + i) * k + j]);
+              if (!in[j]) free = std::min(free, pair_distance(d, i, j));
             }
           }
           if (free <= 0) continue;
@@ -318,13 +329,12 @@ class FirstRemovalSearch {
 
 }  // namespace
 
-MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& request,
-                              ParallelContext& parallel) {
+MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& request) {
   MultiMoveResult result;
   const auto end =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>(std::min(request.max_seconds, 1e7)));
-  MoveGeometry geometry(assembly, request, parallel);
+  MoveGeometry geometry(assembly, request);
   // Groups still together, each with its parts' offsets; the first search is the level's.
   struct Pending {
     std::vector<int> parts;

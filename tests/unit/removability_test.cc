@@ -774,8 +774,7 @@ MultiMoveResult PlanBoxes(const std::vector<BoxPart>& parts) {
   MultiMoveRequest request;
   request.directions = kernels::AxisDirections();
   request.tolerance = 1e-6;
-  ParallelContext parallel(2);
-  return PlanMultiMove(BoxAssembly(parts), request, parallel);
+  return PlanMultiMove(BoxAssembly(parts), request);
 }
 
 // A base with side walls, a stop and a lip: the slider under the lip's end must slide back
@@ -843,8 +842,7 @@ TEST(MultiMove, ThePuzzlesComeApartAtTheirLevel) {
     request.directions = kernels::AxisDirections();
     request.tolerance = ContactTolerance(a, ValidationOptions{});
     request.max_seconds = 120;
-    ParallelContext parallel(2);
-    const MultiMoveResult r = PlanMultiMove(a, request, parallel);
+    const MultiMoveResult r = PlanMultiMove(a, request);
     ASSERT_TRUE(r.found) << name << ": " << r.stopped_by << ", " << r.states << " states";
     EXPECT_TRUE(r.optimal) << name;
     EXPECT_EQ(r.first_removal_moves, level) << name;

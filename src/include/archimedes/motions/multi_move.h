@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "archimedes/core/parallel.h"
 #include "archimedes/model/assembly.h"
 
 namespace archimedes {
@@ -41,8 +40,8 @@ struct MultiMoveResult {
   std::vector<Motion> motions;  // the whole disassembly, in order
 };
 
-MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& request,
-                              ParallelContext& parallel);
+// One thread (the shared puzzles need at most 70 configurations).
+MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& request);
 
 // plan.txt's lines for the motions, one a move: `(move P Q by (0, 0, 1) distance 0.2)` and
 // `(remove P Q by (1, 0, 0))` (disassembly order; assembly is the reverse).
