@@ -69,7 +69,7 @@ archimedes_target_defaults(archimedes_blocking)
 # Multi-move disassembly: searches over configurations of translated groups, from the geometry.
 add_library(archimedes_motions STATIC motions/multi_move.cc)
 add_library(archimedes::motions ALIAS archimedes_motions)
-target_link_libraries(archimedes_motions PUBLIC archimedes::model PRIVATE archimedes::kernels fmt::fmt)
+target_link_libraries(archimedes_motions PUBLIC archimedes::model PRIVATE archimedes::kernels archimedes::planning fmt::fmt)
 archimedes_target_defaults(archimedes_motions)
 
 # Declarations inferred from the geometry: over the validation's interferences and the

@@ -393,20 +393,14 @@ class SharedQueue {
 // It copies each result into batch.h5 as its worker reports it, and reports progress. A worker
 // that dies is replaced; the input it was planning is recorded as the cause.
 void SuperviseWorkers(const BatchRequest& request, std::unique_ptr<BatchFileWriter>& writer) {
+  // Inputs that were being planned when a run was killed go first (PendingItems).
   std::vector<const BatchItem*> queue;
-  std::size_t done = 0, failed = 0;
-  {
-    // Inputs that were being planned when a run was killed go first.
-    std::vector<const BatchItem*> pending;
+  for (const std::size_t i : PendingItems(request)) queue.push_back(&request.items[i]);
+  std::size_t done = request.items.size() - queue.size(), failed = 0;
+  if (done > 0) {  // a resumed batch: its progress counts the rows already recorded
     for (const BatchItem& item : request.items) {
-      if (const auto row = ReadRow(RowFile(request, item))) {
-        ++done;
-        failed += !row->ok();
-      } else {
-        (fs::exists(RunningMarker(request, item)) ? queue : pending).push_back(&item);
-      }
+      if (const auto row = ReadRow(RowFile(request, item))) failed += !row->ok();
     }
-    queue.insert(queue.end(), pending.begin(), pending.end());
   }
   if (queue.empty()) return;
   const int workers = static_cast<int>(

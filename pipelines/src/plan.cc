@@ -118,7 +118,9 @@ std::string PlanFileText(const PlanOutcome& outcome) {
                       m->motions.size(), m->first_removal_moves, m->optimal ? " (the fewest)" : "");
       std::vector<std::string> names;
       for (const Part& p : outcome.assembly.parts) names.push_back(p.name);
-      text += FormatMotions(*m, names, outcome.removability.directions);
+      for (const Motion& motion : m->motions) {
+        text += FormatMotion(motion, names, outcome.removability.directions) + "\n";
+      }
     } else if (!m->stopped_by.empty()) {
       text += fmt::format(
           "# multi-move disassembly: the search budget ran out ({}) after {} configurations\n",

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <stdexcept>
 
 #include "archimedes/core/base64.h"
@@ -223,16 +222,13 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   if (in.motions && in.motions->found) {
     std::vector<std::string> names;
     for (const Part& p : a.parts) names.push_back(p.name);
-    std::istringstream lines(FormatMotions(*in.motions, names, r.directions));
     json moves = json::array();
     for (const Motion& m : in.motions->motions) {
-      std::string text;
-      std::getline(lines, text);
       moves.push_back({{"parts", m.parts},
                        {"direction", Vector(r.directions[m.direction].normalized())},
                        {"distance", m.distance},
                        {"removal", m.removal},
-                       {"text", text}});
+                       {"text", FormatMotion(m, names, r.directions)}});
     }
     d["motions"] = {{"level", in.motions->first_removal_moves},
                     {"optimal", in.motions->optimal},

@@ -14,6 +14,7 @@
 #include "archimedes/core/names.h"
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/translation_gap.h"
+#include "archimedes/planning/plan_text.h"
 
 namespace archimedes {
 namespace {
@@ -47,7 +48,15 @@ class MoveGeometry {
     surfaces_.resize(static_cast<std::size_t>(directions) * parts_);
     scale_ = scale;
     for (const Part& p : assembly.parts) bounds_.push_back(p.mesh.bounds());
+    for (const Frame& f : frames_) {
+      symmetric_ = symmetric_ && std::any_of(frames_.begin(), frames_.end(), [&](const Frame& e) {
+                     return (f.d + e.d).norm() < 1e-9;
+                   });
+    }
   }
+
+  // Whether every direction's opposite is in the set.
+  bool Symmetric() const { return symmetric_; }
 
   const Vec3& Direction(int d) const { return frames_[d].d; }
   const Bounds& PartBounds(int p) const { return bounds_[p]; }
@@ -111,6 +120,7 @@ class MoveGeometry {
   const MultiMoveRequest& request_;
   int parts_;
   double quantum_ = 1;
+  bool symmetric_ = true;
   std::vector<Frame> frames_;
   const Assembly& assembly_;
   double scale_ = 1;
@@ -124,15 +134,7 @@ class FirstRemovalSearch {
  public:
   FirstRemovalSearch(MoveGeometry& geometry, const MultiMoveRequest& request,
                      const std::vector<int>& group, Clock::time_point end, std::size_t& states)
-      : geometry_(geometry), request_(request), group_(group), end_(end), states_(states) {
-    symmetric_ = true;
-    for (const Vec3& d : request.directions) {
-      const bool mirrored = std::any_of(
-          request.directions.begin(), request.directions.end(),
-          [&](const Vec3& e) { return (d.normalized() + e.normalized()).norm() < 1e-9; });
-      symmetric_ = symmetric_ && mirrored;
-    }
-  }
+      : geometry_(geometry), request_(request), group_(group), end_(end), states_(states) {}
 
   struct Outcome {
     bool found = false, cut = false;
@@ -234,7 +236,7 @@ class FirstRemovalSearch {
     if (!groups_.empty()) return groups_;
     if (k <= request_.all_subsets_up_to) {
       for (std::uint32_t mask = 1; mask + 1 < (1u << k); ++mask) {
-        if (symmetric_ && (mask & 1)) continue;
+        if (geometry_.Symmetric() && (mask & 1)) continue;
         std::vector<int> g;
         for (int i = 0; i < k; ++i) {
           if (mask >> i & 1) g.push_back(i);
@@ -321,7 +323,6 @@ class FirstRemovalSearch {
   const std::vector<int>& group_;
   Clock::time_point end_;
   std::size_t& states_;
-  bool symmetric_ = true;
   std::vector<Node> nodes_;
   std::unordered_set<std::string> visited_;
   std::vector<std::vector<int>> groups_;
@@ -381,19 +382,14 @@ MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& 
   return result;
 }
 
-std::string FormatMotions(const MultiMoveResult& motions, const std::vector<std::string>& names,
-                          const std::vector<Vec3>& directions) {
-  std::string text;
-  for (const Motion& m : motions.motions) {
-    std::string parts;
-    for (int p : m.parts) parts += (parts.empty() ? "" : " ") + QuoteName(names[p]);
-    const Vec3 d = directions[m.direction].normalized();
-    const std::string by =
-        fmt::format("({:.4g}, {:.4g}, {:.4g})", d.x() + 0.0, d.y() + 0.0, d.z() + 0.0);
-    text += m.removal ? fmt::format("(remove {} by {})\n", parts, by)
-                      : fmt::format("(move {} by {} distance {:.6g})\n", parts, by, m.distance);
-  }
-  return text;
+std::string FormatMotion(const Motion& motion, const std::vector<std::string>& names,
+                         const std::vector<Vec3>& directions) {
+  std::string parts;
+  for (int p : motion.parts) parts += (parts.empty() ? "" : " ") + QuoteName(names[p]);
+  const std::string by = planning::FormatDirection(directions[motion.direction].normalized());
+  return motion.removal
+             ? fmt::format("(remove {} by {})", parts, by)
+             : fmt::format("(move {} by {} distance {:.6g})", parts, by, motion.distance);
 }
 
 }  // namespace archimedes

@@ -409,16 +409,20 @@ std::vector<std::filesystem::path> PuzzleDirs(const std::filesystem::path& share
   return dirs;
 }
 
+// The puzzle's voxel grid: its folder's one .puz file.
+std::filesystem::path PuzFile(const std::filesystem::path& dir) {
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ".puz") return e.path();
+  }
+  ADD_FAILURE() << dir << " has no .puz file";
+  return {};
+}
+
 TEST(Puzzles, AxesBlockingEqualsTheVoxelReference) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   int checked = 0;
   for (const auto& dir : PuzzleDirs(shared)) {
-    std::filesystem::path puz;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) {
-      if (e.path().extension() == ".puz") puz = e.path();
-    }
-    ASSERT_FALSE(puz.empty()) << dir;
-    const Puzzle p = ReadPuz(puz);
+    const Puzzle p = ReadPuz(PuzFile(dir));
     const Assembly a = Load(dir);
     // piece<L>.obj is label L: check the mapping on the bounds before trusting it.
     const Vec3 origin = -0.5 * Vec3(p.dims[0] * p.voxel.x(), p.dims[1] * p.voxel.y(), p.dims[2] * p.voxel.z());
@@ -830,11 +834,7 @@ TEST(MultiMove, ThePuzzlesComeApartAtTheirLevel) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   int solved = 0;
   for (const auto& dir : PuzzleDirs(shared)) {
-    std::filesystem::path puz;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) {
-      if (e.path().extension() == ".puz") puz = e.path();
-    }
-    const Puzzle p = ReadPuz(puz);
+    const Puzzle p = ReadPuz(PuzFile(dir));
     const Assembly a = Load(dir);
     const std::string name = dir.filename().string();
     const int level = std::stoi(name.substr(name.rfind("_L") + 2));

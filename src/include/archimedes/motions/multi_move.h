@@ -43,9 +43,9 @@ struct MultiMoveResult {
 // One thread (the shared puzzles need at most 70 configurations).
 MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& request);
 
-// plan.txt's lines for the motions, one a move: `(move P Q by (0, 0, 1) distance 0.2)` and
-// `(remove P Q by (1, 0, 0))` (disassembly order; assembly is the reverse).
-std::string FormatMotions(const MultiMoveResult& motions, const std::vector<std::string>& names,
-                          const std::vector<Vec3>& directions);
+// plan.txt's line for a move: `(move P Q by (0, 0, 1) distance 0.2)` or `(remove P Q by (1, 0,
+// 0))` (disassembly order; assembly is the reverse).
+std::string FormatMotion(const Motion& motion, const std::vector<std::string>& names,
+                         const std::vector<Vec3>& directions);
 
 }  // namespace archimedes
