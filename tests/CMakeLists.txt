@@ -21,6 +21,9 @@ endfunction()
 archimedes_test(kernels_test unit/kernels_test.cc)
 target_link_libraries(kernels_test PRIVATE archimedes::kernels archimedes::datasets)
 
+archimedes_test(stability_test unit/stability_test.cc)
+target_link_libraries(stability_test PRIVATE archimedes::kernels)
+
 archimedes_test(model_test unit/model_test.cc unit/declarations_test.cc)
 target_link_libraries(model_test PRIVATE archimedes::io archimedes::model)
 target_include_directories(model_test PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,0 +1,152 @@
+// Static equilibrium (kernels/static_equilibrium.h) on bodies whose answers are worked out by
+// hand: friction and tipping limits, incline angles, supports that carry a bar.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "archimedes/kernels/static_equilibrium.h"
+
+namespace archimedes::kernels {
+namespace {
+
+// The four bottom corners of a box [x0, x1] x [y0, y1] resting at height z on `below`
+// (-1: the ground), as contacts pushing `body` up.
+void AddFootprint(std::vector<EquilibriumContact>& out, int below, int body, double x0, double x1,
+                  double y0, double y1, double z) {
+  for (double x : {x0, x1}) {
+    for (double y : {y0, y1}) out.push_back({below, body, Vec3(x, y, z), Vec3(0, 0, 1)});
+  }
+}
+
+EquilibriumRequest Request(const std::vector<EquilibriumBody>& bodies,
+                           const std::vector<EquilibriumContact>& contacts) {
+  EquilibriumRequest r;
+  r.bodies = bodies;
+  r.contacts = contacts;
+  r.length_scale = 4.0;
+  return r;
+}
+
+TEST(StaticEquilibrium, ABlockStandsOnTheGroundAndSlidesPastTheFrictionCoefficient) {
+  const std::vector<EquilibriumBody> bodies = {{1.0, Vec3(0, 0, 0.5), false}};
+  std::vector<EquilibriumContact> contacts;
+  AddFootprint(contacts, -1, 0, -0.5, 0.5, -0.5, 0.5, 0.0);
+  const EquilibriumRequest r = Request(bodies, contacts);
+  const EquilibriumResult result = SolveEquilibrium(r);
+  ASSERT_TRUE(result.solved);
+  EXPECT_TRUE(result.stands);
+  // The ground carries the weight: the forces sum to +z, one weight.
+  Vec3 sum = Vec3::Zero();
+  for (const Vec3& f : result.forces) sum += f;
+  EXPECT_NEAR(sum.z(), 1.0, 1e-6);
+  EXPECT_NEAR(sum.head<2>().norm(), 0.0, 1e-6);
+  // Sideways: it slides at mu = 0.5 g before it tips (at 0.5 / 0.5 = 1 g).
+  EXPECT_NEAR(SidewaysMargin(r), 0.5, 1e-6);
+  EquilibriumRequest grippy = r;
+  grippy.friction = 2.0;
+  EXPECT_NEAR(SidewaysMargin(grippy), 1.0, 1e-6);  // capped
+  grippy.friction = 1.5;
+  EXPECT_NEAR(SidewaysMargin(grippy, 5.0), 1.0, 1e-6);  // tips at half-width over height
+}
+
+TEST(StaticEquilibrium, ABlockOnAnInclineSteeperThanTheFrictionAngleSlides) {
+  const std::vector<EquilibriumBody> bodies = {{1.0, Vec3(0, 0, 0.5), false}};
+  std::vector<EquilibriumContact> contacts;
+  AddFootprint(contacts, -1, 0, -0.5, 0.5, -0.5, 0.5, 0.0);
+  // Tilting gravity by theta about y is the incline; the block slides where tan(theta) > mu.
+  for (const double slope : {0.4, 0.6}) {
+    EquilibriumRequest r = Request(bodies, contacts);
+    r.gravity = Vec3(slope, 0, -1).normalized();
+    const EquilibriumResult result = SolveEquilibrium(r);
+    ASSERT_TRUE(result.solved);
+    EXPECT_EQ(result.stands, slope < r.friction) << "slope " << slope;
+    if (!result.stands) {
+      EXPECT_EQ(result.worst_body, 0);
+      EXPECT_GT(result.net_force.x(), 0.0) << "it goes down the slope";
+      EXPECT_DOUBLE_EQ(SidewaysMargin(r), 0.0);
+    }
+  }
+}
+
+TEST(StaticEquilibrium, ABarAcrossTwoSupportsStandsOnlyOnBoth) {
+  // A bar from x = -2 to 2 with its centre at (0, 0, 1.25); supports at x = -1.5 and 1.5.
+  const std::vector<EquilibriumBody> bodies = {{1.0, Vec3(0, 0, 1.25), false}};
+  std::vector<EquilibriumContact> one, both;
+  AddFootprint(one, -1, 0, -1.6, -1.4, -0.25, 0.25, 1.0);
+  both = one;
+  AddFootprint(both, -1, 0, 1.4, 1.6, -0.25, 0.25, 1.0);
+  const EquilibriumResult on_one = SolveEquilibrium(Request(bodies, one));
+  ASSERT_TRUE(on_one.solved);
+  EXPECT_FALSE(on_one.stands);
+  EXPECT_EQ(on_one.worst_body, 0);
+  EXPECT_GT(on_one.net_moment.norm(), 0.0) << "it tips off the one support";
+  const EquilibriumResult on_both = SolveEquilibrium(Request(bodies, both));
+  EXPECT_TRUE(on_both.stands);
+  // Both supports carry it (friction under the centre of mass, above the contacts, lets the
+  // share differ a little from half each: the bar is statically indeterminate).
+  double left = 0, right = 0;
+  for (std::size_t c = 0; c < both.size(); ++c)
+    (both[c].point.x() < 0 ? left : right) += on_both.forces[c].z();
+  EXPECT_NEAR(left + right, 1.0, 1e-6);
+  EXPECT_GT(left, 0.25);
+  EXPECT_GT(right, 0.25);
+}
+
+TEST(StaticEquilibrium, AnOverhangingTopBlockFallsAndIsNamed) {
+  // Body 0 on the ground, body 1 on body 0, shifted by `shift` in x; each a unit cube.
+  for (const double shift : {0.3, 0.7}) {
+    const std::vector<EquilibriumBody> bodies = {{1.0, Vec3(0, 0, 0.5), false},
+                                                 {1.0, Vec3(shift, 0, 1.5), false}};
+    std::vector<EquilibriumContact> contacts;
+    AddFootprint(contacts, -1, 0, -0.5, 0.5, -0.5, 0.5, 0.0);
+    AddFootprint(contacts, 0, 1, shift - 0.5, 0.5, -0.5, 0.5, 1.0);  // the overlap of the faces
+    const EquilibriumResult result = SolveEquilibrium(Request(bodies, contacts));
+    ASSERT_TRUE(result.solved);
+    EXPECT_EQ(result.stands, shift < 0.5) << "shift " << shift;
+    if (!result.stands) {
+      EXPECT_EQ(result.worst_body, 1);
+    }
+  }
+}
+
+TEST(StaticEquilibrium, AFixedBodyNeedsNoSupportAndHoldsWhatRestsOnIt) {
+  const std::vector<EquilibriumBody> bodies = {{1.0, Vec3(0, 0, 5), true},
+                                               {1.0, Vec3(0, 0, 6.5), false}};
+  std::vector<EquilibriumContact> contacts;
+  AddFootprint(contacts, 0, 1, -0.5, 0.5, -0.5, 0.5, 6.0);
+  EXPECT_TRUE(SolveEquilibrium(Request(bodies, contacts)).stands);
+  // Turned upside down (gravity up), body 1 hangs off nothing.
+  EquilibriumRequest upside = Request(bodies, contacts);
+  upside.gravity = Vec3(0, 0, 1);
+  const EquilibriumResult falls = SolveEquilibrium(upside);
+  EXPECT_FALSE(falls.stands);
+  EXPECT_EQ(falls.worst_body, 1);
+  EXPECT_NEAR(falls.net_force.z(), 1.0, 1e-6) << "its whole weight, unbalanced";
+  // No free body: nothing to balance.
+  const std::vector<EquilibriumBody> held = {{1.0, Vec3(0, 0, 5), true}};
+  EXPECT_TRUE(SolveEquilibrium(Request(held, {})).stands);
+}
+
+TEST(StaticEquilibrium, APegInAHorizontalBoreRestsOnItsSides) {
+  // A peg along x in a fixed bore, gravity -z: radial contacts around it carry it with no
+  // friction at all; along the axis, gravity has no component.
+  const std::vector<EquilibriumBody> bodies = {{1.0, Vec3(0, 0, 0), false}};
+  std::vector<EquilibriumContact> contacts;
+  for (double x : {-1.0, 1.0}) {
+    for (int k = 0; k < 12; ++k) {
+      const double a = 2 * 3.14159265358979 * k / 12;
+      const Vec3 radial(0, std::cos(a), std::sin(a));
+      contacts.push_back({0, -1, Vec3(x, 0, 0) + 0.5 * radial, radial});  // from the peg out
+    }
+  }
+  EquilibriumRequest r = Request(bodies, contacts);
+  r.friction = 0.0;
+  EXPECT_TRUE(SolveEquilibrium(r).stands);
+  // Stood on end (gravity along the axis) it slides out without friction.
+  r.gravity = Vec3(-1, 0, 0);
+  EXPECT_FALSE(SolveEquilibrium(r).stands);
+}
+
+}  // namespace
+}  // namespace archimedes::kernels
