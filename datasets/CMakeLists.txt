@@ -6,6 +6,7 @@ add_library(archimedes_datasets STATIC
   src/pattern_wheel.cc
   src/primitives.cc
   src/real_cad.cc
+  src/stability_cases.cc
   src/step_assembly.cc
   src/tessellated_step.cc
 )

@@ -11,7 +11,7 @@ add_library(archimedes_pipelines STATIC src/plan.cc src/batch.cc src/family.cc s
 add_library(archimedes::pipelines ALIAS archimedes_pipelines)
 target_include_directories(archimedes_pipelines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archimedes_pipelines
-  PUBLIC archimedes::io archimedes::checks archimedes::outputs archimedes::planning archimedes::model
+  PUBLIC archimedes::io archimedes::checks archimedes::outputs archimedes::planning archimedes::stability archimedes::model
   PRIVATE archimedes::kernels archimedes::reports archimedes::robot archimedes::datasets fmt::fmt
           nlohmann_json::nlohmann_json)
 target_compile_definitions(archimedes_pipelines PRIVATE ARCHIMEDES_VERSION="${PROJECT_VERSION}")

@@ -93,6 +93,7 @@ add_library(archimedes_planning STATIC
   planning/plan_text.cc
   planning/separation.cc
   planning/score.cc
+  planning/stability.cc
   planning/sequence_planner.cc
   planning/sequence_problem.cc
 )
@@ -100,6 +101,13 @@ add_library(archimedes::planning ALIAS archimedes_planning)
 target_link_libraries(archimedes_planning PUBLIC archimedes::blocking archimedes::model PkgConfig::GMPXX
                                           PRIVATE fmt::fmt nlohmann_json::nlohmann_json toml11::toml11)
 archimedes_target_defaults(archimedes_planning)
+
+# Stability under gravity: the geometry the planner's stability rule reads, as plain data.
+add_library(archimedes_stability STATIC stability/stability_model.cc)
+add_library(archimedes::stability ALIAS archimedes_stability)
+target_link_libraries(archimedes_stability PUBLIC archimedes::blocking archimedes::model archimedes::planning
+                                           PRIVATE archimedes::kernels)
+archimedes_target_defaults(archimedes_stability)
 
 # From plan to robot program: the task library, the plan's state machine, V+ and JSON output.
 add_library(archimedes_robot STATIC robot/grasp_finder.cc robot/program.cc robot/task_library.cc)

@@ -24,6 +24,10 @@ target_link_libraries(kernels_test PRIVATE archimedes::kernels archimedes::datas
 archimedes_test(stability_test unit/stability_test.cc)
 target_link_libraries(stability_test PRIVATE archimedes::kernels)
 
+archimedes_test(stability_cases_test integration/stability_cases_test.cc)
+target_link_libraries(stability_cases_test PRIVATE archimedes::pipelines archimedes::datasets)
+add_dependencies(stability_cases_test archimedes)
+
 archimedes_test(model_test unit/model_test.cc unit/declarations_test.cc)
 target_link_libraries(model_test PRIVATE archimedes::io archimedes::model)
 target_include_directories(model_test PRIVATE ${PROJECT_SOURCE_DIR}/src)

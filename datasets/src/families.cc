@@ -15,12 +15,6 @@ std::string Translation(const Vec3& t) {
   return fmt::format("1 0 0 {:.17g}  0 1 0 {:.17g}  0 0 1 {:.17g}  0 0 0 1", t.x(), t.y(), t.z());
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
-}
-
 }  // namespace
 
 GeneratedAssembly GenerateBlockStack(const fs::path& dir, int k, MeshFormat format) {
@@ -160,6 +154,14 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
       {"latch",
        "a slider reaching under a lip, with a stop behind it: two moves apart, slide then lift "
        "(STEP, mm)"},
+      {"block-on-plate", "a cube on a plate, with an inverter cell (stands; margin 0.5 g)"},
+      {"bar-on-supports", "a bar across two supports (plan --gravity 0 0 -1: the bar goes last)"},
+      {"block-on-incline",
+       "a cube on a wedge of slope 0.7 (plan --gravity 0 0 -1: it slides at friction 0.5, stands "
+       "at 1)"},
+      {"nut-under-bridge",
+       "a bolt through a bridge on legs and its nut underneath, with an inverter cell (the nut "
+       "first falls when the product turns)"},
       {"mixed-scale-motor",
        "34 parts from 520 mm to 1.2 mm: housing, stator, rotor, shaft, caps, 20 screws, a terminal "
        "box with 6 pins (STEP, mm)"}};
@@ -188,6 +190,10 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "bearing-pump") return GenerateBearingPump(dir);
   if (name == "mixed-scale-motor") return GenerateMixedScaleMotor(dir);
   if (name == "latch") return GenerateLatch(dir);
+  if (name == "block-on-plate") return GenerateBlockOnPlate(dir);
+  if (name == "bar-on-supports") return GenerateBarOnSupports(dir);
+  if (name == "block-on-incline") return GenerateBlockOnIncline(dir);
+  if (name == "nut-under-bridge") return GenerateNutUnderBridge(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

@@ -86,12 +86,6 @@ void WriteStep(const TopoDS_Shape& shape, const fs::path& path) {
   }
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
-}
-
 std::string At(double x, double y, double z) {
   return fmt::format("1 0 0 {:g}  0 1 0 {:g}  0 0 1 {:g}  0 0 0 1", x, y, z);
 }
@@ -161,6 +155,9 @@ bgripper grip_maximum = 7 cm
 vacuum file = ~/cim/projects/public/tools/vacuum_blue.ee
 vacuum grip_minimum = 0 cm (this is irrelevant for vacuum grippers)
 vacuum grip_maximum = 100 cm (this is irrelevant for vacuum grippers)
+
+# the wheel fixture is shaped to hold the pins (seed 2.4.6)
+fixture holds alpin unpin hipin
 )";
 
 // Where things are in the cell (inches): the fixture, the first tray slot, the inverter.

@@ -14,6 +14,12 @@
 
 namespace archimedes::datasets {
 
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path.string()));
+}
+
 TriangleMesh BoxMesh(const Vec3& min, const Vec3& max) {
   TriangleMesh mesh;
   for (int i = 0; i < 8; ++i) {

@@ -302,6 +302,42 @@ void TakeSurface(const std::vector<Sample>& samples, const std::vector<int>& ind
 
 }  // namespace
 
+std::vector<ContactPatch::SupportPoint> SupportPoints(std::span<const Vec3> points,
+                                                      std::span<const Vec3> normals) {
+  // Greedy groups of normals in sample order (deterministic).
+  const double cos_group = std::cos(ContactPatch::kSupportAngle);
+  std::vector<Vec3> leads;
+  std::vector<std::vector<int>> groups;
+  for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    std::size_t g = 0;
+    while (g < leads.size() && leads[g].dot(normals[i]) < cos_group) ++g;
+    if (g == leads.size()) {
+      leads.push_back(normals[i]);
+      groups.emplace_back();
+    }
+    groups[g].push_back(i);
+  }
+  std::vector<ContactPatch::SupportPoint> out;
+  constexpr int k = ContactPatch::kSupportDirections;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const Vec3& n = leads[g];
+    const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+    const Vec3 t1 = n.cross(helper).normalized(), t2 = n.cross(t1);
+    std::vector<int> chosen;
+    for (int d = 0; d < k; ++d) {
+      const double angle = 2.0 * 3.14159265358979323846 * d / k;
+      const Vec3 dir = std::cos(angle) * t1 + std::sin(angle) * t2;
+      int best = groups[g].front();
+      for (int i : groups[g]) {
+        if (points[i].dot(dir) > points[best].dot(dir)) best = i;
+      }
+      if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
+    }
+    for (int i : chosen) out.push_back({points[i], normals[i]});
+  }
+  return out;
+}
+
 PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
                           const ContactRequest& request) {
   PairContacts out;
@@ -392,6 +428,10 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
     ClassifyFromSurfaces(samples, indices, request, patch);
     if (!patch.exact) ClassifyFromFit(points, normals_ab, weights, request, patch);
     if (patch.exact || patch.fitted) TakeSurface(samples, indices, normals_ab, cos_cluster, patch);
+    if (patch.exact && patch.surface.kind == AnalyticSurface::Kind::kPlane) {
+      std::fill(normals_ab.begin(), normals_ab.end(), patch.normal);
+    }
+    patch.support = SupportPoints(points, normals_ab);
     out.patches.push_back(std::move(patch));
   }
   std::stable_sort(out.patches.begin(), out.patches.end(),

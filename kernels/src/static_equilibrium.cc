@@ -5,7 +5,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <numbers>
 
 namespace archimedes::kernels {
@@ -28,7 +27,9 @@ struct Equations {
   std::vector<double> weight;    // per body: its share of the free bodies' weight
   std::vector<Vec3> edge;        // per column: the force direction
   std::vector<int> contact_of_column;
-  // Column-ordered sparse matrix.
+  std::vector<bool> axis;  // per column: the cone's axis (not an edge)
+  // Each body's rows are in units of its own weight, so that a light part's balance is judged
+  // as closely as a heavy one's. Column-ordered sparse matrix.
   std::vector<double> elements;
   std::vector<int> indices;
   std::vector<CoinBigIndex> starts;
@@ -50,6 +51,11 @@ struct Equations {
     }
     const double scale = r.length_scale > 0 ? r.length_scale : 1.0;
     const int k = std::max(3, r.cone_edges);
+    std::vector<double> cosines(k), sines(k);
+    for (int e = 0; e < k; ++e) {
+      cosines[e] = std::cos(2.0 * std::numbers::pi * e / k);
+      sines[e] = std::sin(2.0 * std::numbers::pi * e / k);
+    }
     for (std::size_t c = 0; c < r.contacts.size(); ++c) {
       const EquilibriumContact& contact = r.contacts[c];
       const auto rows_of = [&](int body) {
@@ -60,18 +66,19 @@ struct Equations {
       const Vec3 n = contact.normal.normalized();
       Vec3 t1, t2;
       Tangents(n, t1, t2);
-      for (int e = 0; e < k; ++e) {
-        const double angle = 2.0 * std::numbers::pi * e / k;
-        const Vec3 f = n + r.friction * (std::cos(angle) * t1 + std::sin(angle) * t2);
+      // The cone's axis (a normal force alone), then its edges.
+      for (int e = -1; e < k; ++e) {
+        const Vec3 f = e < 0 ? n : Vec3(n + r.friction * (cosines[e] * t1 + sines[e] * t2));
         starts.push_back(static_cast<CoinBigIndex>(elements.size()));
         const auto add = [&](int row, int body, double sign) {
           if (row < 0) return;
           const Vec3 arm = (contact.point - r.bodies[body].center) / scale;
           const Vec3 m = arm.cross(f);
+          const double own = 1.0 / std::max(weight[body], 1e-12);
           // Rounding leaves entries of 1e-17 where there are none; they spoil Clp's scaling.
           const auto put = [&](int at, double value) {
-            if (std::abs(value) < 1e-12) return;
-            elements.push_back(sign * value);
+            if (std::abs(own * value) < 1e-12) return;
+            elements.push_back(sign * own * value);
             indices.push_back(at);
           };
           for (int i = 0; i < 3; ++i) put(row + i, f[i]);
@@ -82,6 +89,7 @@ struct Equations {
         lengths.push_back(static_cast<int>(elements.size() - starts.back()));
         edge.push_back(f);
         contact_of_column.push_back(static_cast<int>(c));
+        axis.push_back(e < 0);
       }
     }
   }
@@ -94,8 +102,8 @@ struct Equations {
     for (std::size_t b = 0; b < r.bodies.size(); ++b) {
       if (row_of_body[b] < 0) continue;
       for (int i = 0; i < 3; ++i) {
-        if (std::abs(weight[b] * load[i]) < 1e-12) continue;
-        elements.push_back(weight[b] * load[i]);
+        if (std::abs(load[i]) < 1e-12) continue;
+        elements.push_back(load[i]);
         indices.push_back(row_of_body[b] + i);
       }
     }
@@ -107,7 +115,7 @@ struct Equations {
     std::vector<double> rhs(rows, 0.0);
     for (std::size_t b = 0; b < r.bodies.size(); ++b) {
       if (row_of_body[b] < 0) continue;
-      for (int i = 0; i < 3; ++i) rhs[row_of_body[b] + i] = -weight[b] * r.gravity[i];
+      for (int i = 0; i < 3; ++i) rhs[row_of_body[b] + i] = -r.gravity[i];
     }
     return rhs;
   }
@@ -115,8 +123,14 @@ struct Equations {
 
 ClpSimplex MakeModel() {
   ClpSimplex model;
-  model.setLogLevel(std::getenv("ARCHIMEDES_CLP_LOG") ? 3 : 0);
+  model.setLogLevel(0);
   return model;
+}
+
+// The dual simplex first: it takes half the pivots of the primal on these programs.
+void Solve(ClpSimplex& model) {
+  model.dual();
+  if (!model.isProvenOptimal()) model.primal();
 }
 
 }  // namespace
@@ -124,56 +138,109 @@ ClpSimplex MakeModel() {
 EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
   EquilibriumResult result;
   result.forces.assign(request.contacts.size(), Vec3::Zero());
-  Equations eq(request);
+  const Equations eq(request);
   if (eq.rows == 0) {
     result.stands = result.solved = true;
     return result;
   }
-  const int forces = eq.columns();
-  // Two slacks per row: +1 and -1.
+  // Minimise the slacks (two per row: +1 and -1) over the contact forces, by column
+  // generation: first the normal forces alone, then the cone edges that the duals price in,
+  // until none does (a few rounds; the full set is ten times larger).
+  std::vector<double> elements;
+  std::vector<int> indices;
+  std::vector<CoinBigIndex> starts;
   for (int row = 0; row < eq.rows; ++row) {
     for (double sign : {1.0, -1.0}) {
-      eq.starts.push_back(static_cast<CoinBigIndex>(eq.elements.size()));
-      eq.elements.push_back(sign);
-      eq.indices.push_back(row);
-      eq.lengths.push_back(1);
+      starts.push_back(static_cast<CoinBigIndex>(elements.size()));
+      elements.push_back(sign);
+      indices.push_back(row);
     }
   }
-  const int columns = static_cast<int>(eq.lengths.size());
-  eq.starts.push_back(static_cast<CoinBigIndex>(eq.elements.size()));
-  const CoinPackedMatrix matrix(true, eq.rows, columns,
-                                static_cast<CoinBigIndex>(eq.elements.size()), eq.elements.data(),
-                                eq.indices.data(), eq.starts.data(), eq.lengths.data());
-  std::vector<double> lower(columns, 0.0), upper(columns, COIN_DBL_MAX), cost(columns, 1.0);
-  // The forces cost a little, so that the ones reported are the least that balance.
-  std::fill(cost.begin(), cost.begin() + forces, 1e-6);
+  const int slacks = 2 * eq.rows;
+  std::vector<int> in_model;  // equation columns, in model order after the slacks
+  std::vector<bool> taken(eq.columns(), false);
+  for (int c = 0; c < eq.columns(); ++c) {
+    if (!eq.axis[c]) continue;
+    in_model.push_back(c);
+    taken[c] = true;
+    starts.push_back(static_cast<CoinBigIndex>(elements.size()));
+    for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
+      elements.push_back(eq.elements[i]);
+      indices.push_back(eq.indices[i]);
+    }
+  }
+  const int columns = slacks + static_cast<int>(in_model.size());
+  starts.push_back(static_cast<CoinBigIndex>(elements.size()));
+  std::vector<int> lengths(columns);
+  for (int c = 0; c < columns; ++c) lengths[c] = static_cast<int>(starts[c + 1] - starts[c]);
+  const CoinPackedMatrix matrix(true, eq.rows, columns, static_cast<CoinBigIndex>(elements.size()),
+                                elements.data(), indices.data(), starts.data(), lengths.data());
+  std::vector<double> lower(columns, 0.0), upper(columns, COIN_DBL_MAX), cost(columns, 0.0);
+  std::fill(cost.begin(), cost.begin() + slacks, 1.0);
   const std::vector<double> rhs = eq.Rhs(request);
   ClpSimplex model = MakeModel();
   model.loadProblem(matrix, lower.data(), upper.data(), cost.data(), rhs.data(), rhs.data());
-  model.primal();
-  if (!model.isProvenOptimal()) model.dual();
+  Solve(model);
+  const double pricing_tolerance = 1e-9;
+  for (int round = 0; model.isProvenOptimal() && model.objectiveValue() > 0.1 * request.tolerance;
+       ++round) {
+    // Reduced cost of a force column: 0 - y.a; price in every column below zero.
+    const double* y = model.dualRowSolution();
+    std::vector<double> add_elements;
+    std::vector<int> add_indices;
+    std::vector<CoinBigIndex> add_starts;
+    std::vector<int> added;
+    for (int c = 0; c < eq.columns(); ++c) {
+      if (taken[c]) continue;
+      double price = 0.0;
+      for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
+        price += y[eq.indices[i]] * eq.elements[i];
+      }
+      if (-price >= -pricing_tolerance && round < 64) continue;
+      added.push_back(c);
+      add_starts.push_back(static_cast<CoinBigIndex>(add_elements.size()));
+      for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
+        add_elements.push_back(eq.elements[i]);
+        add_indices.push_back(eq.indices[i]);
+      }
+    }
+    if (added.empty()) break;  // optimal over every column
+    add_starts.push_back(static_cast<CoinBigIndex>(add_elements.size()));
+    const std::vector<double> add_lower(added.size(), 0.0), add_upper(added.size(), COIN_DBL_MAX),
+        add_cost(added.size(), 0.0);
+    model.addColumns(static_cast<int>(added.size()), add_lower.data(), add_upper.data(),
+                     add_cost.data(), add_starts.data(), add_indices.data(), add_elements.data());
+    for (int c : added) {
+      taken[c] = true;
+      in_model.push_back(c);
+    }
+    model.primal(1);
+    if (!model.isProvenOptimal()) Solve(model);
+  }
   result.solved = model.isProvenOptimal();
   if (!result.solved) return result;
   const double* x = model.getColSolution();
-  for (int c = 0; c < forces; ++c) result.forces[eq.contact_of_column[c]] += x[c] * eq.edge[c];
+  for (std::size_t j = 0; j < in_model.size(); ++j) {
+    const int c = in_model[j];
+    result.forces[eq.contact_of_column[c]] += x[slacks + j] * eq.edge[c];
+  }
   double worst = 0.0;
   for (std::size_t b = 0; b < request.bodies.size(); ++b) {
     const int row = eq.row_of_body[b];
     if (row < 0) continue;
     Vec3 force, moment;
     for (int i = 0; i < 3; ++i) {
-      force[i] = x[forces + 2 * (row + i)] - x[forces + 2 * (row + i) + 1];
-      moment[i] = x[forces + 2 * (row + 3 + i)] - x[forces + 2 * (row + 3 + i) + 1];
+      force[i] = x[2 * (row + i)] - x[2 * (row + i) + 1];
+      moment[i] = x[2 * (row + 3 + i)] - x[2 * (row + 3 + i) + 1];
     }
     // In units of the body's own weight: a light part falling counts as much as a heavy one.
-    const double own = std::max(eq.weight[b], 1e-300);
-    const double load = std::max(force.norm(), moment.norm()) / own;
+    const double load = std::max(force.norm(), moment.norm());
     if (load > worst) {
       worst = load;
       result.worst_body = static_cast<int>(b);
       // The slacks stand in for the missing force: the net load on the body is its opposite.
-      result.net_force = -force / own;
-      result.net_moment = -moment / own;
+      result.net_force = -force;
+      result.net_moment = -moment;
     }
   }
   result.stands = worst <= request.tolerance;
@@ -212,8 +279,7 @@ double SidewaysMargin(const EquilibriumRequest& request, double cap) {
     cost.back() = -1.0;  // maximise the sideways load
     ClpSimplex model = MakeModel();
     model.loadProblem(matrix, lower.data(), upper.data(), cost.data(), rhs.data(), rhs.data());
-    model.primal();
-    if (!model.isProvenOptimal()) model.dual();
+    Solve(model);
     if (!model.isProvenOptimal()) return 0.0;  // infeasible: it does not stand at all
     margin = std::min(margin, std::max(0.0, model.getColSolution()[columns - 1]));
   }

@@ -42,9 +42,10 @@ std::string CountText(const archimedes::planning::ExactCount& c) {
 void PrintSequences(const archimedes::planning::SequenceResult& s) {
   namespace planning = archimedes::planning;
   // A search cut by its budget proves nothing: no plan found is not "no plan exists".
-  const char* verdict = s.feasible              ? "feasible"
-                        : s.geometric.exhausted ? "unknown (the search budget ran out)"
-                                                : "NOT feasible";
+  const bool cut = s.geometric.exhausted || (s.problem.stability && s.optimized.exhausted);
+  const char* verdict = s.feasible ? "feasible"
+                        : cut      ? "unknown (the search budget ran out)"
+                                   : "NOT feasible";
   fmt::print("  sequences  {}; linear {}, trees {}{}\n", verdict, CountText(s.counts.linear),
              CountText(s.counts.trees), s.problem.workcell ? " (workcell mode)" : "");
   for (const std::string& note : s.notes) fmt::print("  note       {}\n", note);
@@ -65,7 +66,7 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
         fmt::print("             group {}: {{{}}}\n", g + 1, names);
       }
     }
-    if (s.geometric.proof.connectivity_only) {
+    if (s.geometric.proof.connectivity_only || (s.problem.stability && s.geometric.feasible)) {
       for (std::size_t k = 1; k < s.proof.size(); ++k) fmt::print("             {}\n", s.proof[k]);
     } else if (s.proof.size() > 1) {
       fmt::print(
@@ -83,6 +84,18 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
   }
   fmt::print("  best plan  cost {:g} ({}); {} steps, {}{}\n", best.cost, terms, best.steps.size(),
              best.origin, best.optimal ? ", optimal" : "");
+  if (s.problem.stability && !s.stability.empty()) {
+    const auto& states = s.stability.front();
+    std::size_t least = 0;
+    for (std::size_t k = 1; k < states.size(); ++k) {
+      if (states[k].margin < states[least].margin - 1e-9) least = k;  // the first of equals
+    }
+    fmt::print("  stability  every state stands under gravity (friction {:g}){}\n",
+               s.problem.stability->model().friction,
+               states.empty() ? std::string()
+                              : fmt::format("; least sideways margin {:.3g} g, after step {}",
+                                            states[least].margin, least + 1));
+  }
   if (s.ranked.size() > 1) {
     std::string costs;
     for (const auto& plan : s.ranked)
@@ -289,6 +302,22 @@ int main(int argc, char** argv) {
                      "write DIR/inferred.anf; the .anf's declarations win)");
   std::string plan_motions = "monotone";
   AddMotionsOption(plan_cmd, plan_motions);
+  std::vector<double> plan_gravity;
+  plan_cmd
+      ->add_option("--gravity", plan_gravity,
+                   "without a workcell: check that every state stands under gravity along "
+                   "X Y Z (the product's frame; with a workcell gravity is the cell's -z)")
+      ->expected(3);
+  plan_cmd
+      ->add_option("--friction", plan.stability_options.friction,
+                   "Coulomb friction coefficient of every contact and the fixture, for the "
+                   "stability rule")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  bool no_stability = false;
+  plan_cmd->add_flag("--no-stability", no_stability,
+                     "do not require every state to stand under gravity (on by default with a "
+                     "workcell or --gravity)");
   std::string plan_grasps;
   plan_cmd
       ->add_option("--grasps", plan_grasps,
@@ -479,6 +508,15 @@ int main(int argc, char** argv) {
       plan.validation.check_interference = !no_interference;
       plan.infer = !no_infer;
       plan.check_grasps = plan_grasps == "auto";
+      plan.stability = !no_stability;
+      if (!plan_gravity.empty()) {
+        const archimedes::Vec3 g(plan_gravity[0], plan_gravity[1], plan_gravity[2]);
+        if (!g.allFinite() || g.norm() < 1e-12) {
+          throw archimedes::InputError("--gravity", 0,
+                                       "the gravity direction must be a non-zero vector");
+        }
+        plan.stability_options.gravity = g.normalized();
+      }
       plan.motions = plan_motions == "multi" ? archimedes::pipelines::PlanRequest::Motions::kMulti
                      : plan_motions == "auto"
                          ? archimedes::pipelines::PlanRequest::Motions::kAuto

@@ -330,6 +330,12 @@ PlanOutcome RunPlan(const PlanRequest& request) {
   outcome.assembly = std::move(loaded.assembly);
   outcome.diagnostics = std::move(loaded.diagnostics);
   outcome.load_notes = std::move(loaded.notes);
+  if (request.stability_options.gravity && !outcome.assembly.workcell.file.empty()) {
+    throw InputError("--gravity", 0,
+                     fmt::format("the workcell {} sets gravity (the cell's -z, the product turned "
+                                 "as each step says): give --gravity only without a workcell",
+                                 outcome.assembly.workcell.file));
+  }
 
   std::optional<kernels::EmbreeDevice> device;  // made in a stage: it can meet the memory bound
   PartScenes scenes;  // built once for validation, reused by removability
@@ -384,6 +390,13 @@ PlanOutcome RunPlan(const PlanRequest& request) {
           problem.grasps.labels[o].push_back(std::move(labels));
         }
       }
+    }
+    const bool stability =
+        request.stability && (problem.workcell || request.stability_options.gravity);
+    if (stability) {
+      problem.stability = std::make_shared<const planning::StabilityChecker>(
+          BuildStabilityModel(outcome.assembly, outcome.removability,
+                              outcome.validation.contact_tolerance, request.stability_options));
     }
     planning::SequenceOptions sequences = request.sequences;
     sequences.parallel = &parallel;

@@ -44,6 +44,13 @@ ProgramOutcome RunProgram(const ProgramRequest& request) {
   std::ifstream plan_in(dir / "plan.txt");
   if (!plan_in) throw InputError((dir / "plan.txt").string(), 0, "no plan.txt (run archimedes plan first)");
   const std::string plan_text((std::istreambuf_iterator<char>(plan_in)), std::istreambuf_iterator<char>());
+  // A robot releases each part where the plan places it: only a plan known to stand.
+  if (result.ranked > 0 && !result.first_stands) {
+    throw InputError((dir / "result.h5").string(), 0,
+                     "the plan was not checked to stand under gravity (planned with "
+                     "--no-stability, or by a version before format 5): a robot would release "
+                     "parts that may fall; plan again with the stability rule");
+  }
   Units units;
   units.name = result.units;
   const Workcell cell = io::ReadWorkcellFile(request.workcell, units);

@@ -439,6 +439,7 @@ LoadResult LoadAssembly(const LoadRequest& request, ParallelContext& parallel) {
 
   if (auto path = request.workcell ? request.workcell : FindCompanion(request.input, ".workcell")) {
     assembly.workcell = ReadWorkcellFile(*path, assembly.units);
+    ResolveFixture(assembly.workcell, assembly.parts);
   }
   return result;
 }

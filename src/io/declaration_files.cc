@@ -131,6 +131,19 @@ Workcell ParseWorkcell(std::string_view text, const std::string& file_name,
   const auto run_mm = MillimetresPerUnit(run_units.name);
   for (WordLine line : SplitWordLines(text, file_name)) {
     const SourceLocation where{file_name, line.number};
+    if (line.tokens[0] == "fixture") {
+      if (line.tokens.size() < 2 || line.tokens[1] != "holds") {
+        throw InputError(where,
+                         "expected 'fixture holds PART ...' (the parts a shaped fixture "
+                         "holds), e.g. 'fixture holds alpin unpin hipin'");
+      }
+      if (line.tokens.size() < 3) throw InputError(where, "'fixture holds' names no parts");
+      FixtureHolds holds;
+      for (std::size_t i = 2; i < line.tokens.size(); ++i) holds.names.emplace_back(line.tokens[i]);
+      holds.where = where;
+      cell.fixture_holds.push_back(std::move(holds));
+      continue;
+    }
     if (line.tokens.size() < 4 || line.tokens[2] != "=") {
       throw InputError(where, "expected 'SUBJECT key = value [unit]', e.g. "
                               "'parallel_jaw grip_maximum = 7.1 cm'");

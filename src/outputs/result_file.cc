@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "archimedes/core/error.h"
@@ -444,6 +445,9 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     for (const std::string& line : r.notes) notes += line + "\n";
     StringAttribute(group, "notes", notes);
     if (!r.ranked.empty()) DoubleAttribute(group, "best_cost", r.ranked.front().cost);
+    IntAttribute(group, "stability", r.problem.stability ? 1 : 0);
+    if (r.problem.stability)
+      DoubleAttribute(group, "friction", r.problem.stability->model().friction);
     DoubleAttribute(group, "score", r.score.score);
     DoubleAttribute(group, "score_cost", r.score.cost);
     DoubleAttribute(group, "score_directions", r.score.directions);
@@ -485,6 +489,24 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     Array(ranked, "optimal", {k}, optimal, H5::PredType::NATIVE_INT);
     Strings(ranked, "origin", origin);
     Strings(ranked, "grasps", grasps);
+    // Stability under gravity: per plan, 1 when every state was checked and stands (0: the
+    // rule was off); per plan and step, the sideways margin after it (NaN past its steps).
+    std::size_t longest = 0;
+    for (const planning::Plan& plan : r.ranked) longest = std::max(longest, plan.steps.size());
+    std::vector<int> stable;
+    std::vector<double> margins;
+    for (std::size_t i = 0; i < r.ranked.size(); ++i) {
+      const bool checked = i < r.stability.size();
+      stable.push_back(checked ? 1 : 0);
+      for (std::size_t step = 0; step < longest; ++step) {
+        margins.push_back(checked && step < r.stability[i].size()
+                              ? r.stability[i][step].margin
+                              : std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    Array(ranked, "stable", {k}, stable, H5::PredType::NATIVE_INT);
+    Array(ranked, "margins", {k, static_cast<hsize_t>(longest)}, margins,
+          H5::PredType::NATIVE_DOUBLE);
 
     WriteGraph(group, "linear_graph", r.counts.linear_graph, n, true);
     WriteGraph(group, "and_or", r.counts.and_or_graph, n, false);
@@ -752,6 +774,18 @@ ResultSummary ReadResultSummary(const std::filesystem::path& path) {
       box.min = Vec3(b[6 * i], b[6 * i + 1], b[6 * i + 2]);
       box.max = Vec3(b[6 * i + 3], b[6 * i + 4], b[6 * i + 5]);
       out.bounds.push_back(box);
+    }
+    if (H5Lexists(file.getId(), "/sequences", H5P_DEFAULT) > 0 &&
+        H5Lexists(file.getId(), "/sequences/ranked", H5P_DEFAULT) > 0) {
+      H5::DataSet cost = file.openDataSet("/sequences/ranked/cost");
+      hsize_t k = 0;
+      cost.getSpace().getSimpleExtentDims(&k);
+      out.ranked = static_cast<int>(k);
+      if (k > 0 && H5Lexists(file.getId(), "/sequences/ranked/stable", H5P_DEFAULT) > 0) {
+        std::vector<int> stable(k);
+        file.openDataSet("/sequences/ranked/stable").read(stable.data(), H5::PredType::NATIVE_INT);
+        out.first_stands = stable.front() == 1;
+      }
     }
     // Tool operations (absent from files of older versions: none read).
     if (H5Lexists(file.getId(), "/declarations", H5P_DEFAULT) > 0) {

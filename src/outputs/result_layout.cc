@@ -107,6 +107,14 @@ constexpr DatasetInfo kDatasets[] = {
     {"/sequences/ranked/origin", "per ranked sequence: optimizer or geometric engine", Q::kNone},
     {"/sequences/ranked/grasps", "per ranked sequence: 'PART: grasp' lines (plan --grasps auto)",
      Q::kNone},
+    {"/sequences/ranked/stable",
+     "per ranked sequence: 1 when every state after each step was checked and stands under "
+     "gravity, 0 when the stability rule was off",
+     Q::kNone},
+    {"/sequences/ranked/margins",
+     "[sequence, step]: the sideways margin after the step, as a fraction of gravity (the "
+     "largest sideways acceleration every part withstands); NaN past its steps or unchecked",
+     Q::kDimensionless},
     {"/sequences/linear_graph/states",
      "state graph of all linear sequences: per state, per part, 1 when placed", Q::kNone},
     {"/sequences/linear_graph/edges",

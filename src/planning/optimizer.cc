@@ -134,7 +134,9 @@ class LevelSearch {
 
   std::vector<LevelPlan> Run(const LevelOptions& options, bool& exhausted, std::size_t& expanded) {
     options_ = options;
-    if (request_.connected && !problem_.workcell && !oracle_.Connected(parts_)) return {};
+    if (request_.connected && !problem_.workcell && !problem_.stability &&
+        !oracle_.Connected(parts_))
+      return {};
     // With one plan wanted: first a plain A* on a small allowance (its ties keep the parts'
     // input order); if that is not enough, a greedy plan bounds the search, and once every
     // open label costs at least as much, that plan is proven cheapest (plateaus of equal cost
@@ -298,6 +300,10 @@ class LevelSearch {
     const Label label = labels_[label_id];
     const PartSet set = table_.Get(label.state);
     const CostWeights& w = request_.weights;
+    // Under the stability rule the state must stand as the label holds it (the product after
+    // the step that made it, or after the turn to the next step's orientation).
+    const StabilityChecker* stability = request_.stability ? problem_.stability.get() : nullptr;
+    if (stability && !stability->Stands(set, label.orientation)) return;
     std::vector<int> present_units;
     for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
       if (set.Test(units_[u].parts.First())) present_units.push_back(u);
@@ -328,7 +334,8 @@ class LevelSearch {
       return;
     }
     const bool free_directions = !track_direction_ && !track_used_;
-    const bool connected_rule = request_.connected && !problem_.workcell;
+    // Parts may stand on the fixture in the cell, and wherever the stability rule holds them.
+    const bool connected_rule = request_.connected && !problem_.workcell && !problem_.stability;
     // States reached under the rule are connected: a part keeps the rest connected iff it is
     // not an articulation point.
     const PartSet cut = connected_rule ? oracle_.CutParts(set) : PartSet();
@@ -365,6 +372,10 @@ class LevelSearch {
         }
         for (int d : candidates) {
           if (!oracle_.CanLeave(unit.parts, rest, d)) continue;
+          // The unit goes in with the product in this orientation, then it turns to the
+          // label's: both must stand (asked only of moves the geometry allows: a program each).
+          if (stability && orientation != label.orientation && !stability->Stands(set, orientation))
+            continue;
           for (int v = 0; v < unit.Variants(); ++v) {
           const int carry = unit.CarryGripper(v);
           if (label.parent < 0 && options_.last_gripper && *options_.last_gripper != carry) continue;

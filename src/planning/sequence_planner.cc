@@ -64,6 +64,104 @@ SequenceProblem BuildSequenceProblem(const Assembly& assembly,
   return p;
 }
 
+namespace {
+
+std::string Names(const SequenceProblem& problem, const std::vector<int>& parts) {
+  std::vector<std::string> names;
+  for (int part : parts) names.push_back(problem.names[part]);
+  return fmt::format("{}", fmt::join(names, " "));
+}
+
+// The first state of `plan` that does not stand, described with its step; empty when all do.
+std::string FirstFall(const SequenceProblem& problem, const Plan& plan,
+                      const std::vector<StateStability>& states) {
+  for (std::size_t s = 0; s < states.size(); ++s) {
+    if (states[s].stands) continue;
+    return fmt::format("after step {} {}, {}", s + 1, FormatPlanStep(problem, plan.steps[s]),
+                       DescribeInstability(problem, states[s], plan.steps[s].orientation));
+  }
+  return {};
+}
+
+// Keeps the ranked plans that stand in every state (the optimizer's do: the rule is in its
+// search; the geometric engine's need not), with their states; when none is left, the proof
+// names the first state that cannot stand in the cheapest plan without the rule.
+void ApplyStabilityRule(const OptimizeResult& relaxed, SequenceResult& result) {
+  const SequenceProblem& p = result.problem;
+  const StabilityChecker& checker = *p.stability;
+  std::vector<Plan> kept;
+  std::string first_fall;
+  for (Plan& plan : result.ranked) {
+    std::vector<StateStability> states = CheckPlanStability(checker, plan.steps, true);
+    if (std::all_of(states.begin(), states.end(),
+                    [](const StateStability& s) { return s.stands; })) {
+      kept.push_back(std::move(plan));
+      result.stability.push_back(std::move(states));
+    } else if (first_fall.empty()) {
+      first_fall = FirstFall(p, plan, states);
+    }
+  }
+  const bool dropped = kept.size() < result.ranked.size();
+  result.ranked = std::move(kept);
+  if (!result.ranked.empty() || !dropped) return;
+  // Only the geometric engine's plan was left, and it does not stand. Is stability the reason
+  // there is no plan? The optimizer without the rule says.
+  result.feasible = false;
+  if (relaxed.ranked.empty()) {
+    result.proof.push_back(fmt::format(
+        "{}, and the geometric engine's plan does not stand: it falls {}",
+        result.notes.empty() ? "no plan meets the rules" : result.notes.front(), first_fall));
+    result.notes.clear();
+    return;
+  }
+  result.notes.clear();
+  result.proof.push_back(fmt::format(
+      "no plan stands in every state under gravity (friction {}){}: the stability rule (DESIGN.md "
+      "section 12; plan --no-stability turns it off)",
+      checker.model().friction, result.optimized.exhausted ? " within the search budget" : ""));
+  const Plan& plan = relaxed.ranked.front();
+  result.proof.push_back("the cheapest plan without the rule falls " +
+                         FirstFall(p, plan, CheckPlanStability(checker, plan.steps, false)));
+}
+
+}  // namespace
+
+std::string DescribeInstability(const SequenceProblem& problem, const StateStability& state,
+                                int orientation) {
+  if (!state.solved) return "the stability program could not be solved (taken as not standing)";
+  if (state.stands) return "it stands";
+  std::string who = problem.names[state.part];
+  if (state.body.size() > 1) {
+    std::vector<int> others;
+    for (int q : state.body) {
+      if (q != state.part) others.push_back(q);
+    }
+    who += fmt::format(" (joined to {})", Names(problem, others));
+  }
+  const StabilityModel& model = problem.stability->model();
+  std::string rests;
+  if (state.supports.empty() && !state.on_fixture) {
+    rests = "it touches nothing that could hold it";
+  } else {
+    std::vector<std::string> on;
+    if (state.on_fixture) on.push_back(problem.fixture);
+    for (int q : state.supports) on.push_back(problem.names[q]);
+    rests = fmt::format("it rests on {}", fmt::join(on, ", "));
+  }
+  const double force = state.net_force.norm();
+  std::string load;
+  if (force > 1e-6) {
+    load = fmt::format("a net force of {:.3g} of its weight along {} is left on it", force,
+                       FormatDirection(state.net_force.normalized()));
+  } else {
+    load = fmt::format("it tips: a net moment of {:.3g} of its weight times {:.4g} about {}",
+                       state.net_moment.norm(), model.length_scale,
+                       FormatDirection(state.net_moment.normalized()));
+  }
+  return fmt::format("{} cannot stand with the product's {} up: {}; {}", who,
+                     FormatDirection(model.Up(orientation)), rests, load);
+}
+
 SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& options,
                              const BlockingNotes& notes) {
   // The stage's searches share its time: the counts beside the plan search, and the optimizer
@@ -75,8 +173,11 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   const SequenceProblem& p = result.problem;
   const SeparationOracle oracle(p);
 
+  // Under gravity parts stand on the fixture: the contact-connectivity rule is the workcell's,
+  // that of the optimizer there; --gravity without a cell lifts it for every search.
+  const bool connected = options.connected && !(p.stability && !p.workcell);
   EnumerationRequest counting;
-  counting.connected = options.connected;
+  counting.connected = connected;
   counting.budget = budget;
   counting.budget.max_work = std::min(budget.max_work, options.count_work);
   // The three searches run side by side and share the memory budget: a quarter for each count
@@ -86,19 +187,37 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   OptimizeRequest optimize;
   optimize.weights = options.weights;
   optimize.top_k = options.top_k;
-  optimize.connected = options.connected;
+  optimize.connected = connected;
   optimize.budget = budget;
   optimize.budget.max_memory_bytes = budget.max_memory_bytes / 2;
   // The two counts and the plan search (the geometric engine, then the optimizer) side by side.
   const PartSet all = p.AllParts();
+  OptimizeResult relaxed;  // under the stability rule: the optimizer's plans without it
   const std::function<void()> searches[] = {
       [&] {
         result.counts.linear = CountLinear(oracle, all, counting, &result.counts.linear_graph);
       },
       [&] { result.counts.trees = CountTrees(oracle, all, counting, &result.counts.and_or_graph); },
       [&] {
-        result.geometric = FindAssemblyTree(oracle, options.connected, optimize.budget);
-        if (result.geometric.feasible) result.optimized = OptimizePlans(oracle, optimize);
+        result.geometric = FindAssemblyTree(oracle, connected, optimize.budget);
+        if (!result.geometric.feasible) return;
+        if (!p.stability) {
+          result.optimized = OptimizePlans(oracle, optimize);
+          return;
+        }
+        // Every plan that stands meets the other rules: when the cheapest plans under those
+        // stand, they are the cheapest that stand, found without a program per state searched.
+        OptimizeRequest unchecked = optimize;
+        unchecked.stability = false;
+        relaxed = OptimizePlans(oracle, unchecked);
+        const bool all_stand =
+            !relaxed.ranked.empty() &&
+            std::all_of(relaxed.ranked.begin(), relaxed.ranked.end(), [&](const Plan& plan) {
+              const auto states = CheckPlanStability(*p.stability, plan.steps, false);
+              return std::all_of(states.begin(), states.end(),
+                                 [](const StateStability& s) { return s.stands; });
+            });
+        result.optimized = all_stand ? relaxed : OptimizePlans(oracle, optimize);
       }};
   constexpr std::size_t kSearches = std::size(searches);
   const auto run = [&](std::size_t begin, std::size_t end) {
@@ -136,10 +255,11 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
     }
     result.ranked.push_back(std::move(plan));
   }
+  if (p.stability) ApplyStabilityRule(relaxed, result);
   result.score = ScoreAssemblability(result);
   if (!result.ranked.empty()) {
     result.plan_text = FormatPlan(p, result.ranked.front());
-  } else {
+  } else if (result.proof.empty()) {
     result.proof = DescribeProof(p, result.geometric.proof, notes);
     if (result.geometric.exhausted) {
       result.proof.insert(result.proof.begin(),

@@ -79,7 +79,7 @@ if (fs.existsSync(shared)) {
   fs.mkdirSync(cellDir);
   fs.writeFileSync(path.join(cellDir, 'as1.anf'), 'gripper parallel_jaw nut bolt rod l-bracket\ngripper vacuum plate\n');
   fs.writeFileSync(path.join(cellDir, 'as1.workcell'),
-                   'parallel_jaw grip_minimum = 2 mm\nparallel_jaw grip_maximum = 71 mm\ninverter orientations = 6\n');
+                   'parallel_jaw grip_minimum = 2 mm\nparallel_jaw grip_maximum = 71 mm\ninverter orientations = 6\nfixture holds plate\n');
   reports.push({ name: 'as1_positioner', sequences: true, turns: true,
                  file: plan('as1-cell-plan', path.join(shared, 'step', 'as1-oc-214.stp'),
                             ['--anf', path.join(cellDir, 'as1.anf'), '--workcell', path.join(cellDir, 'as1.workcell'), '--grasps', 'auto']) });

@@ -224,6 +224,26 @@ class PatternWheelProgram : public ::testing::Test {
   testing::ScratchDir dir_;
 };
 
+// A robot releases each part where the plan places it: a plan not checked to stand under
+// gravity is refused, and nothing is written.
+TEST_F(PatternWheelProgram, APlanNotCheckedToStandIsRefused) {
+  auto r = testing::RunCli({"plan", In("pattern_wheel.asm").string(), "--no-stability", "--out",
+                            (dir_ / "unchecked").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::RunCli({"program", (dir_ / "unchecked").string(), "--workcell",
+                       In("pattern_wheel.workcell").string(), "--locations",
+                       In("pattern_wheel.locations").string(), "--grasps",
+                       In("pattern_wheel.grasps").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(
+      r.output.find(
+          "unchecked/result.h5: the plan was not checked to stand under gravity (planned with "
+          "--no-stability"),
+      std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "unchecked" / "program.v2"));
+}
+
 TEST_F(PatternWheelProgram, VPlusEqualsTheReviewedGoldenFile) {
   const auto r = Program(In("pattern_wheel.grasps"), In("pattern_wheel.locations"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -386,8 +406,10 @@ TEST(GraspChecks, ProgramTessellatesAsThePlanDid) {
 }
 
 // AS1 (CAx-IF): its rod and the nuts on it go in along x. The seed's inverter (upright or
-// inverted) cannot present that; a positioner that can put any product axis up can, and the
-// plan, its grasps and its robot program then go through end to end.
+// inverted) cannot present that; a positioner that can put any product axis up can. On a flat
+// fixture no plan stands (a bolt reaches below the plate, and the plate tips on it); with a
+// fixture that holds the plate, the plan, its grasps and its robot program go through end to
+// end, every state standing.
 TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
   ARCHIMEDES_REQUIRE_SHARED(shared);
   testing::ScratchDir dir;
@@ -395,7 +417,9 @@ TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
   testing::WriteFile(dir / "as1.anf", "gripper parallel_jaw nut bolt rod l-bracket\ngripper vacuum plate\n");
   const std::string cell = "parallel_jaw grip_minimum = 2 mm\nparallel_jaw grip_maximum = 71 mm\n";
   testing::WriteFile(dir / "inverter.workcell", cell);
-  testing::WriteFile(dir / "positioner.workcell", cell + "inverter orientations = 6\n");
+  testing::WriteFile(dir / "flat.workcell", cell + "inverter orientations = 6\n");
+  testing::WriteFile(dir / "positioner.workcell",
+                     cell + "inverter orientations = 6\nfixture holds plate\n");
   testing::WriteFile(dir / "as1.locations", "fixture 600 0 100\ntray 0 400 20\ninverter 900 300 150 90\n");
   auto plan = [&](const std::string& workcell, const fs::path& out) {
     return testing::RunCli({"plan", input.string(), "--anf", (dir / "as1.anf").string(), "--workcell",
@@ -404,8 +428,24 @@ TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
   auto r = plan("inverter.workcell", dir / "inverter");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("no sequence meets the workcell's rules"), std::string::npos) << r.output;
+  r = plan("flat.workcell", dir / "flat");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("sequences  NOT feasible"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no plan stands in every state under gravity (friction 0.5)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(
+      r.output.find(
+          "(mate bolt_04 with plate_11 l-bracket_10 by (0, 0, -1) using parallel_jaw), plate_11 "
+          "cannot stand with the product's (0, 0, 1) up: it rests on bolt_04, l-bracket_10; it "
+          "tips"),
+      std::string::npos)
+      << r.output;
   r = plan("positioner.workcell", dir / "positioner");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  stability  every state stands under gravity (friction 0.5)"),
+            std::string::npos)
+      << r.output;
   // Cheapest, with the eight inferred threads (each nut after its bolt or rod): plate by
   // vacuum, then one tool change for the rest; the bolts go down, the six nuts on them up (the
   // product inverted), the rod along x and its two nuts from opposite ends (x up, then x

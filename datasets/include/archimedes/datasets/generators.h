@@ -103,6 +103,25 @@ GeneratedAssembly GeneratePinsInHubs(const std::filesystem::path& dir);
 //   unit.
 GeneratedAssembly GenerateBearingPump(const std::filesystem::path& dir);
 
+// Stability under gravity (DESIGN.md section 12), OBJ meshes in mm, answers known by hand:
+// a 10 mm cube on a plate, with an inverter cell (every state stands; sideways margin 0.5 g,
+// the friction coefficient: it slides before it tips).
+GeneratedAssembly GenerateBlockOnPlate(const std::filesystem::path& dir);
+// A bar across two supports (no cell; plan --gravity 0 0 -1): on one support it tips, on both
+// it stands, so the bar goes in last.
+GeneratedAssembly GenerateBarOnSupports(const std::filesystem::path& dir);
+// A cube on a wedge of the given slope (no cell): it slides where the slope exceeds the
+// friction coefficient (it may already between mu cos(22.5 degrees) and mu: the friction
+// cone is an inscribed pyramid of 8 edges).
+GeneratedAssembly GenerateBlockOnIncline(const std::filesystem::path& dir, double slope = 0.7);
+// A bridge on legs, a bolt down its slot and a nut on it under the bridge, with an inverter cell.
+// The cheapest plan without the rule (upright: the nut on the fixture, the bridge over it, the
+// bolt: no inversion) leaves the nut hanging under the bridge once the bridge is on; the
+// cheapest that stands builds it inverted (the bolt on its head, the bridge over it, the nut on
+// the bridge's underside) and turns it upright: 1 inversion. Bridge and nut alone stand
+// inverted and not upright.
+GeneratedAssembly GenerateNutUnderBridge(const std::filesystem::path& dir);
+
 // A latch (STEP, mm): a slider reaching 3.7 mm under a lip between two walls, with a stop
 // behind it and a round knob on top. No part leaves by one translation; it comes apart in two
 // moves (slide back, then lift).

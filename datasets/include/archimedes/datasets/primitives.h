@@ -26,6 +26,9 @@ TriangleMesh VoxelSurfaceMesh(const std::array<int, 3>& dims, double cell, const
 enum class MeshFormat { kObj, kStlAscii, kStlBinary, kPly };
 const char* MeshFormatExtension(MeshFormat format);
 
+// Writes the text as it is; throws std::runtime_error on I/O failure.
+void WriteText(const std::filesystem::path& path, const std::string& text);
+
 // Writes the mesh (creating parent directories); throws std::runtime_error on I/O failure.
 void WriteMesh(const TriangleMesh& mesh, const std::filesystem::path& path, MeshFormat format);
 

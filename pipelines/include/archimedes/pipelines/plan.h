@@ -18,6 +18,7 @@
 #include "archimedes/motions/multi_move.h"
 #include "archimedes/outputs/result_file.h"
 #include "archimedes/planning/sequence_planner.h"
+#include "archimedes/stability/stability_model.h"
 
 namespace archimedes::pipelines {
 
@@ -38,6 +39,10 @@ struct PlanRequest {
   Motions motions = Motions::kMonotone;
   // Workcell mode: insert a part only while a grasp of its gripper is free (plan --grasps auto).
   bool check_grasps = false;
+  // Stability under gravity (DESIGN.md section 12): on with a workcell, or with a gravity given
+  // without one (plan --gravity); `plan --no-stability` turns it off.
+  bool stability = true;
+  StabilityOptions stability_options;
   int threads = 0;  // 0: all hardware threads
   // The process's memory bound (BoundProcessMemory), for the message when a stage reaches it;
   // 0 when none is set.

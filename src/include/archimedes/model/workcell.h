@@ -20,9 +20,19 @@ struct WorkcellEntry {
   SourceLocation where;
 };
 
+// `fixture holds P Q ...`: the cell's fixture is shaped to hold these parts (bare names: every
+// instance), whatever rests on them, in every orientation (DESIGN.md section 12).
+struct FixtureHolds {
+  std::vector<std::string> names;
+  SourceLocation where;
+};
+
 struct Workcell {
   std::string file;  // empty when none was given
   std::vector<WorkcellEntry> entries;
+  std::vector<FixtureHolds> fixture_holds;
+  // The parts the fixture holds (ResolveFixture), ascending.
+  std::vector<int> fixture_parts;
 
   const WorkcellEntry* Find(const std::string& subject, const std::string& key) const;
   // Gripper names in order of first appearance (subjects other than "remark", "inverter").
@@ -32,5 +42,10 @@ struct Workcell {
   // positioner that can also put the product's x or y axis up. Checked at load.
   int Orientations() const;
 };
+
+struct Part;
+// Resolves the `fixture holds` names against the parts (an instance name, or a bare name for
+// every instance); an unknown name raises InputError naming the file and line.
+void ResolveFixture(Workcell& cell, const std::vector<Part>& parts);
 
 }  // namespace archimedes

@@ -30,7 +30,7 @@ struct ResultHeader {
   std::string parameters_json;
 };
 
-inline constexpr int kResultFormatVersion = 4;  // docs/result-h5.md has the changes
+inline constexpr int kResultFormatVersion = 5;  // docs/result-h5.md has the changes
 
 // What a robot program needs back from a result.h5: the parts and the run's unit.
 struct ResultSummary {
@@ -44,6 +44,10 @@ struct ResultSummary {
     Vec3 point = Vec3::Zero();     // product frame
   };
   std::vector<ToolOperation> tools;  // /declarations/tool_operations
+  // /sequences/ranked/stable: how many plans are ranked, and whether the first was checked to
+  // stand in every state (false for files from before format 5).
+  int ranked = 0;
+  bool first_stands = false;
 };
 // Throws InputError naming the file when it is missing or not an Archimedes result.
 ResultSummary ReadResultSummary(const std::filesystem::path& path);

@@ -24,6 +24,9 @@ struct OptimizeRequest {
   // stand on the fixture, so the rule is not applied there.
   bool connected = true;
   SearchBudget budget;
+  // Apply the problem's stability rule, when it has one (the planner first searches without
+  // it: when the cheapest plans stand they are the cheapest that stand).
+  bool stability = true;
 };
 
 struct OptimizeResult {

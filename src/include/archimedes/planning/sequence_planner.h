@@ -43,7 +43,15 @@ struct SequenceResult {
   std::vector<std::string> proof;  // why there is no plan
   std::vector<std::string> notes;
   AssemblabilityScore score;
+  // Under the stability rule (problem.stability): per ranked plan, how each state after each of
+  // its steps stands, with its sideways margin. Every plan kept stands in every state.
+  std::vector<std::vector<StateStability>> stability;
 };
+
+// A state that cannot stand, for a proof or a failure report: the part, what it rests on, and
+// the load left on it.
+std::string DescribeInstability(const SequenceProblem& problem, const StateStability& state,
+                                int orientation);
 
 SequenceProblem BuildSequenceProblem(const Assembly& assembly, const RemovabilityResult& removability,
                                      const std::vector<ToolAccess>& access);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "archimedes/kernels/geometry_types.h"
 #include "archimedes/planning/orientation.h"
 #include "archimedes/planning/part_set.h"
+#include "archimedes/planning/stability.h"
 
 namespace archimedes::planning {
 
@@ -57,6 +59,9 @@ struct SequenceProblem {
   bool workcell = false;
   int orientations = 2;
   std::string fixture = "fixture";
+  // The stability rule (DESIGN.md section 12): when set, every state a plan passes through
+  // must stand under gravity.
+  std::shared_ptr<const StabilityChecker> stability;
   double direction_cosine = std::cos(0.0175);  // directions this close are the same
 
   int words() const { return WordsFor(parts); }

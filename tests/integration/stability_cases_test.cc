@@ -1,0 +1,234 @@
+// Stability under gravity (DESIGN.md section 12) on generated cases whose answers are worked
+// out by hand (datasets/stability_cases.cc), through the pipeline and the CLI as a user runs it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "archimedes/datasets/generators.h"
+#include "archimedes/pipelines/plan.h"
+#include "archimedes/planning/separation.h"
+#include "test_support.h"
+
+namespace archimedes {
+namespace {
+
+namespace fs = std::filesystem;
+
+pipelines::PlanOutcome Plan(const fs::path& input, const fs::path& out, bool stability = true,
+                            std::optional<Vec3> gravity = std::nullopt, double friction = 0.5) {
+  pipelines::PlanRequest request;
+  request.load.input = input;
+  request.out_dir = out;
+  request.write_report = false;
+  request.stability = stability;
+  request.stability_options.gravity = gravity;
+  request.stability_options.friction = friction;
+  return pipelines::RunPlan(request);
+}
+
+planning::PartSet Parts(const planning::SequenceProblem& p,
+                        std::initializer_list<const char*> names) {
+  planning::PartSet set(p.words());
+  for (const char* name : names) {
+    for (int i = 0; i < p.parts; ++i) {
+      if (p.names[i] == name) set.Set(i);
+    }
+  }
+  return set;
+}
+
+std::vector<std::string> MatedParts(const planning::SequenceProblem& p,
+                                    const planning::Plan& plan) {
+  std::vector<std::string> out;
+  for (const planning::PlanStep& step : plan.steps) {
+    if (step.kind == planning::StepKind::kMate) out.push_back(p.names[step.moving.First()]);
+  }
+  return out;
+}
+
+TEST(Stability, ABlockOnAPlateStandsWithTheFrictionAsItsMargin) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateBlockOnPlate(dir / "in");
+  auto r = testing::RunCli({"plan", g.entry.string(), "--out", (dir / "on").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Each part slides at mu g sideways before it tips (its half-width over its height is 1 or
+  // more), so every state's margin is the friction coefficient.
+  EXPECT_NE(r.output.find("  stability  every state stands under gravity (friction 0.5); least "
+                          "sideways margin 0.5 g, after step 1"),
+            std::string::npos)
+      << r.output;
+  const fs::path h5 = dir / "on" / "result.h5";
+  EXPECT_EQ(testing::ReadDoubles(h5, "/sequences/ranked/stable"), std::vector<double>{1});
+  std::vector<unsigned long long> shape;
+  const std::vector<double> margins = testing::ReadDoubles(h5, "/sequences/ranked/margins", &shape);
+  ASSERT_EQ(shape, (std::vector<unsigned long long>{1, 2}));
+  for (double m : margins) EXPECT_NEAR(m, 0.5, 1e-6);
+  EXPECT_EQ(testing::ReadNumberAttribute(h5, "/sequences/stability"), 1);
+  EXPECT_EQ(testing::ReadNumberAttribute(h5, "/sequences/friction"), 0.5);
+
+  r = testing::RunCli(
+      {"plan", g.entry.string(), "--no-stability", "--out", (dir / "off").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("  stability "), std::string::npos) << r.output;
+  const fs::path off = dir / "off" / "result.h5";
+  EXPECT_EQ(testing::ReadDoubles(off, "/sequences/ranked/stable"), std::vector<double>{0});
+  for (double m : testing::ReadDoubles(off, "/sequences/ranked/margins"))
+    EXPECT_TRUE(std::isnan(m));
+  EXPECT_EQ(testing::ReadNumberAttribute(off, "/sequences/stability"), 0);
+}
+
+TEST(Stability, ABarOnOneSupportTipsAndOnBothStandsSoItGoesInLast) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateBarOnSupports(dir / "in");
+  const auto outcome = Plan(g.entry, dir / "out", true, Vec3(0, 0, -1));
+  const planning::SequenceResult& s = outcome.sequences;
+  const planning::SequenceProblem& p = s.problem;
+  ASSERT_TRUE(p.stability);
+  for (const char* support : {"support_a_01", "support_b_02"}) {
+    const planning::StateStability one =
+        p.stability->Check(Parts(p, {support, "bar_03"}), 0, false);
+    EXPECT_FALSE(one.stands) << support;
+    EXPECT_EQ(p.names[one.part], "bar_03") << support;
+    EXPECT_EQ(one.supports, (std::vector<int>{Parts(p, {support}).First()}));
+    EXPECT_FALSE(one.on_fixture);
+    EXPECT_GT(one.net_moment.norm(), 0.1) << "it tips about the support's edge";
+  }
+  EXPECT_TRUE(p.stability->Stands(Parts(p, {"support_a_01", "support_b_02", "bar_03"}), 0));
+  ASSERT_TRUE(s.feasible);
+  ASSERT_FALSE(s.ranked.empty());
+  EXPECT_EQ(MatedParts(p, s.ranked.front()).back(), "bar_03");
+  // The geometry alone lets the bar go on after one support (the other slides in under it):
+  // the rule, not the blocking, puts the bar last.
+  const planning::SeparationOracle oracle(p);
+  EXPECT_TRUE(
+      oracle.Removable(Parts(p, {"support_b_02"}).First(), Parts(p, {"support_a_01", "bar_03"})));
+}
+
+TEST(Stability, ABlockOnAnInclineSteeperThanTheFrictionAngleSlides) {
+  testing::ScratchDir dir;
+  const auto steep = datasets::GenerateBlockOnIncline(dir / "steep", 0.7);
+  auto r = testing::RunCli(
+      {"plan", steep.entry.string(), "--gravity", "0", "0", "-1", "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("sequences  NOT feasible"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no plan stands in every state under gravity (friction 0.5)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(
+                "block_02 cannot stand with the product's (0, 0, 1) up: it rests on wedge_01; a "
+                "net force of"),
+            std::string::npos)
+      << r.output;
+  // A friction coefficient past the slope holds it.
+  r = testing::RunCli({"plan", steep.entry.string(), "--gravity", "0", "0", "-1", "--friction", "1",
+                       "--out", (dir / "grippy").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  stability  every state stands under gravity (friction 1)"),
+            std::string::npos)
+      << r.output;
+  // The friction cone is an inscribed pyramid of 8 edges: it holds up to a slope between
+  // mu cos(22.5 degrees) and mu, as the slope meets its edges; below and above that band the
+  // answer does not depend on how it is turned.
+  for (const double slope : {0.3, 0.45, 0.55, 0.7}) {
+    const auto g = datasets::GenerateBlockOnIncline(dir / ("slope" + std::to_string(slope)), slope);
+    const auto outcome = Plan(g.entry, dir / ("o" + std::to_string(slope)), true, Vec3(0, 0, -1));
+    const planning::SequenceProblem& p = outcome.sequences.problem;
+    EXPECT_EQ(p.stability->Stands(p.AllParts(), 0), slope < 0.5 * std::cos(3.14159265358979 / 8))
+        << "slope " << slope;
+  }
+}
+
+TEST(Stability, ANutUnderABridgeStandsInvertedAndFallsUpright) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateNutUnderBridge(dir / "in");
+  const auto outcome = Plan(g.entry, dir / "out");
+  const planning::SequenceResult& s = outcome.sequences;
+  const planning::SequenceProblem& p = s.problem;
+  ASSERT_TRUE(p.stability);
+  const planning::PartSet bridge_and_nut = Parts(p, {"bridge_01", "nut_03"});
+  EXPECT_TRUE(p.stability->Stands(bridge_and_nut, planning::kInverted));
+  const planning::StateStability upright =
+      p.stability->Check(bridge_and_nut, planning::kUpright, false);
+  EXPECT_FALSE(upright.stands);
+  EXPECT_EQ(p.names[upright.part], "nut_03");
+  EXPECT_NEAR(upright.net_force.z(), -1.0, 1e-6) << "its whole weight, down";
+  // The plan that stands: inverted, the bolt on its head, the bridge over it, the nut; then
+  // upright. One inversion, where the plan without the rule has none.
+  ASSERT_TRUE(s.feasible);
+  ASSERT_FALSE(s.ranked.empty());
+  const planning::Plan& plan = s.ranked.front();
+  EXPECT_EQ(MatedParts(p, plan), (std::vector<std::string>{"bolt_02", "bridge_01", "nut_03"}));
+  EXPECT_EQ(plan.terms.inversions, 1);
+  ASSERT_EQ(s.stability.size(), s.ranked.size());
+  for (const planning::StateStability& state : s.stability.front()) EXPECT_TRUE(state.stands);
+  const auto free = Plan(g.entry, dir / "free", false);
+  const planning::Plan& cheapest = free.sequences.ranked.front();
+  EXPECT_EQ(cheapest.terms.inversions, 0);
+  EXPECT_EQ(MatedParts(p, cheapest), (std::vector<std::string>{"nut_03", "bridge_01", "bolt_02"}));
+  const std::vector<planning::StateStability> states =
+      planning::CheckPlanStability(*p.stability, cheapest.steps, false);
+  ASSERT_EQ(states.size(), 3u);
+  EXPECT_TRUE(states[0].stands);
+  EXPECT_FALSE(states[1].stands) << "the bridge on: the nut hangs under it";
+  EXPECT_EQ(p.names[states[1].part], "nut_03");
+  EXPECT_TRUE(states[2].stands) << "the bolt in it";
+}
+
+TEST(Stability, ThePatternWheelKeepsTheSeedsPlanOnItsShapedFixture) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GeneratePatternWheel(dir / "in");
+  const auto on = Plan(g.entry, dir / "on");
+  const auto off = Plan(g.entry, dir / "off", false);
+  ASSERT_TRUE(on.sequences.feasible);
+  EXPECT_EQ(on.sequences.plan_text, off.sequences.plan_text);
+  EXPECT_EQ(on.assembly.workcell.fixture_parts.size(), 5u);  // alpin x3, unpin, hipin
+  // On a flat fixture the pins fall when the longer one goes in (the lowest level drops).
+  const fs::path cell = dir / "in" / "pattern_wheel.workcell";
+  std::string text = testing::ReadFile(cell);
+  text.replace(text.find("fixture holds"), std::string("fixture holds").size(), "# fixture holds");
+  testing::WriteFile(cell, text);
+  const auto flat = Plan(g.entry, dir / "flat");
+  EXPECT_FALSE(flat.sequences.feasible);
+  ASSERT_EQ(flat.sequences.proof.size(), 2u);
+  EXPECT_NE(flat.sequences.proof[1].find("cannot stand"), std::string::npos)
+      << flat.sequences.proof[1];
+}
+
+TEST(Stability, BadFixtureLinesAndGravityAreErrorsNamingWhere) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateBlockOnPlate(dir / "in");
+  const fs::path cell = dir / "in" / "block_on_plate.workcell";
+  const std::string good = testing::ReadFile(cell);
+  testing::WriteFile(cell, good + "fixture holds plate nothing_such\n");
+  auto r = testing::RunCli({"plan", g.entry.string(), "--out", (dir / "a").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(
+                "block_on_plate.workcell:5: the fixture holds 'nothing_such', which is no part"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "a" / "result.h5"));
+  testing::WriteFile(cell, good + "fixture grips plate\n");
+  r = testing::RunCli({"plan", g.entry.string(), "--out", (dir / "b").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("block_on_plate.workcell:5: expected 'fixture holds PART ...'"),
+            std::string::npos)
+      << r.output;
+  testing::WriteFile(cell, good);
+  r = testing::RunCli(
+      {"plan", g.entry.string(), "--gravity", "0", "0", "-1", "--out", (dir / "c").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("give --gravity only without a workcell"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "c" / "result.h5"));
+  const auto bar = datasets::GenerateBarOnSupports(dir / "bar");
+  r = testing::RunCli(
+      {"plan", bar.entry.string(), "--gravity", "0", "0", "0", "--out", (dir / "d").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("the gravity direction must be a non-zero vector"), std::string::npos)
+      << r.output;
+  r = testing::RunCli(
+      {"plan", bar.entry.string(), "--friction", "-1", "--out", (dir / "e").string()});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+}
+
+}  // namespace
+}  // namespace archimedes
