@@ -25,7 +25,7 @@ archimedes_test(stability_test unit/stability_test.cc)
 target_link_libraries(stability_test PRIVATE archimedes::kernels)
 
 archimedes_test(stability_cases_test integration/stability_cases_test.cc)
-target_link_libraries(stability_cases_test PRIVATE archimedes::pipelines archimedes::datasets)
+target_link_libraries(stability_cases_test PRIVATE archimedes::pipelines archimedes::datasets fmt::fmt)
 add_dependencies(stability_cases_test archimedes)
 
 archimedes_test(model_test unit/model_test.cc unit/declarations_test.cc)

@@ -77,6 +77,30 @@ json Steps(const planning::SequenceProblem& problem, const planning::Plan& plan)
   return steps;
 }
 
+// How each state of a plan stands (DESIGN.md section 12): its sideways margin and the contact
+// forces that hold it, the largest first (at most kForces a step: a state's forces are as many
+// as its contacts), each [x, y, z, fx, fy, fz] in the product's frame, in weights.
+json Support(const std::vector<planning::StateStability>& states) {
+  constexpr std::size_t kForces = 48;
+  json out = json::array();
+  for (const planning::StateStability& state : states) {
+    std::vector<const planning::StateStability::Force*> forces;
+    for (const auto& f : state.forces) forces.push_back(&f);
+    std::stable_sort(forces.begin(), forces.end(), [](const auto* a, const auto* b) {
+      return a->force.squaredNorm() > b->force.squaredNorm();
+    });
+    if (forces.size() > kForces) forces.resize(kForces);
+    json arrows = json::array();
+    for (const auto* f : forces) {
+      arrows.push_back(
+          {f->point.x(), f->point.y(), f->point.z(), f->force.x(), f->force.y(), f->force.z()});
+    }
+    out.push_back(
+        {{"stands", state.stands}, {"margin", state.margin}, {"forces", std::move(arrows)}});
+  }
+  return out;
+}
+
 json Data(const ReportInput& in, const ReportOptions& options) {
   const Assembly& a = in.assembly;
   json d;
@@ -205,7 +229,8 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   }
   d["subassemblies"] = std::move(subassemblies);
   json ranked = json::array();
-  for (const planning::Plan& plan : s.ranked) {
+  for (std::size_t i = 0; i < s.ranked.size(); ++i) {
+    const planning::Plan& plan = s.ranked[i];
     json terms;
     const auto values = plan.terms.Values();
     for (std::size_t t = 0; t < values.size(); ++t) terms[planning::CostTerms::kNames[t]] = values[t];
@@ -216,6 +241,7 @@ json Data(const ReportInput& in, const ReportOptions& options) {
                       {"origin", plan.origin},
                       {"text", planning::FormatPlan(s.problem, plan)},
                       {"steps", Steps(s.problem, plan)}});
+    if (i < s.stability.size()) ranked.back()["support"] = Support(s.stability[i]);
   }
   d["ranked"] = std::move(ranked);
   // The multi-move disassembly, a move at a time, for the viewer to play.

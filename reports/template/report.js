@@ -230,6 +230,42 @@
   var markerMaterial = new THREE.MeshBasicMaterial({ color: 0xff3b1f });
   var markers = [];
 
+  // The contact forces that hold each state of a plan checked to stand (DESIGN.md section
+  // 12): arrows ending where they act, pushing the part they hold, longer as they are larger
+  // (a quarter of the product's size for the largest).
+  var supportGroup = new THREE.Group();
+  product.add(supportGroup);
+  var supportShown = null;
+  function showSupport(state) {  // the state after step `state`, or -1 for none
+    var support = sequence && sequence.support && state >= 0 ? sequence.support[state] : null;
+    if (support === supportShown) return support;
+    supportShown = support;
+    while (supportGroup.children.length) supportGroup.remove(supportGroup.children[0]);
+    if (!support) return support;
+    var largest = support.forces.reduce(function(m, f) {
+      return Math.max(m, Math.hypot(f[3], f[4], f[5]));
+    }, 0);
+    support.forces.forEach(function(f) {
+      var v = new THREE.Vector3(f[3], f[4], f[5]);
+      var length =
+          largest > 0 && v.length() > 0 ? diagonal * (0.08 + 0.17 * v.length() / largest) : 0;
+      if (!(length > 0)) return;
+      v.normalize();
+      var from = new THREE.Vector3(f[0], f[1], f[2]).sub(v.clone().multiplyScalar(length));
+      var arrow = new THREE.ArrowHelper(v, from, length, 0x1f9d55, length * 0.3, length * 0.15);
+      // Drawn over the parts: the forces act where parts meet, inside the product.
+      [arrow.line, arrow.cone].forEach(function(o) {
+        o.material.depthTest = false;
+        o.renderOrder = 10;
+      });
+      supportGroup.add(arrow);
+    });
+    return support;
+  }
+  report.supportArrows = function() {
+    return supportGroup.children.length;
+  };
+
   // ---- the workcell view (seed 2.4.6): tray, fixture, inverter and gripper ----------------
   var mode = 'flying';
   var cellGroup = new THREE.Group();
@@ -488,12 +524,19 @@
     document.getElementById('slider').value = String(time);
     var label = document.getElementById('step-label');
     var current = document.getElementById('current-step');
+    if (!sequence || sequence.kind === 'motions') showSupport(-1);
     if (sequence && sequence.kind === 'motions') {
       label.textContent = 'move ' + Math.min(k + 1, steps) + ' / ' + steps;
       current.textContent = k < steps ? sequence.steps[k].text : 'every part apart';
     } else if (sequence) {
       label.textContent = 'step ' + Math.min(k + 1, steps) + ' / ' + steps;
       current.textContent = k < steps ? sequence.steps[k].text : 'assembled';
+      var support = showSupport(frac === 0 ? k - 1 : -1);
+      if (support) {
+        current.textContent += ' | after step ' + k +
+            ' every part stands (arrows: the contact forces; ' +
+            'sideways margin ' + support.margin.toFixed(2) + ' g)';
+      }
     } else {
       label.textContent = '';
       var n = data.stuck_groups.length;

@@ -71,7 +71,7 @@ function sphereObj(cx, triangles) {
 
 const reports = [];
 execFileSync(args.datasets, ['pattern-wheel', '--out', path.join(scratch, 'pw')], { stdio: 'ignore' });
-reports.push({ name: 'pattern_wheel', file: plan('pw-plan', path.join(scratch, 'pw', 'pattern_wheel.asm')), sequences: true });
+reports.push({ name: 'pattern_wheel', file: plan('pw-plan', path.join(scratch, 'pw', 'pattern_wheel.asm')), sequences: true, stability: true });
 if (fs.existsSync(shared)) {
   reports.push({ name: 'as1', file: plan('as1', path.join(shared, 'step', 'as1-oc-214.stp')), sequences: true });
   // AS1 in a cell whose positioner can put any product axis up: the plan turns the product.
@@ -80,7 +80,7 @@ if (fs.existsSync(shared)) {
   fs.writeFileSync(path.join(cellDir, 'as1.anf'), 'gripper parallel_jaw nut bolt rod l-bracket\ngripper vacuum plate\n');
   fs.writeFileSync(path.join(cellDir, 'as1.workcell'),
                    'parallel_jaw grip_minimum = 2 mm\nparallel_jaw grip_maximum = 71 mm\ninverter orientations = 6\nfixture holds plate\n');
-  reports.push({ name: 'as1_positioner', sequences: true, turns: true,
+  reports.push({ name: 'as1_positioner', sequences: true, turns: true, stability: true,
                  file: plan('as1-cell-plan', path.join(shared, 'step', 'as1-oc-214.stp'),
                             ['--anf', path.join(cellDir, 'as1.anf'), '--workcell', path.join(cellDir, 'as1.workcell'), '--grasps', 'auto']) });
   reports.push({ name: 'puzzle_owl', file: plan('owl', path.join(shared, 'puzzles', 'fig_13_results_smooth', 'Owl_5x5x5_K3_L7')), sequences: false });
@@ -178,6 +178,25 @@ for (const r of reports) {
     check(stepped.hash !== stats.hash, `${r.name}: stepping the animation changes the picture`);
     const label = await page.textContent('#step-label');
     check(/^step \d+ \/ \d+$/.test(label), `${r.name}: the step label reads '${label}'`);
+    // Under the stability rule each state shows the contact forces that hold it (none while
+    // every part is held by the fixture or joined to what it holds), here the assembled one.
+    const support = await page.evaluate(() => {
+      const plan = window.__report.data.ranked[0], n = plan.steps.length;
+      window.__report.setTime(n);
+      const out = { has: !!plan.support, arrows: window.__report.supportArrows(),
+                    expected: plan.support ? plan.support[n - 1].forces.length : 0,
+                    text: document.getElementById('current-step').textContent };
+      window.__report.setTime(n - 0.5);
+      out.between = window.__report.supportArrows();
+      return out;
+    });
+    if (r.stability) {
+      check(support.has && support.arrows > 0 && support.arrows === support.expected && support.between === 0 &&
+            /after step \d+ every part stands/.test(support.text),
+            `${r.name}: assembled, its contact forces are drawn (${support.arrows} arrows, ${support.between} mid-step: '${support.text}')`);
+    } else {
+      check(!support.has && support.arrows === 0, `${r.name}: no contact forces without the stability rule`);
+    }
   }
   if (r.sequences) {
     // The workcell view: tray, fixture, inverter and the gripper; the cell's state follows the plan.

@@ -1,7 +1,9 @@
 // Stability under gravity (DESIGN.md section 12) on generated cases whose answers are worked
 // out by hand (datasets/stability_cases.cc), through the pipeline and the CLI as a user runs it.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "archimedes/datasets/generators.h"
@@ -44,6 +46,97 @@ std::vector<std::string> MatedParts(const planning::SequenceProblem& p,
     if (step.kind == planning::StepKind::kMate) out.push_back(p.names[step.moving.First()]);
   }
   return out;
+}
+
+// An independent necessary condition, sharing nothing with the stability model: after each
+// step each part present is held by the fixture, joined by a fit or tool operation to a present
+// part, has its lowest vertex at the parts' lowest level, or touches a present part through a
+// contact normal that can push it up within the friction cone. The unsupported (step, part)
+// pairs.
+std::vector<std::string> UnsupportedParts(const pipelines::PlanOutcome& outcome,
+                                          const planning::Plan& plan, double friction = 0.5) {
+  const Assembly& a = outcome.assembly;
+  const double tol = outcome.validation.contact_tolerance;
+  const double lowest_cos = -std::sin(std::atan(friction));
+  std::vector<std::string> out;
+  planning::PartSet present(planning::WordsFor(static_cast<int>(a.parts.size())));
+  for (std::size_t s = 0; s < plan.steps.size(); ++s) {
+    const planning::PlanStep& step = plan.steps[s];
+    if (step.kind == planning::StepKind::kMate) present |= step.moving;
+    const Vec3 up = planning::UpAxis(step.orientation);
+    const auto low = [&](int p) {
+      double least = 1e300;
+      for (const Vec3& v : a.parts[p].mesh.vertices) least = std::min(least, up.dot(v));
+      return least;
+    };
+    double level = 1e300;
+    present.ForEach([&](int p) { level = std::min(level, low(p)); });
+    present.ForEach([&](int p) {
+      if (std::find(a.workcell.fixture_parts.begin(), a.workcell.fixture_parts.end(), p) !=
+          a.workcell.fixture_parts.end()) {
+        return;
+      }
+      for (const ResolvedFit& f : a.declarations.fits) {
+        if ((f.part_a == p && present.Test(f.part_b)) || (f.part_b == p && present.Test(f.part_a)))
+          return;
+      }
+      for (const ResolvedTool& t : a.declarations.tools) {
+        if ((t.part_a == p && present.Test(t.part_b)) || (t.part_b == p && present.Test(t.part_a)))
+          return;
+      }
+      if (low(p) <= level + tol) return;
+      for (const Contact& c : outcome.removability.contacts) {
+        const int other = c.part_a == p ? c.part_b : c.part_b == p ? c.part_a : -1;
+        if (other < 0 || !present.Test(other)) continue;
+        for (const kernels::NormalCluster& n : c.patch.normals) {
+          const Vec3 on_p =
+              c.part_a == p ? Vec3(-n.normal) : n.normal;  // normals point from a into b
+          if (on_p.dot(up) > lowest_cos + 1e-9) return;
+        }
+      }
+      out.push_back(fmt::format("step {} {}", s + 1, a.parts[p].name));
+    });
+  }
+  return out;
+}
+
+TEST(Stability, EveryPlanWrittenPassesAnIndependentSupportCheck) {
+  testing::ScratchDir dir;
+  std::vector<std::pair<std::string, pipelines::PlanOutcome>> runs;
+  runs.emplace_back("pattern wheel",
+                    Plan(datasets::GeneratePatternWheel(dir / "pw").entry, dir / "pw-out"));
+  runs.emplace_back("block on plate",
+                    Plan(datasets::GenerateBlockOnPlate(dir / "bp").entry, dir / "bp-out"));
+  runs.emplace_back("bar on supports", Plan(datasets::GenerateBarOnSupports(dir / "bs").entry,
+                                            dir / "bs-out", true, Vec3(0, 0, -1)));
+  runs.emplace_back("nut under bridge",
+                    Plan(datasets::GenerateNutUnderBridge(dir / "nb").entry, dir / "nb-out"));
+  if (const fs::path shared = testing::SharedDatasets(); !shared.empty()) {
+    testing::WriteFile(dir / "as1.anf",
+                       "gripper parallel_jaw nut bolt rod l-bracket\ngripper vacuum plate\n");
+    testing::WriteFile(dir / "as1.workcell",
+                       "parallel_jaw grip_minimum = 2 mm\nparallel_jaw grip_maximum = 71 mm\n"
+                       "inverter orientations = 6\nfixture holds plate\n");
+    pipelines::PlanRequest request;
+    request.load.input = shared / "step" / "as1-oc-214.stp";
+    request.load.anf = dir / "as1.anf";
+    request.load.workcell = dir / "as1.workcell";
+    request.check_grasps = true;
+    request.out_dir = dir / "as1-out";
+    request.write_report = false;
+    runs.emplace_back("AS1", pipelines::RunPlan(request));
+  }
+  for (const auto& [name, outcome] : runs) {
+    ASSERT_FALSE(outcome.sequences.ranked.empty()) << name;
+    for (const planning::Plan& plan : outcome.sequences.ranked) {
+      EXPECT_EQ(UnsupportedParts(outcome, plan), std::vector<std::string>{}) << name;
+    }
+  }
+  // The check is not empty: the plan without the rule leaves the nut hanging under the bridge.
+  const auto free =
+      Plan(datasets::GenerateNutUnderBridge(dir / "nb2").entry, dir / "nb2-out", false);
+  EXPECT_EQ(UnsupportedParts(free, free.sequences.ranked.front()),
+            (std::vector<std::string>{"step 2 nut_03"}));
 }
 
 TEST(Stability, ABlockOnAPlateStandsWithTheFrictionAsItsMargin) {
