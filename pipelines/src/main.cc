@@ -144,6 +144,41 @@ void AddMotionsOption(CLI::App* command, std::string& value) {
       ->check(CLI::IsMember({"monotone", "multi", "auto"}));
 }
 
+// plan, batch and family take the stability rule's options alike (DESIGN.md section 12).
+struct StabilityFlags {
+  std::vector<double> gravity;
+  bool off = false;
+};
+
+void AddStabilityOptions(CLI::App* command, archimedes::pipelines::PlanRequest& plan,
+                         StabilityFlags& flags) {
+  command
+      ->add_option("--gravity", flags.gravity,
+                   "without a workcell: check that every state stands under gravity along "
+                   "X Y Z (the product's frame; with a workcell gravity is the cell's -z)")
+      ->expected(3);
+  command
+      ->add_option("--friction", plan.stability_options.friction,
+                   "Coulomb friction coefficient of every contact and the fixture, for the "
+                   "stability rule")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  command->add_flag("--no-stability", flags.off,
+                    "do not require every state to stand under gravity (on by default with a "
+                    "workcell or --gravity)");
+}
+
+// Throws InputError for a zero or non-finite gravity.
+void ApplyStabilityOptions(const StabilityFlags& flags, archimedes::pipelines::PlanRequest& plan) {
+  plan.stability = !flags.off;
+  if (flags.gravity.empty()) return;
+  const archimedes::Vec3 g(flags.gravity[0], flags.gravity[1], flags.gravity[2]);
+  if (!g.allFinite() || g.norm() < 1e-12) {
+    throw archimedes::InputError("--gravity", 0, "the gravity direction must be a non-zero vector");
+  }
+  plan.stability_options.gravity = g.normalized();
+}
+
 archimedes::pipelines::PlanRequest::Motions MotionsMode(const std::string& value) {
   using Motions = archimedes::pipelines::PlanRequest::Motions;
   return value == "multi" ? Motions::kMulti : value == "auto" ? Motions::kAuto : Motions::kMonotone;
@@ -302,22 +337,8 @@ int main(int argc, char** argv) {
                      "write DIR/inferred.anf; the .anf's declarations win)");
   std::string plan_motions = "monotone";
   AddMotionsOption(plan_cmd, plan_motions);
-  std::vector<double> plan_gravity;
-  plan_cmd
-      ->add_option("--gravity", plan_gravity,
-                   "without a workcell: check that every state stands under gravity along "
-                   "X Y Z (the product's frame; with a workcell gravity is the cell's -z)")
-      ->expected(3);
-  plan_cmd
-      ->add_option("--friction", plan.stability_options.friction,
-                   "Coulomb friction coefficient of every contact and the fixture, for the "
-                   "stability rule")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  bool no_stability = false;
-  plan_cmd->add_flag("--no-stability", no_stability,
-                     "do not require every state to stand under gravity (on by default with a "
-                     "workcell or --gravity)");
+  StabilityFlags plan_stability;
+  AddStabilityOptions(plan_cmd, plan, plan_stability);
   std::string plan_grasps;
   plan_cmd
       ->add_option("--grasps", plan_grasps,
@@ -417,6 +438,8 @@ int main(int argc, char** argv) {
   batch_cmd->add_flag("--no-infer", batch_no_infer, "infer no fits or threads (as for plan)");
   std::string batch_motions = "monotone";
   AddMotionsOption(batch_cmd, batch_motions);
+  StabilityFlags batch_stability;
+  AddStabilityOptions(batch_cmd, batch_plan, batch_stability);
   bool no_reports = false;
   batch_cmd->add_flag("--no-reports", no_reports,
                       "write no report.html per assembly (batch.html still)");
@@ -462,6 +485,8 @@ int main(int argc, char** argv) {
   family_cmd->add_flag("--no-infer", family_no_infer, "infer no fits or threads (as for plan)");
   std::string family_motions = "monotone";
   AddMotionsOption(family_cmd, family_motions);
+  StabilityFlags family_stability;
+  AddStabilityOptions(family_cmd, family_plan, family_stability);
 
   std::string program_dir, program_workcell, program_locations, program_grasps,
       program_target = "vplus", program_out;
@@ -508,15 +533,7 @@ int main(int argc, char** argv) {
       plan.validation.check_interference = !no_interference;
       plan.infer = !no_infer;
       plan.check_grasps = plan_grasps == "auto";
-      plan.stability = !no_stability;
-      if (!plan_gravity.empty()) {
-        const archimedes::Vec3 g(plan_gravity[0], plan_gravity[1], plan_gravity[2]);
-        if (!g.allFinite() || g.norm() < 1e-12) {
-          throw archimedes::InputError("--gravity", 0,
-                                       "the gravity direction must be a non-zero vector");
-        }
-        plan.stability_options.gravity = g.normalized();
-      }
+      ApplyStabilityOptions(plan_stability, plan);
       plan.motions = plan_motions == "multi" ? archimedes::pipelines::PlanRequest::Motions::kMulti
                      : plan_motions == "auto"
                          ? archimedes::pipelines::PlanRequest::Motions::kAuto
@@ -572,6 +589,7 @@ int main(int argc, char** argv) {
       batch_plan.validation.check_interference = !batch_no_interference;
       batch_plan.infer = !batch_no_infer;
       batch_plan.motions = MotionsMode(batch_motions);
+      ApplyStabilityOptions(batch_stability, batch_plan);
       batch_plan.write_report = !no_reports;
       batch_plan.removability.directions = archimedes::DirectionSpec::Parse(batch_directions);
       if (!batch_cost.empty())
@@ -634,6 +652,7 @@ int main(int argc, char** argv) {
       request.in_process = family_in_process;
       family_plan.infer = !family_no_infer;
       family_plan.motions = MotionsMode(family_motions);
+      ApplyStabilityOptions(family_stability, family_plan);
       family_plan.sequences.budget.max_memory_bytes = family_memory_mib << 20;
       BoundBatchMemory(family_plan, family_threads, !family_in_process);
       request.plan = family_plan;

@@ -10,23 +10,11 @@ namespace archimedes {
 
 namespace {
 
-// Of `points`, the farthest along each of k directions normal to `n` (an outline of them).
+// Of `points`, the farthest along directions around `n` (as the contact patches' supports).
 std::vector<Vec3> Outline(const std::vector<Vec3>& points, const Vec3& n) {
-  constexpr int k = kernels::ContactPatch::kSupportDirections;
-  const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-  const Vec3 t1 = n.cross(helper).normalized(), t2 = n.cross(t1);
-  std::vector<int> chosen;
-  for (int d = 0; d < k && !points.empty(); ++d) {
-    const double angle = 2.0 * 3.14159265358979323846 * d / k;
-    const Vec3 dir = std::cos(angle) * t1 + std::sin(angle) * t2;
-    int best = 0;
-    for (int i = 1; i < static_cast<int>(points.size()); ++i) {
-      if (points[i].dot(dir) > points[best].dot(dir)) best = i;
-    }
-    if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
-  }
+  const std::vector<Vec3> normals(points.size(), n);
   std::vector<Vec3> out;
-  for (int i : chosen) out.push_back(points[i]);
+  for (const auto& s : kernels::SupportPoints(points, normals)) out.push_back(s.point);
   return out;
 }
 

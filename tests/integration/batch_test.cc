@@ -244,6 +244,27 @@ TEST(Batch, MotionsGiveTheLatchsLevelInItsRow) {
             std::string::npos);
 }
 
+// batch takes the stability rule's options as plan does: under --gravity the block on a steep
+// incline has no plan that stands, the bar on its supports has one; without it both plan.
+TEST(Batch, GravityAppliesTheStabilityRuleToEveryAssembly) {
+  ScratchDir dir;
+  const auto incline = datasets::GenerateBlockOnIncline(dir / "incline");
+  const auto bar = datasets::GenerateBarOnSupports(dir / "bar");
+  for (const bool gravity : {true, false}) {
+    const fs::path out = dir / (gravity ? "on" : "off");
+    std::vector<std::string> args = {
+        "batch", incline.entry.string(), bar.entry.string(), "--no-reports", "--out", out.string()};
+    if (gravity) args.insert(args.end(), {"--gravity", "0", "0", "-1"});
+    const CommandResult r = RunCli(args);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::vector<TableRow> rows = ReadTable(out / "batch.h5");
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].id, "block_on_incline");
+    EXPECT_EQ(rows[0].feasible, gravity ? 0 : 1);
+    EXPECT_EQ(rows[1].feasible, 1);
+  }
+}
+
 TEST(Batch, ACrashingInputIsRecordedAndTheBatchGoesOn) {
   ScratchDir dir;
   datasets::GeneratePinsOnPlate(dir / "pins", 2);

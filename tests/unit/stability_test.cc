@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "archimedes/kernels/contacts.h"
 #include "archimedes/kernels/static_equilibrium.h"
 
 namespace archimedes::kernels {
@@ -146,6 +147,38 @@ TEST(StaticEquilibrium, APegInAHorizontalBoreRestsOnItsSides) {
   // Stood on end (gravity along the axis) it slides out without friction.
   r.gravity = Vec3(-1, 0, 0);
   EXPECT_FALSE(SolveEquilibrium(r).stands);
+}
+
+// A patch's support points: per group of like normals, points of its outline, each with its own
+// normal (a subset of the samples, so the forces act where the contact is).
+TEST(SupportPoints, EachGroupOfNormalsKeepsPointsOfItsOutline) {
+  std::vector<Vec3> points, normals;
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 4; ++j) {
+      points.emplace_back(i, j, 0);  // a square facing +z
+      normals.emplace_back(0, 0, 1);
+      points.emplace_back(10, i, j);  // a square facing +x
+      normals.emplace_back(1, 0, 0);
+    }
+  }
+  const auto support = SupportPoints(points, normals);
+  int up = 0, side = 0;
+  for (const ContactPatch::SupportPoint& s : support) {
+    if (s.normal.z() == 1) {
+      ++up;
+      EXPECT_EQ(s.point.z(), 0);
+      EXPECT_TRUE(s.point.x() == 0 || s.point.x() == 4 || s.point.y() == 0 || s.point.y() == 4)
+          << s.point.transpose() << " is inside the square";
+    } else {
+      ++side;
+      EXPECT_EQ(s.normal, Vec3(1, 0, 0));
+      EXPECT_EQ(s.point.x(), 10);
+    }
+  }
+  EXPECT_GE(up, 3);
+  EXPECT_LE(up, ContactPatch::kSupportDirections);
+  EXPECT_GE(side, 3);
+  EXPECT_LE(side, ContactPatch::kSupportDirections);
 }
 
 }  // namespace
