@@ -103,6 +103,17 @@ void ApplyStabilityRule(const OptimizeResult& relaxed, SequenceResult& result) {
   }
   const bool dropped = kept.size() < result.ranked.size();
   result.ranked = std::move(kept);
+  if (!result.ranked.empty() && result.ranked.front().origin != "optimizer" &&
+      !relaxed.ranked.empty() && p.workcell) {
+    // The engine's plan stands, but sequences that meet the cell's rules exist: none stands.
+    const Plan& cheapest = relaxed.ranked.front();
+    result.notes.assign(
+        1,
+        fmt::format(
+            "no sequence meets the workcell's rules and stands in every state: the cheapest that "
+            "meets them falls {}; the plan below is the geometric engine's",
+            FirstFall(p, cheapest, CheckPlanStability(checker, cheapest.steps, false))));
+  }
   if (!result.ranked.empty() || !dropped) return;
   // Only the geometric engine's plan was left, and it does not stand. Is stability the reason
   // there is no plan? The optimizer without the rule says.
