@@ -214,6 +214,9 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   json groups = json::array();  // each stuck group of the proof, shown in its own colour
   for (const planning::StuckGroup& g : s.geometric.proof.groups) groups.push_back(Members(g.parts));
   d["stuck_groups"] = std::move(groups);
+  if (s.fall) {  // no plan stands: the state where the cheapest plan without the rule falls
+    d["fall"] = {{"present", s.fall->present}, {"body", s.fall->body}, {"text", s.fall->text}};
+  }
   json witnesses = json::array();
   for (const ProofWitness& w : in.witnesses) {
     witnesses.push_back({{"group", w.group},

@@ -484,7 +484,17 @@
     var groupOf = {};  // part -> its stuck group
     data.stuck_groups.forEach(function (g, i) { g.forEach(function (p) { groupOf[p] = i; }); });
     witnessMarkers.forEach(function (m) { m.visible = !sequence; });
-    partObjects.forEach(function (o, p) {
+    partObjects.forEach(function(o, p) {
+      if (!sequence && data.fall) {
+        // No plan stands: the state where the cheapest plan without the rule falls, the body
+        // that falls in red.
+        o.holder.visible = data.fall.present.indexOf(p) >= 0;
+        o.holder.position.set(0, 0, 0);
+        o.material.color.copy(
+            new THREE.Color(data.fall.body.indexOf(p) >= 0 ? 0xd0312d : 0xb8bec6));
+        o.material.opacity = 1;
+        return;
+      }
       if (!sequence) {
         o.holder.visible = true;
         o.holder.position.set(0, 0, 0);
@@ -540,9 +550,15 @@
     } else {
       label.textContent = '';
       var n = data.stuck_groups.length;
-      current.textContent = (n === 1 ? 'The stuck subassembly in red.'
-          : n > 1 ? n + ' stuck subassemblies, each in its own colour (the proof lists them in order: red, blue, green, ...).' : '') +
-          (witnessMarkers.length ? ' Dots: where their parts meet what blocks them (' + witnessMarkers.length + ').' : '');
+      current.textContent = data.fall ?
+          'In red: ' + data.fall.text :
+          (n === 1   ? 'The stuck subassembly in red.' :
+               n > 1 ? n +
+                   ' stuck subassemblies, each in its own colour (the proof lists them in order: red, blue, green, ...).' :
+                       '') +
+              (witnessMarkers.length ? ' Dots: where their parts meet what blocks them (' +
+                       witnessMarkers.length + ').' :
+                                       '');
     }
     render();
   }
@@ -982,6 +998,10 @@
   };
   report.hideWitnesses = function () { witnessMarkers.forEach(function (m) { m.visible = false; }); render(); };
   report.partColor = function (i) { return '#' + color(i).getHexString(); };
+  report.shownColor = function(i) {  // as drawn now, or null when hidden
+    return partObjects[i].holder.visible ? '#' + partObjects[i].material.color.getHexString() :
+                                           null;
+  };
   report.setTime = setTime;
   report.setMode = setMode;
   report.selectSequence = selectSequence;

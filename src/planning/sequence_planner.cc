@@ -131,8 +131,17 @@ void ApplyStabilityRule(const OptimizeResult& relaxed, SequenceResult& result) {
       "section 12; plan --no-stability turns it off)",
       checker.model().friction, result.optimized.exhausted ? " within the search budget" : ""));
   const Plan& plan = relaxed.ranked.front();
-  result.proof.push_back("the cheapest plan without the rule falls " +
-                         FirstFall(p, plan, CheckPlanStability(checker, plan.steps, false)));
+  const std::vector<StateStability> states = CheckPlanStability(checker, plan.steps, false);
+  const std::string falls = FirstFall(p, plan, states);
+  result.proof.push_back("the cheapest plan without the rule falls " + falls);
+  PartSet present(p.words());
+  for (std::size_t s = 0; s < states.size(); ++s) {
+    if (plan.steps[s].kind == StepKind::kMate) present |= plan.steps[s].moving;
+    if (states[s].stands) continue;
+    result.fall = SequenceResult::Fall{present.Members(), states[s].body, plan.steps[s].orientation,
+                                       "the cheapest plan without the rule falls " + falls};
+    break;
+  }
 }
 
 }  // namespace

@@ -72,6 +72,10 @@ function sphereObj(cx, triangles) {
 const reports = [];
 execFileSync(args.datasets, ['pattern-wheel', '--out', path.join(scratch, 'pw')], { stdio: 'ignore' });
 reports.push({ name: 'pattern_wheel', file: plan('pw-plan', path.join(scratch, 'pw', 'pattern_wheel.asm')), sequences: true, stability: true });
+// A cube on a slope steeper than the friction angle: no plan stands; the page shows where it falls.
+execFileSync(args.datasets, ['block-on-incline', '--out', path.join(scratch, 'incline')], { stdio: 'ignore' });
+reports.push({ name: 'incline_falls', sequences: false, falls: true,
+               file: plan('incline-plan', path.join(scratch, 'incline', 'block_on_incline.asm'), ['--gravity', '0', '0', '-1']) });
 if (fs.existsSync(shared)) {
   reports.push({ name: 'as1', file: plan('as1', path.join(shared, 'step', 'as1-oc-214.stp')), sequences: true });
   // AS1 in a cell whose positioner can put any product axis up: the plan turns the product.
@@ -197,6 +201,18 @@ for (const r of reports) {
     } else {
       check(!support.has && support.arrows === 0, `${r.name}: no contact forces without the stability rule`);
     }
+  }
+  if (r.falls) {
+    const fall = await page.evaluate(() => {
+      const d = window.__report.data, names = d.parts.map((p) => p.name);
+      window.__report.setTime(0);
+      return { has: !!d.fall, block: window.__report.shownColor(names.indexOf('block_02')),
+               wedge: window.__report.shownColor(names.indexOf('wedge_01')),
+               text: document.getElementById('current-step').textContent };
+    });
+    check(fall.has && fall.block === '#d0312d' && fall.wedge === '#b8bec6' &&
+          /^In red: the cheapest plan without the rule falls after step 2 .*block_02 cannot stand/.test(fall.text),
+          `${r.name}: the part that falls is shown in red on what it rests on (block ${fall.block}, wedge ${fall.wedge}: '${fall.text}')`);
   }
   if (r.sequences) {
     // The workcell view: tray, fixture, inverter and the gripper; the cell's state follows the plan.
@@ -392,7 +408,7 @@ for (const r of reports) {
     check(edges.length === 2 && edges.every((t) => t.endsWith(': interference')),
           `${r.name}: the liaison graph calls both pairs interference (${edges.join('; ')})`);
   }
-  if (!r.sequences && !r.dense) {
+  if (!r.sequences && !r.dense && !r.falls) {
     // The proof's witness points: at least one per stuck group, in the product, and in view.
     await page.evaluate(() => window.__report.setTime(0));
     const groups = await page.evaluate(() => window.__report.data.stuck_groups);

@@ -2,13 +2,13 @@
 // counts, and the K cheapest sequences (DESIGN.md sections 4 to 6).
 #pragma once
 
-#include "archimedes/core/parallel.h"
-
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "archimedes/blocking/removability.h"
 #include "archimedes/blocking/tool_access.h"
+#include "archimedes/core/parallel.h"
 #include "archimedes/model/assembly.h"
 #include "archimedes/planning/enumeration.h"
 #include "archimedes/planning/geometric_engine.h"
@@ -46,6 +46,14 @@ struct SequenceResult {
   // Under the stability rule (problem.stability): per ranked plan, how each state after each of
   // its steps stands, with its sideways margin. Every plan kept stands in every state.
   std::vector<std::vector<StateStability>> stability;
+  // When no plan stands: the first state of the cheapest plan without the rule that falls
+  // (the parts present, the body that falls, the proof's sentence), for the report to show.
+  struct Fall {
+    std::vector<int> present, body;
+    int orientation = 0;
+    std::string text;
+  };
+  std::optional<Fall> fall;
 };
 
 // A state that cannot stand, for a proof or a failure report: the part, what it rests on, and
