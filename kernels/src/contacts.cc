@@ -4,9 +4,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <map>
+#include <numeric>
 #include <unordered_map>
+
+#include "archimedes/kernels/directions.h"
 
 namespace archimedes::kernels {
 
@@ -321,8 +323,8 @@ std::vector<ContactPatch::SupportPoint> SupportPoints(std::span<const Vec3> poin
   constexpr int k = ContactPatch::kSupportDirections;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const Vec3& n = leads[g];
-    const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-    const Vec3 t1 = n.cross(helper).normalized(), t2 = n.cross(t1);
+    Vec3 t1, t2;
+    OrthonormalFrame(n, t1, t2);
     std::vector<int> chosen;
     for (int d = 0; d < k; ++d) {
       const double angle = 2.0 * 3.14159265358979323846 * d / k;

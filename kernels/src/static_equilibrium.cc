@@ -7,16 +7,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "archimedes/kernels/directions.h"
+
 namespace archimedes::kernels {
 
 namespace {
-
-// Two unit vectors completing n to an orthonormal frame.
-void Tangents(const Vec3& n, Vec3& t1, Vec3& t2) {
-  const Vec3 helper = std::abs(n.x()) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
-  t1 = n.cross(helper).normalized();
-  t2 = n.cross(t1);
-}
 
 // The equations of a set of bodies: one column per cone edge of each contact, six rows per
 // free body (force, then moment about its centre of mass), in weights of the free bodies'
@@ -65,7 +60,7 @@ struct Equations {
       if (row_a < 0 && row_b < 0) continue;
       const Vec3 n = contact.normal.normalized();
       Vec3 t1, t2;
-      Tangents(n, t1, t2);
+      OrthonormalFrame(n, t1, t2);
       // The cone's axis (a normal force alone), then its edges.
       for (int e = -1; e < k; ++e) {
         const Vec3 f = e < 0 ? n : Vec3(n + r.friction * (cosines[e] * t1 + sines[e] * t2));
@@ -256,7 +251,7 @@ double SidewaysMargin(const EquilibriumRequest& request, double cap) {
   if (base.rows == 0) return cap;
   const Vec3 g = request.gravity.normalized();
   Vec3 h1, h2;
-  Tangents(g, h1, h2);
+  OrthonormalFrame(g, h1, h2);
   // The frame axes normal to gravity where gravity is along one (the cell's x and y).
   for (int i = 0; i < 3; ++i) {
     if (std::abs(std::abs(g[i]) - 1.0) < 1e-9) {

@@ -232,11 +232,8 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
         relaxed = OptimizePlans(oracle, unchecked);
         const bool all_stand =
             !relaxed.ranked.empty() &&
-            std::all_of(relaxed.ranked.begin(), relaxed.ranked.end(), [&](const Plan& plan) {
-              const auto states = CheckPlanStability(*p.stability, plan.steps, false);
-              return std::all_of(states.begin(), states.end(),
-                                 [](const StateStability& s) { return s.stands; });
-            });
+            std::all_of(relaxed.ranked.begin(), relaxed.ranked.end(),
+                        [&](const Plan& plan) { return PlanStands(*p.stability, plan.steps); });
         result.optimized = all_stand ? relaxed : OptimizePlans(oracle, optimize);
       }};
   constexpr std::size_t kSearches = std::size(searches);

@@ -169,13 +169,7 @@ bool StabilityChecker::GroupStands(const GroupKey& key,
   const bool stands = solution.solved && solution.stands;
   const std::lock_guard<std::mutex> lock(mutex_);
   groups_.emplace(key, stands);
-  ++programs_;
   return stands;
-}
-
-std::size_t StabilityChecker::solved() const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  return programs_;
 }
 
 StateStability StabilityChecker::Check(const PartSet& present, int orientation,
@@ -233,6 +227,15 @@ std::vector<StateStability> CheckPlanStability(const StabilityChecker& checker,
     out.push_back(checker.Check(present, step.orientation, with_margins));
   }
   return out;
+}
+
+bool PlanStands(const StabilityChecker& checker, const std::vector<PlanStep>& steps) {
+  PartSet present(WordsFor(checker.model().parts));
+  for (const PlanStep& step : steps) {
+    if (step.kind == StepKind::kMate) present |= step.moving;
+    if (!checker.Stands(present, step.orientation)) return false;
+  }
+  return true;
 }
 
 }  // namespace archimedes::planning

@@ -90,8 +90,6 @@ class StabilityChecker {
   bool Stands(const PartSet& present, int orientation) const;
   // The whole answer, with the margin and forces when asked for (not memoised).
   StateStability Check(const PartSet& present, int orientation, bool with_margin) const;
-  // Programs solved so far by Stands() (its memo's misses).
-  std::size_t solved() const;
 
  private:
   struct Key {
@@ -119,7 +117,6 @@ class StabilityChecker {
   mutable std::mutex mutex_;
   mutable std::unordered_map<Key, bool, KeyHash> memo_;
   mutable std::unordered_map<GroupKey, bool, GroupKeyHash> groups_;
-  mutable std::size_t programs_ = 0;
 };
 
 // The stability of each state a plan passes through (after each step), in step order.
@@ -127,5 +124,7 @@ struct PlanStep;
 std::vector<StateStability> CheckPlanStability(const StabilityChecker& checker,
                                                const std::vector<PlanStep>& steps,
                                                bool with_margins);
+// Whether every state of the plan stands (memoised: StabilityChecker::Stands).
+bool PlanStands(const StabilityChecker& checker, const std::vector<PlanStep>& steps);
 
 }  // namespace archimedes::planning
