@@ -162,6 +162,9 @@ std::vector<std::pair<std::string, std::string>> GeneratorNames() {
       {"nut-under-bridge",
        "a bolt through a bridge on legs and its nut underneath, with an inverter cell (the nut "
        "first falls when the product turns)"},
+      {"leaning-arch",
+       "two halves of an arch leaning on each other, with an inverter cell (one is held while "
+       "the other goes in)"},
       {"mixed-scale-motor",
        "34 parts from 520 mm to 1.2 mm: housing, stator, rotor, shaft, caps, 20 screws, a terminal "
        "box with 6 pins (STEP, mm)"}};
@@ -194,6 +197,7 @@ GeneratedAssembly GenerateByName(const std::string& name, const fs::path& dir, i
   if (name == "bar-on-supports") return GenerateBarOnSupports(dir);
   if (name == "block-on-incline") return GenerateBlockOnIncline(dir);
   if (name == "nut-under-bridge") return GenerateNutUnderBridge(dir);
+  if (name == "leaning-arch") return GenerateLeaningArch(dir);
   if (name == "grid") return GenerateBlockGrid(dir, count, count, std::max(1, count / 2));
   throw std::invalid_argument(fmt::format("unknown dataset '{}'", name));
 }

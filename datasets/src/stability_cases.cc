@@ -110,4 +110,57 @@ GeneratedAssembly GenerateNutUnderBridge(const fs::path& dir) {
                     {".workcell", kInverterCell}});
 }
 
+namespace {
+
+// A prism along y from y0 to y1 over a polygon in the x-z plane (counter-clockwise, x right
+// and z up), split into convex quads whose corners are all polygon vertices: closed and
+// manifold, with no vertex on another's edge.
+TriangleMesh ProfilePrism(const std::vector<Eigen::Vector2d>& outline,
+                          const std::vector<std::array<int, 4>>& quads, double y0, double y1) {
+  TriangleMesh mesh;
+  const int n = static_cast<int>(outline.size());
+  for (double y : {y0, y1}) {
+    for (const Eigen::Vector2d& p : outline) mesh.vertices.emplace_back(p.x(), y, p.y());
+  }
+  for (const auto& q : quads) {
+    // Counter-clockwise in x-z faces -y: as listed on the y0 side, reversed on the y1 side.
+    mesh.triangles.push_back({q[0], q[1], q[2]});
+    mesh.triangles.push_back({q[0], q[2], q[3]});
+    mesh.triangles.push_back({n + q[0], n + q[2], n + q[1]});
+    mesh.triangles.push_back({n + q[0], n + q[3], n + q[2]});
+  }
+  for (int a = 0; a < n; ++a) {
+    const int b = (a + 1) % n;
+    mesh.triangles.push_back({a, n + a, n + b});
+    mesh.triangles.push_back({a, n + b, b});
+  }
+  return mesh;
+}
+
+}  // namespace
+
+GeneratedAssembly GenerateLeaningArch(const fs::path& dir) {
+  // Half a: a 6 mm leg 40 mm tall, a lintel 6 mm thick reaching in to the middle (x = 25), and
+  // a knob on the lintel's top at the middle, 10 mm deep. Its centre of mass lies 1.4 mm inside
+  // its foot's inner edge (x = 7.4 against 6): alone it tips inwards upright, and outwards
+  // inverted (on its knob). Half b is its mirror image about x = 25.
+  const std::vector<Eigen::Vector2d> outline = {{0, 0},   {6, 0},   {6, 40},  {20, 40},
+                                                {25, 40}, {25, 46}, {25, 50}, {20, 50},
+                                                {20, 46}, {6, 46},  {0, 46},  {0, 40}};
+  const TriangleMesh half_a = ProfilePrism(
+      outline, {{0, 1, 2, 11}, {11, 2, 9, 10}, {2, 3, 8, 9}, {3, 4, 5, 8}, {8, 5, 6, 7}}, 0, 10);
+  TriangleMesh half_b = half_a;
+  for (Vec3& v : half_b.vertices) v.x() = 50 - v.x();
+  for (auto& t : half_b.triangles) std::swap(t[1], t[2]);  // a mirror turns the faces inside out
+  return WriteCase(dir, "leaning_arch",
+                   "two halves of an arch that lean on each other at the middle",
+                   {{"half_a", half_a}, {"half_b", half_b}},
+                   {{".anf", "units mm 1.0\n\ngripper parallel_jaw half_a half_b\n"},
+                    {".workcell", kInverterCell},
+                    {".locations",
+                     "# NAME x y z [theta] (mm, degrees)\nfixture 300 0 100\n"
+                     "tray 0 300 20\ninverter 600 200 150 90\n"},
+                    {".grasps", "half_a parallel_jaw 10\nhalf_b parallel_jaw 10\n"}});
+}
+
 }  // namespace archimedes::datasets

@@ -80,6 +80,8 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
   std::string terms;
   const auto values = best.terms.Values();
   for (std::size_t i = 0; i < values.size(); ++i) {
+    // Holds arise only under the stability rule: shown when a plan has one.
+    if (planning::CostTerms::kNames[i] == std::string_view("holds") && values[i] == 0) continue;
     terms += fmt::format("{}{} {}", i ? ", " : "", planning::CostTerms::kNames[i], values[i]);
   }
   fmt::print("  best plan  cost {:g} ({}); {} steps, {}{}\n", best.cost, terms, best.steps.size(),
@@ -354,8 +356,8 @@ int main(int argc, char** argv) {
   plan_cmd
       ->add_option("--cost", cost_file,
                    "cost weights, JSON or TOML: tool_change, inversion, direction_change, "
-                   "subassembly_operation, distinct_direction, tree_depth (default: "
-                   "tool_change = inversion = 1, the rest 0)")
+                   "subassembly_operation, distinct_direction, tree_depth, hold (default: "
+                   "tool_change = inversion = hold = 1, the rest 0)")
       ->check(CLI::ExistingFile);
   plan_cmd->add_option("--top", plan.sequences.top_k, "rank the K cheapest sequences")
       ->capture_default_str()

@@ -71,6 +71,10 @@ json Steps(const planning::SequenceProblem& problem, const planning::Plan& plan)
         s["kind"] = "invert";
         s["parts"] = Members(step.moving);
         break;
+      case planning::StepKind::kHold:
+        s["kind"] = "hold";
+        s["parts"] = Members(step.moving);
+        break;
     }
     steps.push_back(std::move(s));
   }

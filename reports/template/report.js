@@ -451,7 +451,7 @@
   function placeCellObjects(k, frac, steps) {
     var s = k < steps ? sequence.steps[k] : null;
     // The seed's state machine: the verb decides the state.
-    cellState = !s ? 'done' : s.kind === 'mate' ? 'place' : s.kind === 'weld' ? 'weld' : 'flip';
+    cellState = !s ? 'done' : s.kind === 'mate' ? 'place' : s.kind === 'weld' ? 'weld' : s.kind === 'hold' ? 'hold' : 'flip';
     cellGripper = '';
     for (var i = Math.min(k, steps - 1); i >= 0; i--) {
       if (sequence.steps[i].kind === 'mate' && sequence.steps[i].gripper) { cellGripper = sequence.steps[i].gripper; break; }

@@ -48,6 +48,8 @@ struct Move {
   int direction = -1;  // removal direction index
   int orientation = kUpright;
   int grasp = -1;      // the grasp candidate used, when grasps are checked
+  // The unit does not stand when placed: the cell holds it through the next step.
+  bool hold = false;
 };
 
 struct LevelPlan {
@@ -55,6 +57,7 @@ struct LevelPlan {
   int base = -1, base_build = 0;
   int base_orientation = kUpright;
   int base_grasp = -1;
+  bool base_hold = false;
   double cost = 0.0;
 };
 
@@ -72,6 +75,7 @@ struct Label {
   int last_direction = -1;
   int depth = 0;
   int removed = 0;
+  bool hold = false;  // move.hold: the step after it must leave the state standing on its own
   PartSet used;  // directions used (only when weighted)
   double g = 0.0;
   int sideways = 0;  // insertions not straight down: breaks ties between equal costs
@@ -83,15 +87,16 @@ struct Label {
 struct Key {
   int state;
   int orientation, gripper, last_direction, depth;
+  bool hold;
   PartSet used;
   bool operator==(const Key&) const = default;
 };
 struct KeyHash {
   std::size_t operator()(const Key& k) const {
     std::uint64_t h = k.used.words() ? k.used.Hash() : 0x12345;
-    for (std::uint64_t v : {std::uint64_t(k.state), std::uint64_t(k.orientation),
-                            std::uint64_t(k.gripper + 1), std::uint64_t(k.last_direction + 1),
-                            std::uint64_t(k.depth)}) {
+    for (std::uint64_t v :
+         {std::uint64_t(k.state), std::uint64_t(k.orientation), std::uint64_t(k.gripper + 1),
+          std::uint64_t(k.last_direction + 1), std::uint64_t(k.depth), std::uint64_t(k.hold)}) {
       h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
     }
     return h;
@@ -225,6 +230,7 @@ class LevelSearch {
                l.gripper,
                track_direction_ ? l.last_direction : -1,
                track_depth_ ? l.depth : 0,
+               l.hold,
                track_used_ ? l.used : PartSet()};
   }
 
@@ -301,9 +307,17 @@ class LevelSearch {
     const PartSet set = table_.Get(label.state);
     const CostWeights& w = request_.weights;
     // Under the stability rule the state must stand as the label holds it (the product after
-    // the step that made it, or after the turn to the next step's orientation).
+    // the step that made it, or after the turn to the next step's orientation). Or the part
+    // that made it is held through the label's step, in the same orientation, when that step
+    // inserts a part and leaves the state standing on its own (a hold lasts one step).
     const StabilityChecker* stability = request_.stability ? problem_.stability.get() : nullptr;
-    if (stability && !stability->Stands(set, label.orientation)) return;
+    const bool stands = !stability || stability->Stands(set, label.orientation);
+    const bool may_hold = stability && !stands && !label.hold && label.parent >= 0 &&
+                          units_[label.move.unit].IsPart();
+    if (!stands && !may_hold) return;
+    const auto stands_held = [&](const Unit& unit) {
+      return unit.IsPart() && stability->Stands(set, label.orientation, unit.parts);
+    };
     std::vector<int> present_units;
     for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
       if (set.Test(units_[u].parts.First())) present_units.push_back(u);
@@ -312,6 +326,7 @@ class LevelSearch {
       const Unit& base = units_[present_units[0]];
       const int base_grasp = FreeGrasp(base, PartSet(problem_.words()), label.orientation);
       if (base_grasp == -2) return;
+      if (!stands && !stands_held(base)) return;
       for (int v = 0; v < base.Variants(); ++v) {
         Label goal = label;
         goal.state = -1;
@@ -319,6 +334,8 @@ class LevelSearch {
         goal.base = present_units[0];
         goal.base_build = v;
         goal.move.grasp = base_grasp;
+        goal.move.hold = !stands;
+        if (!stands) goal.g += w.hold;
         const int carry = base.CarryGripper(v);
         if (label.gripper >= 0 && carry >= 0 && carry != label.gripper) goal.g += w.tool_change;
         int depth = label.removed;
@@ -359,6 +376,8 @@ class LevelSearch {
       const int orientations = problem_.workcell ? problem_.orientations : 1;
       for (int o = 0; o < orientations; ++o) {
         const int orientation = o == 0 ? label.orientation : o <= label.orientation ? o - 1 : o;
+        // A held part is let go of only once the next part is in: no turn in between.
+        if (!stands && orientation != label.orientation) break;
         if (!ToolsReachable(unit.parts, set, orientation)) continue;
         const int grasp = FreeGrasp(unit, rest, orientation);
         if (grasp == -2) continue;
@@ -376,6 +395,7 @@ class LevelSearch {
           // label's: both must stand (asked only of moves the geometry allows: a program each).
           if (stability && orientation != label.orientation && !stability->Stands(set, orientation))
             continue;
+          if (!stands && !stands_held(unit)) break;
           for (int v = 0; v < unit.Variants(); ++v) {
           const int carry = unit.CarryGripper(v);
           if (label.parent < 0 && options_.last_gripper && *options_.last_gripper != carry) continue;
@@ -387,6 +407,9 @@ class LevelSearch {
           child.removed = label.removed + 1;
           child.g = label.g;
           child.gripper = label.gripper;
+          child.hold = !stands;
+          child.move.hold = !stands;
+          if (!stands) child.g += w.hold;
           // In the cell a subassembly is built (first gripper ... last), then carried in with
           // the last; the step before it meets the first.
           if (carry >= 0) {
@@ -509,6 +532,7 @@ class LevelSearch {
     plan.base = goal.base;
     plan.base_build = goal.base_build;
     plan.base_grasp = goal.move.grasp;
+    plan.base_hold = goal.move.hold;
     plan.base_orientation = labels_[goal.parent].orientation;
     for (int id = goal.parent; labels_[id].parent >= 0; id = labels_[id].parent) {
       plan.removals.push_back(labels_[id].move);
@@ -548,6 +572,14 @@ std::string GraspLabel(const SequenceProblem& problem, int part, int orientation
   return part < static_cast<int>(labels.size()) && grasp < static_cast<int>(labels[part].size()) ? labels[part][grasp] : "";
 }
 
+void AppendHold(std::vector<PlanStep>& steps, const PartSet& part, int orientation) {
+  PlanStep hold;
+  hold.kind = StepKind::kHold;
+  hold.moving = part;
+  hold.orientation = orientation;
+  steps.push_back(std::move(hold));
+}
+
 void AppendInvert(std::vector<PlanStep>& steps, const PartSet& parts, int from, int to) {
   PlanStep invert;
   invert.kind = StepKind::kInvert;
@@ -578,6 +610,7 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
     place.gripper = base.gripper;
     place.grasp = GraspLabel(problem, base.parts.First(), orientation, plan.base_grasp);
     steps.push_back(std::move(place));
+    if (plan.base_hold) AppendHold(steps, base.parts, orientation);
   }
   for (auto it = plan.removals.rbegin(); it != plan.removals.rend(); ++it) {
     const Unit& unit = units[it->unit];
@@ -603,6 +636,7 @@ std::vector<PlanStep> EmitLevel(const SequenceProblem& problem, const std::vecto
     mate.gripper = unit.CarryGripper(it->build);
     if (unit.IsPart()) mate.grasp = GraspLabel(problem, unit.parts.First(), orientation, it->grasp);
     steps.push_back(mate);
+    if (it->hold) AppendHold(steps, unit.parts, orientation);
     PartSet after = present;
     after |= unit.parts;
     for (int t = 0; t < static_cast<int>(problem.tools.size()); ++t) {
@@ -685,7 +719,7 @@ std::vector<Build> PlanSubassembly(const SeparationOracle& oracle, const Optimiz
         build.depth = terms.tree_depth;
         build.cost = w.tool_change * terms.tool_changes + w.inversion * terms.inversions +
                      w.direction_change * terms.direction_changes +
-                     w.subassembly_operation * terms.subassembly_operations;
+                     w.subassembly_operation * terms.subassembly_operations + w.hold * terms.holds;
         const auto same = std::find_if(builds.begin(), builds.end(), [&](const Build& b) {
           return b.first_gripper == build.first_gripper && b.last_gripper == build.last_gripper &&
                  b.orientation == build.orientation;

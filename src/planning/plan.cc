@@ -24,14 +24,15 @@ double* WeightByName(CostWeights& w, const std::string& key) {
       {"direction_change", &CostWeights::direction_change},
       {"subassembly_operation", &CostWeights::subassembly_operation},
       {"distinct_direction", &CostWeights::distinct_direction},
-      {"tree_depth", &CostWeights::tree_depth}};
+      {"tree_depth", &CostWeights::tree_depth},
+      {"hold", &CostWeights::hold}};
   const auto it = kFields.find(key);
   return it == kFields.end() ? nullptr : &(w.*(it->second));
 }
 
 constexpr const char* kKnownKeys =
     "tool_change, inversion, direction_change, subassembly_operation, distinct_direction, "
-    "tree_depth";
+    "tree_depth, hold";
 
 void SetWeight(CostWeights& w, const std::string& file, int line, const std::string& key,
                std::optional<double> value) {
@@ -145,7 +146,7 @@ CostWeights CostWeights::Load(const std::filesystem::path& path) {
 double CostTerms::Cost(const CostWeights& w) const {
   return w.tool_change * tool_changes + w.inversion * inversions +
          w.direction_change * direction_changes + w.subassembly_operation * subassembly_operations +
-         w.distinct_direction * distinct_directions + w.tree_depth * tree_depth;
+         w.distinct_direction * distinct_directions + w.tree_depth * tree_depth + w.hold * holds;
 }
 
 CostTerms MeasurePlan(const SequenceProblem& problem, const std::vector<PlanStep>& steps) {
@@ -158,6 +159,7 @@ CostTerms MeasurePlan(const SequenceProblem& problem, const std::vector<PlanStep
   std::vector<int> depth;
   for (const PlanStep& step : steps) {
     if (step.kind == StepKind::kInvert) ++terms.inversions;
+    if (step.kind == StepKind::kHold) ++terms.holds;
     if (step.kind != StepKind::kMate) continue;
     if (step.gripper >= 0) {
       if (last_gripper >= 0 && step.gripper != last_gripper) ++terms.tool_changes;

@@ -33,6 +33,8 @@ std::string FormatPlanStep(const SequenceProblem& problem, const PlanStep& step)
       }
       return fmt::format("(turn SubAssemblySet: {} from {} up to {} up)", Names(problem, step.moving, false),
                          FormatDirection(UpAxis(step.turned_from)), FormatDirection(UpAxis(step.orientation)));
+    case StepKind::kHold:
+      return fmt::format("(hold {} through the next step)", Names(problem, step.moving, false));
     case StepKind::kWeld: {
       const ToolOperation& op = problem.tools[step.tool];
       const Vec3 p = problem.workcell ? InOrientation(op.point, step.orientation) : op.point;

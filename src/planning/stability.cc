@@ -18,7 +18,7 @@ struct Bodies {
   std::vector<kernels::EquilibriumBody> bodies;
   std::vector<std::vector<int>> members;
 
-  Bodies(const StabilityModel& model, const PartSet& present) {
+  Bodies(const StabilityModel& model, const PartSet& present, const PartSet& held) {
     std::vector<int> parent(model.parts);
     std::iota(parent.begin(), parent.end(), 0);
     const auto find = [&](int p) {
@@ -50,6 +50,9 @@ struct Bodies {
     for (int p : model.fixture_parts) {
       if (p < model.parts && body_of[p] >= 0) bodies[body_of[p]].fixed = true;
     }
+    held.ForEach([&](int p) {
+      if (body_of[p] >= 0) bodies[body_of[p]].fixed = true;
+    });
   }
 };
 
@@ -61,8 +64,8 @@ struct StateEquations {
   std::vector<std::pair<int, int>> contact_parts;  // (part_a, or -1 for the fixture; part_b)
   std::vector<bool> on_fixture;                    // per part
 
-  StateEquations(const StabilityModel& m, const PartSet& present, int o)
-      : bodies(m, present), on_fixture(m.parts, false) {
+  StateEquations(const StabilityModel& m, const PartSet& present, const PartSet& held, int o)
+      : bodies(m, present, held), on_fixture(m.parts, false) {
     for (const StabilityModel::PointContact& c : m.contacts) {
       if (!present.Test(c.part_a) || !present.Test(c.part_b)) continue;
       const int a = bodies.body_of[c.part_a], b = bodies.body_of[c.part_b];
@@ -99,7 +102,11 @@ struct StateEquations {
 StabilityChecker::StabilityChecker(StabilityModel model) : model_(std::move(model)) {}
 
 bool StabilityChecker::Stands(const PartSet& present, int orientation) const {
-  Key key{present, orientation};
+  return Stands(present, orientation, PartSet(present.words()));
+}
+
+bool StabilityChecker::Stands(const PartSet& present, int orientation, const PartSet& held) const {
+  Key key{present, held, orientation};
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
@@ -108,7 +115,7 @@ bool StabilityChecker::Stands(const PartSet& present, int orientation) const {
   bool stands = true;
   if (!present.Empty()) {
     const int o = std::clamp(orientation, 0, m.Orientations() - 1);
-    const StateEquations state(m, present, o);
+    const StateEquations state(m, present, held, o);
     const std::vector<kernels::EquilibriumBody>& bodies = state.bodies.bodies;
     // Groups: free bodies joined by contacts between free bodies.
     const int n = static_cast<int>(bodies.size());
@@ -172,13 +179,13 @@ bool StabilityChecker::GroupStands(const GroupKey& key,
   return stands;
 }
 
-StateStability StabilityChecker::Check(const PartSet& present, int orientation,
-                                       bool with_margin) const {
+StateStability StabilityChecker::Check(const PartSet& present, int orientation, bool with_margin,
+                                       const PartSet* held) const {
   const StabilityModel& m = model_;
   StateStability out;
   if (present.Empty()) return out;
   const int o = std::clamp(orientation, 0, m.Orientations() - 1);
-  const StateEquations state(m, present, o);
+  const StateEquations state(m, present, held ? *held : PartSet(present.words()), o);
   const Bodies& bodies = state.bodies;
   const std::vector<kernels::EquilibriumContact>& contacts = state.contacts;
   const std::vector<std::pair<int, int>>& contact_parts = state.contact_parts;
@@ -217,23 +224,39 @@ StateStability StabilityChecker::Check(const PartSet& present, int orientation,
   return out;
 }
 
+std::vector<PlanState> PlanStates(int parts, const std::vector<PlanStep>& steps) {
+  std::vector<PlanState> out;
+  PartSet present(WordsFor(parts));
+  PartSet held(WordsFor(parts));
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const PlanStep& step = steps[s];
+    // A hold lasts from the mate it follows through the next mate (or the end).
+    if (step.kind == StepKind::kMate) {
+      present |= step.moving;
+      held = PartSet(WordsFor(parts));
+      if (s + 1 < steps.size() && steps[s + 1].kind == StepKind::kHold) held = steps[s + 1].moving;
+    } else if (step.kind == StepKind::kInvert) {
+      held = PartSet(WordsFor(parts));
+    }
+    out.push_back({present, held, step.orientation});
+  }
+  return out;
+}
+
 std::vector<StateStability> CheckPlanStability(const StabilityChecker& checker,
                                                const std::vector<PlanStep>& steps,
                                                bool with_margins) {
   std::vector<StateStability> out;
-  PartSet present(WordsFor(checker.model().parts));
-  for (const PlanStep& step : steps) {
-    if (step.kind == StepKind::kMate) present |= step.moving;
-    out.push_back(checker.Check(present, step.orientation, with_margins));
+  for (const PlanState& state : PlanStates(checker.model().parts, steps)) {
+    out.push_back(checker.Check(state.present, state.orientation, with_margins, &state.held));
+    out.back().held = state.held.Members();
   }
   return out;
 }
 
 bool PlanStands(const StabilityChecker& checker, const std::vector<PlanStep>& steps) {
-  PartSet present(WordsFor(checker.model().parts));
-  for (const PlanStep& step : steps) {
-    if (step.kind == StepKind::kMate) present |= step.moving;
-    if (!checker.Stands(present, step.orientation)) return false;
+  for (const PlanState& state : PlanStates(checker.model().parts, steps)) {
+    if (!checker.Stands(state.present, state.orientation, state.held)) return false;
   }
   return true;
 }

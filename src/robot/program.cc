@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -144,6 +145,8 @@ const char* CellStateName(CellState state) {
     case CellState::kPlace: return "place";
     case CellState::kWeld: return "weld";
     case CellState::kFlip: return "flip";
+    case CellState::kHold:
+      return "hold";
   }
   return "?";
 }
@@ -154,6 +157,8 @@ CellState NextState(CellState /*state*/, PlanVerb verb) {
     case PlanVerb::kMate: return CellState::kPlace;
     case PlanVerb::kWeld: return CellState::kWeld;
     case PlanVerb::kInvert: return CellState::kFlip;
+    case PlanVerb::kHold:
+      return CellState::kHold;
   }
   return CellState::kPlace;
 }
@@ -245,7 +250,9 @@ std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::str
     op.line = number;
     StepReader step(line, file, number);
     if (!step.Accept("(")) {
-      throw InputError(file, number, fmt::format("not a plan step (mate, weld, invert or turn): '{}'", line));
+      throw InputError(
+          file, number,
+          fmt::format("not a plan step (mate, weld, invert, turn or hold): '{}'", line));
     }
     if (step.Accept("mate")) {
       op.verb = PlanVerb::kMate;
@@ -270,6 +277,11 @@ std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::str
       step.Expect("SubAssemblySet:");
       op.moving = step.NamesUntil(")");
       step.End();
+    } else if (step.Accept("hold")) {
+      op.verb = PlanVerb::kHold;
+      op.moving = step.NamesUntil("through");
+      for (const char* word : {"through", "the", "next", "step"}) step.Expect(word);
+      step.End();
     } else if (step.Accept("turn")) {
       op.verb = PlanVerb::kInvert;
       step.Expect("SubAssemblySet:");
@@ -291,7 +303,9 @@ std::vector<PlanOperation> ParsePlanText(const std::string& text, const std::str
       op.turn_to = orientation("second");
       step.End();
     } else {
-      throw InputError(file, number, fmt::format("not a plan step (mate, weld, invert or turn): '{}'", line));
+      throw InputError(
+          file, number,
+          fmt::format("not a plan step (mate, weld, invert, turn or hold): '{}'", line));
     }
     plan.push_back(std::move(op));
   }
@@ -371,10 +385,26 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
   const std::vector<int> orientations = PlanOrientations(plan, in.plan_file);
   std::string gripper = "none";
   std::vector<std::string> present;
+  // The last mate's place call and where it put the part; a hold armed before it, released
+  // after the next mate.
+  std::size_t last_place = 0;
+  std::string last_place_at;
+  std::optional<TaskCall> release;
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const PlanOperation& op = plan[i];
     const int orientation = orientations[i];
     state = NextState(state, op.verb);
+    if (op.verb == PlanVerb::kHold) {
+      if (i == 0 || plan[i - 1].verb != PlanVerb::kMate || plan[i - 1].moving != op.moving) {
+        throw InputError(
+            in.plan_file, op.line,
+            fmt::format("a hold follows the mate of the part it holds: '{}'", op.text));
+      }
+      calls.insert(calls.begin() + static_cast<std::ptrdiff_t>(last_place),
+                   {"hold", {{"at", last_place_at}}, state, op.text});
+      release = TaskCall{"release", {{"at", last_place_at}}, state, op.text};
+      continue;
+    }
     if (op.verb == PlanVerb::kMate) {
       const PartPose& moving = pose(op.moving.front(), op);
       const Grasp* grasp = grasps.Find(moving.name);
@@ -414,6 +444,8 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
       const Location* own = locations.Find("tray." + moving.name);
       const Vec3 pick = own ? own->at : location("tray", op).at + Vec3(pitch * slot, 0, unit.size().z());
       const std::string clearance = Num(height + unit.size().z());
+      last_place = calls.size();
+      last_place_at = Trans(place, fixture.theta);
       if (grasp->gripper == "vacuum") {
         calls.push_back({"vac.pick.place",
                          {{"pick", Trans(pick, 0)}, {"place", Trans(place, fixture.theta)}, {"approach", clearance},
@@ -426,6 +458,12 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
                          state, op.text});
       }
       present.insert(present.end(), op.moving.begin(), op.moving.end());
+      // The step after a hold makes the part stand: the holder lets go.
+      if (release) {
+        calls.push_back(*release);
+        calls.back().state = state;
+        release.reset();
+      }
     } else if (op.verb == PlanVerb::kWeld) {
       const Location& fixture = location("fixture", op);
       // The declared operation of this pair nearest the plan's point (plan text rounds it).
@@ -447,6 +485,13 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
       }
       calls.push_back({"weld", {{"tool", Quoted(tool->tool)}, {"at", Trans(fixture.at + op.point, fixture.theta)}}, state, op.text});
     } else {
+      if (release) {
+        throw InputError(
+            in.plan_file, op.line,
+            fmt::format("the product turns while the holder holds a part (a hold lasts "
+                        "through the next mate): '{}'",
+                        op.text));
+      }
       const Location& inverter = location("inverter", op);
       Bounds unit;
       for (const std::string& n : op.moving) unit.Extend(pose(n, op).bounds);

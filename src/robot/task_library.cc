@@ -26,6 +26,12 @@ const std::vector<TaskRoutine>& TaskLibrary() {
        "it to the fixture"},
       {"tool.change", {"from", "to"}, "change the gripper on the quick-change wrist"},
       {"weld", {"tool", "at"}, "a joining operation with `tool` at location `at`"},
+      {"hold",
+       {"at"},
+       "arm the cell's holder (a clamp or a second hand) at `at`: it closes on the part the "
+       "next pick-and-place puts there before the gripper lets go, and keeps it in place "
+       "(the part does not stand on its own until the next step)"},
+      {"release", {"at"}, "the holder at `at` lets go: the step just done makes the part stand"},
   };
   return kLibrary;
 }

@@ -356,7 +356,7 @@ TEST(CliPlan, PatternWheelWritesPartsAndHeader) {
   EXPECT_EQ(testing::ReadDoubles(h5, "/parts/bounds", &shape).size(), 13u * 6u);
   EXPECT_EQ(testing::ReadStrings(h5, "/timings/name"),
             (std::vector<std::string>{"load", "validate", "removability", "sequences", "write", "total"}));
-  EXPECT_EQ(testing::ReadNumberAttribute(h5, "format_version"), 5);
+  EXPECT_EQ(testing::ReadNumberAttribute(h5, "format_version"), 6);
   // Nothing else (no temporary file) is left in the output directory.
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(dir / "out")) files.push_back(e.path().filename().string());

@@ -49,10 +49,11 @@ std::vector<std::string> MatedParts(const planning::SequenceProblem& p,
 }
 
 // An independent necessary condition, sharing nothing with the stability model: after each
-// step each part present is held by the fixture, joined by a fit or tool operation to a present
-// part, has its lowest vertex at the parts' lowest level, or touches a present part through a
-// contact normal that can push it up within the friction cone. The unsupported (step, part)
-// pairs.
+// step each part present is held by the fixture, held by the cell (after its mate, when the
+// plan's next line is its `hold`, and through the hold), joined by a fit or tool operation to a
+// present part, has its lowest vertex at the parts' lowest level, or touches a present part
+// through a contact normal that can push it up within the friction cone. The unsupported
+// (step, part) pairs.
 std::vector<std::string> UnsupportedParts(const pipelines::PlanOutcome& outcome,
                                           const planning::Plan& plan, double friction = 0.5) {
   const Assembly& a = outcome.assembly;
@@ -63,6 +64,12 @@ std::vector<std::string> UnsupportedParts(const pipelines::PlanOutcome& outcome,
   for (std::size_t s = 0; s < plan.steps.size(); ++s) {
     const planning::PlanStep& step = plan.steps[s];
     if (step.kind == planning::StepKind::kMate) present |= step.moving;
+    const bool held_next = s + 1 < plan.steps.size() &&
+                           plan.steps[s + 1].kind == planning::StepKind::kHold &&
+                           plan.steps[s + 1].moving == step.moving;
+    const planning::PartSet held = held_next || step.kind == planning::StepKind::kHold
+                                       ? step.moving
+                                       : planning::PartSet(present.words());
     const Vec3 up = planning::UpAxis(step.orientation);
     const auto low = [&](int p) {
       double least = 1e300;
@@ -76,6 +83,7 @@ std::vector<std::string> UnsupportedParts(const pipelines::PlanOutcome& outcome,
           a.workcell.fixture_parts.end()) {
         return;
       }
+      if (held.Test(p)) return;
       for (const ResolvedFit& f : a.declarations.fits) {
         if ((f.part_a == p && present.Test(f.part_b)) || (f.part_b == p && present.Test(f.part_a)))
           return;
@@ -111,6 +119,8 @@ TEST(Stability, EveryPlanWrittenPassesAnIndependentSupportCheck) {
                                             dir / "bs-out", true, Vec3(0, 0, -1)));
   runs.emplace_back("nut under bridge",
                     Plan(datasets::GenerateNutUnderBridge(dir / "nb").entry, dir / "nb-out"));
+  runs.emplace_back("leaning arch",
+                    Plan(datasets::GenerateLeaningArch(dir / "la").entry, dir / "la-out"));
   if (const fs::path shared = testing::SharedDatasets(); !shared.empty()) {
     testing::WriteFile(dir / "as1.anf",
                        "gripper parallel_jaw nut bolt rod l-bracket\ngripper vacuum plate\n");
@@ -265,6 +275,94 @@ TEST(Stability, ANutUnderABridgeStandsInvertedAndFallsUpright) {
   EXPECT_FALSE(states[1].stands) << "the bridge on: the nut hangs under it";
   EXPECT_EQ(p.names[states[1].part], "nut_03");
   EXPECT_TRUE(states[2].stands) << "the bolt in it";
+}
+
+TEST(Stability, ALeaningArchIsBuiltWithOneHalfHeldWhileTheOtherGoesIn) {
+  testing::ScratchDir dir;
+  const auto g = datasets::GenerateLeaningArch(dir / "in");
+  auto r = testing::RunCli({"plan", g.entry.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  best plan  cost 1 (tool_changes 0, inversions 0, direction_changes 0, "
+                          "subassembly_operations 0, distinct_directions 1, tree_depth 1, holds "
+                          "1); 3 steps, optimizer, optimal"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(testing::ReadFile(dir / "out" / "plan.txt"),
+            "(mate half_a_01 with fixture by (0, 0, -1) using parallel_jaw)\n"
+            "(hold half_a_01 through the next step)\n"
+            "(mate half_b_02 with half_a_01 by (0, 0, -1) using parallel_jaw)\n");
+  const fs::path h5 = dir / "out" / "result.h5";
+  EXPECT_EQ(testing::ReadDoubles(h5, "/sequences/ranked/stable"), std::vector<double>{1});
+  EXPECT_EQ(testing::ReadDoubles(h5, "/sequences/ranked/terms"),
+            (std::vector<double>{0, 0, 0, 0, 1, 1, 1}));
+
+  // Each half alone tips inwards upright, and outwards inverted (on its knob); held, it
+  // stands; the two together lean on each other and stand upright, not inverted.
+  const auto outcome = Plan(g.entry, dir / "again");
+  const planning::SequenceProblem& p = outcome.sequences.problem;
+  ASSERT_TRUE(p.stability);
+  for (const char* half : {"half_a_01", "half_b_02"}) {
+    for (const int o : {planning::kUpright, planning::kInverted}) {
+      const planning::StateStability alone = p.stability->Check(Parts(p, {half}), o, false);
+      EXPECT_FALSE(alone.stands) << half << " " << o;
+      EXPECT_TRUE(alone.on_fixture) << half;
+      EXPECT_GT(alone.net_moment.norm(), 0.01) << half << ": it tips";
+      EXPECT_TRUE(p.stability->Stands(Parts(p, {half}), o, Parts(p, {half}))) << half;
+    }
+  }
+  EXPECT_TRUE(p.stability->Stands(p.AllParts(), planning::kUpright));
+  EXPECT_FALSE(p.stability->Stands(p.AllParts(), planning::kInverted));
+  // The states of the plan: the first half held (after its mate and through the hold), then
+  // both standing on their own.
+  const std::vector<planning::StateStability>& states = outcome.sequences.stability.front();
+  ASSERT_EQ(states.size(), 3u);
+  const std::vector<int> held_a{Parts(p, {"half_a_01"}).First()};
+  EXPECT_EQ(states[0].held, held_a);
+  EXPECT_EQ(states[1].held, held_a);
+  EXPECT_EQ(states[2].held, std::vector<int>{});
+  for (const planning::StateStability& state : states) EXPECT_TRUE(state.stands);
+
+  // Without the rule nothing is held; with a hold dearer than an inversion, the plan still holds
+  // (no state with one half stands in either orientation), at its weight.
+  const auto free = Plan(g.entry, dir / "free", false);
+  EXPECT_EQ(free.sequences.ranked.front().terms.holds, 0);
+  EXPECT_EQ(free.sequences.ranked.front().steps.size(), 2u);
+  testing::WriteFile(dir / "cost.toml", "hold = 3\n");
+  r = testing::RunCli({"plan", g.entry.string(), "--cost", (dir / "cost.toml").string(), "--out",
+                       (dir / "dear").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("  best plan  cost 3 ("), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("holds 1); 3 steps"), std::string::npos) << r.output;
+
+  // The robot program arms the holder before the first half is placed and lets go once the
+  // second is in.
+  r = testing::RunCli({"program", (dir / "out").string(), "--workcell",
+                       (dir / "in" / "leaning_arch.workcell").string(), "--locations",
+                       (dir / "in" / "leaning_arch.locations").string(), "--grasps",
+                       (dir / "in" / "leaning_arch.grasps").string(), "--target", "json"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string program = testing::ReadFile(dir / "out" / "program.json");
+  std::vector<std::string> routines;
+  for (std::size_t at = program.find("\"routine\": \""); at != std::string::npos;
+       at = program.find("\"routine\": \"", at + 1)) {
+    const std::size_t start = at + std::string("\"routine\": \"").size();
+    routines.push_back(program.substr(start, program.find('"', start) - start));
+  }
+  EXPECT_EQ(routines, (std::vector<std::string>{"tool.change", "hold", "pj.pick.place",
+                                                "pj.pick.place", "release"}));
+  // A hold that does not follow its part's mate is refused, naming the line.
+  testing::WriteFile(dir / "out" / "plan.txt",
+                     "(hold half_a_01 through the next step)\n"
+                     "(mate half_a_01 with fixture by (0, 0, -1) using parallel_jaw)\n"
+                     "(mate half_b_02 with half_a_01 by (0, 0, -1) using parallel_jaw)\n");
+  r = testing::RunCli({"program", (dir / "out").string(), "--workcell",
+                       (dir / "in" / "leaning_arch.workcell").string(), "--locations",
+                       (dir / "in" / "leaning_arch.locations").string(), "--grasps",
+                       (dir / "in" / "leaning_arch.grasps").string(), "--target", "json"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("plan.txt:1: a hold follows the mate of the part it holds"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(Stability, ThePatternWheelKeepsTheSeedsPlanOnItsShapedFixture) {

@@ -121,6 +121,11 @@ GeneratedAssembly GenerateBlockOnIncline(const std::filesystem::path& dir, doubl
 // the bridge's underside) and turns it upright: 1 inversion. Bridge and nut alone stand
 // inverted and not upright.
 GeneratedAssembly GenerateNutUnderBridge(const std::filesystem::path& dir);
+// Two halves of an arch (L shapes) that meet at the middle, with an inverter cell. Each half
+// alone tips, upright (inwards) and inverted (outwards, on its knob); together they lean on
+// each other and stand upright. So no plan stands without a hold: the cheapest places one
+// half, holds it while the other goes in, then lets go (cost 1: one hold).
+GeneratedAssembly GenerateLeaningArch(const std::filesystem::path& dir);
 
 // A latch (STEP, mm): a slider reaching 3.7 mm under a lip between two walls, with a stop
 // behind it and a round knob on top. No part leaves by one translation; it comes apart in two

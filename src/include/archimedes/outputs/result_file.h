@@ -30,7 +30,7 @@ struct ResultHeader {
   std::string parameters_json;
 };
 
-inline constexpr int kResultFormatVersion = 5;  // docs/result-h5.md has the changes
+inline constexpr int kResultFormatVersion = 6;  // docs/result-h5.md has the changes
 
 // What a robot program needs back from a result.h5: the parts and the run's unit.
 struct ResultSummary {

@@ -11,11 +11,15 @@
 
 namespace archimedes::planning {
 
-enum class StepKind { kMate, kWeld, kInvert };
+// kHold: the part just placed does not stand on its own; the cell holds it in place (a
+// holder or a second hand takes it from the gripper) through the next step, which makes it
+// stand, and then lets go.
+enum class StepKind { kMate, kWeld, kInvert, kHold };
 
 struct PlanStep {
   StepKind kind = StepKind::kMate;
-  // Mate: the unit inserted; invert: the parts turned over (or turned on the positioner).
+  // Mate: the unit inserted; invert: the parts turned over (or turned on the positioner);
+  // hold: the part held.
   PartSet moving;
   std::string unit_name;  // a recommended subassembly moved as one
   PartSet fixed;          // mate: the subassembly it joins (empty: it is placed on the fixture)
@@ -37,6 +41,7 @@ struct CostWeights {
   double subassembly_operation = 0.0;
   double distinct_direction = 0.0;
   double tree_depth = 0.0;
+  double hold = 1.0;  // per part held through a step (it does not stand when placed)
 
   // JSON ({"tool_change": 1, ...}) or TOML (tool_change = 1) by the file's extension; unknown
   // keys, non-numbers and negative weights raise InputError naming the file (and line).
@@ -51,13 +56,19 @@ struct CostTerms {
   int subassembly_operations = 0;
   int distinct_directions = 0;
   int tree_depth = 0;
+  int holds = 0;
 
-  static constexpr std::array<const char*, 6> kNames = {
-      "tool_changes",           "inversions",          "direction_changes",
-      "subassembly_operations", "distinct_directions", "tree_depth"};
-  std::array<int, 6> Values() const {
-    return {tool_changes,           inversions,          direction_changes,
-            subassembly_operations, distinct_directions, tree_depth};
+  static constexpr std::array<const char*, 7> kNames = {"tool_changes",
+                                                        "inversions",
+                                                        "direction_changes",
+                                                        "subassembly_operations",
+                                                        "distinct_directions",
+                                                        "tree_depth",
+                                                        "holds"};
+  std::array<int, 7> Values() const {
+    return {
+        tool_changes, inversions, direction_changes, subassembly_operations, distinct_directions,
+        tree_depth,   holds};
   }
   double Cost(const CostWeights& w) const;
   bool operator==(const CostTerms&) const = default;

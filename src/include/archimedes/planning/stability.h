@@ -74,6 +74,7 @@ struct StateStability {
     Vec3 force = Vec3::Zero();
   };
   std::vector<Force> forces;
+  std::vector<int> held;  // parts the cell holds in this state (plan steps `hold`)
 };
 
 // Answers Stands() from a memo (shared between the searches that run side by side). A state's
@@ -88,17 +89,22 @@ class StabilityChecker {
   const StabilityModel& model() const { return model_; }
 
   bool Stands(const PartSet& present, int orientation) const;
+  // With the parts `held` in place by the cell (fixed, like a shaped fixture's).
+  bool Stands(const PartSet& present, int orientation, const PartSet& held) const;
   // The whole answer, with the margin and forces when asked for (not memoised).
-  StateStability Check(const PartSet& present, int orientation, bool with_margin) const;
+  StateStability Check(const PartSet& present, int orientation, bool with_margin,
+                       const PartSet* held = nullptr) const;
 
  private:
   struct Key {
-    PartSet set;
+    PartSet set, held;
     int orientation;
     bool operator==(const Key&) const = default;
   };
   struct KeyHash {
-    std::size_t operator()(const Key& k) const { return k.set.Hash() * 31 + k.orientation; }
+    std::size_t operator()(const Key& k) const {
+      return (k.set.Hash() * 31 + k.held.Hash()) * 31 + k.orientation;
+    }
   };
   struct GroupKey {
     PartSet parts, fixed_touching, on_fixture;
@@ -119,8 +125,17 @@ class StabilityChecker {
   mutable std::unordered_map<GroupKey, bool, GroupKeyHash> groups_;
 };
 
-// The stability of each state a plan passes through (after each step), in step order.
+// The states a plan passes through (after each step), in step order: the parts present, those
+// the cell holds (a `hold` step lasts from the mate before it through the next mate), and the
+// orientation.
 struct PlanStep;
+struct PlanState {
+  PartSet present, held;
+  int orientation = kUpright;
+};
+std::vector<PlanState> PlanStates(int parts, const std::vector<PlanStep>& steps);
+
+// The stability of each state a plan passes through (after each step), in step order.
 std::vector<StateStability> CheckPlanStability(const StabilityChecker& checker,
                                                const std::vector<PlanStep>& steps,
                                                bool with_margins);

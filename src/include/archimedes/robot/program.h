@@ -48,15 +48,17 @@ GraspTable ReadGrasps(const std::filesystem::path& path);
 // The grasps in the grasps-file format ReadGrasps reads (one line each, no header).
 std::string GraspFileText(const GraspTable& grasps);
 
-// The seed's cell states and their transitions on the plan's verbs.
-enum class CellState { kPlace, kWeld, kFlip };
-enum class PlanVerb { kMate, kWeld, kInvert };
+// The seed's cell states and their transitions on the plan's verbs, and `hold`: the cell's
+// holder keeps a part that does not stand yet in place through the next step.
+enum class CellState { kPlace, kWeld, kFlip, kHold };
+enum class PlanVerb { kMate, kWeld, kInvert, kHold };
 const char* CellStateName(CellState state);
 CellState NextState(CellState state, PlanVerb verb);
 
 struct PlanOperation {
   PlanVerb verb = PlanVerb::kMate;
-  std::vector<std::string> moving;  // mate: the part(s) inserted; invert: the parts turned
+  std::vector<std::string> moving;  // mate: the part(s) inserted; invert: the parts turned;
+                                    // hold: the part held
   Vec3 direction = Vec3(0, 0, -1);  // mate: in the cell's frame
   std::string gripper;              // mate
   std::string weld_part, weld_other;
