@@ -205,6 +205,7 @@ json Data(const ReportInput& in, const ReportOptions& options) {
 
   const planning::SequenceResult& s = in.sequences;
   d["counts"] = {{"linear", Count(s.counts.linear)}, {"trees", Count(s.counts.trees)}};
+  if (s.counts.standing) d["counts"]["standing"] = Count(*s.counts.standing);
   d["feasible"] = s.feasible;
   d["score"] = {{"score", s.score.score},
                 {"cost", s.score.cost},

@@ -65,6 +65,8 @@
     ['Assembly trees', countText(data.counts.trees)],
     ['Mode', data.workcell ? (data.orientations > 2 ? 'workcell (downward insertions, inversions and turns on a positioner)' : 'workcell (downward insertions, inversions)') : 'free (any direction)']
   ];
+  // Under the stability rule: beside the other counts, before the mode.
+  if (data.counts.standing) rows.splice(rows.length - 1, 0, ['Linear sequences that stand', countText(data.counts.standing)]);
   if (data.ranked.length) {
     var best = data.ranked[0];
     var terms = Object.keys(best.terms).map(function (k) { return k.replace(/_/g, ' ') + ' ' + best.terms[k]; });

@@ -436,6 +436,7 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     H5::Group group = file_->h5.createGroup("/sequences");
     WriteCount(group, "count_linear", r.counts.linear);
     WriteCount(group, "count_trees", r.counts.trees);
+    if (r.counts.standing) WriteCount(group, "count_linear_standing", *r.counts.standing);
     IntAttribute(group, "feasible", r.feasible ? 1 : 0);
     IntAttribute(group, "workcell", r.problem.workcell ? 1 : 0);
     std::string proof;

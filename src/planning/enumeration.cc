@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "archimedes/planning/exact_count.h"
+#include "archimedes/planning/stability.h"
 
 namespace archimedes::planning {
 
@@ -278,6 +280,150 @@ class TreeCounter {
   CountingSearch& search_;
 };
 
+// The standing sequences of each state, grouped by how the state may go on: bit 0, it stands
+// on its own (in the orientation its last part went in, so the next part may go in in any
+// orientation it also stands in); bit 1 + o, its last part is held, so the next part goes in
+// with the product in orientation o and must leave it standing on its own. A sequence is
+// counted once, under the set of ways it may go on.
+class StandingCounter {
+ public:
+  // A stability program's work: the steps of the counts' other work that take as long, per
+  // contact point among the parts present (its columns). Measured at 2 threads: AS1 0.62 ms a
+  // program at 581 points, the pattern wheel 13 us at 31, against 0.13 us a step.
+  static constexpr int kWorkPerContact = 8;
+
+  using Ways = std::uint8_t;
+  struct Group {
+    Ways ways;
+    Count count;
+  };
+  static constexpr Ways kFree = 1;
+  static Ways Held(int o) { return static_cast<Ways>(2u << o); }
+
+  StandingCounter(const SeparationOracle& oracle, CountingSearch& search)
+      : oracle_(oracle),
+        problem_(oracle.problem()),
+        checker_(*problem_.stability),
+        search_(search),
+        orientations_(problem_.workcell ? problem_.orientations : 1),
+        full_(problem_.parts) {
+    for (int o = 0; o < orientations_; ++o) up_[o] = problem_.FindDirection(UpAxis(o));
+  }
+
+  Count Total(int root, const PartSet& all) {
+    Count total;
+    if (!Stands(all, kUpright)) return total;
+    for (const Group& g : Solve(root, all)) {
+      if (g.ways & kFree) search_.arena().Add(total, g.count);
+    }
+    return total;
+  }
+
+ private:
+  const std::vector<Group>& Solve(int id, const PartSet& set) {
+    if (static_cast<std::size_t>(id) >= groups_.size()) groups_.resize(id + 1);
+    if (!search_.Done(id)) {
+      groups_[id] = set.Count() == 1 ? Base(set) : Visit(set);
+      search_.Store(id, Count{});
+    }
+    return groups_[id];
+  }
+
+  // The way a part alone goes on: it stands on the fixture in some orientation, or is held in
+  // one it does not stand in.
+  std::vector<Group> Base(const PartSet& part) {
+    Ways ways = 0;
+    for (int o = 0; o < orientations_; ++o) {
+      ways |= Stands(part, o) ? kFree : Held(o);
+    }
+    return {{ways, Count{1, -1}}};
+  }
+
+  // The checker's answer, memoised here as well: the count charges each program it asks for
+  // to its work budget whether or not the searches beside it asked first, so that where a
+  // budget cuts it does not depend on them.
+  bool Stands(const PartSet& set, int o, const PartSet* held = nullptr) {
+    Key key{set, held ? *held : PartSet(set.words()), o};
+    if (const auto it = stands_.find(key); it != stands_.end()) return it->second;
+    int contacts = 1;
+    for (const StabilityModel::PointContact& c : checker_.model().contacts) {
+      contacts += set.Test(c.part_a) && set.Test(c.part_b);
+    }
+    search_.Tick(stands_.size() * (2 * sizeof(PartSet) + 32), kWorkPerContact * contacts);
+    const bool stands = held ? checker_.Stands(set, o, *held) : checker_.Stands(set, o);
+    stands_.emplace(std::move(key), stands);
+    return stands;
+  }
+
+  bool Enters(int part, const PartSet& rest, int o) const {
+    if (!problem_.workcell) return oracle_.Removable(part, rest);
+    if (up_[o] < 0) return false;
+    PartSet unit(rest.words());
+    unit.Set(part);
+    return oracle_.CanLeave(unit, rest, up_[o]);
+  }
+
+  std::vector<Group> Visit(const PartSet& set) {
+    std::vector<Group> out;
+    const bool whole = set.Count() == full_;
+    set.ForEach([&](int part) {
+      if (search_.stopped()) return;
+      search_.Tick(groups_.size() * sizeof(std::vector<Group>));
+      const PartSet rest = set.Without(part);
+      if (!oracle_.Removable(part, rest)) return;
+      const int child = search_.Intern(rest, true);
+      if (child < 0) return;
+      const std::vector<Group> before = Solve(child, rest);  // a copy: Solve may grow groups_
+      PartSet held(set.words());
+      held.Set(part);
+      for (const Group& g : before) {
+        Ways ways = 0;
+        for (int o = 0; o < orientations_; ++o) {
+          // The geometry first: a program per state and orientation costs far more.
+          if (!Enters(part, rest, o)) continue;
+          const bool ready = (g.ways & Held(o)) || ((g.ways & kFree) && Stands(rest, o));
+          if (!ready) continue;
+          if (Stands(set, o)) {
+            ways |= kFree;
+          } else if ((g.ways & kFree) && Stands(rest, o) && !whole && Stands(set, o, &held)) {
+            ways |= Held(o);
+          }
+        }
+        if (!ways) continue;
+        const auto same =
+            std::find_if(out.begin(), out.end(), [&](const Group& x) { return x.ways == ways; });
+        if (same == out.end()) {
+          out.push_back({ways, Count{}});
+          search_.arena().Add(out.back().count, g.count);
+        } else {
+          search_.arena().Add(same->count, g.count);
+        }
+      }
+    });
+    return out;
+  }
+
+  const SeparationOracle& oracle_;
+  const SequenceProblem& problem_;
+  const StabilityChecker& checker_;
+  CountingSearch& search_;
+  int orientations_;
+  int full_;
+  int up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
+  std::vector<std::vector<Group>> groups_;
+  struct Key {
+    PartSet set, held;
+    int orientation;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return (k.set.Hash() * 31 + k.held.Hash()) * 31 + k.orientation;
+    }
+  };
+  std::unordered_map<Key, bool, KeyHash> stands_;
+};
+
 template <typename Counter>
 ExactCount Run(const SeparationOracle& oracle, const PartSet& parts,
                const EnumerationRequest& request, StateGraph* graph) {
@@ -305,6 +451,18 @@ ExactCount CountTrees(const SeparationOracle& oracle, const PartSet& parts,
   return Run<TreeCounter>(oracle, parts, request, graph);
 }
 
+ExactCount CountStandingLinear(const SeparationOracle& oracle, const EnumerationRequest& request) {
+  const SequenceProblem& problem = oracle.problem();
+  EnumerationRequest own = request;
+  own.connected = false;
+  CountingSearch search(oracle, own, nullptr);
+  if (!problem.stability) return search.Finish(Count{});
+  StandingCounter counter(oracle, search);
+  const PartSet all = problem.AllParts();
+  const int root = search.Intern(all, true);
+  return search.Finish(root < 0 ? Count{} : counter.Total(root, all));
+}
+
 EnumerationResult Enumerate(const SeparationOracle& oracle, const EnumerationRequest& request) {
   EnumerationResult result;
   const PartSet all = oracle.problem().AllParts();
@@ -325,7 +483,9 @@ void Raise(ExactCount& count, const mpz_class& bound, const char* from) {
 
 }  // namespace
 
-void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found) {
+void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found,
+                      bool standing_found) {
+  if (standing_found && counts.standing) Raise(*counts.standing, 1, "the plan found");
   if (linear_found) Raise(counts.linear, 1, "the plan found");
   if (tree_found || linear_found) Raise(counts.trees, 1, "the plan found");
   const mpz_class linear(counts.linear.decimal);

@@ -210,7 +210,8 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   optimize.connected = connected;
   optimize.budget = budget;
   optimize.budget.max_memory_bytes = budget.max_memory_bytes / 2;
-  // The two counts and the plan search (the geometric engine, then the optimizer) side by side.
+  // The counts (under the stability rule, three) and the plan search (the geometric engine,
+  // then the optimizer) side by side.
   const PartSet all = p.AllParts();
   OptimizeResult relaxed;  // under the stability rule: the optimizer's plans without it
   const std::function<void()> searches[] = {
@@ -218,6 +219,9 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
         result.counts.linear = CountLinear(oracle, all, counting, &result.counts.linear_graph);
       },
       [&] { result.counts.trees = CountTrees(oracle, all, counting, &result.counts.and_or_graph); },
+      [&] {
+        if (p.stability) result.counts.standing = CountStandingLinear(oracle, counting);
+      },
       [&] {
         result.geometric = FindAssemblyTree(oracle, connected, optimize.budget);
         if (!result.geometric.feasible) return;
@@ -272,7 +276,11 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
     }
     result.ranked.push_back(std::move(plan));
   }
-  if (p.stability) ApplyStabilityRule(relaxed, result);
+  if (p.stability) {
+    ApplyStabilityRule(relaxed, result);
+    RaiseLowerBounds(result.counts, false, false,
+                     !result.ranked.empty() && result.ranked.front().origin == "optimizer");
+  }
   result.score = ScoreAssemblability(result);
   if (!result.ranked.empty()) {
     result.plan_text = FormatPlan(p, result.ranked.front());

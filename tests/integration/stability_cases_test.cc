@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <numeric>
 
 #include "archimedes/datasets/generators.h"
 #include "archimedes/pipelines/plan.h"
@@ -363,6 +365,91 @@ TEST(Stability, ALeaningArchIsBuiltWithOneHalfHeldWhileTheOtherGoesIn) {
   EXPECT_NE(r.output.find("plan.txt:1: a hold follows the mate of the part it holds"),
             std::string::npos)
       << r.output;
+}
+
+// The standing sequences by brute force: every ordering of the parts, and for each a search
+// over the orientation each part goes in in and whether it is held through the next step.
+std::size_t StandingOrderingsByBruteForce(const planning::SequenceProblem& p) {
+  const planning::SeparationOracle oracle(p);
+  const planning::StabilityChecker& checker = *p.stability;
+  const int orientations = p.workcell ? p.orientations : 1;
+  std::vector<int> order(p.parts);
+  std::iota(order.begin(), order.end(), 0);
+  std::size_t count = 0;
+  do {
+    // Can parts k.. go in, the state before part k as `previous_held` (-1: standing on its own,
+    // else held in that orientation)?
+    std::function<bool(int, const planning::PartSet&, int)> goes_on =
+        [&](int k, const planning::PartSet& before, int previous_held) {
+          if (k == p.parts) return checker.Stands(before, planning::kUpright);
+          planning::PartSet after = before;
+          after.Set(order[k]);
+          planning::PartSet part(p.words());
+          part.Set(order[k]);
+          for (int o = 0; o < orientations; ++o) {
+            if (previous_held >= 0 && o != previous_held) continue;
+            if (previous_held < 0 && k > 0 && !checker.Stands(before, o)) continue;
+            if (k > 0) {
+              const bool enters = p.workcell ? oracle.CanLeave(order[k], before,
+                                                               p.FindDirection(planning::UpAxis(o)))
+                                             : oracle.Removable(order[k], before);
+              if (!enters) continue;
+            }
+            if (checker.Stands(after, o) && goes_on(k + 1, after, -1)) return true;
+            if (previous_held < 0 && k + 1 < p.parts && checker.Stands(after, o, part) &&
+                goes_on(k + 1, after, o))
+              return true;
+          }
+          return false;
+        };
+    if (goes_on(0, planning::PartSet(p.words()), -1)) ++count;
+  } while (std::next_permutation(order.begin(), order.end()));
+  return count;
+}
+
+TEST(Stability, TheStandingSequencesAreCountedExactly) {
+  testing::ScratchDir dir;
+  struct Case {
+    std::string name;
+    pipelines::PlanOutcome outcome;
+    std::string expected;
+  };
+  std::vector<Case> cases;
+  // Either half first, held while the other goes in.
+  cases.push_back(
+      {"leaning arch", Plan(datasets::GenerateLeaningArch(dir / "la").entry, dir / "la-out"), "2"});
+  // The bar goes in last, after either support; or second, held while the other support
+  // slides in under it: 4 of the 6.
+  cases.push_back({"bar on supports",
+                   Plan(datasets::GenerateBarOnSupports(dir / "bs").entry, dir / "bs-out", true,
+                        Vec3(0, 0, -1)),
+                   "4"});
+  // The nut hangs under the bridge upright and the bolt cannot go in from below inverted.
+  cases.push_back({"nut under bridge",
+                   Plan(datasets::GenerateNutUnderBridge(dir / "nb").entry, dir / "nb-out"), "2"});
+  // Every ordering: the pins stand on the fixture until the plate comes in under them.
+  cases.push_back({"pins on plate",
+                   Plan(datasets::GeneratePinsOnPlate(dir / "pp", 3).entry, dir / "pp-out", true,
+                        Vec3(0, 0, -1)),
+                   "24"});
+  cases.push_back({"block on incline",
+                   Plan(datasets::GenerateBlockOnIncline(dir / "bi").entry, dir / "bi-out", true,
+                        Vec3(0, 0, -1)),
+                   "0"});
+  for (const Case& c : cases) {
+    const planning::SequenceResult& s = c.outcome.sequences;
+    ASSERT_TRUE(s.counts.standing) << c.name;
+    EXPECT_TRUE(s.counts.standing->exact) << c.name;
+    EXPECT_EQ(s.counts.standing->decimal, c.expected) << c.name;
+    EXPECT_EQ(s.counts.standing->decimal, std::to_string(StandingOrderingsByBruteForce(s.problem)))
+        << c.name;
+  }
+  // Not counted without the rule; written beside the other counts with it.
+  EXPECT_FALSE(Plan(datasets::GenerateLeaningArch(dir / "la2").entry, dir / "la2-out", false)
+                   .sequences.counts.standing);
+  const fs::path h5 = dir / "la-out" / "result.h5";
+  EXPECT_EQ(testing::ReadStringAttribute(h5, "/sequences/count_linear_standing"), "2");
+  EXPECT_EQ(testing::ReadNumberAttribute(h5, "/sequences/count_linear_standing_exact"), 1);
 }
 
 TEST(Stability, ThePatternWheelKeepsTheSeedsPlanOnItsShapedFixture) {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,7 @@ struct StateGraph {
 
 struct EnumerationResult {
   ExactCount linear, trees;
+  std::optional<ExactCount> standing;  // under the stability rule: CountStandingLinear
   StateGraph linear_graph, and_or_graph;
 };
 
@@ -84,12 +86,24 @@ EnumerationResult Enumerate(const SeparationOracle& oracle, const EnumerationReq
 // the plan searches, under the same rules), and for the trees half the linear count (a linear
 // sequence is a tree that splits off one part at a time, and two sequences give the same tree
 // only when they differ in the order of their last two parts).
-void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found);
+// A linear plan found that stands raises the standing count to 1.
+void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found,
+                      bool standing_found = false);
 
 // The counts alone, on a subset of the parts (used by tests and the benchmark).
 ExactCount CountLinear(const SeparationOracle& oracle, const PartSet& parts,
                        const EnumerationRequest& request, StateGraph* graph = nullptr);
 ExactCount CountTrees(const SeparationOracle& oracle, const PartSet& parts,
                       const EnumerationRequest& request, StateGraph* graph = nullptr);
+
+// Under the stability rule (the problem's StabilityChecker, docs/stability.md): the linear
+// sequences of all parts that the rule admits. Each part goes in by one translation (in a cell:
+// straight down, with the product in one of the cell's orientations) into a state that stands
+// in that orientation, and then either the state stands, or it stands with that part held, and
+// the next part goes in in the same orientation and leaves every part standing on its own (a
+// hold lasts one step). The product ends standing upright. A sequence counts once however many
+// orientations and holds admit it. The cell's tools and grasps are not checked, nor the
+// connectivity rule (parts stand on the fixture).
+ExactCount CountStandingLinear(const SeparationOracle& oracle, const EnumerationRequest& request);
 
 }  // namespace archimedes::planning
