@@ -99,8 +99,10 @@ json Support(const std::vector<planning::StateStability>& states) {
       arrows.push_back(
           {f->point.x(), f->point.y(), f->point.z(), f->force.x(), f->force.y(), f->force.z()});
     }
-    out.push_back(
-        {{"stands", state.stands}, {"margin", state.margin}, {"forces", std::move(arrows)}});
+    out.push_back({{"stands", state.stands},
+                   {"margin", state.margin},
+                   {"forces", std::move(arrows)},
+                   {"held", state.held}});
   }
   return out;
 }

@@ -545,9 +545,10 @@
       current.textContent = k < steps ? sequence.steps[k].text : 'assembled';
       var support = showSupport(frac === 0 ? k - 1 : -1);
       if (support) {
+        var held = (support.held || []).map(function (p) { return names[p]; });
         current.textContent += ' | after step ' + k +
-            ' every part stands (arrows: the contact forces; ' +
-            'sideways margin ' + support.margin.toFixed(2) + ' g)';
+            ' every part stands' + (held.length ? ', ' + held.join(', ') + ' held by the cell' : '') +
+            ' (arrows: the contact forces; sideways margin ' + support.margin.toFixed(2) + ' g)';
       }
     } else {
       label.textContent = '';

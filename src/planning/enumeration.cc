@@ -380,7 +380,7 @@ class StandingCounter {
         Ways ways = 0;
         for (int o = 0; o < orientations_; ++o) {
           // The geometry first: a program per state and orientation costs far more.
-          if (!Enters(part, rest, o)) continue;
+          if (!Enters(part, rest, o) || !checker_.model().AboveFixture(held, rest, o)) continue;
           const bool ready = (g.ways & Held(o)) || ((g.ways & kFree) && Stands(rest, o));
           if (!ready) continue;
           if (Stands(set, o)) {

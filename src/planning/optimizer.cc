@@ -396,6 +396,7 @@ class LevelSearch {
           if (stability && orientation != label.orientation && !stability->Stands(set, orientation))
             continue;
           if (!stands && !stands_held(unit)) break;
+          if (stability && !stability->model().AboveFixture(unit.parts, rest, orientation)) break;
           for (int v = 0; v < unit.Variants(); ++v) {
           const int carry = unit.CarryGripper(v);
           if (label.parent < 0 && options_.last_gripper && *options_.last_gripper != carry) continue;

@@ -150,6 +150,13 @@ std::string DescribeInstability(const SequenceProblem& problem, const StateStabi
                                 int orientation) {
   if (!state.solved) return "the stability program could not be solved (taken as not standing)";
   if (state.stands) return "it stands";
+  const StabilityModel& model = problem.stability->model();
+  if (state.below_fixture) {
+    return fmt::format(
+        "{} would reach below the fixture with the product's {} up: the parts present rest on "
+        "a flat fixture at their lowest level, and it goes in lower",
+        problem.names[state.part], FormatDirection(model.Up(orientation)));
+  }
   std::string who = problem.names[state.part];
   if (state.body.size() > 1) {
     std::vector<int> others;
@@ -158,7 +165,6 @@ std::string DescribeInstability(const SequenceProblem& problem, const StateStabi
     }
     who += fmt::format(" (joined to {})", Names(problem, others));
   }
-  const StabilityModel& model = problem.stability->model();
   std::string rests;
   if (state.supports.empty() && !state.on_fixture) {
     rests = "it touches nothing that could hold it";

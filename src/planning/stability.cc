@@ -99,6 +99,17 @@ struct StateEquations {
 
 }  // namespace
 
+bool StabilityModel::AboveFixture(const PartSet& unit, const PartSet& present,
+                                  int orientation) const {
+  if (!fixture_parts.empty() || present.Empty()) return true;
+  const int o = std::clamp(orientation, 0, Orientations() - 1);
+  double level = std::numeric_limits<double>::infinity();
+  present.ForEach([&](int p) { level = std::min(level, lowest[o][p]); });
+  bool above = true;
+  unit.ForEach([&](int p) { above = above && lowest[o][p] >= level - tolerance; });
+  return above;
+}
+
 StabilityChecker::StabilityChecker(StabilityModel model) : model_(std::move(model)) {}
 
 bool StabilityChecker::Stands(const PartSet& present, int orientation) const {
@@ -243,20 +254,46 @@ std::vector<PlanState> PlanStates(int parts, const std::vector<PlanStep>& steps)
   return out;
 }
 
+namespace {
+
+// Whether the mate `step`, into the parts present before it, reaches below the flat fixture.
+bool BelowFixture(const StabilityModel& model, const PlanStep& step, const PartSet& before) {
+  return step.kind == StepKind::kMate && !model.AboveFixture(step.moving, before, step.orientation);
+}
+
+}  // namespace
+
 std::vector<StateStability> CheckPlanStability(const StabilityChecker& checker,
                                                const std::vector<PlanStep>& steps,
                                                bool with_margins) {
   std::vector<StateStability> out;
-  for (const PlanState& state : PlanStates(checker.model().parts, steps)) {
-    out.push_back(checker.Check(state.present, state.orientation, with_margins, &state.held));
+  PartSet before(WordsFor(checker.model().parts));
+  const std::vector<PlanState> states = PlanStates(checker.model().parts, steps);
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const PlanState& state = states[s];
+    if (BelowFixture(checker.model(), steps[s], before)) {
+      StateStability below;
+      below.stands = false;
+      below.below_fixture = true;
+      below.part = steps[s].moving.First();
+      below.body = steps[s].moving.Members();
+      out.push_back(std::move(below));
+    } else {
+      out.push_back(checker.Check(state.present, state.orientation, with_margins, &state.held));
+    }
     out.back().held = state.held.Members();
+    before = state.present;
   }
   return out;
 }
 
 bool PlanStands(const StabilityChecker& checker, const std::vector<PlanStep>& steps) {
-  for (const PlanState& state : PlanStates(checker.model().parts, steps)) {
-    if (!checker.Stands(state.present, state.orientation, state.held)) return false;
+  PartSet before(WordsFor(checker.model().parts));
+  const std::vector<PlanState> states = PlanStates(checker.model().parts, steps);
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    if (BelowFixture(checker.model(), steps[s], before)) return false;
+    if (!checker.Stands(states[s].present, states[s].orientation, states[s].held)) return false;
+    before = states[s].present;
   }
   return true;
 }

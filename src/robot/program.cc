@@ -437,7 +437,17 @@ std::vector<TaskCall> TranslatePlan(const std::vector<PlanOperation>& plan, cons
       for (const std::string& n : op.moving) unit.Extend(pose(n, op).bounds);
       const Bounds held = InOrientation(unit, orientation);
       const Vec3 c = (held.min + held.max) / 2;
-      const Vec3 top(c.x(), c.y(), held.max.z());
+      // A flat fixture carries the parts present on their lowest level (DESIGN.md section 12;
+      // no part goes in below it), so places are above that level; a shaped one holds the
+      // product as modelled.
+      double floor = 0.0;
+      if (in.workcell && in.workcell->fixture_holds.empty()) {
+        floor = held.min.z();
+        for (const std::string& n : present) {
+          floor = std::min(floor, InOrientation(pose(n, op).bounds, orientation).min.z());
+        }
+      }
+      const Vec3 top(c.x(), c.y(), held.max.z() - floor);
       const Location& fixture = location("fixture", op);
       const Vec3 place = fixture.at + top;
       const std::size_t slot = std::find(order.begin(), order.end(), moving.name) - order.begin();

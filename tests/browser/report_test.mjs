@@ -76,6 +76,10 @@ reports.push({ name: 'pattern_wheel', file: plan('pw-plan', path.join(scratch, '
 execFileSync(args.datasets, ['block-on-incline', '--out', path.join(scratch, 'incline')], { stdio: 'ignore' });
 reports.push({ name: 'incline_falls', sequences: false, falls: true,
                file: plan('incline-plan', path.join(scratch, 'incline', 'block_on_incline.asm'), ['--gravity', '0', '0', '-1']) });
+// Two halves of an arch: the first is held by the cell while the second goes in.
+execFileSync(args.datasets, ['leaning-arch', '--out', path.join(scratch, 'arch')], { stdio: 'ignore' });
+reports.push({ name: 'arch_held', sequences: true, stability: true, held: true,
+               file: plan('arch-plan', path.join(scratch, 'arch', 'leaning_arch.asm')) });
 if (fs.existsSync(shared)) {
   reports.push({ name: 'as1', file: plan('as1', path.join(shared, 'step', 'as1-oc-214.stp')), sequences: true });
   // AS1 in a cell whose positioner can put any product axis up: the plan turns the product.
@@ -213,6 +217,17 @@ for (const r of reports) {
     } else {
       check(standing.decimal === null && standing.row === null, `${r.name}: no standing count without the stability rule`);
     }
+  }
+  if (r.held) {
+    const held = await page.evaluate(() => {
+      window.__report.setTime(1);
+      const first = document.getElementById('current-step').textContent;
+      window.__report.setTime(3);
+      return { first, last: document.getElementById('current-step').textContent };
+    });
+    check(/after step 1 every part stands, half_a_01 held by the cell/.test(held.first) &&
+          /after step 3 every part stands \(/.test(held.last),
+          `${r.name}: the held part is named while the cell holds it, and not after ('${held.first}'; '${held.last}')`);
   }
   if (r.falls) {
     const fall = await page.evaluate(() => {

@@ -54,8 +54,9 @@ std::vector<std::string> MatedParts(const planning::SequenceProblem& p,
 // step each part present is held by the fixture, held by the cell (after its mate, when the
 // plan's next line is its `hold`, and through the hold), joined by a fit or tool operation to a
 // present part, has its lowest vertex at the parts' lowest level, or touches a present part
-// through a contact normal that can push it up within the friction cone. The unsupported
-// (step, part) pairs.
+// through a contact normal that can push it up within the friction cone. And on a flat fixture
+// no part goes in below the lowest level of the parts present before it (through the fixture).
+// The unsupported (step, part) pairs.
 std::vector<std::string> UnsupportedParts(const pipelines::PlanOutcome& outcome,
                                           const planning::Plan& plan, double friction = 0.5) {
   const Assembly& a = outcome.assembly;
@@ -80,6 +81,15 @@ std::vector<std::string> UnsupportedParts(const pipelines::PlanOutcome& outcome,
     };
     double level = 1e300;
     present.ForEach([&](int p) { level = std::min(level, low(p)); });
+    if (step.kind == planning::StepKind::kMate && a.workcell.fixture_parts.empty() &&
+        present != step.moving) {
+      double before = 1e300;
+      present.Minus(step.moving).ForEach([&](int p) { before = std::min(before, low(p)); });
+      step.moving.ForEach([&](int p) {
+        if (low(p) < before - tol)
+          out.push_back(fmt::format("step {} {} below the fixture", s + 1, a.parts[p].name));
+      });
+    }
     present.ForEach([&](int p) {
       if (std::find(a.workcell.fixture_parts.begin(), a.workcell.fixture_parts.end(), p) !=
           a.workcell.fixture_parts.end()) {
@@ -144,11 +154,12 @@ TEST(Stability, EveryPlanWrittenPassesAnIndependentSupportCheck) {
       EXPECT_EQ(UnsupportedParts(outcome, plan), std::vector<std::string>{}) << name;
     }
   }
-  // The check is not empty: the plan without the rule leaves the nut hanging under the bridge.
+  // The check is not empty: the plan without the rule puts the bridge's legs through the flat
+  // fixture under the nut, and leaves the nut hanging under the bridge.
   const auto free =
       Plan(datasets::GenerateNutUnderBridge(dir / "nb2").entry, dir / "nb2-out", false);
   EXPECT_EQ(UnsupportedParts(free, free.sequences.ranked.front()),
-            (std::vector<std::string>{"step 2 nut_03"}));
+            (std::vector<std::string>{"step 2 bridge_01 below the fixture", "step 2 nut_03"}));
 }
 
 TEST(Stability, ABlockOnAPlateStandsWithTheFrictionAsItsMargin) {
@@ -274,8 +285,9 @@ TEST(Stability, ANutUnderABridgeStandsInvertedAndFallsUpright) {
       planning::CheckPlanStability(*p.stability, cheapest.steps, false);
   ASSERT_EQ(states.size(), 3u);
   EXPECT_TRUE(states[0].stands);
-  EXPECT_FALSE(states[1].stands) << "the bridge on: the nut hangs under it";
-  EXPECT_EQ(p.names[states[1].part], "nut_03");
+  EXPECT_FALSE(states[1].stands) << "the bridge's legs reach below the nut on the fixture";
+  EXPECT_TRUE(states[1].below_fixture);
+  EXPECT_EQ(p.names[states[1].part], "bridge_01");
   EXPECT_TRUE(states[2].stands) << "the bolt in it";
 }
 
@@ -369,8 +381,23 @@ TEST(Stability, ALeaningArchIsBuiltWithOneHalfHeldWhileTheOtherGoesIn) {
 
 // The standing sequences by brute force: every ordering of the parts, and for each a search
 // over the orientation each part goes in in and whether it is held through the next step.
-std::size_t StandingOrderingsByBruteForce(const planning::SequenceProblem& p) {
+std::size_t StandingOrderingsByBruteForce(const pipelines::PlanOutcome& outcome) {
+  const planning::SequenceProblem& p = outcome.sequences.problem;
   const planning::SeparationOracle oracle(p);
+  // On a flat fixture no part goes in below the lowest vertex of the parts present.
+  const Assembly& a = outcome.assembly;
+  const auto low = [&](int part, int o) {
+    double least = 1e300;
+    const Vec3 up = p.stability->model().Up(o);
+    for (const Vec3& v : a.parts[part].mesh.vertices) least = std::min(least, up.dot(v));
+    return least;
+  };
+  const auto above_fixture = [&](int part, const planning::PartSet& before, int o) {
+    if (!a.workcell.fixture_parts.empty() || before.Empty()) return true;
+    double level = 1e300;
+    before.ForEach([&](int q) { level = std::min(level, low(q, o)); });
+    return low(part, o) >= level - outcome.validation.contact_tolerance;
+  };
   const planning::StabilityChecker& checker = *p.stability;
   const int orientations = p.workcell ? p.orientations : 1;
   std::vector<int> order(p.parts);
@@ -395,6 +422,7 @@ std::size_t StandingOrderingsByBruteForce(const planning::SequenceProblem& p) {
                                              : oracle.Removable(order[k], before);
               if (!enters) continue;
             }
+            if (!above_fixture(order[k], before, o)) continue;
             if (checker.Stands(after, o) && goes_on(k + 1, after, -1)) return true;
             if (previous_held < 0 && k + 1 < p.parts && checker.Stands(after, o, part) &&
                 goes_on(k + 1, after, o))
@@ -427,11 +455,12 @@ TEST(Stability, TheStandingSequencesAreCountedExactly) {
   // The nut hangs under the bridge upright and the bolt cannot go in from below inverted.
   cases.push_back({"nut under bridge",
                    Plan(datasets::GenerateNutUnderBridge(dir / "nb").entry, dir / "nb-out"), "2"});
-  // Every ordering: the pins stand on the fixture until the plate comes in under them.
+  // The plate first (on a flat fixture nothing goes in under the parts present), then the pins
+  // in any order: 3! of the 4!.
   cases.push_back({"pins on plate",
                    Plan(datasets::GeneratePinsOnPlate(dir / "pp", 3).entry, dir / "pp-out", true,
                         Vec3(0, 0, -1)),
-                   "24"});
+                   "6"});
   cases.push_back({"block on incline",
                    Plan(datasets::GenerateBlockOnIncline(dir / "bi").entry, dir / "bi-out", true,
                         Vec3(0, 0, -1)),
@@ -441,7 +470,7 @@ TEST(Stability, TheStandingSequencesAreCountedExactly) {
     ASSERT_TRUE(s.counts.standing) << c.name;
     EXPECT_TRUE(s.counts.standing->exact) << c.name;
     EXPECT_EQ(s.counts.standing->decimal, c.expected) << c.name;
-    EXPECT_EQ(s.counts.standing->decimal, std::to_string(StandingOrderingsByBruteForce(s.problem)))
+    EXPECT_EQ(s.counts.standing->decimal, std::to_string(StandingOrderingsByBruteForce(c.outcome)))
         << c.name;
   }
   // Not counted without the rule; written beside the other counts with it.
@@ -460,7 +489,7 @@ TEST(Stability, ThePatternWheelKeepsTheSeedsPlanOnItsShapedFixture) {
   ASSERT_TRUE(on.sequences.feasible);
   EXPECT_EQ(on.sequences.plan_text, off.sequences.plan_text);
   EXPECT_EQ(on.assembly.workcell.fixture_parts.size(), 5u);  // alpin x3, unpin, hipin
-  // On a flat fixture the pins fall when the longer one goes in (the lowest level drops).
+  // On a flat fixture the longer pin would go in through it (below the others' level).
   const fs::path cell = dir / "in" / "pattern_wheel.workcell";
   std::string text = testing::ReadFile(cell);
   text.replace(text.find("fixture holds"), std::string("fixture holds").size(), "# fixture holds");
@@ -468,7 +497,8 @@ TEST(Stability, ThePatternWheelKeepsTheSeedsPlanOnItsShapedFixture) {
   const auto flat = Plan(g.entry, dir / "flat");
   EXPECT_FALSE(flat.sequences.feasible);
   ASSERT_EQ(flat.sequences.proof.size(), 2u);
-  EXPECT_NE(flat.sequences.proof[1].find("cannot stand"), std::string::npos)
+  EXPECT_NE(flat.sequences.proof[1].find("hipin_06 would reach below the fixture"),
+            std::string::npos)
       << flat.sequences.proof[1];
 }
 

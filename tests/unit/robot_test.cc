@@ -436,11 +436,12 @@ TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
       << r.output;
   EXPECT_NE(
       r.output.find(
-          "(mate bolt_04 with plate_11 l-bracket_10 by (0, 0, -1) using parallel_jaw), plate_11 "
-          "cannot stand with the product's (0, 0, 1) up: it rests on bolt_04, l-bracket_10; it "
-          "tips"),
+          "(mate bolt_04 with plate_11 l-bracket_10 by (0, 0, -1) using parallel_jaw), bolt_04 "
+          "would reach below the fixture with the product's (0, 0, 1) up"),
       std::string::npos)
       << r.output;
+  // Not only the cheapest: no sequence stands, counted exactly.
+  EXPECT_NE(r.output.find(", linear standing 0 (workcell mode)"), std::string::npos) << r.output;
   r = plan("positioner.workcell", dir / "positioner");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("  stability  every state stands under gravity (friction 0.5)"),

@@ -48,6 +48,10 @@ struct StabilityModel {
   std::string fixture_name = "fixture";
 
   Vec3 Up(int orientation) const { return workcell ? UpAxis(orientation) : Vec3(-gravity); }
+  // A flat fixture is a plane under the parts present, at their lowest level: a part going in
+  // must not reach below it (it would pass through the fixture). Only a turn seats the product
+  // again, on its own lowest points. A shaped fixture is shaped to the product: any part may.
+  bool AboveFixture(const PartSet& unit, const PartSet& present, int orientation) const;
   Vec3 Gravity(int orientation) const { return -Up(orientation); }
   int Orientations() const { return static_cast<int>(lowest.size()); }
 };
@@ -75,6 +79,9 @@ struct StateStability {
   };
   std::vector<Force> forces;
   std::vector<int> held;  // parts the cell holds in this state (plan steps `hold`)
+  // The step put `part` in reaching below the flat fixture's level (AboveFixture): the state
+  // is not checked further.
+  bool below_fixture = false;
 };
 
 // Answers Stands() from a memo (shared between the searches that run side by side). A state's
