@@ -241,12 +241,16 @@ std::vector<PlanState> PlanStates(int parts, const std::vector<PlanStep>& steps)
   PartSet held(WordsFor(parts));
   for (std::size_t s = 0; s < steps.size(); ++s) {
     const PlanStep& step = steps[s];
-    // A hold lasts from the mate it follows through the next mate (or the end).
+    // A hold lasts from the mate it follows through the next mate (or the end). A mate's state
+    // is the subassembly it makes (in a two-handed plan, each is built on a fixture of its own);
+    // an invert's, the parts it turns.
     if (step.kind == StepKind::kMate) {
+      present = step.fixed;
       present |= step.moving;
       held = PartSet(WordsFor(parts));
       if (s + 1 < steps.size() && steps[s + 1].kind == StepKind::kHold) held = steps[s + 1].moving;
     } else if (step.kind == StepKind::kInvert) {
+      present = step.moving;
       held = PartSet(WordsFor(parts));
     }
     out.push_back({present, held, step.orientation});
@@ -256,9 +260,10 @@ std::vector<PlanState> PlanStates(int parts, const std::vector<PlanStep>& steps)
 
 namespace {
 
-// Whether the mate `step`, into the parts present before it, reaches below the flat fixture.
-bool BelowFixture(const StabilityModel& model, const PlanStep& step, const PartSet& before) {
-  return step.kind == StepKind::kMate && !model.AboveFixture(step.moving, before, step.orientation);
+// Whether the mate `step` reaches below the flat fixture under the parts it joins.
+bool BelowFixture(const StabilityModel& model, const PlanStep& step) {
+  return step.kind == StepKind::kMate &&
+         !model.AboveFixture(step.moving, step.fixed, step.orientation);
 }
 
 }  // namespace
@@ -267,11 +272,10 @@ std::vector<StateStability> CheckPlanStability(const StabilityChecker& checker,
                                                const std::vector<PlanStep>& steps,
                                                bool with_margins) {
   std::vector<StateStability> out;
-  PartSet before(WordsFor(checker.model().parts));
   const std::vector<PlanState> states = PlanStates(checker.model().parts, steps);
   for (std::size_t s = 0; s < steps.size(); ++s) {
     const PlanState& state = states[s];
-    if (BelowFixture(checker.model(), steps[s], before)) {
+    if (BelowFixture(checker.model(), steps[s])) {
       StateStability below;
       below.stands = false;
       below.below_fixture = true;
@@ -282,18 +286,15 @@ std::vector<StateStability> CheckPlanStability(const StabilityChecker& checker,
       out.push_back(checker.Check(state.present, state.orientation, with_margins, &state.held));
     }
     out.back().held = state.held.Members();
-    before = state.present;
   }
   return out;
 }
 
 bool PlanStands(const StabilityChecker& checker, const std::vector<PlanStep>& steps) {
-  PartSet before(WordsFor(checker.model().parts));
   const std::vector<PlanState> states = PlanStates(checker.model().parts, steps);
   for (std::size_t s = 0; s < steps.size(); ++s) {
-    if (BelowFixture(checker.model(), steps[s], before)) return false;
+    if (BelowFixture(checker.model(), steps[s])) return false;
     if (!checker.Stands(states[s].present, states[s].orientation, states[s].held)) return false;
-    before = states[s].present;
   }
   return true;
 }

@@ -18,6 +18,7 @@
 #include "archimedes/planning/optimizer.h"
 #include "archimedes/planning/plan_text.h"
 #include "archimedes/planning/score.h"
+#include "archimedes/planning/stability.h"
 #include "test_support.h"
 
 namespace archimedes::planning {
@@ -991,6 +992,40 @@ TEST(CostWeights, JsonAndTomlFilesAndTheirErrors) {
   for (const Case& c : cases) {
     const std::string message = error_of(c.file, c.text);
     EXPECT_NE(message.find(c.message), std::string::npos) << message;
+  }
+}
+
+// The states a plan passes through: in a two-handed plan each subassembly stands on a fixture
+// of its own, so a state is the subassembly a mate makes, not every part placed so far; a hold
+// lasts from its part's mate through the next mate.
+TEST(PlanStates, EachSubassemblyOfATwoHandedPlanIsItsOwnState) {
+  const auto parts = [](std::initializer_list<int> members) {
+    PartSet set(WordsFor(4));
+    for (int p : members) set.Set(p);
+    return set;
+  };
+  const auto mate = [&](std::initializer_list<int> moving, std::initializer_list<int> fixed) {
+    PlanStep step;
+    step.moving = parts(moving);
+    step.fixed = parts(fixed);
+    return step;
+  };
+  PlanStep hold;
+  hold.kind = StepKind::kHold;
+  hold.moving = parts({1});
+  // 0, then 1 on 0 (held through the next mate), then 2 on its own and 3 on 2, then {2, 3}
+  // onto {0, 1}.
+  const std::vector<PlanStep> steps = {mate({0}, {}), mate({1}, {0}), hold,
+                                       mate({2}, {}), mate({3}, {2}), mate({2, 3}, {0, 1})};
+  const std::vector<PlanState> states = PlanStates(4, steps);
+  ASSERT_EQ(states.size(), steps.size());
+  const std::vector<PartSet> present = {parts({0}), parts({0, 1}), parts({0, 1}),
+                                        parts({2}), parts({2, 3}), parts({0, 1, 2, 3})};
+  const std::vector<PartSet> held = {parts({}), parts({1}), parts({1}),
+                                     parts({}), parts({}),  parts({})};
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    EXPECT_EQ(states[s].present, present[s]) << "step " << s + 1;
+    EXPECT_EQ(states[s].held, held[s]) << "step " << s + 1;
   }
 }
 

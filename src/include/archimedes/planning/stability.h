@@ -132,9 +132,10 @@ class StabilityChecker {
   mutable std::unordered_map<GroupKey, bool, GroupKeyHash> groups_;
 };
 
-// The states a plan passes through (after each step), in step order: the parts present, those
-// the cell holds (a `hold` step lasts from the mate before it through the next mate), and the
-// orientation.
+// The states a plan passes through (after each step), in step order: the parts present (after
+// a mate, the subassembly it makes: in a two-handed plan each is built on a fixture of its
+// own), those the cell holds (a `hold` step lasts from the mate before it through the next
+// mate), and the orientation.
 struct PlanStep;
 struct PlanState {
   PartSet present, held;
