@@ -5,7 +5,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <numeric>
 
 #include "archimedes/kernels/directions.h"
 
@@ -91,20 +93,6 @@ struct Equations {
 
   int columns() const { return static_cast<int>(edge.size()); }
 
-  // Appends a column (a load on every free body proportional to its weight, along `load`).
-  void AddLoadColumn(const EquilibriumRequest& r, const Vec3& load) {
-    starts.push_back(static_cast<CoinBigIndex>(elements.size()));
-    for (std::size_t b = 0; b < r.bodies.size(); ++b) {
-      if (row_of_body[b] < 0) continue;
-      for (int i = 0; i < 3; ++i) {
-        if (std::abs(load[i]) < 1e-12) continue;
-        elements.push_back(load[i]);
-        indices.push_back(row_of_body[b] + i);
-      }
-    }
-    lengths.push_back(static_cast<int>(elements.size() - starts.back()));
-  }
-
   // The right-hand side: gravity's load moved over (moments about the centre of mass are 0).
   std::vector<double> Rhs(const EquilibriumRequest& r) const {
     std::vector<double> rhs(rows, 0.0);
@@ -130,60 +118,46 @@ void Solve(ClpSimplex& model) {
 
 }  // namespace
 
-EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
-  EquilibriumResult result;
-  result.forces.assign(request.contacts.size(), Vec3::Zero());
-  const Equations eq(request);
-  if (eq.rows == 0) {
-    result.stands = result.solved = true;
-    return result;
-  }
-  // Minimise the slacks (two per row: +1 and -1) over the contact forces, by column
-  // generation: first the normal forces alone, then the cone edges that the duals price in,
-  // until none does (a few rounds; the full set is ten times larger).
+namespace {
+
+// A column-ordered matrix under construction: the model's first columns (slacks, a load),
+// then force columns of `eq`, named in `in_model`.
+struct ColumnSet {
   std::vector<double> elements;
   std::vector<int> indices;
   std::vector<CoinBigIndex> starts;
-  for (int row = 0; row < eq.rows; ++row) {
-    for (double sign : {1.0, -1.0}) {
-      starts.push_back(static_cast<CoinBigIndex>(elements.size()));
-      elements.push_back(sign);
-      indices.push_back(row);
-    }
-  }
-  const int slacks = 2 * eq.rows;
-  std::vector<int> in_model;  // equation columns, in model order after the slacks
-  std::vector<bool> taken(eq.columns(), false);
-  for (int c = 0; c < eq.columns(); ++c) {
-    if (!eq.axis[c]) continue;
-    in_model.push_back(c);
-    taken[c] = true;
+
+  void Append(const Equations& eq, int c) {
     starts.push_back(static_cast<CoinBigIndex>(elements.size()));
     for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
       elements.push_back(eq.elements[i]);
       indices.push_back(eq.indices[i]);
     }
   }
-  const int columns = slacks + static_cast<int>(in_model.size());
-  starts.push_back(static_cast<CoinBigIndex>(elements.size()));
-  std::vector<int> lengths(columns);
-  for (int c = 0; c < columns; ++c) lengths[c] = static_cast<int>(starts[c + 1] - starts[c]);
-  const CoinPackedMatrix matrix(true, eq.rows, columns, static_cast<CoinBigIndex>(elements.size()),
-                                elements.data(), indices.data(), starts.data(), lengths.data());
-  std::vector<double> lower(columns, 0.0), upper(columns, COIN_DBL_MAX), cost(columns, 0.0);
-  std::fill(cost.begin(), cost.begin() + slacks, 1.0);
-  const std::vector<double> rhs = eq.Rhs(request);
-  ClpSimplex model = MakeModel();
-  model.loadProblem(matrix, lower.data(), upper.data(), cost.data(), rhs.data(), rhs.data());
-  Solve(model);
-  const double pricing_tolerance = 1e-9;
-  for (int round = 0; model.isProvenOptimal() && model.objectiveValue() > 0.1 * request.tolerance;
-       ++round) {
-    // Reduced cost of a force column: 0 - y.a; price in every column below zero.
+  void Load(ClpSimplex& model, int rows, const std::vector<double>& lower,
+            const std::vector<double>& upper, const std::vector<double>& cost,
+            const std::vector<double>& rhs) {
+    const int columns = static_cast<int>(starts.size());
+    starts.push_back(static_cast<CoinBigIndex>(elements.size()));
+    std::vector<int> lengths(columns);
+    for (int c = 0; c < columns; ++c) lengths[c] = static_cast<int>(starts[c + 1] - starts[c]);
+    const CoinPackedMatrix matrix(true, rows, columns, static_cast<CoinBigIndex>(elements.size()),
+                                  elements.data(), indices.data(), starts.data(), lengths.data());
+    model.loadProblem(matrix, lower.data(), upper.data(), cost.data(), rhs.data(), rhs.data());
+  }
+};
+
+// Column generation: adds the force columns (cost 0) that the duals price in, re-solving,
+// until none does or `good_enough` holds. `in_model` and `taken` name the columns in the model
+// (in order, after its first ones).
+void PriceIn(const Equations& eq, ClpSimplex& model, std::vector<int>& in_model,
+             std::vector<bool>& taken, const std::function<bool()>& good_enough) {
+  constexpr double kPricingTolerance = 1e-9;
+  for (int round = 0; model.isProvenOptimal() && !good_enough(); ++round) {
+    // Reduced cost of a force column: 0 - y.a; price in every column below zero (every one
+    // left after 64 rounds).
     const double* y = model.dualRowSolution();
-    std::vector<double> add_elements;
-    std::vector<int> add_indices;
-    std::vector<CoinBigIndex> add_starts;
+    ColumnSet add;
     std::vector<int> added;
     for (int c = 0; c < eq.columns(); ++c) {
       if (taken[c]) continue;
@@ -191,20 +165,16 @@ EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
       for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
         price += y[eq.indices[i]] * eq.elements[i];
       }
-      if (-price >= -pricing_tolerance && round < 64) continue;
+      if (-price >= -kPricingTolerance && round < 64) continue;
       added.push_back(c);
-      add_starts.push_back(static_cast<CoinBigIndex>(add_elements.size()));
-      for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
-        add_elements.push_back(eq.elements[i]);
-        add_indices.push_back(eq.indices[i]);
-      }
+      add.Append(eq, c);
     }
     if (added.empty()) break;  // optimal over every column
-    add_starts.push_back(static_cast<CoinBigIndex>(add_elements.size()));
-    const std::vector<double> add_lower(added.size(), 0.0), add_upper(added.size(), COIN_DBL_MAX),
-        add_cost(added.size(), 0.0);
-    model.addColumns(static_cast<int>(added.size()), add_lower.data(), add_upper.data(),
-                     add_cost.data(), add_starts.data(), add_indices.data(), add_elements.data());
+    add.starts.push_back(static_cast<CoinBigIndex>(add.elements.size()));
+    const std::vector<double> lower(added.size(), 0.0), upper(added.size(), COIN_DBL_MAX),
+        cost(added.size(), 0.0);
+    model.addColumns(static_cast<int>(added.size()), lower.data(), upper.data(), cost.data(),
+                     add.starts.data(), add.indices.data(), add.elements.data());
     for (int c : added) {
       taken[c] = true;
       in_model.push_back(c);
@@ -212,6 +182,44 @@ EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
     model.primal(1);
     if (!model.isProvenOptimal()) Solve(model);
   }
+}
+
+// Minimises the slacks (two per row: +1 and -1) over the contact forces, by column generation:
+// first the normal forces alone, then the cone edges that the duals price in, until none does
+// (a few rounds; the full set is ten times larger). `in_model`: the force columns it ends
+// with, after the slacks.
+EquilibriumResult Equilibrium(const EquilibriumRequest& request, const Equations& eq,
+                              std::vector<int>& in_model) {
+  EquilibriumResult result;
+  result.forces.assign(request.contacts.size(), Vec3::Zero());
+  if (eq.rows == 0) {
+    result.stands = result.solved = true;
+    return result;
+  }
+  ColumnSet columns;
+  for (int row = 0; row < eq.rows; ++row) {
+    for (double sign : {1.0, -1.0}) {
+      columns.starts.push_back(static_cast<CoinBigIndex>(columns.elements.size()));
+      columns.elements.push_back(sign);
+      columns.indices.push_back(row);
+    }
+  }
+  const int slacks = 2 * eq.rows;
+  std::vector<bool> taken(eq.columns(), false);
+  for (int c = 0; c < eq.columns(); ++c) {
+    if (!eq.axis[c]) continue;
+    in_model.push_back(c);
+    taken[c] = true;
+    columns.Append(eq, c);
+  }
+  const int count = slacks + static_cast<int>(in_model.size());
+  std::vector<double> lower(count, 0.0), upper(count, COIN_DBL_MAX), cost(count, 0.0);
+  std::fill(cost.begin(), cost.begin() + slacks, 1.0);
+  ClpSimplex model = MakeModel();
+  columns.Load(model, eq.rows, lower, upper, cost, eq.Rhs(request));
+  Solve(model);
+  PriceIn(eq, model, in_model, taken,
+          [&] { return model.objectiveValue() <= 0.1 * request.tolerance; });
   result.solved = model.isProvenOptimal();
   if (!result.solved) return result;
   const double* x = model.getColSolution();
@@ -246,9 +254,22 @@ EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
   return result;
 }
 
+}  // namespace
+
+EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
+  const Equations eq(request);
+  std::vector<int> in_model;
+  return Equilibrium(request, eq, in_model);
+}
+
 double SidewaysMargin(const EquilibriumRequest& request, double cap) {
-  Equations base(request);
-  if (base.rows == 0) return cap;
+  const Equations eq(request);
+  if (eq.rows == 0) return cap;
+  // The columns the state stands on, from its equilibrium: every program below starts
+  // feasible (no load) on them and prices in the rest.
+  std::vector<int> standing;
+  const EquilibriumResult equilibrium = Equilibrium(request, eq, standing);
+  if (!equilibrium.solved || !equilibrium.stands) return 0.0;
   const Vec3 g = request.gravity.normalized();
   Vec3 h1, h2;
   OrthonormalFrame(g, h1, h2);
@@ -259,24 +280,48 @@ double SidewaysMargin(const EquilibriumRequest& request, double cap) {
       h2 = Vec3::Unit((i + 2) % 3);
     }
   }
-  const std::vector<double> rhs = base.Rhs(request);
+  const std::vector<double> rhs = eq.Rhs(request);
+  std::vector<int> every(eq.columns());
+  std::iota(every.begin(), every.end(), 0);
   double margin = cap;
   for (const Vec3& h : {h1, Vec3(-h1), h2, Vec3(-h2)}) {
-    Equations eq = base;
-    eq.AddLoadColumn(request, h);
-    const int columns = static_cast<int>(eq.lengths.size());
-    eq.starts.push_back(static_cast<CoinBigIndex>(eq.elements.size()));
-    const CoinPackedMatrix matrix(true, eq.rows, columns,
-                                  static_cast<CoinBigIndex>(eq.elements.size()), eq.elements.data(),
-                                  eq.indices.data(), eq.starts.data(), eq.lengths.data());
-    std::vector<double> lower(columns, 0.0), upper(columns, COIN_DBL_MAX), cost(columns, 0.0);
-    upper.back() = cap;
-    cost.back() = -1.0;  // maximise the sideways load
+    // First column: a load on every free body proportional to its weight, along h.
+    ColumnSet columns;
+    columns.starts.push_back(0);
+    for (std::size_t b = 0; b < request.bodies.size(); ++b) {
+      if (eq.row_of_body[b] < 0) continue;
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(h[i]) < 1e-12) continue;
+        columns.elements.push_back(h[i]);
+        columns.indices.push_back(eq.row_of_body[b] + i);
+      }
+    }
+    const ColumnSet load = columns;
     ClpSimplex model = MakeModel();
-    model.loadProblem(matrix, lower.data(), upper.data(), cost.data(), rhs.data(), rhs.data());
-    Solve(model);
+    // The equilibrium stands within its tolerance, which these exact rows may not meet on its
+    // columns: then every column from the start.
+    for (const bool all : {false, true}) {
+      columns = load;
+      std::vector<int> in_model;
+      std::vector<bool> taken(eq.columns(), false);
+      for (int c : all ? every : standing) {
+        in_model.push_back(c);
+        taken[c] = true;
+        columns.Append(eq, c);
+      }
+      const int count = 1 + static_cast<int>(in_model.size());
+      std::vector<double> lower(count, 0.0), upper(count, COIN_DBL_MAX), cost(count, 0.0);
+      upper[0] = cap;
+      cost[0] = -1.0;  // maximise the sideways load
+      model = MakeModel();
+      columns.Load(model, eq.rows, lower, upper, cost, rhs);
+      Solve(model);
+      if (!model.isProvenOptimal()) continue;
+      PriceIn(eq, model, in_model, taken, [] { return false; });
+      break;
+    }
     if (!model.isProvenOptimal()) return 0.0;  // infeasible: it does not stand at all
-    margin = std::min(margin, std::max(0.0, model.getColSolution()[columns - 1]));
+    margin = std::min(margin, std::max(0.0, model.getColSolution()[0]));
   }
   return margin;
 }
