@@ -343,7 +343,7 @@ class StandingCounter {
   // to its work budget whether or not the searches beside it asked first, so that where a
   // budget cuts it does not depend on them.
   bool Stands(const PartSet& set, int o, const PartSet* held = nullptr) {
-    Key key{set, held ? *held : PartSet(set.words()), o};
+    StandsQuery key{set, held ? *held : PartSet(set.words()), o};
     if (const auto it = stands_.find(key); it != stands_.end()) return it->second;
     int contacts = 1;
     for (const StabilityModel::PointContact& c : checker_.model().contacts) {
@@ -411,17 +411,7 @@ class StandingCounter {
   int full_;
   int up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
   std::vector<std::vector<Group>> groups_;
-  struct Key {
-    PartSet set, held;
-    int orientation;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return (k.set.Hash() * 31 + k.held.Hash()) * 31 + k.orientation;
-    }
-  };
-  std::unordered_map<Key, bool, KeyHash> stands_;
+  std::unordered_map<StandsQuery, bool, StandsQueryHash> stands_;
 };
 
 template <typename Counter>

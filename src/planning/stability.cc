@@ -117,7 +117,7 @@ bool StabilityChecker::Stands(const PartSet& present, int orientation) const {
 }
 
 bool StabilityChecker::Stands(const PartSet& present, int orientation, const PartSet& held) const {
-  Key key{present, held, orientation};
+  StandsQuery key{present, held, orientation};
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (const auto it = memo_.find(key); it != memo_.end()) return it->second;

@@ -350,10 +350,13 @@ TEST(Stability, ALeaningArchIsBuiltWithOneHalfHeldWhileTheOtherGoesIn) {
 
   // The robot program arms the holder before the first half is placed and lets go once the
   // second is in.
-  r = testing::RunCli({"program", (dir / "out").string(), "--workcell",
-                       (dir / "in" / "leaning_arch.workcell").string(), "--locations",
-                       (dir / "in" / "leaning_arch.locations").string(), "--grasps",
-                       (dir / "in" / "leaning_arch.grasps").string(), "--target", "json"});
+  const auto run_program = [&] {
+    return testing::RunCli({"program", (dir / "out").string(), "--workcell",
+                            (dir / "in" / "leaning_arch.workcell").string(), "--locations",
+                            (dir / "in" / "leaning_arch.locations").string(), "--grasps",
+                            (dir / "in" / "leaning_arch.grasps").string(), "--target", "json"});
+  };
+  r = run_program();
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string program = testing::ReadFile(dir / "out" / "program.json");
   std::vector<std::string> routines;
@@ -369,10 +372,7 @@ TEST(Stability, ALeaningArchIsBuiltWithOneHalfHeldWhileTheOtherGoesIn) {
                      "(hold half_a_01 through the next step)\n"
                      "(mate half_a_01 with fixture by (0, 0, -1) using parallel_jaw)\n"
                      "(mate half_b_02 with half_a_01 by (0, 0, -1) using parallel_jaw)\n");
-  r = testing::RunCli({"program", (dir / "out").string(), "--workcell",
-                       (dir / "in" / "leaning_arch.workcell").string(), "--locations",
-                       (dir / "in" / "leaning_arch.locations").string(), "--grasps",
-                       (dir / "in" / "leaning_arch.grasps").string(), "--target", "json"});
+  r = run_program();
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("plan.txt:1: a hold follows the mate of the part it holds"),
             std::string::npos)

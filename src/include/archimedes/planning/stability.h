@@ -84,6 +84,19 @@ struct StateStability {
   bool below_fixture = false;
 };
 
+// A question Stands() answers: the parts present, those the cell holds, the orientation (a
+// memo's key).
+struct StandsQuery {
+  PartSet set, held;
+  int orientation = 0;
+  bool operator==(const StandsQuery&) const = default;
+};
+struct StandsQueryHash {
+  std::size_t operator()(const StandsQuery& k) const {
+    return (k.set.Hash() * 31 + k.held.Hash()) * 31 + k.orientation;
+  }
+};
+
 // Answers Stands() from a memo (shared between the searches that run side by side). A state's
 // free bodies fall apart into groups that touch only each other, the fixture and the fixed
 // bodies; each group is one program, memoised by what it depends on (its parts, the fixed
@@ -103,16 +116,6 @@ class StabilityChecker {
                        const PartSet* held = nullptr) const;
 
  private:
-  struct Key {
-    PartSet set, held;
-    int orientation;
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return (k.set.Hash() * 31 + k.held.Hash()) * 31 + k.orientation;
-    }
-  };
   struct GroupKey {
     PartSet parts, fixed_touching, on_fixture;
     int orientation;
@@ -128,7 +131,7 @@ class StabilityChecker {
 
   StabilityModel model_;
   mutable std::mutex mutex_;
-  mutable std::unordered_map<Key, bool, KeyHash> memo_;
+  mutable std::unordered_map<StandsQuery, bool, StandsQueryHash> memo_;
   mutable std::unordered_map<GroupKey, bool, GroupKeyHash> groups_;
 };
 
