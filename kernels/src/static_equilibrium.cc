@@ -53,6 +53,15 @@ struct Equations {
       cosines[e] = std::cos(2.0 * std::numbers::pi * e / k);
       sines[e] = std::sin(2.0 * std::numbers::pi * e / k);
     }
+    // A column per cone edge and axis of each contact, of up to 12 entries (two bodies' rows).
+    const std::size_t columns = r.contacts.size() * (k + 1);
+    starts.reserve(columns);
+    lengths.reserve(columns);
+    contact_of_column.reserve(columns);
+    edge.reserve(columns);
+    axis.reserve(columns);
+    elements.reserve(12 * columns);
+    indices.reserve(12 * columns);
     for (std::size_t c = 0; c < r.contacts.size(); ++c) {
       const EquilibriumContact& contact = r.contacts[c];
       const auto rows_of = [&](int body) {

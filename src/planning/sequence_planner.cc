@@ -174,14 +174,22 @@ std::string DescribeInstability(const SequenceProblem& problem, const StateStabi
     for (int q : state.supports) on.push_back(problem.names[q]);
     rests = fmt::format("it rests on {}", fmt::join(on, ", "));
   }
+  if (state.support_points > 0) {
+    const std::string where =
+        state.outside_support > 0
+            ? fmt::format("{:.3g} {} outside", state.outside_support, model.units)
+            : std::string("over");
+    rests += fmt::format(", its centre of mass {} its support polygon ({} point{})", where,
+                         state.support_points, state.support_points == 1 ? "" : "s");
+  }
   const double force = state.net_force.norm();
   std::string load;
   if (force > 1e-6) {
     load = fmt::format("a net force of {:.3g} of its weight along {} is left on it", force,
                        FormatDirection(state.net_force.normalized()));
   } else {
-    load = fmt::format("it tips: a net moment of {:.3g} of its weight times {:.4g} about {}",
-                       state.net_moment.norm(), model.length_scale,
+    load = fmt::format("it tips: a net moment of {:.3g} of its weight times {:.4g} {} about {}",
+                       state.net_moment.norm(), model.length_scale, model.units,
                        FormatDirection(state.net_moment.normalized()));
   }
   return fmt::format("{} cannot stand with the product's {} up: {}; {}", who,

@@ -4,6 +4,7 @@
 #include <limits>
 #include <numeric>
 
+#include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/static_equilibrium.h"
 #include "archimedes/planning/plan.h"
 
@@ -96,6 +97,47 @@ struct StateEquations {
     return request;
   }
 };
+
+// How far `point` lies outside the convex hull of `points` (2D; 0 inside or on it).
+double DistanceOutsideHull(std::vector<Eigen::Vector2d> points, const Eigen::Vector2d& point) {
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  // Andrew's monotone chain, counter-clockwise: the lower hull, then the upper.
+  std::vector<Eigen::Vector2d> hull;
+  for (int pass = 0; pass < 2 && points.size() > 1; ++pass) {
+    const std::size_t base = hull.size();
+    for (const Eigen::Vector2d& p : points) {
+      while (hull.size() >= base + 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 0) {
+        hull.pop_back();
+      }
+      hull.push_back(p);
+    }
+    hull.pop_back();
+    std::reverse(points.begin(), points.end());
+  }
+  if (hull.empty()) hull = points;
+  const auto to_segment = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d ab = b - a;
+    const double t =
+        ab.squaredNorm() > 0 ? std::clamp((point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (a + t * ab - point).norm();
+  };
+  bool inside = hull.size() >= 3;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
+    if (cross(a, b, point) < 0) inside = false;
+    nearest = std::min(nearest, to_segment(a, b));
+  }
+  return inside ? 0.0 : nearest;
+}
 
 }  // namespace
 
@@ -228,6 +270,25 @@ StateStability StabilityChecker::Check(const PartSet& present, int orientation, 
       }
     }
     std::sort(out.supports.begin(), out.supports.end());
+    // The support polygon: points where a contact can push the body up, seen from above.
+    const Vec3 up = m.Up(o);
+    Vec3 across1, across2;
+    kernels::OrthonormalFrame(up, across1, across2);
+    std::vector<Eigen::Vector2d> below;
+    for (const kernels::EquilibriumContact& c : contacts) {
+      const bool on_b = c.body_b == solution.worst_body;
+      const bool on_a = c.body_a >= 0 && c.body_a == solution.worst_body;
+      if (on_a == on_b) continue;
+      const Vec3 push = on_b ? c.normal : Vec3(-c.normal);  // the normal force on the body
+      if (push.dot(up) <= 1e-9) continue;
+      below.emplace_back(c.point.dot(across1), c.point.dot(across2));
+    }
+    out.support_points = static_cast<int>(below.size());
+    if (!below.empty()) {
+      const Vec3 center = bodies.bodies[solution.worst_body].center;
+      out.outside_support =
+          DistanceOutsideHull(below, Eigen::Vector2d(center.dot(across1), center.dot(across2)));
+    }
   } else if (!out.stands) {
     out.part = present.First();
   }

@@ -54,6 +54,7 @@ planning::StabilityModel BuildStabilityModel(const Assembly& assembly,
   m.friction = options.friction;
   m.tolerance = tolerance;
   m.length_scale = std::max(assembly.bounds().diagonal(), 1e-12);
+  m.units = assembly.units.name;
   for (const Part& part : assembly.parts) {
     const MassProperties props = MeshMassProperties(part.mesh);
     m.mass.push_back(props.mass);

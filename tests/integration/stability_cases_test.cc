@@ -208,6 +208,11 @@ TEST(Stability, ABarOnOneSupportTipsAndOnBothStandsSoItGoesInLast) {
     EXPECT_EQ(one.supports, (std::vector<int>{Parts(p, {support}).First()}));
     EXPECT_FALSE(one.on_fixture);
     EXPECT_GT(one.net_moment.norm(), 0.1) << "it tips about the support's edge";
+    // Its centre (x = 25) lies 15 mm beyond the support's top (x 0 to 10, or 40 to 50); the
+    // polygon is of the contact's sample points, up to a sample spacing inside it.
+    EXPECT_GT(one.support_points, 0) << support;
+    EXPECT_GE(one.outside_support, 15.0 - 1e-9) << support;
+    EXPECT_LT(one.outside_support, 15.5) << support;
   }
   EXPECT_TRUE(p.stability->Stands(Parts(p, {"support_a_01", "support_b_02", "bar_03"}), 0));
   ASSERT_TRUE(s.feasible);
@@ -231,8 +236,8 @@ TEST(Stability, ABlockOnAnInclineSteeperThanTheFrictionAngleSlides) {
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find(
-                "block_02 cannot stand with the product's (0, 0, 1) up: it rests on wedge_01; a "
-                "net force of"),
+                "block_02 cannot stand with the product's (0, 0, 1) up: it rests on wedge_01, its "
+                "centre of mass over its support polygon (6 points); a net force of"),
             std::string::npos)
       << r.output;
   // A friction coefficient past the slope holds it.
@@ -321,6 +326,11 @@ TEST(Stability, ALeaningArchIsBuiltWithOneHalfHeldWhileTheOtherGoesIn) {
       EXPECT_FALSE(alone.stands) << half << " " << o;
       EXPECT_TRUE(alone.on_fixture) << half;
       EXPECT_GT(alone.net_moment.norm(), 0.01) << half << ": it tips";
+      // Upright its centre of mass (7.43 mm from the outer face) lies 1.43 mm beyond the foot.
+      if (o == planning::kUpright) {
+        EXPECT_GE(alone.outside_support, 30450.0 / 4100 - 6 - 1e-9) << half;
+        EXPECT_LT(alone.outside_support, 30450.0 / 4100 - 6 + 0.5) << half;
+      }
       EXPECT_TRUE(p.stability->Stands(Parts(p, {half}), o, Parts(p, {half}))) << half;
     }
   }

@@ -27,6 +27,7 @@ struct StabilityModel {
   double friction = 0.5;
   double tolerance = 0.0;     // run units: a part this close to the fixture's level rests on it
   double length_scale = 1.0;  // the product's size
+  std::string units;          // the run's length unit, for messages
   std::vector<double> mass;   // per part (volume, uniform density)
   std::vector<Vec3> center;   // per part: centre of mass
   // Contact points between parts (a < b), normal from a into b, over their contact outlines.
@@ -70,6 +71,11 @@ struct StateStability {
   bool on_fixture = false;
   Vec3 net_force = Vec3::Zero();
   Vec3 net_moment = Vec3::Zero();
+  // Its support polygon: the contact points that can push it up (from the fixture and from
+  // below), seen from above; how many, and how far its centre of mass lies outside their
+  // convex hull across gravity (0: over it; a distance, run units).
+  int support_points = 0;
+  double outside_support = 0.0;
   // Per contact force (for the report): where it acts, on which part, by which (-1: the
   // fixture), and the force (in weights of the free bodies).
   struct Force {
