@@ -26,9 +26,10 @@ constexpr int kExitInternal = 2;
 
 // plan, batch and family take it alike.
 constexpr const char* kCountWorkHelp =
-    "steps of work each exact count (linear, trees, and under gravity linear standing) may take "
-    "before it is reported as a lower bound (states and the moves and splits examined, and 8 a "
-    "contact point for each stability program; the same on every machine, unlike --time-limit)";
+    "steps of work each exact count (linear, trees, and under gravity their standing counts) may "
+    "take before it is reported as a lower bound (states and the moves and splits examined, and "
+    "8 a contact point for each stability program; the same on every machine, unlike "
+    "--time-limit)";
 
 std::string CountText(const archimedes::planning::ExactCount& c) {
   std::string text = c.decimal.size() <= 24 ? c.decimal : fmt::format("~10^{:.2f}", c.log10);
@@ -46,10 +47,12 @@ void PrintSequences(const archimedes::planning::SequenceResult& s) {
   const char* verdict = s.feasible ? "feasible"
                         : cut      ? "unknown (the search budget ran out)"
                                    : "NOT feasible";
-  fmt::print("  sequences  {}; linear {}, trees {}{}{}\n", verdict, CountText(s.counts.linear),
-             CountText(s.counts.trees),
-             s.counts.standing ? ", linear standing " + CountText(*s.counts.standing) : "",
-             s.problem.workcell ? " (workcell mode)" : "");
+  fmt::print(
+      "  sequences  {}; linear {}, trees {}{}{}{}\n", verdict, CountText(s.counts.linear),
+      CountText(s.counts.trees),
+      s.counts.standing ? ", linear standing " + CountText(*s.counts.standing) : "",
+      s.counts.standing_trees ? ", trees standing " + CountText(*s.counts.standing_trees) : "",
+      s.problem.workcell ? " (workcell mode)" : "");
   for (const std::string& note : s.notes) fmt::print("  note       {}\n", note);
   fmt::print(
       "  score      {:.1f} of 100 (cost {:.2f}, directions {:.2f}, freedom {:.2f}, free parts "

@@ -208,6 +208,7 @@ json Data(const ReportInput& in, const ReportOptions& options) {
   const planning::SequenceResult& s = in.sequences;
   d["counts"] = {{"linear", Count(s.counts.linear)}, {"trees", Count(s.counts.trees)}};
   if (s.counts.standing) d["counts"]["standing"] = Count(*s.counts.standing);
+  if (s.counts.standing_trees) d["counts"]["standing_trees"] = Count(*s.counts.standing_trees);
   d["feasible"] = s.feasible;
   d["score"] = {{"score", s.score.score},
                 {"cost", s.score.cost},

@@ -67,6 +67,7 @@
   ];
   // Under the stability rule: beside the other counts, before the mode.
   if (data.counts.standing) rows.splice(rows.length - 1, 0, ['Linear sequences that stand', countText(data.counts.standing)]);
+  if (data.counts.standing_trees) rows.splice(rows.length - 1, 0, ['Assembly trees that stand', countText(data.counts.standing_trees)]);
   if (data.ranked.length) {
     var best = data.ranked[0];
     var terms = Object.keys(best.terms).map(function (k) { return k.replace(/_/g, ' ') + ' ' + best.terms[k]; });

@@ -437,6 +437,8 @@ void ResultFileWriter::WriteSequences(const planning::SequenceResult& r) {
     WriteCount(group, "count_linear", r.counts.linear);
     WriteCount(group, "count_trees", r.counts.trees);
     if (r.counts.standing) WriteCount(group, "count_linear_standing", *r.counts.standing);
+    if (r.counts.standing_trees)
+      WriteCount(group, "count_trees_standing", *r.counts.standing_trees);
     IntAttribute(group, "feasible", r.feasible ? 1 : 0);
     IntAttribute(group, "workcell", r.problem.workcell ? 1 : 0);
     std::string proof;

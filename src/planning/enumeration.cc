@@ -280,6 +280,38 @@ class TreeCounter {
   CountingSearch& search_;
 };
 
+// The stability checker's answers for one count, memoised here as well: the count charges each
+// program it asks for to its work budget whether or not the searches beside it asked first, so
+// that where a budget cuts it does not depend on them.
+class ChargedStands {
+ public:
+  // A program's work: the steps of the counts' other work that take as long, per contact point
+  // among the parts present (its columns). Measured at 2 threads: AS1 0.62 ms a program at 581
+  // points, the pattern wheel 13 us at 31, against 0.13 us a step.
+  static constexpr int kWorkPerContact = 8;
+
+  ChargedStands(const StabilityChecker& checker, CountingSearch& search)
+      : checker_(checker), search_(search) {}
+
+  bool operator()(const PartSet& set, int o, const PartSet* held = nullptr) {
+    StandsQuery key{set, held ? *held : PartSet(set.words()), o};
+    if (const auto it = stands_.find(key); it != stands_.end()) return it->second;
+    int contacts = 1;
+    for (const StabilityModel::PointContact& c : checker_.model().contacts) {
+      contacts += set.Test(c.part_a) && set.Test(c.part_b);
+    }
+    search_.Tick(stands_.size() * (2 * sizeof(PartSet) + 32), kWorkPerContact * contacts);
+    const bool stands = held ? checker_.Stands(set, o, *held) : checker_.Stands(set, o);
+    stands_.emplace(std::move(key), stands);
+    return stands;
+  }
+
+ private:
+  const StabilityChecker& checker_;
+  CountingSearch& search_;
+  std::unordered_map<StandsQuery, bool, StandsQueryHash> stands_;
+};
+
 // The standing sequences of each state, grouped by how the state may go on: bit 0, it stands
 // on its own (in the orientation its last part went in, so the next part may go in in any
 // orientation it also stands in); bit 1 + o, its last part is held, so the next part goes in
@@ -287,11 +319,6 @@ class TreeCounter {
 // counted once, under the set of ways it may go on.
 class StandingCounter {
  public:
-  // A stability program's work: the steps of the counts' other work that take as long, per
-  // contact point among the parts present (its columns). Measured at 2 threads: AS1 0.62 ms a
-  // program at 581 points, the pattern wheel 13 us at 31, against 0.13 us a step.
-  static constexpr int kWorkPerContact = 8;
-
   using Ways = std::uint8_t;
   struct Group {
     Ways ways;
@@ -312,7 +339,7 @@ class StandingCounter {
 
   Count Total(int root, const PartSet& all) {
     Count total;
-    if (!Stands(all, kUpright)) return total;
+    if (!stands_(all, kUpright)) return total;
     for (const Group& g : Solve(root, all)) {
       if (g.ways & kFree) search_.arena().Add(total, g.count);
     }
@@ -334,25 +361,9 @@ class StandingCounter {
   std::vector<Group> Base(const PartSet& part) {
     Ways ways = 0;
     for (int o = 0; o < orientations_; ++o) {
-      ways |= Stands(part, o) ? kFree : Held(o);
+      ways |= stands_(part, o) ? kFree : Held(o);
     }
     return {{ways, Count{1, -1}}};
-  }
-
-  // The checker's answer, memoised here as well: the count charges each program it asks for
-  // to its work budget whether or not the searches beside it asked first, so that where a
-  // budget cuts it does not depend on them.
-  bool Stands(const PartSet& set, int o, const PartSet* held = nullptr) {
-    StandsQuery key{set, held ? *held : PartSet(set.words()), o};
-    if (const auto it = stands_.find(key); it != stands_.end()) return it->second;
-    int contacts = 1;
-    for (const StabilityModel::PointContact& c : checker_.model().contacts) {
-      contacts += set.Test(c.part_a) && set.Test(c.part_b);
-    }
-    search_.Tick(stands_.size() * (2 * sizeof(PartSet) + 32), kWorkPerContact * contacts);
-    const bool stands = held ? checker_.Stands(set, o, *held) : checker_.Stands(set, o);
-    stands_.emplace(std::move(key), stands);
-    return stands;
   }
 
   bool Enters(int part, const PartSet& rest, int o) const {
@@ -381,11 +392,11 @@ class StandingCounter {
         for (int o = 0; o < orientations_; ++o) {
           // The geometry first: a program per state and orientation costs far more.
           if (!Enters(part, rest, o) || !checker_.model().AboveFixture(held, rest, o)) continue;
-          const bool ready = (g.ways & Held(o)) || ((g.ways & kFree) && Stands(rest, o));
+          const bool ready = (g.ways & Held(o)) || ((g.ways & kFree) && stands_(rest, o));
           if (!ready) continue;
-          if (Stands(set, o)) {
+          if (stands_(set, o)) {
             ways |= kFree;
-          } else if ((g.ways & kFree) && Stands(rest, o) && !whole && Stands(set, o, &held)) {
+          } else if ((g.ways & kFree) && stands_(rest, o) && !whole && stands_(set, o, &held)) {
             ways |= Held(o);
           }
         }
@@ -411,7 +422,95 @@ class StandingCounter {
   int full_;
   int up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
   std::vector<std::vector<Group>> groups_;
-  std::unordered_map<StandsQuery, bool, StandsQueryHash> stands_;
+  ChargedStands stands_{checker_, search_};
+};
+
+// The assembly trees whose every subassembly stands, each built on a fixture of its own: a
+// split {M, R} of S counts when one side, connected through its contacts (it is carried as
+// one), goes into the other by one translation (in a cell: straight down in one of its
+// orientations, not below the fixture under the other side) and the side it goes into and S
+// both stand in that orientation. The product ends upright.
+class StandingTreeCounter {
+ public:
+  StandingTreeCounter(const SeparationOracle& oracle, CountingSearch& search)
+      : oracle_(oracle),
+        problem_(oracle.problem()),
+        checker_(*problem_.stability),
+        search_(search),
+        orientations_(problem_.workcell ? problem_.orientations : 1) {
+    for (int o = 0; o < orientations_; ++o) up_[o] = problem_.FindDirection(UpAxis(o));
+  }
+
+  Count Total(int root, const PartSet& all) {
+    if (!stands_(all, kUpright)) return Count{};
+    return Solve(root, all);
+  }
+
+ private:
+  Count Solve(int id, const PartSet& set) {
+    if (!search_.Done(id)) search_.Store(id, set.Count() == 1 ? Count{1, -1} : Visit(set));
+    return search_.Get(id);
+  }
+
+  // Whether `moving` goes into `rest` with the product in orientation o and both stand. What
+  // moves is carried as one, so its parts hold together through their contacts; what it goes
+  // into stands on the fixture.
+  bool Joins(const PartSet& moving, const PartSet& rest, const PartSet& set, int o) {
+    return checker_.model().AboveFixture(moving, rest, o) && oracle_.Connected(moving) &&
+           stands_(rest, o) && stands_(set, o);
+  }
+
+  Count Visit(const PartSet& set) {
+    // The splits that count, by their side holding the first part.
+    std::vector<PartSet> splits;
+    std::unordered_set<PartSet, PartSetHash> seen;
+    const int first = set.First();
+    const auto consider = [&](const PartSet& moving, int o, bool either_side) {
+      search_.Tick(seen.size() * (sizeof(PartSet) + 16));
+      const PartSet rest = set.Minus(moving);
+      PartSet canonical = moving.Test(first) ? moving : rest;
+      if (seen.count(canonical)) return !search_.stopped();
+      if (Joins(moving, rest, set, o) || (either_side && Joins(rest, moving, set, o))) {
+        seen.insert(canonical);
+        splits.push_back(std::move(canonical));
+      }
+      return !search_.stopped();
+    };
+    if (problem_.workcell) {
+      // Straight down in orientation o: the moving side leaves along the axis pointing up.
+      for (int o = 0; o < orientations_ && !search_.stopped(); ++o) {
+        if (up_[o] < 0) continue;
+        oracle_.ForEachLeavingSubset(set, up_[o],
+                                     [&](const PartSet& m) { return consider(m, o, false); });
+      }
+    } else {
+      // Any direction: a side that leaves along d is the other's way in along -d.
+      for (int d : oracle_.DistinctSplitDirections(set)) {
+        if (search_.stopped()) break;
+        oracle_.ForEachLeavingSubset(set, d,
+                                     [&](const PartSet& m) { return consider(m, 0, true); });
+      }
+    }
+    Count total;
+    for (const PartSet& side : splits) {
+      if (search_.stopped()) break;
+      const PartSet other = set.Minus(side);
+      const int a = search_.Intern(side, true), b = search_.Intern(other, true);
+      if (a < 0 || b < 0) break;
+      const Count ca = Solve(a, side);
+      const Count cb = Solve(b, other);
+      search_.arena().AddProduct(total, ca, cb);
+    }
+    return total;
+  }
+
+  const SeparationOracle& oracle_;
+  const SequenceProblem& problem_;
+  const StabilityChecker& checker_;
+  CountingSearch& search_;
+  int orientations_;
+  int up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
+  ChargedStands stands_{checker_, search_};
 };
 
 template <typename Counter>
@@ -441,16 +540,25 @@ ExactCount CountTrees(const SeparationOracle& oracle, const PartSet& parts,
   return Run<TreeCounter>(oracle, parts, request, graph);
 }
 
-ExactCount CountStandingLinear(const SeparationOracle& oracle, const EnumerationRequest& request) {
+template <typename Counter>
+ExactCount RunStanding(const SeparationOracle& oracle, const EnumerationRequest& request) {
   const SequenceProblem& problem = oracle.problem();
   EnumerationRequest own = request;
-  own.connected = false;
+  own.connected = false;  // parts stand on the fixture
   CountingSearch search(oracle, own, nullptr);
   if (!problem.stability) return search.Finish(Count{});
-  StandingCounter counter(oracle, search);
+  Counter counter(oracle, search);
   const PartSet all = problem.AllParts();
   const int root = search.Intern(all, true);
   return search.Finish(root < 0 ? Count{} : counter.Total(root, all));
+}
+
+ExactCount CountStandingLinear(const SeparationOracle& oracle, const EnumerationRequest& request) {
+  return RunStanding<StandingCounter>(oracle, request);
+}
+
+ExactCount CountStandingTrees(const SeparationOracle& oracle, const EnumerationRequest& request) {
+  return RunStanding<StandingTreeCounter>(oracle, request);
 }
 
 EnumerationResult Enumerate(const SeparationOracle& oracle, const EnumerationRequest& request) {
@@ -476,6 +584,7 @@ void Raise(ExactCount& count, const mpz_class& bound, const char* from) {
 void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found,
                       bool standing_found) {
   if (standing_found && counts.standing) Raise(*counts.standing, 1, "the plan found");
+  if (standing_found && counts.standing_trees) Raise(*counts.standing_trees, 1, "the plan found");
   if (linear_found) Raise(counts.linear, 1, "the plan found");
   if (tree_found || linear_found) Raise(counts.trees, 1, "the plan found");
   const mpz_class linear(counts.linear.decimal);

@@ -237,6 +237,9 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
         if (p.stability) result.counts.standing = CountStandingLinear(oracle, counting);
       },
       [&] {
+        if (p.stability) result.counts.standing_trees = CountStandingTrees(oracle, counting);
+      },
+      [&] {
         result.geometric = FindAssemblyTree(oracle, connected, optimize.budget);
         if (!result.geometric.feasible) return;
         if (!p.stability) {

@@ -205,17 +205,19 @@ for (const r of reports) {
     } else {
       check(!support.has && support.arrows === 0, `${r.name}: no contact forces without the stability rule`);
     }
-    // The standing count beside the others, exactly the page's, only under the rule.
-    const standing = await page.evaluate(() => {
-      const row = [...document.querySelectorAll('#summary tr')].find((tr) => /Linear sequences that stand/.test(tr.textContent));
-      const c = window.__report.data.counts.standing;
-      return { row: row ? row.textContent : null, decimal: c ? c.decimal : null };
-    });
-    if (r.stability) {
-      check(standing.decimal !== null && standing.row !== null && standing.row.includes(standing.decimal),
-            `${r.name}: the summary gives the linear sequences that stand (${standing.row})`);
-    } else {
-      check(standing.decimal === null && standing.row === null, `${r.name}: no standing count without the stability rule`);
+    // The standing counts beside the others, exactly the page's, only under the rule.
+    for (const [label, key] of [['Linear sequences that stand', 'standing'], ['Assembly trees that stand', 'standing_trees']]) {
+      const standing = await page.evaluate(([label, key]) => {
+        const row = [...document.querySelectorAll('#summary tr')].find((tr) => tr.textContent.startsWith(label));
+        const c = window.__report.data.counts[key];
+        return { row: row ? row.textContent : null, decimal: c ? c.decimal : null };
+      }, [label, key]);
+      if (r.stability) {
+        check(standing.decimal !== null && standing.row !== null && standing.row.includes(standing.decimal),
+              `${r.name}: the summary gives the ${label.toLowerCase()} (${standing.row})`);
+      } else {
+        check(standing.decimal === null && standing.row === null, `${r.name}: no '${label}' without the stability rule`);
+      }
     }
   }
   if (r.held) {

@@ -445,50 +445,105 @@ std::size_t StandingOrderingsByBruteForce(const pipelines::PlanOutcome& outcome)
   return count;
 }
 
-TEST(Stability, TheStandingSequencesAreCountedExactly) {
+// The standing trees by brute force: every split of every subassembly, each side tried as the
+// one that moves (carried as one, so connected through its contacts) into the other, which
+// stands on the fixture, in every orientation and along every direction.
+std::string StandingTreesByBruteForce(const pipelines::PlanOutcome& outcome) {
+  const planning::SequenceProblem& p = outcome.sequences.problem;
+  const planning::SeparationOracle oracle(p);
+  const planning::StabilityChecker& checker = *p.stability;
+  const int orientations = p.workcell ? p.orientations : 1;
+  const auto joins = [&](const planning::PartSet& moving, const planning::PartSet& rest, int o) {
+    if (!oracle.Connected(moving) || !checker.model().AboveFixture(moving, rest, o)) return false;
+    bool enters = false;
+    if (p.workcell) {
+      enters = oracle.CanLeave(moving, rest, p.FindDirection(planning::UpAxis(o)));
+    } else {
+      for (int d = 0; d < static_cast<int>(p.directions.size()) && !enters; ++d) {
+        enters = oracle.CanLeave(moving, rest, d);
+      }
+    }
+    planning::PartSet both = moving;
+    both |= rest;
+    return enters && checker.Stands(rest, o) && checker.Stands(both, o);
+  };
+  std::function<unsigned long long(const planning::PartSet&)> trees =
+      [&](const planning::PartSet& set) -> unsigned long long {
+    if (set.Count() == 1) return 1;
+    const std::vector<int> members = set.Members();
+    unsigned long long total = 0;
+    // Each split once: the side without the first part is `b`.
+    for (unsigned mask = 1; mask < (1u << (members.size() - 1)); ++mask) {
+      planning::PartSet b(p.words());
+      for (std::size_t i = 1; i < members.size(); ++i) {
+        if (mask & (1u << (i - 1))) b.Set(members[i]);
+      }
+      const planning::PartSet a = set.Minus(b);
+      bool counts = false;
+      for (int o = 0; o < orientations && !counts; ++o) counts = joins(a, b, o) || joins(b, a, o);
+      if (counts) total += trees(a) * trees(b);
+    }
+    return total;
+  };
+  const planning::PartSet all = p.AllParts();
+  return std::to_string(checker.Stands(all, planning::kUpright) ? trees(all) : 0);
+}
+
+TEST(Stability, TheStandingSequencesAndTreesAreCountedExactly) {
   testing::ScratchDir dir;
   struct Case {
     std::string name;
     pipelines::PlanOutcome outcome;
-    std::string expected;
+    std::string linear, trees;
   };
   std::vector<Case> cases;
-  // Either half first, held while the other goes in.
-  cases.push_back(
-      {"leaning arch", Plan(datasets::GenerateLeaningArch(dir / "la").entry, dir / "la-out"), "2"});
+  // Either half first, held while the other goes in; trees have no holds, and neither half
+  // stands alone.
+  cases.push_back({"leaning arch",
+                   Plan(datasets::GenerateLeaningArch(dir / "la").entry, dir / "la-out"), "2",
+                   "0"});
   // The bar goes in last, after either support; or second, held while the other support
-  // slides in under it: 4 of the 6.
+  // slides in under it: 4 of the 6. One tree: both supports, then the bar (the bar on one
+  // support tips).
   cases.push_back({"bar on supports",
                    Plan(datasets::GenerateBarOnSupports(dir / "bs").entry, dir / "bs-out", true,
                         Vec3(0, 0, -1)),
-                   "4"});
+                   "4", "1"});
   // The nut hangs under the bridge upright and the bolt cannot go in from below inverted.
   cases.push_back({"nut under bridge",
-                   Plan(datasets::GenerateNutUnderBridge(dir / "nb").entry, dir / "nb-out"), "2"});
+                   Plan(datasets::GenerateNutUnderBridge(dir / "nb").entry, dir / "nb-out"), "2",
+                   "2"});
   // The plate first (on a flat fixture nothing goes in under the parts present), then the pins
-  // in any order: 3! of the 4!.
+  // in any order: 3! of the 4!. The trees are those chains: pins that do not touch cannot be
+  // carried as one, and the plate cannot go in under a pin.
   cases.push_back({"pins on plate",
                    Plan(datasets::GeneratePinsOnPlate(dir / "pp", 3).entry, dir / "pp-out", true,
                         Vec3(0, 0, -1)),
-                   "6"});
+                   "6", "6"});
   cases.push_back({"block on incline",
                    Plan(datasets::GenerateBlockOnIncline(dir / "bi").entry, dir / "bi-out", true,
                         Vec3(0, 0, -1)),
-                   "0"});
+                   "0", "0"});
   for (const Case& c : cases) {
     const planning::SequenceResult& s = c.outcome.sequences;
     ASSERT_TRUE(s.counts.standing) << c.name;
     EXPECT_TRUE(s.counts.standing->exact) << c.name;
-    EXPECT_EQ(s.counts.standing->decimal, c.expected) << c.name;
+    EXPECT_EQ(s.counts.standing->decimal, c.linear) << c.name;
     EXPECT_EQ(s.counts.standing->decimal, std::to_string(StandingOrderingsByBruteForce(c.outcome)))
         << c.name;
+    ASSERT_TRUE(s.counts.standing_trees) << c.name;
+    EXPECT_TRUE(s.counts.standing_trees->exact) << c.name;
+    EXPECT_EQ(s.counts.standing_trees->decimal, c.trees) << c.name;
+    EXPECT_EQ(s.counts.standing_trees->decimal, StandingTreesByBruteForce(c.outcome)) << c.name;
   }
   // Not counted without the rule; written beside the other counts with it.
-  EXPECT_FALSE(Plan(datasets::GenerateLeaningArch(dir / "la2").entry, dir / "la2-out", false)
-                   .sequences.counts.standing);
+  const auto free = Plan(datasets::GenerateLeaningArch(dir / "la2").entry, dir / "la2-out", false);
+  EXPECT_FALSE(free.sequences.counts.standing);
+  EXPECT_FALSE(free.sequences.counts.standing_trees);
   const fs::path h5 = dir / "la-out" / "result.h5";
   EXPECT_EQ(testing::ReadStringAttribute(h5, "/sequences/count_linear_standing"), "2");
   EXPECT_EQ(testing::ReadNumberAttribute(h5, "/sequences/count_linear_standing_exact"), 1);
+  EXPECT_EQ(testing::ReadStringAttribute(h5, "/sequences/count_trees_standing"), "0");
 }
 
 TEST(Stability, ThePatternWheelKeepsTheSeedsPlanOnItsShapedFixture) {

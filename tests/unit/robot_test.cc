@@ -441,7 +441,7 @@ TEST(As1Cell, APositionerTurnsTheProductForTheRodAndEveryStepHasAGrasp) {
       std::string::npos)
       << r.output;
   // Not only the cheapest: no sequence stands, counted exactly.
-  EXPECT_NE(r.output.find(", linear standing 0 (workcell mode)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(", linear standing 0, trees standing"), std::string::npos) << r.output;
   r = plan("positioner.workcell", dir / "positioner");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("  stability  every state stands under gravity (friction 0.5)"),

@@ -76,7 +76,8 @@ struct StateGraph {
 
 struct EnumerationResult {
   ExactCount linear, trees;
-  std::optional<ExactCount> standing;  // under the stability rule: CountStandingLinear
+  // Under the stability rule: CountStandingLinear and CountStandingTrees.
+  std::optional<ExactCount> standing, standing_trees;
   StateGraph linear_graph, and_or_graph;
 };
 
@@ -105,5 +106,12 @@ ExactCount CountTrees(const SeparationOracle& oracle, const PartSet& parts,
 // orientations and holds admit it. The cell's tools and grasps are not checked, nor the
 // connectivity rule (parts stand on the fixture).
 ExactCount CountStandingLinear(const SeparationOracle& oracle, const EnumerationRequest& request);
+// The assembly trees whose every subassembly stands, each built on a fixture of its own: a
+// split {M, R} of a subassembly S counts when one side, connected through its contacts (it is
+// carried as one), goes into the other by one translation
+// (in a cell: straight down in one of its orientations) without reaching below the fixture
+// under the other, and the other side and S stand in that orientation. The product ends
+// upright. Counted once per tree however many orientations admit it; no holds.
+ExactCount CountStandingTrees(const SeparationOracle& oracle, const EnumerationRequest& request);
 
 }  // namespace archimedes::planning
