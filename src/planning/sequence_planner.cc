@@ -214,10 +214,14 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   counting.connected = connected;
   counting.budget = budget;
   counting.budget.max_work = std::min(budget.max_work, options.count_work);
-  // The three searches run side by side and share the memory budget: a quarter for each count
-  // (they stop by their work first, as a rule), half for the plan search.
+  // The searches run side by side and share the memory budget: a quarter for each count (they
+  // stop by their work first, as a rule), half for the plan search. Under the stability rule
+  // the two standing counts share one count's work and memory, half each.
   counting.budget.max_memory_bytes = budget.max_memory_bytes / 4;
   counting.graph_limit = options.graph_limit;
+  EnumerationRequest standing = counting;
+  standing.budget.max_work = counting.budget.max_work / 2;
+  standing.budget.max_memory_bytes = counting.budget.max_memory_bytes / 2;
   OptimizeRequest optimize;
   optimize.weights = options.weights;
   optimize.top_k = options.top_k;
@@ -234,10 +238,10 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
       },
       [&] { result.counts.trees = CountTrees(oracle, all, counting, &result.counts.and_or_graph); },
       [&] {
-        if (p.stability) result.counts.standing = CountStandingLinear(oracle, counting);
+        if (p.stability) result.counts.standing = CountStandingLinear(oracle, standing);
       },
       [&] {
-        if (p.stability) result.counts.standing_trees = CountStandingTrees(oracle, counting);
+        if (p.stability) result.counts.standing_trees = CountStandingTrees(oracle, standing);
       },
       [&] {
         result.geometric = FindAssemblyTree(oracle, connected, optimize.budget);
