@@ -312,12 +312,34 @@ class ChargedStands {
   std::unordered_map<StandsQuery, bool, StandsQueryHash> stands_;
 };
 
+// What both standing counts read: the problem and its checker, the cell's orientations and the
+// direction up in each, and their charged memo.
+class StandingSearch {
+ protected:
+  StandingSearch(const SeparationOracle& oracle, CountingSearch& search)
+      : oracle_(oracle),
+        problem_(oracle.problem()),
+        checker_(*problem_.stability),
+        search_(search),
+        orientations_(problem_.workcell ? problem_.orientations : 1) {
+    for (int o = 0; o < orientations_; ++o) up_[o] = problem_.FindDirection(UpAxis(o));
+  }
+
+  const SeparationOracle& oracle_;
+  const SequenceProblem& problem_;
+  const StabilityChecker& checker_;
+  CountingSearch& search_;
+  int orientations_;
+  int up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
+  ChargedStands stands_{checker_, search_};
+};
+
 // The standing sequences of each state, grouped by how the state may go on: bit 0, it stands
 // on its own (in the orientation its last part went in, so the next part may go in in any
 // orientation it also stands in); bit 1 + o, its last part is held, so the next part goes in
 // with the product in orientation o and must leave it standing on its own. A sequence is
 // counted once, under the set of ways it may go on.
-class StandingCounter {
+class StandingCounter : StandingSearch {
  public:
   using Ways = std::uint8_t;
   struct Group {
@@ -328,14 +350,7 @@ class StandingCounter {
   static Ways Held(int o) { return static_cast<Ways>(2u << o); }
 
   StandingCounter(const SeparationOracle& oracle, CountingSearch& search)
-      : oracle_(oracle),
-        problem_(oracle.problem()),
-        checker_(*problem_.stability),
-        search_(search),
-        orientations_(problem_.workcell ? problem_.orientations : 1),
-        full_(problem_.parts) {
-    for (int o = 0; o < orientations_; ++o) up_[o] = problem_.FindDirection(UpAxis(o));
-  }
+      : StandingSearch(oracle, search), full_(problem_.parts) {}
 
   Count Total(int root, const PartSet& all) {
     Count total;
@@ -414,15 +429,8 @@ class StandingCounter {
     return out;
   }
 
-  const SeparationOracle& oracle_;
-  const SequenceProblem& problem_;
-  const StabilityChecker& checker_;
-  CountingSearch& search_;
-  int orientations_;
   int full_;
-  int up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
   std::vector<std::vector<Group>> groups_;
-  ChargedStands stands_{checker_, search_};
 };
 
 // The assembly trees whose every subassembly stands, each built on a fixture of its own: a
@@ -430,16 +438,10 @@ class StandingCounter {
 // one), goes into the other by one translation (in a cell: straight down in one of its
 // orientations, not below the fixture under the other side) and the side it goes into and S
 // both stand in that orientation. The product ends upright.
-class StandingTreeCounter {
+class StandingTreeCounter : StandingSearch {
  public:
   StandingTreeCounter(const SeparationOracle& oracle, CountingSearch& search)
-      : oracle_(oracle),
-        problem_(oracle.problem()),
-        checker_(*problem_.stability),
-        search_(search),
-        orientations_(problem_.workcell ? problem_.orientations : 1) {
-    for (int o = 0; o < orientations_; ++o) up_[o] = problem_.FindDirection(UpAxis(o));
-  }
+      : StandingSearch(oracle, search) {}
 
   Count Total(int root, const PartSet& all) {
     if (!stands_(all, kUpright)) return Count{};
@@ -503,14 +505,6 @@ class StandingTreeCounter {
     }
     return total;
   }
-
-  const SeparationOracle& oracle_;
-  const SequenceProblem& problem_;
-  const StabilityChecker& checker_;
-  CountingSearch& search_;
-  int orientations_;
-  int up_[kOrientationCount] = {-1, -1, -1, -1, -1, -1};
-  ChargedStands stands_{checker_, search_};
 };
 
 template <typename Counter>
