@@ -4,6 +4,7 @@
 #include <CoinPackedMatrix.hpp>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -17,7 +18,9 @@ namespace {
 
 // The equations of a set of bodies: one column per cone edge of each contact, six rows per
 // free body (force, then moment about its centre of mass), in weights of the free bodies'
-// total and lengths over length_scale.
+// total and lengths over length_scale. Each body's rows are in units of its own weight, so
+// that a light part's balance is judged as closely as a heavy one's. A column's entries are
+// made when it enters a program (most never do); its price comes from its contact's duals.
 struct Equations {
   int rows = 0;
   std::vector<int> row_of_body;  // first row, or -1 for a body with no equations
@@ -25,12 +28,14 @@ struct Equations {
   std::vector<Vec3> edge;        // per column: the force direction
   std::vector<int> contact_of_column;
   std::vector<bool> axis;  // per column: the cone's axis (not an edge)
-  // Each body's rows are in units of its own weight, so that a light part's balance is judged
-  // as closely as a heavy one's. Column-ordered sparse matrix.
-  std::vector<double> elements;
-  std::vector<int> indices;
-  std::vector<CoinBigIndex> starts;
-  std::vector<int> lengths;
+  // Per contact: each side's first row (-1: none), arm from its centre of mass (over
+  // length_scale) and scale (its sign over its weight).
+  struct Side {
+    int row = -1;
+    Vec3 arm = Vec3::Zero();
+    double scale = 0.0;
+  };
+  std::vector<std::array<Side, 2>> sides;
 
   explicit Equations(const EquilibriumRequest& r) {
     double total = 0.0;
@@ -46,58 +51,70 @@ struct Equations {
       if (row_of_body[b] >= 0)
         weight[b] = total > 0 ? std::max(r.bodies[b].mass, 0.0) / total : 0.0;
     }
-    const double scale = r.length_scale > 0 ? r.length_scale : 1.0;
+    const double length = r.length_scale > 0 ? r.length_scale : 1.0;
     const int k = std::max(3, r.cone_edges);
     std::vector<double> cosines(k), sines(k);
     for (int e = 0; e < k; ++e) {
       cosines[e] = std::cos(2.0 * std::numbers::pi * e / k);
       sines[e] = std::sin(2.0 * std::numbers::pi * e / k);
     }
-    // A column per cone edge and axis of each contact, of up to 12 entries (two bodies' rows).
     const std::size_t columns = r.contacts.size() * (k + 1);
-    starts.reserve(columns);
-    lengths.reserve(columns);
     contact_of_column.reserve(columns);
     edge.reserve(columns);
     axis.reserve(columns);
-    elements.reserve(12 * columns);
-    indices.reserve(12 * columns);
+    sides.assign(r.contacts.size(), {});
     for (std::size_t c = 0; c < r.contacts.size(); ++c) {
       const EquilibriumContact& contact = r.contacts[c];
-      const auto rows_of = [&](int body) {
-        return body >= 0 && body < static_cast<int>(r.bodies.size()) ? row_of_body[body] : -1;
-      };
-      const int row_a = rows_of(contact.body_a), row_b = rows_of(contact.body_b);
-      if (row_a < 0 && row_b < 0) continue;
+      // The force acts on body b along the normal (from a into b), on body a against it.
+      const int bodies[2] = {contact.body_b, contact.body_a};
+      for (int s = 0; s < 2; ++s) {
+        const int body = bodies[s];
+        if (body < 0 || body >= static_cast<int>(r.bodies.size()) || row_of_body[body] < 0)
+          continue;
+        sides[c][s] = {row_of_body[body], (contact.point - r.bodies[body].center) / length,
+                       (s == 0 ? 1.0 : -1.0) / std::max(weight[body], 1e-12)};
+      }
+      if (sides[c][0].row < 0 && sides[c][1].row < 0) continue;
       const Vec3 n = contact.normal.normalized();
       Vec3 t1, t2;
       OrthonormalFrame(n, t1, t2);
       // The cone's axis (a normal force alone), then its edges.
       for (int e = -1; e < k; ++e) {
-        const Vec3 f = e < 0 ? n : Vec3(n + r.friction * (cosines[e] * t1 + sines[e] * t2));
-        starts.push_back(static_cast<CoinBigIndex>(elements.size()));
-        const auto add = [&](int row, int body, double sign) {
-          if (row < 0) return;
-          const Vec3 arm = (contact.point - r.bodies[body].center) / scale;
-          const Vec3 m = arm.cross(f);
-          const double own = 1.0 / std::max(weight[body], 1e-12);
-          // Rounding leaves entries of 1e-17 where there are none; they spoil Clp's scaling.
-          const auto put = [&](int at, double value) {
-            if (std::abs(own * value) < 1e-12) return;
-            elements.push_back(sign * own * value);
-            indices.push_back(at);
-          };
-          for (int i = 0; i < 3; ++i) put(row + i, f[i]);
-          for (int i = 0; i < 3; ++i) put(row + 3 + i, m[i]);
-        };
-        add(row_b, contact.body_b, 1.0);
-        add(row_a, contact.body_a, -1.0);
-        lengths.push_back(static_cast<int>(elements.size() - starts.back()));
-        edge.push_back(f);
+        edge.push_back(e < 0 ? n : Vec3(n + r.friction * (cosines[e] * t1 + sines[e] * t2)));
         contact_of_column.push_back(static_cast<int>(c));
         axis.push_back(e < 0);
       }
     }
+  }
+
+  // Appends column c's entries (row, value).
+  void Entries(int c, std::vector<double>& elements, std::vector<int>& indices) const {
+    const Vec3& f = edge[c];
+    for (const Side& side : sides[contact_of_column[c]]) {
+      if (side.row < 0) continue;
+      const Vec3 m = side.arm.cross(f);
+      // Rounding leaves entries of 1e-17 where there are none; they spoil Clp's scaling.
+      const auto put = [&](int at, double value) {
+        if (std::abs(side.scale * value) < 1e-12) return;
+        elements.push_back(side.scale * value);
+        indices.push_back(at);
+      };
+      for (int i = 0; i < 3; ++i) put(side.row + i, f[i]);
+      for (int i = 0; i < 3; ++i) put(side.row + 3 + i, m[i]);
+    }
+  }
+
+  // y.a for every column of a contact is edge . w: w = sum over its sides of scale (y_force +
+  // y_moment x arm), as y_moment . (arm x f) = f . (y_moment x arm).
+  Vec3 PriceVector(int contact, const double* y) const {
+    Vec3 w = Vec3::Zero();
+    for (const Side& side : sides[contact]) {
+      if (side.row < 0) continue;
+      const Vec3 force(y[side.row], y[side.row + 1], y[side.row + 2]);
+      const Vec3 moment(y[side.row + 3], y[side.row + 4], y[side.row + 5]);
+      w += side.scale * (force + moment.cross(side.arm));
+    }
+    return w;
   }
 
   int columns() const { return static_cast<int>(edge.size()); }
@@ -138,10 +155,7 @@ struct ColumnSet {
 
   void Append(const Equations& eq, int c) {
     starts.push_back(static_cast<CoinBigIndex>(elements.size()));
-    for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
-      elements.push_back(eq.elements[i]);
-      indices.push_back(eq.indices[i]);
-    }
+    eq.Entries(c, elements, indices);
   }
   void Load(ClpSimplex& model, int rows, const std::vector<double>& lower,
             const std::vector<double>& upper, const std::vector<double>& cost,
@@ -168,12 +182,15 @@ void PriceIn(const Equations& eq, ClpSimplex& model, std::vector<int>& in_model,
     const double* y = model.dualRowSolution();
     ColumnSet add;
     std::vector<int> added;
+    int priced_contact = -1;
+    Vec3 w = Vec3::Zero();
     for (int c = 0; c < eq.columns(); ++c) {
       if (taken[c]) continue;
-      double price = 0.0;
-      for (CoinBigIndex i = eq.starts[c]; i < eq.starts[c] + eq.lengths[c]; ++i) {
-        price += y[eq.indices[i]] * eq.elements[i];
+      if (eq.contact_of_column[c] != priced_contact) {
+        priced_contact = eq.contact_of_column[c];
+        w = eq.PriceVector(priced_contact, y);
       }
+      const double price = eq.edge[c].dot(w);
       if (-price >= -kPricingTolerance && round < 64) continue;
       added.push_back(c);
       add.Append(eq, c);
