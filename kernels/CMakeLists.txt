@@ -9,6 +9,7 @@ add_library(archimedes_kernels STATIC
   src/geometry_types.cc
   src/interference.cc
   src/mesh_topology.cc
+  src/polygon.cc
   src/ray_sweep.cc
   src/static_equilibrium.cc
   src/surface_fit.cc

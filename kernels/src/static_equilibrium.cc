@@ -280,22 +280,11 @@ EquilibriumResult Equilibrium(const EquilibriumRequest& request, const Equations
   return result;
 }
 
-}  // namespace
-
-EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
-  const Equations eq(request);
-  std::vector<int> in_model;
-  return Equilibrium(request, eq, in_model);
-}
-
-double SidewaysMargin(const EquilibriumRequest& request, double cap) {
-  const Equations eq(request);
+// The sideways margin of bodies that stand on the force columns `standing` (their
+// equilibrium's): every program starts feasible (no load) on them and prices in the rest.
+double Margin(const EquilibriumRequest& request, const Equations& eq,
+              const std::vector<int>& standing, double cap) {
   if (eq.rows == 0) return cap;
-  // The columns the state stands on, from its equilibrium: every program below starts
-  // feasible (no load) on them and prices in the rest.
-  std::vector<int> standing;
-  const EquilibriumResult equilibrium = Equilibrium(request, eq, standing);
-  if (!equilibrium.solved || !equilibrium.stands) return 0.0;
   const Vec3 g = request.gravity.normalized();
   Vec3 h1, h2;
   OrthonormalFrame(g, h1, h2);
@@ -350,6 +339,24 @@ double SidewaysMargin(const EquilibriumRequest& request, double cap) {
     margin = std::min(margin, std::max(0.0, model.getColSolution()[0]));
   }
   return margin;
+}
+
+}  // namespace
+
+EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request) {
+  const Equations eq(request);
+  std::vector<int> standing;
+  EquilibriumResult result = Equilibrium(request, eq, standing);
+  if (request.margin_cap > 0 && result.solved && result.stands) {
+    result.margin = Margin(request, eq, standing, request.margin_cap);
+  }
+  return result;
+}
+
+double SidewaysMargin(const EquilibriumRequest& request, double cap) {
+  EquilibriumRequest with_margin = request;
+  with_margin.margin_cap = cap;
+  return SolveEquilibrium(with_margin).margin;
 }
 
 }  // namespace archimedes::kernels

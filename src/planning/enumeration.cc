@@ -286,8 +286,9 @@ class TreeCounter {
 class ChargedStands {
  public:
   // A program's work: the steps of the counts' other work that take as long, per contact point
-  // among the parts present (its columns). Measured at 2 threads: AS1 0.62 ms a program at 581
-  // points, the pattern wheel 13 us at 31, against 0.13 us a step.
+  // among the parts present (its columns). From an instrumented run at 2 threads
+  // (docs/benchmarks.md): AS1 0.62 ms a program at 581 points, the pattern wheel 13 us at 31,
+  // against 0.13 us a step.
   static constexpr int kWorkPerContact = 8;
 
   ChargedStands(const StabilityChecker& checker, CountingSearch& search)
@@ -575,10 +576,12 @@ void Raise(ExactCount& count, const mpz_class& bound, const char* from) {
 
 }  // namespace
 
-void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found,
-                      bool standing_found) {
-  if (standing_found && counts.standing) Raise(*counts.standing, 1, "the plan found");
-  if (standing_found && counts.standing_trees) Raise(*counts.standing_trees, 1, "the plan found");
+void RaiseStandingBounds(EnumerationResult& counts, bool linear_found, bool tree_found) {
+  if (linear_found && counts.standing) Raise(*counts.standing, 1, "the plan found");
+  if (tree_found && counts.standing_trees) Raise(*counts.standing_trees, 1, "the plan found");
+}
+
+void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found) {
   if (linear_found) Raise(counts.linear, 1, "the plan found");
   if (tree_found || linear_found) Raise(counts.trees, 1, "the plan found");
   const mpz_class linear(counts.linear.decimal);

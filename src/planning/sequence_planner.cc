@@ -299,8 +299,13 @@ SequenceResult PlanSequences(SequenceProblem problem, const SequenceOptions& opt
   }
   if (p.stability) {
     ApplyStabilityRule(relaxed, result);
-    RaiseLowerBounds(result.counts, false, false,
-                     !result.ranked.empty() && result.ranked.front().origin == "optimizer");
+    const bool one_part_a_step =
+        !result.ranked.empty() &&
+        std::all_of(
+            result.ranked.front().steps.begin(), result.ranked.front().steps.end(),
+            [](const PlanStep& s) { return s.kind != StepKind::kMate || s.moving.Count() == 1; });
+    RaiseStandingBounds(result.counts, one_part_a_step,
+                        one_part_a_step && result.ranked.front().terms.holds == 0);
   }
   result.score = ScoreAssemblability(result);
   if (!result.ranked.empty()) {

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "archimedes/kernels/directions.h"
+#include "archimedes/kernels/polygon.h"
 #include "archimedes/kernels/static_equilibrium.h"
 #include "archimedes/planning/plan.h"
 
@@ -74,8 +75,7 @@ struct StateEquations {
       contacts.push_back({a, b, c.point, c.normal});
       contact_parts.emplace_back(c.part_a, c.part_b);
     }
-    double level = std::numeric_limits<double>::infinity();
-    present.ForEach([&](int p) { level = std::min(level, m.lowest[o][p]); });
+    const double level = m.FixtureLevel(present, o);
     const Vec3 up = m.Up(o);
     present.ForEach([&](int p) {
       if (m.lowest[o][p] > level + m.tolerance) return;
@@ -98,55 +98,20 @@ struct StateEquations {
   }
 };
 
-// How far `point` lies outside the convex hull of `points` (2D; 0 inside or on it).
-double DistanceOutsideHull(std::vector<Eigen::Vector2d> points, const Eigen::Vector2d& point) {
-  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  // Andrew's monotone chain, counter-clockwise: the lower hull, then the upper.
-  std::vector<Eigen::Vector2d> hull;
-  for (int pass = 0; pass < 2 && points.size() > 1; ++pass) {
-    const std::size_t base = hull.size();
-    for (const Eigen::Vector2d& p : points) {
-      while (hull.size() >= base + 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 0) {
-        hull.pop_back();
-      }
-      hull.push_back(p);
-    }
-    hull.pop_back();
-    std::reverse(points.begin(), points.end());
-  }
-  if (hull.empty()) hull = points;
-  const auto to_segment = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const Eigen::Vector2d ab = b - a;
-    const double t =
-        ab.squaredNorm() > 0 ? std::clamp((point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    return (a + t * ab - point).norm();
-  };
-  bool inside = hull.size() >= 3;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Eigen::Vector2d& a = hull[i];
-    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
-    if (cross(a, b, point) < 0) inside = false;
-    nearest = std::min(nearest, to_segment(a, b));
-  }
-  return inside ? 0.0 : nearest;
-}
-
 }  // namespace
+
+double StabilityModel::FixtureLevel(const PartSet& present, int orientation) const {
+  const int o = std::clamp(orientation, 0, Orientations() - 1);
+  double level = std::numeric_limits<double>::infinity();
+  present.ForEach([&](int p) { level = std::min(level, lowest[o][p]); });
+  return level;
+}
 
 bool StabilityModel::AboveFixture(const PartSet& unit, const PartSet& present,
                                   int orientation) const {
   if (!fixture_parts.empty() || present.Empty()) return true;
   const int o = std::clamp(orientation, 0, Orientations() - 1);
-  double level = std::numeric_limits<double>::infinity();
-  present.ForEach([&](int p) { level = std::min(level, lowest[o][p]); });
+  const double level = FixtureLevel(present, o);
   bool above = true;
   unit.ForEach([&](int p) { above = above && lowest[o][p] >= level - tolerance; });
   return above;
@@ -242,7 +207,8 @@ StateStability StabilityChecker::Check(const PartSet& present, int orientation, 
   const Bodies& bodies = state.bodies;
   const std::vector<kernels::EquilibriumContact>& contacts = state.contacts;
   const std::vector<std::pair<int, int>>& contact_parts = state.contact_parts;
-  const kernels::EquilibriumRequest request = state.Request(m, o);
+  kernels::EquilibriumRequest request = state.Request(m, o);
+  if (with_margin) request.margin_cap = 1.0;
   const kernels::EquilibriumResult solution = kernels::SolveEquilibrium(request);
   out.solved = solution.solved;
   out.stands = solution.solved && solution.stands;
@@ -287,12 +253,13 @@ StateStability StabilityChecker::Check(const PartSet& present, int orientation, 
     if (!below.empty()) {
       const Vec3 center = bodies.bodies[solution.worst_body].center;
       out.outside_support =
-          DistanceOutsideHull(below, Eigen::Vector2d(center.dot(across1), center.dot(across2)));
+          kernels::DistanceOutside(kernels::ConvexHull(std::move(below)),
+                                   Eigen::Vector2d(center.dot(across1), center.dot(across2)));
     }
   } else if (!out.stands) {
     out.part = present.First();
   }
-  if (with_margin && out.stands) out.margin = kernels::SidewaysMargin(request);
+  if (with_margin && out.stands) out.margin = solution.margin;
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "archimedes/kernels/contacts.h"
+#include "archimedes/kernels/polygon.h"
 #include "archimedes/kernels/static_equilibrium.h"
 
 namespace archimedes::kernels {
@@ -179,6 +180,23 @@ TEST(SupportPoints, EachGroupOfNormalsKeepsPointsOfItsOutline) {
   EXPECT_LE(up, ContactPatch::kSupportDirections);
   EXPECT_GE(side, 3);
   EXPECT_LE(side, ContactPatch::kSupportDirections);
+}
+
+// A support polygon: the hull drops interior and collinear points, and a centre of mass is
+// over it (0) or at its distance to the nearest edge or corner.
+TEST(Polygon, HullAndDistanceOutside) {
+  const std::vector<Eigen::Vector2d> hull =
+      ConvexHull({{0, 0}, {2, 0}, {1, 0}, {2, 2}, {0, 2}, {1, 1}, {0.5, 1.5}, {2, 0}});
+  ASSERT_EQ(hull.size(), 4u);
+  EXPECT_EQ(hull[0], Eigen::Vector2d(0, 0));
+  EXPECT_EQ(hull[1], Eigen::Vector2d(2, 0));  // counter-clockwise
+  EXPECT_DOUBLE_EQ(DistanceOutside(hull, {1, 1}), 0.0);
+  EXPECT_DOUBLE_EQ(DistanceOutside(hull, {2, 1}), 0.0);  // on an edge
+  EXPECT_DOUBLE_EQ(DistanceOutside(hull, {5, 1}), 3.0);  // beyond an edge
+  EXPECT_DOUBLE_EQ(DistanceOutside(hull, {5, 6}), 5.0);  // beyond a corner (3, 4, 5)
+  // Two points are a segment, one a point.
+  EXPECT_DOUBLE_EQ(DistanceOutside(ConvexHull({{0, 0}, {4, 0}}), {2, 3}), 3.0);
+  EXPECT_DOUBLE_EQ(DistanceOutside(ConvexHull({{1, 1}}), {4, 5}), 5.0);
 }
 
 }  // namespace

@@ -39,6 +39,8 @@ struct EquilibriumRequest {
   double length_scale = 1.0;
   // Balance is judged to this fraction of the bodies' weight (and weight times length_scale).
   double tolerance = 1e-6;
+  // Above 0: when they stand, also their sideways margin (SidewaysMargin), up to this.
+  double margin_cap = 0.0;
 };
 
 struct EquilibriumResult {
@@ -52,6 +54,7 @@ struct EquilibriumResult {
   Vec3 net_moment = Vec3::Zero();
   // Per contact: the force on body_b (in units of the total weight of the free bodies).
   std::vector<Vec3> forces;
+  double margin = 0.0;  // when asked for (margin_cap) and they stand
 };
 
 EquilibriumResult SolveEquilibrium(const EquilibriumRequest& request);

@@ -87,9 +87,10 @@ EnumerationResult Enumerate(const SeparationOracle& oracle, const EnumerationReq
 // the plan searches, under the same rules), and for the trees half the linear count (a linear
 // sequence is a tree that splits off one part at a time, and two sequences give the same tree
 // only when they differ in the order of their last two parts).
-// A linear plan found that stands raises the standing count to 1.
-void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found,
-                      bool standing_found = false);
+void RaiseLowerBounds(EnumerationResult& counts, bool linear_found, bool tree_found);
+// The same for the standing counts: a plan found that stands, one part a step, is a standing
+// linear sequence, and a standing tree too when it holds no part (trees have no holds).
+void RaiseStandingBounds(EnumerationResult& counts, bool linear_found, bool tree_found);
 
 // The counts alone, on a subset of the parts (used by tests and the benchmark).
 ExactCount CountLinear(const SeparationOracle& oracle, const PartSet& parts,

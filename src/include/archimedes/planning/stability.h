@@ -53,6 +53,8 @@ struct StabilityModel {
   // must not reach below it (it would pass through the fixture). Only a turn seats the product
   // again, on its own lowest points. A shaped fixture is shaped to the product: any part may.
   bool AboveFixture(const PartSet& unit, const PartSet& present, int orientation) const;
+  // The flat fixture's level under the parts present: their lowest, along Up(orientation).
+  double FixtureLevel(const PartSet& present, int orientation) const;
   Vec3 Gravity(int orientation) const { return -Up(orientation); }
   int Orientations() const { return static_cast<int>(lowest.size()); }
 };
