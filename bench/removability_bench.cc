@@ -3,6 +3,7 @@
 // side by side with a baseline answering sampled queries of the same relation with FCL.
 //
 //   build/removability_bench [--shared DIR] [--grid NX NY NZ] [--fcl-samples K] [--only TEXT]
+//                            [--stage-only]   (the stage's figures alone, for profiling)
 #include <fcl/fcl.h>
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -162,6 +163,9 @@ FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const Removab
   return out;
 }
 
+// Only the stage's own figures, without the baselines (for profiling the stage).
+bool only_the_stage = false;
+
 void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samples,
            const io::TessellationOptions& tessellation = {}) {
   ParallelContext loader(2);
@@ -196,6 +200,28 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
     repeats[threads] = static_cast<int>(runs.size());
   }
   const double queries = static_cast<double>(result.directions.size()) * n * (n - 1);
+  const auto ms = [](double s) { return 1000 * s; };
+  const auto print_phases = [&] {
+    fmt::print(
+        "{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, "
+        "contacts {:.3g} / {:.3g} ms, rasters "
+        "{:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; {} renders, {} pair tests, {} settled "
+        "by rays, "
+        "{} of {} partly covered pixels split into cells\n",
+        "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
+        ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
+        ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),
+        ms(phases[2].compare_seconds), result.stats.renders, result.stats.pair_tests,
+        result.stats.ambiguous, result.stats.split_pixels, result.stats.partial_pixels);
+  };
+  if (only_the_stage) {
+    fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g}\n", label, n,
+               result.directions.size(), seconds[1], seconds[2], queries / seconds[1],
+               queries / seconds[2]);
+    print_phases();
+    std::fflush(stdout);
+    return;
+  }
   // The baseline: discrete checks at the contact tolerance, at 1 and 2 threads like
   // the stage. And, for reference, the fastest FCL setting that cannot tunnel through a whole
   // part: half the thinnest part.
@@ -221,15 +247,7 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
              ours2 / fine2.queries_per_second, culled1.queries_per_second, culled2.queries_per_second,
              ours1 / culled1.queries_per_second, ours2 / culled2.queries_per_second,
              coarse.queries_per_second, ours2 / coarse.queries_per_second, PeakRssMiB());
-  const auto ms = [](double s) { return 1000 * s; };
-  fmt::print("{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, contacts {:.3g} / {:.3g} ms, rasters "
-             "{:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; {} renders, {} pair tests, {} settled by rays, "
-             "{} of {} partly covered pixels split into cells\n",
-             "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
-             ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
-             ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),
-             ms(phases[2].compare_seconds), result.stats.renders, result.stats.pair_tests, result.stats.ambiguous,
-             result.stats.split_pixels, result.stats.partial_pixels);
+  print_phases();
   fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, at most {} checks a query, agrees {:.1f}%;"
              " with the broad phase: {} samples, {:.1f}% culled, at most {} checks a query run, agrees {:.1f}%;"
              " at part steps: {} samples, step {:.3g}, {} checks, agrees {:.1f}%\n",
@@ -297,8 +315,13 @@ int main(int argc, char** argv) {
       for (int& g : grid) g = std::stoi(argv[++i]);
     } else if (arg == "--fcl-samples" && i + 1 < argc) fcl_samples = std::stoul(argv[++i]);
     else if (arg == "--only" && i + 1 < argc) only = argv[++i];
+    else if (arg == "--stage-only")
+      only_the_stage = true;
     else {
-      fmt::print(stderr, "usage: {} [--shared DIR] [--grid NX NY NZ] [--fcl-samples K] [--only TEXT]\n", argv[0]);
+      fmt::print(stderr,
+                 "usage: {} [--shared DIR] [--grid NX NY NZ] [--fcl-samples K] [--only TEXT] "
+                 "[--stage-only]\n",
+                 argv[0]);
       return 1;
     }
   }

@@ -12,34 +12,6 @@ void AppendPosition(const Vec3& v, std::vector<float>& positions) {
                                      static_cast<float>(v.z())});
 }
 
-// A mesh's vertices relative to its bounds' lowest corner, on a grid of about 2^-20 of the
-// bounds' longest side: equal for copies of one shape moved anywhere. The grid's step is a
-// power of two, so that a scaled copy does not land on the same grid values.
-std::vector<std::int64_t> RelativeGrid(const TriangleMesh& mesh, const Bounds& bounds) {
-  const double side = bounds.size().maxCoeff();
-  const double step = side > 0 ? std::ldexp(1.0, std::ilogb(side) - 20) : 1.0;
-  std::vector<std::int64_t> grid;
-  grid.reserve(mesh.vertices.size() * 3);
-  for (const Vec3& v : mesh.vertices) {
-    for (int k = 0; k < 3; ++k) grid.push_back(std::llround((v[k] - bounds.min[k]) / step));
-  }
-  return grid;
-}
-
-std::uint64_t Mix(std::uint64_t hash, std::uint64_t value) {
-  return (hash ^ value) * 0x100000001b3ull + (hash >> 29);
-}
-
-std::uint64_t ShapeHash(const std::vector<std::int64_t>& grid, const TriangleMesh& mesh) {
-  std::uint64_t hash = Mix(0xcbf29ce484222325ull, mesh.triangles.size());
-  for (const std::int64_t g : grid) hash = Mix(hash, static_cast<std::uint64_t>(g));
-  for (const Triangle& t : mesh.triangles) {
-    hash = Mix(hash, t[0] | static_cast<std::uint64_t>(t[1]) << 21 |
-                         static_cast<std::uint64_t>(t[2]) << 42);
-  }
-  return hash;
-}
-
 }  // namespace
 
 DisplayMesh ToDisplayMesh(const TriangleMesh& mesh, const Vec3& origin) {
@@ -87,35 +59,13 @@ DisplayMesh Simplified(const TriangleMesh& mesh, int cells, const Vec3& origin) 
 DisplayShapes InstancedDisplayMeshes(const std::vector<const TriangleMesh*>& meshes,
                                      std::size_t budget) {
   DisplayShapes out;
-  out.shape_of.resize(meshes.size());
-  out.offset_of.resize(meshes.size(), Vec3::Zero());
-  // Per shape: its first mesh, that mesh's grid, and how many meshes it stands for.
+  const TranslatedShapes shapes = FindTranslatedShapes(meshes, 20);
+  out.shape_of = shapes.shape_of;
+  out.offset_of = shapes.offset_of;
   std::vector<const TriangleMesh*> first;
-  std::vector<std::vector<std::int64_t>> first_grid;
-  std::vector<std::size_t> instances;
-  std::unordered_multimap<std::uint64_t, int> shape_of_hash;
-  for (std::size_t i = 0; i < meshes.size(); ++i) {
-    const TriangleMesh& mesh = *meshes[i];
-    const Bounds bounds = mesh.bounds();
-    if (!mesh.vertices.empty()) out.offset_of[i] = bounds.min;
-    std::vector<std::int64_t> grid = RelativeGrid(mesh, bounds);
-    const std::uint64_t hash = ShapeHash(grid, mesh);
-    int shape = -1;
-    for (auto [it, end] = shape_of_hash.equal_range(hash); it != end && shape < 0; ++it) {
-      if (first_grid[it->second] == grid && first[it->second]->triangles == mesh.triangles) {
-        shape = it->second;
-      }
-    }
-    if (shape < 0) {
-      shape = static_cast<int>(first.size());
-      shape_of_hash.emplace(hash, shape);
-      first.push_back(&mesh);
-      first_grid.push_back(std::move(grid));
-      instances.push_back(0);
-    }
-    ++instances[shape];
-    out.shape_of[i] = shape;
-  }
+  for (const int m : shapes.first_of) first.push_back(meshes[m]);
+  std::vector<std::size_t> instances(first.size(), 0);
+  for (const int shape : shapes.shape_of) ++instances[shape];
 
   std::size_t total = 0;
   for (std::size_t s = 0; s < first.size(); ++s) total += first[s]->triangles.size() * instances[s];

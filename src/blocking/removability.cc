@@ -14,6 +14,8 @@
 #include <set>
 #include <span>
 #include <stdexcept>
+#include <tuple>
+#include <unordered_map>
 
 #include "archimedes/core/error.h"
 #include "archimedes/kernels/depth_raster.h"
@@ -420,6 +422,30 @@ WorldRect WorldOf(const kernels::RasterFrame& f, const kernels::PixelRect& r) {
           f.v_origin + r.y1 * f.pixel};
 }
 
+// Shapes equal up to a translation, and pairs placed alike, on grids of 2^-24 of a part's and
+// of the model's size: far below any tolerance the stage works to.
+constexpr int kShapeGridBits = 24;
+
+// A pair test's inputs up to a translation of both parts: their classes (shape, level,
+// tolerance), their relative placement on the model's grid, and which movers are open.
+struct PairKey {
+  int class_a, class_b;
+  long long dx, dy, dz;
+  bool test_a, test_b;
+  bool operator==(const PairKey&) const = default;
+};
+struct PairKeyHash {
+  std::size_t operator()(const PairKey& k) const {
+    std::size_t h = std::hash<long long>()(k.dx);
+    for (const long long v :
+         {k.dy, k.dz, static_cast<long long>(k.class_a), static_cast<long long>(k.class_b),
+          static_cast<long long>(k.test_a) << 1 | static_cast<long long>(k.test_b)}) {
+      h = h * 0x9e3779b97f4a7c15ull + std::hash<long long>()(v);
+    }
+    return h;
+  }
+};
+
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
 // settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped,
 // and so is a mover the contacts already block (the relation is the union of both): only
@@ -449,6 +475,25 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     }
   }
   const int num_swept = static_cast<int>(swept.size());
+  // A pair's test depends only on its two shapes, their relative placement, levels and
+  // tolerances: copies of one pair moved together (a pattern of fasteners, a grid) share the
+  // test of the first, found per direction.
+  std::vector<int> pair_class(n, -1);
+  std::vector<Vec3> anchor(n, Vec3::Zero());
+  const double offset_step =
+      std::ldexp(1.0, std::ilogb(std::max(scene.diagonal(), 1e-300)) - kShapeGridBits);
+  if (options.share_translated_pairs) {
+    std::vector<const TriangleMesh*> meshes;
+    for (const Part& p : parts) meshes.push_back(&p.mesh);
+    const TranslatedShapes shapes = FindTranslatedShapes(meshes, kShapeGridBits);
+    std::map<std::tuple<int, int, double>, int> classes;
+    for (int p = 0; p < n; ++p) {
+      const auto key =
+          std::make_tuple(shapes.shape_of[p], levels.level[p], options.PartTolerance(p));
+      pair_class[p] = classes.try_emplace(key, static_cast<int>(classes.size())).first->second;
+      anchor[p] = shapes.offset_of[p];
+    }
+  }
   // Directions per batch, so that the images of a batch stay within a byte budget: a part's
   // footprint is at most its diagonal across, in pixels of its level.
   double bytes_per_direction = 0;
@@ -489,14 +534,32 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       bool test_a, test_b;  // the movers still open
     };
     std::vector<Task> tasks;
+    std::vector<std::pair<std::size_t, Task>> copies;  // a task answered by an earlier one's
     std::vector<char> needed(rects.size(), 0);
+    std::unordered_map<PairKey, std::size_t, PairKeyHash> first_task;
     for (int k = 0; k < count; ++k) {
       const int d = swept[first + k];
       const std::size_t row = static_cast<std::size_t>(k) * n;
+      first_task.clear();
       for (const auto& [a, b] : OverlappingFootprints(std::span(footprints).subspan(row, n))) {
         if (fits.count({a, b})) continue;
         const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a)};
         if (!task.test_a && !task.test_b) continue;
+        if (options.share_translated_pairs) {
+          const Vec3 offset = (anchor[b] - anchor[a]) / offset_step;
+          const PairKey key{pair_class[a],
+                            pair_class[b],
+                            std::llround(offset.x()),
+                            std::llround(offset.y()),
+                            std::llround(offset.z()),
+                            task.test_a,
+                            task.test_b};
+          const auto [it, inserted] = first_task.try_emplace(key, tasks.size());
+          if (!inserted) {
+            copies.emplace_back(it->second, task);
+            continue;
+          }
+        }
         tasks.push_back(task);
         // The finer part's own image; the coarser one is rendered around it with the pair.
         const int level = std::min(levels.level[a], levels.level[b]);
@@ -548,21 +611,26 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       }
     });
     result.stats.pair_tests += tasks.size();
+    result.stats.shared_pair_tests += copies.size();
     result.stats.compare_seconds += Since(phase);
+    const auto record = [&](const Task& task, const Outcome& outcome) {
+      const int d = swept[first + task.k], back = opposite[d];
+      if (outcome.a_blocked) {
+        result.blocking.Set(d, task.a, task.b);
+        if (back >= 0) result.blocking.Set(back, task.b, task.a);
+      }
+      if (outcome.b_blocked) {
+        result.blocking.Set(d, task.b, task.a);
+        if (back >= 0) result.blocking.Set(back, task.a, task.b);
+      }
+    };
     for (std::size_t i = 0; i < tasks.size(); ++i) {
-      const int d = swept[first + tasks[i].k], back = opposite[d];
-      if (outcomes[i].a_blocked) {
-        result.blocking.Set(d, tasks[i].a, tasks[i].b);
-        if (back >= 0) result.blocking.Set(back, tasks[i].b, tasks[i].a);
-      }
-      if (outcomes[i].b_blocked) {
-        result.blocking.Set(d, tasks[i].b, tasks[i].a);
-        if (back >= 0) result.blocking.Set(back, tasks[i].a, tasks[i].b);
-      }
+      record(tasks[i], outcomes[i]);
       result.stats.ambiguous += outcomes[i].ambiguous;
       result.stats.partial_pixels += outcomes[i].partial_pixels;
       result.stats.split_pixels += outcomes[i].split_pixels;
     }
+    for (const auto& [original, copy] : copies) record(copy, outcomes[original]);
   }
   result.stats.window_renders = window_renders.load();
 }

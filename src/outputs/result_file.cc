@@ -383,6 +383,7 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     DoubleAttribute(blocking, "raster_pixel_max", r.raster.CoarsestPixel());
     IntAttribute(blocking, "renders", static_cast<long long>(r.stats.renders));
     IntAttribute(blocking, "pair_tests", static_cast<long long>(r.stats.pair_tests));
+    IntAttribute(blocking, "shared_pair_tests", static_cast<long long>(r.stats.shared_pair_tests));
     IntAttribute(blocking, "ambiguous_settled_by_rays", static_cast<long long>(r.stats.ambiguous));
   });
 }

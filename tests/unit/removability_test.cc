@@ -302,6 +302,59 @@ TEST(Removability, As1DoesNotDependOnTheRasterResolution) {
   ExpectResolutionIndependent(Load(shared / "step" / "as1-oc-214.stp"));
 }
 
+// Copies of a pair moved together share one test per direction; the relation must be the one
+// each pair's own test gives. The grid's blocks and pins repeat at many relative placements
+// (a neighbour, the next but one, ...) whose answers differ, so a key that merged placements
+// would change it. The pump's 18 balls are one tessellated sphere moved round the shaft; the
+// bolted plates' two plates are one shape, but no two of its pairs are placed alike.
+TEST(Removability, TranslatedCopiesOfAPairShareTheirTestWithoutChangingTheRelation) {
+  testing::ScratchDir dir;
+  struct Case {
+    std::filesystem::path input;
+    bool shares;
+  };
+  std::vector<Case> cases = {
+      {datasets::GenerateBlockGrid(dir.path() / "grid", 5, 5, 2).entry, true},
+      {datasets::GenerateByName("pins-on-plate", dir.path() / "pins", 6).entry, true},
+      {datasets::GenerateByName("bearing-pump", dir.path() / "pump", 1).entry, true},
+      {datasets::GenerateByName("bolted-plates", dir.path() / "bolted", 1).entry, false},
+      {datasets::GenerateByName("shaft-bore", dir.path() / "shaft", 1).entry, false}};
+  if (const auto shared = testing::SharedDatasets(); !shared.empty()) {
+    cases.push_back({shared / "step" / "as1-oc-214.stp", true});
+  }
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  for (const Case& c : cases) {
+    const Assembly a = Load(c.input);
+    RemovabilityOptions own;
+    own.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+    own.part_tolerances = PartTolerances(a, own.contact_tolerance, ValidationOptions{});
+    own.share_translated_pairs = false;
+    RemovabilityOptions shared_tests = own;
+    shared_tests.share_translated_pairs = true;
+    const RemovabilityResult ro = ComputeRemovability(a, own, device, parallel);
+    const RemovabilityResult rs = ComputeRemovability(a, shared_tests, device, parallel);
+    EXPECT_EQ(ro.stats.shared_pair_tests, 0u);
+    EXPECT_EQ(rs.stats.pair_tests + rs.stats.shared_pair_tests, ro.stats.pair_tests) << c.input;
+    if (c.shares) {
+      EXPECT_GT(rs.stats.shared_pair_tests, 0u) << c.input;
+    } else {
+      EXPECT_EQ(rs.stats.shared_pair_tests, 0u) << c.input;
+    }
+    ASSERT_EQ(ro.directions, rs.directions);
+    EXPECT_GT(ro.blocking.Count(), 0u);
+    for (int d = 0; d < ro.blocking.directions(); ++d) {
+      for (int i = 0; i < ro.blocking.parts(); ++i) {
+        for (int j = 0; j < ro.blocking.parts(); ++j) {
+          EXPECT_EQ(ro.blocking.Get(d, i, j), rs.blocking.Get(d, i, j))
+              << c.input << ": " << a.parts[i].name << " along (" << ro.directions[d].transpose()
+              << ") against " << a.parts[j].name;
+        }
+      }
+    }
+  }
+}
+
 TEST(Removability, PinsInTheStepAssemblyAreFreeAlongTheirAxesOnly) {
   testing::ScratchDir dir;
   const auto generated = datasets::GenerateStepAssembly(dir.path());

@@ -43,6 +43,9 @@ struct RemovabilityOptions {
   double PairTolerance(int a, int b) const { return std::min(PartTolerance(a), PartTolerance(b)); }
   // Raster pixels across each part (RasterLevels).
   int part_resolution = 24;
+  // Copies of a pair moved together (equal shapes, levels and tolerances, placed alike) take
+  // the first copy's test in each direction instead of their own.
+  bool share_translated_pairs = true;
   double direction_angle = 0.0175;  // directions within 1 degree are one
   // Infinitesimal constraint: a is blocked along d by a contact normal n iff d.n exceeds the
   // larger of this and tolerance / sqrt(area of the normal's cluster): sliding along facets
@@ -87,6 +90,9 @@ struct RemovabilityStats {
   std::size_t renders = 0;         // (direction, part) depth images (one of d and -d each)
   std::size_t window_renders = 0;  // a coarser part rendered around a finer one's footprint
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
+  // (direction, pair) tests answered by an earlier pair's: the same two shapes placed alike,
+  // moved together (RemovabilityOptions::share_translated_pairs).
+  std::size_t shared_pair_tests = 0;
   std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
   // Partly covered suspect pixels the sweeps found nothing in, and of those the ones split
   // into cells (the rest cleared by exact clipping).

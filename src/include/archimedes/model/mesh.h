@@ -32,4 +32,15 @@ struct TriangleMesh {
   TriangleMesh Scaled(const Vec3& factors) const;
 };
 
+// Meshes that are one shape up to a translation (a product repeats its bolts, nuts and pins):
+// the same triangles, and vertices relative to the bounds' lowest corner equal on a grid whose
+// step is a power of two between 2^-(grid_bits+1) and 2^-grid_bits of the bounds' longest side
+// (a power of two, so that a scaled copy does not land on the same grid values).
+struct TranslatedShapes {
+  std::vector<int> shape_of;    // per mesh: its shape, numbered in the order of their first mesh
+  std::vector<int> first_of;    // per shape: its first mesh
+  std::vector<Vec3> offset_of;  // per mesh: its bounds' lowest corner (zero for an empty mesh)
+};
+TranslatedShapes FindTranslatedShapes(std::span<const TriangleMesh* const> meshes, int grid_bits);
+
 }  // namespace archimedes
