@@ -204,15 +204,18 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   const auto print_phases = [&] {
     fmt::print(
         "{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, "
-        "contacts {:.3g} / {:.3g} ms, rasters "
-        "{:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; {} renders, {} pair tests, {} settled "
-        "by rays, "
-        "{} of {} partly covered pixels split into cells\n",
+        "contacts {:.3g} / {:.3g} ms, rasters {:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; "
+        "{} contact searches ({} more taken from translated copies), {} renders, {} pair tests "
+        "({} more taken from translated copies), {} settled by rays, {} of {} partly covered "
+        "pixels split into cells\n",
         "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
         ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
         ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),
-        ms(phases[2].compare_seconds), result.stats.renders, result.stats.pair_tests,
-        result.stats.ambiguous, result.stats.split_pixels, result.stats.partial_pixels);
+        ms(phases[2].compare_seconds),
+        result.stats.contact_pairs - result.stats.shared_contact_pairs,
+        result.stats.shared_contact_pairs, result.stats.renders, result.stats.pair_tests,
+        result.stats.shared_pair_tests, result.stats.ambiguous, result.stats.split_pixels,
+        result.stats.partial_pixels);
   };
   if (only_the_stage) {
     fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g}\n", label, n,

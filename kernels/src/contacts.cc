@@ -340,6 +340,12 @@ std::vector<ContactPatch::SupportPoint> SupportPoints(std::span<const Vec3> poin
   return out;
 }
 
+void TranslatePatch(ContactPatch& patch, const Vec3& shift) {
+  patch.centroid += shift;
+  patch.surface.origin += shift;
+  for (ContactPatch::SupportPoint& s : patch.support) s.point += shift;
+}
+
 PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
                           const ContactRequest& request) {
   PairContacts out;

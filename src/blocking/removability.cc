@@ -181,15 +181,106 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // Declared fits, keyed (mover, fixed): the directions in which the mover may leave.
 using FitRules = std::map<std::pair<int, int>, FitRule>;
 
+// Shapes equal up to a translation, and pairs placed alike, on grids of 2^-24 of a part's and
+// of the model's size: far below any tolerance the stage works to.
+constexpr int kShapeGridBits = 24;
+
+// A pair's contacts and tests up to a translation of both parts: their classes, their relative
+// placement on the model's grid, and which movers are open (tests only).
+struct PairKey {
+  int class_a, class_b;
+  long long dx, dy, dz;
+  bool test_a = false, test_b = false;
+  bool operator==(const PairKey&) const = default;
+};
+struct PairKeyHash {
+  std::size_t operator()(const PairKey& k) const {
+    std::size_t h = std::hash<long long>()(k.dx);
+    for (const long long v :
+         {k.dy, k.dz, static_cast<long long>(k.class_a), static_cast<long long>(k.class_b),
+          static_cast<long long>(k.test_a) << 1 | static_cast<long long>(k.test_b)}) {
+      h = h * 0x9e3779b97f4a7c15ull + std::hash<long long>()(v);
+    }
+    return h;
+  }
+};
+
+// Parts whose contacts and tests a translated copy can take: one class per shape (up to a
+// translation), raster level, tolerance and exact surfaces (placed alike on the shape). A
+// pair's contacts and tests depend on nothing else, so copies of one pair moved together (a
+// pattern of fasteners, a grid) take the first one's.
+class PartClasses {
+ public:
+  PartClasses(const Assembly& assembly, const RemovabilityOptions& options,
+              const RasterLevels& levels) {
+    if (!options.share_translated_pairs || assembly.parts.empty()) return;
+    const auto& parts = assembly.parts;
+    const int n = static_cast<int>(parts.size());
+    step_ = std::ldexp(1.0,
+                       std::ilogb(std::max(assembly.bounds().diagonal(), 1e-300)) - kShapeGridBits);
+    std::vector<const TriangleMesh*> meshes;
+    for (const Part& p : parts) meshes.push_back(&p.mesh);
+    const TranslatedShapes shapes = FindTranslatedShapes(meshes, kShapeGridBits);
+    anchor_ = shapes.offset_of;
+    using Key = std::tuple<int, int, double, std::vector<std::int32_t>, std::vector<double>>;
+    std::map<Key, int> ids;
+    class_.resize(n);
+    for (int p = 0; p < n; ++p) {
+      const TriangleMesh& mesh = parts[p].mesh;
+      // The exact surfaces, their origins relative to the anchor on the model's grid.
+      std::vector<double> surfaces;
+      for (const AnalyticSurface& f : mesh.surfaces) {
+        const Vec3 origin = ((f.origin - anchor_[p]) / step_).array().round();
+        surfaces.insert(surfaces.end(), {static_cast<double>(f.kind), origin.x(), origin.y(),
+                                         origin.z(), f.axis.x(), f.axis.y(), f.axis.z(), f.radius,
+                                         f.minor_radius, f.half_angle});
+      }
+      Key key{shapes.shape_of[p], levels.level[p], options.PartTolerance(p), mesh.triangle_surface,
+              std::move(surfaces)};
+      class_[p] = ids.try_emplace(std::move(key), static_cast<int>(ids.size())).first->second;
+    }
+  }
+  bool sharing() const { return !class_.empty(); }
+  PairKey Key(int a, int b, bool test_a = false, bool test_b = false) const {
+    const Vec3 offset = (anchor_[b] - anchor_[a]) / step_;
+    return {class_[a],
+            class_[b],
+            std::llround(offset.x()),
+            std::llround(offset.y()),
+            std::llround(offset.z()),
+            test_a,
+            test_b};
+  }
+  // How far a's copy lies from a.
+  Vec3 Shift(int a, int copy) const { return anchor_[copy] - anchor_[a]; }
+
+ private:
+  std::vector<int> class_;
+  std::vector<Vec3> anchor_;
+  double step_ = 1;
+};
+
 // Contacts of every pair whose bounds come within the tolerance; the liaison graph gets the
 // pairs with contacts.
 void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair<int, int>>& near,
                      const PartScenes& scenes, const RemovabilityOptions& options,
-                     ParallelContext& parallel, RemovabilityResult& result,
-                     std::set<std::pair<int, int>>& liaisons) {
+                     const PartClasses& classes, ParallelContext& parallel,
+                     RemovabilityResult& result, std::set<std::pair<int, int>>& liaisons) {
+  // The pairs searched, and the copies that take a searched pair's contacts moved.
+  std::vector<std::size_t> searched, source(near.size());
+  std::unordered_map<PairKey, std::size_t, PairKeyHash> first_pair;
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    source[i] = i;
+    if (classes.sharing()) {
+      source[i] =
+          first_pair.try_emplace(classes.Key(near[i].first, near[i].second), i).first->second;
+    }
+    if (source[i] == i) searched.push_back(i);
+  }
   std::vector<kernels::PairContacts> found(near.size());
-  parallel.ParallelFor(near.size(), 1, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
+  parallel.ParallelFor(searched.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t s = begin; s < end; ++s) {
+      const std::size_t i = searched[s];
       const auto [a, b] = near[i];
       kernels::ContactRequest request;
       request.tolerance = options.PairTolerance(a, b);
@@ -205,11 +296,15 @@ void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair
       found[i] = kernels::FindContacts(*scenes[a], *scenes[b], request);
     }
   });
+  result.stats.shared_contact_pairs = near.size() - searched.size();
   for (std::size_t i = 0; i < near.size(); ++i) {
-    for (const kernels::ContactPatch& patch : found[i].patches) {
-      result.contacts.push_back(Contact{near[i].first, near[i].second, patch});
+    const Vec3 shift =
+        classes.sharing() ? classes.Shift(near[source[i]].first, near[i].first) : Vec3::Zero();
+    for (kernels::ContactPatch patch : found[source[i]].patches) {
+      if (source[i] != i) kernels::TranslatePatch(patch, shift);
+      result.contacts.push_back(Contact{near[i].first, near[i].second, std::move(patch)});
     }
-    if (!found[i].empty()) liaisons.insert(near[i]);
+    if (!found[source[i]].empty()) liaisons.insert(near[i]);
   }
 }
 
@@ -422,43 +517,18 @@ WorldRect WorldOf(const kernels::RasterFrame& f, const kernels::PixelRect& r) {
           f.v_origin + r.y1 * f.pixel};
 }
 
-// Shapes equal up to a translation, and pairs placed alike, on grids of 2^-24 of a part's and
-// of the model's size: far below any tolerance the stage works to.
-constexpr int kShapeGridBits = 24;
-
-// A pair test's inputs up to a translation of both parts: their classes (shape, level,
-// tolerance), their relative placement on the model's grid, and which movers are open.
-struct PairKey {
-  int class_a, class_b;
-  long long dx, dy, dz;
-  bool test_a, test_b;
-  bool operator==(const PairKey&) const = default;
-};
-struct PairKeyHash {
-  std::size_t operator()(const PairKey& k) const {
-    std::size_t h = std::hash<long long>()(k.dx);
-    for (const long long v :
-         {k.dy, k.dz, static_cast<long long>(k.class_a), static_cast<long long>(k.class_b),
-          static_cast<long long>(k.test_a) << 1 | static_cast<long long>(k.test_b)}) {
-      h = h * 0x9e3779b97f4a7c15ull + std::hash<long long>()(v);
-    }
-    return h;
-  }
-};
-
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
 // settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped,
 // and so is a mover the contacts already block (the relation is the union of both): only
 // the parts of the pairs still open in a direction are rendered in it.
 void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& options,
-                        const PartScenes& scenes,
-                        const FitRules& fits, ParallelContext& parallel, RemovabilityResult& result) {
+                        const PartScenes& scenes, const FitRules& fits, const PartClasses& classes,
+                        ParallelContext& parallel, RemovabilityResult& result) {
   const auto& parts = assembly.parts;
   const int n = static_cast<int>(parts.size());
   const int num_directions = static_cast<int>(result.directions.size());
   const Bounds scene = assembly.bounds();
   if (n == 0) return;
-  result.raster = MakeRasterLevels(assembly, options);
   const RasterLevels& levels = result.raster;
   const int num_levels = levels.Levels();
   // a moving along -d against b is b moving along +d against a: of each direction and its
@@ -475,25 +545,6 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     }
   }
   const int num_swept = static_cast<int>(swept.size());
-  // A pair's test depends only on its two shapes, their relative placement, levels and
-  // tolerances: copies of one pair moved together (a pattern of fasteners, a grid) share the
-  // test of the first, found per direction.
-  std::vector<int> pair_class(n, -1);
-  std::vector<Vec3> anchor(n, Vec3::Zero());
-  const double offset_step =
-      std::ldexp(1.0, std::ilogb(std::max(scene.diagonal(), 1e-300)) - kShapeGridBits);
-  if (options.share_translated_pairs) {
-    std::vector<const TriangleMesh*> meshes;
-    for (const Part& p : parts) meshes.push_back(&p.mesh);
-    const TranslatedShapes shapes = FindTranslatedShapes(meshes, kShapeGridBits);
-    std::map<std::tuple<int, int, double>, int> classes;
-    for (int p = 0; p < n; ++p) {
-      const auto key =
-          std::make_tuple(shapes.shape_of[p], levels.level[p], options.PartTolerance(p));
-      pair_class[p] = classes.try_emplace(key, static_cast<int>(classes.size())).first->second;
-      anchor[p] = shapes.offset_of[p];
-    }
-  }
   // Directions per batch, so that the images of a batch stay within a byte budget: a part's
   // footprint is at most its diagonal across, in pixels of its level.
   double bytes_per_direction = 0;
@@ -545,15 +596,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
         if (fits.count({a, b})) continue;
         const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a)};
         if (!task.test_a && !task.test_b) continue;
-        if (options.share_translated_pairs) {
-          const Vec3 offset = (anchor[b] - anchor[a]) / offset_step;
-          const PairKey key{pair_class[a],
-                            pair_class[b],
-                            std::llround(offset.x()),
-                            std::llround(offset.y()),
-                            std::llround(offset.z()),
-                            task.test_a,
-                            task.test_b};
+        if (classes.sharing()) {
+          const PairKey key = classes.Key(a, b, task.test_a, task.test_b);
           const auto [it, inserted] = first_task.try_emplace(key, tasks.size());
           if (!inserted) {
             copies.emplace_back(it->second, task);
@@ -712,7 +756,9 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   const std::vector<std::pair<int, int>> near = NearPairs(parts, options.contact_tolerance);
   result.stats.contact_pairs = near.size();
   std::set<std::pair<int, int>> liaisons;
-  FindAllContacts(parts, near, scenes, options, parallel, result, liaisons);
+  result.raster = MakeRasterLevels(assembly, options);
+  const PartClasses classes(assembly, options, result.raster);
+  FindAllContacts(parts, near, scenes, options, classes, parallel, result, liaisons);
   result.stats.contacts_seconds = Since(start);
   const FitRules fits = DeclaredFits(assembly, near, liaisons);
   BuildDirections(assembly, options, result);
@@ -728,7 +774,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
     liaisons.insert({std::min(a, b), std::max(a, b)});
   }
   result.liaisons.assign(liaisons.begin(), liaisons.end());
-  SweepAllDirections(assembly, options, scenes, fits, parallel, result);
+  SweepAllDirections(assembly, options, scenes, fits, classes, parallel, result);
   ApplyFits(options, fits, result);
   return result;
 }

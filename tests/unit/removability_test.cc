@@ -20,6 +20,7 @@
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/ray_sweep.h"
+#include "archimedes/model/part_scenes.h"
 #include "archimedes/motions/multi_move.h"
 #include "exact_clipping.h"
 #include "test_support.h"
@@ -302,25 +303,26 @@ TEST(Removability, As1DoesNotDependOnTheRasterResolution) {
   ExpectResolutionIndependent(Load(shared / "step" / "as1-oc-214.stp"));
 }
 
-// Copies of a pair moved together share one test per direction; the relation must be the one
-// each pair's own test gives. The grid's blocks and pins repeat at many relative placements
-// (a neighbour, the next but one, ...) whose answers differ, so a key that merged placements
-// would change it. The pump's 18 balls are one tessellated sphere moved round the shaft; the
-// bolted plates' two plates are one shape, but no two of its pairs are placed alike.
-TEST(Removability, TranslatedCopiesOfAPairShareTheirTestWithoutChangingTheRelation) {
+// Copies of a pair moved together share one contact search and one test per direction; the
+// contacts and the relation must be the ones each pair's own search and test give. The grid's
+// blocks and pins repeat at many relative placements (a neighbour, the next but one, ...) whose
+// answers differ, so a key that merged placements would change it. The pump's 18 balls are one
+// tessellated sphere moved round the shaft; the bolted plates' two plates are one shape, but no two
+// of its pairs are placed alike.
+TEST(Removability, TranslatedCopiesOfAPairShareTheirContactsAndTestsWithoutChangingThem) {
   testing::ScratchDir dir;
   struct Case {
     std::filesystem::path input;
-    bool shares;
+    bool shares_tests, shares_contacts;
   };
   std::vector<Case> cases = {
-      {datasets::GenerateBlockGrid(dir.path() / "grid", 5, 5, 2).entry, true},
-      {datasets::GenerateByName("pins-on-plate", dir.path() / "pins", 6).entry, true},
-      {datasets::GenerateByName("bearing-pump", dir.path() / "pump", 1).entry, true},
-      {datasets::GenerateByName("bolted-plates", dir.path() / "bolted", 1).entry, false},
-      {datasets::GenerateByName("shaft-bore", dir.path() / "shaft", 1).entry, false}};
+      {datasets::GenerateBlockGrid(dir.path() / "grid", 5, 5, 2).entry, true, true},
+      {datasets::GenerateByName("pins-on-plate", dir.path() / "pins", 6).entry, true, false},
+      {datasets::GenerateByName("bearing-pump", dir.path() / "pump", 1).entry, true, false},
+      {datasets::GenerateByName("bolted-plates", dir.path() / "bolted", 1).entry, false, false},
+      {datasets::GenerateByName("shaft-bore", dir.path() / "shaft", 1).entry, false, false}};
   if (const auto shared = testing::SharedDatasets(); !shared.empty()) {
-    cases.push_back({shared / "step" / "as1-oc-214.stp", true});
+    cases.push_back({shared / "step" / "as1-oc-214.stp", true, true});  // bolts in nuts alike
   }
   kernels::EmbreeDevice device;
   ParallelContext parallel(2);
@@ -332,14 +334,41 @@ TEST(Removability, TranslatedCopiesOfAPairShareTheirTestWithoutChangingTheRelati
     own.share_translated_pairs = false;
     RemovabilityOptions shared_tests = own;
     shared_tests.share_translated_pairs = true;
-    const RemovabilityResult ro = ComputeRemovability(a, own, device, parallel);
-    const RemovabilityResult rs = ComputeRemovability(a, shared_tests, device, parallel);
+    const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
+    const RemovabilityResult ro = ComputeRemovability(a, own, scenes, parallel);
+    const RemovabilityResult rs = ComputeRemovability(a, shared_tests, scenes, parallel);
     EXPECT_EQ(ro.stats.shared_pair_tests, 0u);
     EXPECT_EQ(rs.stats.pair_tests + rs.stats.shared_pair_tests, ro.stats.pair_tests) << c.input;
-    if (c.shares) {
-      EXPECT_GT(rs.stats.shared_pair_tests, 0u) << c.input;
-    } else {
-      EXPECT_EQ(rs.stats.shared_pair_tests, 0u) << c.input;
+    EXPECT_EQ(rs.stats.shared_pair_tests > 0, c.shares_tests) << c.input;
+    EXPECT_EQ(ro.stats.shared_contact_pairs, 0u);
+    EXPECT_EQ(rs.stats.shared_contact_pairs > 0, c.shares_contacts) << c.input;
+    // Contacts taken from a copy are its contacts moved: equal to the digits rounding leaves.
+    EXPECT_EQ(ro.liaisons, rs.liaisons);
+    ASSERT_EQ(ro.contacts.size(), rs.contacts.size()) << c.input;
+    const double length = a.bounds().diagonal();
+    for (std::size_t i = 0; i < ro.contacts.size(); ++i) {
+      const kernels::ContactPatch &po = ro.contacts[i].patch, &ps = rs.contacts[i].patch;
+      ASSERT_EQ(ro.contacts[i].part_a, rs.contacts[i].part_a);
+      ASSERT_EQ(ro.contacts[i].part_b, rs.contacts[i].part_b);
+      EXPECT_EQ(po.type, ps.type);
+      EXPECT_EQ(po.exact, ps.exact);
+      EXPECT_NEAR(po.area, ps.area, 1e-9 * po.area);
+      EXPECT_LT((po.centroid - ps.centroid).norm(), 1e-9 * length);
+      // The mean normal of a patch round a whole cylinder nearly cancels: its direction is
+      // rounding. A plane's gives a direction of motion (BuildDirections).
+      if (po.kind_a == kernels::SurfaceKind::kPlane || po.kind_b == kernels::SurfaceKind::kPlane) {
+        EXPECT_LT((po.normal - ps.normal).norm(), 1e-9);
+      }
+      EXPECT_LT((po.surface.origin - ps.surface.origin).norm(), 1e-9 * length);
+      ASSERT_EQ(po.normals.size(), ps.normals.size());
+      // Support points are the extreme samples, and on a flat patch many tie: which one a
+      // search keeps is rounding's choice. Each kept is a contact point of the copy's own parts.
+      const int pa = rs.contacts[i].part_a, pb = rs.contacts[i].part_b;
+      for (const auto& support : ps.support) {
+        EXPECT_LT(scenes[pa]->Closest(support.point).distance, 1e-9 * length);
+        EXPECT_LE(scenes[pb]->Closest(support.point).distance,
+                  1.000001 * own.PairTolerance(pa, pb));
+      }
     }
     ASSERT_EQ(ro.directions, rs.directions);
     EXPECT_GT(ro.blocking.Count(), 0u);

@@ -86,6 +86,10 @@ struct ContactPatch {
 std::vector<ContactPatch::SupportPoint> SupportPoints(std::span<const Vec3> points,
                                                       std::span<const Vec3> normals);
 
+// The patch moved by `shift` (its centroid, support points and surface), as found between
+// copies of its two parts moved together.
+void TranslatePatch(ContactPatch& patch, const Vec3& shift);
+
 struct PairContacts {
   std::vector<ContactPatch> patches;  // largest area first
   bool empty() const { return patches.empty(); }

@@ -43,8 +43,8 @@ struct RemovabilityOptions {
   double PairTolerance(int a, int b) const { return std::min(PartTolerance(a), PartTolerance(b)); }
   // Raster pixels across each part (RasterLevels).
   int part_resolution = 24;
-  // Copies of a pair moved together (equal shapes, levels and tolerances, placed alike) take
-  // the first copy's test in each direction instead of their own.
+  // Copies of a pair moved together (equal shapes, levels, tolerances and exact surfaces,
+  // placed alike) take the first copy's contacts, and its test in each direction, moved.
   bool share_translated_pairs = true;
   double direction_angle = 0.0175;  // directions within 1 degree are one
   // Infinitesimal constraint: a is blocked along d by a contact normal n iff d.n exceeds the
@@ -98,6 +98,7 @@ struct RemovabilityStats {
   // into cells (the rest cleared by exact clipping).
   std::size_t partial_pixels = 0, split_pixels = 0;
   std::size_t contact_pairs = 0;   // pairs examined for contacts
+  std::size_t shared_contact_pairs = 0;  // of those, given a translated copy's contacts
   // Wall time of the phases, seconds (scenes: the parts' Embree BVHs, when the stage builds them).
   double scenes_seconds = 0, contacts_seconds = 0, render_seconds = 0, compare_seconds = 0;
 };
