@@ -13,6 +13,7 @@ add_library(archimedes_model STATIC
   model/mesh.cc
   model/part_scenes.cc
   model/pose.cc
+  model/translated_pairs.cc
   model/units.cc
   model/workcell.cc
 )

@@ -80,6 +80,12 @@ std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid,
 
 }  // namespace
 
+void TranslateInterference(InterferenceResult& result, const Vec3& shift) {
+  result.deepest_point += shift;
+  result.overlap_centroid += shift;
+  result.overlap_surface.origin += shift;
+}
+
 InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleScene& b,
                                        const InterferenceRequest& request) {
   InterferenceResult out;

@@ -22,6 +22,7 @@
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/ray_sweep.h"
+#include "archimedes/model/translated_pairs.h"
 
 namespace archimedes {
 
@@ -181,100 +182,49 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // Declared fits, keyed (mover, fixed): the directions in which the mover may leave.
 using FitRules = std::map<std::pair<int, int>, FitRule>;
 
-// Shapes equal up to a translation, and pairs placed alike, on grids of 2^-24 of a part's and
-// of the model's size: far below any tolerance the stage works to.
-constexpr int kShapeGridBits = 24;
+// The parts whose contacts and tests a translated copy can take: one shape up to a
+// translation, of equal raster level and tolerance, with the same exact surfaces placed alike
+// on the shape. A pair's contacts and tests depend on nothing else.
+TranslatedPairs PairsAlike(const Assembly& assembly, const RemovabilityOptions& options,
+                           const RasterLevels& levels) {
+  return TranslatedPairs(
+      assembly.parts, options.share_translated_pairs, [&](int p, const TranslatedPairs& placed) {
+        const TriangleMesh& mesh = assembly.parts[p].mesh;
+        std::vector<double> traits{static_cast<double>(levels.level[p]), options.PartTolerance(p)};
+        traits.insert(traits.end(), mesh.triangle_surface.begin(), mesh.triangle_surface.end());
+        for (const AnalyticSurface& f : mesh.surfaces) {
+          const Vec3 origin = placed.OnGrid(p, f.origin);
+          traits.insert(traits.end(), {static_cast<double>(f.kind), origin.x(), origin.y(),
+                                       origin.z(), f.axis.x(), f.axis.y(), f.axis.z(), f.radius,
+                                       f.minor_radius, f.half_angle});
+        }
+        return traits;
+      });
+}
 
-// A pair's contacts and tests up to a translation of both parts: their classes, their relative
-// placement on the model's grid, and which movers are open (tests only).
-struct PairKey {
-  int class_a, class_b;
-  long long dx, dy, dz;
+// A pair test's inputs up to a translation: the pair's placement and which movers are open.
+struct TestKey {
+  TranslatedPairs::Key pair;
   bool test_a = false, test_b = false;
-  bool operator==(const PairKey&) const = default;
+  bool operator==(const TestKey&) const = default;
 };
-struct PairKeyHash {
-  std::size_t operator()(const PairKey& k) const {
-    std::size_t h = std::hash<long long>()(k.dx);
-    for (const long long v :
-         {k.dy, k.dz, static_cast<long long>(k.class_a), static_cast<long long>(k.class_b),
-          static_cast<long long>(k.test_a) << 1 | static_cast<long long>(k.test_b)}) {
-      h = h * 0x9e3779b97f4a7c15ull + std::hash<long long>()(v);
-    }
-    return h;
+struct TestKeyHash {
+  std::size_t operator()(const TestKey& k) const {
+    return TranslatedPairs::KeyHash()(k.pair) * 4 + (k.test_a ? 2 : 0) + (k.test_b ? 1 : 0);
   }
-};
-
-// Parts whose contacts and tests a translated copy can take: one class per shape (up to a
-// translation), raster level, tolerance and exact surfaces (placed alike on the shape). A
-// pair's contacts and tests depend on nothing else, so copies of one pair moved together (a
-// pattern of fasteners, a grid) take the first one's.
-class PartClasses {
- public:
-  PartClasses(const Assembly& assembly, const RemovabilityOptions& options,
-              const RasterLevels& levels) {
-    if (!options.share_translated_pairs || assembly.parts.empty()) return;
-    const auto& parts = assembly.parts;
-    const int n = static_cast<int>(parts.size());
-    step_ = std::ldexp(1.0,
-                       std::ilogb(std::max(assembly.bounds().diagonal(), 1e-300)) - kShapeGridBits);
-    std::vector<const TriangleMesh*> meshes;
-    for (const Part& p : parts) meshes.push_back(&p.mesh);
-    const TranslatedShapes shapes = FindTranslatedShapes(meshes, kShapeGridBits);
-    anchor_ = shapes.offset_of;
-    using Key = std::tuple<int, int, double, std::vector<std::int32_t>, std::vector<double>>;
-    std::map<Key, int> ids;
-    class_.resize(n);
-    for (int p = 0; p < n; ++p) {
-      const TriangleMesh& mesh = parts[p].mesh;
-      // The exact surfaces, their origins relative to the anchor on the model's grid.
-      std::vector<double> surfaces;
-      for (const AnalyticSurface& f : mesh.surfaces) {
-        const Vec3 origin = ((f.origin - anchor_[p]) / step_).array().round();
-        surfaces.insert(surfaces.end(), {static_cast<double>(f.kind), origin.x(), origin.y(),
-                                         origin.z(), f.axis.x(), f.axis.y(), f.axis.z(), f.radius,
-                                         f.minor_radius, f.half_angle});
-      }
-      Key key{shapes.shape_of[p], levels.level[p], options.PartTolerance(p), mesh.triangle_surface,
-              std::move(surfaces)};
-      class_[p] = ids.try_emplace(std::move(key), static_cast<int>(ids.size())).first->second;
-    }
-  }
-  bool sharing() const { return !class_.empty(); }
-  PairKey Key(int a, int b, bool test_a = false, bool test_b = false) const {
-    const Vec3 offset = (anchor_[b] - anchor_[a]) / step_;
-    return {class_[a],
-            class_[b],
-            std::llround(offset.x()),
-            std::llround(offset.y()),
-            std::llround(offset.z()),
-            test_a,
-            test_b};
-  }
-  // How far a's copy lies from a.
-  Vec3 Shift(int a, int copy) const { return anchor_[copy] - anchor_[a]; }
-
- private:
-  std::vector<int> class_;
-  std::vector<Vec3> anchor_;
-  double step_ = 1;
 };
 
 // Contacts of every pair whose bounds come within the tolerance; the liaison graph gets the
 // pairs with contacts.
 void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair<int, int>>& near,
                      const PartScenes& scenes, const RemovabilityOptions& options,
-                     const PartClasses& classes, ParallelContext& parallel,
+                     const TranslatedPairs& alike, ParallelContext& parallel,
                      RemovabilityResult& result, std::set<std::pair<int, int>>& liaisons) {
   // The pairs searched, and the copies that take a searched pair's contacts moved.
-  std::vector<std::size_t> searched, source(near.size());
-  std::unordered_map<PairKey, std::size_t, PairKeyHash> first_pair;
+  const std::vector<std::size_t> source =
+      FirstAlike(alike, near.size(), [&](std::size_t i) { return near[i]; });
+  std::vector<std::size_t> searched;
   for (std::size_t i = 0; i < near.size(); ++i) {
-    source[i] = i;
-    if (classes.sharing()) {
-      source[i] =
-          first_pair.try_emplace(classes.Key(near[i].first, near[i].second), i).first->second;
-    }
     if (source[i] == i) searched.push_back(i);
   }
   std::vector<kernels::PairContacts> found(near.size());
@@ -299,7 +249,7 @@ void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair
   result.stats.shared_contact_pairs = near.size() - searched.size();
   for (std::size_t i = 0; i < near.size(); ++i) {
     const Vec3 shift =
-        classes.sharing() ? classes.Shift(near[source[i]].first, near[i].first) : Vec3::Zero();
+        alike.enabled() ? alike.Shift(near[source[i]].first, near[i].first) : Vec3::Zero();
     for (kernels::ContactPatch patch : found[source[i]].patches) {
       if (source[i] != i) kernels::TranslatePatch(patch, shift);
       result.contacts.push_back(Contact{near[i].first, near[i].second, std::move(patch)});
@@ -522,8 +472,9 @@ WorldRect WorldOf(const kernels::RasterFrame& f, const kernels::PixelRect& r) {
 // and so is a mover the contacts already block (the relation is the union of both): only
 // the parts of the pairs still open in a direction are rendered in it.
 void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& options,
-                        const PartScenes& scenes, const FitRules& fits, const PartClasses& classes,
-                        ParallelContext& parallel, RemovabilityResult& result) {
+                        const PartScenes& scenes, const FitRules& fits,
+                        const TranslatedPairs& alike, ParallelContext& parallel,
+                        RemovabilityResult& result) {
   const auto& parts = assembly.parts;
   const int n = static_cast<int>(parts.size());
   const int num_directions = static_cast<int>(result.directions.size());
@@ -587,7 +538,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     std::vector<Task> tasks;
     std::vector<std::pair<std::size_t, Task>> copies;  // a task answered by an earlier one's
     std::vector<char> needed(rects.size(), 0);
-    std::unordered_map<PairKey, std::size_t, PairKeyHash> first_task;
+    std::unordered_map<TestKey, std::size_t, TestKeyHash> first_task;
     for (int k = 0; k < count; ++k) {
       const int d = swept[first + k];
       const std::size_t row = static_cast<std::size_t>(k) * n;
@@ -596,8 +547,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
         if (fits.count({a, b})) continue;
         const Task task{k, a, b, !result.blocking.Get(d, a, b), !result.blocking.Get(d, b, a)};
         if (!task.test_a && !task.test_b) continue;
-        if (classes.sharing()) {
-          const PairKey key = classes.Key(a, b, task.test_a, task.test_b);
+        if (alike.enabled()) {
+          const TestKey key{alike.Of(a, b), task.test_a, task.test_b};
           const auto [it, inserted] = first_task.try_emplace(key, tasks.size());
           if (!inserted) {
             copies.emplace_back(it->second, task);
@@ -757,8 +708,8 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
   result.stats.contact_pairs = near.size();
   std::set<std::pair<int, int>> liaisons;
   result.raster = MakeRasterLevels(assembly, options);
-  const PartClasses classes(assembly, options, result.raster);
-  FindAllContacts(parts, near, scenes, options, classes, parallel, result, liaisons);
+  const TranslatedPairs alike = PairsAlike(assembly, options, result.raster);
+  FindAllContacts(parts, near, scenes, options, alike, parallel, result, liaisons);
   result.stats.contacts_seconds = Since(start);
   const FitRules fits = DeclaredFits(assembly, near, liaisons);
   BuildDirections(assembly, options, result);
@@ -774,7 +725,7 @@ RemovabilityResult ComputeRemovability(const Assembly& assembly,
     liaisons.insert({std::min(a, b), std::max(a, b)});
   }
   result.liaisons.assign(liaisons.begin(), liaisons.end());
-  SweepAllDirections(assembly, options, scenes, fits, classes, parallel, result);
+  SweepAllDirections(assembly, options, scenes, fits, alike, parallel, result);
   ApplyFits(options, fits, result);
   return result;
 }

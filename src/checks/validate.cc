@@ -12,6 +12,7 @@
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
 #include "archimedes/kernels/mesh_topology.h"
+#include "archimedes/model/translated_pairs.h"
 
 namespace archimedes {
 
@@ -241,22 +242,41 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
   }
   report.pairs_checked = pairs.size();
   if (pairs.empty()) return report;
+  // Each placement is checked once; its copies take the result, moved.
+  const TranslatedPairs alike(assembly.parts, options.share_translated_pairs,
+                              [&](int p, const TranslatedPairs&) {
+                                return std::vector<double>{report.part_tolerances[p]};
+                              });
+  const std::vector<std::size_t> source = FirstAlike(alike, pairs.size(), [&](std::size_t i) {
+    return std::pair{pairs[i].a, pairs[i].b};
+  });
+  std::vector<std::size_t> checked;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (source[i] == i) checked.push_back(i);
+  }
   PartScenes own;
   if (!scenes) {
     std::vector<bool> needed(n, false);
-    for (const CandidatePair& p : pairs) needed[p.a] = needed[p.b] = true;
+    for (const std::size_t i : checked) needed[pairs[i].a] = needed[pairs[i].b] = true;
     own = BuildPartScenes(assembly.parts, device, parallel, needed);
   }
   const PartScenes& built = scenes ? *scenes : own;
   std::vector<kernels::InterferenceResult> results(pairs.size());
-  parallel.ParallelFor(pairs.size(), 1, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
+  parallel.ParallelFor(checked.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      const std::size_t i = checked[c];
       kernels::InterferenceRequest request;
       request.tolerance =
           PairTolerance(report.part_tolerances, report.contact_tolerance, pairs[i].a, pairs[i].b);
       results[i] = kernels::MeasureInterference(*built[pairs[i].a], *built[pairs[i].b], request);
     }
   });
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (source[i] == i) continue;
+    results[i] = results[source[i]];
+    kernels::TranslateInterference(results[i], alike.Shift(pairs[source[i]].a, pairs[i].a));
+  }
+  report.pairs_shared = pairs.size() - checked.size();
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (!results[i].interferes) continue;
     const Part& a = assembly.parts[pairs[i].a];

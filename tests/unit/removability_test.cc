@@ -384,6 +384,57 @@ TEST(Removability, TranslatedCopiesOfAPairShareTheirContactsAndTestsWithoutChang
   }
 }
 
+// Validation checks each placement of an interfering pair once: four plates, each pierced by
+// a pin, at spacings no binary fraction gives exactly. The copies take the first pair's
+// interference, moved, and find what their own checks find.
+TEST(Validation, TranslatedCopiesOfAnInterferingPairShareOneCheck) {
+  std::vector<Part> parts;
+  for (int copy = 0; copy < 4; ++copy) {
+    const Vec3 at(2.7 * copy, 0.1 * copy, 0.0);
+    parts.push_back(MakePart(fmt::format("plate_{}", copy), BoxMesh(at, at + Vec3(2, 2, 0.5))));
+    parts.push_back(MakePart(fmt::format("pin_{}", copy),
+                             datasets::CylinderMesh(at + Vec3(1, 1, -0.5), 0.3, 1.5, 24)));
+  }
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  const auto validate = [&](bool share) {
+    Assembly a = MakeAssembly(parts);
+    ValidationOptions options;
+    options.share_translated_pairs = share;
+    Diagnostics diagnostics;
+    return std::pair{ValidateAssembly(a, options, device, parallel, diagnostics),
+                     diagnostics.CountOf("interpenetration")};
+  };
+  const auto [own, own_warnings] = validate(false);
+  const auto [shared, shared_warnings] = validate(true);
+  EXPECT_EQ(own.pairs_checked, 4u);
+  EXPECT_EQ(own.pairs_shared, 0u);
+  EXPECT_EQ(shared.pairs_checked, 4u);
+  EXPECT_EQ(shared.pairs_shared, 3u);
+  EXPECT_EQ(own_warnings, 4);
+  EXPECT_EQ(shared_warnings, 4);
+  ASSERT_EQ(own.interpenetrations.size(), 4u);
+  ASSERT_EQ(shared.interpenetrations.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    const Interpenetration &o = own.interpenetrations[i], &s = shared.interpenetrations[i];
+    EXPECT_EQ(o.part_a, 2 * i);
+    EXPECT_EQ(o.part_b, 2 * i + 1);
+    EXPECT_EQ(s.part_a, o.part_a);
+    EXPECT_EQ(s.part_b, o.part_b);
+    EXPECT_NEAR(s.max_depth, o.max_depth, 1e-9);
+    EXPECT_NEAR(s.area, o.area, 1e-9);
+    EXPECT_EQ(s.fit_part, 2 * i + 1);  // the pin goes into its plate
+    EXPECT_EQ(s.fit_onto, 2 * i);
+    EXPECT_LT((s.fit_direction - o.fit_direction).norm(), 1e-9);
+    EXPECT_NEAR(s.fit_radius, o.fit_radius, 1e-9);
+    // On the copy's own pin axis, not the first pin's.
+    const Vec3 axis = 0.5 * (parts[2 * i + 1].bounds.min + parts[2 * i + 1].bounds.max);
+    EXPECT_NEAR(s.fit_axis_point.x(), axis.x(), 1e-6);
+    EXPECT_NEAR(s.fit_axis_point.y(), axis.y(), 1e-6);
+    EXPECT_TRUE(parts[2 * i].bounds.Inflated(1e-9).Contains(s.deepest_point));
+  }
+}
+
 TEST(Removability, PinsInTheStepAssemblyAreFreeAlongTheirAxesOnly) {
   testing::ScratchDir dir;
   const auto generated = datasets::GenerateStepAssembly(dir.path());

@@ -38,6 +38,10 @@ struct InterferenceResult {
   Vec3 overlap_axis = Vec3::Zero();
 };
 
+// The result moved by `shift` (its points and the fitted surface), as measured between copies
+// of its two parts moved together.
+void TranslateInterference(InterferenceResult& result, const Vec3& shift);
+
 // a and b must be scenes of closed, outward-oriented meshes in one frame.
 InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleScene& b,
                                        const InterferenceRequest& request);

@@ -22,6 +22,9 @@ struct ValidationOptions {
   // bounding-box diagonal; a pair is judged at the smaller of its parts' tolerances.
   double part_relative_tolerance = 0.01;
   bool check_interference = true;
+  // Copies of a pair moved together (one shape each up to a translation, equal tolerances,
+  // placed alike) take the first pair's interference check, moved.
+  bool share_translated_pairs = true;
   // > 0: a cylindrical interference at most this fraction of its radius deep gets no warning,
   // for inference makes it a fit (plan without --no-infer; InferenceOptions::max_depth_fraction).
   double inferred_depth_fraction = 0.0;
@@ -68,6 +71,8 @@ struct ValidationReport {
   std::vector<PartMeshReport> meshes;  // one per part
   std::vector<Interpenetration> interpenetrations;
   std::size_t pairs_checked = 0;
+  std::size_t pairs_shared =
+      0;  // of those, given a translated copy's check (share_translated_pairs)
 };
 
 // The tolerance ValidateAssembly uses for this assembly, and for each part.
