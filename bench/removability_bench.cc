@@ -251,6 +251,27 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
              ours1 / culled1.queries_per_second, ours2 / culled2.queries_per_second,
              coarse.queries_per_second, ours2 / coarse.queries_per_second, PeakRssMiB());
   print_phases();
+  if (result.stats.shared_pair_tests + result.stats.shared_contact_pairs > 0) {
+    // FCL answers every pair on its own: the stage so too, for the ratio without the pattern.
+    RemovabilityOptions each_own = options;
+    each_own.share_translated_pairs = false;
+    double own_seconds[3] = {0, 0, 0};
+    for (int threads : {1, 2}) {
+      ParallelContext parallel(threads);
+      own_seconds[threads] = std::numeric_limits<double>::infinity();
+      for (int repeat = 0; repeat < 3; ++repeat) {
+        const auto start = std::chrono::steady_clock::now();
+        const RemovabilityResult own = ComputeRemovability(assembly, each_own, device, parallel);
+        own_seconds[threads] = std::min(own_seconds[threads], Seconds(start));
+      }
+    }
+    fmt::print(
+        "{:<34} each pair its own contacts and tests (no copies shared): {:.3g} / {:.3g} s at 1 / "
+        "2 "
+        "threads (best of 3), ratio bp {:.1f}x / {:.1f}x\n",
+        "", own_seconds[1], own_seconds[2], queries / own_seconds[1] / culled1.queries_per_second,
+        queries / own_seconds[2] / culled2.queries_per_second);
+  }
   fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, at most {} checks a query, agrees {:.1f}%;"
              " with the broad phase: {} samples, {:.1f}% culled, at most {} checks a query run, agrees {:.1f}%;"
              " at part steps: {} samples, step {:.3g}, {} checks, agrees {:.1f}%\n",
