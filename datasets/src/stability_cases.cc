@@ -122,17 +122,21 @@ TriangleMesh ProfilePrism(const std::vector<Eigen::Vector2d>& outline,
   for (double y : {y0, y1}) {
     for (const Eigen::Vector2d& p : outline) mesh.vertices.emplace_back(p.x(), y, p.y());
   }
+  const auto triangle = [](int a, int b, int c) {
+    return Triangle{static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b),
+                    static_cast<std::uint32_t>(c)};
+  };
   for (const auto& q : quads) {
     // Counter-clockwise in x-z faces -y: as listed on the y0 side, reversed on the y1 side.
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-    mesh.triangles.push_back({n + q[0], n + q[2], n + q[1]});
-    mesh.triangles.push_back({n + q[0], n + q[3], n + q[2]});
+    mesh.triangles.push_back(triangle(q[0], q[1], q[2]));
+    mesh.triangles.push_back(triangle(q[0], q[2], q[3]));
+    mesh.triangles.push_back(triangle(n + q[0], n + q[2], n + q[1]));
+    mesh.triangles.push_back(triangle(n + q[0], n + q[3], n + q[2]));
   }
   for (int a = 0; a < n; ++a) {
     const int b = (a + 1) % n;
-    mesh.triangles.push_back({a, n + a, n + b});
-    mesh.triangles.push_back({a, n + b, b});
+    mesh.triangles.push_back(triangle(a, n + a, n + b));
+    mesh.triangles.push_back(triangle(a, n + b, b));
   }
   return mesh;
 }

@@ -292,9 +292,9 @@ ValidationReport ValidateAssembly(Assembly& assembly, const ValidationOptions& o
     // The shaft stands out of its bore on the side it came in from; standing out as far on
     // both, it comes down the axis (whose largest component is positive).
     const auto approach = [&](int shaft, const Vec3& axis) {
-      const Bounds& b = assembly.parts[shaft].bounds;
-      const double out = 0.5 * (b.min + b.max - 2 * r.overlap_centroid).dot(axis);
-      return out >= -1e-3 * b.diagonal() ? Vec3(-axis) : axis;
+      const Bounds& bounds = assembly.parts[shaft].bounds;
+      const double out = 0.5 * (bounds.min + bounds.max - 2 * r.overlap_centroid).dot(axis);
+      return out >= -1e-3 * bounds.diagonal() ? Vec3(-axis) : axis;
     };
     if (inside < 0 && r.overlap_surface.kind == AnalyticSurface::Kind::kCylinder) {
       found.fit_part = r.a_is_inner ? pairs[i].a : pairs[i].b;

@@ -371,8 +371,8 @@ MultiMoveResult PlanMultiMove(const Assembly& assembly, const MultiMoveRequest& 
     for (int i : outcome.removed) removed[i] = 1;
     Pending sides[2];
     for (std::size_t i = 0; i < group.parts.size(); ++i) {
-      sides[removed[i]].parts.push_back(group.parts[i]);
-      sides[removed[i]].offsets.push_back(outcome.offsets[i]);
+      sides[removed[i] ? 1 : 0].parts.push_back(group.parts[i]);
+      sides[removed[i] ? 1 : 0].offsets.push_back(outcome.offsets[i]);
     }
     for (Pending& side : sides) {
       if (side.parts.size() > 1) pending.push_back(std::move(side));
