@@ -22,6 +22,9 @@ bool Mirrored(const BlockingRelation& blocking, int d, int o) {
 
 SeparationOracle::SeparationOracle(const SequenceProblem& problem) : problem_(problem) {
   problem_.CheckConsistent();
+  neighbour_lists_.reserve(problem.parts);
+  for (int p = 0; p < problem.parts; ++p)
+    neighbour_lists_.push_back(problem.neighbours[p].Members());
   distinct_rows_.resize(problem.parts);
   for (int a = 0; a < problem.parts; ++a) {
     std::vector<int>& kept = distinct_rows_[a];
@@ -109,16 +112,17 @@ int SeparationOracle::FirstFreeDirection(int part, const PartSet& rest) const {
 PartSet SeparationOracle::Reach(const PartSet& within, int from) const {
   PartSet reached(within.words());
   if (from < 0) return reached;
-  PartSet frontier(within.words());
+  std::vector<int> stack{from};
   reached.Set(from);
-  frontier.Set(from);
-  while (!frontier.Empty()) {
-    PartSet next(within.words());
-    frontier.ForEach([&](int p) { next |= problem_.neighbours[p]; });
-    next &= within;
-    next = next.Minus(reached);
-    reached |= next;
-    frontier = std::move(next);
+  while (!stack.empty()) {
+    const int p = stack.back();
+    stack.pop_back();
+    for (const int q : neighbour_lists_[p]) {
+      if (within.Test(q) && !reached.Test(q)) {
+        reached.Set(q);
+        stack.push_back(q);
+      }
+    }
   }
   return reached;
 }
@@ -136,23 +140,22 @@ PartSet SeparationOracle::CutParts(const PartSet& set) const {
   std::vector<int> discovered(problem_.parts, -1), low(problem_.parts, 0), parent(problem_.parts, -1);
   struct Frame {
     int vertex;
-    PartSet pending;  // neighbours in the set not yet looked at
+    std::size_t next;  // the first of its neighbours not yet looked at
   };
   std::vector<Frame> stack;
   int time = 0, root_children = 0;
   auto open = [&](int v, int from) {
     discovered[v] = low[v] = time++;
     parent[v] = from;
-    PartSet next = problem_.neighbours[v];
-    next &= set;
-    stack.push_back(Frame{v, std::move(next)});
+    stack.push_back(Frame{v, 0});
   };
   open(root, -1);
   while (!stack.empty()) {
     Frame& frame = stack.back();
-    const int w = frame.pending.First();
-    if (w >= 0) {
-      frame.pending.Reset(w);
+    const std::vector<int>& neighbours = neighbour_lists_[frame.vertex];
+    while (frame.next < neighbours.size() && !set.Test(neighbours[frame.next])) ++frame.next;
+    if (frame.next < neighbours.size()) {
+      const int w = neighbours[frame.next++];
       const int v = frame.vertex;
       if (discovered[w] < 0) {
         if (v == root) ++root_children;

@@ -493,9 +493,15 @@ TEST(Enumeration, RaisedLowerBoundsStayBelowTheExactCounts) {
         const long long trees_bound = std::stoll(counts.trees.decimal);
         EXPECT_LE(linear_bound, linear) << "trial " << trial << " work " << work;
         EXPECT_LE(trees_bound, trees) << "trial " << trial << " work " << work;
-        if (counts.linear.exact) EXPECT_EQ(linear_bound, linear);
-        if (counts.trees.exact) EXPECT_EQ(trees_bound, trees);
-        if (!counts.trees.exact && trees > 0) EXPECT_GE(trees_bound, 1);
+        if (counts.linear.exact) {
+          EXPECT_EQ(linear_bound, linear);
+        }
+        if (counts.trees.exact) {
+          EXPECT_EQ(trees_bound, trees);
+        }
+        if (!counts.trees.exact && trees > 0) {
+          EXPECT_GE(trees_bound, 1);
+        }
         raised_from_linear += counts.trees.bound_from == "half the linear count";
         raised_from_plan += counts.trees.bound_from == "the plan found";
       }

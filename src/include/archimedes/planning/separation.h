@@ -64,6 +64,9 @@ class SeparationOracle {
   // Per part: the directions of its blocking rows that hold no other of its rows (the only
   // ones that can free it), as indices (copies would be parts x directions part sets).
   std::vector<std::vector<int>> distinct_rows_;
+  // Per part: its liaison neighbours, ascending (a walk over a sparse graph of thousands of
+  // parts visits its edges, not every part set's words at each vertex).
+  std::vector<std::vector<int>> neighbour_lists_;
   std::vector<int> split_directions_;
   // Per split direction: the direction whose blocking rows are its columns (a blocked by b
   // along one is b blocked by a along the other), or -1.
