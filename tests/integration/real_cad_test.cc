@@ -465,8 +465,12 @@ TEST(RealCad, MixedScaleMotorSeesItsSmallPartsAtTheirOwnScale) {
     };
     for (int pin : pins) {
       EXPECT_EQ(r.blocking.Get(d, pin, box), !only_along(Vec3::UnitX())) << say(pin, box);
-      if (only_along(Vec3::UnitX())) EXPECT_TRUE(r.blocking.Get(d, pin, lid)) << say(pin, lid);
-      if (dir_d.x() < 1e-9) EXPECT_FALSE(r.blocking.Get(d, pin, lid)) << say(pin, lid);
+      if (only_along(Vec3::UnitX())) {
+        EXPECT_TRUE(r.blocking.Get(d, pin, lid)) << say(pin, lid);
+      }
+      if (dir_d.x() < 1e-9) {
+        EXPECT_FALSE(r.blocking.Get(d, pin, lid)) << say(pin, lid);
+      }
       for (int other : pins) {
         if (other == pin) continue;
         const Vec3 between = centre(other) - centre(pin);  // along y only
