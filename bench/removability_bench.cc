@@ -163,6 +163,30 @@ FclBaseline RunFcl(const Assembly& a, const FclModels& fcl_models, const Removab
   return out;
 }
 
+// One untimed run warms the caches and the pool; then the median of repeated runs (at least 5
+// and 0.5 s), so that a stage of a few milliseconds is not one noisy reading.
+struct StageTiming {
+  double seconds = 0;
+  RemovabilityStats phases;  // of the median run
+  int runs = 0;
+};
+StageTiming TimeStage(const Assembly& assembly, const RemovabilityOptions& options,
+                      const kernels::EmbreeDevice& device, int threads,
+                      RemovabilityResult& result) {
+  ParallelContext parallel(threads);
+  result = ComputeRemovability(assembly, options, device, parallel);
+  std::vector<std::pair<double, RemovabilityStats>> runs;
+  const auto first = std::chrono::steady_clock::now();
+  while (runs.size() < 5 || (Seconds(first) < 0.5 && runs.size() < 1000)) {
+    const auto start = std::chrono::steady_clock::now();
+    result = ComputeRemovability(assembly, options, device, parallel);
+    runs.emplace_back(Seconds(start), result.stats);
+  }
+  std::nth_element(runs.begin(), runs.begin() + runs.size() / 2, runs.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  return {runs[runs.size() / 2].first, runs[runs.size() / 2].second, static_cast<int>(runs.size())};
+}
+
 // Only the stage's own figures, without the baselines (for profiling the stage).
 bool only_the_stage = false;
 
@@ -182,22 +206,10 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   RemovabilityResult result;
   int repeats[3] = {0, 0, 0};
   for (int threads : {1, 2}) {
-    ParallelContext parallel(threads);
-    // One untimed run warms the caches and the pool; then the median of repeated runs (at
-    // least 5 and 0.5 s), so that a stage of a few milliseconds is not one noisy reading.
-    result = ComputeRemovability(assembly, options, device, parallel);
-    std::vector<std::pair<double, RemovabilityStats>> runs;
-    const auto first = std::chrono::steady_clock::now();
-    while (runs.size() < 5 || (Seconds(first) < 0.5 && runs.size() < 1000)) {
-      const auto start = std::chrono::steady_clock::now();
-      result = ComputeRemovability(assembly, options, device, parallel);
-      runs.emplace_back(Seconds(start), result.stats);
-    }
-    std::nth_element(runs.begin(), runs.begin() + runs.size() / 2, runs.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
-    seconds[threads] = runs[runs.size() / 2].first;
-    phases[threads] = runs[runs.size() / 2].second;
-    repeats[threads] = static_cast<int>(runs.size());
+    const StageTiming timing = TimeStage(assembly, options, device, threads, result);
+    seconds[threads] = timing.seconds;
+    phases[threads] = timing.phases;
+    repeats[threads] = timing.runs;
   }
   const double queries = static_cast<double>(result.directions.size()) * n * (n - 1);
   const auto ms = [](double s) { return 1000 * s; };
@@ -255,22 +267,15 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
     // FCL answers every pair on its own: the stage so too, for the ratio without the pattern.
     RemovabilityOptions each_own = options;
     each_own.share_translated_pairs = false;
-    double own_seconds[3] = {0, 0, 0};
-    for (int threads : {1, 2}) {
-      ParallelContext parallel(threads);
-      own_seconds[threads] = std::numeric_limits<double>::infinity();
-      for (int repeat = 0; repeat < 3; ++repeat) {
-        const auto start = std::chrono::steady_clock::now();
-        const RemovabilityResult own = ComputeRemovability(assembly, each_own, device, parallel);
-        own_seconds[threads] = std::min(own_seconds[threads], Seconds(start));
-      }
-    }
+    RemovabilityResult own;
+    const double own1 = TimeStage(assembly, each_own, device, 1, own).seconds;
+    const double own2 = TimeStage(assembly, each_own, device, 2, own).seconds;
     fmt::print(
         "{:<34} each pair its own contacts and tests (no copies shared): {:.3g} / {:.3g} s at 1 / "
         "2 "
-        "threads (best of 3), ratio bp {:.1f}x / {:.1f}x\n",
-        "", own_seconds[1], own_seconds[2], queries / own_seconds[1] / culled1.queries_per_second,
-        queries / own_seconds[2] / culled2.queries_per_second);
+        "threads (medians), ratio bp {:.1f}x / {:.1f}x\n",
+        "", own1, own2, queries / own1 / culled1.queries_per_second,
+        queries / own2 / culled2.queries_per_second);
   }
   fmt::print("{:<34} FCL at tolerance steps: {} samples, step {:.3g}, at most {} checks a query, agrees {:.1f}%;"
              " with the broad phase: {} samples, {:.1f}% culled, at most {} checks a query run, agrees {:.1f}%;"

@@ -14,7 +14,6 @@
 #include <set>
 #include <span>
 #include <stdexcept>
-#include <tuple>
 #include <unordered_map>
 
 #include "archimedes/core/error.h"
@@ -248,10 +247,9 @@ void FindAllContacts(const std::vector<Part>& parts, const std::vector<std::pair
   });
   result.stats.shared_contact_pairs = near.size() - searched.size();
   for (std::size_t i = 0; i < near.size(); ++i) {
-    const Vec3 shift =
-        alike.enabled() ? alike.Shift(near[source[i]].first, near[i].first) : Vec3::Zero();
     for (kernels::ContactPatch patch : found[source[i]].patches) {
-      if (source[i] != i) kernels::TranslatePatch(patch, shift);
+      if (source[i] != i)
+        kernels::TranslatePatch(patch, alike.Shift(near[source[i]].first, near[i].first));
       result.contacts.push_back(Contact{near[i].first, near[i].second, std::move(patch)});
     }
     if (!found[source[i]].empty()) liaisons.insert(near[i]);
