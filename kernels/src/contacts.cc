@@ -6,9 +6,11 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <set>
 #include <unordered_map>
 
 #include "archimedes/kernels/directions.h"
+#include "archimedes/kernels/triangle_samples.h"
 
 namespace archimedes::kernels {
 
@@ -92,28 +94,73 @@ void Collect(const TriangleScene& surface, const TriangleScene& other, const Bou
     if (!tb.Overlaps(box)) continue;
     const Vec3& n = surface.normals()[ti];
     if (n.isZero()) continue;
-    const Vec3 &a = v[t[0]], &b = v[t[1]], &c = v[t[2]];
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int k = std::clamp(static_cast<int>(std::ceil(longest / spacing)), 1,
-                             request.max_subdivisions);
-    const double area = 0.5 * (b - a).cross(c - a).norm() / ((k + 1) * (k + 2) / 2);
-    for (int i = 0; i <= k; ++i) {
-      for (int j = 0; j <= k - i; ++j) {
-        const double s = (i + 1.0 / 3.0) / (k + 1.0), r = (j + 1.0 / 3.0) / (k + 1.0);
-        const Vec3 p = a + s * (b - a) + r * (c - a);
-        if (!box.Contains(p)) continue;
-        const ClosestPoint q = other.Closest(p, request.tolerance);
-        if (!q.found) continue;
-        const Vec3& m = other.normals()[q.triangle];
-        if (n.dot(m) > -cos_opposed) continue;
-        if (surface_is_a) {
-          out.push_back({p, n, m, area, ti, q.triangle});
-        } else {
-          out.push_back({q.point, m, n, area, q.triangle, ti});
-        }
-      }
-    }
+    ForEachAreaSample(v[t[0]], v[t[1]], v[t[2]], spacing, request.max_subdivisions,
+                      [&](const Vec3& p, double area) {
+                        if (!box.Contains(p)) return;
+                        const ClosestPoint q = other.Closest(p, request.tolerance);
+                        if (!q.found) return;
+                        const Vec3& m = other.normals()[q.triangle];
+                        if (n.dot(m) > -cos_opposed) return;
+                        if (surface_is_a) {
+                          out.push_back({p, n, m, area, ti, q.triangle});
+                        } else {
+                          out.push_back({q.point, m, n, area, q.triangle, ti});
+                        }
+                      });
   }
+}
+
+// The corners of the region of a's triangle `ta` that lies over b's triangle `tb` (seen along
+// ta's normal) and within `tolerance` of it: where that facet pair touches, to its edges.
+void AddPairRegionCorners(const TriangleScene& a, std::uint32_t ta, const TriangleScene& b,
+                          std::uint32_t tb, double tolerance, std::vector<Vec3>& out) {
+  const Vec3& na = a.normals()[ta];
+  const Vec3& nb = b.normals()[tb];
+  const double facing = std::abs(na.dot(nb));
+  if (!(facing > 0)) return;
+  Vec3 u, v;
+  OrthonormalFrame(na, u, v);
+  const auto va = a.vertices();
+  const auto vb = b.vertices();
+  const Vec3& origin = va[a.triangles()[ta][0]];
+  const auto plane = [&](const Vec3& p) {
+    return Eigen::Vector2d((p - origin).dot(u), (p - origin).dot(v));
+  };
+  constexpr int kMost = 12;
+  Eigen::Vector2d polygon[kMost];
+  int size = 0;
+  for (std::uint32_t i : a.triangles()[ta]) polygon[size++] = plane(va[i]);
+  // Keeps where c + g.q >= 0.
+  const auto clip = [&](double c, const Eigen::Vector2d& g) {
+    Eigen::Vector2d kept[kMost];
+    int count = 0;
+    for (int i = 0; i < size; ++i) {
+      const Eigen::Vector2d &p = polygon[i], &q = polygon[(i + 1) % size];
+      const double fp = c + g.dot(p), fq = c + g.dot(q);
+      if (fp >= 0 && count < kMost) kept[count++] = p;
+      if ((fp >= 0) != (fq >= 0) && count < kMost) kept[count++] = p + (q - p) * (fp / (fp - fq));
+    }
+    std::copy(kept, kept + count, polygon);
+    size = count;
+  };
+  Eigen::Vector2d corner[3];
+  for (int k = 0; k < 3; ++k) corner[k] = plane(vb[b.triangles()[tb][k]]);
+  const double turn = (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
+                      (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
+  if (turn == 0) return;
+  const double side = turn > 0 ? 1.0 : -1.0;
+  for (int k = 0; k < 3 && size > 0; ++k) {
+    const Eigen::Vector2d edge = corner[(k + 1) % 3] - corner[k];
+    const Eigen::Vector2d inward(-side * edge.y(), side * edge.x());
+    clip(-inward.dot(corner[k]), inward);
+  }
+  // The distance along ta's normal to tb's plane, within the tolerance either way.
+  const Vec3& on_b = vb[b.triangles()[tb][0]];
+  const double height = nb.dot(origin - on_b);
+  const Eigen::Vector2d slope(nb.dot(u), nb.dot(v));
+  if (size > 0) clip(tolerance * facing - height, -slope);
+  if (size > 0) clip(tolerance * facing + height, slope);
+  for (int i = 0; i < size; ++i) out.push_back(origin + polygon[i].x() * u + polygon[i].y() * v);
 }
 
 // Greedy clustering in sample order (deterministic).
@@ -439,7 +486,19 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
     if (patch.exact && patch.surface.kind == AnalyticSurface::Kind::kPlane) {
       std::fill(normals_ab.begin(), normals_ab.end(), patch.normal);
     }
-    patch.support = SupportPoints(points, normals_ab);
+    // The support points from the extent of each facet pair in contact (the corners of its
+    // region), not only from the samples, which lie up to half a cell inside it.
+    std::vector<Vec3> extent_points, extent_normals;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> facet_pairs;
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      const Sample& s = samples[indices[k]];
+      if (!facet_pairs.emplace(s.triangle_a, s.triangle_b).second) continue;
+      AddPairRegionCorners(a, s.triangle_a, b, s.triangle_b, request.tolerance, extent_points);
+      extent_normals.resize(extent_points.size(), normals_ab[k]);
+    }
+    extent_points.insert(extent_points.end(), points.begin(), points.end());
+    extent_normals.insert(extent_normals.end(), normals_ab.begin(), normals_ab.end());
+    patch.support = SupportPoints(extent_points, extent_normals);
     out.patches.push_back(std::move(patch));
   }
   std::stable_sort(out.patches.begin(), out.patches.end(),

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "archimedes/kernels/surface_fit.h"
+#include "archimedes/kernels/triangle_samples.h"
 
 namespace archimedes::kernels {
 
@@ -35,45 +36,35 @@ std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid,
     tb.Extend(b);
     tb.Extend(c);
     if (!tb.Overlaps(box)) continue;
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int n = std::clamp(static_cast<int>(std::ceil(longest / spacing)), 1,
-                             request.max_subdivisions);
-    const double area = 0.5 * (b - a).cross(c - a).norm();
-    const int count = (n + 1) * (n + 2) / 2;
-    const double area_per_sample = area / count;
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; j <= n - i; ++j) {
-        // Pull samples slightly into the triangle so edges shared by two triangles are not
-        // counted twice and points never sit exactly on the other part's edges.
-        const double u = (i + 1.0 / 3.0) / (n + 1.0), v = (j + 1.0 / 3.0) / (n + 1.0);
-        const Vec3 p = a + u * (b - a) + v * (c - a);
-        if (!box.Contains(p)) continue;
-        ++out.samples;
-        // Most samples lie on a face the other part touches: a query within twice the
-        // tolerance (a hair more, for Embree's float radius) settles them, far cheaper than an
-        // unbounded one. Past it, the sample is outside by more than that or inside, and only
-        // then is the true distance needed.
-        ClosestPoint nearest = solid.Closest(p, near_reach);
-        if (nearest.found && nearest.distance <= request.tolerance) continue;
-        if (!solid.Contains(p)) {
-          outside += !(nearest.found && nearest.distance <= 2 * request.tolerance);
-          continue;
-        }
-        if (!nearest.found) nearest = solid.Closest(p);
-        if (!nearest.found) continue;
-        ++out.samples_inside;
-        out.area_inside += area_per_sample;
-        if (inside && !surface.normals()[ti].isZero()) {
-          inside->points.push_back(p);
-          inside->normals.push_back(surface.normals()[ti]);
-          inside->areas.push_back(area_per_sample);
-        }
-        if (nearest.distance > out.max_depth) {
-          out.max_depth = nearest.distance;
-          out.deepest_point = p;
-        }
+    // Cell centroids lie inside the triangle, so edges shared by two triangles are not
+    // counted twice.
+    ForEachAreaSample(a, b, c, spacing, request.max_subdivisions, [&](const Vec3& p, double area) {
+      if (!box.Contains(p)) return;
+      ++out.samples;
+      // Most samples lie on a face the other part touches: a query within twice the
+      // tolerance (a hair more, for Embree's float radius) settles them, far cheaper than an
+      // unbounded one. Past it, the sample is outside by more than that or inside, and only
+      // then is the true distance needed.
+      ClosestPoint nearest = solid.Closest(p, near_reach);
+      if (nearest.found && nearest.distance <= request.tolerance) return;
+      if (!solid.Contains(p)) {
+        outside += !(nearest.found && nearest.distance <= 2 * request.tolerance);
+        return;
       }
-    }
+      if (!nearest.found) nearest = solid.Closest(p);
+      if (!nearest.found) return;
+      ++out.samples_inside;
+      out.area_inside += area;
+      if (inside && !surface.normals()[ti].isZero()) {
+        inside->points.push_back(p);
+        inside->normals.push_back(surface.normals()[ti]);
+        inside->areas.push_back(area);
+      }
+      if (nearest.distance > out.max_depth) {
+        out.max_depth = nearest.distance;
+        out.deepest_point = p;
+      }
+    });
   }
   return outside;
 }
@@ -141,9 +132,30 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
     }
     if (total > 0) {
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(spread / total);
+      const Vec3 axis = eig.eigenvectors().col(0).normalized();
       // Normals within about 13 degrees of square to the axis on average.
       constexpr double kSquare = 0.05;
-      if (eig.eigenvalues()(0) <= kSquare) out.overlap_axis = eig.eigenvectors().col(0).normalized();
+      bool square = eig.eigenvalues()(0) <= kSquare;
+      if (!square) {
+        // The rims (a bore's faces inside the pin, as wide as the interference) lie across the
+        // axis; a sample there stands for its whole cell, so a rim narrower than a cell may
+        // weigh more than its area. The axis holds if the rest is square to it and the rims
+        // are a small share.
+        Eigen::Matrix3d lateral = Eigen::Matrix3d::Zero();
+        double lateral_total = 0;
+        for (const InsideSamples* samples : {&a_samples, &b_samples}) {
+          for (std::size_t i = 0; i < samples->points.size(); ++i) {
+            const Vec3& n = samples->normals[i];
+            if (std::abs(n.dot(axis)) >= std::sqrt(0.5)) continue;
+            lateral += samples->areas[i] * n * n.transpose();
+            lateral_total += samples->areas[i];
+          }
+        }
+        constexpr double kRimShare = 0.2;
+        square = lateral_total >= (1 - kRimShare) * total &&
+                 axis.dot(lateral * axis) <= kSquare * lateral_total;
+      }
+      if (square) out.overlap_axis = axis;
       out.overlap_centroid = centroid / total;
     }
   }

@@ -235,9 +235,13 @@ TEST(Stability, ABlockOnAnInclineSteeperThanTheFrictionAngleSlides) {
   EXPECT_NE(r.output.find("no plan stands in every state under gravity (friction 0.5)"),
             std::string::npos)
       << r.output;
+  // How many corners its support polygon has depends on the tessellation's triangles.
   EXPECT_NE(r.output.find(
                 "block_02 cannot stand with the product's (0, 0, 1) up: it rests on wedge_01, its "
-                "centre of mass over its support polygon (6 points); a net force of"),
+                "centre of mass over its support polygon ("),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(" points); a net force of 0.148 of its weight along (1, 0, 0)"),
             std::string::npos)
       << r.output;
   // A friction coefficient past the slope holds it.

@@ -13,9 +13,11 @@
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
 #include "archimedes/kernels/mesh_topology.h"
+#include "archimedes/kernels/polygon.h"
 #include "archimedes/kernels/ray_sweep.h"
 #include "archimedes/kernels/surface_fit.h"
 #include "archimedes/kernels/translation_gap.h"
+#include "archimedes/kernels/triangle_samples.h"
 
 namespace archimedes {
 namespace {
@@ -347,6 +349,88 @@ TEST_F(EmbreeSceneTest, AContainedPartInterferes) {
   EXPECT_FALSE(poke.b_inside_a);
 }
 
+// Area samples: inside the triangle, weights summing to its area, every point of it within a
+// cell's reach of a sample, and a sliver cut along its length only (its count grows with its
+// area, as a subdivision by the longest edge would not).
+TEST(TriangleSamples, CoverTheTriangleWithCellsAtMostTheSpacingAlongEitherEdge) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3 a(coordinate(random), coordinate(random), coordinate(random));
+    const Vec3 b(coordinate(random), coordinate(random), coordinate(random));
+    const Vec3 c(coordinate(random), coordinate(random), coordinate(random));
+    const double spacing = 0.05 + 0.3 * (coordinate(random) + 1);
+    const Vec3 normal = (b - a).cross(c - a);
+    const double area = 0.5 * normal.norm();
+    std::vector<Vec3> points;
+    double total = 0;
+    kernels::ForEachAreaSample(a, b, c, spacing, 1000, [&](const Vec3& p, double w) {
+      points.push_back(p);
+      total += w;
+      EXPECT_GT(w, 0);
+    });
+    ASSERT_FALSE(points.empty());
+    EXPECT_NEAR(total, area, 1e-12 * std::max(1.0, area));
+    for (const Vec3& p : points) {
+      // Barycentric coordinates all positive: strictly inside.
+      const double u = (b - p).cross(c - p).dot(normal) / normal.squaredNorm();
+      const double v = (c - p).cross(a - p).dot(normal) / normal.squaredNorm();
+      EXPECT_GT(u, 0);
+      EXPECT_GT(v, 0);
+      EXPECT_GT(1 - u - v, 0);
+    }
+    // Any point of the triangle lies within a cell (two spacings across) of some sample.
+    std::uniform_real_distribution<double> unit(0, 1);
+    for (int k = 0; k < 50; ++k) {
+      double s = unit(random), r = unit(random);
+      if (s + r > 1) {
+        s = 1 - s;
+        r = 1 - r;
+      }
+      const Vec3 q = a + s * (b - a) + r * (c - a);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Vec3& p : points) nearest = std::min(nearest, (p - q).norm());
+      EXPECT_LE(nearest, 2 * spacing);
+    }
+  }
+  // A cylinder's facet, 10 long and 0.1 wide, at spacing 1: 10 cells, not 66.
+  int count = 0;
+  kernels::ForEachAreaSample(Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(10, 0.1, 0), 1.0, 24,
+                             [&](const Vec3&, double) { ++count; });
+  EXPECT_EQ(count, 10);
+}
+
+// A block resting on a plate past its edge: the patch's support points reach the corners of
+// the region that touches (its hull is that region, not one inset by the sampling) and lie in it.
+TEST_F(EmbreeSceneTest, ContactSupportPointsReachTheEdgesOfTheTouchingRegion) {
+  const TriangleMesh plate = BoxMesh(Vec3(-1.3, -1, 0), Vec3(1.5, 3, 1));
+  const TriangleMesh block = BoxMesh(Vec3(0, 0, 1), Vec3(2, 1, 2));
+  const kernels::TriangleScene sp(device_, plate.vertices, plate.triangles);
+  const kernels::TriangleScene sb(device_, block.vertices, block.triangles);
+  kernels::ContactRequest request;
+  request.tolerance = 1e-3;
+  const kernels::PairContacts contacts = kernels::FindContacts(sb, sp, request);
+  ASSERT_EQ(contacts.patches.size(), 1u);
+  const kernels::ContactPatch& patch = contacts.patches.front();
+  EXPECT_NEAR(patch.area, 1.5, 0.05);  // sampled: the cells across its edge count whole
+  std::vector<Eigen::Vector2d> outline;
+  for (const kernels::ContactPatch::SupportPoint& s : patch.support) {
+    EXPECT_NEAR(s.point.z(), 1, 1e-12);
+    EXPECT_GE(s.point.x(), -1e-12);
+    EXPECT_LE(s.point.x(), 1.5 + 1e-12);
+    EXPECT_GE(s.point.y(), -1e-12);
+    EXPECT_LE(s.point.y(), 1 + 1e-12);
+    EXPECT_TRUE(s.normal.isApprox(-Vec3::UnitZ(), 1e-12)) << s.normal.transpose();
+    outline.emplace_back(s.point.x(), s.point.y());
+  }
+  const std::vector<Eigen::Vector2d> hull = kernels::ConvexHull(outline);
+  double twice = 0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d &p = hull[i], &q = hull[(i + 1) % hull.size()];
+    twice += p.x() * q.y() - q.x() * p.y();
+  }
+  EXPECT_NEAR(0.5 * twice, 1.5, 1e-9);
+}
 
 // Coincident analytic surfaces, within a distance and an angle; anything else is not one.
 TEST(Contacts, CoincidentSurfacesWithinTolerance) {

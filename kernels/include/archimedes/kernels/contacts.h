@@ -69,10 +69,11 @@ struct ContactPatch {
   Vec3 centroid = Vec3::Zero();
   double area = 0.0;
   std::vector<NormalCluster> normals;  // every contact normal of the patch, clustered
-  // A few of its sample points with their normals (from a into b): in each group of normals
-  // within kSupportAngle of its first, the farthest along kSupportDirections directions around
-  // it. Static equilibrium puts the contact forces there (DESIGN.md section 12): a subset of
-  // the real contact, so what stands on them stands.
+  // A few of its points with their normals (from a into b): in each group of normals within
+  // kSupportAngle of its first, the farthest along kSupportDirections directions around it,
+  // of its samples and the corners of each touching facet pair's region. Static equilibrium puts
+  // the contact forces there (DESIGN.md section 12): a subset of the real contact, so what stands
+  // on them stands.
   struct SupportPoint {
     Vec3 point = Vec3::Zero();
     Vec3 normal = Vec3::Zero();
@@ -82,7 +83,8 @@ struct ContactPatch {
   static constexpr int kSupportDirections = 6;
 };
 
-// The support points of a patch from its samples (ContactPatch::support).
+// The support points of a patch from candidate points and their normals, in order
+// (ContactPatch::support).
 std::vector<ContactPatch::SupportPoint> SupportPoints(std::span<const Vec3> points,
                                                       std::span<const Vec3> normals);
 
