@@ -264,7 +264,27 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const double across = (along - along.dot(direction) * direction).norm();
         const int steps = std::clamp(static_cast<int>(std::ceil(across / step)), 1,
                                      4 * split * request.max_subdivisions);
-        for (int i = 0; i <= steps; ++i) add(from + (to - from) * (static_cast<double>(i) / steps));
+        // Only the steps whose points can fall in the window (a pixel of slack either way);
+        // add() drops the rest, so the same points are kept.
+        const Eigen::Vector2d p0 = WindowPixel(w, from + request.inset * inward);
+        const Eigen::Vector2d p1 = WindowPixel(w, to + request.inset * inward);
+        double t0 = 0, t1 = 1;
+        for (int axis = 0; axis < 2 && t0 <= t1; ++axis) {
+          const double lo = -1, hi = (axis == 0 ? w.mask.cols : w.mask.rows) + 1;
+          const double f = p0[axis], g = p1[axis] - p0[axis];
+          if (g == 0) {
+            if (f < lo || f > hi) t1 = -1;
+          } else {
+            const double ta = (lo - f) / g, tb = (hi - f) / g;
+            t0 = std::max(t0, std::min(ta, tb));
+            t1 = std::min(t1, std::max(ta, tb));
+          }
+        }
+        if (t0 > t1) continue;
+        const int first = std::max(0, static_cast<int>(std::floor(t0 * steps)) - 1);
+        const int last = std::min(steps, static_cast<int>(std::ceil(t1 * steps)) + 1);
+        for (int i = first; i <= last; ++i)
+          add(from + (to - from) * (static_cast<double>(i) / steps));
       }
       continue;
     }
@@ -380,9 +400,11 @@ std::array<Affine2, 3> InnerSides(const Eigen::Vector2d* corner) {
   const double sign = turn > 0 ? 1.0 : -1.0;
   std::array<Affine2, 3> sides;
   for (int e = 0; e < 3; ++e) {
-    const Eigen::Vector2d edge = corner[(e + 1) % 3] - corner[e];
-    const Eigen::Vector2d n(-sign * edge.y(), sign * edge.x());
-    sides[e] = {-n.dot(corner[e]), n.x(), n.y()};
+    // In scalars: an Eigen 2-vector built from two stores and read back as one stalls here.
+    const double ex = corner[(e + 1) % 3].x() - corner[e].x();
+    const double ey = corner[(e + 1) % 3].y() - corner[e].y();
+    const double nx = -sign * ey, ny = sign * ex;
+    sides[e] = {-(nx * corner[e].x() + ny * corner[e].y()), nx, ny};
   }
   return sides;
 }
@@ -424,6 +446,15 @@ std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> RegionAhead(const Fil
       return std::pair{q, q};
     }
     case FilterPiece::Kind::kSegments: {
+      // Every corner strictly outside one side (or with the obstacle behind it) leaves no
+      // point of any edge: most pairs end here, before any clipping.
+      for (const Affine2& side : sides) {
+        if (side(piece.corner[0]) < 0 && side(piece.corner[1]) < 0 && side(piece.corner[2]) < 0)
+          return std::nullopt;
+      }
+      if (lead(piece.corner[0], piece.depth[0]) < 0 && lead(piece.corner[1], piece.depth[1]) < 0 &&
+          lead(piece.corner[2], piece.depth[2]) < 0)
+        return std::nullopt;
       std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> box;
       for (int e = 0; e < 3; ++e) {
         const Eigen::Vector2d& p = piece.corner[e];
@@ -446,12 +477,22 @@ std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> RegionAhead(const Fil
       return box;
     }
     case FilterPiece::Kind::kArea: {
+      // An affine function at most 0 at every corner leaves no area: most pairs end here,
+      // before any clipping.
+      const auto none_inside = [&](const Affine2& f) {
+        return f(piece.corner[0]) <= 0 && f(piece.corner[1]) <= 0 && f(piece.corner[2]) <= 0;
+      };
+      const Affine2 ahead{sign * (fixed.plane.c - piece.plane.c),
+                          sign * (fixed.plane.gx - piece.plane.gx),
+                          sign * (fixed.plane.gy - piece.plane.gy)};
+      if (none_inside(ahead)) return std::nullopt;
+      for (const Affine2& side : sides) {
+        if (none_inside(side)) return std::nullopt;
+      }
       SmallPolygon polygon;
       for (int i = 0; i < 3; ++i) polygon.vertex[i] = piece.corner[i];
       polygon.size = 3;
       for (const Affine2& side : sides) ClipPolygon(polygon, side);
-      const Affine2 ahead{sign * (fixed.plane.c - piece.plane.c), sign * (fixed.plane.gx - piece.plane.gx),
-                          sign * (fixed.plane.gy - piece.plane.gy)};
       if (polygon.size >= 3) ClipPolygon(polygon, ahead);
       if (polygon.size < 3 || !(Area(polygon) > 1e-12)) return std::nullopt;
       Eigen::Vector2d lo = polygon.vertex[0], hi = lo;
