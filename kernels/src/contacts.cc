@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "archimedes/kernels/directions.h"
+#include "archimedes/kernels/polygon.h"
 #include "archimedes/kernels/triangle_samples.h"
 
 namespace archimedes::kernels {
@@ -126,41 +127,25 @@ void AddPairRegionCorners(const TriangleScene& a, std::uint32_t ta, const Triang
   const auto plane = [&](const Vec3& p) {
     return Eigen::Vector2d((p - origin).dot(u), (p - origin).dot(v));
   };
-  constexpr int kMost = 12;
-  Eigen::Vector2d polygon[kMost];
-  int size = 0;
-  for (std::uint32_t i : a.triangles()[ta]) polygon[size++] = plane(va[i]);
-  // Keeps where c + g.q >= 0.
-  const auto clip = [&](double c, const Eigen::Vector2d& g) {
-    Eigen::Vector2d kept[kMost];
-    int count = 0;
-    for (int i = 0; i < size; ++i) {
-      const Eigen::Vector2d &p = polygon[i], &q = polygon[(i + 1) % size];
-      const double fp = c + g.dot(p), fq = c + g.dot(q);
-      if (fp >= 0 && count < kMost) kept[count++] = p;
-      if ((fp >= 0) != (fq >= 0) && count < kMost) kept[count++] = p + (q - p) * (fp / (fp - fq));
-    }
-    std::copy(kept, kept + count, polygon);
-    size = count;
-  };
+  SmallPolygon polygon;
+  for (std::uint32_t i : a.triangles()[ta]) polygon.vertex[polygon.size++] = plane(va[i]);
   Eigen::Vector2d corner[3];
   for (int k = 0; k < 3; ++k) corner[k] = plane(vb[b.triangles()[tb][k]]);
   const double turn = (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
                       (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
   if (turn == 0) return;
-  const double side = turn > 0 ? 1.0 : -1.0;
-  for (int k = 0; k < 3 && size > 0; ++k) {
-    const Eigen::Vector2d edge = corner[(k + 1) % 3] - corner[k];
-    const Eigen::Vector2d inward(-side * edge.y(), side * edge.x());
-    clip(-inward.dot(corner[k]), inward);
+  for (const Affine2& side : InnerSides(corner)) {
+    if (polygon.size > 0) ClipPolygon(polygon, side);
   }
   // The distance along ta's normal to tb's plane, within the tolerance either way.
   const Vec3& on_b = vb[b.triangles()[tb][0]];
   const double height = nb.dot(origin - on_b);
-  const Eigen::Vector2d slope(nb.dot(u), nb.dot(v));
-  if (size > 0) clip(tolerance * facing - height, -slope);
-  if (size > 0) clip(tolerance * facing + height, slope);
-  for (int i = 0; i < size; ++i) out.push_back(origin + polygon[i].x() * u + polygon[i].y() * v);
+  const double gx = nb.dot(u), gy = nb.dot(v);
+  if (polygon.size > 0) ClipPolygon(polygon, {tolerance * facing - height, -gx, -gy});
+  if (polygon.size > 0) ClipPolygon(polygon, {tolerance * facing + height, gx, gy});
+  for (int i = 0; i < polygon.size; ++i) {
+    out.push_back(origin + polygon.vertex[i].x() * u + polygon.vertex[i].y() * v);
+  }
 }
 
 // Greedy clustering in sample order (deterministic).

@@ -1,6 +1,7 @@
 #include "archimedes/kernels/polygon.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace archimedes::kernels {
@@ -48,6 +49,45 @@ double DistanceOutside(const std::vector<Eigen::Vector2d>& hull, const Eigen::Ve
     nearest = std::min(nearest, (a + t * ab - point).norm());
   }
   return inside ? 0.0 : nearest;
+}
+
+void ClipPolygon(SmallPolygon& polygon, const Affine2& f) {
+  SmallPolygon out;
+  for (int i = 0; i < polygon.size; ++i) {
+    const Eigen::Vector2d& p = polygon.vertex[i];
+    const Eigen::Vector2d& q = polygon.vertex[(i + 1) % polygon.size];
+    const double fp = f(p), fq = f(q);
+    if (fp >= 0 && out.size < SmallPolygon::kMost) out.vertex[out.size++] = p;
+    if ((fp >= 0) != (fq >= 0) && out.size < SmallPolygon::kMost) {
+      out.vertex[out.size++] = p + (q - p) * (fp / (fp - fq));
+    }
+  }
+  polygon = out;
+}
+
+double PolygonArea(const SmallPolygon& polygon) {
+  double twice = 0;
+  for (int i = 0; i < polygon.size; ++i) {
+    const Eigen::Vector2d& p = polygon.vertex[i];
+    const Eigen::Vector2d& q = polygon.vertex[(i + 1) % polygon.size];
+    twice += p.x() * q.y() - q.x() * p.y();
+  }
+  return 0.5 * std::abs(twice);
+}
+
+std::array<Affine2, 3> InnerSides(const Eigen::Vector2d* corner) {
+  const double turn = (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
+                      (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
+  const double sign = turn > 0 ? 1.0 : -1.0;
+  std::array<Affine2, 3> sides;
+  for (int e = 0; e < 3; ++e) {
+    // In scalars: an Eigen 2-vector built from two stores and read back as one stalls here.
+    const double ex = corner[(e + 1) % 3].x() - corner[e].x();
+    const double ey = corner[(e + 1) % 3].y() - corner[e].y();
+    const double nx = -sign * ey, ny = sign * ex;
+    sides[e] = {-(nx * corner[e].x() + ny * corner[e].y()), nx, ny};
+  }
+  return sides;
 }
 
 }  // namespace archimedes::kernels

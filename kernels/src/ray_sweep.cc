@@ -6,12 +6,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <span>
 #include <unordered_map>
 #include <vector>
 
 #include "archimedes/kernels/directions.h"
-#include <opencv2/imgproc.hpp>
+#include "archimedes/kernels/polygon.h"
 
 namespace archimedes::kernels {
 
@@ -346,11 +347,6 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
 // direction: an obstacle's triangle as it is, and a mover's samples, which lie on its
 // triangles shrunk and moved inward by the inset (as AnySampleHits forms them): an area
 // (affine depth), an edge-on triangle's three edges, or a tiny triangle's incentre.
-struct Affine2 {
-  double c = 0, gx = 0, gy = 0;
-  double operator()(const Eigen::Vector2d& q) const { return c + gx * q.x() + gy * q.y(); }
-};
-
 struct FilterPiece {
   enum class Kind { kArea, kSegments, kPoint } kind = Kind::kPoint;
   Eigen::Vector2d corner[3];
@@ -360,54 +356,6 @@ struct FilterPiece {
   Affine2 plane;  // kArea (and an obstacle's triangle): the depth over the projection
   int corners() const { return kind == Kind::kPoint ? 1 : 3; }
 };
-
-// A convex polygon of at most a few vertices (a triangle clipped by a triangle and a plane).
-struct SmallPolygon {
-  static constexpr int kMost = 12;
-  Eigen::Vector2d vertex[kMost];
-  int size = 0;
-};
-
-// Keeps the part of `polygon` where f >= 0 (f affine).
-void ClipPolygon(SmallPolygon& polygon, const Affine2& f) {
-  SmallPolygon out;
-  for (int i = 0; i < polygon.size; ++i) {
-    const Eigen::Vector2d& p = polygon.vertex[i];
-    const Eigen::Vector2d& q = polygon.vertex[(i + 1) % polygon.size];
-    const double fp = f(p), fq = f(q);
-    if (fp >= 0 && out.size < SmallPolygon::kMost) out.vertex[out.size++] = p;
-    if ((fp >= 0) != (fq >= 0) && out.size < SmallPolygon::kMost) {
-      out.vertex[out.size++] = p + (q - p) * (fp / (fp - fq));
-    }
-  }
-  polygon = out;
-}
-
-double Area(const SmallPolygon& polygon) {
-  double twice = 0;
-  for (int i = 0; i < polygon.size; ++i) {
-    const Eigen::Vector2d& p = polygon.vertex[i];
-    const Eigen::Vector2d& q = polygon.vertex[(i + 1) % polygon.size];
-    twice += p.x() * q.y() - q.x() * p.y();
-  }
-  return 0.5 * std::abs(twice);
-}
-
-// The inner sides of a projected triangle (either orientation), as affine functions.
-std::array<Affine2, 3> InnerSides(const Eigen::Vector2d* corner) {
-  const double turn = (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
-                      (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
-  const double sign = turn > 0 ? 1.0 : -1.0;
-  std::array<Affine2, 3> sides;
-  for (int e = 0; e < 3; ++e) {
-    // In scalars: an Eigen 2-vector built from two stores and read back as one stalls here.
-    const double ex = corner[(e + 1) % 3].x() - corner[e].x();
-    const double ey = corner[(e + 1) % 3].y() - corner[e].y();
-    const double nx = -sign * ey, ny = sign * ex;
-    sides[e] = {-(nx * corner[e].x() + ny * corner[e].y()), nx, ny};
-  }
-  return sides;
-}
 
 Affine2 DepthPlane(const Eigen::Vector2d* corner, const double* depth) {
   Eigen::Vector2d g1, g2;
@@ -494,7 +442,7 @@ std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> RegionAhead(const Fil
       polygon.size = 3;
       for (const Affine2& side : sides) ClipPolygon(polygon, side);
       if (polygon.size >= 3) ClipPolygon(polygon, ahead);
-      if (polygon.size < 3 || !(Area(polygon) > 1e-12)) return std::nullopt;
+      if (polygon.size < 3 || !(PolygonArea(polygon) > 1e-12)) return std::nullopt;
       Eigen::Vector2d lo = polygon.vertex[0], hi = lo;
       for (int i = 1; i < polygon.size; ++i) {
         lo = lo.cwiseMin(polygon.vertex[i]);
