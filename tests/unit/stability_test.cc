@@ -199,5 +199,28 @@ TEST(Polygon, HullAndDistanceOutside) {
   EXPECT_DOUBLE_EQ(DistanceOutside(ConvexHull({{1, 1}}), {4, 5}), 5.0);
 }
 
+// A triangle clipped by another's inner sides (either orientation) and by a half-plane: the
+// overlap of the triangles (0,0),(4,0),(0,4) and (1,1),(5,1),(1,5) is the triangle (1,1),(3,1),
+// (1,3) of area 2; cut at x <= 2, the trapezoid of area 1.5; a side all outside leaves none.
+TEST(Polygon, TrianglesClippedByHalfPlanes) {
+  const Eigen::Vector2d other[3] = {{1, 1}, {1, 5}, {5, 1}};  // clockwise
+  for (bool reversed : {false, true}) {
+    SmallPolygon polygon;
+    const Eigen::Vector2d mine[3] = {{0, 0}, {4, 0}, {0, 4}};
+    for (int i = 0; i < 3; ++i) polygon.vertex[polygon.size++] = mine[reversed ? 2 - i : i];
+    for (const Affine2& side : InnerSides(other)) ClipPolygon(polygon, side);
+    EXPECT_NEAR(PolygonArea(polygon), 2.0, 1e-12);
+    for (int i = 0; i < polygon.size; ++i) {
+      EXPECT_GE(polygon.vertex[i].x(), 1 - 1e-12);
+      EXPECT_GE(polygon.vertex[i].y(), 1 - 1e-12);
+      EXPECT_LE(polygon.vertex[i].x() + polygon.vertex[i].y(), 4 + 1e-12);
+    }
+    ClipPolygon(polygon, {2, -1, 0});  // 2 - x >= 0
+    EXPECT_NEAR(PolygonArea(polygon), 1.5, 1e-12);
+    ClipPolygon(polygon, {-10, 1, 0});  // x >= 10: nothing
+    EXPECT_EQ(polygon.size, 0);
+  }
+}
+
 }  // namespace
 }  // namespace archimedes::kernels
