@@ -15,6 +15,56 @@ double Cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
 }  // namespace
 
 std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
+  // Akl-Toussaint: points strictly inside the polygon of the extremes along x, y, x + y and
+  // x - y are no corners of the hull, so they are dropped before the sort (a part's projected
+  // vertices are mostly such; the hull is the same).
+  if (points.size() > 64) {
+    std::size_t extreme[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    // Counter-clockwise from the leftmost: min x, min x+y, min y, max x-y, max x, max x+y,
+    // max y, min x-y; each as a key to minimise.
+    const auto key = [](const Eigen::Vector2d& q, int k) {
+      switch (k) {
+        case 0:
+          return q.x();
+        case 1:
+          return q.x() + q.y();
+        case 2:
+          return q.y();
+        case 3:
+          return q.y() - q.x();
+        case 4:
+          return -q.x();
+        case 5:
+          return -q.x() - q.y();
+        case 6:
+          return -q.y();
+        default:
+          return q.x() - q.y();
+      }
+    };
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      for (int k = 0; k < 8; ++k) {
+        if (key(points[i], k) < key(points[extreme[k]], k)) extreme[k] = i;
+      }
+    }
+    std::vector<Eigen::Vector2d> ring;
+    for (std::size_t e : extreme) {
+      if (ring.empty() || points[e] != ring.back()) ring.push_back(points[e]);
+    }
+    while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+    if (ring.size() >= 3) {
+      const double span = std::max(points[extreme[4]].x() - points[extreme[0]].x(),
+                                   points[extreme[6]].y() - points[extreme[2]].y());
+      const double margin = 1e-9 * span * span;
+      const auto strictly_inside = [&](const Eigen::Vector2d& q) {
+        for (std::size_t i = 0; i < ring.size(); ++i) {
+          if (!(Cross(ring[i], ring[(i + 1) % ring.size()], q) > margin)) return false;
+        }
+        return true;
+      };
+      points.erase(std::remove_if(points.begin(), points.end(), strictly_inside), points.end());
+    }
+  }
   std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+#include <random>
 #include <vector>
 
 #include "archimedes/kernels/contacts.h"
@@ -197,6 +199,43 @@ TEST(Polygon, HullAndDistanceOutside) {
   // Two points are a segment, one a point.
   EXPECT_DOUBLE_EQ(DistanceOutside(ConvexHull({{0, 0}, {4, 0}}), {2, 3}), 3.0);
   EXPECT_DOUBLE_EQ(DistanceOutside(ConvexHull({{1, 1}}), {4, 5}), 5.0);
+}
+
+// Many points (the case where the points inside the extremes' octagon are dropped first): the
+// hull's corners are input points, it turns left at each, and it holds every point, so it is
+// the hull. Clouds in a disc, on a circle (every point a corner), and on a grid (collinear).
+TEST(Polygon, HullOfManyPointsHoldsThemAllWithCornersAmongThem) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<std::vector<Eigen::Vector2d>> clouds(3);
+  while (clouds[0].size() < 2000) {
+    const Eigen::Vector2d q(unit(random), unit(random));
+    if (q.norm() <= 1) clouds[0].push_back(3 * q + Eigen::Vector2d(5, -2));
+  }
+  for (int i = 0; i < 500; ++i) {
+    const double a = 2 * std::numbers::pi * i / 500;
+    clouds[1].emplace_back(std::cos(a), std::sin(a));
+  }
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 20; ++j) clouds[2].emplace_back(i, j);
+  }
+  const std::size_t corners[3] = {0, 500, 4};
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<Eigen::Vector2d>& points = clouds[c];
+    const std::vector<Eigen::Vector2d> hull = ConvexHull(points);
+    ASSERT_GE(hull.size(), 3u);
+    if (corners[c] > 0) {
+      EXPECT_EQ(hull.size(), corners[c]);
+    }
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      EXPECT_NE(std::find(points.begin(), points.end(), hull[i]), points.end());
+      const Eigen::Vector2d& o = hull[i];
+      const Eigen::Vector2d& a = hull[(i + 1) % hull.size()];
+      const Eigen::Vector2d& b = hull[(i + 2) % hull.size()];
+      EXPECT_GT((a - o).x() * (b - o).y() - (a - o).y() * (b - o).x(), 0);
+    }
+    for (const Eigen::Vector2d& q : points) EXPECT_LE(DistanceOutside(hull, q), 1e-12);
+  }
 }
 
 // A triangle clipped by another's inner sides (either orientation) and by a half-plane: the
