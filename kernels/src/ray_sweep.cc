@@ -511,8 +511,6 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
     const auto vertices = scene.vertices();
     for (const Triangle& t : scene.triangles()) {
       const Vec3 p[3] = {vertices[t[0]], vertices[t[1]], vertices[t[2]]};
-      const std::optional<SampledTriangle> sampled = SampledTriangleOf(p[0], p[1], p[2], request.inset);
-      if (!sampled) continue;
       FilterPiece f;
       f.kind = FilterPiece::Kind::kArea;
       for (int i = 0; i < 3; ++i) {
@@ -523,6 +521,9 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
       // Samples lie within the inset of their triangle: farther from every split pixel,
       // neither role touches one.
       if (!split_pixels_in(f.lo, f.hi, request.inset / w.pixel + 1e-9, [](int) {})) continue;
+      const std::optional<SampledTriangle> sampled =
+          SampledTriangleOf(p[0], p[1], p[2], request.inset);
+      if (!sampled) continue;
       // Seen edge-on, an obstacle's triangle hides nothing: a line meeting it crosses the
       // part's other faces too, which answer for it.
       const double longest = LongestSide(f.corner);
