@@ -1,7 +1,7 @@
 // Area samples of a triangle for surface integrals (contact areas, interference areas).
 //
 // The triangle is cut by a grid on its two edges at the vertex opposite its longest edge, each
-// edge into pieces at most `spacing` long; each sample is a cell's centroid, clipped to the
+// edge into pieces at most `spacing` long (and at most `max_subdivisions` of them); each sample is a cell's centroid, clipped to the
 // triangle, weighted by the clipped cell's area. Every cell is at most `spacing` along either
 // edge, as a uniform subdivision by the longest edge gives, but a sliver (a tessellated
 // cylinder's facet, much longer than wide) is cut along its length only: its sample count grows
