@@ -7,6 +7,7 @@
 #include <fcl/fcl.h>
 #include <fmt/format.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -271,9 +272,8 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
     const double own1 = TimeStage(assembly, each_own, device, 1, own).seconds;
     const double own2 = TimeStage(assembly, each_own, device, 2, own).seconds;
     fmt::print(
-        "{:<34} each pair its own contacts and tests (no copies shared): {:.3g} / {:.3g} s at 1 / "
-        "2 "
-        "threads (medians), ratio bp {:.1f}x / {:.1f}x\n",
+        "{:<34} each pair its own contacts and tests (no copies shared): {:.3g} / {:.3g} s at "
+        "1 / 2 threads (medians), ratio bp {:.1f}x / {:.1f}x\n",
         "", own1, own2, queries / own1 / culled1.queries_per_second,
         queries / own2 / culled2.queries_per_second);
   }
@@ -377,7 +377,9 @@ int main(int argc, char** argv) {
   const auto bench = [&](const std::string& label, const fs::path& input) {
     if (label.find(only) != std::string::npos) Bench(label, input, fcl_samples);
   };
-  const fs::path scratch = fs::temp_directory_path() / "archimedes-bench";
+  // Its own directory: two benches at once must not delete each other's inputs.
+  const fs::path scratch =
+      fs::temp_directory_path() / fmt::format("archimedes-bench-{}", static_cast<long>(getpid()));
   try {
     const auto generated = datasets::GenerateBlockGrid(scratch / "grid", grid[0], grid[1], grid[2]);
     if (fs::is_directory(shared / "step") && fs::is_directory(shared / "puzzles")) {

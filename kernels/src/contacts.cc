@@ -131,9 +131,7 @@ void AddPairRegionCorners(const TriangleScene& a, std::uint32_t ta, const Triang
   for (std::uint32_t i : a.triangles()[ta]) polygon.vertex[polygon.size++] = plane(va[i]);
   Eigen::Vector2d corner[3];
   for (int k = 0; k < 3; ++k) corner[k] = plane(vb[b.triangles()[tb][k]]);
-  const double turn = (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
-                      (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
-  if (turn == 0) return;
+  if (Turn(corner) == 0) return;
   for (const Affine2& side : InnerSides(corner)) {
     if (polygon.size > 0) ClipPolygon(polygon, side);
   }

@@ -101,6 +101,11 @@ double DistanceOutside(const std::vector<Eigen::Vector2d>& hull, const Eigen::Ve
   return inside ? 0.0 : nearest;
 }
 
+double Turn(const Eigen::Vector2d* corner) {
+  return (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
+         (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
+}
+
 void ClipPolygon(SmallPolygon& polygon, const Affine2& f) {
   SmallPolygon out;
   for (int i = 0; i < polygon.size; ++i) {
@@ -125,10 +130,21 @@ double PolygonArea(const SmallPolygon& polygon) {
   return 0.5 * std::abs(twice);
 }
 
+Eigen::Vector2d PolygonCentroid(const SmallPolygon& polygon) {
+  double twice = 0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (int i = 0; i < polygon.size; ++i) {
+    const Eigen::Vector2d& p = polygon.vertex[i];
+    const Eigen::Vector2d& q = polygon.vertex[(i + 1) % polygon.size];
+    const double cross = p.x() * q.y() - q.x() * p.y();
+    twice += cross;
+    sum += (p + q) * cross;
+  }
+  return sum / (3 * twice);
+}
+
 std::array<Affine2, 3> InnerSides(const Eigen::Vector2d* corner) {
-  const double turn = (corner[1] - corner[0]).x() * (corner[2] - corner[0]).y() -
-                      (corner[2] - corner[0]).x() * (corner[1] - corner[0]).y();
-  const double sign = turn > 0 ? 1.0 : -1.0;
+  const double sign = Turn(corner) > 0 ? 1.0 : -1.0;
   std::array<Affine2, 3> sides;
   for (int e = 0; e < 3; ++e) {
     // In scalars: an Eigen 2-vector built from two stores and read back as one stalls here.

@@ -49,10 +49,7 @@ Eigen::Vector2d WindowPixel(const SweepRequest::Window& w, const Vec3& q) {
   return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0, (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
 }
 
-// Twice the signed area of a projected triangle, and its longest side.
-double Turn(const Eigen::Vector2d* p) {
-  return (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[2] - p[0]).x() * (p[1] - p[0]).y();
-}
+// The longest side of a projected triangle.
 double LongestSide(const Eigen::Vector2d* p) {
   return std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
 }
@@ -265,27 +262,7 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const double across = (along - along.dot(direction) * direction).norm();
         const int steps = std::clamp(static_cast<int>(std::ceil(across / step)), 1,
                                      4 * split * request.max_subdivisions);
-        // Only the steps whose points can fall in the window (a pixel of slack either way);
-        // add() drops the rest, so the same points are kept.
-        const Eigen::Vector2d p0 = WindowPixel(w, from + request.inset * inward);
-        const Eigen::Vector2d p1 = WindowPixel(w, to + request.inset * inward);
-        double t0 = 0, t1 = 1;
-        for (int axis = 0; axis < 2 && t0 <= t1; ++axis) {
-          const double lo = -1, hi = (axis == 0 ? w.mask.cols : w.mask.rows) + 1;
-          const double f = p0[axis], g = p1[axis] - p0[axis];
-          if (g == 0) {
-            if (f < lo || f > hi) t1 = -1;
-          } else {
-            const double ta = (lo - f) / g, tb = (hi - f) / g;
-            t0 = std::max(t0, std::min(ta, tb));
-            t1 = std::min(t1, std::max(ta, tb));
-          }
-        }
-        if (t0 > t1) continue;
-        const int first = std::max(0, static_cast<int>(std::floor(t0 * steps)) - 1);
-        const int last = std::min(steps, static_cast<int>(std::ceil(t1 * steps)) + 1);
-        for (int i = first; i <= last; ++i)
-          add(from + (to - from) * (static_cast<double>(i) / steps));
+        for (int i = 0; i <= steps; ++i) add(from + (to - from) * (static_cast<double>(i) / steps));
       }
       continue;
     }

@@ -361,8 +361,9 @@ TEST(Removability, TranslatedCopiesOfAPairShareTheirContactsAndTestsWithoutChang
       }
       EXPECT_LT((po.surface.origin - ps.surface.origin).norm(), 1e-9 * length);
       ASSERT_EQ(po.normals.size(), ps.normals.size());
-      // Support points are the extreme samples, and on a flat patch many tie: which one a
-      // search keeps is rounding's choice. Each kept is a contact point of the copy's own parts.
+      // Support points are the extreme samples and facet-pair corners, and on a flat patch many
+      // tie: which one a search keeps is rounding's choice. Each kept is a contact point of the
+      // copy's own parts.
       const int pa = rs.contacts[i].part_a, pb = rs.contacts[i].part_b;
       for (const auto& support : ps.support) {
         EXPECT_LT(scenes[pa]->Closest(support.point).distance, 1e-9 * length);

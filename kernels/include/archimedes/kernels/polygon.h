@@ -29,11 +29,15 @@ struct SmallPolygon {
   int size = 0;
 };
 
+// Twice the signed area of the triangle corner[0..2] (positive counter-clockwise).
+double Turn(const Eigen::Vector2d* corner);
+
 // Keeps the part of `polygon` where f >= 0.
 void ClipPolygon(SmallPolygon& polygon, const Affine2& f);
 
-// Its area (either orientation).
+// Its area (either orientation), and its centroid (counter-clockwise, of positive area).
 double PolygonArea(const SmallPolygon& polygon);
+Eigen::Vector2d PolygonCentroid(const SmallPolygon& polygon);
 
 // The inner sides of a triangle (either orientation): affine functions, all >= 0 inside it.
 std::array<Affine2, 3> InnerSides(const Eigen::Vector2d* corner);

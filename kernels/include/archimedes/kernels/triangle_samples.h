@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "archimedes/kernels/geometry_types.h"
+#include "archimedes/kernels/polygon.h"
 
 namespace archimedes::kernels {
 
@@ -49,34 +50,18 @@ void ForEachAreaSample(const Vec3& a, const Vec3& b, const Vec3& c, double spaci
         cy = 0.5 * (y0 + y1);
         cell_area = (x1 - x0) * (y1 - y0);
       } else {
-        // The rectangle cut by x + y <= 1: a polygon of at most five corners.
-        double px[5], py[5];
-        int count = 0;
-        const double rx[4] = {x0, x1, x1, x0}, ry[4] = {y0, y0, y1, y1};
-        for (int k = 0; k < 4; ++k) {
-          const double fp = 1 - rx[k] - ry[k], fq = 1 - rx[(k + 1) % 4] - ry[(k + 1) % 4];
-          if (fp >= 0) {
-            px[count] = rx[k];
-            py[count++] = ry[k];
-          }
-          if ((fp >= 0) != (fq >= 0)) {
-            const double t = fp / (fp - fq);
-            px[count] = rx[k] + t * (rx[(k + 1) % 4] - rx[k]);
-            py[count++] = ry[k] + t * (ry[(k + 1) % 4] - ry[k]);
-          }
-        }
-        double twice = 0, sx = 0, sy = 0;
-        for (int k = 0; k < count; ++k) {
-          const int l = (k + 1) % count;
-          const double cross = px[k] * py[l] - px[l] * py[k];
-          twice += cross;
-          sx += (px[k] + px[l]) * cross;
-          sy += (py[k] + py[l]) * cross;
-        }
-        if (!(twice > 0)) continue;
-        cell_area = 0.5 * twice;
-        cx = sx / (3 * twice);
-        cy = sy / (3 * twice);
+        SmallPolygon cell;  // the rectangle cut by x + y <= 1, counter-clockwise
+        cell.vertex[0] = {x0, y0};
+        cell.vertex[1] = {x1, y0};
+        cell.vertex[2] = {x1, y1};
+        cell.vertex[3] = {x0, y1};
+        cell.size = 4;
+        ClipPolygon(cell, {1, -1, -1});
+        cell_area = PolygonArea(cell);
+        if (!(cell_area > 0)) continue;
+        const Eigen::Vector2d centroid = PolygonCentroid(cell);
+        cx = centroid.x();
+        cy = centroid.y();
       }
       visit(Vec3(origin + cx * e1 + cy * e2), 2 * area * cell_area);
     }

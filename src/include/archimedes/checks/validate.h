@@ -71,8 +71,8 @@ struct ValidationReport {
   std::vector<PartMeshReport> meshes;  // one per part
   std::vector<Interpenetration> interpenetrations;
   std::size_t pairs_checked = 0;
-  std::size_t pairs_shared =
-      0;  // of those, given a translated copy's check (share_translated_pairs)
+  // Of those, the ones given a translated copy's check (share_translated_pairs).
+  std::size_t pairs_shared = 0;
 };
 
 // The tolerance ValidateAssembly uses for this assembly, and for each part.
