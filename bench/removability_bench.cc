@@ -218,7 +218,8 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
     fmt::print(
         "{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, "
         "contacts {:.3g} / {:.3g} ms, rasters {:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; "
-        "{} contact searches ({} more taken from translated copies), {} renders, {} pair tests "
+        "{} contact searches ({} more taken from translated copies), {} renders ({} more in "
+        "windows for {} pairs of two levels), {} pair tests "
         "({} more taken from translated copies), {} settled by rays, {} of {} partly covered "
         "pixels split into cells\n",
         "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
@@ -226,9 +227,9 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),
         ms(phases[2].compare_seconds),
         result.stats.contact_pairs - result.stats.shared_contact_pairs,
-        result.stats.shared_contact_pairs, result.stats.renders, result.stats.pair_tests,
-        result.stats.shared_pair_tests, result.stats.ambiguous, result.stats.split_pixels,
-        result.stats.partial_pixels);
+        result.stats.shared_contact_pairs, result.stats.renders, result.stats.window_renders,
+        result.stats.window_pairs, result.stats.pair_tests, result.stats.shared_pair_tests,
+        result.stats.ambiguous, result.stats.split_pixels, result.stats.partial_pixels);
   };
   if (only_the_stage) {
     fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g}\n", label, n,

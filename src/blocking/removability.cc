@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -446,12 +447,64 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
 // The images of a pair at its pixel in `frame`: each part's own where it is at that level,
 // else (the coarser part) rendered in a window around the other's footprint, wide enough for
 // its robust depths there to be those of the whole image.
+// The window a coarser part is rendered in around a finer one's footprint `other`.
+kernels::PixelRect PairWindow(const kernels::RasterFrame& frame, double tolerance,
+                              const kernels::PixelRect& other) {
+  const int margin = RasterMargin(tolerance, frame.pixel);
+  return {other.x0 - margin - 1, other.y0 - margin - 1, other.x1 + margin + 1,
+          other.y1 + margin + 1};
+}
+
+kernels::DepthImage RenderInWindow(const kernels::RasterFrame& frame, const Part& part,
+                                   double tolerance, const kernels::PixelRect& window) {
+  return kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles,
+                              RasterMargin(tolerance, frame.pixel), window);
+}
+
 kernels::DepthImage RenderAtPairPixel(const kernels::RasterFrame& frame, const Part& part,
                                       double tolerance, const kernels::PixelRect& other) {
-  const int margin = RasterMargin(tolerance, frame.pixel);
-  const kernels::PixelRect window{other.x0 - margin - 1, other.y0 - margin - 1,
-                                  other.x1 + margin + 1, other.y1 + margin + 1};
-  return kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles, margin, window);
+  return RenderInWindow(frame, part, tolerance, PairWindow(frame, tolerance, other));
+}
+
+double RectArea(const kernels::PixelRect& r) {
+  return r.empty() ? 0.0 : static_cast<double>(r.x1 - r.x0) * (r.y1 - r.y0);
+}
+
+kernels::PixelRect RectUnion(const kernels::PixelRect& a, const kernels::PixelRect& b) {
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
+// A coarser part's windows in one direction, merged where the merged rectangle is at most
+// twice the windows it serves: one render answers several pairs (a plate around each of its
+// bolts), at most doubling the pixels rendered. Any window holding a pair's holds its values
+// there (RenderDepth), so the answers do not depend on the merging. Returns each window's
+// cluster and sets `rects` to the clusters' rectangles.
+std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows,
+                                std::vector<kernels::PixelRect>& rects) {
+  std::vector<int> order(windows.size()), cluster(windows.size(), -1);
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int x, int y) {
+    return windows[x].x0 < windows[y].x0 || (windows[x].x0 == windows[y].x0 && x < y);
+  });
+  std::vector<double> served;  // per cluster: the area of the windows it serves
+  rects.clear();
+  for (int i : order) {
+    const double area = RectArea(windows[i]);
+    for (std::size_t c = 0; c < rects.size() && cluster[i] < 0; ++c) {
+      const kernels::PixelRect merged = RectUnion(rects[c], windows[i]);
+      if (RectArea(merged) <= 2 * (served[c] + area)) {
+        rects[c] = merged;
+        served[c] += area;
+        cluster[i] = static_cast<int>(c);
+      }
+    }
+    if (cluster[i] < 0) {
+      cluster[i] = static_cast<int>(rects.size());
+      rects.push_back(windows[i]);
+      served.push_back(area);
+    }
+  }
+  return cluster;
 }
 
 // Bytes of depth images a batch of directions may hold (a pixel holds about 25 bytes).
@@ -532,6 +585,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     struct Task {
       int k, a, b;
       bool test_a, test_b;  // the movers still open
+      int window = -1;      // the coarser part's window render (levels differ), in `windows`
     };
     std::vector<Task> tasks;
     std::vector<std::pair<std::size_t, Task>> copies;  // a task answered by an earlier one's
@@ -564,6 +618,42 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     for (std::size_t i = 0; i < needed.size(); ++i) {
       if (needed[i]) renders.push_back(i);
     }
+    // The coarser part of a pair of different levels is rendered at the pair's pixel in a
+    // window: per (direction, coarser part, pair pixel), the windows of its pairs, merged.
+    std::vector<kernels::PixelRect> windows;
+    {
+      // (k, coarser part, finer level): the tasks it serves.
+      std::map<std::array<int, 3>, std::vector<std::size_t>> served_by;
+      for (std::size_t i = 0; i < tasks.size(); ++i) {
+        const Task& t = tasks[i];
+        if (levels.level[t.a] == levels.level[t.b]) continue;
+        ++result.stats.window_pairs;
+        const int coarser = levels.level[t.a] > levels.level[t.b] ? t.a : t.b;
+        served_by[{t.k, coarser, std::min(levels.level[t.a], levels.level[t.b])}].push_back(i);
+      }
+      std::vector<kernels::PixelRect> wanted, merged;
+      for (const auto& [key, served] : served_by) {
+        const auto [k, coarser, level] = key;
+        wanted.clear();
+        for (std::size_t i : served) {
+          const int finer = tasks[i].a == coarser ? tasks[i].b : tasks[i].a;
+          wanted.push_back(PairWindow(frame_of(k, level), options.PartTolerance(coarser),
+                                      rects[static_cast<std::size_t>(k) * n + finer]));
+        }
+        const std::vector<int> cluster = ClusterWindows(wanted, merged);
+        const int first_window = static_cast<int>(windows.size());
+        windows.insert(windows.end(), merged.begin(), merged.end());
+        for (std::size_t j = 0; j < served.size(); ++j) {
+          tasks[served[j]].window = first_window + cluster[j];
+        }
+      }
+    }
+    // Tasks sharing a window run one after another, so a chunk renders it once.
+    std::vector<std::size_t> run_order(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) run_order[i] = i;
+    std::stable_sort(run_order.begin(), run_order.end(), [&](std::size_t x, std::size_t y) {
+      return tasks[x].window < tasks[y].window;
+    });
     std::vector<kernels::DepthImage> images(rects.size());
     parallel.ParallelFor(renders.size(), 1, [&](std::size_t begin, std::size_t end) {
       for (std::size_t r = begin; r < end; ++r) {
@@ -583,21 +673,26 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     };
     std::vector<Outcome> outcomes(tasks.size());
     parallel.ParallelFor(tasks.size(), 16, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i) {
+      kernels::DepthImage window;
+      int window_held = -1;
+      for (std::size_t j = begin; j < end; ++j) {
+        const std::size_t i = run_order[j];
         const Task& t = tasks[i];
         const double tol = options.PairTolerance(t.a, t.b);
         const int level = std::min(levels.level[t.a], levels.level[t.b]);
         const kernels::RasterFrame& f = frame_of(t.k, level);
         const std::size_t row = static_cast<std::size_t>(t.k) * n;
-        kernels::DepthImage window;
-        const auto image_of = [&](int p, int other) -> const kernels::DepthImage& {
+        const auto image_of = [&](int p) -> const kernels::DepthImage& {
           if (levels.level[p] == level) return images[row + p];
-          window = RenderAtPairPixel(f, parts[p], options.PartTolerance(p), rects[row + other]);
-          window_renders.fetch_add(1, std::memory_order_relaxed);
+          if (window_held != t.window) {
+            window = RenderInWindow(f, parts[p], options.PartTolerance(p), windows[t.window]);
+            window_held = t.window;
+            window_renders.fetch_add(1, std::memory_order_relaxed);
+          }
           return window;
         };
-        const kernels::DepthImage& ia = image_of(t.a, t.b);
-        const kernels::DepthImage& ib = image_of(t.b, t.a);
+        const kernels::DepthImage& ia = image_of(t.a);
+        const kernels::DepthImage& ib = image_of(t.b);
         const PairSettlement o = SettlePair(f, ia, ib, *scenes[t.a], *scenes[t.b], t.test_a,
                                             t.test_b, tol, SettlingSweep(tol, f.pixel), false);
         outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous, o.partial_pixels, o.split_pixels};

@@ -285,6 +285,23 @@ void ExpectResolutionIndependent(const Assembly& a) {
   }
 }
 
+// A plate is coarser than the pins on it: in each direction it is rendered at the pins' pixel
+// around them, and nearby windows merge: 78 such pairs take 19 renders. The relation does
+// not change with it (the motor's and AS1's resolution tests below have parts on two levels).
+TEST(Removability, ACoarsePartIsRenderedOnceForNearbyFinerParts) {
+  testing::ScratchDir dir;
+  const Assembly a = Load(datasets::GenerateByName("pins-on-plate", dir.path(), 6).entry);
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  RemovabilityOptions options;
+  options.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+  options.part_tolerances = PartTolerances(a, options.contact_tolerance, ValidationOptions{});
+  const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
+  ASSERT_GT(r.raster.Levels(), 1);
+  EXPECT_GT(r.stats.window_pairs, 0u);
+  EXPECT_LT(2 * r.stats.window_renders, r.stats.window_pairs);
+}
+
 TEST(Removability, PatternWheelDoesNotDependOnTheRasterResolution) {
   testing::ScratchDir dir;
   const auto generated = datasets::GeneratePatternWheel(dir.path());
