@@ -1,12 +1,15 @@
 #include "archimedes/kernels/depth_raster.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "archimedes/kernels/directions.h"
@@ -121,10 +124,46 @@ RasterFrame MakeRasterFrame(const Vec3& direction, const Bounds& scene, double p
   return frame;
 }
 
+std::vector<int> TrianglePlanes(std::span<const Vec3> vertices,
+                                std::span<const Triangle> triangles) {
+  std::vector<int> plane_of(triangles.size());
+  if (triangles.empty()) return plane_of;
+  Bounds bounds;
+  for (const Vec3& p : vertices) bounds.Extend(p);
+  const double quantum = 1e-6 * std::max(bounds.diagonal(), std::numeric_limits<double>::min());
+  struct KeyHash {
+    std::size_t operator()(const std::array<long long, 4>& k) const {
+      std::uint64_t h = 0x9e3779b97f4a7c15ull;
+      for (long long v : k) h = (h ^ static_cast<std::uint64_t>(v)) * 0x100000001b3ull;
+      return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+  };
+  std::unordered_map<std::array<long long, 4>, int, KeyHash> ids;
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const Vec3& a = vertices[triangles[i][0]];
+    const Vec3 cross = (vertices[triangles[i][1]] - a).cross(vertices[triangles[i][2]] - a);
+    const double length = cross.norm();
+    const Vec3 n = length > 0 ? Vec3(cross / length) : Vec3::Zero();
+    const std::array<long long, 4> key = {std::llround(n.x() * 1e6), std::llround(n.y() * 1e6),
+                                          std::llround(n.z() * 1e6),
+                                          std::llround(n.dot(a) / quantum)};
+    plane_of[i] = ids.try_emplace(key, static_cast<int>(ids.size())).first->second;
+  }
+  return plane_of;
+}
+
 DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
                        std::span<const Triangle> triangles, int margin_pixels,
                        const std::optional<PixelRect>& window) {
+  const std::vector<int> plane_of = TrianglePlanes(vertices, triangles);
+  return RenderDepth(frame, vertices, triangles, plane_of, margin_pixels, window);
+}
+
+DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
+                       std::span<const Triangle> all_triangles, std::span<const int> plane_of,
+                       int margin_pixels, const std::optional<PixelRect>& window) {
   DepthImage image;
+  std::span<const Triangle> triangles = all_triangles;
   std::vector<Projected> projected(vertices.size());
   for (std::size_t i = 0; i < vertices.size(); ++i) {
     const Vec3& p = vertices[i];
@@ -133,17 +172,21 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   }
   // With a window, only the triangles whose pixel rectangles meet it.
   std::vector<Triangle> kept;
+  std::vector<int> kept_planes;
   if (window) {
-    for (const Triangle& t : triangles) {
+    for (std::size_t i = 0; i < all_triangles.size(); ++i) {
+      const Triangle& t = all_triangles[i];
       const Projected &p = projected[t[0]], &q = projected[t[1]], &r = projected[t[2]];
       const PixelRect own = RectAround(std::min({p.x, q.x, r.x}), std::max({p.x, q.x, r.x}),
                                        std::min({p.y, q.y, r.y}), std::max({p.y, q.y, r.y}));
       if (own.x0 < window->x1 && window->x0 < own.x1 && own.y0 < window->y1 &&
           window->y0 < own.y1) {
         kept.push_back(t);
+        kept_planes.push_back(plane_of[i]);
       }
     }
     triangles = kept;
+    plane_of = kept_planes;
   }
   if (triangles.empty()) return image;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
@@ -196,24 +239,24 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   struct PlaneCoefficients {
     double gx, gy, c;  // depth = c + gx x + gy y, image pixel coordinates
   };
-  std::vector<PlaneCoefficients> coefficients;
-  struct KeyHash {
-    std::size_t operator()(const std::array<long long, 4>& k) const {
-      std::uint64_t h = 0x9e3779b97f4a7c15ull;
-      for (long long v : k) h = (h ^ static_cast<std::uint64_t>(v)) * 0x100000001b3ull;
-      return static_cast<std::size_t>(h ^ (h >> 29));
-    }
-  };
-  std::unordered_map<std::array<long long, 4>, int, KeyHash> planes;
+  // Per plane id, the depth plane of its first triangle here (c NaN: none yet).
+  const int num_planes = 1 + *std::max_element(plane_of.begin(), plane_of.end());
+  std::vector<PlaneCoefficients> coefficients(num_planes,
+                                              {0, 0, std::numeric_limits<double>::quiet_NaN()});
   // Per triangle, the x-extents of its rows' boundary lines (by0 .. by1 + 1).
   std::vector<double> line_lo, line_hi;
-  cv::Mat1i near_id(rows, cols, kNone), far_id(rows, cols, kNone);
-  cv::Mat1f near_lo(rows, cols, kInf), near_hi(rows, cols, -kInf), others_lo(rows, cols, kInf);
-  cv::Mat1f far_hi(rows, cols, -kInf), far_lo(rows, cols, kInf), others_hi(rows, cols, -kInf);
+  // One record a pixel, so a triangle's visit touches one cache line there.
+  struct PixelPlanes {
+    int near_id = kNone, far_id = kNone;
+    float near_lo = kInf, near_hi = -kInf, far_lo = kInf, far_hi = -kInf;
+    float others_lo = kInf, others_hi = -kInf;
+  };
+  std::vector<PixelPlanes> pixel_planes(static_cast<std::size_t>(rows) * cols);
   image.depth_min = static_cast<float>(dmin);
   image.depth_max = static_cast<float>(dmax);
 
-  for (const Triangle& tri : triangles) {
+  for (std::size_t index = 0; index < triangles.size(); ++index) {
+    const Triangle& tri = triangles[index];
     Projected t[3] = {projected[tri[0]], projected[tri[1]], projected[tri[2]]};
     for (Projected& p : t) {
       p.x -= image.x0;
@@ -237,17 +280,10 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     // Facing: with (u, v, d) right-handed the projected area has the sign of n.d, so a
     // negative area faces the viewer (its points start the lines: the front depth).
     const bool facing_front = area < 0;
-    int plane_id = kNone;
-    if (!flat) {
-      // Coplanar triangles (one face, tessellated) share a plane: key on the depth plane in
-      // frame coordinates, quantised.
-      const double ox = t[0].x + image.x0, oy = t[0].y + image.y0;
-      const std::array<long long, 4> key = {std::llround(gx * 1e6), std::llround(gy * 1e6),
-                                            std::llround((t[0].depth - gx * ox - gy * oy) / frame.pixel * 1e4),
-                                            facing_front ? 1 : 0};
-      auto [it, inserted] = planes.try_emplace(key, static_cast<int>(planes.size()));
-      if (inserted) coefficients.push_back({gx, gy, t[0].depth - gx * t[0].x - gy * t[0].y});
-      plane_id = it->second;
+    // Coplanar triangles (one face, tessellated) share a plane.
+    const int plane_id = flat ? kNone : plane_of[index];
+    if (!flat && std::isnan(coefficients[plane_id].c)) {
+      coefficients[plane_id] = {gx, gy, t[0].depth - gx * t[0].x - gy * t[0].y};
     }
     // Each line bounds two rows and gives one row of corners: its extent is computed once.
     const int lines = std::max(0, by1 - by0 + 2);
@@ -259,6 +295,7 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       float* back = image.back[y];
       float* lower = image.lower[y];
       float* upper = image.upper[y];
+      PixelPlanes* row_planes = pixel_planes.data() + static_cast<std::size_t>(y) * cols;
       // The strip [y, y + 1]: its two lines and the vertices between them.
       double sx0 = std::min(line_lo[y - by0], line_lo[y - by0 + 1]);
       double sx1 = std::max(line_hi[y - by0], line_hi[y - by0 + 1]);
@@ -283,37 +320,36 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
         lower[x] = std::min(lower[x], static_cast<float>(lo));
         upper[x] = std::max(upper[x], static_cast<float>(hi));
         const float flo = static_cast<float>(lo), fhi = static_cast<float>(hi);
+        PixelPlanes& px = row_planes[x];
         if (plane_id == kNone) {  // edge-on: part of neither plane
-          others_lo(y, x) = std::min(others_lo(y, x), flo);
-          others_hi(y, x) = std::max(others_hi(y, x), fhi);
+          px.others_lo = std::min(px.others_lo, flo);
+          px.others_hi = std::max(px.others_hi, fhi);
         } else if (facing_front) {
-          int& id = near_id(y, x);
-          if (id == plane_id) {
-            near_lo(y, x) = std::min(near_lo(y, x), flo);
-            near_hi(y, x) = std::max(near_hi(y, x), fhi);
-          } else if (flo < near_lo(y, x)) {
-            if (id != kNone) others_lo(y, x) = std::min(others_lo(y, x), near_lo(y, x));
-            id = plane_id;
-            near_lo(y, x) = flo;
-            near_hi(y, x) = fhi;
+          if (px.near_id == plane_id) {
+            px.near_lo = std::min(px.near_lo, flo);
+            px.near_hi = std::max(px.near_hi, fhi);
+          } else if (flo < px.near_lo) {
+            if (px.near_id != kNone) px.others_lo = std::min(px.others_lo, px.near_lo);
+            px.near_id = plane_id;
+            px.near_lo = flo;
+            px.near_hi = fhi;
           } else {
-            others_lo(y, x) = std::min(others_lo(y, x), flo);
+            px.others_lo = std::min(px.others_lo, flo);
           }
-          others_hi(y, x) = std::max(others_hi(y, x), fhi);
+          px.others_hi = std::max(px.others_hi, fhi);
         } else {
-          int& id = far_id(y, x);
-          if (id == plane_id) {
-            far_lo(y, x) = std::min(far_lo(y, x), flo);
-            far_hi(y, x) = std::max(far_hi(y, x), fhi);
-          } else if (fhi > far_hi(y, x)) {
-            if (id != kNone) others_hi(y, x) = std::max(others_hi(y, x), far_hi(y, x));
-            id = plane_id;
-            far_lo(y, x) = flo;
-            far_hi(y, x) = fhi;
+          if (px.far_id == plane_id) {
+            px.far_lo = std::min(px.far_lo, flo);
+            px.far_hi = std::max(px.far_hi, fhi);
+          } else if (fhi > px.far_hi) {
+            if (px.far_id != kNone) px.others_hi = std::max(px.others_hi, px.far_hi);
+            px.far_id = plane_id;
+            px.far_lo = flo;
+            px.far_hi = fhi;
           } else {
-            others_hi(y, x) = std::max(others_hi(y, x), fhi);
+            px.others_hi = std::max(px.others_hi, fhi);
           }
-          others_lo(y, x) = std::min(others_lo(y, x), flo);
+          px.others_lo = std::min(px.others_lo, flo);
         }
       }
       if (flat) continue;
@@ -351,22 +387,28 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   }
   image.simple = cv::Mat1b(rows, cols, static_cast<unsigned char>(0));
   for (int y = 0; y < rows; ++y) {
+    const float* fc0 = image.front_corner[y];
+    const float* fc1 = image.front_corner[y + 1];
+    const float* bc0 = image.back_corner[y];
+    const float* bc1 = image.back_corner[y + 1];
+    const PixelPlanes* row_planes = pixel_planes.data() + static_cast<std::size_t>(y) * cols;
+    unsigned char* simple = image.simple[y];
     for (int x = 0; x < cols; ++x) {
-      const bool corners = image.front_corner(y, x) < kInf && image.front_corner(y, x + 1) < kInf &&
-                           image.front_corner(y + 1, x) < kInf && image.front_corner(y + 1, x + 1) < kInf;
-      const int ni = near_id(y, x), fi = far_id(y, x);
-      bool linear = corners && ni >= 0 && fi >= 0 && near_hi(y, x) < others_lo(y, x) &&
-                    far_lo(y, x) > others_hi(y, x);
+      const PixelPlanes& px = row_planes[x];
+      const bool corners = fc0[x] < kInf && fc0[x + 1] < kInf && fc1[x] < kInf && fc1[x + 1] < kInf;
+      bool linear = corners && px.near_id >= 0 && px.far_id >= 0 && px.near_hi < px.others_lo &&
+                    px.far_lo > px.others_hi;
       // The planes must also give the depths at all four corners (cover the whole square).
       for (int c = 0; linear && c < 4; ++c) {
         const int cx = x + (c & 1), cy = y + (c >> 1);
-        const PlaneCoefficients& n = coefficients[ni];
-        const PlaneCoefficients& f = coefficients[fi];
-        const double eps = 1e-4 * frame.pixel + 1e-6 * std::abs(image.front_corner(cy, cx));
-        linear = std::abs(image.front_corner(cy, cx) - (n.c + n.gx * cx + n.gy * cy)) <= eps &&
-                 std::abs(image.back_corner(cy, cx) - (f.c + f.gx * cx + f.gy * cy)) <= eps;
+        const float front_at = (c >> 1 ? fc1 : fc0)[cx], back_at = (c >> 1 ? bc1 : bc0)[cx];
+        const PlaneCoefficients& n = coefficients[px.near_id];
+        const PlaneCoefficients& f = coefficients[px.far_id];
+        const double eps = 1e-4 * frame.pixel + 1e-6 * std::abs(front_at);
+        linear = std::abs(front_at - (n.c + n.gx * cx + n.gy * cy)) <= eps &&
+                 std::abs(back_at - (f.c + f.gx * cx + f.gy * cy)) <= eps;
       }
-      image.simple(y, x) = linear;
+      simple[x] = linear;
     }
   }
   // Over the (2m + 1)^2 pixels around each pixel, the farthest front and the nearest back;

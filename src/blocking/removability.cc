@@ -455,15 +455,11 @@ kernels::PixelRect PairWindow(const kernels::RasterFrame& frame, double toleranc
           other.y1 + margin + 1};
 }
 
-kernels::DepthImage RenderInWindow(const kernels::RasterFrame& frame, const Part& part,
-                                   double tolerance, const kernels::PixelRect& window) {
-  return kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles,
-                              RasterMargin(tolerance, frame.pixel), window);
-}
-
 kernels::DepthImage RenderAtPairPixel(const kernels::RasterFrame& frame, const Part& part,
                                       double tolerance, const kernels::PixelRect& other) {
-  return RenderInWindow(frame, part, tolerance, PairWindow(frame, tolerance, other));
+  return kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles,
+                              RasterMargin(tolerance, frame.pixel),
+                              PairWindow(frame, tolerance, other));
 }
 
 double RectArea(const kernels::PixelRect& r) {
@@ -558,6 +554,18 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       static_cast<int>(std::clamp(kImageBytesPerBatch / std::max(1.0, bytes_per_direction), 1.0,
                                   static_cast<double>(std::max(1, num_swept))));
   std::atomic<std::size_t> window_renders{0};
+  // Each part's planes, for every direction's renders.
+  std::vector<std::vector<int>> plane_of(n);
+  parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t p = begin; p < end; ++p) {
+      plane_of[p] = kernels::TrianglePlanes(parts[p].mesh.vertices, parts[p].mesh.triangles);
+    }
+  });
+  const auto render = [&](const kernels::RasterFrame& frame, int p,
+                          const std::optional<kernels::PixelRect>& window) {
+    return kernels::RenderDepth(frame, parts[p].mesh.vertices, parts[p].mesh.triangles, plane_of[p],
+                                RasterMargin(options.PartTolerance(p), frame.pixel), window);
+  };
   for (int first = 0; first < num_swept; first += batch) {
     const int count = std::min(batch, num_swept - first);
     // One frame per direction and level, all with the same axes.
@@ -659,9 +667,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       for (std::size_t r = begin; r < end; ++r) {
         const std::size_t i = renders[r];
         const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
-        images[i] = kernels::RenderDepth(frame_of(k, levels.level[p]), parts[p].mesh.vertices,
-                                         parts[p].mesh.triangles,
-                                         RasterMargin(options.PartTolerance(p), levels.Pixel(p)));
+        images[i] = render(frame_of(k, levels.level[p]), p, std::nullopt);
       }
     });
     result.stats.renders += renders.size();
@@ -685,7 +691,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
         const auto image_of = [&](int p) -> const kernels::DepthImage& {
           if (levels.level[p] == level) return images[row + p];
           if (window_held != t.window) {
-            window = RenderInWindow(f, parts[p], options.PartTolerance(p), windows[t.window]);
+            window = render(f, p, windows[t.window]);
             window_held = t.window;
             window_renders.fetch_add(1, std::memory_order_relaxed);
           }

@@ -4,11 +4,13 @@
 #include <numbers>
 #include <opencv2/core.hpp>
 #include <random>
+#include <set>
 
 #include "archimedes/datasets/primitives.h"
 #include "archimedes/kernels/closest_point.h"
 #include "archimedes/kernels/coaxial.h"
 #include "archimedes/kernels/contacts.h"
+#include "archimedes/kernels/depth_raster.h"
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/interference.h"
@@ -96,6 +98,42 @@ TEST(TranslationGap, TrianglesMeetingAtAPointDoNotOverlap) {
   EXPECT_FALSE(kernels::OverlapGaps(a, Eigen::Vector2d::Zero(), 0, b, 1e-3, least, most));
   // Moved onto b by a tenth, they overlap.
   EXPECT_TRUE(kernels::OverlapGaps(a, Eigen::Vector2d(0.1, -0.1), 0, b, 1e-3, least, most));
+}
+
+// The triangles of one flat face share a plane id; no two faces of different planes do.
+TEST(DepthRaster, TrianglesOfOnePlaneShareAnId) {
+  const auto distinct = [](const std::vector<int>& ids) {
+    return std::set<int>(ids.begin(), ids.end()).size();
+  };
+  const TriangleMesh box = BoxMesh(Vec3(-1, 2, 0), Vec3(3, 5, 1));
+  const std::vector<int> box_planes = kernels::TrianglePlanes(box.vertices, box.triangles);
+  ASSERT_EQ(box_planes.size(), 12u);
+  EXPECT_EQ(distinct(box_planes), 6u);
+  for (std::size_t i = 0; i < box.triangles.size(); ++i) {
+    for (std::size_t j = 0; j < box.triangles.size(); ++j) {
+      const auto normal = [&](std::size_t t) {
+        const auto& v = box.vertices;
+        const auto& tri = box.triangles[t];
+        return Vec3((v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).normalized());
+      };
+      EXPECT_EQ(box_planes[i] == box_planes[j], normal(i).dot(normal(j)) > 1 - 1e-12)
+          << i << " " << j;
+    }
+  }
+  // A cylinder of 16 facets: each side facet's two triangles, and each cap's 16.
+  const TriangleMesh cylinder = datasets::CylinderMesh(Vec3(0, 0, -2), 1.5, 4, 16);
+  const std::vector<int> cylinder_planes =
+      kernels::TrianglePlanes(cylinder.vertices, cylinder.triangles);
+  EXPECT_EQ(distinct(cylinder_planes), 18u);
+  // Two boxes side by side: their bottoms lie in one plane (one id), their tops in another.
+  TriangleMesh two = BoxMesh(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const TriangleMesh other = BoxMesh(Vec3(2, 0, 0), Vec3(3, 1, 1));
+  const auto offset = static_cast<std::uint32_t>(two.vertices.size());
+  two.vertices.insert(two.vertices.end(), other.vertices.begin(), other.vertices.end());
+  for (Triangle t : other.triangles)
+    two.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  // Planes z = 0, z = 1, y = 0, y = 1, and x = 0, 1, 2, 3 (each its own).
+  EXPECT_EQ(distinct(kernels::TrianglePlanes(two.vertices, two.triangles)), 8u);
 }
 
 TEST(MeshTopology, ClosedBoxHasNoBoundaryAndConsistentOrientation) {

@@ -52,12 +52,23 @@ struct PixelRect {
   bool empty() const { return x1 <= x0 || y1 <= y0; }
 };
 
+// Per triangle, an id shared by the triangles of one plane (the same unit normal to 1e-6 and
+// offset to 1e-6 of the mesh's size: one flat face, however tessellated), numbered as first
+// seen. RenderDepth's linear pixels are those one plane covers; the ids depend only on the
+// mesh, so a part's are found once for every direction.
+std::vector<int> TrianglePlanes(std::span<const Vec3> vertices,
+                                std::span<const Triangle> triangles);
+
 // Renders a closed mesh. margin_pixels >= 1 sizes the robust depths' neighbourhood, so that
 // parts touching along a face parallel to d (sliding contact), or on one curved surface
 // tessellated twice, never give a decisive lead. With a window, only the pixels inside it
 // are rendered, from the triangles that reach it (a big part seen at a small one's pixel): its
 // pixels more than margin_pixels inside it hold what the whole image would; the hull and the
 // depth range are those of the triangles kept. Empty when nothing reaches it.
+// `plane_of` is TrianglePlanes(vertices, triangles); without it, it is found here.
+DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
+                       std::span<const Triangle> triangles, std::span<const int> plane_of,
+                       int margin_pixels, const std::optional<PixelRect>& window = std::nullopt);
 DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
                        std::span<const Triangle> triangles, int margin_pixels,
                        const std::optional<PixelRect>& window = std::nullopt);
