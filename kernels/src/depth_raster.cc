@@ -28,7 +28,8 @@ struct Projected {
 // The x-extent of the triangle's intersection with the line y = `line` (pixel coordinates);
 // false if they do not meet. Exact: the extremes lie at vertices on the line or where edges
 // cross it. A row's strip [y, y + 1] is its two lines and the vertices between them.
-bool LineExtent(const Projected (&t)[3], double line, double& xmin, double& xmax) {
+[[gnu::always_inline]] inline bool LineExtent(const Projected (&t)[3], double line, double& xmin,
+                                              double& xmax) {
   xmin = std::numeric_limits<double>::infinity();
   xmax = -xmin;
   for (int e = 0; e < 3; ++e) {
@@ -75,25 +76,59 @@ PixelRect FootprintRect(const RasterFrame& frame, std::span<const Vec3> vertices
   return RectAround(xmin, xmax, ymin, ymax);
 }
 
+namespace {
+
+// The least and greatest projections of a convex polygon (counter-clockwise) on axes that turn
+// counter-clockwise: the vertices where they are move forward round the polygon, so each axis
+// continues from the last one's and a full turn costs one pass.
+class TurningExtremes {
+ public:
+  explicit TurningExtremes(const std::vector<Eigen::Vector2d>& polygon) : p_(polygon) {}
+  void Along(const Eigen::Vector2d& axis, double& lo, double& hi) {
+    const std::size_t n = p_.size();
+    if (!started_) {
+      for (std::size_t i = 1; i < n; ++i) {
+        if (p_[i].dot(axis) < p_[lo_].dot(axis)) lo_ = i;
+        if (p_[i].dot(axis) > p_[hi_].dot(axis)) hi_ = i;
+      }
+      started_ = true;
+    } else {
+      for (std::size_t step = 0; step < n && p_[(hi_ + 1) % n].dot(axis) > p_[hi_].dot(axis);
+           ++step) {
+        hi_ = (hi_ + 1) % n;
+      }
+      for (std::size_t step = 0; step < n && p_[(lo_ + 1) % n].dot(axis) < p_[lo_].dot(axis);
+           ++step) {
+        lo_ = (lo_ + 1) % n;
+      }
+    }
+    lo = p_[lo_].dot(axis);
+    hi = p_[hi_].dot(axis);
+  }
+
+ private:
+  const std::vector<Eigen::Vector2d>& p_;
+  std::size_t lo_ = 0, hi_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace
+
 double FootprintHullOverlap(const DepthImage& a, const DepthImage& b) {
   if (a.hull.empty() || b.hull.empty()) return -1.0;
   double smallest = std::numeric_limits<double>::infinity();
+  // Over each hull's edge normals in turn, which turn counter-clockwise.
   const auto axes_of = [&](const std::vector<Eigen::Vector2d>& hull) {
     if (hull.size() < 2) return;
+    TurningExtremes along_a(a.hull), along_b(b.hull);
     for (std::size_t i = 0; i < hull.size(); ++i) {
       const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
       const double length = edge.norm();
       if (!(length > 0)) continue;
       const Eigen::Vector2d axis(-edge.y() / length, edge.x() / length);
-      double amin = std::numeric_limits<double>::infinity(), amax = -amin, bmin = amin, bmax = -amin;
-      for (const auto& p : a.hull) {
-        amin = std::min(amin, p.dot(axis));
-        amax = std::max(amax, p.dot(axis));
-      }
-      for (const auto& p : b.hull) {
-        bmin = std::min(bmin, p.dot(axis));
-        bmax = std::max(bmax, p.dot(axis));
-      }
+      double amin, amax, bmin, bmax;
+      along_a.Along(axis, amin, amax);
+      along_b.Along(axis, bmin, bmax);
       smallest = std::min(smallest, std::min(amax, bmax) - std::max(amin, bmin));
     }
   };

@@ -331,6 +331,7 @@ struct FilterPiece {
   Eigen::Vector2d lo, hi;
   double depth_lo = 0, depth_hi = 0;
   Affine2 plane;  // kArea (and an obstacle's triangle): the depth over the projection
+  std::array<Affine2, 3> sides;  // an obstacle's triangle: InnerSides(corner)
   int corners() const { return kind == Kind::kPoint ? 1 : 3; }
 };
 
@@ -357,7 +358,7 @@ void Bound(FilterPiece& piece) {
 std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> RegionAhead(const FilterPiece& piece,
                                                                       const FilterPiece& fixed,
                                                                       double sign) {
-  const std::array<Affine2, 3> sides = InnerSides(fixed.corner);
+  const std::array<Affine2, 3>& sides = fixed.sides;
   const auto lead = [&](const Eigen::Vector2d& q, double sample_depth) {
     return sign * (fixed.plane(q) - sample_depth);
   };
@@ -506,6 +507,7 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
       const double longest = LongestSide(f.corner);
       if (std::abs(Turn(f.corner)) > 1e-9 * longest * longest) {
         f.plane = DepthPlane(f.corner, f.depth);
+        f.sides = InnerSides(f.corner);
         bool listed = false;
         split_pixels_in(f.lo, f.hi, 0.0, [&](int k) {
           if (!listed) part.fixed.push_back(f);

@@ -136,6 +136,50 @@ TEST(DepthRaster, TrianglesOfOnePlaneShareAnId) {
   EXPECT_EQ(distinct(kernels::TrianglePlanes(two.vertices, two.triangles)), 8u);
 }
 
+// The hulls' overlap (the least over both hulls' edge normals of the projections' overlap)
+// against every axis's projections computed in full, on random hulls apart, touching and
+// overlapping.
+TEST(DepthRaster, FootprintHullOverlapMatchesProjectingEveryVertexOnEveryAxis) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto hull_of = [&](const Eigen::Vector2d& centre, double radius, int points) {
+    std::vector<Eigen::Vector2d> cloud;
+    for (int i = 0; i < points; ++i)
+      cloud.push_back(centre + radius * Eigen::Vector2d(unit(random), unit(random)));
+    return kernels::ConvexHull(std::move(cloud));
+  };
+  const auto brute = [](const std::vector<Eigen::Vector2d>& a,
+                        const std::vector<Eigen::Vector2d>& b) {
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const auto* hull : {&a, &b}) {
+      for (std::size_t i = 0; i < hull->size(); ++i) {
+        const Eigen::Vector2d edge = (*hull)[(i + 1) % hull->size()] - (*hull)[i];
+        const Eigen::Vector2d axis = Eigen::Vector2d(-edge.y(), edge.x()) / edge.norm();
+        double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+        for (const auto& p : a)
+          amin = std::min(amin, p.dot(axis)), amax = std::max(amax, p.dot(axis));
+        for (const auto& p : b)
+          bmin = std::min(bmin, p.dot(axis)), bmax = std::max(bmax, p.dot(axis));
+        smallest = std::min(smallest, std::min(amax, bmax) - std::max(amin, bmin));
+      }
+    }
+    return smallest;
+  };
+  int apart = 0, overlapping = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    kernels::DepthImage a, b;
+    a.hull = hull_of(Eigen::Vector2d::Zero(), 1.0, 3 + trial % 200);
+    b.hull = hull_of(Eigen::Vector2d(2.5 * unit(random), 2.5 * unit(random)),
+                     0.3 + 0.7 * (unit(random) + 1), 3 + (trial * 7) % 150);
+    const double expected = brute(a.hull, b.hull);
+    EXPECT_NEAR(kernels::FootprintHullOverlap(a, b), expected, 1e-12) << trial;
+    EXPECT_NEAR(kernels::FootprintHullOverlap(b, a), expected, 1e-12) << trial;
+    (expected > 0 ? overlapping : apart) += 1;
+  }
+  EXPECT_GT(apart, 50);
+  EXPECT_GT(overlapping, 50);
+}
+
 TEST(MeshTopology, ClosedBoxHasNoBoundaryAndConsistentOrientation) {
   const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());
   const auto topo = kernels::AnalyzeEdges(box.vertices, box.triangles, 1e-9);
