@@ -444,9 +444,6 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   return o;
 }
 
-// The images of a pair at its pixel in `frame`: each part's own where it is at that level,
-// else (the coarser part) rendered in a window around the other's footprint, wide enough for
-// its robust depths there to be those of the whole image.
 // The window a coarser part is rendered in around a finer one's footprint `other`.
 kernels::PixelRect PairWindow(const kernels::RasterFrame& frame, double tolerance,
                               const kernels::PixelRect& other) {
@@ -455,6 +452,9 @@ kernels::PixelRect PairWindow(const kernels::RasterFrame& frame, double toleranc
           other.y1 + margin + 1};
 }
 
+// The images of a pair at its pixel in `frame`: each part's own where it is at that level,
+// else (the coarser part) rendered in a window around the other's footprint, wide enough for
+// its robust depths there to be those of the whole image.
 kernels::DepthImage RenderAtPairPixel(const kernels::RasterFrame& frame, const Part& part,
                                       double tolerance, const kernels::PixelRect& other) {
   return kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles,
@@ -473,8 +473,9 @@ kernels::PixelRect RectUnion(const kernels::PixelRect& a, const kernels::PixelRe
 // A coarser part's windows in one direction, merged where the merged rectangle is at most
 // twice the windows it serves: one render answers several pairs (a plate around each of its
 // bolts), at most doubling the pixels rendered. Any window holding a pair's holds its values
-// there (RenderDepth), so the answers do not depend on the merging. Returns each window's
-// cluster and sets `rects` to the clusters' rectangles.
+// there (RenderDepth), so the answers do not depend on the merging. In order of their left
+// edges, each window tries the last few clusters only (a plate under thousands of pins stays
+// linear). Returns each window's cluster and sets `rects` to the clusters' rectangles.
 std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows,
                                 std::vector<kernels::PixelRect>& rects) {
   std::vector<int> order(windows.size()), cluster(windows.size(), -1);
@@ -486,7 +487,9 @@ std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows,
   rects.clear();
   for (int i : order) {
     const double area = RectArea(windows[i]);
-    for (std::size_t c = 0; c < rects.size() && cluster[i] < 0; ++c) {
+    constexpr std::size_t kClustersTried = 8;
+    for (std::size_t c = rects.size() > kClustersTried ? rects.size() - kClustersTried : 0;
+         c < rects.size() && cluster[i] < 0; ++c) {
       const kernels::PixelRect merged = RectUnion(rects[c], windows[i]);
       if (RectArea(merged) <= 2 * (served[c] + area)) {
         rects[c] = merged;
