@@ -8,6 +8,7 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+#include <tuple>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -46,6 +47,34 @@ struct Projected {
   }
   return xmin <= xmax;
 }
+
+// Dense local numbers for the ids a render meets, as met: open addressing sized by the
+// render's triangles, so its cost follows the render's, not the part's number of planes.
+class LocalIds {
+ public:
+  explicit LocalIds(std::size_t capacity) {
+    std::size_t size = 16;
+    while (size < 2 * capacity) size *= 2;
+    slots_.assign(size, {-1, -1});
+    mask_ = size - 1;
+  }
+  // The id's local number, and whether it is met for the first time.
+  std::pair<int, bool> Of(int id) {
+    if (id == last_id_) return {last_local_, false};  // a face's triangles come together
+    std::size_t i = (static_cast<std::uint32_t>(id) * 0x9e3779b1u) & mask_;
+    while (slots_[i].first >= 0 && slots_[i].first != id) i = (i + 1) & mask_;
+    const bool first = slots_[i].first < 0;
+    if (first) slots_[i] = {id, count_++};
+    last_id_ = id;
+    last_local_ = slots_[i].second;
+    return {last_local_, first};
+  }
+
+ private:
+  std::vector<std::pair<int, int>> slots_;  // (id, local number)
+  std::size_t mask_ = 0;
+  int count_ = 0, last_id_ = -1, last_local_ = -1;
+};
 
 // One pixel of margin around the projected extent (pixel coordinates).
 PixelRect RectAround(double xmin, double xmax, double ymin, double ymax) {
@@ -274,10 +303,9 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   struct PlaneCoefficients {
     double gx, gy, c;  // depth = c + gx x + gy y, image pixel coordinates
   };
-  // Per plane id, the depth plane of its first triangle here (c NaN: none yet).
-  const int num_planes = 1 + *std::max_element(plane_of.begin(), plane_of.end());
-  std::vector<PlaneCoefficients> coefficients(num_planes,
-                                              {0, 0, std::numeric_limits<double>::quiet_NaN()});
+  // Per plane met here (numbered as met), the depth plane of its first triangle.
+  std::vector<PlaneCoefficients> coefficients;
+  LocalIds planes_met(triangles.size());
   // Per triangle, the x-extents of its rows' boundary lines (by0 .. by1 + 1).
   std::vector<double> line_lo, line_hi;
   // One record a pixel, so a triangle's visit touches one cache line there.
@@ -316,9 +344,11 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     // negative area faces the viewer (its points start the lines: the front depth).
     const bool facing_front = area < 0;
     // Coplanar triangles (one face, tessellated) share a plane.
-    const int plane_id = flat ? kNone : plane_of[index];
-    if (!flat && std::isnan(coefficients[plane_id].c)) {
-      coefficients[plane_id] = {gx, gy, t[0].depth - gx * t[0].x - gy * t[0].y};
+    int plane_id = kNone;
+    if (!flat) {
+      bool first;
+      std::tie(plane_id, first) = planes_met.Of(plane_of[index]);
+      if (first) coefficients.push_back({gx, gy, t[0].depth - gx * t[0].x - gy * t[0].y});
     }
     // Each line bounds two rows and gives one row of corners: its extent is computed once.
     const int lines = std::max(0, by1 - by0 + 2);

@@ -470,37 +470,41 @@ kernels::PixelRect RectUnion(const kernels::PixelRect& a, const kernels::PixelRe
   return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
 }
 
-// A coarser part's windows in one direction, merged where the merged rectangle is at most
-// twice the windows it serves: one render answers several pairs (a plate around each of its
-// bolts), at most doubling the pixels rendered. Any window holding a pair's holds its values
-// there (RenderDepth), so the answers do not depend on the merging. In order of their left
-// edges, each window tries the last few clusters only (a plate under thousands of pins stays
-// linear). Returns each window's cluster and sets `rects` to the clusters' rectangles.
-std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows,
+// A coarser part's windows in one direction, merged where that renders fewer extra pixels
+// than `pixels_saved` (what one render fewer saves: each render projects all the part's
+// triangles and tests them against its window, about as costly a triangle as 8 pixels
+// rendered): a plate of many triangles around each of its bolts and their nuts, whose windows
+// overlap, is rendered once, and a box under spaced pins once a pin. Any window holding a
+// pair's holds its values there (RenderDepth), so the answers do not depend on the merging.
+// In order of their left edges, each window tries the last few clusters only (a plate under
+// thousands of pins stays linear). Returns each window's cluster and sets `rects` to the
+// clusters' rectangles.
+std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows, double pixels_saved,
                                 std::vector<kernels::PixelRect>& rects) {
   std::vector<int> order(windows.size()), cluster(windows.size(), -1);
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::sort(order.begin(), order.end(), [&](int x, int y) {
     return windows[x].x0 < windows[y].x0 || (windows[x].x0 == windows[y].x0 && x < y);
   });
-  std::vector<double> served;  // per cluster: the area of the windows it serves
   rects.clear();
   for (int i : order) {
-    const double area = RectArea(windows[i]);
     constexpr std::size_t kClustersTried = 8;
     for (std::size_t c = rects.size() > kClustersTried ? rects.size() - kClustersTried : 0;
          c < rects.size() && cluster[i] < 0; ++c) {
       const kernels::PixelRect merged = RectUnion(rects[c], windows[i]);
-      if (RectArea(merged) <= 2 * (served[c] + area)) {
+      // The pixels the merged rectangle renders beyond the cluster's and the window's.
+      const kernels::PixelRect& r = rects[c];
+      const kernels::PixelRect& w = windows[i];
+      const kernels::PixelRect common{std::max(r.x0, w.x0), std::max(r.y0, w.y0),
+                                      std::min(r.x1, w.x1), std::min(r.y1, w.y1)};
+      if (RectArea(merged) - RectArea(r) - RectArea(w) + RectArea(common) <= pixels_saved) {
         rects[c] = merged;
-        served[c] += area;
         cluster[i] = static_cast<int>(c);
       }
     }
     if (cluster[i] < 0) {
       cluster[i] = static_cast<int>(rects.size());
       rects.push_back(windows[i]);
-      served.push_back(area);
     }
   }
   return cluster;
@@ -556,7 +560,6 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   const int batch =
       static_cast<int>(std::clamp(kImageBytesPerBatch / std::max(1.0, bytes_per_direction), 1.0,
                                   static_cast<double>(std::max(1, num_swept))));
-  std::atomic<std::size_t> window_renders{0};
   // Each part's planes, for every direction's renders.
   std::vector<std::vector<int>> plane_of(n);
   parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
@@ -631,7 +634,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     }
     // The coarser part of a pair of different levels is rendered at the pair's pixel in a
     // window: per (direction, coarser part, pair pixel), the windows of its pairs, merged.
-    std::vector<kernels::PixelRect> windows;
+    struct WindowRender {
+      int k, part, level;
+      kernels::PixelRect rect;
+    };
+    std::vector<WindowRender> windows;
     {
       // (k, coarser part, finer level): the tasks it serves.
       std::map<std::array<int, 3>, std::vector<std::size_t>> served_by;
@@ -651,20 +658,15 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
           wanted.push_back(PairWindow(frame_of(k, level), options.PartTolerance(coarser),
                                       rects[static_cast<std::size_t>(k) * n + finer]));
         }
-        const std::vector<int> cluster = ClusterWindows(wanted, merged);
+        const std::vector<int> cluster =
+            ClusterWindows(wanted, parts[coarser].mesh.triangles.size() / 8.0, merged);
         const int first_window = static_cast<int>(windows.size());
-        windows.insert(windows.end(), merged.begin(), merged.end());
+        for (const kernels::PixelRect& rect : merged) windows.push_back({k, coarser, level, rect});
         for (std::size_t j = 0; j < served.size(); ++j) {
           tasks[served[j]].window = first_window + cluster[j];
         }
       }
     }
-    // Tasks sharing a window run one after another, so a chunk renders it once.
-    std::vector<std::size_t> run_order(tasks.size());
-    for (std::size_t i = 0; i < tasks.size(); ++i) run_order[i] = i;
-    std::stable_sort(run_order.begin(), run_order.end(), [&](std::size_t x, std::size_t y) {
-      return tasks[x].window < tasks[y].window;
-    });
     std::vector<kernels::DepthImage> images(rects.size());
     parallel.ParallelFor(renders.size(), 1, [&](std::size_t begin, std::size_t end) {
       for (std::size_t r = begin; r < end; ++r) {
@@ -674,6 +676,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       }
     });
     result.stats.renders += renders.size();
+    result.stats.window_renders += windows.size();
     result.stats.render_seconds += Since(phase);
     phase = Clock::now();
     struct Outcome {
@@ -681,30 +684,38 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       int partial_pixels = 0, split_pixels = 0;
     };
     std::vector<Outcome> outcomes(tasks.size());
-    parallel.ParallelFor(tasks.size(), 16, [&](std::size_t begin, std::size_t end) {
-      kernels::DepthImage window;
-      int window_held = -1;
-      for (std::size_t j = begin; j < end; ++j) {
-        const std::size_t i = run_order[j];
-        const Task& t = tasks[i];
-        const double tol = options.PairTolerance(t.a, t.b);
-        const int level = std::min(levels.level[t.a], levels.level[t.b]);
-        const kernels::RasterFrame& f = frame_of(t.k, level);
-        const std::size_t row = static_cast<std::size_t>(t.k) * n;
-        const auto image_of = [&](int p) -> const kernels::DepthImage& {
-          if (levels.level[p] == level) return images[row + p];
-          if (window_held != t.window) {
-            window = render(f, p, windows[t.window]);
-            window_held = t.window;
-            window_renders.fetch_add(1, std::memory_order_relaxed);
-          }
-          return window;
-        };
-        const kernels::DepthImage& ia = image_of(t.a);
-        const kernels::DepthImage& ib = image_of(t.b);
-        const PairSettlement o = SettlePair(f, ia, ib, *scenes[t.a], *scenes[t.b], t.test_a,
-                                            t.test_b, tol, SettlingSweep(tol, f.pixel), false);
-        outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous, o.partial_pixels, o.split_pixels};
+    // Work in groups: the tasks of one window, which renders it once and lets it go when they
+    // are done (the windows of a batch are never all held), and the rest 16 at a time.
+    std::vector<std::vector<std::size_t>> groups(windows.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      if (tasks[i].window >= 0) {
+        groups[tasks[i].window].push_back(i);
+      } else {
+        if (groups.size() == windows.size() || groups.back().size() == 16) groups.emplace_back();
+        groups.back().push_back(i);
+      }
+    }
+    parallel.ParallelFor(groups.size(), 1, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t g = begin; g < end; ++g) {
+        kernels::DepthImage window;
+        if (g < windows.size()) {
+          const WindowRender& w = windows[g];
+          window = render(frame_of(w.k, w.level), w.part, w.rect);
+        }
+        for (std::size_t i : groups[g]) {
+          const Task& t = tasks[i];
+          const double tol = options.PairTolerance(t.a, t.b);
+          const int level = std::min(levels.level[t.a], levels.level[t.b]);
+          const kernels::RasterFrame& f = frame_of(t.k, level);
+          const std::size_t row = static_cast<std::size_t>(t.k) * n;
+          const auto image_of = [&](int p) -> const kernels::DepthImage& {
+            return levels.level[p] == level ? images[row + p] : window;
+          };
+          const PairSettlement o =
+              SettlePair(f, image_of(t.a), image_of(t.b), *scenes[t.a], *scenes[t.b], t.test_a,
+                         t.test_b, tol, SettlingSweep(tol, f.pixel), false);
+          outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous, o.partial_pixels, o.split_pixels};
+        }
       }
     });
     result.stats.pair_tests += tasks.size();
@@ -729,7 +740,6 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     }
     for (const auto& [original, copy] : copies) record(copy, outcomes[original]);
   }
-  result.stats.window_renders = window_renders.load();
 }
 
 // How far a motion may press into a contact normal's cluster before it is blocked: sliding

@@ -286,8 +286,9 @@ void ExpectResolutionIndependent(const Assembly& a) {
 }
 
 // A plate is coarser than the pins on it: in each direction it is rendered at the pins' pixel
-// around them, and nearby windows merge: 78 such pairs take 19 renders. The relation does
-// not change with it (the motor's and AS1's resolution tests below have parts on two levels).
+// around them, and windows that overlap (pins one behind another) merge: 78 such pairs take 33
+// renders. The relation does not change with it (the motor's and AS1's resolution tests below
+// have parts on two levels).
 TEST(Removability, ACoarsePartIsRenderedOnceForNearbyFinerParts) {
   testing::ScratchDir dir;
   const Assembly a = Load(datasets::GenerateByName("pins-on-plate", dir.path(), 6).entry);
