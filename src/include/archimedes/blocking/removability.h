@@ -90,7 +90,7 @@ struct RemovabilityStats {
   std::size_t renders = 0;         // (direction, part) depth images (one of d and -d each)
   // Pair tests of parts on different levels, each needing the coarser part rendered at the
   // pair's pixel around the finer one's footprint, and the window renders that served them
-  // (nearby windows of one part merged into one).
+  // (a part's overlapping windows in one direction merged).
   std::size_t window_pairs = 0, window_renders = 0;
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
   // (direction, pair) tests answered by an earlier pair's: the same two shapes placed alike,
