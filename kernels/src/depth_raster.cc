@@ -281,8 +281,7 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
   }
   PixelRect rect = RectAround(xmin, xmax, ymin, ymax);
   if (window) {
-    rect = {std::max(rect.x0, window->x0), std::max(rect.y0, window->y0),
-            std::min(rect.x1, window->x1), std::min(rect.y1, window->y1)};
+    rect = Intersection(rect, *window);
     if (rect.empty()) return DepthImage{};
   }
   image.x0 = rect.x0;
@@ -491,10 +490,8 @@ RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, do
   RasterPairResult result;
   if (a.front.empty() || b.front.empty()) return result;
   PixelRect& r = result.overlap;
-  r.x0 = std::max(a.x0, b.x0);
-  r.y0 = std::max(a.y0, b.y0);
-  r.x1 = std::min(a.x0 + a.cols(), b.x0 + b.cols());
-  r.y1 = std::min(a.y0 + a.rows(), b.y0 + b.rows());
+  r = Intersection({a.x0, a.y0, a.x0 + a.cols(), a.y0 + a.rows()},
+                   {b.x0, b.y0, b.x0 + b.cols(), b.y0 + b.rows()});
   if (r.empty()) return result;
   const float tol = static_cast<float>(tolerance);
   const float weak = static_cast<float>(slack);

@@ -462,14 +462,6 @@ kernels::DepthImage RenderAtPairPixel(const kernels::RasterFrame& frame, const P
                               PairWindow(frame, tolerance, other));
 }
 
-double RectArea(const kernels::PixelRect& r) {
-  return r.empty() ? 0.0 : static_cast<double>(r.x1 - r.x0) * (r.y1 - r.y0);
-}
-
-kernels::PixelRect RectUnion(const kernels::PixelRect& a, const kernels::PixelRect& b) {
-  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
-}
-
 // A coarser part's windows in one direction, merged where that renders fewer extra pixels
 // than `pixels_saved` (what one render fewer saves: each render projects all the part's
 // triangles and tests them against its window, about as costly a triangle as 8 pixels
@@ -491,13 +483,12 @@ std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows, dou
     constexpr std::size_t kClustersTried = 8;
     for (std::size_t c = rects.size() > kClustersTried ? rects.size() - kClustersTried : 0;
          c < rects.size() && cluster[i] < 0; ++c) {
-      const kernels::PixelRect merged = RectUnion(rects[c], windows[i]);
-      // The pixels the merged rectangle renders beyond the cluster's and the window's.
       const kernels::PixelRect& r = rects[c];
       const kernels::PixelRect& w = windows[i];
-      const kernels::PixelRect common{std::max(r.x0, w.x0), std::max(r.y0, w.y0),
-                                      std::min(r.x1, w.x1), std::min(r.y1, w.y1)};
-      if (RectArea(merged) - RectArea(r) - RectArea(w) + RectArea(common) <= pixels_saved) {
+      const kernels::PixelRect merged = kernels::Enclosing(r, w);
+      // The pixels the merged rectangle renders beyond the cluster's and the window's.
+      const double extra = merged.area() - r.area() - w.area() + kernels::Intersection(r, w).area();
+      if (extra <= pixels_saved) {
         rects[c] = merged;
         cluster[i] = static_cast<int>(c);
       }

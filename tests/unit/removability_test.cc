@@ -287,8 +287,8 @@ void ExpectResolutionIndependent(const Assembly& a) {
 
 // A plate is coarser than the pins on it: in each direction it is rendered at the pins' pixel
 // around them, and windows that overlap (pins one behind another) merge: 78 such pairs take 33
-// renders. The relation does not change with it (the motor's and AS1's resolution tests below
-// have parts on two levels).
+// renders. The relation with the merged windows is the exact check's (ExactClipping below:
+// these pins and the bolted plates, whose plates are rendered around their bolts).
 TEST(Removability, ACoarsePartIsRenderedOnceForNearbyFinerParts) {
   testing::ScratchDir dir;
   const Assembly a = Load(datasets::GenerateByName("pins-on-plate", dir.path(), 6).entry);
@@ -1047,7 +1047,8 @@ ExactDifferences CompareWithExactClipping(const Assembly& a) {
 }
 
 // Flat faces, flush everywhere, and no fits: a grid of blocks and pins, plates bolted together
-// (generated STEP) and a shaft in its bore: the relation is exactly the exact check's. (Not on
+// (generated STEP), a shaft in its bore and pins standing on a plate (the plate seen at the
+// pins' pixel in merged windows): the relation is exactly the exact check's. (Not on
 // curved flush contacts: two tessellations of one cone differ by more than the tolerance,
 // which the check on the meshes takes for an overlap and the stage, from the STEP surfaces,
 // does not; nor where fits are declared, which the stage holds blocked by rule.)
@@ -1055,7 +1056,8 @@ TEST(ExactClipping, TheRelationIsTheExactChecksOnGeneratedCases) {
   testing::ScratchDir dir;
   for (const auto& input : {datasets::GenerateBlockGrid(dir / "grid", 3, 3, 2).entry,
                             datasets::GenerateByName("bolted-plates", dir / "bolted", 1).entry,
-                            datasets::GenerateByName("shaft-bore", dir / "shaft", 1).entry}) {
+                            datasets::GenerateByName("shaft-bore", dir / "shaft", 1).entry,
+                            datasets::GenerateByName("pins-on-plate", dir / "pins", 6).entry}) {
     const ExactDifferences differences = CompareWithExactClipping(Load(input));
     EXPECT_EQ(differences.stage_only, 0u) << input;
     EXPECT_EQ(differences.exact_only, 0u) << input;

@@ -4,6 +4,7 @@
 // beyond a's nearest point: max_b > min_a.
 #pragma once
 
+#include <algorithm>
 #include <opencv2/core/mat.hpp>
 #include <optional>
 #include <span>
@@ -50,12 +51,23 @@ struct DepthImage {
 struct PixelRect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // half-open, frame pixels
   bool empty() const { return x1 <= x0 || y1 <= y0; }
+  double area() const { return empty() ? 0.0 : static_cast<double>(x1 - x0) * (y1 - y0); }
 };
 
+// The pixels both rectangles hold (empty when they are apart), and the least rectangle
+// holding both.
+inline PixelRect Intersection(const PixelRect& a, const PixelRect& b) {
+  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+}
+inline PixelRect Enclosing(const PixelRect& a, const PixelRect& b) {
+  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
+}
+
 // Per triangle, an id shared by the triangles of one plane (the same unit normal to 1e-6 and
-// offset to 1e-6 of the mesh's size: one flat face, however tessellated), numbered as first
-// seen. RenderDepth's linear pixels are those one plane covers; the ids depend only on the
-// mesh, so a part's are found once for every direction.
+// offset to 1e-6 of the mesh's size: a flat face however tessellated, and coplanar faces apart,
+// as the projected depth planes it replaced grouped them), numbered as first seen. RenderDepth's
+// linear pixels are those one plane covers; the ids depend only on the mesh, so a part's are found
+// once for every direction.
 std::vector<int> TrianglePlanes(std::span<const Vec3> vertices,
                                 std::span<const Triangle> triangles);
 
