@@ -66,7 +66,30 @@ void BarycentricGradients(const Eigen::Vector2d* p, Eigen::Vector2d& g1, Eigen::
   g2 = Eigen::Vector2d(-e1.y() / det, e1.x() / det);
 }
 
-
+// Of the points p(i / steps), i = 0..steps, of the segment p(t) = p0 + t (p1 - p0) in window
+// pixels, a range of i holding every one inside `box` (and one more each side, for rounding):
+// empty (first > last) when none is.
+std::pair<int, int> StepsInRect(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
+                                const cv::Rect& box, int steps) {
+  double t0 = 0, t1 = 1;
+  constexpr double kSlack = 1e-6;  // pixels: the points are formed in world units, then binned
+  const double lo[2] = {box.x - kSlack, box.y - kSlack};
+  const double hi[2] = {box.x + box.width + kSlack, box.y + box.height + kSlack};
+  for (int axis = 0; axis < 2; ++axis) {
+    const double start = p0[axis], delta = p1[axis] - p0[axis];
+    if (delta == 0) {
+      if (start < lo[axis] || start > hi[axis]) return {1, 0};
+      continue;
+    }
+    double enter = (lo[axis] - start) / delta, leave = (hi[axis] - start) / delta;
+    if (enter > leave) std::swap(enter, leave);
+    t0 = std::max(t0, enter);
+    t1 = std::min(t1, leave);
+  }
+  if (t0 > t1) return {1, 0};
+  return {std::max(0, static_cast<int>(std::floor(t0 * steps)) - 1),
+          std::min(steps, static_cast<int>(std::ceil(t1 * steps)) + 1)};
+}
 
 // Casts rays from inset samples of `surface` along `direction` against `obstacle`. Rays from
 // points on one line parallel to the direction are nested (the one starting farthest back
@@ -116,7 +139,11 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
   // Summed-area table of the window's mask, to skip triangles whose projection covers no
   // marked pixel.
   cv::Mat1i marked;
-  if (request.window) cv::integral(request.window->mask, marked, CV_32S);
+  cv::Rect marked_box;
+  if (request.window) {
+    cv::integral(request.window->mask, marked, CV_32S);
+    marked_box = cv::boundingRect(request.window->mask);
+  }
   const auto vertices = surface.vertices();
   for (const Triangle& t : surface.triangles()) {
     const Vec3& a0 = vertices[t[0]];
@@ -262,7 +289,13 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const double across = (along - along.dot(direction) * direction).norm();
         const int steps = std::clamp(static_cast<int>(std::ceil(across / step)), 1,
                                      4 * split * request.max_subdivisions);
-        for (int i = 0; i <= steps; ++i) add(from + (to - from) * (static_cast<double>(i) / steps));
+        // Only the points that can land on the mask's marked rectangle are formed (the rest
+        // bin nowhere): the edge's projection is affine in its parameter.
+        const auto [first, last] =
+            StepsInRect(WindowPixel(w, from + request.inset * inward),
+                        WindowPixel(w, to + request.inset * inward), marked_box, steps);
+        for (int i = first; i <= last; ++i)
+          add(from + (to - from) * (static_cast<double>(i) / steps));
       }
       continue;
     }
@@ -331,9 +364,20 @@ struct FilterPiece {
   Eigen::Vector2d lo, hi;
   double depth_lo = 0, depth_hi = 0;
   Affine2 plane;  // kArea (and an obstacle's triangle): the depth over the projection
-  std::array<Affine2, 3> sides;  // an obstacle's triangle: InnerSides(corner)
+  std::array<Affine2, 3> sides;  // an obstacle's triangle and kArea: InnerSides(corner)
   int corners() const { return kind == Kind::kPoint ? 1 : 3; }
 };
+
+// Whether the pixel square [x, x + 1] x [y, y + 1] meets the triangle of inner `sides` (up to
+// rounding): no side is negative over the whole square.
+bool SquareMeets(const std::array<Affine2, 3>& sides, int x, int y) {
+  for (const Affine2& side : sides) {
+    const double most =
+        side.c + side.gx * (side.gx > 0 ? x + 1 : x) + side.gy * (side.gy > 0 ? y + 1 : y);
+    if (most < -1e-9 * (std::abs(side.gx) + std::abs(side.gy))) return false;
+  }
+  return true;
+}
 
 Affine2 DepthPlane(const Eigen::Vector2d* corner, const double* depth) {
   Eigen::Vector2d g1, g2;
@@ -455,7 +499,7 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
   }
   if (split == 0) return 0;
   const auto marked = [&](int y, int x) { return sums[static_cast<std::size_t>(y) * stride + x]; };
-  // The split pixels a box (grown by `margin` pixels) touches: whether any, and `visit(k)`
+  // The split pixels a box (grown by `margin` pixels) touches: whether any, and `visit(k, x, y)`
   // for each when asked.
   const auto split_pixels_in = [&](Eigen::Vector2d lo, Eigen::Vector2d hi, double margin, auto&& visit) {
     lo.array() -= margin;
@@ -470,11 +514,12 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const int k = index_of[static_cast<std::size_t>(y) * mask.cols + x];
-        if (k >= 0) visit(k);
+        if (k >= 0) visit(k, x, y);
       }
     }
     return true;
   };
+  const auto none = [](int, int, int) {};
   // Each part as an obstacle (its triangles, listed per split pixel) and as a mover (the
   // pieces its samples lie on).
   struct Part {
@@ -485,7 +530,12 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
       return {fixed_in.data() + start[k], static_cast<std::size_t>(start[k + 1] - start[k])};
     }
   };
-  const auto prepare = [&](const TriangleScene& scene, Part& part) {
+  // How far ahead a piece reaches moving with `sign` along the direction: an obstacle
+  // triangle can be met only by a piece reaching less far (its samples behind it).
+  const auto reach = [](const FilterPiece& piece, double sign) {
+    return sign > 0 ? piece.depth_hi : -piece.depth_lo;
+  };
+  const auto prepare = [&](const TriangleScene& scene, double obstacle_sign, Part& part) {
     const auto vertices = scene.vertices();
     for (const Triangle& t : scene.triangles()) {
       const Vec3 p[3] = {vertices[t[0]], vertices[t[1]], vertices[t[2]]};
@@ -498,7 +548,7 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
       Bound(f);
       // Samples lie within the inset of their triangle: farther from every split pixel,
       // neither role touches one.
-      if (!split_pixels_in(f.lo, f.hi, request.inset / w.pixel + 1e-9, [](int) {})) continue;
+      if (!split_pixels_in(f.lo, f.hi, request.inset / w.pixel + 1e-9, none)) continue;
       const std::optional<SampledTriangle> sampled =
           SampledTriangleOf(p[0], p[1], p[2], request.inset);
       if (!sampled) continue;
@@ -509,7 +559,9 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
         f.plane = DepthPlane(f.corner, f.depth);
         f.sides = InnerSides(f.corner);
         bool listed = false;
-        split_pixels_in(f.lo, f.hi, 0.0, [&](int k) {
+        // Listed in the split pixels its projection meets, not all its box does (slivers).
+        split_pixels_in(f.lo, f.hi, 0.0, [&](int k, int x, int y) {
+          if (!SquareMeets(f.sides, x, y)) return;
           if (!listed) part.fixed.push_back(f);
           listed = true;
           part.listing.emplace_back(k, static_cast<int>(part.fixed.size()) - 1);
@@ -529,9 +581,10 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
       } else {
         piece.kind = FilterPiece::Kind::kArea;
         piece.plane = DepthPlane(piece.corner, piece.depth);
+        piece.sides = InnerSides(piece.corner);
       }
       Bound(piece);
-      if (split_pixels_in(piece.lo, piece.hi, 0.0, [](int) {})) part.pieces.push_back(piece);
+      if (split_pixels_in(piece.lo, piece.hi, 0.0, none)) part.pieces.push_back(piece);
     }
     part.start.assign(split + 1, 0);
     for (const auto& [k, j] : part.listing) ++part.start[k + 1];
@@ -539,29 +592,44 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
     part.fixed_in.resize(part.listing.size());
     std::vector<int> next(part.start.begin(), part.start.end() - 1);
     for (const auto& [k, j] : part.listing) part.fixed_in[next[k]++] = j;
+    // Each pixel's triangles farthest reaching first: a pass stops at the first behind a piece.
+    for (int k = 0; k < split; ++k) {
+      std::sort(part.fixed_in.begin() + part.start[k], part.fixed_in.begin() + part.start[k + 1],
+                [&](int x, int y) {
+                  return reach(part.fixed[x], obstacle_sign) > reach(part.fixed[y], obstacle_sign);
+                });
+    }
   };
   Part pa, pb;
-  prepare(a, pa);
-  prepare(b, pb);
+  prepare(a, -1.0, pa);  // a is the obstacle of b moving back
+  prepare(b, 1.0, pb);
   std::vector<char> keep(split, 0);
   std::vector<int> seen;
   const auto pass = [&](const Part& mover, const Part& obstacle, double sign) {
     seen.assign(obstacle.fixed.size(), -1);
     for (int i = 0; i < static_cast<int>(mover.pieces.size()); ++i) {
       const FilterPiece& piece = mover.pieces[i];
-      split_pixels_in(piece.lo, piece.hi, 0.0, [&](int k) {
+      split_pixels_in(piece.lo, piece.hi, 0.0, [&](int k, int x, int y) {
+        // An area's samples in a pixel its triangle does not meet are none: what they meet
+        // ahead is found from the pixels they are in.
+        if (piece.kind == FilterPiece::Kind::kArea && !SquareMeets(piece.sides, x, y)) return;
+        // The obstacle wholly behind the piece, here and in the rest of the pixel's list.
+        const double behind = -reach(piece, -sign);
         for (int j : obstacle.FixedIn(k)) {
+          const FilterPiece& f = obstacle.fixed[j];
+          if (reach(f, sign) <= behind) break;
           if (seen[j] == i) continue;
           seen[j] = i;
-          const FilterPiece& f = obstacle.fixed[j];
-          // Apart across the direction, or the obstacle wholly behind: nothing to clip.
+          // Apart across the direction: nothing to clip.
           if (piece.lo.x() > f.hi.x() || piece.hi.x() < f.lo.x() || piece.lo.y() > f.hi.y() ||
               piece.hi.y() < f.lo.y()) {
             continue;
           }
-          if ((sign > 0 ? f.depth_hi - piece.depth_lo : piece.depth_hi - f.depth_lo) <= 0) continue;
           const auto region = RegionAhead(piece, f, sign);
-          if (region) split_pixels_in(region->first, region->second, 0.0, [&](int r) { keep[r] = 1; });
+          if (region) {
+            split_pixels_in(region->first, region->second, 0.0,
+                            [&](int r, int, int) { keep[r] = 1; });
+          }
         }
       });
     }
