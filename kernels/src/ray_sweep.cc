@@ -289,13 +289,24 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const double across = (along - along.dot(direction) * direction).norm();
         const int steps = std::clamp(static_cast<int>(std::ceil(across / step)), 1,
                                      4 * split * request.max_subdivisions);
-        // Only the points that can land on the mask's marked rectangle are formed (the rest
-        // bin nowhere): the edge's projection is affine in its parameter.
-        const auto [first, last] =
-            StepsInRect(WindowPixel(w, from + request.inset * inward),
-                        WindowPixel(w, to + request.inset * inward), marked_box, steps);
-        for (int i = first; i <= last; ++i)
-          add(from + (to - from) * (static_cast<double>(i) / steps));
+        // Where add() would bin each point and its depth, affine in the edge's parameter; only
+        // those that can land on the mask's marked rectangle are looked at, and a point is
+        // formed only where it is farther back than its slot's.
+        const Vec3 start = from + request.inset * inward;
+        const Eigen::Vector2d q0 = WindowPixel(w, start),
+                              q1 = WindowPixel(w, to + request.inset * inward);
+        const double depth0 = start.dot(direction), depth_step = along.dot(direction);
+        const auto [first, last] = StepsInRect(q0, q1, marked_box, steps);
+        for (int i = first; i <= last; ++i) {
+          const double s = static_cast<double>(i) / steps;
+          const int index = slot_at(q0.x() + s * (q1.x() - q0.x()), q0.y() + s * (q1.y() - q0.y()));
+          if (index < 0) continue;
+          const double depth = depth0 + s * depth_step;
+          Slot& slot = dense[index];
+          if (depth < slot.regular.depth) {
+            slot.Offer(Candidate{depth, start + s * along, inward, small});
+          }
+        }
       }
       continue;
     }
