@@ -536,8 +536,14 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
   struct Part {
     std::vector<FilterPiece> fixed, pieces;
     std::vector<std::pair<int, int>> listing;  // (split pixel, fixed triangle)
-    std::vector<int> start, fixed_in;          // per split pixel, its triangles (CSR)
-    std::span<const int> FixedIn(int k) const {
+    // Per split pixel, its triangles (CSR) with how far each reaches (read without the piece).
+    struct Listed {
+      double reach;
+      int fixed;
+    };
+    std::vector<int> start;
+    std::vector<Listed> fixed_in;
+    std::span<const Listed> FixedIn(int k) const {
       return {fixed_in.data() + start[k], static_cast<std::size_t>(start[k + 1] - start[k])};
     }
   };
@@ -546,20 +552,29 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
   const auto reach = [](const FilterPiece& piece, double sign) {
     return sign > 0 ? piece.depth_hi : -piece.depth_lo;
   };
+  std::vector<Eigen::Vector2d> at;  // per vertex of a part, in window pixels
   const auto prepare = [&](const TriangleScene& scene, double obstacle_sign, Part& part) {
     const auto vertices = scene.vertices();
+    at.resize(vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) at[i] = WindowPixel(w, vertices[i]);
     for (const Triangle& t : scene.triangles()) {
+      // Samples lie within the inset of their triangle: farther from every split pixel,
+      // neither role touches one.
+      const Eigen::Vector2d& q0 = at[t[0]];
+      const Eigen::Vector2d& q1 = at[t[1]];
+      const Eigen::Vector2d& q2 = at[t[2]];
+      if (!split_pixels_in(q0.cwiseMin(q1).cwiseMin(q2), q0.cwiseMax(q1).cwiseMax(q2),
+                           request.inset / w.pixel + 1e-9, none)) {
+        continue;
+      }
       const Vec3 p[3] = {vertices[t[0]], vertices[t[1]], vertices[t[2]]};
       FilterPiece f;
       f.kind = FilterPiece::Kind::kArea;
       for (int i = 0; i < 3; ++i) {
-        f.corner[i] = WindowPixel(w, p[i]);
+        f.corner[i] = at[t[i]];
         f.depth[i] = p[i].dot(d);
       }
       Bound(f);
-      // Samples lie within the inset of their triangle: farther from every split pixel,
-      // neither role touches one.
-      if (!split_pixels_in(f.lo, f.hi, request.inset / w.pixel + 1e-9, none)) continue;
       const std::optional<SampledTriangle> sampled =
           SampledTriangleOf(p[0], p[1], p[2], request.inset);
       if (!sampled) continue;
@@ -602,13 +617,13 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
     for (int k = 0; k < split; ++k) part.start[k + 1] += part.start[k];
     part.fixed_in.resize(part.listing.size());
     std::vector<int> next(part.start.begin(), part.start.end() - 1);
-    for (const auto& [k, j] : part.listing) part.fixed_in[next[k]++] = j;
+    for (const auto& [k, j] : part.listing) {
+      part.fixed_in[next[k]++] = {reach(part.fixed[j], obstacle_sign), j};
+    }
     // Each pixel's triangles farthest reaching first: a pass stops at the first behind a piece.
     for (int k = 0; k < split; ++k) {
       std::sort(part.fixed_in.begin() + part.start[k], part.fixed_in.begin() + part.start[k + 1],
-                [&](int x, int y) {
-                  return reach(part.fixed[x], obstacle_sign) > reach(part.fixed[y], obstacle_sign);
-                });
+                [](const Part::Listed& x, const Part::Listed& y) { return x.reach > y.reach; });
     }
   };
   Part pa, pb;
@@ -626,11 +641,11 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
         if (piece.kind == FilterPiece::Kind::kArea && !SquareMeets(piece.sides, x, y)) return;
         // The obstacle wholly behind the piece, here and in the rest of the pixel's list.
         const double behind = -reach(piece, -sign);
-        for (int j : obstacle.FixedIn(k)) {
-          const FilterPiece& f = obstacle.fixed[j];
-          if (reach(f, sign) <= behind) break;
+        for (const auto& [ahead, j] : obstacle.FixedIn(k)) {
+          if (ahead <= behind) break;
           if (seen[j] == i) continue;
           seen[j] = i;
+          const FilterPiece& f = obstacle.fixed[j];
           // Apart across the direction: nothing to clip.
           if (piece.lo.x() > f.hi.x() || piece.hi.x() < f.lo.x() || piece.lo.y() > f.hi.y() ||
               piece.hi.y() < f.lo.y()) {
@@ -660,6 +675,48 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
     }
   }
   return kept;
+}
+
+bool PlaneSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
+                          double inset, const Vec3& normal) {
+  if (normal.dot(direction) < 0) return false;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Along the normal: the extent of a part's vertices (its surface, which rays meet) and the
+  // least and greatest of its samples (each within the hull of its sampled triangle's corners
+  // moved in by the inset).
+  struct Extent {
+    double lo = kInf, hi = -kInf;
+    void Add(double x) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  };
+  const auto vertex_extent = [&](const TriangleScene& part) {
+    Extent e;
+    for (const Vec3& p : part.vertices()) e.Add(p.dot(normal));
+    return e;
+  };
+  const auto sample_extent = [&](const TriangleScene& part) {
+    Extent e;
+    const auto vertices = part.vertices();
+    for (const Triangle& t : part.triangles()) {
+      const std::optional<SampledTriangle> sampled =
+          SampledTriangleOf(vertices[t[0]], vertices[t[1]], vertices[t[2]], inset);
+      if (!sampled) continue;
+      const double lift = inset * sampled->inward.dot(normal);
+      for (const Vec3& corner : sampled->corner) e.Add(corner.dot(normal) + lift);
+    }
+    return e;
+  };
+  const Extent surface_a = vertex_extent(a), surface_b = vertex_extent(b);
+  // Rounding: Embree's rays are single precision, so a gap of a few ulps of the coordinates
+  // (and of the parts' size) proves nothing.
+  Bounds bounds = Bounds::Of(a.vertices());
+  bounds.Extend(Bounds::Of(b.vertices()));
+  const double reach = std::max(bounds.min.cwiseAbs().maxCoeff(), bounds.max.cwiseAbs().maxCoeff());
+  const double margin = 1e-5 * (bounds.diagonal() + reach) + 1e-3 * inset;
+  if (!(sample_extent(a).lo > surface_b.hi + margin)) return false;
+  return sample_extent(b).hi < surface_a.lo - margin;
 }
 
 std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,

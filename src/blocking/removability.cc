@@ -326,6 +326,7 @@ struct PairSettlement {
   bool a_blocked = false, b_blocked = false, ambiguous = false;
   BlockingWitness a_witness, b_witness;  // with a block, when asked for
   bool a_by_raster = false;  // a's witness is a raster pixel's (the mover's point on its line)
+  bool by_plane = false;     // the raster left it open and a contact plane settled it
   int partial_pixels = 0, split_pixels = 0;  // of the sub-pixel settling (RemovabilityStats)
 };
 
@@ -361,10 +362,31 @@ int CellsPerPixel(double pixel, double tol) {
 // (two corners overlapping, say), the collision may be smaller than a pixel: those where some
 // sample can meet the other part at all (clipped exactly) are split into cells, each casting
 // its own ray. Most such pixels are the seams of sliding faces, where none can.
+// The normals of each pair's contacts, from its lesser part into the other, each once: planes
+// tried as separating the pair's sweeps (SettlePair).
+using ContactPlanes = std::map<std::pair<int, int>, std::vector<Vec3>>;
+ContactPlanes ContactPlanesOf(std::span<const Contact> contacts) {
+  ContactPlanes planes;
+  for (const Contact& c : contacts) {
+    if (c.patch.normal.isZero()) continue;
+    const Vec3 normal = c.part_a < c.part_b ? c.patch.normal : Vec3(-c.patch.normal);
+    std::vector<Vec3>& normals =
+        planes[{std::min(c.part_a, c.part_b), std::max(c.part_a, c.part_b)}];
+    if (std::none_of(normals.begin(), normals.end(),
+                     [&](const Vec3& m) { return m.dot(normal) > 1 - 1e-12; })) {
+      normals.push_back(normal);
+    }
+  }
+  return planes;
+}
+
+// `planes`: the normals of the pair's contacts (from a into b), tried as planes separating
+// a mover's sweeps before any ray is cast (PlaneSeparatesSweeps).
 PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthImage& ia,
                           const kernels::DepthImage& ib, const kernels::TriangleScene& sa,
                           const kernels::TriangleScene& sb, bool test_a, bool test_b, double tol,
-                          const kernels::SweepRequest& settling, bool witnesses) {
+                          const kernels::SweepRequest& settling, std::span<const Vec3> planes,
+                          bool witnesses) {
   PairSettlement o;
   // Footprints that at most touch (hulls overlapping less than the sweeps' inset, in every
   // direction of the plane) cannot block: no raster, no rays.
@@ -372,8 +394,19 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
   // rounding) cannot make them hit.
   const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
-  const bool a_open = test_a && r.a_moves == RasterVerdict::kAmbiguous;
-  const bool b_open = test_b && r.b_moves == RasterVerdict::kAmbiguous;
+  // A contact's plane that the mover leaves or slides along, with the parts on its two sides,
+  // settles it free: no sample of either sweep can meet the other part.
+  const auto separated = [&](const kernels::TriangleScene& mover,
+                             const kernels::TriangleScene& fixed, double sign) {
+    return std::any_of(planes.begin(), planes.end(), [&](const Vec3& n) {
+      return kernels::PlaneSeparatesSweeps(mover, fixed, f.direction, settling.inset, sign * n);
+    });
+  };
+  const bool a_unsure = test_a && r.a_moves == RasterVerdict::kAmbiguous;
+  const bool b_unsure = test_b && r.b_moves == RasterVerdict::kAmbiguous;
+  const bool a_open = a_unsure && !separated(sa, sb, -1.0);
+  const bool b_open = b_unsure && !separated(sb, sa, 1.0);
+  o.by_plane = (a_unsure || b_unsure) && !a_open && !b_open;
   o.a_blocked = test_a && r.a_moves == RasterVerdict::kBlocked;
   o.b_blocked = test_b && r.b_moves == RasterVerdict::kBlocked;
   if (witnesses && o.a_blocked) {
@@ -551,6 +584,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   const int batch =
       static_cast<int>(std::clamp(kImageBytesPerBatch / std::max(1.0, bytes_per_direction), 1.0,
                                   static_cast<double>(std::max(1, num_swept))));
+  const ContactPlanes contact_planes = ContactPlanesOf(result.contacts);
+  const auto planes_of = [&](int a, int b) -> std::span<const Vec3> {  // a < b
+    const auto it = contact_planes.find({a, b});
+    return it == contact_planes.end() ? std::span<const Vec3>() : std::span<const Vec3>(it->second);
+  };
   // Each part's planes, for every direction's renders.
   std::vector<std::vector<int>> plane_of(n);
   parallel.ParallelFor(n, 1, [&](std::size_t begin, std::size_t end) {
@@ -671,7 +709,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     result.stats.render_seconds += Since(phase);
     phase = Clock::now();
     struct Outcome {
-      bool a_blocked = false, b_blocked = false, ambiguous = false;
+      bool a_blocked = false, b_blocked = false, ambiguous = false, by_plane = false;
       int partial_pixels = 0, split_pixels = 0;
     };
     std::vector<Outcome> outcomes(tasks.size());
@@ -704,8 +742,9 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
           };
           const PairSettlement o =
               SettlePair(f, image_of(t.a), image_of(t.b), *scenes[t.a], *scenes[t.b], t.test_a,
-                         t.test_b, tol, SettlingSweep(tol, f.pixel), false);
-          outcomes[i] = {o.a_blocked, o.b_blocked, o.ambiguous, o.partial_pixels, o.split_pixels};
+                         t.test_b, tol, SettlingSweep(tol, f.pixel), planes_of(t.a, t.b), false);
+          outcomes[i] = {o.a_blocked, o.b_blocked,      o.ambiguous,
+                         o.by_plane,  o.partial_pixels, o.split_pixels};
         }
       }
     });
@@ -726,6 +765,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       record(tasks[i], outcomes[i]);
       result.stats.ambiguous += outcomes[i].ambiguous;
+      result.stats.settled_by_planes += outcomes[i].by_plane;
       result.stats.partial_pixels += outcomes[i].partial_pixels;
       result.stats.split_pixels += outcomes[i].split_pixels;
     }
@@ -883,8 +923,15 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
                                                      assembly.parts[finer].mesh.triangles));
   const kernels::DepthImage& image_a = finer == a ? fine_image : coarse_image;
   const kernels::DepthImage& image_b = finer == a ? coarse_image : fine_image;
-  const PairSettlement settled = SettlePair(frame, image_a, image_b, *scenes[a], *scenes[b], true,
-                                            false, tol, SettlingSweep(tol, frame.pixel), true);
+  // The planes as the stage tried them, turned from a into b.
+  const ContactPlanes planes = ContactPlanesOf(result.contacts);
+  std::vector<Vec3> between;
+  if (const auto it = planes.find({std::min(a, b), std::max(a, b)}); it != planes.end()) {
+    for (const Vec3& n : it->second) between.push_back(a < b ? n : Vec3(-n));
+  }
+  const PairSettlement settled =
+      SettlePair(frame, image_a, image_b, *scenes[a], *scenes[b], true, false, tol,
+                 SettlingSweep(tol, frame.pixel), between, true);
   out = settled.a_witness;
   out.reason = Reason::kCollision;
   if (settled.a_by_raster) {

@@ -832,5 +832,66 @@ TEST_F(EmbreeSceneTest, SplitPixelFilterKeepsEveryPixelWhereTheSweepHits) {
   EXPECT_GT(hit_pixels, 100);
   EXPECT_GT(dropped, 1000);
 }
+TEST_F(EmbreeSceneTest, AContactPlaneSettlesSweepsOnlyWhereNoSampleCanHit) {
+  const TriangleMesh plate = BoxMesh(Vec3::Zero(), Vec3(4, 4, 1));
+  const TriangleMesh block = BoxMesh(Vec3(1, 1, 1), Vec3(3, 3, 2));   // resting on the plate
+  const TriangleMesh sunk = BoxMesh(Vec3(1, 1, 0.9), Vec3(3, 3, 2));  // 2 insets into it
+  const kernels::TriangleScene sp(device_, plate.vertices, plate.triangles);
+  const kernels::TriangleScene sb(device_, block.vertices, block.triangles);
+  const kernels::TriangleScene ss(device_, sunk.vertices, sunk.triangles);
+  const double inset = 0.05;
+  const Vec3 up = Vec3::UnitZ();  // from the plate's side to the block's
+  const Vec3 lift = Vec3(1, 0, 1).normalized(), slide = Vec3::UnitX(),
+             press = Vec3(1, 0, -1).normalized();
+  EXPECT_TRUE(kernels::PlaneSeparatesSweeps(sb, sp, lift, inset, up));
+  EXPECT_TRUE(kernels::PlaneSeparatesSweeps(sb, sp, slide, inset, up));
+  EXPECT_TRUE(kernels::PlaneSeparatesSweeps(sp, sb, -lift, inset, -up));  // the plate leaving
+  EXPECT_FALSE(kernels::PlaneSeparatesSweeps(sb, sp, press, inset, up));  // into the plate
+  EXPECT_FALSE(kernels::PlaneSeparatesSweeps(sb, sp, lift, inset, -up));  // the wrong side
+  EXPECT_FALSE(kernels::PlaneSeparatesSweeps(ss, sp, lift, inset, up));   // deeper than the inset
+  EXPECT_FALSE(kernels::PlaneSeparatesSweeps(ss, sp, slide, inset, up));
+  // Whenever a plane settles a pair, neither sweep hits, with or without a window of split
+  // pixels: random boxes near each other, random directions, and their faces' normals.
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int settled = 0, hits = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const TriangleMesh first = Subdivided(BoxMesh(Vec3::Zero(), Vec3::Ones()), trial % 2 ? 2 : 0);
+    const Vec3 corner(unit(random), unit(random), unit(random));
+    TriangleMesh second =
+        BoxMesh(Vec3::Zero(), Vec3(1, 1, 1) + 0.3 * Vec3(unit(random), unit(random), unit(random)));
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(0.3 * unit(random), Vec3(unit(random), unit(random), 1).normalized())
+            .toRotationMatrix();
+    // Its bottom face on the first box's top, tilted a little, and shifted across it.
+    for (Vec3& p : second.vertices)
+      p = turn * p + Vec3(corner.x(), corner.y(), 1 + 0.06 * corner.z());
+    const kernels::TriangleScene a(device_, first.vertices, first.triangles);
+    const kernels::TriangleScene b(device_, second.vertices, second.triangles);
+    const Vec3 d = Vec3(unit(random), unit(random), unit(random)).normalized();
+    const Vec3 normals[] = {turn.col(2), Vec3::UnitZ(), -turn.col(2), Vec3::UnitX()};
+    for (const Vec3& n : normals) {
+      if (!kernels::PlaneSeparatesSweeps(b, a, d, inset, n)) continue;
+      ++settled;
+      kernels::SweepRequest plain;
+      plain.direction = d;
+      plain.inset = inset;
+      plain.spacing = 0.05;
+      const kernels::SweepRequest split = SplitWindow(d, Joined(first, second), 0.2, 4);
+      EXPECT_FALSE(kernels::FirstSweepHit(b, a, plain).has_value())
+          << "trial " << trial << ": direction " << d.transpose() << ", normal " << n.transpose();
+      EXPECT_FALSE(kernels::FirstSweepHit(b, a, split).has_value())
+          << "trial " << trial << ": direction " << d.transpose() << ", normal " << n.transpose();
+    }
+    kernels::SweepRequest plain;
+    plain.direction = d;
+    plain.inset = inset;
+    plain.spacing = 0.05;
+    hits += kernels::FirstSweepHit(b, a, plain).has_value();
+  }
+  // Both occur: pairs a plane settles, and pairs the sweeps find blocked.
+  EXPECT_GT(settled, 40);
+  EXPECT_GT(hits, 40);
+}
 }  // namespace
 }  // namespace archimedes

@@ -54,6 +54,15 @@ std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScen
 int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
                               const SweepRequest& request, cv::Mat1b& mask);
 
+// Whether the plane normal to `normal` (unit, pointing from b's side to a's, not against the
+// direction: normal.d >= 0) proves that neither sweep of FirstSweepHit can hit, wherever it
+// casts: every sample of a (as the sweeps form them) lies beyond every vertex of b along the
+// normal, and every sample of b short of every vertex of a, by more than rounding. A ray along
+// d from a's samples never comes nearer b's side, nor one along -d from b's nearer a's: a part
+// resting on another and lifted off it, or slid along their plane, is free without a ray.
+bool PlaneSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
+                          double inset, const Vec3& normal);
+
 // True iff a moving along request.direction hits b.
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request);
 
