@@ -719,6 +719,130 @@ bool PlaneSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const 
   return sample_extent(b).hi < surface_a.lo - margin;
 }
 
+namespace {
+
+// A piece of a part across a direction, about a line along it: the least and greatest distance
+// of its projection from the line, and its depths.
+struct RadialExtent {
+  double near = 0, far = 0, depth_lo = 0, depth_hi = 0;
+};
+
+// The distance from the origin to the triangle or segment p[0..2] of the plane.
+double DistanceFromOrigin(const Eigen::Vector2d* p) {
+  const double turn = Turn(p);
+  if (turn != 0) {
+    bool inside = true;
+    for (int e = 0; e < 3 && inside; ++e) {
+      const Eigen::Vector2d& a = p[e];
+      const Eigen::Vector2d& b = p[(e + 1) % 3];
+      inside = (turn > 0 ? 1.0 : -1.0) * (a.x() * b.y() - a.y() * b.x()) >= 0;
+    }
+    if (inside) return 0.0;
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < 3; ++e) {
+    const Eigen::Vector2d& a = p[e];
+    const Eigen::Vector2d ab = p[(e + 1) % 3] - a;
+    const double t =
+        ab.squaredNorm() > 0 ? std::clamp(-a.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    nearest = std::min(nearest, (a + t * ab).norm());
+  }
+  return nearest;
+}
+
+RadialExtent RadialExtentOf(const Vec3* corner, const Vec3& centre, const Vec3& u, const Vec3& v,
+                            const Vec3& direction) {
+  Eigen::Vector2d p[3];
+  RadialExtent e{0, 0, std::numeric_limits<double>::infinity(),
+                 -std::numeric_limits<double>::infinity()};
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 off = corner[i] - centre;
+    p[i] = Eigen::Vector2d(off.dot(u), off.dot(v));
+    e.far = std::max(e.far, p[i].norm());
+    e.depth_lo = std::min(e.depth_lo, corner[i].dot(direction));
+    e.depth_hi = std::max(e.depth_hi, corner[i].dot(direction));
+  }
+  e.near = DistanceFromOrigin(p);
+  return e;
+}
+
+// Whether no ray along `sign` x the direction from a sample of `pieces` meets a triangle of
+// `triangles`, split by the circle of `radius`: the pairs not apart across it need the
+// triangle wholly behind the sample's start.
+bool ApartOrBehind(std::span<const RadialExtent> pieces, std::span<const RadialExtent> triangles,
+                   double radius, double sign, double margin) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // How far ahead (along the motion) the triangles not within the circle, not outside it,
+  // and all of them reach; and how far back the pieces within, outside and across start.
+  double reach_not_in = -kInf, reach_not_out = -kInf;
+  for (const RadialExtent& t : triangles) {
+    const double reach = sign > 0 ? t.depth_hi : -t.depth_lo;
+    if (t.far > radius) reach_not_in = std::max(reach_not_in, reach);
+    if (t.near < radius) reach_not_out = std::max(reach_not_out, reach);
+  }
+  const double reach_all = std::max(reach_not_in, reach_not_out);
+  for (const RadialExtent& p : pieces) {
+    const double start = sign > 0 ? p.depth_lo : -p.depth_hi;
+    const double reach = p.far < radius - margin    ? reach_not_out
+                         : p.near > radius + margin ? reach_not_in
+                                                    : reach_all;
+    if (!(reach < start - margin)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
+                           double inset, const Vec3& centre) {
+  Vec3 u, v;
+  OrthonormalFrame(direction, u, v);
+  // A part's samples (the sampled triangles' corners moved in by the inset, whose hull holds a
+  // triangle's samples), and its triangles, about the line.
+  const auto pieces_of = [&](const TriangleScene& part) {
+    std::vector<RadialExtent> pieces;
+    const auto vertices = part.vertices();
+    for (const Triangle& t : part.triangles()) {
+      const std::optional<SampledTriangle> sampled =
+          SampledTriangleOf(vertices[t[0]], vertices[t[1]], vertices[t[2]], inset);
+      if (!sampled) continue;
+      const Vec3 lift = inset * sampled->inward;
+      const Vec3 lifted[3] = {sampled->corner[0] + lift, sampled->corner[1] + lift,
+                              sampled->corner[2] + lift};
+      pieces.push_back(RadialExtentOf(lifted, centre, u, v, direction));
+    }
+    return pieces;
+  };
+  const auto triangles_of = [&](const TriangleScene& part) {
+    std::vector<RadialExtent> triangles;
+    const auto vertices = part.vertices();
+    for (const Triangle& t : part.triangles()) {
+      const Vec3 corner[3] = {vertices[t[0]], vertices[t[1]], vertices[t[2]]};
+      triangles.push_back(RadialExtentOf(corner, centre, u, v, direction));
+    }
+    return triangles;
+  };
+  // Rounding, as for PlaneSeparatesSweeps.
+  Bounds bounds = Bounds::Of(a.vertices());
+  bounds.Extend(Bounds::Of(b.vertices()));
+  const double reach = std::max(bounds.min.cwiseAbs().maxCoeff(), bounds.max.cwiseAbs().maxCoeff());
+  const double margin = 1e-5 * (bounds.diagonal() + reach) + 1e-3 * inset;
+  const auto nearest = [](std::span<const RadialExtent> extents) {
+    double least = std::numeric_limits<double>::infinity();
+    for (const RadialExtent& e : extents) least = std::min(least, e.near);
+    return least;
+  };
+  // One sweep proven by either circle: the other part's nearest approach (its elements all
+  // outside or on it), or just inside the mover's (its samples all outside it).
+  const auto proven = [&](std::span<const RadialExtent> pieces,
+                          std::span<const RadialExtent> triangles, double sign) {
+    return ApartOrBehind(pieces, triangles, nearest(triangles), sign, margin) ||
+           ApartOrBehind(pieces, triangles, nearest(pieces) - 2 * margin, sign, margin);
+  };
+  // a's sweep first: when it is not proven, b's extents are not needed.
+  return proven(pieces_of(a), triangles_of(b), 1.0) && proven(pieces_of(b), triangles_of(a), -1.0);
+}
+
 std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,
                                       const SweepRequest& request) {
   if (auto hit = AnySampleHits(a, b, request.direction, request)) return hit;

@@ -326,7 +326,7 @@ struct PairSettlement {
   bool a_blocked = false, b_blocked = false, ambiguous = false;
   BlockingWitness a_witness, b_witness;  // with a block, when asked for
   bool a_by_raster = false;  // a's witness is a raster pixel's (the mover's point on its line)
-  bool by_plane = false;     // the raster left it open and a contact plane settled it
+  bool by_contacts = false;  // the raster left it open and a contact's plane or axis settled it
   int partial_pixels = 0, split_pixels = 0;  // of the sub-pixel settling (RemovabilityStats)
 };
 
@@ -356,36 +356,44 @@ int CellsPerPixel(double pixel, double tol) {
   return std::clamp(static_cast<int>(std::ceil(pixel / (std::numbers::sqrt2 * tol))), 1, kMostCells);
 }
 
+// What a pair's contacts offer to settle its sweeps without a ray (SettlePair): their normals,
+// from the pair's lesser part into the other, tried as separating planes; and the axes of its
+// cylindrical and conical ones, about which circles are tried. Each once.
+struct Separators {
+  std::vector<Vec3> normals;
+  std::vector<std::pair<Vec3, Vec3>> axes;  // a point on each, and its unit direction
+};
+using PairSeparators = std::map<std::pair<int, int>, Separators>;
+PairSeparators SeparatorsOf(std::span<const Contact> contacts) {
+  PairSeparators pairs;
+  for (const Contact& c : contacts) {
+    Separators& s = pairs[{std::min(c.part_a, c.part_b), std::max(c.part_a, c.part_b)}];
+    if (!c.patch.normal.isZero()) {
+      const Vec3 normal = c.part_a < c.part_b ? c.patch.normal : Vec3(-c.patch.normal);
+      if (std::none_of(s.normals.begin(), s.normals.end(),
+                       [&](const Vec3& m) { return m.dot(normal) > 1 - 1e-12; })) {
+        s.normals.push_back(normal);
+      }
+    }
+    const AnalyticSurface& surface = c.patch.surface;
+    if ((c.patch.exact || c.patch.fitted) && (surface.kind == AnalyticSurface::Kind::kCylinder ||
+                                              surface.kind == AnalyticSurface::Kind::kCone)) {
+      s.axes.emplace_back(surface.origin, surface.axis.normalized());
+    }
+  }
+  return pairs;
+}
+
 // One pair in one direction's frame: the raster's verdicts, the ambiguous ones settled by
 // Embree sweeps from their suspect pixels (a ray per pixel). Only the movers flagged are
 // tested. Where that finds nothing and suspect pixels are only partly covered by either part
 // (two corners overlapping, say), the collision may be smaller than a pixel: those where some
 // sample can meet the other part at all (clipped exactly) are split into cells, each casting
 // its own ray. Most such pixels are the seams of sliding faces, where none can.
-// The normals of each pair's contacts, from its lesser part into the other, each once: planes
-// tried as separating the pair's sweeps (SettlePair).
-using ContactPlanes = std::map<std::pair<int, int>, std::vector<Vec3>>;
-ContactPlanes ContactPlanesOf(std::span<const Contact> contacts) {
-  ContactPlanes planes;
-  for (const Contact& c : contacts) {
-    if (c.patch.normal.isZero()) continue;
-    const Vec3 normal = c.part_a < c.part_b ? c.patch.normal : Vec3(-c.patch.normal);
-    std::vector<Vec3>& normals =
-        planes[{std::min(c.part_a, c.part_b), std::max(c.part_a, c.part_b)}];
-    if (std::none_of(normals.begin(), normals.end(),
-                     [&](const Vec3& m) { return m.dot(normal) > 1 - 1e-12; })) {
-      normals.push_back(normal);
-    }
-  }
-  return planes;
-}
-
-// `planes`: the normals of the pair's contacts (from a into b), tried as planes separating
-// a mover's sweeps before any ray is cast (PlaneSeparatesSweeps).
 PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthImage& ia,
                           const kernels::DepthImage& ib, const kernels::TriangleScene& sa,
                           const kernels::TriangleScene& sb, bool test_a, bool test_b, double tol,
-                          const kernels::SweepRequest& settling, std::span<const Vec3> planes,
+                          const kernels::SweepRequest& settling, const Separators& separators,
                           bool witnesses) {
   PairSettlement o;
   // Footprints that at most touch (hulls overlapping less than the sweeps' inset, in every
@@ -395,18 +403,29 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   // rounding) cannot make them hit.
   const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
   // A contact's plane that the mover leaves or slides along, with the parts on its two sides,
-  // settles it free: no sample of either sweep can meet the other part.
+  // or a circle about a contact's axis along the motion, settles it free: no sample of either
+  // sweep can meet the other part.
   const auto separated = [&](const kernels::TriangleScene& mover,
                              const kernels::TriangleScene& fixed, double sign) {
-    return std::any_of(planes.begin(), planes.end(), [&](const Vec3& n) {
-      return kernels::PlaneSeparatesSweeps(mover, fixed, f.direction, settling.inset, sign * n);
-    });
+    const auto& normals = separators.normals;
+    const auto& axes = separators.axes;
+    constexpr double kAlong = 0.99985;  // within 1 degree
+    return std::any_of(normals.begin(), normals.end(),
+                       [&](const Vec3& n) {
+                         return kernels::PlaneSeparatesSweeps(mover, fixed, f.direction,
+                                                              settling.inset, sign * n);
+                       }) ||
+           std::any_of(axes.begin(), axes.end(), [&](const std::pair<Vec3, Vec3>& axis) {
+             return std::abs(axis.second.dot(f.direction)) >= kAlong &&
+                    kernels::CircleSeparatesSweeps(mover, fixed, f.direction, settling.inset,
+                                                   axis.first);
+           });
   };
   const bool a_unsure = test_a && r.a_moves == RasterVerdict::kAmbiguous;
   const bool b_unsure = test_b && r.b_moves == RasterVerdict::kAmbiguous;
   const bool a_open = a_unsure && !separated(sa, sb, -1.0);
   const bool b_open = b_unsure && !separated(sb, sa, 1.0);
-  o.by_plane = (a_unsure || b_unsure) && !a_open && !b_open;
+  o.by_contacts = (a_unsure || b_unsure) && !a_open && !b_open;
   o.a_blocked = test_a && r.a_moves == RasterVerdict::kBlocked;
   o.b_blocked = test_b && r.b_moves == RasterVerdict::kBlocked;
   if (witnesses && o.a_blocked) {
@@ -584,10 +603,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
   const int batch =
       static_cast<int>(std::clamp(kImageBytesPerBatch / std::max(1.0, bytes_per_direction), 1.0,
                                   static_cast<double>(std::max(1, num_swept))));
-  const ContactPlanes contact_planes = ContactPlanesOf(result.contacts);
-  const auto planes_of = [&](int a, int b) -> std::span<const Vec3> {  // a < b
-    const auto it = contact_planes.find({a, b});
-    return it == contact_planes.end() ? std::span<const Vec3>() : std::span<const Vec3>(it->second);
+  const PairSeparators separators = SeparatorsOf(result.contacts);
+  const Separators none;
+  const auto separators_of = [&](int a, int b) -> const Separators& {  // a < b
+    const auto it = separators.find({a, b});
+    return it == separators.end() ? none : it->second;
   };
   // Each part's planes, for every direction's renders.
   std::vector<std::vector<int>> plane_of(n);
@@ -709,7 +729,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     result.stats.render_seconds += Since(phase);
     phase = Clock::now();
     struct Outcome {
-      bool a_blocked = false, b_blocked = false, ambiguous = false, by_plane = false;
+      bool a_blocked = false, b_blocked = false, ambiguous = false, by_contacts = false;
       int partial_pixels = 0, split_pixels = 0;
     };
     std::vector<Outcome> outcomes(tasks.size());
@@ -740,11 +760,11 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
           const auto image_of = [&](int p) -> const kernels::DepthImage& {
             return levels.level[p] == level ? images[row + p] : window;
           };
-          const PairSettlement o =
-              SettlePair(f, image_of(t.a), image_of(t.b), *scenes[t.a], *scenes[t.b], t.test_a,
-                         t.test_b, tol, SettlingSweep(tol, f.pixel), planes_of(t.a, t.b), false);
-          outcomes[i] = {o.a_blocked, o.b_blocked,      o.ambiguous,
-                         o.by_plane,  o.partial_pixels, o.split_pixels};
+          const PairSettlement o = SettlePair(
+              f, image_of(t.a), image_of(t.b), *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
+              SettlingSweep(tol, f.pixel), separators_of(t.a, t.b), false);
+          outcomes[i] = {o.a_blocked,   o.b_blocked,      o.ambiguous,
+                         o.by_contacts, o.partial_pixels, o.split_pixels};
         }
       }
     });
@@ -765,7 +785,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     for (std::size_t i = 0; i < tasks.size(); ++i) {
       record(tasks[i], outcomes[i]);
       result.stats.ambiguous += outcomes[i].ambiguous;
-      result.stats.settled_by_planes += outcomes[i].by_plane;
+      result.stats.settled_by_contacts += outcomes[i].by_contacts;
       result.stats.partial_pixels += outcomes[i].partial_pixels;
       result.stats.split_pixels += outcomes[i].split_pixels;
     }
@@ -923,11 +943,14 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
                                                      assembly.parts[finer].mesh.triangles));
   const kernels::DepthImage& image_a = finer == a ? fine_image : coarse_image;
   const kernels::DepthImage& image_b = finer == a ? coarse_image : fine_image;
-  // The planes as the stage tried them, turned from a into b.
-  const ContactPlanes planes = ContactPlanesOf(result.contacts);
-  std::vector<Vec3> between;
-  if (const auto it = planes.find({std::min(a, b), std::max(a, b)}); it != planes.end()) {
-    for (const Vec3& n : it->second) between.push_back(a < b ? n : Vec3(-n));
+  // The separators as the stage tried them, the normals turned from a into b.
+  Separators between;
+  const PairSeparators separators = SeparatorsOf(result.contacts);
+  if (const auto it = separators.find({std::min(a, b), std::max(a, b)}); it != separators.end()) {
+    between = it->second;
+    if (a > b) {
+      for (Vec3& n : between.normals) n = -n;
+    }
   }
   const PairSettlement settled =
       SettlePair(frame, image_a, image_b, *scenes[a], *scenes[b], true, false, tol,

@@ -385,7 +385,8 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     IntAttribute(blocking, "pair_tests", static_cast<long long>(r.stats.pair_tests));
     IntAttribute(blocking, "shared_pair_tests", static_cast<long long>(r.stats.shared_pair_tests));
     IntAttribute(blocking, "ambiguous_settled_by_rays", static_cast<long long>(r.stats.ambiguous));
-    IntAttribute(blocking, "settled_by_planes", static_cast<long long>(r.stats.settled_by_planes));
+    IntAttribute(blocking, "settled_by_contacts",
+                 static_cast<long long>(r.stats.settled_by_contacts));
   });
 }
 

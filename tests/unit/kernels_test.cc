@@ -893,5 +893,67 @@ TEST_F(EmbreeSceneTest, AContactPlaneSettlesSweepsOnlyWhereNoSampleCanHit) {
   EXPECT_GT(settled, 40);
   EXPECT_GT(hits, 40);
 }
+// A pin in a plate's square hole (half a side 1.5), along the hole's axis.
+TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
+  const TriangleMesh plate = datasets::VoxelSurfaceMesh(
+      {9, 9, 2}, 1.0, Vec3(-4.5, -4.5, 0),
+      [](int i, int j, int) { return !(i >= 3 && i < 6 && j >= 3 && j < 6); });
+  const auto pin = [](double radius, bool head) {
+    TriangleMesh mesh = datasets::CylinderMesh(Vec3(0, 0, -1), radius, 3.0, 24);
+    if (head) {  // resting on the plate, wider than the hole
+      const TriangleMesh cap = datasets::BoxMesh(Vec3(-2.5, -2.5, 2), Vec3(2.5, 2.5, 3));
+      const auto offset = static_cast<std::uint32_t>(mesh.vertices.size());
+      mesh.vertices.insert(mesh.vertices.end(), cap.vertices.begin(), cap.vertices.end());
+      for (Triangle t : cap.triangles)
+        mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    }
+    return mesh;
+  };
+  const double inset = 0.05;
+  const kernels::TriangleScene sp(device_, plate.vertices, plate.triangles);
+  const TriangleMesh loose = pin(1.2, false), headed = pin(1.2, true), tight = pin(1.6, false);
+  const kernels::TriangleScene sl(device_, loose.vertices, loose.triangles);
+  const kernels::TriangleScene sh(device_, headed.vertices, headed.triangles);
+  const kernels::TriangleScene st(device_, tight.vertices, tight.triangles);
+  const Vec3 up = Vec3::UnitZ(), axis = Vec3::Zero();
+  EXPECT_TRUE(kernels::CircleSeparatesSweeps(sl, sp, up, inset, axis));
+  EXPECT_TRUE(kernels::CircleSeparatesSweeps(sl, sp, -up, inset, axis));
+  EXPECT_TRUE(kernels::CircleSeparatesSweeps(sp, sl, up, inset, axis));    // the plate moving
+  EXPECT_TRUE(kernels::CircleSeparatesSweeps(sh, sp, up, inset, axis));    // head first
+  EXPECT_FALSE(kernels::CircleSeparatesSweeps(sh, sp, -up, inset, axis));  // the head into it
+  EXPECT_FALSE(kernels::CircleSeparatesSweeps(st, sp, up, inset, axis));   // wider than the hole
+  EXPECT_FALSE(kernels::CircleSeparatesSweeps(sl, sp, up, inset, Vec3(1.4, 0, 0)));  // off the axis
+  // Whenever a circle settles a pair, neither sweep hits, with or without a window of split
+  // pixels: pins of random radius, placed and tilted at random, about random centres.
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int settled = 0, hits = 0;
+  for (int trial = 0; trial < 160; ++trial) {
+    TriangleMesh moved = pin(1.35 + 0.3 * unit(random), trial % 3 == 0);
+    const Vec3 shift(0.2 * unit(random), 0.2 * unit(random), 0.1 * unit(random));
+    for (Vec3& p : moved.vertices) p += shift;
+    const kernels::TriangleScene a(device_, moved.vertices, moved.triangles);
+    const Vec3 d = (Vec3::UnitZ() + 0.02 * Vec3(unit(random), unit(random), 0)).normalized() *
+                   (unit(random) < 0 ? -1.0 : 1.0);
+    const Vec3 centre(0.15 * unit(random), 0.15 * unit(random), unit(random));
+    kernels::SweepRequest plain;
+    plain.direction = d;
+    plain.inset = inset;
+    plain.spacing = 0.15;
+    const bool hit = kernels::FirstSweepHit(a, sp, plain).has_value();
+    hits += hit;
+    if (!kernels::CircleSeparatesSweeps(a, sp, d, inset, centre)) continue;
+    ++settled;
+    const kernels::SweepRequest split = SplitWindow(d, Joined(moved, plate), 0.25, 4);
+    EXPECT_FALSE(hit) << "trial " << trial << ": direction " << d.transpose() << ", centre "
+                      << centre.transpose();
+    EXPECT_FALSE(kernels::FirstSweepHit(a, sp, split).has_value())
+        << "trial " << trial << ": direction " << d.transpose() << ", centre "
+        << centre.transpose();
+  }
+  // Both occur: pairs a circle settles, and pairs the sweeps find blocked.
+  EXPECT_GT(settled, 20);
+  EXPECT_GT(hits, 20);
+}
 }  // namespace
 }  // namespace archimedes

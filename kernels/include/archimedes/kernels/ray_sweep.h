@@ -63,6 +63,15 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
 bool PlaneSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
                           double inset, const Vec3& normal);
 
+// Whether a circle about `centre`'s line along the direction proves that neither sweep of
+// FirstSweepHit can hit, wherever it casts: every sample of a mover and triangle of the other
+// part lie apart across it (one within it, one outside), or else the triangle is wholly behind
+// the sample's motion, by more than rounding. The circle's radius is the other part's nearest
+// approach to the line, or just inside the mover's. A pin leaving its bore along the bore's
+// axis, head first, is free without a ray.
+bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
+                           double inset, const Vec3& centre);
+
 // True iff a moving along request.direction hits b.
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request);
 

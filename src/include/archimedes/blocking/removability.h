@@ -97,9 +97,9 @@ struct RemovabilityStats {
   // moved together (RemovabilityOptions::share_translated_pairs).
   std::size_t shared_pair_tests = 0;
   std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
-  // Of those, the ones the raster left open that a plane of the pair's contacts settled free
-  // without a ray (kernels::PlaneSeparatesSweeps).
-  std::size_t settled_by_planes = 0;
+  // Of those, the ones the raster left open that a plane or an axis of the pair's contacts
+  // settled free without a ray (kernels::PlaneSeparatesSweeps, CircleSeparatesSweeps).
+  std::size_t settled_by_contacts = 0;
   // Partly covered suspect pixels the sweeps found nothing in, and of those the ones split
   // into cells (the rest cleared by exact clipping).
   std::size_t partial_pixels = 0, split_pixels = 0;
