@@ -44,6 +44,19 @@ std::optional<SampledTriangle> SampledTriangleOf(const Vec3& a, const Vec3& b, c
                          keep == 0.0};
 }
 
+// Whether a sweep drops a candidate sample at `point` (moved in along `inward` from its
+// triangle, narrower than the inset when `small`), whatever its ray meets: where the part is
+// thinner than the inset, the point would lie outside it (a ray from the surface point inward
+// meets the part's surface again within the inset); a small triangle gives only its incentre,
+// which may lie next to an edge of the part, and is kept only if it is truly `inset` inside.
+bool Discarded(const TriangleScene& surface, const Vec3& point, const Vec3& inward, bool small,
+               double inset) {
+  if (inset > 0 && surface.FirstHit(point - inset * inward, inward, 0.01 * inset, inset).hit) {
+    return true;
+  }
+  return small && surface.Closest(point, 0.9 * inset).found;
+}
+
 // A point in window pixel coordinates.
 Eigen::Vector2d WindowPixel(const SweepRequest::Window& w, const Vec3& q) {
   return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0, (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
@@ -340,17 +353,8 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     if (!hit.hit) continue;
     // Only a candidate that meets the obstacle is checked for lying truly inside its part
     // (most meet nothing, and these checks cost a ray or a query each).
-    // Where the part is thinner than the inset, the offset point would lie outside it (a ray
-    // from the surface point inward meets the part's surface again within the inset).
-    if (request.inset > 0 &&
-        surface.FirstHit(candidate.point - request.inset * candidate.inward, candidate.inward,
-                         0.01 * request.inset, request.inset)
-            .hit) {
-      continue;
-    }
-    // A triangle narrower than the inset gives only its incentre, which may lie next to an edge
-    // of the part: keep it only if it is truly `inset` inside.
-    if (candidate.from_small_triangle && surface.Closest(candidate.point, 0.9 * request.inset).found) {
+    if (Discarded(surface, candidate.point, candidate.inward, candidate.from_small_triangle,
+                  request.inset)) {
       continue;
     }
     SweepHit out;
@@ -677,46 +681,49 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
   return kept;
 }
 
+namespace {
+
+// Rounding for the separation proofs: Embree's rays are single precision, so a gap of a few
+// ulps of the coordinates (and of the parts' size) proves nothing.
+double SeparationMargin(const TriangleScene& a, const TriangleScene& b, double inset) {
+  Bounds bounds = Bounds::Of(a.vertices());
+  bounds.Extend(Bounds::Of(b.vertices()));
+  const double reach = std::max(bounds.min.cwiseAbs().maxCoeff(), bounds.max.cwiseAbs().maxCoeff());
+  return 1e-5 * (bounds.diagonal() + reach) + 1e-3 * inset;
+}
+
+}  // namespace
+
 bool PlaneSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
                           double inset, const Vec3& normal) {
   if (normal.dot(direction) < 0) return false;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Along the normal: the extent of a part's vertices (its surface, which rays meet) and the
-  // least and greatest of its samples (each within the hull of its sampled triangle's corners
-  // moved in by the inset).
-  struct Extent {
-    double lo = kInf, hi = -kInf;
-    void Add(double x) {
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
+  // Along sign x the normal: the least of a part's vertices (its surface, which rays meet).
+  const auto lowest = [&](const TriangleScene& part, double sign) {
+    double least = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : part.vertices()) least = std::min(least, sign * p.dot(normal));
+    return least;
   };
-  const auto vertex_extent = [&](const TriangleScene& part) {
-    Extent e;
-    for (const Vec3& p : part.vertices()) e.Add(p.dot(normal));
-    return e;
-  };
-  const auto sample_extent = [&](const TriangleScene& part) {
-    Extent e;
+  // Whether every sample of `part` a sweep can cast from lies beyond `bound` along sign x the
+  // normal: each within the hull of its sampled triangle's corners moved in by the inset, and
+  // a small triangle's (its incentre) not where a sweep drops it.
+  const auto beyond = [&](const TriangleScene& part, double bound, double sign) {
     const auto vertices = part.vertices();
     for (const Triangle& t : part.triangles()) {
       const std::optional<SampledTriangle> sampled =
           SampledTriangleOf(vertices[t[0]], vertices[t[1]], vertices[t[2]], inset);
       if (!sampled) continue;
-      const double lift = inset * sampled->inward.dot(normal);
-      for (const Vec3& corner : sampled->corner) e.Add(corner.dot(normal) + lift);
+      const Vec3 lift = inset * sampled->inward;
+      for (const Vec3& corner : sampled->corner) {
+        if (sign * (corner + lift).dot(normal) > bound) continue;
+        if (sampled->small && Discarded(part, corner + lift, sampled->inward, true, inset)) break;
+        return false;
+      }
     }
-    return e;
+    return true;
   };
-  const Extent surface_a = vertex_extent(a), surface_b = vertex_extent(b);
-  // Rounding: Embree's rays are single precision, so a gap of a few ulps of the coordinates
-  // (and of the parts' size) proves nothing.
-  Bounds bounds = Bounds::Of(a.vertices());
-  bounds.Extend(Bounds::Of(b.vertices()));
-  const double reach = std::max(bounds.min.cwiseAbs().maxCoeff(), bounds.max.cwiseAbs().maxCoeff());
-  const double margin = 1e-5 * (bounds.diagonal() + reach) + 1e-3 * inset;
-  if (!(sample_extent(a).lo > surface_b.hi + margin)) return false;
-  return sample_extent(b).hi < surface_a.lo - margin;
+  const double margin = SeparationMargin(a, b, inset);
+  // a's samples beyond b's highest vertex, b's short of a's lowest.
+  return beyond(a, -lowest(b, -1.0) + margin, 1.0) && beyond(b, -lowest(a, 1.0) + margin, -1.0);
 }
 
 namespace {
@@ -725,6 +732,8 @@ namespace {
 // of its projection from the line, and its depths.
 struct RadialExtent {
   double near = 0, far = 0, depth_lo = 0, depth_hi = 0;
+  bool small = false;  // a sample piece of a triangle narrower than the inset: `point` alone
+  Vec3 point = Vec3::Zero(), inward = Vec3::Zero();
 };
 
 // The distance from the origin to the triangle or segment p[0..2] of the plane.
@@ -768,9 +777,10 @@ RadialExtent RadialExtentOf(const Vec3* corner, const Vec3& centre, const Vec3& 
 
 // Whether no ray along `sign` x the direction from a sample of `pieces` meets a triangle of
 // `triangles`, split by the circle of `radius`: the pairs not apart across it need the
-// triangle wholly behind the sample's start.
+// triangle wholly behind the sample's start, or the sample one a sweep drops (`dropped`).
+template <typename Dropped>
 bool ApartOrBehind(std::span<const RadialExtent> pieces, std::span<const RadialExtent> triangles,
-                   double radius, double sign, double margin) {
+                   double radius, double sign, double margin, Dropped&& dropped) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   // How far ahead (along the motion) the triangles not within the circle, not outside it,
   // and all of them reach; and how far back the pieces within, outside and across start.
@@ -786,7 +796,7 @@ bool ApartOrBehind(std::span<const RadialExtent> pieces, std::span<const RadialE
     const double reach = p.far < radius - margin    ? reach_not_out
                          : p.near > radius + margin ? reach_not_in
                                                     : reach_all;
-    if (!(reach < start - margin)) return false;
+    if (!(reach < start - margin) && !(p.small && dropped(p))) return false;
   }
   return true;
 }
@@ -809,7 +819,11 @@ bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const
       const Vec3 lift = inset * sampled->inward;
       const Vec3 lifted[3] = {sampled->corner[0] + lift, sampled->corner[1] + lift,
                               sampled->corner[2] + lift};
-      pieces.push_back(RadialExtentOf(lifted, centre, u, v, direction));
+      RadialExtent piece = RadialExtentOf(lifted, centre, u, v, direction);
+      piece.small = sampled->small;
+      piece.point = lifted[0];
+      piece.inward = sampled->inward;
+      pieces.push_back(piece);
     }
     return pieces;
   };
@@ -822,11 +836,7 @@ bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const
     }
     return triangles;
   };
-  // Rounding, as for PlaneSeparatesSweeps.
-  Bounds bounds = Bounds::Of(a.vertices());
-  bounds.Extend(Bounds::Of(b.vertices()));
-  const double reach = std::max(bounds.min.cwiseAbs().maxCoeff(), bounds.max.cwiseAbs().maxCoeff());
-  const double margin = 1e-5 * (bounds.diagonal() + reach) + 1e-3 * inset;
+  const double margin = SeparationMargin(a, b, inset);
   const auto nearest = [](std::span<const RadialExtent> extents) {
     double least = std::numeric_limits<double>::infinity();
     for (const RadialExtent& e : extents) least = std::min(least, e.near);
@@ -834,13 +844,17 @@ bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const
   };
   // One sweep proven by either circle: the other part's nearest approach (its elements all
   // outside or on it), or just inside the mover's (its samples all outside it).
-  const auto proven = [&](std::span<const RadialExtent> pieces,
+  const auto proven = [&](const TriangleScene& mover, std::span<const RadialExtent> pieces,
                           std::span<const RadialExtent> triangles, double sign) {
-    return ApartOrBehind(pieces, triangles, nearest(triangles), sign, margin) ||
-           ApartOrBehind(pieces, triangles, nearest(pieces) - 2 * margin, sign, margin);
+    const auto dropped = [&](const RadialExtent& p) {
+      return Discarded(mover, p.point, p.inward, true, inset);
+    };
+    return ApartOrBehind(pieces, triangles, nearest(triangles), sign, margin, dropped) ||
+           ApartOrBehind(pieces, triangles, nearest(pieces) - 2 * margin, sign, margin, dropped);
   };
   // a's sweep first: when it is not proven, b's extents are not needed.
-  return proven(pieces_of(a), triangles_of(b), 1.0) && proven(pieces_of(b), triangles_of(a), -1.0);
+  return proven(a, pieces_of(a), triangles_of(b), 1.0) &&
+         proven(b, pieces_of(b), triangles_of(a), -1.0);
 }
 
 std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,
