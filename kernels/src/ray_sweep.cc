@@ -683,6 +683,23 @@ int KeepSplitPixelsThatCanHit(const TriangleScene& a, const TriangleScene& b,
 
 namespace {
 
+// Calls visit(sampled, lifted) for each of `part`'s triangles a sweep samples, with the corners
+// of its sampled triangle moved in by the inset (lifted[0..2]): their hull holds every sample
+// a sweep forms on it. Stops when visit returns false.
+template <typename Visit>
+void ForEachSamplePiece(const TriangleScene& part, double inset, Visit&& visit) {
+  const auto vertices = part.vertices();
+  for (const Triangle& t : part.triangles()) {
+    const std::optional<SampledTriangle> sampled =
+        SampledTriangleOf(vertices[t[0]], vertices[t[1]], vertices[t[2]], inset);
+    if (!sampled) continue;
+    const Vec3 lift = inset * sampled->inward;
+    const Vec3 lifted[3] = {sampled->corner[0] + lift, sampled->corner[1] + lift,
+                            sampled->corner[2] + lift};
+    if (!visit(*sampled, lifted)) return;
+  }
+}
+
 // Rounding for the separation proofs: Embree's rays are single precision, so a gap of a few
 // ulps of the coordinates (and of the parts' size) proves nothing.
 double SeparationMargin(const TriangleScene& a, const TriangleScene& b, double inset) {
@@ -707,19 +724,17 @@ bool PlaneSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const 
   // normal: each within the hull of its sampled triangle's corners moved in by the inset, and
   // a small triangle's (its incentre) not where a sweep drops it.
   const auto beyond = [&](const TriangleScene& part, double bound, double sign) {
-    const auto vertices = part.vertices();
-    for (const Triangle& t : part.triangles()) {
-      const std::optional<SampledTriangle> sampled =
-          SampledTriangleOf(vertices[t[0]], vertices[t[1]], vertices[t[2]], inset);
-      if (!sampled) continue;
-      const Vec3 lift = inset * sampled->inward;
-      for (const Vec3& corner : sampled->corner) {
-        if (sign * (corner + lift).dot(normal) > bound) continue;
-        if (sampled->small && Discarded(part, corner + lift, sampled->inward, true, inset)) break;
+    bool all = true;
+    ForEachSamplePiece(part, inset, [&](const SampledTriangle& sampled, const Vec3* lifted) {
+      for (int i = 0; i < 3; ++i) {
+        if (sign * lifted[i].dot(normal) > bound) continue;
+        if (sampled.small && Discarded(part, lifted[i], sampled.inward, true, inset)) break;
+        all = false;
         return false;
       }
-    }
-    return true;
+      return true;
+    });
+    return all;
   };
   const double margin = SeparationMargin(a, b, inset);
   // a's samples beyond b's highest vertex, b's short of a's lowest.
@@ -811,20 +826,14 @@ bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const
   // triangle's samples), and its triangles, about the line.
   const auto pieces_of = [&](const TriangleScene& part) {
     std::vector<RadialExtent> pieces;
-    const auto vertices = part.vertices();
-    for (const Triangle& t : part.triangles()) {
-      const std::optional<SampledTriangle> sampled =
-          SampledTriangleOf(vertices[t[0]], vertices[t[1]], vertices[t[2]], inset);
-      if (!sampled) continue;
-      const Vec3 lift = inset * sampled->inward;
-      const Vec3 lifted[3] = {sampled->corner[0] + lift, sampled->corner[1] + lift,
-                              sampled->corner[2] + lift};
+    ForEachSamplePiece(part, inset, [&](const SampledTriangle& sampled, const Vec3* lifted) {
       RadialExtent piece = RadialExtentOf(lifted, centre, u, v, direction);
-      piece.small = sampled->small;
+      piece.small = sampled.small;
       piece.point = lifted[0];
-      piece.inward = sampled->inward;
+      piece.inward = sampled.inward;
       pieces.push_back(piece);
-    }
+      return true;
+    });
     return pieces;
   };
   const auto triangles_of = [&](const TriangleScene& part) {

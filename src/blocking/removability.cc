@@ -358,28 +358,39 @@ int CellsPerPixel(double pixel, double tol) {
 
 // What a pair's contacts offer to settle its sweeps without a ray (SettlePair): their normals,
 // from the pair's lesser part into the other, tried as separating planes; and the axes of its
-// cylindrical and conical ones, about which circles are tried. Each once.
+// cylindrical and conical ones, about which circles are tried. Each once (an axis: one line).
 struct Separators {
   std::vector<Vec3> normals;
   std::vector<std::pair<Vec3, Vec3>> axes;  // a point on each, and its unit direction
 };
+// Adds what contact `c` offers, its normal turned from the pair's lesser part into the other.
+void AddSeparators(const Contact& c, Separators& s) {
+  if (!c.patch.normal.isZero()) {
+    const Vec3 normal = c.part_a < c.part_b ? c.patch.normal : Vec3(-c.patch.normal);
+    if (std::none_of(s.normals.begin(), s.normals.end(),
+                     [&](const Vec3& m) { return m.dot(normal) > 1 - 1e-12; })) {
+      s.normals.push_back(normal);
+    }
+  }
+  const AnalyticSurface& surface = c.patch.surface;
+  if ((c.patch.exact || c.patch.fitted) && (surface.kind == AnalyticSurface::Kind::kCylinder ||
+                                            surface.kind == AnalyticSurface::Kind::kCone)) {
+    const Vec3 axis = surface.axis.normalized();
+    const auto same_line = [&](const std::pair<Vec3, Vec3>& other) {
+      const Vec3 offset = surface.origin - other.first;
+      return std::abs(other.second.dot(axis)) > 1 - 1e-12 &&
+             (offset - offset.dot(axis) * axis).norm() <= 1e-9 * (1 + surface.origin.norm());
+    };
+    if (std::none_of(s.axes.begin(), s.axes.end(), same_line))
+      s.axes.emplace_back(surface.origin, axis);
+  }
+}
+
 using PairSeparators = std::map<std::pair<int, int>, Separators>;
 PairSeparators SeparatorsOf(std::span<const Contact> contacts) {
   PairSeparators pairs;
   for (const Contact& c : contacts) {
-    Separators& s = pairs[{std::min(c.part_a, c.part_b), std::max(c.part_a, c.part_b)}];
-    if (!c.patch.normal.isZero()) {
-      const Vec3 normal = c.part_a < c.part_b ? c.patch.normal : Vec3(-c.patch.normal);
-      if (std::none_of(s.normals.begin(), s.normals.end(),
-                       [&](const Vec3& m) { return m.dot(normal) > 1 - 1e-12; })) {
-        s.normals.push_back(normal);
-      }
-    }
-    const AnalyticSurface& surface = c.patch.surface;
-    if ((c.patch.exact || c.patch.fitted) && (surface.kind == AnalyticSurface::Kind::kCylinder ||
-                                              surface.kind == AnalyticSurface::Kind::kCone)) {
-      s.axes.emplace_back(surface.origin, surface.axis.normalized());
-    }
+    AddSeparators(c, pairs[{std::min(c.part_a, c.part_b), std::max(c.part_a, c.part_b)}]);
   }
   return pairs;
 }
@@ -945,12 +956,12 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
   const kernels::DepthImage& image_b = finer == a ? coarse_image : fine_image;
   // The separators as the stage tried them, the normals turned from a into b.
   Separators between;
-  const PairSeparators separators = SeparatorsOf(result.contacts);
-  if (const auto it = separators.find({std::min(a, b), std::max(a, b)}); it != separators.end()) {
-    between = it->second;
-    if (a > b) {
-      for (Vec3& n : between.normals) n = -n;
-    }
+  for (const Contact& c : result.contacts) {
+    if ((c.part_a == a && c.part_b == b) || (c.part_a == b && c.part_b == a))
+      AddSeparators(c, between);
+  }
+  if (a > b) {
+    for (Vec3& n : between.normals) n = -n;
   }
   const PairSettlement settled =
       SettlePair(frame, image_a, image_b, *scenes[a], *scenes[b], true, false, tol,
