@@ -832,6 +832,7 @@ TEST_F(EmbreeSceneTest, SplitPixelFilterKeepsEveryPixelWhereTheSweepHits) {
   EXPECT_GT(hit_pixels, 100);
   EXPECT_GT(dropped, 1000);
 }
+
 TEST_F(EmbreeSceneTest, AContactPlaneSettlesSweepsOnlyWhereNoSampleCanHit) {
   const TriangleMesh plate = BoxMesh(Vec3::Zero(), Vec3(4, 4, 1));
   const TriangleMesh block = BoxMesh(Vec3(1, 1, 1), Vec3(3, 3, 2));   // resting on the plate
@@ -893,6 +894,7 @@ TEST_F(EmbreeSceneTest, AContactPlaneSettlesSweepsOnlyWhereNoSampleCanHit) {
   EXPECT_GT(settled, 40);
   EXPECT_GT(hits, 40);
 }
+
 // A pin in a plate's square hole (half a side 1.5), along the hole's axis.
 TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
   const TriangleMesh plate = datasets::VoxelSurfaceMesh(
@@ -955,5 +957,6 @@ TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
   EXPECT_GT(settled, 20);
   EXPECT_GT(hits, 20);
 }
+
 }  // namespace
 }  // namespace archimedes
