@@ -219,10 +219,8 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         "{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, "
         "contacts {:.3g} / {:.3g} ms, rasters {:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; "
         "{} contact searches ({} more taken from translated copies), {} renders ({} more in "
-        "windows for {} pairs of two levels), {} pair tests "
-        "({} more taken from translated copies), {} settled by rays and {} by contact planes or "
-        "axes, {} "
-        "of {} partly covered "
+        "windows for {} pairs of two levels), {} pair tests ({} more taken from translated "
+        "copies), {} settled by rays and {} by contact planes or axes, {} of {} partly covered "
         "pixels split into cells\n",
         "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
         ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),

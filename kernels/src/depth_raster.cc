@@ -243,8 +243,7 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       const Projected &p = projected[t[0]], &q = projected[t[1]], &r = projected[t[2]];
       const PixelRect own = RectAround(std::min({p.x, q.x, r.x}), std::max({p.x, q.x, r.x}),
                                        std::min({p.y, q.y, r.y}), std::max({p.y, q.y, r.y}));
-      if (own.x0 < window->x1 && window->x0 < own.x1 && own.y0 < window->y1 &&
-          window->y0 < own.y1) {
+      if (!Intersection(own, *window).empty()) {
         kept.push_back(t);
         kept_planes.push_back(plane_of[i]);
       }

@@ -32,9 +32,11 @@ TriangleScene::TriangleScene(const EmbreeDevice& device, std::span<const Vec3> v
     const double length = n.norm();
     normals_.push_back(length > 0 ? Vec3(n / length) : Vec3::Zero());
   }
+  bounds_ = Bounds::Of(vertices_);
   // Past a hit by some float ulps of the coordinates (Embree works in float).
-  double magnitude = 0.0;
-  for (const Vec3& v : vertices_) magnitude = std::max(magnitude, v.cwiseAbs().maxCoeff());
+  const double magnitude = vertices_.empty() ? 0.0
+                                             : std::max(bounds_.min.cwiseAbs().maxCoeff(),
+                                                        bounds_.max.cwiseAbs().maxCoeff());
   hit_step_ = 1e-6 * std::max(magnitude, 1e-30);
   scene_ = rtcNewScene(device.handle());
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
@@ -70,6 +72,7 @@ TriangleScene::TriangleScene(TriangleScene&& other) noexcept
       vertices_(std::move(other.vertices_)),
       triangles_(std::move(other.triangles_)),
       normals_(std::move(other.normals_)),
+      bounds_(other.bounds_),
       hit_step_(other.hit_step_) {
   other.scene_ = nullptr;
 }
@@ -82,6 +85,7 @@ TriangleScene& TriangleScene::operator=(TriangleScene&& other) noexcept {
     vertices_ = std::move(other.vertices_);
     triangles_ = std::move(other.triangles_);
     normals_ = std::move(other.normals_);
+    bounds_ = other.bounds_;
     hit_step_ = other.hit_step_;
   }
   return *this;

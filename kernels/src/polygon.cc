@@ -84,21 +84,25 @@ std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
   return hull;
 }
 
-double DistanceOutside(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& point) {
+double DistanceOutside(std::span<const Eigen::Vector2d> hull, const Eigen::Vector2d& point) {
   if (hull.empty()) return std::numeric_limits<double>::infinity();
   if (hull.size() == 1) return (hull[0] - point).norm();
-  bool inside = hull.size() >= 3;
+  // Inside: left of or on every edge, and strictly left of one (a point on the line of a
+  // polygon with no area is not inside it: its distance is to the segments).
+  bool inside = hull.size() >= 3, left_of_one = false;
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d& a = hull[i];
     const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
-    if (Cross(a, b, point) < 0) inside = false;
+    const double turn = Cross(a, b, point);
+    if (turn < 0) inside = false;
+    left_of_one = left_of_one || turn > 0;
     const Eigen::Vector2d ab = b - a;
     const double t =
         ab.squaredNorm() > 0 ? std::clamp((point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     nearest = std::min(nearest, (a + t * ab - point).norm());
   }
-  return inside ? 0.0 : nearest;
+  return inside && left_of_one ? 0.0 : nearest;
 }
 
 double Turn(const Eigen::Vector2d* corner) {

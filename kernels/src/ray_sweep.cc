@@ -703,8 +703,8 @@ void ForEachSamplePiece(const TriangleScene& part, double inset, Visit&& visit) 
 // Rounding for the separation proofs: Embree's rays are single precision, so a gap of a few
 // ulps of the coordinates (and of the parts' size) proves nothing.
 double SeparationMargin(const TriangleScene& a, const TriangleScene& b, double inset) {
-  Bounds bounds = Bounds::Of(a.vertices());
-  bounds.Extend(Bounds::Of(b.vertices()));
+  Bounds bounds = a.bounds();
+  bounds.Extend(b.bounds());
   const double reach = std::max(bounds.min.cwiseAbs().maxCoeff(), bounds.max.cwiseAbs().maxCoeff());
   return 1e-5 * (bounds.diagonal() + reach) + 1e-3 * inset;
 }
@@ -751,29 +751,6 @@ struct RadialExtent {
   Vec3 point = Vec3::Zero(), inward = Vec3::Zero();
 };
 
-// The distance from the origin to the triangle or segment p[0..2] of the plane.
-double DistanceFromOrigin(const Eigen::Vector2d* p) {
-  const double turn = Turn(p);
-  if (turn != 0) {
-    bool inside = true;
-    for (int e = 0; e < 3 && inside; ++e) {
-      const Eigen::Vector2d& a = p[e];
-      const Eigen::Vector2d& b = p[(e + 1) % 3];
-      inside = (turn > 0 ? 1.0 : -1.0) * (a.x() * b.y() - a.y() * b.x()) >= 0;
-    }
-    if (inside) return 0.0;
-  }
-  double nearest = std::numeric_limits<double>::infinity();
-  for (int e = 0; e < 3; ++e) {
-    const Eigen::Vector2d& a = p[e];
-    const Eigen::Vector2d ab = p[(e + 1) % 3] - a;
-    const double t =
-        ab.squaredNorm() > 0 ? std::clamp(-a.dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    nearest = std::min(nearest, (a + t * ab).norm());
-  }
-  return nearest;
-}
-
 RadialExtent RadialExtentOf(const Vec3* corner, const Vec3& centre, const Vec3& u, const Vec3& v,
                             const Vec3& direction) {
   Eigen::Vector2d p[3];
@@ -786,7 +763,9 @@ RadialExtent RadialExtentOf(const Vec3* corner, const Vec3& centre, const Vec3& 
     e.depth_lo = std::min(e.depth_lo, corner[i].dot(direction));
     e.depth_hi = std::max(e.depth_hi, corner[i].dot(direction));
   }
-  e.near = DistanceFromOrigin(p);
+  // The triangle counter-clockwise, as DistanceOutside takes a polygon.
+  if (Turn(p) < 0) std::swap(p[1], p[2]);
+  e.near = DistanceOutside(p, Eigen::Vector2d::Zero());
   return e;
 }
 

@@ -363,10 +363,11 @@ struct Separators {
   std::vector<Vec3> normals;
   std::vector<std::pair<Vec3, Vec3>> axes;  // a point on each, and its unit direction
 };
-// Adds what contact `c` offers, its normal turned from the pair's lesser part into the other.
-void AddSeparators(const Contact& c, Separators& s) {
+// Adds what contact `c` offers, its normal turned from part `from` (one of the contact's) into
+// the other.
+void AddSeparators(const Contact& c, int from, Separators& s) {
   if (!c.patch.normal.isZero()) {
-    const Vec3 normal = c.part_a < c.part_b ? c.patch.normal : Vec3(-c.patch.normal);
+    const Vec3 normal = c.part_a == from ? c.patch.normal : Vec3(-c.patch.normal);
     if (std::none_of(s.normals.begin(), s.normals.end(),
                      [&](const Vec3& m) { return m.dot(normal) > 1 - 1e-12; })) {
       s.normals.push_back(normal);
@@ -390,7 +391,8 @@ using PairSeparators = std::map<std::pair<int, int>, Separators>;
 PairSeparators SeparatorsOf(std::span<const Contact> contacts) {
   PairSeparators pairs;
   for (const Contact& c : contacts) {
-    AddSeparators(c, pairs[{std::min(c.part_a, c.part_b), std::max(c.part_a, c.part_b)}]);
+    const int lesser = std::min(c.part_a, c.part_b);
+    AddSeparators(c, lesser, pairs[{lesser, std::max(c.part_a, c.part_b)}]);
   }
   return pairs;
 }
@@ -957,11 +959,9 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
   // The separators as the stage tried them, the normals turned from a into b.
   Separators between;
   for (const Contact& c : result.contacts) {
-    if ((c.part_a == a && c.part_b == b) || (c.part_a == b && c.part_b == a))
-      AddSeparators(c, between);
-  }
-  if (a > b) {
-    for (Vec3& n : between.normals) n = -n;
+    if ((c.part_a == a && c.part_b == b) || (c.part_a == b && c.part_b == a)) {
+      AddSeparators(c, a, between);
+    }
   }
   const PairSettlement settled =
       SettlePair(frame, image_a, image_b, *scenes[a], *scenes[b], true, false, tol,

@@ -199,6 +199,12 @@ TEST(Polygon, HullAndDistanceOutside) {
   // Two points are a segment, one a point.
   EXPECT_DOUBLE_EQ(DistanceOutside(ConvexHull({{0, 0}, {4, 0}}), {2, 3}), 3.0);
   EXPECT_DOUBLE_EQ(DistanceOutside(ConvexHull({{1, 1}}), {4, 5}), 5.0);
+  // Collinear corners (a triangle seen edge-on) are their segments: a point on their line
+  // beyond them is outside, one between them on it.
+  const std::vector<Eigen::Vector2d> edge_on = {{0, 0}, {1, 0}, {3, 0}};
+  EXPECT_DOUBLE_EQ(DistanceOutside(edge_on, {5, 0}), 2.0);
+  EXPECT_DOUBLE_EQ(DistanceOutside(edge_on, {2, 0}), 0.0);
+  EXPECT_DOUBLE_EQ(DistanceOutside(edge_on, {2, 1}), 1.0);
 }
 
 // Many points (the case where the points inside the extremes' octagon are dropped first): the

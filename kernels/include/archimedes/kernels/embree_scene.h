@@ -75,6 +75,7 @@ class TriangleScene {
   // How far past a hit to look for the next one along the ray (some float ulps of the
   // coordinates: Embree works in float).
   double hit_step() const { return hit_step_; }
+  const Bounds& bounds() const { return bounds_; }  // of its vertices
 
  private:
   void Release();
@@ -82,6 +83,7 @@ class TriangleScene {
   std::vector<Vec3> vertices_;       // double copies for exact distances and normals
   std::vector<Triangle> triangles_;
   std::vector<Vec3> normals_;
+  Bounds bounds_;
   double hit_step_ = 0.0;  // how far past a hit the next one along a ray is looked for
 };
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <span>
 #include <vector>
 
 namespace archimedes::kernels {
@@ -13,8 +14,9 @@ namespace archimedes::kernels {
 std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points);
 
 // The distance from `point` to the convex polygon `hull` (counter-clockwise, as ConvexHull
-// gives it; one or two points are a point or a segment): 0 inside or on it.
-double DistanceOutside(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& point);
+// gives it; one or two points are a point or a segment, collinear ones their segments): 0
+// inside or on it.
+double DistanceOutside(std::span<const Eigen::Vector2d> hull, const Eigen::Vector2d& point);
 
 // An affine function of the plane: c + gx x + gy y.
 struct Affine2 {
