@@ -3,10 +3,11 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numeric>
-#include <set>
+#include <optional>
 #include <unordered_map>
 
 #include "archimedes/kernels/directions.h"
@@ -84,7 +85,7 @@ struct Sample {
 // Samples `surface` in `box`, keeping points within tolerance of `other` whose normals oppose.
 void Collect(const TriangleScene& surface, const TriangleScene& other, const Bounds& box,
              double spacing, const ContactRequest& request, bool surface_is_a,
-             std::vector<Sample>& out) {
+             AreaSamplePatterns& patterns, std::vector<Sample>& out) {
   const auto v = surface.vertices();
   const double cos_opposed = std::cos(request.opposed_angle);
   const auto triangles = surface.triangles();
@@ -95,7 +96,7 @@ void Collect(const TriangleScene& surface, const TriangleScene& other, const Bou
     if (!tb.Overlaps(box)) continue;
     const Vec3& n = surface.normals()[ti];
     if (n.isZero()) continue;
-    ForEachAreaSample(v[t[0]], v[t[1]], v[t[2]], spacing, request.max_subdivisions,
+    ForEachAreaSample(v[t[0]], v[t[1]], v[t[2]], spacing, patterns,
                       [&](const Vec3& p, double area) {
                         if (!box.Contains(p)) return;
                         const ClosestPoint q = other.Closest(p, request.tolerance);
@@ -146,17 +147,53 @@ void AddPairRegionCorners(const TriangleScene& a, std::uint32_t ta, const Triang
   }
 }
 
-// Greedy clustering in sample order (deterministic).
-void AddToCluster(std::vector<NormalCluster>& clusters, const Vec3& n, double area,
-                  double cos_cluster) {
-  for (NormalCluster& c : clusters) {
-    if (c.normal.dot(n) >= cos_cluster) {
-      c.area += area;
-      return;
-    }
+// Clusters past this many are found through a grid rather than a scan (see ClusterNormals).
+constexpr std::size_t kClusterScanLimit = 32;
+
+// The clusters' normals in a grid over their (x, y), with cells one chord of the cluster angle
+// wide: every cluster within the angle of a normal lies in the 3 x 3 cells around it.
+class ClusterGrid {
+ public:
+  explicit ClusterGrid(double cos_cluster) {
+    // Widened past the rounding of unit normals' dot products.
+    cell_ = 2 * std::sqrt(std::max(0.0, 0.5 * (1 - cos_cluster))) * (1 + 1e-6) + 1e-12;
+    side_ = static_cast<int>(std::ceil(2.0 / cell_)) + 1;
+    head_.assign(static_cast<std::size_t>(side_) * side_, -1);
+    tail_.assign(head_.size(), -1);
   }
-  clusters.push_back({n, area});
-}
+  void Insert(int i, const Vec3& n) {
+    const std::size_t cell = static_cast<std::size_t>(Cell(n.x())) * side_ + Cell(n.y());
+    next_.resize(static_cast<std::size_t>(i) + 1, -1);
+    (tail_[cell] < 0 ? head_[cell] : next_[tail_[cell]]) = i;
+    tail_[cell] = i;
+  }
+  // The least index of a cluster within the angle of n, or -1.
+  int First(std::span<const NormalCluster> clusters, const Vec3& n, double cos_cluster) const {
+    int best = -1;
+    const int cx = Cell(n.x()), cy = Cell(n.y());
+    for (int x = std::max(0, cx - 1); x <= std::min(side_ - 1, cx + 1); ++x) {
+      for (int y = std::max(0, cy - 1); y <= std::min(side_ - 1, cy + 1); ++y) {
+        // Each cell's list ascends, so its first match is its least.
+        for (int i = head_[static_cast<std::size_t>(x) * side_ + y];
+             i >= 0 && (best < 0 || i < best); i = next_[i]) {
+          if (clusters[i].normal.dot(n) >= cos_cluster) {
+            best = i;
+            break;
+          }
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  int Cell(double coordinate) const {
+    return std::clamp(static_cast<int>(std::floor((coordinate + 1) / cell_)), 0, side_ - 1);
+  }
+  double cell_;
+  int side_;
+  std::vector<int> head_, tail_, next_;  // per cell, a list of clusters in ascending order
+};
 
 // Union-find over sample indices.
 struct Groups {
@@ -318,7 +355,8 @@ void TakeSurface(const std::vector<Sample>& samples, const std::vector<int>& ind
     patch.normals.assign(1, NormalCluster{patch.normal, patch.area});
     return;
   }
-  patch.normals.clear();
+  std::vector<Vec3> normals(indices.size());
+  std::vector<double> areas(indices.size());
   Vec3 mean = Vec3::Zero();
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const Sample& s = samples[indices[k]];
@@ -326,46 +364,103 @@ void TakeSurface(const std::vector<Sample>& samples, const std::vector<int>& ind
     if (n.isZero()) n = mesh_normals[k];
     if (n.dot(mesh_normals[k]) < 0) n = -n;
     mean += s.area * n;
-    AddToCluster(patch.normals, n, s.area, cos_cluster);
+    normals[k] = n;
+    areas[k] = s.area;
   }
+  patch.normals = ClusterNormals(normals, areas, cos_cluster);
   for (NormalCluster& c : patch.normals) c.area *= 0.5;
   patch.normal = mean.norm() > 1e-12 ? Vec3(mean.normalized()) : Vec3::Zero();
 }
 
 }  // namespace
 
+std::vector<NormalCluster> ClusterNormals(std::span<const Vec3> normals,
+                                          std::span<const double> areas, double cos_cluster) {
+  std::vector<NormalCluster> clusters;
+  std::optional<ClusterGrid> grid;
+  int last = -1;  // the previous normal's cluster, which an equal one joins
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const Vec3& n = normals[i];
+    if (last < 0 || n != normals[i - 1]) {
+      last = -1;
+      if (grid) {
+        last = grid->First(clusters, n, cos_cluster);
+      } else {
+        for (int c = 0; c < static_cast<int>(clusters.size()) && last < 0; ++c) {
+          if (clusters[c].normal.dot(n) >= cos_cluster) last = c;
+        }
+      }
+      if (last < 0) {
+        last = static_cast<int>(clusters.size());
+        clusters.push_back({n, 0.0});
+        if (grid) {
+          grid->Insert(last, n);
+        } else if (clusters.size() > kClusterScanLimit) {
+          grid.emplace(cos_cluster);
+          for (int c = 0; c < static_cast<int>(clusters.size()); ++c)
+            grid->Insert(c, clusters[c].normal);
+        }
+      }
+    }
+    clusters[last].area += areas[i];
+  }
+  return clusters;
+}
+
 std::vector<ContactPatch::SupportPoint> SupportPoints(std::span<const Vec3> points,
                                                       std::span<const Vec3> normals) {
-  // Greedy groups of normals in sample order (deterministic).
+  // Greedy groups of normals in sample order (deterministic), each keeping as it goes its
+  // farthest point (the first of equals) along each direction around its lead.
+  constexpr int k = ContactPatch::kSupportDirections;
+  struct Group {
+    Vec3 lead;
+    std::array<Vec3, k> direction;
+    std::array<int, k> best;
+    std::array<double, k> reach;
+  };
   const double cos_group = std::cos(ContactPatch::kSupportAngle);
-  std::vector<Vec3> leads;
-  std::vector<std::vector<int>> groups;
+  std::vector<Group> groups;
+  std::size_t last = 0;  // the group of the previous normal, which an equal one joins
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
     std::size_t g = 0;
-    while (g < leads.size() && leads[g].dot(normals[i]) < cos_group) ++g;
-    if (g == leads.size()) {
-      leads.push_back(normals[i]);
-      groups.emplace_back();
+    if (i > 0 && normals[i] == normals[i - 1]) {
+      g = last;
+    } else {
+      while (g < groups.size() && groups[g].lead.dot(normals[i]) < cos_group) ++g;
     }
-    groups[g].push_back(i);
+    last = g;
+    if (g == groups.size()) {
+      Group& group = groups.emplace_back();
+      group.lead = normals[i];
+      Vec3 t1, t2;
+      OrthonormalFrame(group.lead, t1, t2);
+      for (int d = 0; d < k; ++d) {
+        const double angle = 2.0 * 3.14159265358979323846 * d / k;
+        group.direction[d] = std::cos(angle) * t1 + std::sin(angle) * t2;
+        group.best[d] = i;
+        group.reach[d] = points[i].dot(group.direction[d]);
+      }
+      continue;
+    }
+    Group& group = groups[g];
+    for (int d = 0; d < k; ++d) {
+      const double reach = points[i].dot(group.direction[d]);
+      if (reach > group.reach[d]) {
+        group.best[d] = i;
+        group.reach[d] = reach;
+      }
+    }
   }
   std::vector<ContactPatch::SupportPoint> out;
-  constexpr int k = ContactPatch::kSupportDirections;
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    const Vec3& n = leads[g];
-    Vec3 t1, t2;
-    OrthonormalFrame(n, t1, t2);
-    std::vector<int> chosen;
-    for (int d = 0; d < k; ++d) {
-      const double angle = 2.0 * 3.14159265358979323846 * d / k;
-      const Vec3 dir = std::cos(angle) * t1 + std::sin(angle) * t2;
-      int best = groups[g].front();
-      for (int i : groups[g]) {
-        if (points[i].dot(dir) > points[best].dot(dir)) best = i;
+  for (const Group& group : groups) {
+    std::array<int, k> chosen{};
+    int count = 0;
+    for (int i : group.best) {
+      if (std::find(chosen.begin(), chosen.begin() + count, i) == chosen.begin() + count) {
+        chosen[count++] = i;
       }
-      if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
     }
-    for (int i : chosen) out.push_back({points[i], normals[i]});
+    for (int c = 0; c < count; ++c) out.push_back({points[chosen[c]], normals[chosen[c]]});
   }
   return out;
 }
@@ -385,8 +480,9 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
   if (box.empty()) return out;
   const double spacing = std::max(box.diagonal() / request.samples_per_box_edge, 1e-12);
   std::vector<Sample> samples;
-  Collect(a, b, box, spacing, request, true, samples);
-  Collect(b, a, box, spacing, request, false, samples);
+  AreaSamplePatterns patterns(request.max_subdivisions);
+  Collect(a, b, box, spacing, request, true, patterns, samples);
+  Collect(b, a, box, spacing, request, false, patterns, samples);
   if (samples.empty()) return out;
 
   // Patches: connected regions of contact triangles. Nodes are the triangles of a (first) and
@@ -451,8 +547,8 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
       normals_ab.push_back(n);
       points.push_back(s.point);
       weights.push_back(s.area);
-      AddToCluster(patch.normals, n, s.area, cos_cluster);
     }
+    patch.normals = ClusterNormals(normals_ab, weights, cos_cluster);
     // Both sides of a contact see the same region once: the two sampling passes double it.
     patch.area *= 0.5;
     for (NormalCluster& c : patch.normals) c.area *= 0.5;
@@ -472,10 +568,26 @@ PairContacts FindContacts(const TriangleScene& a, const TriangleScene& b,
     // The support points from the extent of each facet pair in contact (the corners of its
     // region), not only from the samples, which lie up to half a cell inside it.
     std::vector<Vec3> extent_points, extent_normals;
-    std::set<std::pair<std::uint32_t, std::uint32_t>> facet_pairs;
-    for (std::size_t k = 0; k < indices.size(); ++k) {
+    // Each facet pair once, at its first sample: the heads of runs of one pair (a triangle's
+    // samples come in a row), sorted by (pair, position).
+    const auto pair_of = [&](std::size_t k) {
       const Sample& s = samples[indices[k]];
-      if (!facet_pairs.emplace(s.triangle_a, s.triangle_b).second) continue;
+      return (std::uint64_t{s.triangle_a} << 32) | s.triangle_b;
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> by_pair;
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      const std::uint64_t pair = pair_of(k);
+      if (k == 0 || pair != by_pair.back().first)
+        by_pair.emplace_back(pair, static_cast<std::uint32_t>(k));
+    }
+    std::sort(by_pair.begin(), by_pair.end());
+    std::vector<char> first_of_pair(indices.size(), 0);
+    for (std::size_t j = 0; j < by_pair.size(); ++j) {
+      if (j == 0 || by_pair[j].first != by_pair[j - 1].first) first_of_pair[by_pair[j].second] = 1;
+    }
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      if (!first_of_pair[k]) continue;
+      const Sample& s = samples[indices[k]];
       AddPairRegionCorners(a, s.triangle_a, b, s.triangle_b, request.tolerance, extent_points);
       extent_normals.resize(extent_points.size(), normals_ab[k]);
     }

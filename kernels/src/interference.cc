@@ -23,7 +23,8 @@ struct InsideSamples {
 
 std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid, const Bounds& box,
                        double spacing, const InterferenceRequest& request,
-                       InterferenceResult& out, InsideSamples* inside) {
+                       AreaSamplePatterns& patterns, InterferenceResult& out,
+                       InsideSamples* inside) {
   std::size_t outside = 0;
   const double near_reach = 2 * request.tolerance * (1 + 1e-6);
   const auto vertices = surface.vertices();
@@ -38,7 +39,7 @@ std::size_t SampleInto(const TriangleScene& surface, const TriangleScene& solid,
     if (!tb.Overlaps(box)) continue;
     // Cell centroids lie inside the triangle, so edges shared by two triangles are not
     // counted twice.
-    ForEachAreaSample(a, b, c, spacing, request.max_subdivisions, [&](const Vec3& p, double area) {
+    ForEachAreaSample(a, b, c, spacing, patterns, [&](const Vec3& p, double area) {
       if (!box.Contains(p)) return;
       ++out.samples;
       // Most samples lie on a face the other part touches: a query within twice the
@@ -85,11 +86,12 @@ InterferenceResult MeasureInterference(const TriangleScene& a, const TriangleSce
   if (box.empty()) return out;
   const double spacing =
       std::max(box.diagonal() / std::max(1, request.samples_per_box_edge), 1e-12);
+  AreaSamplePatterns patterns(request.max_subdivisions);
   InsideSamples a_samples;
-  const std::size_t a_outside = SampleInto(a, b, box, spacing, request, out, &a_samples);
+  const std::size_t a_outside = SampleInto(a, b, box, spacing, request, patterns, out, &a_samples);
   const std::size_t a_inside = out.samples_inside;
   InsideSamples b_samples;
-  const std::size_t b_outside = SampleInto(b, a, box, spacing, request, out, &b_samples);
+  const std::size_t b_outside = SampleInto(b, a, box, spacing, request, patterns, out, &b_samples);
   const std::size_t b_inside = out.samples_inside - a_inside;
   out.interferes = out.samples_inside > 0;
   // Only a part whose whole surface lay in the sampled box can be wholly inside.

@@ -482,6 +482,114 @@ TEST(TriangleSamples, CoverTheTriangleWithCellsAtMostTheSpacingAlongEitherEdge) 
   EXPECT_EQ(count, 10);
 }
 
+// One set of cell patterns serves many triangles: each gets the samples, in order, it gets alone
+// (the patterns are kept by grid size, and the one asked for last is reused).
+TEST(TriangleSamples, SharedPatternsGiveEachTriangleItsOwnSamples) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  kernels::AreaSamplePatterns shared(24);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec3 a(coordinate(random), coordinate(random), coordinate(random));
+    const Vec3 b(coordinate(random), coordinate(random), coordinate(random));
+    const Vec3 c(coordinate(random), coordinate(random), coordinate(random));
+    // Runs of one spacing, then another: patterns met again after others.
+    const double spacing = 0.02 + 0.1 * ((trial / 3) % 7);
+    std::vector<std::pair<Vec3, double>> alone, with_shared;
+    kernels::ForEachAreaSample(a, b, c, spacing, 24,
+                               [&](const Vec3& p, double w) { alone.emplace_back(p, w); });
+    kernels::ForEachAreaSample(a, b, c, spacing, shared,
+                               [&](const Vec3& p, double w) { with_shared.emplace_back(p, w); });
+    ASSERT_EQ(alone, with_shared) << "triangle " << trial;
+  }
+}
+
+// Greedy normal clusters against the plain scan that defines them, on normals spread over the
+// sphere in runs of equal ones: past a few dozen clusters they are found through a grid, which
+// must pick the same (first) cluster every time.
+TEST(ContactNormals, ClustersAreTheFirstWithinTheAngleAsAScanFindsThem) {
+  std::mt19937 random(5);
+  std::normal_distribution<double> gaussian;
+  for (const double angle : {0.0349, 0.2, 0.9}) {
+    const double cos_cluster = std::cos(angle);
+    std::vector<Vec3> normals;
+    std::vector<double> areas;
+    while (normals.size() < 6000) {
+      const Vec3 n = Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized();
+      for (int run = 1 + static_cast<int>(normals.size() % 3); run > 0; --run) {
+        normals.push_back(n);
+        areas.push_back(0.5 + (normals.size() % 7));
+      }
+    }
+    std::vector<kernels::NormalCluster> expected;
+    for (std::size_t i = 0; i < normals.size(); ++i) {
+      auto it = std::find_if(expected.begin(), expected.end(), [&](const auto& c) {
+        return c.normal.dot(normals[i]) >= cos_cluster;
+      });
+      if (it == expected.end()) it = expected.insert(expected.end(), {normals[i], 0.0});
+      it->area += areas[i];
+    }
+    const std::vector<kernels::NormalCluster> clusters =
+        kernels::ClusterNormals(normals, areas, cos_cluster);
+    ASSERT_EQ(clusters.size(), expected.size()) << "angle " << angle;
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      EXPECT_EQ(clusters[c].normal, expected[c].normal) << "cluster " << c;
+      EXPECT_EQ(clusters[c].area, expected[c].area) << "cluster " << c;
+    }
+    if (angle < 0.1) EXPECT_GT(clusters.size(), 1000u);  // far past the scan
+  }
+}
+
+// Support points against their definition computed plainly: greedy groups of normals within
+// kSupportAngle of their first, and in each the farthest point (the first of equals) along each
+// of kSupportDirections directions around the group's first normal, each point once.
+TEST(ContactNormals, SupportPointsAreEachGroupsFarthestAsDefined) {
+  std::mt19937 random(9);
+  std::normal_distribution<double> gaussian;
+  std::uniform_int_distribution<int> grid(-3, 3);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<Vec3> points, normals;
+    for (int i = 0; i < 400; ++i) {
+      // Coarse coordinates make ties along a direction common.
+      points.emplace_back(grid(random), grid(random), 0.5 * grid(random));
+      normals.push_back(
+          i % 4 != 0 && !normals.empty()
+              ? normals.back()
+              : Vec3(gaussian(random), gaussian(random), gaussian(random)).normalized());
+    }
+    const double cos_group = std::cos(kernels::ContactPatch::kSupportAngle);
+    constexpr int k = kernels::ContactPatch::kSupportDirections;
+    std::vector<std::vector<int>> groups;
+    for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+      std::size_t g = 0;
+      while (g < groups.size() && normals[groups[g][0]].dot(normals[i]) < cos_group) ++g;
+      if (g == groups.size()) groups.emplace_back();
+      groups[g].push_back(i);
+    }
+    std::vector<std::pair<Vec3, Vec3>> expected;
+    for (const std::vector<int>& group : groups) {
+      Vec3 t1, t2;
+      kernels::OrthonormalFrame(normals[group[0]], t1, t2);
+      std::vector<int> chosen;
+      for (int d = 0; d < k; ++d) {
+        const double turn = 2.0 * std::numbers::pi * d / k;
+        const Vec3 dir = std::cos(turn) * t1 + std::sin(turn) * t2;
+        int best = group[0];
+        for (int i : group) {
+          if (points[i].dot(dir) > points[best].dot(dir)) best = i;
+        }
+        if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
+      }
+      for (int i : chosen) expected.emplace_back(points[i], normals[i]);
+    }
+    const auto support = kernels::SupportPoints(points, normals);
+    ASSERT_EQ(support.size(), expected.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < support.size(); ++i) {
+      EXPECT_EQ(support[i].point, expected[i].first) << "trial " << trial << ", point " << i;
+      EXPECT_EQ(support[i].normal, expected[i].second) << "trial " << trial << ", point " << i;
+    }
+  }
+}
+
 // A block resting on a plate past its edge: the patch's support points reach the corners of
 // the region that touches (its hull is that region, not one inset by the sampling) and lie in it.
 TEST_F(EmbreeSceneTest, ContactSupportPointsReachTheEdgesOfTheTouchingRegion) {

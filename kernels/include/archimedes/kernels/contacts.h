@@ -83,6 +83,12 @@ struct ContactPatch {
   static constexpr int kSupportDirections = 6;
 };
 
+// Greedy clusters of unit normals in order: each joins the first cluster whose normal is
+// within the angle (dot >= cos_cluster), adding its area, else starts one (ContactPatch::
+// normals). Deterministic.
+std::vector<NormalCluster> ClusterNormals(std::span<const Vec3> normals,
+                                          std::span<const double> areas, double cos_cluster);
+
 // The support points of a patch from candidate points and their normals, in order
 // (ContactPatch::support).
 std::vector<ContactPatch::SupportPoint> SupportPoints(std::span<const Vec3> points,
