@@ -220,7 +220,8 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         "contacts {:.3g} / {:.3g} ms, rasters {:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; "
         "{} contact searches ({} more taken from translated copies), {} renders ({} more in "
         "windows for {} pairs of two levels), {} pair tests ({} more taken from translated "
-        "copies), {} settled by rays and {} by contact planes or axes, {} of {} partly covered "
+        "copies), {} settled by rays, {} by contact planes or axes and {} by bounding spheres, {} "
+        "of {} partly covered "
         "pixels split into cells\n",
         "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
         ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
@@ -229,8 +230,8 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         result.stats.contact_pairs - result.stats.shared_contact_pairs,
         result.stats.shared_contact_pairs, result.stats.renders, result.stats.window_renders,
         result.stats.window_pairs, result.stats.pair_tests, result.stats.shared_pair_tests,
-        result.stats.ambiguous, result.stats.settled_by_contacts, result.stats.split_pixels,
-        result.stats.partial_pixels);
+        result.stats.ambiguous, result.stats.settled_by_contacts, result.stats.settled_by_spheres,
+        result.stats.split_pixels, result.stats.partial_pixels);
   };
   if (only_the_stage) {
     fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g}\n", label, n,

@@ -33,6 +33,9 @@ TriangleScene::TriangleScene(const EmbreeDevice& device, std::span<const Vec3> v
     normals_.push_back(length > 0 ? Vec3(n / length) : Vec3::Zero());
   }
   bounds_ = Bounds::Of(vertices_);
+  for (const Vec3& p : vertices_) {
+    bounding_radius_ = std::max(bounding_radius_, (p - 0.5 * (bounds_.min + bounds_.max)).norm());
+  }
   // Past a hit by some float ulps of the coordinates (Embree works in float).
   const double magnitude = vertices_.empty() ? 0.0
                                              : std::max(bounds_.min.cwiseAbs().maxCoeff(),
@@ -73,6 +76,7 @@ TriangleScene::TriangleScene(TriangleScene&& other) noexcept
       triangles_(std::move(other.triangles_)),
       normals_(std::move(other.normals_)),
       bounds_(other.bounds_),
+      bounding_radius_(other.bounding_radius_),
       hit_step_(other.hit_step_) {
   other.scene_ = nullptr;
 }
@@ -86,6 +90,7 @@ TriangleScene& TriangleScene::operator=(TriangleScene&& other) noexcept {
     triangles_ = std::move(other.triangles_);
     normals_ = std::move(other.normals_);
     bounds_ = other.bounds_;
+    bounding_radius_ = other.bounding_radius_;
     hit_step_ = other.hit_step_;
   }
   return *this;

@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "archimedes/kernels/closest_point.h"
 #include "archimedes/kernels/directions.h"
 #include "archimedes/kernels/polygon.h"
 
@@ -843,6 +844,96 @@ bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const
   // a's sweep first: when it is not proven, b's extents are not needed.
   return proven(a, pieces_of(a), triangles_of(b), 1.0) &&
          proven(b, pieces_of(b), triangles_of(a), -1.0);
+}
+
+namespace {
+
+// The distance between segments p0 p1 and q0 q1 (Ericson, Real-Time Collision Detection,
+// 5.1.9).
+double SegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  if (a == 0 && e == 0) return r.norm();
+  if (a == 0) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e == 0) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p0 + s * d1 - (q0 + t * d2)).norm();
+}
+
+// Whether the segment p0 p1 comes within `reach` of triangle (a, b, c): through it, or from an
+// end to the triangle, or to one of its edges (where the nearest points of disjoint ones lie).
+bool SegmentNearTriangle(const Vec3& p0, const Vec3& p1, const Vec3& a, const Vec3& b,
+                         const Vec3& c, double reach) {
+  const auto near_point = [&](const Vec3& p) {
+    return (ClosestPointOnTriangle(p, a, b, c) - p).norm() <= reach;
+  };
+  if (near_point(p0) || near_point(p1)) return true;
+  const Vec3 n = (b - a).cross(c - a);
+  const double s0 = n.dot(p0 - a), s1 = n.dot(p1 - a);
+  if ((s0 <= 0 && s1 >= 0) || (s0 >= 0 && s1 <= 0)) {
+    // Where it crosses the triangle's plane (in it: the edges below decide).
+    if (s0 != s1 && near_point(p0 + (s0 / (s0 - s1)) * (p1 - p0))) return true;
+  }
+  return SegmentDistance(p0, p1, a, b) <= reach || SegmentDistance(p0, p1, b, c) <= reach ||
+         SegmentDistance(p0, p1, c, a) <= reach;
+}
+
+// Whether the sphere about a's box centre holding its vertices, swept along `direction`, stays
+// farther than `clearance` from every triangle of b.
+bool SweptSphereClears(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
+                       double clearance) {
+  if (a.vertices().empty() || b.vertices().empty()) return true;
+  const Vec3 centre = 0.5 * (a.bounds().min + a.bounds().max);
+  const double reach = a.bounding_radius() + clearance;
+  // The path starts at the centre: b within reach of it fails at once (a sphere about a part
+  // that b sits in or beside), for one query rather than a pass over b.
+  if (b.Closest(centre, reach).found) return false;
+  // Past b's box along the direction by the reach, the centre's path is farther than that from
+  // all of b.
+  Vec3 far_corner;
+  for (int k = 0; k < 3; ++k) {
+    far_corner[k] = direction[k] > 0 ? b.bounds().max[k] : b.bounds().min[k];
+  }
+  const Vec3 end = centre + std::max(0.0, (far_corner - centre).dot(direction) + reach) * direction;
+  const auto vertices = b.vertices();
+  for (const Triangle& t : b.triangles()) {
+    const Vec3 &p = vertices[t[0]], &q = vertices[t[1]], &r = vertices[t[2]];
+    // First by the triangle's bounding sphere about its centroid.
+    const Vec3 mid = (p + q + r) / 3.0;
+    const double spread = std::max({(p - mid).norm(), (q - mid).norm(), (r - mid).norm()});
+    if (SegmentDistance(centre, end, mid, mid) > reach + spread) continue;
+    if (SegmentNearTriangle(centre, end, p, q, r, reach)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool SphereSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
+                           double inset) {
+  const double clearance = inset + SeparationMargin(a, b, inset);
+  // The smaller part's sphere first: the likelier to clear.
+  const bool a_first = a.bounds().diagonal() <= b.bounds().diagonal();
+  const auto a_clears = [&] { return SweptSphereClears(a, b, direction, clearance); };
+  const auto b_clears = [&] { return SweptSphereClears(b, a, -direction, clearance); };
+  return a_first ? a_clears() || b_clears() : b_clears() || a_clears();
 }
 
 std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScene& b,

@@ -234,7 +234,8 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
              r.liaisons.size());
   fmt::print(
       "  blocking   {} directions, {} blocked (direction, part, part) triples; raster "
-      "pixels {} {}, {} pair tests{}, {} settled by rays and {} by contact planes or axes\n",
+      "pixels {} {}, {} pair tests{}, {} settled by rays, {} by contact planes or axes and {} by "
+      "bounding spheres\n",
       r.directions.size(), r.blocking.Count(),
       r.raster.CoarsestPixel() > r.raster.FinestPixel()
           ? fmt::format("{:.4g} to {:.4g}", r.raster.FinestPixel(), r.raster.CoarsestPixel())
@@ -243,7 +244,7 @@ void PrintSummary(const archimedes::pipelines::PlanOutcome& outcome) {
       r.stats.shared_pair_tests > 0
           ? fmt::format(" (and {} taken from translated copies)", r.stats.shared_pair_tests)
           : "",
-      r.stats.ambiguous, r.stats.settled_by_contacts);
+      r.stats.ambiguous, r.stats.settled_by_contacts, r.stats.settled_by_spheres);
   fmt::print(
       "             contacts {:.2f} s, depth rasters {:.2f} s, pair tests and sweeps {:.2f} s\n",
       r.stats.contacts_seconds, r.stats.render_seconds, r.stats.compare_seconds);

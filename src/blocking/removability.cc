@@ -326,7 +326,9 @@ struct PairSettlement {
   bool a_blocked = false, b_blocked = false, ambiguous = false;
   BlockingWitness a_witness, b_witness;  // with a block, when asked for
   bool a_by_raster = false;  // a's witness is a raster pixel's (the mover's point on its line)
-  bool by_contacts = false;  // the raster left it open and a contact's plane or axis settled it
+  // The raster left it open and it was settled without a ray: by a contact's plane or axis
+  // alone, or by a bounding sphere too.
+  bool by_contacts = false, by_spheres = false;
   int partial_pixels = 0, split_pixels = 0;  // of the sub-pixel settling (RemovabilityStats)
 };
 
@@ -417,28 +419,38 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
   // A contact's plane that the mover leaves or slides along, with the parts on its two sides,
   // or a circle about a contact's axis along the motion, settles it free: no sample of either
-  // sweep can meet the other part.
+  // sweep can meet the other part. So does a part's bounding sphere swept clear of the other.
+  enum class Proof { kNone, kContact, kSphere };
   const auto separated = [&](const kernels::TriangleScene& mover,
                              const kernels::TriangleScene& fixed, double sign) {
     const auto& normals = separators.normals;
     const auto& axes = separators.axes;
     constexpr double kAlong = 0.99985;  // within 1 degree
-    return std::any_of(normals.begin(), normals.end(),
-                       [&](const Vec3& n) {
-                         return kernels::PlaneSeparatesSweeps(mover, fixed, f.direction,
-                                                              settling.inset, sign * n);
-                       }) ||
-           std::any_of(axes.begin(), axes.end(), [&](const std::pair<Vec3, Vec3>& axis) {
-             return std::abs(axis.second.dot(f.direction)) >= kAlong &&
-                    kernels::CircleSeparatesSweeps(mover, fixed, f.direction, settling.inset,
-                                                   axis.first);
-           });
+    if (std::any_of(normals.begin(), normals.end(),
+                    [&](const Vec3& n) {
+                      return kernels::PlaneSeparatesSweeps(mover, fixed, f.direction,
+                                                           settling.inset, sign * n);
+                    }) ||
+        std::any_of(axes.begin(), axes.end(), [&](const std::pair<Vec3, Vec3>& axis) {
+          return std::abs(axis.second.dot(f.direction)) >= kAlong &&
+                 kernels::CircleSeparatesSweeps(mover, fixed, f.direction, settling.inset,
+                                                axis.first);
+        })) {
+      return Proof::kContact;
+    }
+    return kernels::SphereSeparatesSweeps(mover, fixed, f.direction, settling.inset)
+               ? Proof::kSphere
+               : Proof::kNone;
   };
   const bool a_unsure = test_a && r.a_moves == RasterVerdict::kAmbiguous;
   const bool b_unsure = test_b && r.b_moves == RasterVerdict::kAmbiguous;
-  const bool a_open = a_unsure && !separated(sa, sb, -1.0);
-  const bool b_open = b_unsure && !separated(sb, sa, 1.0);
-  o.by_contacts = (a_unsure || b_unsure) && !a_open && !b_open;
+  const Proof a_proof = a_unsure ? separated(sa, sb, -1.0) : Proof::kNone;
+  const Proof b_proof = b_unsure ? separated(sb, sa, 1.0) : Proof::kNone;
+  const bool a_open = a_unsure && a_proof == Proof::kNone;
+  const bool b_open = b_unsure && b_proof == Proof::kNone;
+  const bool proven = (a_unsure || b_unsure) && !a_open && !b_open;
+  o.by_spheres = proven && (a_proof == Proof::kSphere || b_proof == Proof::kSphere);
+  o.by_contacts = proven && !o.by_spheres;
   o.a_blocked = test_a && r.a_moves == RasterVerdict::kBlocked;
   o.b_blocked = test_b && r.b_moves == RasterVerdict::kBlocked;
   if (witnesses && o.a_blocked) {
@@ -742,7 +754,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
     result.stats.render_seconds += Since(phase);
     phase = Clock::now();
     struct Outcome {
-      bool a_blocked = false, b_blocked = false, ambiguous = false, by_contacts = false;
+      bool a_blocked = false, b_blocked = false, ambiguous = false, by_contacts = false,
+           by_spheres = false;
       int partial_pixels = 0, split_pixels = 0;
     };
     std::vector<Outcome> outcomes(tasks.size());
@@ -776,8 +789,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
           const PairSettlement o = SettlePair(
               f, image_of(t.a), image_of(t.b), *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
               SettlingSweep(tol, f.pixel), separators_of(t.a, t.b), false);
-          outcomes[i] = {o.a_blocked,   o.b_blocked,      o.ambiguous,
-                         o.by_contacts, o.partial_pixels, o.split_pixels};
+          outcomes[i] = {o.a_blocked,  o.b_blocked,      o.ambiguous,   o.by_contacts,
+                         o.by_spheres, o.partial_pixels, o.split_pixels};
         }
       }
     });
@@ -799,6 +812,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       record(tasks[i], outcomes[i]);
       result.stats.ambiguous += outcomes[i].ambiguous;
       result.stats.settled_by_contacts += outcomes[i].by_contacts;
+      result.stats.settled_by_spheres += outcomes[i].by_spheres;
       result.stats.partial_pixels += outcomes[i].partial_pixels;
       result.stats.split_pixels += outcomes[i].split_pixels;
     }

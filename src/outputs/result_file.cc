@@ -387,6 +387,8 @@ void ResultFileWriter::WriteRemovability(const RemovabilityResult& r) {
     IntAttribute(blocking, "ambiguous_settled_by_rays", static_cast<long long>(r.stats.ambiguous));
     IntAttribute(blocking, "settled_by_contacts",
                  static_cast<long long>(r.stats.settled_by_contacts));
+    IntAttribute(blocking, "settled_by_spheres",
+                 static_cast<long long>(r.stats.settled_by_spheres));
   });
 }
 

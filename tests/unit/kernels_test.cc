@@ -1066,5 +1066,65 @@ TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
   EXPECT_GT(hits, 20);
 }
 
+// A ball in a plate's square hole (half a side 1.5) that it does not touch: leaving it along
+// the hole's axis it is free without a ray, as the plate leaving the ball is.
+TEST_F(EmbreeSceneTest, ABoundingSphereSettlesSweepsOnlyWhereNoSampleCanHit) {
+  const TriangleMesh plate = datasets::VoxelSurfaceMesh(
+      {9, 9, 2}, 1.0, Vec3(-4.5, -4.5, 0),
+      [](int i, int j, int) { return !(i >= 3 && i < 6 && j >= 3 && j < 6); });
+  const auto ball = [](const Vec3& centre, double radius) {
+    TriangleMesh mesh = Subdivided(BoxMesh(-Vec3::Ones(), Vec3::Ones()), 3);
+    for (Vec3& p : mesh.vertices) p = centre + radius * p.normalized();
+    return mesh;
+  };
+  const double inset = 0.05;
+  const TriangleMesh loose = ball(Vec3(0, 0, 1), 1.3), snug = ball(Vec3(0, 0, 1), 1.47);
+  const kernels::TriangleScene sp(device_, plate.vertices, plate.triangles);
+  const kernels::TriangleScene sl(device_, loose.vertices, loose.triangles);
+  const kernels::TriangleScene ss(device_, snug.vertices, snug.triangles);
+  const Vec3 up = Vec3::UnitZ();
+  EXPECT_TRUE(kernels::SphereSeparatesSweeps(sl, sp, up, inset));
+  EXPECT_TRUE(kernels::SphereSeparatesSweeps(sl, sp, -up, inset));
+  EXPECT_TRUE(kernels::SphereSeparatesSweeps(sp, sl, up, inset));  // the plate leaving the ball
+  EXPECT_FALSE(kernels::SphereSeparatesSweeps(sl, sp, Vec3::UnitX(), inset));  // into the wall
+  EXPECT_FALSE(kernels::SphereSeparatesSweeps(sl, sp, Vec3(1, 0, 1).normalized(), inset));
+  EXPECT_FALSE(
+      kernels::SphereSeparatesSweeps(ss, sp, up, inset));  // nearer the wall than the inset
+  // Whenever a sphere settles a pair, neither sweep hits, with or without a window of split
+  // pixels: balls of random size and place in and above the hole, random directions.
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int settled = 0, hits = 0;
+  for (int trial = 0; trial < 160; ++trial) {
+    const Vec3 centre(0.4 * unit(random), 0.4 * unit(random), 1 + 1.5 * unit(random));
+    const TriangleMesh moved = ball(centre, 1.2 + 0.25 * unit(random));
+    const kernels::TriangleScene a(device_, moved.vertices, moved.triangles);
+    const Vec3 d = trial % 2 == 0 ? Vec3(unit(random), unit(random), unit(random)).normalized()
+                                  : (up + 0.1 * Vec3(unit(random), unit(random), 0)).normalized() *
+                                        (unit(random) < 0 ? -1.0 : 1.0);
+    kernels::SweepRequest plain;
+    plain.direction = d;
+    plain.inset = inset;
+    plain.spacing = 0.15;
+    const bool hit = kernels::FirstSweepHit(a, sp, plain).has_value();
+    hits += hit;
+    const bool ball_moving = trial % 3 != 0;  // else the plate, the other way
+    if (!(ball_moving ? kernels::SphereSeparatesSweeps(a, sp, d, inset)
+                      : kernels::SphereSeparatesSweeps(sp, a, -d, inset))) {
+      continue;
+    }
+    ++settled;
+    const kernels::SweepRequest split = SplitWindow(d, Joined(moved, plate), 0.25, 4);
+    EXPECT_FALSE(hit) << "trial " << trial << ": direction " << d.transpose() << ", centre "
+                      << centre.transpose();
+    EXPECT_FALSE(kernels::FirstSweepHit(a, sp, split).has_value())
+        << "trial " << trial << ": direction " << d.transpose() << ", centre "
+        << centre.transpose();
+  }
+  // Both occur: pairs a sphere settles, and pairs the sweeps find blocked.
+  EXPECT_GT(settled, 20);
+  EXPECT_GT(hits, 20);
+}
+
 }  // namespace
 }  // namespace archimedes

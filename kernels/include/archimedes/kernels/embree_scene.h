@@ -76,6 +76,8 @@ class TriangleScene {
   // coordinates: Embree works in float).
   double hit_step() const { return hit_step_; }
   const Bounds& bounds() const { return bounds_; }  // of its vertices
+  // The radius about the bounds' centre of the sphere holding its vertices.
+  double bounding_radius() const { return bounding_radius_; }
 
  private:
   void Release();
@@ -84,6 +86,7 @@ class TriangleScene {
   std::vector<Triangle> triangles_;
   std::vector<Vec3> normals_;
   Bounds bounds_;
+  double bounding_radius_ = 0.0;
   double hit_step_ = 0.0;  // how far past a hit the next one along a ray is looked for
 };
 

@@ -72,6 +72,15 @@ bool PlaneSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const 
 bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
                            double inset, const Vec3& centre);
 
+// Whether a bounding sphere proves that neither sweep of FirstSweepHit can hit, wherever it
+// casts: the sphere about a's box centre holding a's vertices, swept along the direction,
+// stays farther than the inset (and rounding) from every triangle of b; or b's, swept the
+// other way, from a's. Every sample of either sweep lies within the inset of its part's
+// surface, so no ray from a's can reach b, nor one from b's reach a. A ball leaving the
+// raceway it does not touch is free without a ray.
+bool SphereSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
+                           double inset);
+
 // True iff a moving along request.direction hits b.
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request);
 

@@ -100,6 +100,9 @@ struct RemovabilityStats {
   // Of those, the ones the raster left open that a plane or an axis of the pair's contacts
   // settled free without a ray (kernels::PlaneSeparatesSweeps, CircleSeparatesSweeps).
   std::size_t settled_by_contacts = 0;
+  // And those that needed a part's bounding sphere swept clear of the other
+  // (kernels::SphereSeparatesSweeps): a ball leaving the raceway it does not touch.
+  std::size_t settled_by_spheres = 0;
   // Partly covered suspect pixels the sweeps found nothing in, and of those the ones split
   // into cells (the rest cleared by exact clipping).
   std::size_t partial_pixels = 0, split_pixels = 0;
