@@ -5,6 +5,8 @@
 #include <opencv2/core.hpp>
 #include <random>
 #include <set>
+#include <sstream>
+#include <string>
 
 #include "archimedes/datasets/primitives.h"
 #include "archimedes/kernels/closest_point.h"
@@ -853,6 +855,29 @@ std::vector<Vec3> Joined(const TriangleMesh& a, const TriangleMesh& b) {
   return points;
 }
 
+// A sweep over every sample, with no window.
+kernels::SweepRequest PlainSweep(const Vec3& d, double inset, double spacing) {
+  kernels::SweepRequest request;
+  request.direction = d;
+  request.inset = inset;
+  request.spacing = spacing;
+  return request;
+}
+
+// What a proof that settles a pair implies: `hit` (the plain sweep's) is false, and so is the
+// sweep with every pixel of a window split into cells. `trial` and `centre` name the case.
+void ExpectNoSweepHit(bool hit, const kernels::TriangleScene& a, const kernels::TriangleScene& b,
+                      const TriangleMesh& mesh_a, const TriangleMesh& mesh_b, const Vec3& d,
+                      int trial, const Vec3& centre) {
+  std::ostringstream named;
+  named << "trial " << trial << ": direction " << d.transpose() << ", centre "
+        << centre.transpose();
+  const std::string context = named.str();
+  EXPECT_FALSE(hit) << context;
+  const kernels::SweepRequest split = SplitWindow(d, Joined(mesh_a, mesh_b), 0.25, 4);
+  EXPECT_FALSE(kernels::FirstSweepHit(a, b, split).has_value()) << context;
+}
+
 // A box above another, overlapping half of it across z: moving up, only the pixels over the
 // overlap (x in [0.5, 1]) can hit; side by side (a seam of sliding faces), none can.
 TEST_F(EmbreeSceneTest, SplitPixelFilterKeepsOnlyWhereAPartIsAhead) {
@@ -1046,20 +1071,11 @@ TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
     const Vec3 d = (Vec3::UnitZ() + 0.02 * Vec3(unit(random), unit(random), 0)).normalized() *
                    (unit(random) < 0 ? -1.0 : 1.0);
     const Vec3 centre(0.15 * unit(random), 0.15 * unit(random), unit(random));
-    kernels::SweepRequest plain;
-    plain.direction = d;
-    plain.inset = inset;
-    plain.spacing = 0.15;
-    const bool hit = kernels::FirstSweepHit(a, sp, plain).has_value();
+    const bool hit = kernels::FirstSweepHit(a, sp, PlainSweep(d, inset, 0.15)).has_value();
     hits += hit;
     if (!kernels::CircleSeparatesSweeps(a, sp, d, inset, centre)) continue;
     ++settled;
-    const kernels::SweepRequest split = SplitWindow(d, Joined(moved, plate), 0.25, 4);
-    EXPECT_FALSE(hit) << "trial " << trial << ": direction " << d.transpose() << ", centre "
-                      << centre.transpose();
-    EXPECT_FALSE(kernels::FirstSweepHit(a, sp, split).has_value())
-        << "trial " << trial << ": direction " << d.transpose() << ", centre "
-        << centre.transpose();
+    ExpectNoSweepHit(hit, a, sp, moved, plate, d, trial, centre);
   }
   // Both occur: pairs a circle settles, and pairs the sweeps find blocked.
   EXPECT_GT(settled, 20);
@@ -1102,11 +1118,7 @@ TEST_F(EmbreeSceneTest, ABoundingSphereSettlesSweepsOnlyWhereNoSampleCanHit) {
     const Vec3 d = trial % 2 == 0 ? Vec3(unit(random), unit(random), unit(random)).normalized()
                                   : (up + 0.1 * Vec3(unit(random), unit(random), 0)).normalized() *
                                         (unit(random) < 0 ? -1.0 : 1.0);
-    kernels::SweepRequest plain;
-    plain.direction = d;
-    plain.inset = inset;
-    plain.spacing = 0.15;
-    const bool hit = kernels::FirstSweepHit(a, sp, plain).has_value();
+    const bool hit = kernels::FirstSweepHit(a, sp, PlainSweep(d, inset, 0.15)).has_value();
     hits += hit;
     const bool ball_moving = trial % 3 != 0;  // else the plate, the other way
     if (!(ball_moving ? kernels::SphereSeparatesSweeps(a, sp, d, inset)
@@ -1114,12 +1126,7 @@ TEST_F(EmbreeSceneTest, ABoundingSphereSettlesSweepsOnlyWhereNoSampleCanHit) {
       continue;
     }
     ++settled;
-    const kernels::SweepRequest split = SplitWindow(d, Joined(moved, plate), 0.25, 4);
-    EXPECT_FALSE(hit) << "trial " << trial << ": direction " << d.transpose() << ", centre "
-                      << centre.transpose();
-    EXPECT_FALSE(kernels::FirstSweepHit(a, sp, split).has_value())
-        << "trial " << trial << ": direction " << d.transpose() << ", centre "
-        << centre.transpose();
+    ExpectNoSweepHit(hit, a, sp, moved, plate, d, trial, centre);
   }
   // Both occur: pairs a sphere settles, and pairs the sweeps find blocked.
   EXPECT_GT(settled, 20);
