@@ -27,10 +27,15 @@ TriangleScene::TriangleScene(const EmbreeDevice& device, std::span<const Vec3> v
                              std::span<const Triangle> triangles)
     : vertices_(vertices.begin(), vertices.end()), triangles_(triangles.begin(), triangles.end()) {
   normals_.reserve(triangles_.size());
+  triangle_spheres_.reserve(triangles_.size());
   for (const Triangle& t : triangles_) {
-    const Vec3 n = (vertices_[t[1]] - vertices_[t[0]]).cross(vertices_[t[2]] - vertices_[t[0]]);
+    const Vec3 &a = vertices_[t[0]], &b = vertices_[t[1]], &c = vertices_[t[2]];
+    const Vec3 n = (b - a).cross(c - a);
     const double length = n.norm();
     normals_.push_back(length > 0 ? Vec3(n / length) : Vec3::Zero());
+    const Vec3 mid = (a + b + c) / 3.0;
+    triangle_spheres_.push_back(
+        {mid, std::max({(a - mid).norm(), (b - mid).norm(), (c - mid).norm()})});
   }
   bounds_ = Bounds::Of(vertices_);
   for (const Vec3& p : vertices_) {
@@ -75,6 +80,7 @@ TriangleScene::TriangleScene(TriangleScene&& other) noexcept
       vertices_(std::move(other.vertices_)),
       triangles_(std::move(other.triangles_)),
       normals_(std::move(other.normals_)),
+      triangle_spheres_(std::move(other.triangle_spheres_)),
       bounds_(other.bounds_),
       bounding_radius_(other.bounding_radius_),
       hit_step_(other.hit_step_) {
@@ -89,6 +95,7 @@ TriangleScene& TriangleScene::operator=(TriangleScene&& other) noexcept {
     vertices_ = std::move(other.vertices_);
     triangles_ = std::move(other.triangles_);
     normals_ = std::move(other.normals_);
+    triangle_spheres_ = std::move(other.triangle_spheres_);
     bounds_ = other.bounds_;
     bounding_radius_ = other.bounding_radius_;
     hit_step_ = other.hit_step_;

@@ -913,13 +913,19 @@ bool SweptSphereClears(const TriangleScene& a, const TriangleScene& b, const Vec
   }
   const Vec3 end = centre + std::max(0.0, (far_corner - centre).dot(direction) + reach) * direction;
   const auto vertices = b.vertices();
-  for (const Triangle& t : b.triangles()) {
-    const Vec3 &p = vertices[t[0]], &q = vertices[t[1]], &r = vertices[t[2]];
-    // First by the triangle's bounding sphere about its centroid.
-    const Vec3 mid = (p + q + r) / 3.0;
-    const double spread = std::max({(p - mid).norm(), (q - mid).norm(), (r - mid).norm()});
-    if (SegmentDistance(centre, end, mid, mid) > reach + spread) continue;
-    if (SegmentNearTriangle(centre, end, p, q, r, reach)) return false;
+  const auto spheres = b.triangle_spheres();
+  const Vec3 path = end - centre;
+  const double length2 = path.squaredNorm();
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    // First by the triangle's sphere: its centre's distance from the path.
+    const Vec3 off = spheres[i].centre - centre;
+    const double along = length2 > 0 ? std::clamp(off.dot(path) / length2, 0.0, 1.0) : 0.0;
+    const double bound = reach + spheres[i].radius;
+    if ((off - along * path).squaredNorm() > bound * bound) continue;
+    const Triangle& t = b.triangles()[i];
+    if (SegmentNearTriangle(centre, end, vertices[t[0]], vertices[t[1]], vertices[t[2]], reach)) {
+      return false;
+    }
   }
   return true;
 }

@@ -78,6 +78,12 @@ class TriangleScene {
   const Bounds& bounds() const { return bounds_; }  // of its vertices
   // The radius about the bounds' centre of the sphere holding its vertices.
   double bounding_radius() const { return bounding_radius_; }
+  // Per triangle, the sphere about its centroid through its farthest corner.
+  struct Sphere {
+    Vec3 centre;
+    double radius;
+  };
+  std::span<const Sphere> triangle_spheres() const { return triangle_spheres_; }
 
  private:
   void Release();
@@ -85,6 +91,7 @@ class TriangleScene {
   std::vector<Vec3> vertices_;       // double copies for exact distances and normals
   std::vector<Triangle> triangles_;
   std::vector<Vec3> normals_;
+  std::vector<Sphere> triangle_spheres_;
   Bounds bounds_;
   double bounding_radius_ = 0.0;
   double hit_step_ = 0.0;  // how far past a hit the next one along a ray is looked for
