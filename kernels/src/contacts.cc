@@ -155,8 +155,10 @@ constexpr std::size_t kClusterScanLimit = 32;
 class ClusterGrid {
  public:
   explicit ClusterGrid(double cos_cluster) {
-    // Widened past the rounding of unit normals' dot products.
-    cell_ = 2 * std::sqrt(std::max(0.0, 0.5 * (1 - cos_cluster))) * (1 + 1e-6) + 1e-12;
+    // Widened past the rounding of unit normals' dot products; at most 1,024 cells a side (any
+    // cell at least a chord wide will do).
+    cell_ = std::max(2 * std::sqrt(std::max(0.0, 0.5 * (1 - cos_cluster))) * (1 + 1e-6) + 1e-12,
+                     2.0 / 1023);
     side_ = static_cast<int>(std::ceil(2.0 / cell_)) + 1;
     head_.assign(static_cast<std::size_t>(side_) * side_, -1);
     tail_.assign(head_.size(), -1);
