@@ -220,9 +220,8 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         "contacts {:.3g} / {:.3g} ms, rasters {:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; "
         "{} contact searches ({} more taken from translated copies), {} renders ({} more in "
         "windows for {} pairs of two levels), {} pair tests ({} more taken from translated "
-        "copies), {} settled by rays, {} by contact planes or axes and {} by bounding spheres, {} "
-        "of {} partly covered "
-        "pixels split into cells\n",
+        "copies), {} settled by rays, {} by contact planes or axes and {} by bounding spheres, "
+        "{} of {} partly covered pixels split into cells\n",
         "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
         ms(phases[1].contacts_seconds), ms(phases[2].contacts_seconds),
         ms(phases[1].render_seconds), ms(phases[2].render_seconds), ms(phases[1].compare_seconds),

@@ -38,8 +38,10 @@ TriangleScene::TriangleScene(const EmbreeDevice& device, std::span<const Vec3> v
         {mid, std::max({(a - mid).norm(), (b - mid).norm(), (c - mid).norm()})});
   }
   bounds_ = Bounds::Of(vertices_);
+  bounding_sphere_.centre = 0.5 * (bounds_.min + bounds_.max);
   for (const Vec3& p : vertices_) {
-    bounding_radius_ = std::max(bounding_radius_, (p - 0.5 * (bounds_.min + bounds_.max)).norm());
+    bounding_sphere_.radius =
+        std::max(bounding_sphere_.radius, (p - bounding_sphere_.centre).norm());
   }
   // Past a hit by some float ulps of the coordinates (Embree works in float).
   const double magnitude = vertices_.empty() ? 0.0
@@ -82,7 +84,7 @@ TriangleScene::TriangleScene(TriangleScene&& other) noexcept
       normals_(std::move(other.normals_)),
       triangle_spheres_(std::move(other.triangle_spheres_)),
       bounds_(other.bounds_),
-      bounding_radius_(other.bounding_radius_),
+      bounding_sphere_(other.bounding_sphere_),
       hit_step_(other.hit_step_) {
   other.scene_ = nullptr;
 }
@@ -97,7 +99,7 @@ TriangleScene& TriangleScene::operator=(TriangleScene&& other) noexcept {
     normals_ = std::move(other.normals_);
     triangle_spheres_ = std::move(other.triangle_spheres_);
     bounds_ = other.bounds_;
-    bounding_radius_ = other.bounding_radius_;
+    bounding_sphere_ = other.bounding_sphere_;
     hit_step_ = other.hit_step_;
   }
   return *this;

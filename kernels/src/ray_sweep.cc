@@ -900,8 +900,8 @@ bool SegmentNearTriangle(const Vec3& p0, const Vec3& p1, const Vec3& a, const Ve
 bool SweptSphereClears(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
                        double clearance) {
   if (a.vertices().empty() || b.vertices().empty()) return true;
-  const Vec3 centre = 0.5 * (a.bounds().min + a.bounds().max);
-  const double reach = a.bounding_radius() + clearance;
+  const Vec3& centre = a.bounding_sphere().centre;
+  const double reach = a.bounding_sphere().radius + clearance;
   // The path starts at the centre: b within reach of it fails at once (a sphere about a part
   // that b sits in or beside), for one query rather than a pass over b.
   if (b.Closest(centre, reach).found) return false;
@@ -917,7 +917,7 @@ bool SweptSphereClears(const TriangleScene& a, const TriangleScene& b, const Vec
   const Vec3 path = end - centre;
   const double length2 = path.squaredNorm();
   for (std::size_t i = 0; i < spheres.size(); ++i) {
-    // First by the triangle's sphere: its centre's distance from the path.
+    // First by the triangle's sphere: its centre's (squared) distance from the path.
     const Vec3 off = spheres[i].centre - centre;
     const double along = length2 > 0 ? std::clamp(off.dot(path) / length2, 0.0, 1.0) : 0.0;
     const double bound = reach + spheres[i].radius;

@@ -865,16 +865,17 @@ kernels::SweepRequest PlainSweep(const Vec3& d, double inset, double spacing) {
 }
 
 // What a proof that settles a pair implies: `hit` (the plain sweep's) is false, and so is the
-// sweep with every pixel of a window split into cells. `trial` and `centre` name the case.
+// sweep with every pixel of a window (of `pixel`) split into cells. The trial and the proof's
+// `what` (its centre or normal, `at`) name the case.
 void ExpectNoSweepHit(bool hit, const kernels::TriangleScene& a, const kernels::TriangleScene& b,
                       const TriangleMesh& mesh_a, const TriangleMesh& mesh_b, const Vec3& d,
-                      int trial, const Vec3& centre) {
+                      double pixel, int trial, const char* what, const Vec3& at) {
   std::ostringstream named;
-  named << "trial " << trial << ": direction " << d.transpose() << ", centre "
-        << centre.transpose();
+  named << "trial " << trial << ": direction " << d.transpose() << ", " << what << " "
+        << at.transpose();
   const std::string context = named.str();
   EXPECT_FALSE(hit) << context;
-  const kernels::SweepRequest split = SplitWindow(d, Joined(mesh_a, mesh_b), 0.25, 4);
+  const kernels::SweepRequest split = SplitWindow(d, Joined(mesh_a, mesh_b), pixel, 4);
   EXPECT_FALSE(kernels::FirstSweepHit(a, b, split).has_value()) << context;
 }
 
@@ -1003,36 +1004,30 @@ TEST_F(EmbreeSceneTest, AContactPlaneSettlesSweepsOnlyWhereNoSampleCanHit) {
     const kernels::TriangleScene a(device_, first.vertices, first.triangles);
     const kernels::TriangleScene b(device_, second.vertices, second.triangles);
     const Vec3 d = Vec3(unit(random), unit(random), unit(random)).normalized();
+    const bool hit = kernels::FirstSweepHit(b, a, PlainSweep(d, inset, 0.05)).has_value();
+    hits += hit;
     const Vec3 normals[] = {turn.col(2), Vec3::UnitZ(), -turn.col(2), Vec3::UnitX()};
     for (const Vec3& n : normals) {
       if (!kernels::PlaneSeparatesSweeps(b, a, d, inset, n)) continue;
       ++settled;
-      kernels::SweepRequest plain;
-      plain.direction = d;
-      plain.inset = inset;
-      plain.spacing = 0.05;
-      const kernels::SweepRequest split = SplitWindow(d, Joined(first, second), 0.2, 4);
-      EXPECT_FALSE(kernels::FirstSweepHit(b, a, plain).has_value())
-          << "trial " << trial << ": direction " << d.transpose() << ", normal " << n.transpose();
-      EXPECT_FALSE(kernels::FirstSweepHit(b, a, split).has_value())
-          << "trial " << trial << ": direction " << d.transpose() << ", normal " << n.transpose();
+      ExpectNoSweepHit(hit, b, a, second, first, d, 0.2, trial, "normal", n);
     }
-    kernels::SweepRequest plain;
-    plain.direction = d;
-    plain.inset = inset;
-    plain.spacing = 0.05;
-    hits += kernels::FirstSweepHit(b, a, plain).has_value();
   }
   // Both occur: pairs a plane settles, and pairs the sweeps find blocked.
   EXPECT_GT(settled, 40);
   EXPECT_GT(hits, 40);
 }
 
+// A plate 9 x 9 x 2 about the z axis with a square hole through it, half a side 1.5.
+TriangleMesh PlateWithSquareHole() {
+  return datasets::VoxelSurfaceMesh({9, 9, 2}, 1.0, Vec3(-4.5, -4.5, 0), [](int i, int j, int) {
+    return !(i >= 3 && i < 6 && j >= 3 && j < 6);
+  });
+}
+
 // A pin in a plate's square hole (half a side 1.5), along the hole's axis.
 TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
-  const TriangleMesh plate = datasets::VoxelSurfaceMesh(
-      {9, 9, 2}, 1.0, Vec3(-4.5, -4.5, 0),
-      [](int i, int j, int) { return !(i >= 3 && i < 6 && j >= 3 && j < 6); });
+  const TriangleMesh plate = PlateWithSquareHole();
   const auto pin = [](double radius, bool head) {
     TriangleMesh mesh = datasets::CylinderMesh(Vec3(0, 0, -1), radius, 3.0, 24);
     if (head) {  // resting on the plate, wider than the hole
@@ -1075,7 +1070,7 @@ TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
     hits += hit;
     if (!kernels::CircleSeparatesSweeps(a, sp, d, inset, centre)) continue;
     ++settled;
-    ExpectNoSweepHit(hit, a, sp, moved, plate, d, trial, centre);
+    ExpectNoSweepHit(hit, a, sp, moved, plate, d, 0.25, trial, "centre", centre);
   }
   // Both occur: pairs a circle settles, and pairs the sweeps find blocked.
   EXPECT_GT(settled, 20);
@@ -1085,9 +1080,7 @@ TEST_F(EmbreeSceneTest, ACircleAboutABoreSettlesSweepsOnlyWhereNoSampleCanHit) {
 // A ball in a plate's square hole (half a side 1.5) that it does not touch: leaving it along
 // the hole's axis it is free without a ray, as the plate leaving the ball is.
 TEST_F(EmbreeSceneTest, ABoundingSphereSettlesSweepsOnlyWhereNoSampleCanHit) {
-  const TriangleMesh plate = datasets::VoxelSurfaceMesh(
-      {9, 9, 2}, 1.0, Vec3(-4.5, -4.5, 0),
-      [](int i, int j, int) { return !(i >= 3 && i < 6 && j >= 3 && j < 6); });
+  const TriangleMesh plate = PlateWithSquareHole();
   const auto ball = [](const Vec3& centre, double radius) {
     TriangleMesh mesh = Subdivided(BoxMesh(-Vec3::Ones(), Vec3::Ones()), 3);
     for (Vec3& p : mesh.vertices) p = centre + radius * p.normalized();
@@ -1126,7 +1119,7 @@ TEST_F(EmbreeSceneTest, ABoundingSphereSettlesSweepsOnlyWhereNoSampleCanHit) {
       continue;
     }
     ++settled;
-    ExpectNoSweepHit(hit, a, sp, moved, plate, d, trial, centre);
+    ExpectNoSweepHit(hit, a, sp, moved, plate, d, 0.25, trial, "centre", centre);
   }
   // Both occur: pairs a sphere settles, and pairs the sweeps find blocked.
   EXPECT_GT(settled, 20);

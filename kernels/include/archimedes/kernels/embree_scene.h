@@ -76,13 +76,13 @@ class TriangleScene {
   // coordinates: Embree works in float).
   double hit_step() const { return hit_step_; }
   const Bounds& bounds() const { return bounds_; }  // of its vertices
-  // The radius about the bounds' centre of the sphere holding its vertices.
-  double bounding_radius() const { return bounding_radius_; }
-  // Per triangle, the sphere about its centroid through its farthest corner.
   struct Sphere {
-    Vec3 centre;
-    double radius;
+    Vec3 centre = Vec3::Zero();
+    double radius = 0.0;
   };
+  // The sphere about the bounds' centre holding its vertices.
+  const Sphere& bounding_sphere() const { return bounding_sphere_; }
+  // Per triangle, the sphere about its centroid through its farthest corner.
   std::span<const Sphere> triangle_spheres() const { return triangle_spheres_; }
 
  private:
@@ -93,7 +93,7 @@ class TriangleScene {
   std::vector<Vec3> normals_;
   std::vector<Sphere> triangle_spheres_;
   Bounds bounds_;
-  double bounding_radius_ = 0.0;
+  Sphere bounding_sphere_;
   double hit_step_ = 0.0;  // how far past a hit the next one along a ray is looked for
 };
 
