@@ -23,6 +23,7 @@
 #include "archimedes/core/memory.h"
 #include "archimedes/datasets/generators.h"
 #include "archimedes/io/assembly_loader.h"
+#include "archimedes/kernels/depth_raster.h"
 #include "archimedes/kernels/embree_scene.h"
 #include "bench_util.h"
 #include "exact_clipping.h"
@@ -191,6 +192,51 @@ StageTiming TimeStage(const Assembly& assembly, const RemovabilityOptions& optio
 // Only the stage's own figures, without the baselines (for profiling the stage).
 bool only_the_stage = false;
 
+// The renderer alone: every part's own depth image in each direction the stage sweeps (one
+// of each opposite pair), at its raster level, at 1 thread (median of repeated passes).
+struct RenderFigures {
+  double seconds = 0;               // one pass
+  std::size_t triangle_setups = 0;  // triangles rendered in one pass
+};
+
+RenderFigures TimeRenders(const Assembly& assembly, const RemovabilityOptions& options,
+                          const RemovabilityResult& result) {
+  const RasterLevels levels = MakeRasterLevels(assembly, options);
+  std::vector<Vec3> swept;
+  for (const Vec3& d : result.directions) {
+    if (std::none_of(swept.begin(), swept.end(),
+                     [&](const Vec3& e) { return d.dot(e) < -1 + 1e-12; }))
+      swept.push_back(d);
+  }
+  std::vector<std::vector<int>> plane_of;
+  for (const Part& part : assembly.parts)
+    plane_of.push_back(kernels::TrianglePlanes(part.mesh.vertices, part.mesh.triangles));
+  RenderFigures figures;
+  std::vector<double> passes;
+  const auto first = std::chrono::steady_clock::now();
+  while (passes.size() < 3 || (Seconds(first) < 0.3 && passes.size() < 200)) {
+    const auto start = std::chrono::steady_clock::now();
+    std::size_t setups = 0, kept = 0;
+    for (const Vec3& d : swept) {
+      for (std::size_t p = 0; p < assembly.parts.size(); ++p) {
+        const Part& part = assembly.parts[p];
+        const double pixel = levels.Pixel(static_cast<int>(p));
+        const kernels::RasterFrame frame = kernels::MakeRasterFrame(d, assembly.bounds(), pixel);
+        const kernels::DepthImage image =
+            kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles, plane_of[p],
+                                 RasterMargin(options.PartTolerance(static_cast<int>(p)), pixel));
+        kept += image.rows();  // so the render is not optimised away
+        setups += part.mesh.triangles.size();
+      }
+    }
+    passes.push_back(Seconds(start));
+    figures.triangle_setups = setups + 0 * kept;
+  }
+  std::nth_element(passes.begin(), passes.begin() + passes.size() / 2, passes.end());
+  figures.seconds = passes[passes.size() / 2];
+  return figures;
+}
+
 void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samples,
            const io::TessellationOptions& tessellation = {}) {
   ParallelContext loader(2);
@@ -232,11 +278,28 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         result.stats.ambiguous, result.stats.settled_by_contacts, result.stats.settled_by_spheres,
         result.stats.split_pixels, result.stats.partial_pixels);
   };
+  // The physical limit: every triangle set up once a direction, at 1e8 triangle
+  // setups a core-second.
+  std::size_t triangles = 0;
+  for (const Part& part : assembly.parts) triangles += part.mesh.triangles.size();
+  const double limit = static_cast<double>(triangles) * result.directions.size() / 1e8;
+  const RenderFigures renders = TimeRenders(assembly, options, result);
+  const auto print_limit = [&] {
+    fmt::print(
+        "{:<34} physical limit ({} triangles x {} directions at 1e8 triangle setups a "
+        "core-second): {:.3g} ms, the stage at 1 thread {:.0f}x it; the parts' own renders alone "
+        "({} triangle setups, one of each opposite direction) {:.3g} ms at 1 thread, {:.0f} ns a "
+        "triangle\n",
+        "", triangles, result.directions.size(), ms(limit), seconds[1] / limit,
+        renders.triangle_setups, ms(renders.seconds),
+        1e9 * renders.seconds / std::max<std::size_t>(1, renders.triangle_setups));
+  };
   if (only_the_stage) {
     fmt::print("{:<34} {:>5} {:>4} {:>8.3f} {:>8.3f} {:>10.3g} {:>10.3g}\n", label, n,
                result.directions.size(), seconds[1], seconds[2], queries / seconds[1],
                queries / seconds[2]);
     print_phases();
+    print_limit();
     std::fflush(stdout);
     return;
   }
@@ -266,6 +329,7 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
              ours1 / culled1.queries_per_second, ours2 / culled2.queries_per_second,
              coarse.queries_per_second, ours2 / coarse.queries_per_second, PeakRssMiB());
   print_phases();
+  print_limit();
   if (result.stats.shared_pair_tests + result.stats.shared_contact_pairs > 0) {
     // FCL answers every pair on its own: the stage so too, for the ratio without the pattern.
     RemovabilityOptions each_own = options;
@@ -318,14 +382,10 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
       }
     }
   }
-  std::size_t triangles = 0;
-  for (const Part& p : assembly.parts) triangles += p.mesh.triangles.size();
   fmt::print(
       "{:<34} exact clipping ({} triangles): {:.3g} / {:.3g} s at 1 / 2 threads, the stage {:.2f}x "
-      "/ {:.2f}x "
-      "faster; {} triangle pairs clipped; differs on {} triples set only by the stage (fits, "
-      "contacts "
-      "and interference held) and {} set only by the exact check, of {}\n",
+      "/ {:.2f}x faster; {} triangle pairs clipped; differs on {} triples set only by the stage "
+      "(fits, contacts and interference held) and {} set only by the exact check, of {}\n",
       "", triangles, exact_seconds[1], exact_seconds[2], exact_seconds[1] / seconds[1],
       exact_seconds[2] / seconds[2], exact.clipped, stage_only, exact_only, queries);
   std::fflush(stdout);
