@@ -287,9 +287,10 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   const auto print_limit = [&] {
     fmt::print(
         "{:<34} physical limit ({} triangles x {} directions at 1e8 triangle setups a "
-        "core-second): {:.3g} ms, the stage at 1 thread {:.0f}x it; the parts' own renders alone "
-        "({} triangle setups, one of each opposite direction) {:.3g} ms at 1 thread, {:.0f} ns a "
-        "triangle\n",
+        "core-second): {:.3g} ms, the stage at 1 thread {:.0f}x it; every part rendered alone in "
+        "each direction, one of each opposite pair (more than the stage renders: it renders only "
+        "the parts of the pairs it tests; {} triangle setups) {:.3g} ms at 1 "
+        "thread, {:.0f} ns a triangle\n",
         "", triangles, result.directions.size(), ms(limit), seconds[1] / limit,
         renders.triangle_setups, ms(renders.seconds),
         1e9 * renders.seconds / std::max<std::size_t>(1, renders.triangle_setups));

@@ -107,8 +107,10 @@ std::pair<int, int> StepsInRect(const Eigen::Vector2d& p0, const Eigen::Vector2d
 
 // Casts rays from inset samples of `surface` along `direction` against `obstacle`. Rays from
 // points on one line parallel to the direction are nested (the one starting farthest back
-// covers the rest), so samples are binned on a grid across the direction and only the
-// farthest-back sample of each cell is cast.
+// covers the rest), so samples are binned on a grid across the direction and the
+// farthest-back sample of each cell is cast. So is the first sample each cell gets, as it
+// comes: any sample's hit is a collision, and a blocked mover is most often met before the
+// whole window is sampled (sampling, not casting, is most of a sweep's cost).
 std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const TriangleScene& obstacle,
                                       const Vec3& direction, const SweepRequest& request) {
   Vec3 u, v;
@@ -128,10 +130,43 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
   struct Slot {
     Candidate any{kNowhere, Vec3::Zero(), Vec3::Zero(), false};
     Candidate regular{kNowhere, Vec3::Zero(), Vec3::Zero(), false};
-    void Offer(const Candidate& c) {
+    // The first candidate's depth and kind: it was cast when it came, and is still `any` (or
+    // `regular`) while that depth is, as a candidate replaces one only when farther back.
+    double first_depth = kNowhere;
+    bool first_regular = false;
+    // Whether the slot had no candidate before.
+    bool Offer(const Candidate& c) {
+      const bool first = any.depth == kNowhere;
+      if (first) {
+        first_depth = c.depth;
+        first_regular = !c.from_small_triangle;
+      }
       if (c.depth < any.depth) any = c;
       if (!c.from_small_triangle && c.depth < regular.depth) regular = c;
+      return first;
     }
+  };
+  // A candidate's ray: the hit, unless it meets nothing or the sweep drops the candidate.
+  const auto cast = [&](const Candidate& candidate) -> std::optional<SweepHit> {
+    const RayHit hit = obstacle.FirstHit(candidate.point, direction);
+    if (!hit.hit) return std::nullopt;
+    // Only a candidate that meets the obstacle is checked for lying truly inside its part
+    // (most meet nothing, and these checks cost a ray or a query each).
+    if (Discarded(surface, candidate.point, candidate.inward, candidate.from_small_triangle,
+                  request.inset)) {
+      return std::nullopt;
+    }
+    SweepHit out;
+    out.point = candidate.point + hit.distance * direction;
+    out.distance = hit.distance;
+    // How far the line runs inside the obstacle: to the next face it crosses.
+    const RayHit exit = obstacle.FirstHit(out.point, direction, obstacle.hit_step());
+    out.depth = exit.hit ? exit.distance : 0.0;
+    return out;
+  };
+  std::optional<SweepHit> found;  // by a cell's first candidate
+  const auto offer = [&](Slot& slot, const Candidate& c) {
+    if (slot.Offer(c) && !found) found = cast(c);
   };
   std::unordered_map<std::uint64_t, Slot> best;
   std::vector<Slot> dense;
@@ -160,6 +195,7 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
   }
   const auto vertices = surface.vertices();
   for (const Triangle& t : surface.triangles()) {
+    if (found) return found;
     const Vec3& a0 = vertices[t[0]];
     const Vec3& b0 = vertices[t[1]];
     const Vec3& c0 = vertices[t[2]];
@@ -212,13 +248,13 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const int index = slot_at((p.dot(w.u) - w.u_origin) / w.pixel - w.x0,
                                   (p.dot(w.v) - w.v_origin) / w.pixel - w.y0);
         if (index < 0) return;
-        dense[index].Offer(Candidate{depth, p, inward, small});
+        offer(dense[index], Candidate{depth, p, inward, small});
         return;
       }
       const auto cu = static_cast<std::int64_t>(std::floor(p.dot(u) / cell));
       const auto cv = static_cast<std::int64_t>(std::floor(p.dot(v) / cell));
       const std::uint64_t key = (static_cast<std::uint64_t>(cu) << 32) ^ static_cast<std::uint32_t>(cv);
-      best[key].Offer(Candidate{depth, p, inward, small});
+      offer(best[key], Candidate{depth, p, inward, small});
     };
     if (request.window && !small) {
       // Sample where it matters: the marked pixels the (shrunk) triangle projects onto, at
@@ -285,9 +321,9 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
                 // which is never ahead of the slot's farthest back.
                 Slot& slot = dense[index];
                 if (depth < slot.regular.depth) {
-                  slot.Offer(Candidate{depth,
-                                       a + l1 * (b - a) + l2 * (c - a) + request.inset * inward,
-                                       inward, small});
+                  offer(slot,
+                        Candidate{depth, a + l1 * (b - a) + l2 * (c - a) + request.inset * inward,
+                                  inward, small});
                 }
               }
             }
@@ -318,7 +354,7 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
           const double depth = depth0 + s * depth_step;
           Slot& slot = dense[index];
           if (depth < slot.regular.depth) {
-            slot.Offer(Candidate{depth, start + s * along, inward, small});
+            offer(slot, Candidate{depth, start + s * along, inward, small});
           }
         }
       }
@@ -336,11 +372,16 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
       }
     }
   }
+  if (found) return found;
+  // Each cell's farthest-back candidates, unless cast already as its first.
   std::vector<Candidate> ordered;
   const auto take = [&](const Slot& slot) {
-    if (slot.any.depth < kNowhere) ordered.push_back(slot.any);
-    if (slot.any.from_small_triangle && slot.regular.depth < kNowhere)
+    if (slot.any.depth < kNowhere && slot.any.depth != slot.first_depth)
+      ordered.push_back(slot.any);
+    if (slot.any.from_small_triangle && slot.regular.depth < kNowhere &&
+        !(slot.first_regular && slot.regular.depth == slot.first_depth)) {
       ordered.push_back(slot.regular);
+    }
   };
   if (request.window) {
     for (const Slot& slot : dense) take(slot);
@@ -350,21 +391,7 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     for (const auto& [key, slot] : keyed) take(slot);
   }
   for (const Candidate& candidate : ordered) {
-    const RayHit hit = obstacle.FirstHit(candidate.point, direction);
-    if (!hit.hit) continue;
-    // Only a candidate that meets the obstacle is checked for lying truly inside its part
-    // (most meet nothing, and these checks cost a ray or a query each).
-    if (Discarded(surface, candidate.point, candidate.inward, candidate.from_small_triangle,
-                  request.inset)) {
-      continue;
-    }
-    SweepHit out;
-    out.point = candidate.point + hit.distance * direction;
-    out.distance = hit.distance;
-    // How far the line runs inside the obstacle: to the next face it crosses.
-    const RayHit exit = obstacle.FirstHit(out.point, direction, obstacle.hit_step());
-    out.depth = exit.hit ? exit.distance : 0.0;
-    return out;
+    if (auto hit = cast(candidate)) return hit;
   }
   return std::nullopt;
 }

@@ -492,7 +492,7 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
       if (split > 0) split = kernels::KeepSplitPixelsThatCanHit(mover, fixed, sweep, mask);
       o.split_pixels += split;
       // The sweep keeps two candidates per cell: split pixels go a batch at a time, so that a
-      // batch holds at most about half a million cells (64 MiB of candidates).
+      // batch holds at most about half a million cells (72 MiB of candidates).
       sweep.window->cells = cells;
       const int per_batch = std::max(1, (1 << 19) / (cells * cells));
       if (split > 0 && split <= per_batch) hit = kernels::FirstSweepHit(mover, fixed, sweep);

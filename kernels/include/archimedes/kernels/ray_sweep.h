@@ -19,9 +19,10 @@ struct SweepRequest {
   int max_subdivisions = 16;       // per triangle edge
   // When set, only samples whose projection falls in a marked pixel are cast: pixel (x, y)
   // covers u in [u_origin + (x0 + x) * pixel, ...+ pixel), likewise v with y0 + y. A pixel
-  // marked 1 casts one ray, from its farthest-back sample; one marked 2 is split into
-  // cells x cells squares, each casting its own ray through its centre (a collision smaller
-  // than the pixel is found when it holds a cell's centre).
+  // marked 1 casts from its farthest-back sample; one marked 2 is split into cells x cells
+  // squares, each casting through its centre (a collision smaller than the pixel is found
+  // when it holds a cell's centre). Each pixel or cell also casts from the first sample it
+  // gets, as it comes, so that a collision is mostly met before the whole window is sampled.
   struct Window {
     Vec3 u, v;
     double u_origin = 0, v_origin = 0, pixel = 1;
