@@ -194,6 +194,27 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     marked_box = cv::boundingRect(request.window->mask);
   }
   const auto vertices = surface.vertices();
+  // With a window, each vertex's (u, v) and the sides of the window it lies beyond (a bit
+  // each: below u, above u, below v, above v), found once rather than once a triangle: a
+  // triangle whose corners all lie beyond one side misses the window.
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+  std::vector<Eigen::Vector2d> uv;
+  std::vector<unsigned char> beyond;
+  if (request.window) {
+    const auto& w = *request.window;
+    u0 = w.u_origin + w.x0 * w.pixel;
+    u1 = u0 + w.mask.cols * w.pixel;
+    v0 = w.v_origin + w.y0 * w.pixel;
+    v1 = v0 + w.mask.rows * w.pixel;
+    uv.resize(vertices.size());
+    beyond.resize(vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      const double pu = vertices[i].dot(w.u), pv = vertices[i].dot(w.v);
+      uv[i] = {pu, pv};
+      beyond[i] =
+          static_cast<unsigned char>((pu < u0) | (pu > u1) << 1 | (pv < v0) << 2 | (pv > v1) << 3);
+    }
+  }
   for (const Triangle& t : surface.triangles()) {
     if (found) return found;
     const Vec3& a0 = vertices[t[0]];
@@ -201,22 +222,16 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
     const Vec3& c0 = vertices[t[2]];
     if (request.window) {
       // Skip triangles whose projection misses the window entirely.
+      if (beyond[t[0]] & beyond[t[1]] & beyond[t[2]]) continue;
       const auto& w = *request.window;
-      const double u0 = w.u_origin + w.x0 * w.pixel, u1 = u0 + w.mask.cols * w.pixel;
-      const double v0 = w.v_origin + w.y0 * w.pixel, v1 = v0 + w.mask.rows * w.pixel;
-      const double us[3] = {a0.dot(w.u), b0.dot(w.u), c0.dot(w.u)};
-      const double vs[3] = {a0.dot(w.v), b0.dot(w.v), c0.dot(w.v)};
-      if (*std::max_element(us, us + 3) < u0 || *std::min_element(us, us + 3) > u1 ||
-          *std::max_element(vs, vs + 3) < v0 || *std::min_element(vs, vs + 3) > v1) {
-        continue;
-      }
       const auto px = [&](double value, double origin, int limit) {
         return std::clamp(static_cast<int>(std::floor((value - origin) / w.pixel)), 0, limit);
       };
-      const int x0 = px(*std::min_element(us, us + 3), u0, w.mask.cols);
-      const int x1 = px(*std::max_element(us, us + 3), u0, w.mask.cols - 1) + 1;
-      const int y0 = px(*std::min_element(vs, vs + 3), v0, w.mask.rows);
-      const int y1 = px(*std::max_element(vs, vs + 3), v0, w.mask.rows - 1) + 1;
+      const Eigen::Vector2d &pa = uv[t[0]], &pb = uv[t[1]], &pc = uv[t[2]];
+      const int x0 = px(std::min({pa.x(), pb.x(), pc.x()}), u0, w.mask.cols);
+      const int x1 = px(std::max({pa.x(), pb.x(), pc.x()}), u0, w.mask.cols - 1) + 1;
+      const int y0 = px(std::min({pa.y(), pb.y(), pc.y()}), v0, w.mask.rows);
+      const int y1 = px(std::max({pa.y(), pb.y(), pc.y()}), v0, w.mask.rows - 1) + 1;
       if (x1 <= x0 || y1 <= y0 ||
           marked(y1, x1) - marked(y0, x1) - marked(y1, x0) + marked(y0, x0) == 0) {
         continue;
@@ -346,7 +361,10 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
         const Eigen::Vector2d q0 = WindowPixel(w, start),
                               q1 = WindowPixel(w, to + request.inset * inward);
         const double depth0 = start.dot(direction), depth_step = along.dot(direction);
-        const auto [first, last] = StepsInRect(q0, q1, marked_box, steps);
+        // An edge of one step (a triangle smaller than a pixel, mostly) has only its two ends,
+        // which slot_at places as well as StepsInRect would.
+        const auto [first, last] =
+            steps == 1 ? std::pair(0, 1) : StepsInRect(q0, q1, marked_box, steps);
         for (int i = first; i <= last; ++i) {
           const double s = static_cast<double>(i) / steps;
           const int index = slot_at(q0.x() + s * (q1.x() - q0.x()), q0.y() + s * (q1.y() - q0.y()));
