@@ -1,6 +1,7 @@
 #include "archimedes/kernels/polygon.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -21,30 +22,19 @@ std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
   if (points.size() > 64) {
     std::size_t extreme[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     // Counter-clockwise from the leftmost: min x, min x+y, min y, max x-y, max x, max x+y,
-    // max y, min x-y; each as a key to minimise.
-    const auto key = [](const Eigen::Vector2d& q, int k) {
-      switch (k) {
-        case 0:
-          return q.x();
-        case 1:
-          return q.x() + q.y();
-        case 2:
-          return q.y();
-        case 3:
-          return q.y() - q.x();
-        case 4:
-          return -q.x();
-        case 5:
-          return -q.x() - q.y();
-        case 6:
-          return -q.y();
-        default:
-          return q.x() - q.y();
-      }
+    // max y, min x-y; each as a key to minimise (the first of equals kept).
+    const auto keys = [](const Eigen::Vector2d& q) {
+      return std::array<double, 8>{q.x(),  q.x() + q.y(),  q.y(),  q.y() - q.x(),
+                                   -q.x(), -q.x() - q.y(), -q.y(), q.x() - q.y()};
     };
+    std::array<double, 8> least = keys(points[0]);
     for (std::size_t i = 1; i < points.size(); ++i) {
-      for (int k = 0; k < 8; ++k) {
-        if (key(points[i], k) < key(points[extreme[k]], k)) extreme[k] = i;
+      const std::array<double, 8> k = keys(points[i]);
+      for (int j = 0; j < 8; ++j) {
+        if (k[j] < least[j]) {
+          least[j] = k[j];
+          extreme[j] = i;
+        }
       }
     }
     std::vector<Eigen::Vector2d> ring;
@@ -56,9 +46,16 @@ std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
       const double span = std::max(points[extreme[4]].x() - points[extreme[0]].x(),
                                    points[extreme[6]].y() - points[extreme[2]].y());
       const double margin = 1e-9 * span * span;
+      // The ring's edges, listed once rather than indexed round the ring for every point.
+      struct Edge {
+        Eigen::Vector2d o, a;
+      };
+      std::vector<Edge> edges;
+      for (std::size_t i = 0; i < ring.size(); ++i)
+        edges.push_back({ring[i], ring[(i + 1) % ring.size()]});
       const auto strictly_inside = [&](const Eigen::Vector2d& q) {
-        for (std::size_t i = 0; i < ring.size(); ++i) {
-          if (!(Cross(ring[i], ring[(i + 1) % ring.size()], q) > margin)) return false;
+        for (const Edge& e : edges) {
+          if (!(Cross(e.o, e.a, q) > margin)) return false;
         }
         return true;
       };
