@@ -201,7 +201,7 @@ struct RenderFigures {
 
 RenderFigures TimeRenders(const Assembly& assembly, const RemovabilityOptions& options,
                           const RemovabilityResult& result) {
-  const RasterLevels levels = MakeRasterLevels(assembly, options);
+  const RasterLevels& levels = result.raster;  // the stage's own
   std::vector<Vec3> swept;
   for (const Vec3& d : result.directions) {
     if (std::none_of(swept.begin(), swept.end(),
@@ -211,24 +211,28 @@ RenderFigures TimeRenders(const Assembly& assembly, const RemovabilityOptions& o
   std::vector<std::vector<int>> plane_of;
   for (const Part& part : assembly.parts)
     plane_of.push_back(kernels::TrianglePlanes(part.mesh.vertices, part.mesh.triangles));
+  // One frame per direction and level, made before the timing, as the stage makes them.
+  std::vector<kernels::RasterFrame> frames;
+  for (const Vec3& d : swept) {
+    for (int l = 0; l < levels.Levels(); ++l)
+      frames.push_back(kernels::MakeRasterFrame(d, assembly.bounds(), levels.LevelPixel(l)));
+  }
   RenderFigures figures;
+  for (const Part& part : assembly.parts) figures.triangle_setups += part.mesh.triangles.size();
+  figures.triangle_setups *= swept.size();
   std::vector<double> passes;
   const auto first = std::chrono::steady_clock::now();
   while (passes.size() < 3 || (Seconds(first) < 0.3 && passes.size() < 200)) {
     const auto start = std::chrono::steady_clock::now();
-    std::size_t setups = 0;
-    for (const Vec3& d : swept) {
+    for (std::size_t k = 0; k < swept.size(); ++k) {
       for (std::size_t p = 0; p < assembly.parts.size(); ++p) {
         const Part& part = assembly.parts[p];
-        const double pixel = levels.Pixel(static_cast<int>(p));
-        const kernels::RasterFrame frame = kernels::MakeRasterFrame(d, assembly.bounds(), pixel);
+        const kernels::RasterFrame& frame = frames[k * levels.Levels() + levels.level[p]];
         kernels::RenderDepth(frame, part.mesh.vertices, part.mesh.triangles, plane_of[p],
-                             RasterMargin(options.PartTolerance(static_cast<int>(p)), pixel));
-        setups += part.mesh.triangles.size();
+                             RasterMargin(options.PartTolerance(static_cast<int>(p)), frame.pixel));
       }
     }
     passes.push_back(Seconds(start));
-    figures.triangle_setups = setups;
   }
   std::nth_element(passes.begin(), passes.begin() + passes.size() / 2, passes.end());
   figures.seconds = passes[passes.size() / 2];
