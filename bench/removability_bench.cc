@@ -267,7 +267,8 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         "{:<34} stage at 1 / 2 threads (median of {} / {} runs): scenes {:.3g} / {:.3g} ms, "
         "contacts {:.3g} / {:.3g} ms, rasters {:.3g} / {:.3g} ms, pair tests {:.3g} / {:.3g} ms; "
         "{} contact searches ({} more taken from translated copies), {} renders ({} more in "
-        "windows for {} pairs of two levels), {} pair tests ({} more taken from translated "
+        "windows for {} pairs of two levels; {} windows only outlined, probe rays meeting {} "
+        "of their movers), {} pair tests ({} more taken from translated "
         "copies), {} settled by rays, {} by contact planes or axes and {} by bounding spheres, "
         "{} of {} partly covered pixels split into cells\n",
         "", repeats[1], repeats[2], ms(phases[1].scenes_seconds), ms(phases[2].scenes_seconds),
@@ -276,8 +277,9 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
         ms(phases[2].compare_seconds),
         result.stats.contact_pairs - result.stats.shared_contact_pairs,
         result.stats.shared_contact_pairs, result.stats.renders, result.stats.window_renders,
-        result.stats.window_pairs, result.stats.pair_tests, result.stats.shared_pair_tests,
-        result.stats.ambiguous, result.stats.settled_by_contacts, result.stats.settled_by_spheres,
+        result.stats.window_pairs, result.stats.windows_outlined, result.stats.blocked_by_probes,
+        result.stats.pair_tests, result.stats.shared_pair_tests, result.stats.ambiguous,
+        result.stats.settled_by_contacts, result.stats.settled_by_spheres,
         result.stats.split_pixels, result.stats.partial_pixels);
   };
   // The physical limit: every triangle set up once a direction, at 1e8 triangle

@@ -22,9 +22,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-struct Projected {
-  double x, y, depth;
-};
+using Projected = DepthRender::Projected;
 
 // The x-extent of the triangle's intersection with the line y = `line` (pixel coordinates);
 // false if they do not meet. Exact: the extremes lie at vertices on the line or where edges
@@ -224,19 +222,25 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
 }
 
 DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
-                       std::span<const Triangle> all_triangles, std::span<const int> plane_of,
+                       std::span<const Triangle> triangles, std::span<const int> plane_of,
                        int margin_pixels, const std::optional<PixelRect>& window) {
-  DepthImage image;
-  std::span<const Triangle> triangles = all_triangles;
-  std::vector<Projected> projected(vertices.size());
+  return DepthRender(frame, vertices, triangles, plane_of, margin_pixels, window).Rasterize();
+}
+
+DepthRender::DepthRender(const RasterFrame& frame, std::span<const Vec3> vertices,
+                         std::span<const Triangle> all_triangles, std::span<const int> plane_of,
+                         int margin_pixels, const std::optional<PixelRect>& window)
+    : frame_(frame), triangles_(all_triangles), plane_of_(plane_of), margin_pixels_(margin_pixels) {
+  DepthImage& image = image_;
+  std::span<const Triangle>& triangles = triangles_;
+  std::vector<Projected>& projected = projected_;
+  projected.resize(vertices.size());
   for (std::size_t i = 0; i < vertices.size(); ++i) {
     const Vec3& p = vertices[i];
     projected[i] = {(p.dot(frame.u) - frame.u_origin) / frame.pixel,
                     (p.dot(frame.v) - frame.v_origin) / frame.pixel, p.dot(frame.direction)};
   }
   // With a window, only the triangles whose pixel rectangles meet it.
-  std::vector<Triangle> kept;
-  std::vector<int> kept_planes;
   if (window) {
     for (std::size_t i = 0; i < all_triangles.size(); ++i) {
       const Triangle& t = all_triangles[i];
@@ -244,14 +248,14 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
       const PixelRect own = RectAround(std::min({p.x, q.x, r.x}), std::max({p.x, q.x, r.x}),
                                        std::min({p.y, q.y, r.y}), std::max({p.y, q.y, r.y}));
       if (!Intersection(own, *window).empty()) {
-        kept.push_back(t);
-        kept_planes.push_back(plane_of[i]);
+        kept_.push_back(t);
+        kept_planes_.push_back(plane_of[i]);
       }
     }
-    triangles = kept;
-    plane_of = kept_planes;
+    triangles = kept_;
+    plane_of_ = kept_planes_;
   }
-  if (triangles.empty()) return image;
+  if (triangles.empty()) return;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   double dmin = xmin, dmax = -xmin;
   for (const Triangle& t : triangles) {
@@ -278,13 +282,30 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     }
     image.hull = ConvexHull(std::move(points));
   }
-  PixelRect rect = RectAround(xmin, xmax, ymin, ymax);
+  rect_ = RectAround(xmin, xmax, ymin, ymax);
   if (window) {
-    rect = Intersection(rect, *window);
-    if (rect.empty()) return DepthImage{};
+    rect_ = Intersection(rect_, *window);
+    if (rect_.empty()) {
+      image = DepthImage{};
+      triangles = {};
+      return;
+    }
   }
-  image.x0 = rect.x0;
-  image.y0 = rect.y0;
+  image.x0 = rect_.x0;
+  image.y0 = rect_.y0;
+  image.depth_min = static_cast<float>(dmin);
+  image.depth_max = static_cast<float>(dmax);
+}
+
+DepthImage DepthRender::Rasterize() && {
+  DepthImage image = std::move(image_);
+  const std::span<const Triangle> triangles = triangles_;
+  const std::span<const int> plane_of = plane_of_;
+  const std::vector<Projected>& projected = projected_;
+  const RasterFrame& frame = frame_;
+  const int margin_pixels = margin_pixels_;
+  if (triangles.empty()) return image;
+  const PixelRect& rect = rect_;
   const int cols = rect.x1 - rect.x0;
   const int rows = rect.y1 - rect.y0;
   image.front = cv::Mat1f(rows, cols, kInf);
@@ -313,8 +334,6 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
     float others_lo = kInf, others_hi = -kInf;
   };
   std::vector<PixelPlanes> pixel_planes(static_cast<std::size_t>(rows) * cols);
-  image.depth_min = static_cast<float>(dmin);
-  image.depth_max = static_cast<float>(dmax);
 
   for (std::size_t index = 0; index < triangles.size(); ++index) {
     const Triangle& tri = triangles[index];
@@ -495,8 +514,8 @@ RasterPairResult CompareDepthImages(const DepthImage& a, const DepthImage& b, do
   const float tol = static_cast<float>(tolerance);
   const float weak = static_cast<float>(slack);
   // Nothing of the obstacle lies beyond the mover's nearest point: free without looking.
-  const bool a_can_hit = b.depth_max - a.depth_min > weak;
-  const bool b_can_hit = a.depth_max - b.depth_min > weak;
+  const bool a_can_hit = DepthRangesMeet(a, b, slack);
+  const bool b_can_hit = DepthRangesMeet(b, a, slack);
   bool a_strong = false, b_strong = false, a_weak = false, b_weak = false;
   // Pass 1: a decisive block, stopping as soon as both movers are decided. The depths are the
   // robust ones (over each pixel's neighbourhood), so a lead of separately tessellated faces

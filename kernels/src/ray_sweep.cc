@@ -58,6 +58,25 @@ bool Discarded(const TriangleScene& surface, const Vec3& point, const Vec3& inwa
   return small && surface.Closest(point, 0.9 * inset).found;
 }
 
+// A sample's ray (at `point`, moved in along `inward` from its triangle, narrower than the
+// inset when `small`): the hit, unless it meets nothing or the sweep drops the sample.
+std::optional<SweepHit> CastSample(const TriangleScene& surface, const TriangleScene& obstacle,
+                                   const Vec3& direction, double inset, const Vec3& point,
+                                   const Vec3& inward, bool small) {
+  const RayHit hit = obstacle.FirstHit(point, direction);
+  if (!hit.hit) return std::nullopt;
+  // Only a sample that meets the obstacle is checked for lying truly inside its part (most
+  // meet nothing, and these checks cost a ray or a query each).
+  if (Discarded(surface, point, inward, small, inset)) return std::nullopt;
+  SweepHit out;
+  out.point = point + hit.distance * direction;
+  out.distance = hit.distance;
+  // How far the line runs inside the obstacle: to the next face it crosses.
+  const RayHit exit = obstacle.FirstHit(out.point, direction, obstacle.hit_step());
+  out.depth = exit.hit ? exit.distance : 0.0;
+  return out;
+}
+
 // A point in window pixel coordinates.
 Eigen::Vector2d WindowPixel(const SweepRequest::Window& w, const Vec3& q) {
   return Eigen::Vector2d((q.dot(w.u) - w.u_origin) / w.pixel - w.x0, (q.dot(w.v) - w.v_origin) / w.pixel - w.y0);
@@ -146,23 +165,9 @@ std::optional<SweepHit> AnySampleHits(const TriangleScene& surface, const Triang
       return first;
     }
   };
-  // A candidate's ray: the hit, unless it meets nothing or the sweep drops the candidate.
-  const auto cast = [&](const Candidate& candidate) -> std::optional<SweepHit> {
-    const RayHit hit = obstacle.FirstHit(candidate.point, direction);
-    if (!hit.hit) return std::nullopt;
-    // Only a candidate that meets the obstacle is checked for lying truly inside its part
-    // (most meet nothing, and these checks cost a ray or a query each).
-    if (Discarded(surface, candidate.point, candidate.inward, candidate.from_small_triangle,
-                  request.inset)) {
-      return std::nullopt;
-    }
-    SweepHit out;
-    out.point = candidate.point + hit.distance * direction;
-    out.distance = hit.distance;
-    // How far the line runs inside the obstacle: to the next face it crosses.
-    const RayHit exit = obstacle.FirstHit(out.point, direction, obstacle.hit_step());
-    out.depth = exit.hit ? exit.distance : 0.0;
-    return out;
+  const auto cast = [&](const Candidate& candidate) {
+    return CastSample(surface, obstacle, direction, request.inset, candidate.point,
+                      candidate.inward, candidate.from_small_triangle);
   };
   std::optional<SweepHit> found;  // by a cell's first candidate
   const auto offer = [&](Slot& slot, const Candidate& c) {
@@ -992,6 +997,24 @@ std::optional<SweepHit> FirstSweepHit(const TriangleScene& a, const TriangleScen
   if (auto hit = AnySampleHits(a, b, request.direction, request)) return hit;
   // b's sample moving back along -d meets a at `point`: the same encounter seen from b.
   return AnySampleHits(b, a, -request.direction, request);
+}
+
+std::optional<SweepHit> ProbeSweepHit(const TriangleScene& a, const TriangleScene& b,
+                                      const Vec3& direction, double inset,
+                                      std::span<const std::uint32_t> triangles) {
+  const auto vertices = a.vertices();
+  for (std::uint32_t index : triangles) {
+    const Triangle& t = a.triangles()[index];
+    const std::optional<SampledTriangle> sampled =
+        SampledTriangleOf(vertices[t[0]], vertices[t[1]], vertices[t[2]], inset);
+    if (!sampled) continue;
+    const Vec3 point = (sampled->corner[0] + sampled->corner[1] + sampled->corner[2]) / 3.0 +
+                       inset * sampled->inward;
+    if (auto hit = CastSample(a, b, direction, inset, point, sampled->inward, sampled->small)) {
+      return hit;
+    }
+  }
+  return std::nullopt;
 }
 
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request) {

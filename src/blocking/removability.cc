@@ -415,7 +415,7 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   // direction of the plane) cannot block: no raster, no rays.
   if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * settling.inset) return o;
   // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
-  // rounding) cannot make them hit.
+  // rounding) cannot make them hit (as OpenAfterOutlines).
   const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
   // A contact's plane that the mover leaves or slides along, with the parts on its two sides,
   // or a circle about a contact's axis along the motion, settles it free: no sample of either
@@ -581,12 +581,72 @@ std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows, dou
 // Bytes of depth images a batch of directions may hold (a pixel holds about 25 bytes).
 constexpr double kImageBytesPerBatch = 256.0 * (1 << 20);
 constexpr double kBytesPerPixel = 25.0;
+// Probe rays a pair of two levels casts from each part before its window is rendered.
+constexpr int kProbesPerPart = 4;
 
 // A pixel rectangle in world (u, v) units: footprints of different levels compared.
 WorldRect WorldOf(const kernels::RasterFrame& f, const kernels::PixelRect& r) {
   if (r.empty()) return {};
   return {f.u_origin + r.x0 * f.pixel, f.v_origin + r.y0 * f.pixel, f.u_origin + r.x1 * f.pixel,
           f.v_origin + r.y1 * f.pixel};
+}
+
+// The movers of a pair its images' outlines (hull and depth range) leave open: footprints
+// that at most touch (hulls overlapping less than half the sweeps' inset in every direction
+// of the plane) cannot block, nor can an obstacle wholly behind a mover. SettlePair's first
+// tests, so that a window's pixels are rendered only for the pairs it must look at.
+std::array<bool, 2> OpenAfterOutlines(const kernels::DepthImage& ia, const kernels::DepthImage& ib,
+                                      bool test_a, bool test_b, double inset) {
+  if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * inset) return {false, false};
+  // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
+  // rounding) cannot make them hit.
+  return {test_a && kernels::DepthRangesMeet(ia, ib, 0.99 * inset),
+          test_b && kernels::DepthRangesMeet(ib, ia, 0.99 * inset)};
+}
+
+// Up to `count` of the part's triangles whose centres project into `rect` (another part's
+// footprint in the frame's plane), spread over its list: where a probe ray (ProbeSweepHit) is
+// likeliest to meet that part. At most 256 of them are looked at, evenly spaced, so that the
+// choice costs little beside the render it may save.
+std::vector<std::uint32_t> ProbeTriangles(const Part& part, const kernels::RasterFrame& f,
+                                          const WorldRect& rect, int count) {
+  const auto& vertices = part.mesh.vertices;
+  const auto& triangles = part.mesh.triangles;
+  const std::size_t stride = std::max<std::size_t>(1, triangles.size() / 256);
+  std::vector<std::uint32_t> inside;
+  for (std::size_t i = 0; i < triangles.size(); i += stride) {
+    const Triangle& t = triangles[i];
+    const Vec3 centre = (vertices[t[0]] + vertices[t[1]] + vertices[t[2]]) / 3.0;
+    const double u = centre.dot(f.u), v = centre.dot(f.v);
+    if (u > rect.u0 && u < rect.u1 && v > rect.v0 && v < rect.v1) {
+      inside.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  if (inside.size() <= static_cast<std::size_t>(count)) return inside;
+  std::vector<std::uint32_t> chosen(count);
+  for (int k = 0; k < count; ++k) chosen[k] = inside[(2 * k + 1) * inside.size() / (2 * count)];
+  return chosen;
+}
+
+// Probe rays (ProbeSweepHit) for a pair's movers still `open` in frame f, from a few triangles
+// of each part over the other's footprint: which movers they meet, no longer open.
+std::array<bool, 2> ProbePair(const kernels::RasterFrame& f, const Part& a, const Part& b,
+                              const kernels::TriangleScene& sa, const kernels::TriangleScene& sb,
+                              const WorldRect& footprint_a, const WorldRect& footprint_b,
+                              double inset, std::array<bool, 2>& open) {
+  const std::vector<std::uint32_t> of_a = ProbeTriangles(a, f, footprint_b, kProbesPerPart);
+  const std::vector<std::uint32_t> of_b = ProbeTriangles(b, f, footprint_a, kProbesPerPart);
+  // A mover along d meets the fixed part, or the fixed part along -d meets the mover.
+  const auto meets = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
+                         std::span<const std::uint32_t> of_mover,
+                         std::span<const std::uint32_t> of_fixed) {
+    return kernels::ProbeSweepHit(mover, fixed, f.direction, inset, of_mover) ||
+           kernels::ProbeSweepHit(fixed, mover, -f.direction, inset, of_fixed);
+  };
+  const std::array<bool, 2> met = {open[0] && meets(sa, sb, of_a, of_b),
+                                   open[1] && meets(sb, sa, of_b, of_a)};
+  open = {open[0] && !met[0], open[1] && !met[1]};
+  return met;
 }
 
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
@@ -641,9 +701,9 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       plane_of[p] = kernels::TrianglePlanes(parts[p].mesh.vertices, parts[p].mesh.triangles);
     }
   });
-  const auto render = [&](const kernels::RasterFrame& frame, int p,
-                          const std::optional<kernels::PixelRect>& window) {
-    return kernels::RenderDepth(frame, parts[p].mesh.vertices, parts[p].mesh.triangles, plane_of[p],
+  const auto start_render = [&](const kernels::RasterFrame& frame, int p,
+                                const std::optional<kernels::PixelRect>& window) {
+    return kernels::DepthRender(frame, parts[p].mesh.vertices, parts[p].mesh.triangles, plane_of[p],
                                 RasterMargin(options.PartTolerance(p), frame.pixel), window);
   };
   for (int first = 0; first < num_swept; first += batch) {
@@ -746,17 +806,16 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       for (std::size_t r = begin; r < end; ++r) {
         const std::size_t i = renders[r];
         const int k = static_cast<int>(i / n), p = static_cast<int>(i % n);
-        images[i] = render(frame_of(k, levels.level[p]), p, std::nullopt);
+        images[i] = start_render(frame_of(k, levels.level[p]), p, std::nullopt).Rasterize();
       }
     });
     result.stats.renders += renders.size();
-    result.stats.window_renders += windows.size();
     result.stats.render_seconds += Since(phase);
     phase = Clock::now();
     struct Outcome {
       bool a_blocked = false, b_blocked = false, ambiguous = false, by_contacts = false,
            by_spheres = false;
-      int partial_pixels = 0, split_pixels = 0;
+      int partial_pixels = 0, split_pixels = 0, probe_blocks = 0;
     };
     std::vector<Outcome> outcomes(tasks.size());
     // Work in groups: the tasks of one window, which renders it once and lets it go when they
@@ -770,30 +829,71 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
         groups.back().push_back(i);
       }
     }
+    std::atomic<std::size_t> outlined = 0;
     parallel.ParallelFor(groups.size(), 1, [&](std::size_t begin, std::size_t end) {
+      // Per task of a group, its movers still open and those probe rays met.
+      std::vector<std::array<bool, 2>> open, probed;
       for (std::size_t g = begin; g < end; ++g) {
+        const std::vector<std::size_t>& group = groups[g];
+        open.assign(group.size(), {true, true});
+        probed.assign(group.size(), {false, false});
+        std::optional<kernels::DepthRender> window_render;
         kernels::DepthImage window;
-        if (g < windows.size()) {
-          const WindowRender& w = windows[g];
-          window = render(frame_of(w.k, w.level), w.part, w.rect);
-        }
-        for (std::size_t i : groups[g]) {
-          const Task& t = tasks[i];
-          const double tol = options.PairTolerance(t.a, t.b);
+        const auto image_of = [&](const Task& t, int p) -> const kernels::DepthImage& {
           const int level = std::min(levels.level[t.a], levels.level[t.b]);
-          const kernels::RasterFrame& f = frame_of(t.k, level);
-          const std::size_t row = static_cast<std::size_t>(t.k) * n;
-          const auto image_of = [&](int p) -> const kernels::DepthImage& {
-            return levels.level[p] == level ? images[row + p] : window;
-          };
-          const PairSettlement o = SettlePair(
-              f, image_of(t.a), image_of(t.b), *scenes[t.a], *scenes[t.b], t.test_a, t.test_b, tol,
-              SettlingSweep(tol, f.pixel), separators_of(t.a, t.b), false);
-          outcomes[i] = {o.a_blocked,  o.b_blocked,      o.ambiguous,   o.by_contacts,
-                         o.by_spheres, o.partial_pixels, o.split_pixels};
+          if (levels.level[p] == level) return images[static_cast<std::size_t>(t.k) * n + p];
+          return window_render ? window_render->outline() : window;
+        };
+        if (g < windows.size() && !options.settle_windows_early) {
+          const WindowRender& w = windows[g];
+          window = start_render(frame_of(w.k, w.level), w.part, w.rect).Rasterize();
+        } else if (g < windows.size()) {
+          // A window's pixels are rendered only for the movers that its outline leaves open
+          // and a few probe rays do not meet: most of its blocked ones they do.
+          const WindowRender& w = windows[g];
+          window_render.emplace(start_render(frame_of(w.k, w.level), w.part, w.rect));
+          bool pixels_needed = false;
+          for (std::size_t j = 0; j < group.size(); ++j) {
+            const Task& t = tasks[group[j]];
+            const kernels::RasterFrame& f = frame_of(t.k, w.level);
+            const double inset = SettlingSweep(options.PairTolerance(t.a, t.b), f.pixel).inset;
+            open[j] =
+                OpenAfterOutlines(image_of(t, t.a), image_of(t, t.b), t.test_a, t.test_b, inset);
+            if (!open[j][0] && !open[j][1]) continue;
+            const std::size_t row = static_cast<std::size_t>(t.k) * n;
+            probed[j] = ProbePair(f, parts[t.a], parts[t.b], *scenes[t.a], *scenes[t.b],
+                                  footprints[row + t.a], footprints[row + t.b], inset, open[j]);
+            pixels_needed |= open[j][0] || open[j][1];
+          }
+          if (pixels_needed) {
+            window = std::move(*window_render).Rasterize();
+          } else {
+            ++outlined;
+          }
+          window_render.reset();
+        }
+        for (std::size_t j = 0; j < group.size(); ++j) {
+          const Task& t = tasks[group[j]];
+          Outcome& out = outcomes[group[j]];
+          const bool test_a = t.test_a && open[j][0], test_b = t.test_b && open[j][1];
+          if (test_a || test_b) {
+            const double tol = options.PairTolerance(t.a, t.b);
+            const kernels::RasterFrame& f =
+                frame_of(t.k, std::min(levels.level[t.a], levels.level[t.b]));
+            const PairSettlement o = SettlePair(
+                f, image_of(t, t.a), image_of(t, t.b), *scenes[t.a], *scenes[t.b], test_a, test_b,
+                tol, SettlingSweep(tol, f.pixel), separators_of(t.a, t.b), false);
+            out = {o.a_blocked,  o.b_blocked,      o.ambiguous,   o.by_contacts,
+                   o.by_spheres, o.partial_pixels, o.split_pixels};
+          }
+          out.a_blocked |= probed[j][0];
+          out.b_blocked |= probed[j][1];
+          out.probe_blocks = probed[j][0] + probed[j][1];
         }
       }
     });
+    result.stats.windows_outlined += outlined;
+    result.stats.window_renders += windows.size() - outlined;
     result.stats.pair_tests += tasks.size();
     result.stats.shared_pair_tests += copies.size();
     result.stats.compare_seconds += Since(phase);
@@ -813,6 +913,7 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
       result.stats.ambiguous += outcomes[i].ambiguous;
       result.stats.settled_by_contacts += outcomes[i].by_contacts;
       result.stats.settled_by_spheres += outcomes[i].by_spheres;
+      result.stats.blocked_by_probes += outcomes[i].probe_blocks;
       result.stats.partial_pixels += outcomes[i].partial_pixels;
       result.stats.split_pixels += outcomes[i].split_pixels;
     }

@@ -182,6 +182,52 @@ TEST(DepthRaster, FootprintHullOverlapMatchesProjectingEveryVertexOnEveryAxis) {
   EXPECT_GT(overlapping, 50);
 }
 
+// A render's outline (before its pixels) is the rendered image's: its corner, depth range and
+// hull, with a window and without; empty where nothing reaches the window.
+TEST(DepthRaster, AnOutlineIsTheRenderedImagesWithoutItsPixels) {
+  const TriangleMesh cylinder = datasets::CylinderMesh(Vec3(0, 0, -2), 1.5, 4, 16);
+  const std::vector<int> planes = kernels::TrianglePlanes(cylinder.vertices, cylinder.triangles);
+  Bounds scene;
+  for (const Vec3& p : cylinder.vertices) scene.Extend(p);
+  const kernels::RasterFrame frame =
+      kernels::MakeRasterFrame(Vec3(0.3, 1, 0.2).normalized(), scene, 0.05);
+  const kernels::PixelRect whole =
+      kernels::FootprintRect(frame, cylinder.vertices, cylinder.triangles);
+  const kernels::PixelRect corner{whole.x0, whole.y0, whole.x0 + 12, whole.y0 + 9};
+  const kernels::PixelRect beyond{whole.x1 + 5, whole.y0, whole.x1 + 20, whole.y1};
+  for (const std::optional<kernels::PixelRect>& window :
+       {std::optional<kernels::PixelRect>(), std::optional(corner), std::optional(beyond)}) {
+    kernels::DepthRender render(frame, cylinder.vertices, cylinder.triangles, planes, 2, window);
+    const kernels::DepthImage outline = render.outline();
+    const kernels::DepthImage image = std::move(render).Rasterize();
+    EXPECT_TRUE(outline.front.empty());
+    EXPECT_EQ(outline.x0, image.x0);
+    EXPECT_EQ(outline.y0, image.y0);
+    EXPECT_EQ(outline.depth_min, image.depth_min);
+    EXPECT_EQ(outline.depth_max, image.depth_max);
+    EXPECT_EQ(outline.hull, image.hull);
+    EXPECT_EQ(image.front.empty(), window.has_value() && window->x0 == beyond.x0);
+    EXPECT_EQ(outline.hull.empty(), image.front.empty());
+  }
+  // The window's outline is of the triangles reaching it: a narrower hull than the whole one.
+  const kernels::DepthImage all =
+      kernels::DepthRender(frame, cylinder.vertices, cylinder.triangles, planes, 2).outline();
+  const kernels::DepthImage part =
+      kernels::DepthRender(frame, cylinder.vertices, cylinder.triangles, planes, 2, corner)
+          .outline();
+  const auto area = [](const std::vector<Eigen::Vector2d>& hull) {
+    double doubled = 0;
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d& p = hull[i];
+      const Eigen::Vector2d& q = hull[(i + 1) % hull.size()];
+      doubled += p.x() * q.y() - q.x() * p.y();
+    }
+    return 0.5 * doubled;
+  };
+  EXPECT_GT(area(part.hull), 0);
+  EXPECT_LT(area(part.hull), 0.5 * area(all.hull));
+}
+
 TEST(MeshTopology, ClosedBoxHasNoBoundaryAndConsistentOrientation) {
   const TriangleMesh box = BoxMesh(Vec3::Zero(), Vec3::Ones());
   const auto topo = kernels::AnalyzeEdges(box.vertices, box.triangles, 1e-9);
@@ -365,6 +411,68 @@ TEST_F(EmbreeSceneTest, SweepsHitWhatLiesAheadAndSlideAlongTouchingFaces) {
   EXPECT_FALSE(kernels::SweepBlocked(sl, sh, request));
   request.direction = Vec3(1, 1, 3).normalized();
   EXPECT_TRUE(kernels::SweepBlocked(sl, sh, request));
+}
+
+// A probe ray meets what lies ahead, and its hits are collisions the full sweep finds too; it
+// proves nothing where it misses. Moving away, sliding along a shared face and a sample of a
+// part thinner than the inset (dropped, as the sweep drops it) never hit.
+TEST_F(EmbreeSceneTest, ProbeRaysMeetWhatLiesAheadAndNothingElse) {
+  const TriangleMesh low = BoxMesh(Vec3::Zero(), Vec3::Ones());
+  const TriangleMesh high = BoxMesh(Vec3(0.5, 0.5, 3), Vec3(1.5, 1.5, 4));
+  const TriangleMesh beside = BoxMesh(Vec3(1, 0, 0), Vec3(2, 1, 1));
+  const TriangleMesh thin = BoxMesh(Vec3(0.6, 0.6, 0), Vec3(0.9, 0.9, 0.005));
+  const kernels::TriangleScene sl(device_, low.vertices, low.triangles);
+  const kernels::TriangleScene sh(device_, high.vertices, high.triangles);
+  const kernels::TriangleScene sb(device_, beside.vertices, beside.triangles);
+  const kernels::TriangleScene st(device_, thin.vertices, thin.triangles);
+  const double inset = 0.01;
+  const std::vector<std::uint32_t> all = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
+  const auto probe = [&](const kernels::TriangleScene& a, const kernels::TriangleScene& b,
+                         const Vec3& d, std::span<const std::uint32_t> triangles) {
+    return kernels::ProbeSweepHit(a, b, d, inset, triangles);
+  };
+  const std::optional<kernels::SweepHit> up = probe(sl, sh, Vec3::UnitZ(), all);
+  ASSERT_TRUE(up.has_value());
+  EXPECT_NEAR(up->point.z(), 3.0, 1e-6);  // on high's bottom face, over low (Embree: floats)
+  EXPECT_GE(up->point.x(), 0.5);
+  EXPECT_LE(up->point.x(), 1.0);
+  EXPECT_NEAR(up->depth, 1.0, 1e-6);  // through high, to its top
+  EXPECT_FALSE(probe(sl, sh, -Vec3::UnitZ(), all));
+  EXPECT_FALSE(probe(sl, sb, Vec3::UnitZ(), all));
+  EXPECT_TRUE(probe(sl, sb, Vec3::UnitX(), all));
+  EXPECT_FALSE(probe(st, sh, Vec3::UnitZ(), all));
+  // Only the triangles listed cast: low's bottom (z = 0) lies under high too, its side x = 0
+  // does not.
+  std::vector<std::uint32_t> bottom, side;
+  for (std::uint32_t i = 0; i < low.triangles.size(); ++i) {
+    const Triangle& t = low.triangles[i];
+    const Vec3 centre = (low.vertices[t[0]] + low.vertices[t[1]] + low.vertices[t[2]]) / 3.0;
+    if (centre.z() == 0 && centre.x() > 0.5 && centre.y() > 0.5) bottom.push_back(i);
+    if (centre.x() == 0) side.push_back(i);
+  }
+  ASSERT_FALSE(bottom.empty());
+  ASSERT_EQ(side.size(), 2u);
+  EXPECT_TRUE(probe(sl, sh, Vec3::UnitZ(), bottom));
+  EXPECT_FALSE(probe(sl, sh, Vec3::UnitZ(), side));
+  // Against the full sweep, on random boxes and directions: every probe hit is a sweep's.
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  kernels::SweepRequest request;
+  request.inset = inset;
+  request.spacing = 0.02;
+  int hits = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Vec3 corner(1.5 * unit(random), 1.5 * unit(random), 1.5 * unit(random));
+    const TriangleMesh other =
+        BoxMesh(corner, corner + Vec3(0.6, 0.7, 0.8) + 0.3 * Vec3::Ones() * unit(random));
+    const kernels::TriangleScene so(device_, other.vertices, other.triangles);
+    request.direction = Vec3(unit(random), unit(random), unit(random)).normalized();
+    if (probe(sl, so, request.direction, all)) {
+      ++hits;
+      EXPECT_TRUE(kernels::SweepBlocked(sl, so, request)) << trial;
+    }
+  }
+  EXPECT_GT(hits, 10);
 }
 
 TEST_F(EmbreeSceneTest, PointVisibilityRays) {

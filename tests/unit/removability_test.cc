@@ -287,8 +287,10 @@ void ExpectResolutionIndependent(const Assembly& a) {
 
 // A plate is coarser than the pins on it: in each direction it is rendered at the pins' pixel
 // around them, and windows that overlap (pins one behind another) merge: 78 such pairs take 33
-// renders. The relation with the merged windows is the exact check's (ExactClipping below:
-// these pins and the bolted plates, whose plates are rendered around their bolts).
+// windows. A window whose pairs its outline settles (a pin leaving the plate upwards: the plate
+// lies wholly behind it) is never rendered. The relation with the merged windows is the
+// exact check's (ExactClipping below: these pins and the bolted plates, whose plates are
+// rendered around their bolts).
 TEST(Removability, ACoarsePartIsRenderedOnceForNearbyFinerParts) {
   testing::ScratchDir dir;
   const Assembly a = Load(datasets::GenerateByName("pins-on-plate", dir.path(), 6).entry);
@@ -300,7 +302,36 @@ TEST(Removability, ACoarsePartIsRenderedOnceForNearbyFinerParts) {
   const RemovabilityResult r = ComputeRemovability(a, options, device, parallel);
   ASSERT_GT(r.raster.Levels(), 1);
   EXPECT_GT(r.stats.window_pairs, 0u);
-  EXPECT_LT(2 * r.stats.window_renders, r.stats.window_pairs);
+  EXPECT_LT(2 * (r.stats.window_renders + r.stats.windows_outlined), r.stats.window_pairs);
+  EXPECT_GT(r.stats.windows_outlined, 0u);
+}
+
+// A window is rendered only for the pairs its outline and probe rays leave open: the relation
+// is the one every window rendered gives. The pump's housing and shaft are coarser than the
+// bearings, bolts and balls they hold (probe rays meet most of their blocked movers); the
+// motor's housing coarser than its pins and screws.
+TEST(Removability, WindowsSettledEarlyGiveTheRelationOfEveryWindowRendered) {
+  testing::ScratchDir dir;
+  kernels::EmbreeDevice device;
+  ParallelContext parallel(2);
+  for (const std::string name : {"bearing-pump", "mixed-scale-motor", "pins-on-plate"}) {
+    const Assembly a = Load(datasets::GenerateByName(name, dir.path() / name, 6).entry);
+    RemovabilityOptions early;
+    early.contact_tolerance = ContactTolerance(a, ValidationOptions{});
+    early.part_tolerances = PartTolerances(a, early.contact_tolerance, ValidationOptions{});
+    RemovabilityOptions every = early;
+    every.settle_windows_early = false;
+    const PartScenes scenes = BuildPartScenes(a.parts, device, parallel);
+    const RemovabilityResult re = ComputeRemovability(a, early, scenes, parallel);
+    const RemovabilityResult rv = ComputeRemovability(a, every, scenes, parallel);
+    EXPECT_TRUE(re.blocking == rv.blocking) << name;
+    EXPECT_GT(re.blocking.Count(), 0u);
+    EXPECT_EQ(rv.stats.windows_outlined, 0u);
+    EXPECT_EQ(rv.stats.blocked_by_probes, 0u);
+    EXPECT_GT(re.stats.windows_outlined, 0u) << name;
+    EXPECT_EQ(re.stats.window_renders + re.stats.windows_outlined, rv.stats.window_renders);
+    if (name != "pins-on-plate") EXPECT_GT(re.stats.blocked_by_probes, 0u) << name;
+  }
 }
 
 TEST(Removability, PatternWheelDoesNotDependOnTheRasterResolution) {

@@ -85,7 +85,44 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
                        std::span<const Triangle> triangles, int margin_pixels,
                        const std::optional<PixelRect>& window = std::nullopt);
 
+// RenderDepth in two steps, so that a caller may look at the image's outline before paying
+// for its pixels: the constructor keeps the triangles (those reaching the window) and finds
+// their hull and depth range; Rasterize renders them, as RenderDepth does. The spans must
+// outlive it.
+class DepthRender {
+ public:
+  DepthRender(const RasterFrame& frame, std::span<const Vec3> vertices,
+              std::span<const Triangle> triangles, std::span<const int> plane_of, int margin_pixels,
+              const std::optional<PixelRect>& window = std::nullopt);
+  // The image without its pixels: x0, y0, depth_min, depth_max and the hull as Rasterize
+  // gives them, the planes empty (all of it empty when nothing reaches the window).
+  const DepthImage& outline() const { return image_; }
+  DepthImage Rasterize() &&;
+
+  struct Projected {
+    double x, y, depth;  // pixel coordinates in the frame, and x.d
+  };
+
+ private:
+  RasterFrame frame_;
+  std::span<const Triangle> triangles_;
+  std::span<const int> plane_of_;
+  int margin_pixels_;
+  std::vector<Projected> projected_;
+  std::vector<Triangle> kept_;
+  std::vector<int> kept_planes_;
+  PixelRect rect_;
+  DepthImage image_;
+};
+
 enum class RasterVerdict : unsigned char { kFree = 0, kBlocked = 1, kAmbiguous = 2 };
+
+// Whether anything of `fixed` lies beyond `mover`'s nearest point along d by more than
+// `slack`: else the mover, moving along +d, cannot hit it (CompareDepthImages's first test;
+// an image's outline is enough).
+inline bool DepthRangesMeet(const DepthImage& mover, const DepthImage& fixed, double slack) {
+  return fixed.depth_max - mover.depth_min > static_cast<float>(slack);
+}
 
 // The pixel rectangle RenderDepth gives the part in this frame (empty without triangles),
 // from its vertices alone: the broad phase, before anything is rendered.

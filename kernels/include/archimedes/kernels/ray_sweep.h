@@ -6,6 +6,7 @@
 
 #include <opencv2/core/mat.hpp>
 #include <optional>
+#include <span>
 
 #include "archimedes/kernels/embree_scene.h"
 #include "archimedes/kernels/geometry_types.h"
@@ -81,6 +82,15 @@ bool CircleSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const
 // raceway it does not touch is free without a ray.
 bool SphereSeparatesSweeps(const TriangleScene& a, const TriangleScene& b, const Vec3& direction,
                            double inset);
+
+// Rays along `direction` against b from one sample of each of a's triangles listed (the
+// centroid of the triangle as a sweep shrinks it, moved in by the inset, and dropped where a
+// sweep drops its samples): the first hit, or none. A hit is a collision, as FirstSweepHit's
+// are (its samples are points of the same shrunk triangles); none proves nothing. A few such
+// rays meet most blocked movers before anything is rendered for them.
+std::optional<SweepHit> ProbeSweepHit(const TriangleScene& a, const TriangleScene& b,
+                                      const Vec3& direction, double inset,
+                                      std::span<const std::uint32_t> triangles);
 
 // True iff a moving along request.direction hits b.
 bool SweepBlocked(const TriangleScene& a, const TriangleScene& b, const SweepRequest& request);

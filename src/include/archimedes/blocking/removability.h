@@ -46,6 +46,10 @@ struct RemovabilityOptions {
   // Copies of a pair moved together (equal shapes, levels, tolerances and exact surfaces,
   // placed alike) take the first copy's contacts, and its test in each direction, moved.
   bool share_translated_pairs = true;
+  // A coarser part's window (a pair of two levels) is rendered only for the pairs that its
+  // outline (hull and depth range) and a few probe rays leave open; off, every window is
+  // rendered (the same relation, slower: a check).
+  bool settle_windows_early = true;
   double direction_angle = 0.0175;  // directions within 1 degree are one
   // Infinitesimal constraint: a is blocked along d by a contact normal n iff d.n exceeds the
   // larger of this and tolerance / sqrt(area of the normal's cluster): sliding along facets
@@ -90,8 +94,13 @@ struct RemovabilityStats {
   std::size_t renders = 0;         // (direction, part) depth images (one of d and -d each)
   // Pair tests of parts on different levels, each needing the coarser part rendered at the
   // pair's pixel around the finer one's footprint, and the window renders that served them
-  // (a part's overlapping windows in one direction merged).
-  std::size_t window_pairs = 0, window_renders = 0;
+  // (a part's overlapping windows in one direction merged). Of the windows, those whose pairs
+  // the window's outline (its hull and depth range) and probe rays settled were never
+  // rendered: `window_renders` counts the rest.
+  std::size_t window_pairs = 0, window_renders = 0, windows_outlined = 0;
+  // Movers of pairs of two levels that probe rays met (kernels::ProbeSweepHit) before their
+  // window was rendered.
+  std::size_t blocked_by_probes = 0;
   std::size_t pair_tests = 0;      // (direction, pair) raster comparisons
   // (direction, pair) tests answered by an earlier pair's: the same two shapes placed alike,
   // moved together (RemovabilityOptions::share_translated_pairs).
