@@ -250,6 +250,7 @@ DepthRender::DepthRender(const RasterFrame& frame, std::span<const Vec3> vertice
       if (!Intersection(own, *window).empty()) {
         kept_.push_back(t);
         kept_planes_.push_back(plane_of[i]);
+        kept_indices_.push_back(static_cast<std::uint32_t>(i));
       }
     }
     triangles = kept_;

@@ -604,23 +604,24 @@ std::array<bool, 2> OpenAfterOutlines(const kernels::DepthImage& ia, const kerne
           test_b && kernels::DepthRangesMeet(ib, ia, 0.99 * inset)};
 }
 
-// Up to `count` of the part's triangles whose centres project into `rect` (another part's
-// footprint in the frame's plane), spread over its list: where a probe ray (ProbeSweepHit) is
-// likeliest to meet that part. At most 256 of them are looked at, evenly spaced, so that the
-// choice costs little beside the render it may save.
+// Up to `count` of a part's triangles (of `candidates`, all of them when empty) whose centres
+// project into `rect` (another part's footprint in the frame's plane), spread over the list:
+// where a probe ray (ProbeSweepHit) is likeliest to meet that part. At most 64 are looked at,
+// evenly spaced, so that the choice costs little beside the render it may save.
 std::vector<std::uint32_t> ProbeTriangles(const Part& part, const kernels::RasterFrame& f,
-                                          const WorldRect& rect, int count) {
+                                          const WorldRect& rect, int count,
+                                          std::span<const std::uint32_t> candidates) {
   const auto& vertices = part.mesh.vertices;
   const auto& triangles = part.mesh.triangles;
-  const std::size_t stride = std::max<std::size_t>(1, triangles.size() / 256);
+  const std::size_t listed = candidates.empty() ? triangles.size() : candidates.size();
+  const std::size_t stride = std::max<std::size_t>(1, listed / 64);
   std::vector<std::uint32_t> inside;
-  for (std::size_t i = 0; i < triangles.size(); i += stride) {
+  for (std::size_t k = 0; k < listed; k += stride) {
+    const auto i = candidates.empty() ? static_cast<std::uint32_t>(k) : candidates[k];
     const Triangle& t = triangles[i];
     const Vec3 centre = (vertices[t[0]] + vertices[t[1]] + vertices[t[2]]) / 3.0;
     const double u = centre.dot(f.u), v = centre.dot(f.v);
-    if (u > rect.u0 && u < rect.u1 && v > rect.v0 && v < rect.v1) {
-      inside.push_back(static_cast<std::uint32_t>(i));
-    }
+    if (u > rect.u0 && u < rect.u1 && v > rect.v0 && v < rect.v1) inside.push_back(i);
   }
   if (inside.size() <= static_cast<std::size_t>(count)) return inside;
   std::vector<std::uint32_t> chosen(count);
@@ -629,13 +630,18 @@ std::vector<std::uint32_t> ProbeTriangles(const Part& part, const kernels::Raste
 }
 
 // Probe rays (ProbeSweepHit) for a pair's movers still `open` in frame f, from a few triangles
-// of each part over the other's footprint: which movers they meet, no longer open.
+// of each part (of its candidates, when given) over the other's footprint: which movers they
+// meet, no longer open.
 std::array<bool, 2> ProbePair(const kernels::RasterFrame& f, const Part& a, const Part& b,
                               const kernels::TriangleScene& sa, const kernels::TriangleScene& sb,
                               const WorldRect& footprint_a, const WorldRect& footprint_b,
-                              double inset, std::array<bool, 2>& open) {
-  const std::vector<std::uint32_t> of_a = ProbeTriangles(a, f, footprint_b, kProbesPerPart);
-  const std::vector<std::uint32_t> of_b = ProbeTriangles(b, f, footprint_a, kProbesPerPart);
+                              std::span<const std::uint32_t> candidates_a,
+                              std::span<const std::uint32_t> candidates_b, double inset,
+                              std::array<bool, 2>& open) {
+  const std::vector<std::uint32_t> of_a =
+      ProbeTriangles(a, f, footprint_b, kProbesPerPart, candidates_a);
+  const std::vector<std::uint32_t> of_b =
+      ProbeTriangles(b, f, footprint_a, kProbesPerPart, candidates_b);
   // A mover along d meets the fixed part, or the fixed part along -d meets the mover.
   const auto meets = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
                          std::span<const std::uint32_t> of_mover,
@@ -861,8 +867,12 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
                 OpenAfterOutlines(image_of(t, t.a), image_of(t, t.b), t.test_a, t.test_b, inset);
             if (!open[j][0] && !open[j][1]) continue;
             const std::size_t row = static_cast<std::size_t>(t.k) * n;
-            probed[j] = ProbePair(f, parts[t.a], parts[t.b], *scenes[t.a], *scenes[t.b],
-                                  footprints[row + t.a], footprints[row + t.b], inset, open[j]);
+            // The coarser part's probes are of the triangles its window keeps.
+            const std::span<const std::uint32_t> kept = window_render->kept();
+            probed[j] = ProbePair(
+                f, parts[t.a], parts[t.b], *scenes[t.a], *scenes[t.b], footprints[row + t.a],
+                footprints[row + t.b], t.a == w.part ? kept : std::span<const std::uint32_t>(),
+                t.b == w.part ? kept : std::span<const std::uint32_t>(), inset, open[j]);
             pixels_needed |= open[j][0] || open[j][1];
           }
           if (pixels_needed) {

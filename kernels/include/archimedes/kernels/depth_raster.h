@@ -97,6 +97,8 @@ class DepthRender {
   // The image without its pixels: x0, y0, depth_min, depth_max and the hull as Rasterize
   // gives them, the planes empty (all of it empty when nothing reaches the window).
   const DepthImage& outline() const { return image_; }
+  // With a window, the triangles that reach it (indices into the triangles given), else empty.
+  std::span<const std::uint32_t> kept() const { return kept_indices_; }
   DepthImage Rasterize() &&;
 
   struct Projected {
@@ -111,6 +113,7 @@ class DepthRender {
   std::vector<Projected> projected_;
   std::vector<Triangle> kept_;
   std::vector<int> kept_planes_;
+  std::vector<std::uint32_t> kept_indices_;
   PixelRect rect_;
   DepthImage image_;
 };
