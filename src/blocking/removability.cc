@@ -399,6 +399,72 @@ PairSeparators SeparatorsOf(std::span<const Contact> contacts) {
   return pairs;
 }
 
+// Probe rays a part casts at a pair's other part (ProbeMover).
+constexpr int kProbesPerPart = 4;
+
+// A pixel rectangle in world (u, v) units: footprints of different levels compared.
+WorldRect WorldOf(const kernels::RasterFrame& f, const kernels::PixelRect& r) {
+  if (r.empty()) return {};
+  return {f.u_origin + r.x0 * f.pixel, f.v_origin + r.y0 * f.pixel, f.u_origin + r.x1 * f.pixel,
+          f.v_origin + r.y1 * f.pixel};
+}
+
+// The movers of a pair its images' outlines (hull and depth range) leave open: footprints
+// that at most touch (hulls overlapping less than half the sweeps' inset in every direction
+// of the plane) cannot block, nor can an obstacle wholly behind a mover. SettlePair's first
+// tests, so that a window's pixels are rendered only for the pairs it must look at.
+std::array<bool, 2> OpenAfterOutlines(const kernels::DepthImage& ia, const kernels::DepthImage& ib,
+                                      bool test_a, bool test_b, double inset) {
+  if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * inset) return {false, false};
+  // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
+  // rounding) cannot make them hit.
+  return {test_a && kernels::DepthRangesMeet(ia, ib, 0.99 * inset),
+          test_b && kernels::DepthRangesMeet(ib, ia, 0.99 * inset)};
+}
+
+// Up to `count` of a part's triangles (of `candidates`, all of them when empty) whose centres
+// project into `rect` (another part's footprint in the frame's plane), spread over the list:
+// where a probe ray (ProbeSweepHit) is likeliest to meet that part. At most 64 are looked at,
+// evenly spaced, so that the choice costs little beside the render it may save.
+std::vector<std::uint32_t> ProbeTriangles(const kernels::TriangleScene& part,
+                                          const kernels::RasterFrame& f, const WorldRect& rect,
+                                          int count, std::span<const std::uint32_t> candidates) {
+  const auto vertices = part.vertices();
+  const auto triangles = part.triangles();
+  const std::size_t listed = candidates.empty() ? triangles.size() : candidates.size();
+  const std::size_t stride = std::max<std::size_t>(1, listed / 64);
+  std::vector<std::uint32_t> inside;
+  for (std::size_t k = 0; k < listed; k += stride) {
+    const auto i = candidates.empty() ? static_cast<std::uint32_t>(k) : candidates[k];
+    const Triangle& t = triangles[i];
+    const Vec3 centre = (vertices[t[0]] + vertices[t[1]] + vertices[t[2]]) / 3.0;
+    const double u = centre.dot(f.u), v = centre.dot(f.v);
+    if (u > rect.u0 && u < rect.u1 && v > rect.v0 && v < rect.v1) inside.push_back(i);
+  }
+  if (inside.size() <= static_cast<std::size_t>(count)) return inside;
+  std::vector<std::uint32_t> chosen(count);
+  for (int k = 0; k < count; ++k) chosen[k] = inside[(2 * k + 1) * inside.size() / (2 * count)];
+  return chosen;
+}
+
+// Probe rays (ProbeSweepHit) for a mover moving along f's direction against `fixed`, from a
+// few triangles of each (of its candidates, when given) over the other's footprint: the mover's
+// samples along d, the fixed part's along -d. The first hit, or none.
+std::optional<kernels::SweepHit> ProbeMover(const kernels::RasterFrame& f,
+                                            const kernels::TriangleScene& mover,
+                                            const kernels::TriangleScene& fixed,
+                                            const WorldRect& mover_footprint,
+                                            const WorldRect& fixed_footprint, double inset,
+                                            std::span<const std::uint32_t> mover_candidates = {},
+                                            std::span<const std::uint32_t> fixed_candidates = {}) {
+  const std::vector<std::uint32_t> of_mover =
+      ProbeTriangles(mover, f, fixed_footprint, kProbesPerPart, mover_candidates);
+  if (auto hit = kernels::ProbeSweepHit(mover, fixed, f.direction, inset, of_mover)) return hit;
+  const std::vector<std::uint32_t> of_fixed =
+      ProbeTriangles(fixed, f, mover_footprint, kProbesPerPart, fixed_candidates);
+  return kernels::ProbeSweepHit(fixed, mover, -f.direction, inset, of_fixed);
+}
+
 // One pair in one direction's frame: the raster's verdicts, the ambiguous ones settled by
 // Embree sweeps from their suspect pixels (a ray per pixel). Only the movers flagged are
 // tested. Where that finds nothing and suspect pixels are only partly covered by either part
@@ -444,22 +510,36 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
   };
   const bool a_unsure = test_a && r.a_moves == RasterVerdict::kAmbiguous;
   const bool b_unsure = test_b && r.b_moves == RasterVerdict::kAmbiguous;
-  const Proof a_proof = a_unsure ? separated(sa, sb, -1.0) : Proof::kNone;
-  const Proof b_proof = b_unsure ? separated(sb, sa, 1.0) : Proof::kNone;
-  const bool a_open = a_unsure && a_proof == Proof::kNone;
-  const bool b_open = b_unsure && b_proof == Proof::kNone;
-  const bool proven = (a_unsure || b_unsure) && !a_open && !b_open;
+  // A few probe rays first: they meet most of the blocked movers the raster left unsure, for
+  // which every proof would be tried and fail before a sweep found the hit.
+  const auto footprint = [&](const kernels::DepthImage& image) {
+    return WorldOf(f, {image.x0, image.y0, image.x0 + image.cols(), image.y0 + image.rows()});
+  };
+  std::optional<kernels::SweepHit> a_probe, b_probe;
+  if (a_unsure) a_probe = ProbeMover(f, sa, sb, footprint(ia), footprint(ib), settling.inset);
+  if (b_unsure) b_probe = ProbeMover(f, sb, sa, footprint(ib), footprint(ia), settling.inset);
+  const Proof a_proof = a_unsure && !a_probe ? separated(sa, sb, -1.0) : Proof::kNone;
+  const Proof b_proof = b_unsure && !b_probe ? separated(sb, sa, 1.0) : Proof::kNone;
+  const bool a_open = a_unsure && !a_probe && a_proof == Proof::kNone;
+  const bool b_open = b_unsure && !b_probe && b_proof == Proof::kNone;
+  const bool by_rays = a_probe || b_probe || a_open || b_open;
+  const bool proven = (a_unsure || b_unsure) && !by_rays;
   o.by_spheres = proven && (a_proof == Proof::kSphere || b_proof == Proof::kSphere);
   o.by_contacts = proven && !o.by_spheres;
-  o.a_blocked = test_a && r.a_moves == RasterVerdict::kBlocked;
-  o.b_blocked = test_b && r.b_moves == RasterVerdict::kBlocked;
+  o.a_blocked = test_a && (r.a_moves == RasterVerdict::kBlocked || a_probe);
+  o.b_blocked = test_b && (r.b_moves == RasterVerdict::kBlocked || b_probe);
+  const auto witness_of = [](const kernels::SweepHit& hit) {
+    return BlockingWitness{BlockingWitness::Reason::kCollision, hit.point, Vec3::Zero(), hit.depth};
+  };
   if (witnesses && o.a_blocked) {
-    o.a_witness = RasterWitnessAt(f, r.a_witness);
-    o.a_by_raster = true;
+    o.a_by_raster = !a_probe;
+    o.a_witness = a_probe ? witness_of(*a_probe) : RasterWitnessAt(f, r.a_witness);
   }
-  if (witnesses && o.b_blocked) o.b_witness = RasterWitnessAt(f, r.b_witness);
+  if (witnesses && o.b_blocked) {
+    o.b_witness = b_probe ? witness_of(*b_probe) : RasterWitnessAt(f, r.b_witness);
+  }
+  o.ambiguous = by_rays;
   if (!a_open && !b_open) return o;
-  o.ambiguous = true;
   // Sweep only from the suspect pixels, grown by one for samples on their edges.
   const auto settle = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
                           const cv::Mat1b& suspects, BlockingWitness& witness) {
@@ -511,9 +591,7 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
         }
       }
     }
-    if (hit && witnesses) {
-      witness = {BlockingWitness::Reason::kCollision, hit->point, Vec3::Zero(), hit->depth};
-    }
+    if (hit && witnesses) witness = witness_of(*hit);
     return hit.has_value();
   };
   if (a_open) o.a_blocked = settle(sa, sb, r.a_suspects, o.a_witness);
@@ -581,79 +659,6 @@ std::vector<int> ClusterWindows(std::span<const kernels::PixelRect> windows, dou
 // Bytes of depth images a batch of directions may hold (a pixel holds about 25 bytes).
 constexpr double kImageBytesPerBatch = 256.0 * (1 << 20);
 constexpr double kBytesPerPixel = 25.0;
-// Probe rays a pair of two levels casts from each part before its window is rendered.
-constexpr int kProbesPerPart = 4;
-
-// A pixel rectangle in world (u, v) units: footprints of different levels compared.
-WorldRect WorldOf(const kernels::RasterFrame& f, const kernels::PixelRect& r) {
-  if (r.empty()) return {};
-  return {f.u_origin + r.x0 * f.pixel, f.v_origin + r.y0 * f.pixel, f.u_origin + r.x1 * f.pixel,
-          f.v_origin + r.y1 * f.pixel};
-}
-
-// The movers of a pair its images' outlines (hull and depth range) leave open: footprints
-// that at most touch (hulls overlapping less than half the sweeps' inset in every direction
-// of the plane) cannot block, nor can an obstacle wholly behind a mover. SettlePair's first
-// tests, so that a window's pixels are rendered only for the pairs it must look at.
-std::array<bool, 2> OpenAfterOutlines(const kernels::DepthImage& ia, const kernels::DepthImage& ib,
-                                      bool test_a, bool test_b, double inset) {
-  if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * inset) return {false, false};
-  // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
-  // rounding) cannot make them hit.
-  return {test_a && kernels::DepthRangesMeet(ia, ib, 0.99 * inset),
-          test_b && kernels::DepthRangesMeet(ib, ia, 0.99 * inset)};
-}
-
-// Up to `count` of a part's triangles (of `candidates`, all of them when empty) whose centres
-// project into `rect` (another part's footprint in the frame's plane), spread over the list:
-// where a probe ray (ProbeSweepHit) is likeliest to meet that part. At most 64 are looked at,
-// evenly spaced, so that the choice costs little beside the render it may save.
-std::vector<std::uint32_t> ProbeTriangles(const Part& part, const kernels::RasterFrame& f,
-                                          const WorldRect& rect, int count,
-                                          std::span<const std::uint32_t> candidates) {
-  const auto& vertices = part.mesh.vertices;
-  const auto& triangles = part.mesh.triangles;
-  const std::size_t listed = candidates.empty() ? triangles.size() : candidates.size();
-  const std::size_t stride = std::max<std::size_t>(1, listed / 64);
-  std::vector<std::uint32_t> inside;
-  for (std::size_t k = 0; k < listed; k += stride) {
-    const auto i = candidates.empty() ? static_cast<std::uint32_t>(k) : candidates[k];
-    const Triangle& t = triangles[i];
-    const Vec3 centre = (vertices[t[0]] + vertices[t[1]] + vertices[t[2]]) / 3.0;
-    const double u = centre.dot(f.u), v = centre.dot(f.v);
-    if (u > rect.u0 && u < rect.u1 && v > rect.v0 && v < rect.v1) inside.push_back(i);
-  }
-  if (inside.size() <= static_cast<std::size_t>(count)) return inside;
-  std::vector<std::uint32_t> chosen(count);
-  for (int k = 0; k < count; ++k) chosen[k] = inside[(2 * k + 1) * inside.size() / (2 * count)];
-  return chosen;
-}
-
-// Probe rays (ProbeSweepHit) for a pair's movers still `open` in frame f, from a few triangles
-// of each part (of its candidates, when given) over the other's footprint: which movers they
-// meet, no longer open.
-std::array<bool, 2> ProbePair(const kernels::RasterFrame& f, const Part& a, const Part& b,
-                              const kernels::TriangleScene& sa, const kernels::TriangleScene& sb,
-                              const WorldRect& footprint_a, const WorldRect& footprint_b,
-                              std::span<const std::uint32_t> candidates_a,
-                              std::span<const std::uint32_t> candidates_b, double inset,
-                              std::array<bool, 2>& open) {
-  const std::vector<std::uint32_t> of_a =
-      ProbeTriangles(a, f, footprint_b, kProbesPerPart, candidates_a);
-  const std::vector<std::uint32_t> of_b =
-      ProbeTriangles(b, f, footprint_a, kProbesPerPart, candidates_b);
-  // A mover along d meets the fixed part, or the fixed part along -d meets the mover.
-  const auto meets = [&](const kernels::TriangleScene& mover, const kernels::TriangleScene& fixed,
-                         std::span<const std::uint32_t> of_mover,
-                         std::span<const std::uint32_t> of_fixed) {
-    return kernels::ProbeSweepHit(mover, fixed, f.direction, inset, of_mover) ||
-           kernels::ProbeSweepHit(fixed, mover, -f.direction, inset, of_fixed);
-  };
-  const std::array<bool, 2> met = {open[0] && meets(sa, sb, of_a, of_b),
-                                   open[1] && meets(sb, sa, of_b, of_a)};
-  open = {open[0] && !met[0], open[1] && !met[1]};
-  return met;
-}
 
 // Depth rasters per (direction, part), compared per (direction, pair), the ambiguous ones
 // settled by Embree sweeps from their suspect pixels. Pairs with a declared fit are skipped,
@@ -869,10 +874,15 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
             const std::size_t row = static_cast<std::size_t>(t.k) * n;
             // The coarser part's probes are of the triangles its window keeps.
             const std::span<const std::uint32_t> kept = window_render->kept();
-            probed[j] = ProbePair(
-                f, parts[t.a], parts[t.b], *scenes[t.a], *scenes[t.b], footprints[row + t.a],
-                footprints[row + t.b], t.a == w.part ? kept : std::span<const std::uint32_t>(),
-                t.b == w.part ? kept : std::span<const std::uint32_t>(), inset, open[j]);
+            const std::span<const std::uint32_t> of_a =
+                t.a == w.part ? kept : std::span<const std::uint32_t>();
+            const std::span<const std::uint32_t> of_b =
+                t.b == w.part ? kept : std::span<const std::uint32_t>();
+            const WorldRect &fa = footprints[row + t.a], &fb = footprints[row + t.b];
+            probed[j] = {
+                open[j][0] && ProbeMover(f, *scenes[t.a], *scenes[t.b], fa, fb, inset, of_a, of_b),
+                open[j][1] && ProbeMover(f, *scenes[t.b], *scenes[t.a], fb, fa, inset, of_b, of_a)};
+            open[j] = {open[j][0] && !probed[j][0], open[j][1] && !probed[j][1]};
             pixels_needed |= open[j][0] || open[j][1];
           }
           if (pixels_needed) {
