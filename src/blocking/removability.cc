@@ -477,11 +477,14 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
                           const kernels::SweepRequest& settling, const Separators& separators,
                           bool witnesses) {
   PairSettlement o;
-  // Footprints that at most touch (hulls overlapping less than the sweeps' inset, in every
-  // direction of the plane) cannot block: no raster, no rays.
-  if (kernels::FootprintHullOverlap(ia, ib) < 0.5 * settling.inset) return o;
+  // Footprints that at most touch, or a mover with the other part wholly behind it, cannot
+  // block: no raster, no rays (OpenAfterOutlines).
+  const std::array<bool, 2> open = OpenAfterOutlines(ia, ib, test_a, test_b, settling.inset);
+  if (!open[0] && !open[1]) return o;
+  test_a = open[0];
+  test_b = open[1];
   // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
-  // rounding) cannot make them hit (as OpenAfterOutlines).
+  // rounding) cannot make them hit.
   const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
   // A contact's plane that the mover leaves or slides along, with the parts on its two sides,
   // or a circle about a contact's axis along the motion, settles it free: no sample of either

@@ -94,6 +94,11 @@ class DepthRender {
   DepthRender(const RasterFrame& frame, std::span<const Vec3> vertices,
               std::span<const Triangle> triangles, std::span<const int> plane_of, int margin_pixels,
               const std::optional<PixelRect>& window = std::nullopt);
+  // Moved, not copied: with a window its triangles are a view of its own kept copies.
+  DepthRender(DepthRender&&) = default;
+  DepthRender& operator=(DepthRender&&) = default;
+  DepthRender(const DepthRender&) = delete;
+  DepthRender& operator=(const DepthRender&) = delete;
   // The image without its pixels: x0, y0, depth_min, depth_max and the hull as Rasterize
   // gives them, the planes empty (all of it empty when nothing reaches the window).
   const DepthImage& outline() const { return image_; }

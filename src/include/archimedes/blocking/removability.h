@@ -105,7 +105,7 @@ struct RemovabilityStats {
   // (direction, pair) tests answered by an earlier pair's: the same two shapes placed alike,
   // moved together (RemovabilityOptions::share_translated_pairs).
   std::size_t shared_pair_tests = 0;
-  std::size_t ambiguous = 0;       // of those, settled by Embree sweeps
+  std::size_t ambiguous = 0;  // of those, settled by Embree rays (probes or sweeps)
   // Of those, the ones the raster left open that a plane or an axis of the pair's contacts
   // settled free without a ray (kernels::PlaneSeparatesSweeps, CircleSeparatesSweeps).
   std::size_t settled_by_contacts = 0;
