@@ -192,8 +192,10 @@ std::size_t PrepareBatch(const BatchRequest& request) {
       fs::remove(RunningMarker(request, item), ec);
     } else if (ReadRow(RowFile(request, item))) {
       ++complete;
-    } else if (fs::exists(RunningMarker(request, item), ec)) {
-      RemoveStaleTemporaries(ItemDir(request, item));  // it was being planned when killed
+    } else {
+      // It was being planned when killed, or about to be: a kill can come while its marker is
+      // still being written, so its directory may hold a dead run's temporaries without one.
+      RemoveStaleTemporaries(ItemDir(request, item));
     }
   }
   return complete;

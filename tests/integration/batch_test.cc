@@ -355,6 +355,12 @@ TEST(Batch, ResumeAfterAKillLosesAndDuplicatesNothing) {
   pid_t dead = 4000000;
   while (kill(dead, 0) == 0 || errno != ESRCH) ++dead;
   testing::WriteFile(out / (".batch.h5." + std::to_string(dead) + ".tmp"), "partial");
+  // And an assembly's marker under construction: the kill came before it was in place (the
+  // last assembly was not reached).
+  fs::create_directories(out / "assemblies" / ("stack_" + std::to_string(count)));
+  testing::WriteFile(out / "assemblies" / ("stack_" + std::to_string(count)) /
+                         ("..running." + std::to_string(dead) + ".tmp"),
+                     "runn");
 
   const CommandResult r = RunCli({"batch", "--manifest", manifest.string(), "--out", out.string(), "--resume"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
