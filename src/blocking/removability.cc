@@ -471,18 +471,27 @@ std::optional<kernels::SweepHit> ProbeMover(const kernels::RasterFrame& f,
 // (two corners overlapping, say), the collision may be smaller than a pixel: those where some
 // sample can meet the other part at all (clipped exactly) are split into cells, each casting
 // its own ray. Most such pixels are the seams of sliding faces, where none can.
+struct SettleOptions {
+  bool witnesses = false;  // where each block is (BlockingWitness)
+  // The movers flagged already passed OpenAfterOutlines and missed their probe rays (a
+  // window's pairs, before its pixels were rendered): neither is made again.
+  bool screened = false;
+};
 PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthImage& ia,
                           const kernels::DepthImage& ib, const kernels::TriangleScene& sa,
                           const kernels::TriangleScene& sb, bool test_a, bool test_b, double tol,
                           const kernels::SweepRequest& settling, const Separators& separators,
-                          bool witnesses) {
+                          const SettleOptions& settle_options) {
   PairSettlement o;
+  const bool witnesses = settle_options.witnesses;
   // Footprints that at most touch, or a mover with the other part wholly behind it, cannot
   // block: no raster, no rays (OpenAfterOutlines).
-  const std::array<bool, 2> open = OpenAfterOutlines(ia, ib, test_a, test_b, settling.inset);
-  if (!open[0] && !open[1]) return o;
-  test_a = open[0];
-  test_b = open[1];
+  if (!settle_options.screened) {
+    const std::array<bool, 2> open = OpenAfterOutlines(ia, ib, test_a, test_b, settling.inset);
+    test_a = open[0];
+    test_b = open[1];
+  }
+  if (!test_a && !test_b) return o;
   // The sweeps' samples lie `inset` inside their parts, so a lead below that (less a hair for
   // rounding) cannot make them hit.
   const kernels::RasterPairResult r = kernels::CompareDepthImages(ia, ib, tol, 0.99 * settling.inset);
@@ -519,8 +528,12 @@ PairSettlement SettlePair(const kernels::RasterFrame& f, const kernels::DepthIma
     return WorldOf(f, {image.x0, image.y0, image.x0 + image.cols(), image.y0 + image.rows()});
   };
   std::optional<kernels::SweepHit> a_probe, b_probe;
-  if (a_unsure) a_probe = ProbeMover(f, sa, sb, footprint(ia), footprint(ib), settling.inset);
-  if (b_unsure) b_probe = ProbeMover(f, sb, sa, footprint(ib), footprint(ia), settling.inset);
+  if (a_unsure && !settle_options.screened) {
+    a_probe = ProbeMover(f, sa, sb, footprint(ia), footprint(ib), settling.inset);
+  }
+  if (b_unsure && !settle_options.screened) {
+    b_probe = ProbeMover(f, sb, sa, footprint(ib), footprint(ia), settling.inset);
+  }
   const Proof a_proof = a_unsure && !a_probe ? separated(sa, sb, -1.0) : Proof::kNone;
   const Proof b_proof = b_unsure && !b_probe ? separated(sb, sa, 1.0) : Proof::kNone;
   const bool a_open = a_unsure && !a_probe && a_proof == Proof::kNone;
@@ -858,6 +871,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
           if (levels.level[p] == level) return images[static_cast<std::size_t>(t.k) * n + p];
           return window_render ? window_render->outline() : window;
         };
+        // Whether this group's pairs passed the outline tests and probe rays already.
+        const bool window_screened = g < windows.size() && options.settle_windows_early;
         if (g < windows.size() && !options.settle_windows_early) {
           const WindowRender& w = windows[g];
           window = start_render(frame_of(w.k, w.level), w.part, w.rect).Rasterize();
@@ -905,7 +920,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
                 frame_of(t.k, std::min(levels.level[t.a], levels.level[t.b]));
             const PairSettlement o = SettlePair(
                 f, image_of(t, t.a), image_of(t, t.b), *scenes[t.a], *scenes[t.b], test_a, test_b,
-                tol, SettlingSweep(tol, f.pixel), separators_of(t.a, t.b), false);
+                tol, SettlingSweep(tol, f.pixel), separators_of(t.a, t.b),
+                {.witnesses = false, .screened = window_screened});
             out = {o.a_blocked,  o.b_blocked,      o.ambiguous,   o.by_contacts,
                    o.by_spheres, o.partial_pixels, o.split_pixels};
           }
@@ -1103,7 +1119,7 @@ BlockingWitness ExplainBlocking(const Assembly& assembly, const RemovabilityOpti
   }
   const PairSettlement settled =
       SettlePair(frame, image_a, image_b, *scenes[a], *scenes[b], true, false, tol,
-                 SettlingSweep(tol, frame.pixel), between, true);
+                 SettlingSweep(tol, frame.pixel), between, {.witnesses = true});
   out = settled.a_witness;
   out.reason = Reason::kCollision;
   if (settled.a_by_raster) {
