@@ -24,27 +24,41 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 using Projected = DepthRender::Projected;
 
-// The x-extent of the triangle's intersection with the line y = `line` (pixel coordinates);
-// false if they do not meet. Exact: the extremes lie at vertices on the line or where edges
-// cross it. A row's strip [y, y + 1] is its two lines and the vertices between them.
-[[gnu::always_inline]] inline bool LineExtent(const Projected (&t)[3], double line, double& xmin,
-                                              double& xmax) {
-  xmin = std::numeric_limits<double>::infinity();
-  xmax = -xmin;
-  for (int e = 0; e < 3; ++e) {
-    const Projected& p = t[e];
-    const Projected& q = t[(e + 1) % 3];
-    if (p.y == line) {
-      xmin = std::min(xmin, p.x);
-      xmax = std::max(xmax, p.x);
-    } else if ((p.y - line) * (q.y - line) < 0) {
-      const double x = p.x + (q.x - p.x) * (line - p.y) / (q.y - p.y);
-      xmin = std::min(xmin, x);
-      xmax = std::max(xmax, x);
+// A triangle's edges, set up once for the x-extents of its intersections with lines y = c
+// (pixel coordinates): per edge t[e] -> t[e + 1], its open y-range and x as a function of y.
+struct TriangleEdges {
+  explicit TriangleEdges(const Projected (&t)[3]) {
+    for (int e = 0; e < 3; ++e) {
+      const Projected& p = t[e];
+      const Projected& q = t[(e + 1) % 3];
+      x[e] = p.x;
+      y[e] = p.y;
+      lo[e] = std::min(p.y, q.y);
+      hi[e] = std::max(p.y, q.y);
+      slope[e] = lo[e] < hi[e] ? (q.x - p.x) / (q.y - p.y) : 0.0;
     }
   }
-  return xmin <= xmax;
-}
+  // The x-extent on the line y = `line`; false if the triangle does not meet it. Exact but for
+  // rounding: the extremes lie at vertices on the line or where edges cross it. A row's strip
+  // [y, y + 1] is its two lines and the vertices between them. Selects, not branches: which
+  // edges a line crosses follows no pattern a predictor learns.
+  [[gnu::always_inline]] bool Extent(double line, double& xmin, double& xmax) const {
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    xmin = kInfinity;
+    xmax = -kInfinity;
+    for (int e = 0; e < 3; ++e) {
+      const double crossing = x[e] + slope[e] * (line - y[e]);
+      const bool crosses = lo[e] < line && line < hi[e];
+      const bool on = y[e] == line;
+      const double at = on ? x[e] : crossing;
+      const bool meets = on || crosses;
+      xmin = meets ? std::min(xmin, at) : xmin;
+      xmax = meets ? std::max(xmax, at) : xmax;
+    }
+    return xmin <= xmax;
+  }
+  double x[3], y[3], lo[3], hi[3], slope[3];
+};
 
 // Dense local numbers for the ids a render meets, as met: open addressing sized by the
 // render's triangles, so its cost follows the render's, not the part's number of planes.
@@ -372,7 +386,8 @@ DepthImage DepthRender::Rasterize() && {
     const int lines = std::max(0, by1 - by0 + 2);
     line_lo.assign(lines, std::numeric_limits<double>::infinity());
     line_hi.assign(lines, -std::numeric_limits<double>::infinity());
-    for (int i = 0; i < lines; ++i) LineExtent(t, by0 + i, line_lo[i], line_hi[i]);
+    const TriangleEdges edges(t);
+    for (int i = 0; i < lines; ++i) edges.Extent(by0 + i, line_lo[i], line_hi[i]);
     for (int y = by0; y <= by1; ++y) {
       float* front = image.front[y];
       float* back = image.back[y];
@@ -440,7 +455,7 @@ DepthImage DepthRender::Rasterize() && {
       // wider) so a closed mesh leaves no cracks.
       const double cy = y + 0.5;
       double lx, rx;
-      if (!LineExtent(t, cy, lx, rx)) continue;
+      if (!edges.Extent(cy, lx, rx)) continue;
       const double hair = 1e-7;
       const int px0 = std::max(0, static_cast<int>(std::ceil(lx - 0.5 - hair)));
       const int px1 = std::min(cols - 1, static_cast<int>(std::floor(rx - 0.5 + hair)));

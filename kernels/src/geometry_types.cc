@@ -16,38 +16,10 @@ Bounds Bounds::Of(std::span<const Vec3> points) {
   return b;
 }
 
-void Bounds::Extend(const Vec3& p) {
-  min = min.cwiseMin(p);
-  max = max.cwiseMax(p);
-}
-
 void Bounds::Extend(const Bounds& other) {
   if (other.empty()) return;
   min = min.cwiseMin(other.min);
   max = max.cwiseMax(other.max);
-}
-
-Bounds Bounds::Inflated(double margin) const {
-  if (empty()) return *this;
-  Bounds b = *this;
-  b.min.array() -= margin;
-  b.max.array() += margin;
-  return b;
-}
-
-Bounds Bounds::Intersection(const Bounds& other) const {
-  Bounds b;
-  b.min = min.cwiseMax(other.min);
-  b.max = max.cwiseMin(other.max);
-  return b;
-}
-
-bool Bounds::Overlaps(const Bounds& other, double margin) const {
-  return !Inflated(margin).Intersection(other).empty();
-}
-
-bool Bounds::Contains(const Vec3& p, double margin) const {
-  return (p.array() >= min.array() - margin).all() && (p.array() <= max.array() + margin).all();
 }
 
 namespace {

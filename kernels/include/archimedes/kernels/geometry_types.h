@@ -19,15 +19,34 @@ struct Bounds {
 
   static Bounds Of(std::span<const Vec3> points);
   bool empty() const { return (min.array() > max.array()).any(); }
-  void Extend(const Vec3& p);
+  // Inline, with Overlaps and Contains: per-triangle and per-sample loops call them.
+  void Extend(const Vec3& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
   void Extend(const Bounds& other);
   Vec3 size() const { return empty() ? Vec3::Zero() : Vec3(max - min); }
   double diagonal() const { return size().norm(); }
-  Bounds Inflated(double margin) const;
+  Bounds Inflated(double margin) const {
+    if (empty()) return *this;
+    Bounds b = *this;
+    b.min.array() -= margin;
+    b.max.array() += margin;
+    return b;
+  }
   // Intersection; empty() when they do not overlap.
-  Bounds Intersection(const Bounds& other) const;
-  bool Overlaps(const Bounds& other, double margin = 0.0) const;
-  bool Contains(const Vec3& p, double margin = 0.0) const;
+  Bounds Intersection(const Bounds& other) const {
+    Bounds b;
+    b.min = min.cwiseMax(other.min);
+    b.max = max.cwiseMin(other.max);
+    return b;
+  }
+  bool Overlaps(const Bounds& other, double margin = 0.0) const {
+    return !Inflated(margin).Intersection(other).empty();
+  }
+  bool Contains(const Vec3& p, double margin = 0.0) const {
+    return (p.array() >= min.array() - margin).all() && (p.array() <= max.array() + margin).all();
+  }
 };
 
 // The axis with its largest component positive: a deterministic sign for an axis (a
