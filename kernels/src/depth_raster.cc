@@ -40,8 +40,8 @@ struct TriangleEdges {
   }
   // The x-extent on the line y = `line`; false if the triangle does not meet it. Exact but for
   // rounding: the extremes lie at vertices on the line or where edges cross it. A row's strip
-  // [y, y + 1] is its two lines and the vertices between them. Selects, not branches: which
-  // edges a line crosses follows no pattern a predictor learns.
+  // [y, y + 1] is its two lines and the vertices between them. A multiplication an edge, not
+  // a division: a triangle's lines and centre lines, about 8 of them, share its 3 slopes.
   [[gnu::always_inline]] bool Extent(double line, double& xmin, double& xmax) const {
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
     xmin = kInfinity;
