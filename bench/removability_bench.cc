@@ -357,9 +357,15 @@ void Bench(const std::string& label, const fs::path& input, std::size_t fcl_samp
   // Every query of the relation at FCL's sampled rate, plus its BVHs: the time FCL would need
   // to answer what the stage answers, at one thread.
   const double fcl_relation = fcl_build + queries / fine1.queries_per_second;
-  fmt::print("{:<34} BVHs: FCL's {:.3g} ms (outside its rate), the stage's Embree {:.3g} ms (inside); the whole "
-             "relation with FCL at 1 thread, BVHs included: {:.3g} s, {:.1f}x the stage's time\n",
-             "", 1000 * fcl_build, 1000 * phases[1].scenes_seconds, fcl_relation, fcl_relation / seconds[1]);
+  // The 20x target: what it leaves the stage, beside what the stage's BVHs alone take.
+  const double fcl_bp_relation = queries / culled1.queries_per_second;
+  fmt::print(
+      "{:<34} BVHs: FCL's {:.3g} ms (outside its rate), the stage's Embree {:.3g} ms (inside); the "
+      "whole "
+      "relation with FCL at 1 thread, BVHs included: {:.3g} s, {:.1f}x the stage's time; with "
+      "the broad phase, BVHs not included: {:.3g} ms, a twentieth of it {:.3g} ms\n",
+      "", 1000 * fcl_build, 1000 * phases[1].scenes_seconds, fcl_relation,
+      fcl_relation / seconds[1], 1000 * fcl_bp_relation, 1000 * fcl_bp_relation / 20);
   // The exact check by projected-triangle clipping over the same meshes and directions, at
   // equal threads; where it and the stage differ (declared fits and contacts aside, they
   // should not).

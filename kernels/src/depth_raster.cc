@@ -242,84 +242,76 @@ DepthImage RenderDepth(const RasterFrame& frame, std::span<const Vec3> vertices,
 }
 
 DepthRender::DepthRender(const RasterFrame& frame, std::span<const Vec3> vertices,
-                         std::span<const Triangle> all_triangles, std::span<const int> plane_of,
+                         std::span<const Triangle> triangles, std::span<const int> plane_of,
                          int margin_pixels, const std::optional<PixelRect>& window)
-    : frame_(frame), triangles_(all_triangles), plane_of_(plane_of), margin_pixels_(margin_pixels) {
-  DepthImage& image = image_;
-  std::span<const Triangle>& triangles = triangles_;
-  std::vector<Projected>& projected = projected_;
-  projected.resize(vertices.size());
+    : frame_(frame),
+      triangles_(triangles),
+      plane_of_(plane_of),
+      margin_pixels_(margin_pixels),
+      windowed_(window.has_value()) {
+  projected_.resize(vertices.size());
   for (std::size_t i = 0; i < vertices.size(); ++i) {
     const Vec3& p = vertices[i];
-    projected[i] = {(p.dot(frame.u) - frame.u_origin) / frame.pixel,
-                    (p.dot(frame.v) - frame.v_origin) / frame.pixel, p.dot(frame.direction)};
+    projected_[i] = {(p.dot(frame.u) - frame.u_origin) / frame.pixel,
+                     (p.dot(frame.v) - frame.v_origin) / frame.pixel, p.dot(frame.direction)};
   }
   // With a window, only the triangles whose pixel rectangles meet it.
   if (window) {
-    for (std::size_t i = 0; i < all_triangles.size(); ++i) {
-      const Triangle& t = all_triangles[i];
-      const Projected &p = projected[t[0]], &q = projected[t[1]], &r = projected[t[2]];
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      const Triangle& t = triangles[i];
+      const Projected &p = projected_[t[0]], &q = projected_[t[1]], &r = projected_[t[2]];
       const PixelRect own = RectAround(std::min({p.x, q.x, r.x}), std::max({p.x, q.x, r.x}),
                                        std::min({p.y, q.y, r.y}), std::max({p.y, q.y, r.y}));
-      if (!Intersection(own, *window).empty()) {
-        kept_.push_back(t);
-        kept_planes_.push_back(plane_of[i]);
-        kept_indices_.push_back(static_cast<std::uint32_t>(i));
-      }
+      if (!Intersection(own, *window).empty()) kept_.push_back(static_cast<std::uint32_t>(i));
     }
-    triangles = kept_;
-    plane_of_ = kept_planes_;
   }
-  if (triangles.empty()) return;
+  const std::size_t count = window ? kept_.size() : triangles.size();
+  if (count == 0) return;
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   double dmin = xmin, dmax = -xmin;
-  for (const Triangle& t : triangles) {
-    for (std::uint32_t i : t) {
-      xmin = std::min(xmin, projected[i].x);
-      xmax = std::max(xmax, projected[i].x);
-      ymin = std::min(ymin, projected[i].y);
-      ymax = std::max(ymax, projected[i].y);
-      dmin = std::min(dmin, projected[i].depth);
-      dmax = std::max(dmax, projected[i].depth);
+  // The hull of the vertices the triangles use, each once.
+  std::vector<char> used(vertices.size(), 0);
+  for (std::size_t k = 0; k < count; ++k) {
+    for (std::uint32_t i : triangles[Rendered(k)]) {
+      xmin = std::min(xmin, projected_[i].x);
+      xmax = std::max(xmax, projected_[i].x);
+      ymin = std::min(ymin, projected_[i].y);
+      ymax = std::max(ymax, projected_[i].y);
+      dmin = std::min(dmin, projected_[i].depth);
+      dmax = std::max(dmax, projected_[i].depth);
+      used[i] = 1;
     }
   }
-  {
-    // The hull of the vertices the triangles use, each once.
-    std::vector<char> used(vertices.size(), 0);
-    for (const Triangle& t : triangles) used[t[0]] = used[t[1]] = used[t[2]] = 1;
-    std::vector<Eigen::Vector2d> points;
-    points.reserve(vertices.size());
-    for (std::size_t i = 0; i < vertices.size(); ++i) {
-      if (used[i]) {
-        points.emplace_back(frame.u_origin + projected[i].x * frame.pixel,
-                            frame.v_origin + projected[i].y * frame.pixel);
-      }
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if (used[i]) {
+      points.emplace_back(frame.u_origin + projected_[i].x * frame.pixel,
+                          frame.v_origin + projected_[i].y * frame.pixel);
     }
-    image.hull = ConvexHull(std::move(points));
   }
+  image_.hull = ConvexHull(std::move(points));
   rect_ = RectAround(xmin, xmax, ymin, ymax);
   if (window) {
     rect_ = Intersection(rect_, *window);
     if (rect_.empty()) {
-      image = DepthImage{};
-      triangles = {};
+      image_ = DepthImage{};
       return;
     }
   }
-  image.x0 = rect_.x0;
-  image.y0 = rect_.y0;
-  image.depth_min = static_cast<float>(dmin);
-  image.depth_max = static_cast<float>(dmax);
+  image_.x0 = rect_.x0;
+  image_.y0 = rect_.y0;
+  image_.depth_min = static_cast<float>(dmin);
+  image_.depth_max = static_cast<float>(dmax);
+  rendered_ = count;
 }
 
 DepthImage DepthRender::Rasterize() && {
   DepthImage image = std::move(image_);
-  const std::span<const Triangle> triangles = triangles_;
-  const std::span<const int> plane_of = plane_of_;
   const std::vector<Projected>& projected = projected_;
   const RasterFrame& frame = frame_;
   const int margin_pixels = margin_pixels_;
-  if (triangles.empty()) return image;
+  if (rendered_ == 0) return image;
   const PixelRect& rect = rect_;
   const int cols = rect.x1 - rect.x0;
   const int rows = rect.y1 - rect.y0;
@@ -339,7 +331,7 @@ DepthImage DepthRender::Rasterize() && {
   };
   // Per plane met here (numbered as met), the depth plane of its first triangle.
   std::vector<PlaneCoefficients> coefficients;
-  LocalIds planes_met(triangles.size());
+  LocalIds planes_met(rendered_);
   // Per triangle, the x-extents of its rows' boundary lines (by0 .. by1 + 1).
   std::vector<double> line_lo, line_hi;
   // One record a pixel, so a triangle's visit touches one cache line there.
@@ -350,8 +342,9 @@ DepthImage DepthRender::Rasterize() && {
   };
   std::vector<PixelPlanes> pixel_planes(static_cast<std::size_t>(rows) * cols);
 
-  for (std::size_t index = 0; index < triangles.size(); ++index) {
-    const Triangle& tri = triangles[index];
+  for (std::size_t k = 0; k < rendered_; ++k) {
+    const std::uint32_t index = Rendered(k);
+    const Triangle& tri = triangles_[index];
     Projected t[3] = {projected[tri[0]], projected[tri[1]], projected[tri[2]]};
     for (Projected& p : t) {
       p.x -= image.x0;
@@ -379,7 +372,7 @@ DepthImage DepthRender::Rasterize() && {
     int plane_id = kNone;
     if (!flat) {
       bool first;
-      std::tie(plane_id, first) = planes_met.Of(plane_of[index]);
+      std::tie(plane_id, first) = planes_met.Of(plane_of_[index]);
       if (first) coefficients.push_back({gx, gy, t[0].depth - gx * t[0].x - gy * t[0].y});
     }
     // Each line bounds two rows and gives one row of corners: its extent is computed once.

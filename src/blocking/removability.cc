@@ -881,6 +881,8 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
           // and a few probe rays do not meet: most of its blocked ones they do.
           const WindowRender& w = windows[g];
           window_render.emplace(start_render(frame_of(w.k, w.level), w.part, w.rect));
+          // The coarser part's probes are of the triangles its window keeps.
+          const std::span<const std::uint32_t> kept = window_render->kept();
           bool pixels_needed = false;
           for (std::size_t j = 0; j < group.size(); ++j) {
             const Task& t = tasks[group[j]];
@@ -890,8 +892,6 @@ void SweepAllDirections(const Assembly& assembly, const RemovabilityOptions& opt
                 OpenAfterOutlines(image_of(t, t.a), image_of(t, t.b), t.test_a, t.test_b, inset);
             if (!open[j][0] && !open[j][1]) continue;
             const std::size_t row = static_cast<std::size_t>(t.k) * n;
-            // The coarser part's probes are of the triangles its window keeps.
-            const std::span<const std::uint32_t> kept = window_render->kept();
             const std::span<const std::uint32_t> of_a =
                 t.a == w.part ? kept : std::span<const std::uint32_t>();
             const std::span<const std::uint32_t> of_b =

@@ -645,7 +645,9 @@ TEST(ContactNormals, ClustersAreTheFirstWithinTheAngleAsAScanFindsThem) {
       EXPECT_EQ(clusters[c].normal, expected[c].normal) << "cluster " << c;
       EXPECT_EQ(clusters[c].area, expected[c].area) << "cluster " << c;
     }
-    if (angle < 0.1) EXPECT_GT(clusters.size(), 1000u);  // far past the scan
+    if (angle < 0.1) {
+      EXPECT_GT(clusters.size(), 1000u);  // far past the scan
+    }
   }
 }
 

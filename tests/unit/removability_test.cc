@@ -330,7 +330,9 @@ TEST(Removability, WindowsSettledEarlyGiveTheRelationOfEveryWindowRendered) {
     EXPECT_EQ(rv.stats.blocked_by_probes, 0u);
     EXPECT_GT(re.stats.windows_outlined, 0u) << name;
     EXPECT_EQ(re.stats.window_renders + re.stats.windows_outlined, rv.stats.window_renders);
-    if (name != "pins-on-plate") EXPECT_GT(re.stats.blocked_by_probes, 0u) << name;
+    if (name != "pins-on-plate") {
+      EXPECT_GT(re.stats.blocked_by_probes, 0u) << name;
+    }
   }
 }
 

@@ -94,16 +94,11 @@ class DepthRender {
   DepthRender(const RasterFrame& frame, std::span<const Vec3> vertices,
               std::span<const Triangle> triangles, std::span<const int> plane_of, int margin_pixels,
               const std::optional<PixelRect>& window = std::nullopt);
-  // Moved, not copied: with a window its triangles are a view of its own kept copies.
-  DepthRender(DepthRender&&) = default;
-  DepthRender& operator=(DepthRender&&) = default;
-  DepthRender(const DepthRender&) = delete;
-  DepthRender& operator=(const DepthRender&) = delete;
   // The image without its pixels: x0, y0, depth_min, depth_max and the hull as Rasterize
   // gives them, the planes empty (all of it empty when nothing reaches the window).
   const DepthImage& outline() const { return image_; }
   // With a window, the triangles that reach it (indices into the triangles given), else empty.
-  std::span<const std::uint32_t> kept() const { return kept_indices_; }
+  std::span<const std::uint32_t> kept() const { return kept_; }
   DepthImage Rasterize() &&;
 
   struct Projected {
@@ -111,14 +106,19 @@ class DepthRender {
   };
 
  private:
+  // The k-th triangle Rasterize renders, an index into triangles_ and plane_of_.
+  std::uint32_t Rendered(std::size_t k) const {
+    return windowed_ ? kept_[k] : static_cast<std::uint32_t>(k);
+  }
+
   RasterFrame frame_;
   std::span<const Triangle> triangles_;
   std::span<const int> plane_of_;
   int margin_pixels_;
+  bool windowed_;
   std::vector<Projected> projected_;
-  std::vector<Triangle> kept_;
-  std::vector<int> kept_planes_;
-  std::vector<std::uint32_t> kept_indices_;
+  std::vector<std::uint32_t> kept_;
+  std::size_t rendered_ = 0;  // 0: nothing reaches the window (no image)
   PixelRect rect_;
   DepthImage image_;
 };
